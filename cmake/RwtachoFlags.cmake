@@ -1,0 +1,50 @@
+# Compiler flags, in two profiles.
+#
+# Flight code (hal, core, the integer part of the model): every warning that matters is an error,
+# no exceptions, no RTTI, and on x86-64 hosts -mgeneral-regs-only, so that any floating-point
+# operation that reaches generated code is a compile error (this is how CI proves "no float").
+# Host code (simulator, analysis, CLI, tests): strict warnings as errors, exceptions allowed only
+# where the C++ library forces them (the code itself reports errors as values).
+
+set(RWTACHO_FLIGHT_WARNINGS
+    -Wall -Wextra -Wpedantic -Werror
+    -Wshadow -Wconversion -Wsign-conversion -Wdouble-promotion -Wfloat-equal
+    -Wcast-align -Wcast-qual -Wold-style-cast -Wnull-dereference -Wundef
+    -Wmissing-declarations -Wnon-virtual-dtor -Woverloaded-virtual -Wimplicit-fallthrough
+    -Wswitch-enum -Wvla -Walloca -Wformat=2)
+
+set(RWTACHO_HOST_WARNINGS
+    -Wall -Wextra -Wpedantic -Werror -Wshadow -Wnon-virtual-dtor -Woverloaded-virtual
+    -Wimplicit-fallthrough -Wvla -Wformat=2)
+
+# -mgeneral-regs-only is an x86 (and AArch64) flag; cross toolchains for FPU-less cores prove the
+# same with their soft-float symbol scan instead (tests/checks).
+option(RWTACHO_FLIGHT_NO_FPU_CHECK "Compile flight code with -mgeneral-regs-only (x86-64/AArch64)" ON)
+set(RWTACHO_FLIGHT_ARCH_FLAGS "")
+if(RWTACHO_FLIGHT_NO_FPU_CHECK AND CMAKE_SYSTEM_PROCESSOR MATCHES "^(x86_64|AMD64|aarch64|arm64)$")
+  list(APPEND RWTACHO_FLIGHT_ARCH_FLAGS -mgeneral-regs-only)
+endif()
+
+# GCC writes a call graph per object (-fcallgraph-info=su); tests/checks/check_callgraph.py proves
+# from it that the flight code has no recursion and reports its worst-case stack.
+set(RWTACHO_FLIGHT_ANALYSIS_FLAGS "")
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_GREATER_EQUAL 10)
+  list(APPEND RWTACHO_FLIGHT_ANALYSIS_FLAGS -fcallgraph-info=su -fstack-usage)
+endif()
+
+function(rwtacho_flight_target tgt)
+  target_compile_options(${tgt} PRIVATE ${RWTACHO_FLIGHT_WARNINGS} ${RWTACHO_FLIGHT_ARCH_FLAGS}
+                                        ${RWTACHO_FLIGHT_ANALYSIS_FLAGS}
+                                        -fno-exceptions -fno-rtti -fno-threadsafe-statics)
+endfunction()
+
+function(rwtacho_host_target tgt)
+  target_compile_options(${tgt} PRIVATE ${RWTACHO_HOST_WARNINGS})
+endfunction()
+
+# Sanitizers for the host-asan preset.
+option(RWTACHO_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+if(RWTACHO_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all)
+  add_link_options(-fsanitize=address,undefined)
+endif()

@@ -1,0 +1,112 @@
+// The sampling task: called once per sampling tick (every Ts), it turns the tick's latched
+// counter value into this sample's count mcnt, updates the estimator (moving average, eqs
+// 14-16), checks the count against the error-bound monitor and fills the telemetry struct.
+// Task context only; O(1) per step whatever the window length; no heap, no float.
+#pragma once
+
+#include <cstdint>
+
+#include "rwtacho/core/band_monitor.hpp"
+#include "rwtacho/core/config.hpp"
+#include "rwtacho/core/estimator.hpp"
+#include "rwtacho/core/pulse_counter.hpp"
+#include "rwtacho/core/telemetry.hpp"
+#include "rwtacho/model/fixed_point.hpp"
+
+namespace rwtacho::core {
+
+/// How the tacho is modelled by the monitor.
+enum class TachoModel : std::uint8_t {
+  Ideal,       ///< pulses exactly at k*360/P: healthy counts N..N+1
+  Nonuniform,  ///< pulses within +-theta_e: N-1..N+2 (eq 20), refined by Table 8
+};
+
+/// Where the monitor's reference speed comes from.
+enum class ReferenceSource : std::uint8_t {
+  OwnAverage,  ///< the task's own moving average (previous samples, not the one checked)
+  External,    ///< setExternalReference(): e.g. the commanded speed with its tracking error
+};
+
+/// Runtime configuration. Units are in the names; validate() checks every field.
+struct TachoConfig {
+  std::uint32_t pulsesPerRev;        ///< P, 1..256
+  std::uint32_t samplePeriodUs;      ///< Ts in microseconds, 1000..2'000'000
+  std::uint16_t windowSamples;       ///< Navg, 1..cfg::kMaxWindow
+  std::uint8_t counterWidthBits;     ///< width of the counter latched per tick: 8..32
+  TachoModel tachoModel;
+  std::uint32_t thetaEMilliDeg;      ///< misplacement bound theta_e, millidegrees (Nonuniform)
+  ReferenceSource referenceSource;
+  std::uint32_t maxRpm;              ///< fastest the wheel can spin, rpm (plausibility, counter width)
+  std::uint32_t maxAccelRpmPerSec;   ///< largest |dw/dt| the wheel can do, rpm/s (monitor drift allowance)
+  std::uint16_t persistSamples;      ///< consecutive violations that latch a fault, >= 1
+  std::uint16_t clearSamples;        ///< consecutive good samples that clear it, >= 1
+};
+
+enum class ConfigError : std::uint8_t {
+  Ok,
+  PulsesPerRevOutOfRange,
+  SamplePeriodOutOfRange,
+  WindowOutOfRange,
+  CounterWidthOutOfRange,
+  CounterTooNarrow,       ///< one period at maxRpm can wrap the counter
+  ThetaEOutOfRange,       ///< theta_e must be below half a spacing... see validate()
+  MaxRpmOutOfRange,
+  AccelOutOfRange,
+  PersistenceOutOfRange,
+};
+
+/// Short name of a ConfigError, for logs and telemetry decoders.
+const char* configErrorName(ConfigError e);
+
+/// The embedded default configuration (P = 18, Ts = 0.1 s, Navg = 18, theta_e = 1 deg).
+TachoConfig defaultConfig();
+
+/// Checks a configuration against the core's capacities (config.hpp).
+/// theta_e may exceed 180/P (the band then widens beyond eq 20, model::countBand) but must stay
+/// below one spacing 360/P, where a pulse could pass its neighbour's nominal position entirely.
+ConfigError validate(const TachoConfig& c);
+
+/// Q16 constants derived once from a configuration (configure time, not per step).
+struct DerivedConstants {
+  std::uint64_t eQ16;                   ///< misplacement in spacings (0 for an ideal tacho)
+  std::uint64_t accelQ16;               ///< drift of counts per period, per period
+  std::uint32_t maxCountsPerPeriod;     ///< plausibility limit at maxRpm (+1 for the band)
+  std::uint16_t maxPeriodsPerSample;    ///< longest span that neither wraps the counter nor is stale
+};
+DerivedConstants derive(const TachoConfig& c);
+
+template <typename Estimator = MovingAverageEstimator<cfg::kMaxWindow>>
+class SpeedTask {
+ public:
+  /// Task context, at initialisation or reconfiguration: validates and applies `c`, restarts the
+  /// estimator and the monitor. On error the task keeps reporting status::kNotConfigured.
+  ConfigError configure(const TachoConfig& c);
+
+  /// Task context. Reference for ReferenceSource::External: `rpm` (sign ignored, a tacho counts
+  /// magnitude) with the tracking error bound `toleranceRpm`.
+  void setExternalReference(fx::RpmQ16 rpm, fx::RpmQ16 toleranceRpm);
+  void clearExternalReference();
+
+  /// Task context, once per sampling tick, with the tick latch's snapshot. O(1).
+  const TachoTelemetry& step(const TickSample& tick);
+
+  const TachoTelemetry& telemetry() const { return tel_; }
+  const TachoConfig& config() const { return cfg_; }
+  const DerivedConstants& derived() const { return k_; }
+
+ private:
+  void restartWindow();
+
+  TachoConfig cfg_{};
+  DerivedConstants k_{};
+  Estimator estimator_{};
+  BandMonitor monitor_{};
+  TachoTelemetry tel_{};
+  Reference external_{false, 0U, 0U, 0U, 0U};
+  bool configured_ = false;
+  bool primed_ = false;
+  std::uint32_t lastSeq_ = 0U;
+  std::uint32_t lastRaw_ = 0U;
+};
+
+}  // namespace rwtacho::core

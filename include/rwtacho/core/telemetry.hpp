@@ -1,0 +1,52 @@
+// The core's telemetry: one plain struct per sample, fixed-size integers only, so a frame
+// encoder (CAN, ../shared/ROADMAP.md) can pack it field by field. Faults are data: every anomaly
+// the core sees is a bit in `status` and a counter here, never an assert.
+#pragma once
+
+#include <cstdint>
+
+namespace rwtacho::core {
+
+/// Bits of TachoTelemetry::status.
+namespace status {
+inline constexpr std::uint32_t kCountValid = 1U << 0;       ///< `count` holds a new sample
+inline constexpr std::uint32_t kRefValid = 1U << 1;         ///< the monitor had a reference
+inline constexpr std::uint32_t kBandChecked = 1U << 2;      ///< the count was checked against the band
+inline constexpr std::uint32_t kBandLow = 1U << 3;          ///< count below the band (missed pulses?)
+inline constexpr std::uint32_t kBandHigh = 1U << 4;         ///< count above the band (spurious pulses?)
+inline constexpr std::uint32_t kFaultLatched = 1U << 5;     ///< persistence filter: band fault declared
+inline constexpr std::uint32_t kOverrun = 1U << 6;          ///< the task missed ticks; count spans > 1 period
+inline constexpr std::uint32_t kDuplicateTick = 1U << 7;    ///< step() ran twice for one tick (no new data)
+inline constexpr std::uint32_t kResync = 1U << 8;           ///< first sample or gap too long: window restarted
+inline constexpr std::uint32_t kTornSnapshot = 1U << 9;     ///< ISR snapshot could not be read consistently
+inline constexpr std::uint32_t kImplausibleCount = 1U << 10;///< count above what kMaxRpm allows: not averaged
+inline constexpr std::uint32_t kSpeedSaturated = 1U << 11;  ///< speed beyond the RpmQ16 range
+inline constexpr std::uint32_t kExternalRef = 1U << 12;     ///< reference is external (commanded speed)
+inline constexpr std::uint32_t kNotConfigured = 1U << 13;   ///< configure() has not succeeded
+inline constexpr std::uint32_t kWindowFull = 1U << 14;      ///< moving average holds its full length
+}  // namespace status
+
+struct TachoTelemetry {
+  std::uint32_t sampleIndex;       ///< tick number of this sample; a jump > 1 means lost samples
+  std::uint32_t count;             ///< mcnt: pulses counted in this sample
+  std::uint16_t periods;           ///< sampling periods the count spans (1 unless overrun)
+  std::uint16_t windowFill;        ///< entries in the moving average
+  std::int32_t speedRpmQ16;        ///< w_M of this count (Table 1), RpmQ16
+  std::int32_t avgSpeedRpmQ16;     ///< moving-average speed (resolution eq 16), RpmQ16
+  std::uint32_t avgCountQ16;       ///< moving-average count per period, CountQ16
+  std::uint32_t refCountQ16;       ///< the monitor's expected count per period, CountQ16
+  std::uint32_t refUncertaintyQ16; ///< +- uncertainty of that reference, CountQ16
+  std::uint32_t bandLo;            ///< lowest healthy count for this sample
+  std::uint32_t bandHi;            ///< highest healthy count for this sample
+  std::uint32_t status;            ///< status:: bits
+  std::uint32_t overrunTicks;      ///< total ticks missed by the task (F Prime slip counter)
+  std::uint32_t violationsLow;     ///< total counts below the band
+  std::uint32_t violationsHigh;    ///< total counts above the band
+  std::uint32_t duplicateTicks;    ///< total step() calls without a new tick
+  std::uint32_t tornSnapshots;     ///< total inconsistent snapshot reads
+  std::uint32_t implausibleCounts; ///< total counts above the physical maximum
+  std::uint16_t consecutiveViolations;    ///< current run of out-of-band samples
+  std::uint16_t maxConsecutiveViolations; ///< high-water mark of that run
+};
+
+}  // namespace rwtacho::core

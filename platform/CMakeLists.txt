@@ -1,0 +1,6 @@
+# One folder per platform; RWTACHO_PLATFORM (checked in the top-level CMakeLists.txt) picks one.
+# Each folder defines the library rwtacho_platform implementing platform.hpp.
+add_subdirectory(${RWTACHO_PLATFORM})
+target_include_directories(rwtacho_platform PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(rwtacho_platform PUBLIC rwtacho_hal)
+add_library(rwtacho::platform ALIAS rwtacho_platform)

@@ -1,0 +1,130 @@
+// platform/host: a Linux/POSIX host. Monotonic clock from clock_gettime, a sampling tick from a
+// thread sleeping on absolute deadlines (clock_nanosleep, so periods do not accumulate drift).
+// CAN is not available on this host kernel: the CAN port is the stub until the SocketCAN
+// backend lands (../shared/ROADMAP.md).
+#include <time.h>
+
+#include <atomic>
+#include <condition_variable>
+#include <mutex>
+#include <thread>
+
+#include "../stub/stub_backends.hpp"
+#include "rwtacho/platform/platform.hpp"
+
+namespace rwtacho::platform {
+
+namespace {
+
+std::uint64_t monotonicUs() {
+  timespec ts{};
+  clock_gettime(CLOCK_MONOTONIC, &ts);
+  return static_cast<std::uint64_t>(ts.tv_sec) * 1'000'000U + static_cast<std::uint64_t>(ts.tv_nsec) / 1000U;
+}
+
+class HostTimeBase final : public hal::TimeBase {
+ public:
+  std::uint64_t nowUs() const override { return monotonicUs(); }
+  std::uint32_t resolutionNs() const override {
+    timespec res{};
+    clock_getres(CLOCK_MONOTONIC, &res);
+    return static_cast<std::uint32_t>(res.tv_nsec < 1000 ? 1000 : res.tv_nsec);
+  }
+};
+
+/// A thread that ticks every period on absolute deadlines and wakes waiters.
+class HostSamplingTick final : public hal::SamplingTick {
+ public:
+  ~HostSamplingTick() override { (void)stop(); }
+
+  hal::HalStatus start(std::uint32_t periodUs) override {
+    if (periodUs < 100U) {
+      return hal::HalStatus::InvalidArgument;
+    }
+    std::lock_guard<std::mutex> lock(m_);
+    if (running_) {
+      return hal::HalStatus::Busy;
+    }
+    running_ = true;
+    periodUs_ = periodUs;
+    thread_ = std::thread([this] { run(); });
+    return hal::HalStatus::Ok;
+  }
+
+  hal::HalStatus stop() override {
+    {
+      std::lock_guard<std::mutex> lock(m_);
+      if (!running_) {
+        return hal::HalStatus::NotStarted;
+      }
+      running_ = false;
+    }
+    cv_.notify_all();
+    if (thread_.joinable()) {
+      thread_.join();
+    }
+    return hal::HalStatus::Ok;
+  }
+
+  hal::HalStatus waitForTick(std::uint32_t lastSeenSeq, std::uint32_t timeoutUs, std::uint32_t& seq) override {
+    std::unique_lock<std::mutex> lock(m_);
+    if (!running_) {
+      return hal::HalStatus::NotStarted;
+    }
+    const bool got = cv_.wait_for(lock, std::chrono::microseconds(timeoutUs),
+                                  [&] { return seq_ != lastSeenSeq || !running_; });
+    if (!got || seq_ == lastSeenSeq) {
+      return running_ ? hal::HalStatus::Timeout : hal::HalStatus::NotStarted;
+    }
+    seq = seq_;
+    return hal::HalStatus::Ok;
+  }
+
+ private:
+  void run() {
+    timespec next{};
+    clock_gettime(CLOCK_MONOTONIC, &next);
+    for (;;) {
+      next.tv_nsec += static_cast<long>(periodUs_) * 1000L;
+      while (next.tv_nsec >= 1'000'000'000L) {
+        next.tv_nsec -= 1'000'000'000L;
+        ++next.tv_sec;
+      }
+      clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &next, nullptr);
+      {
+        std::lock_guard<std::mutex> lock(m_);
+        if (!running_) {
+          return;
+        }
+        ++seq_;
+      }
+      cv_.notify_all();
+    }
+  }
+
+  std::mutex m_;
+  std::condition_variable cv_;
+  std::thread thread_;
+  bool running_ = false;
+  std::uint32_t periodUs_ = 0U;
+  std::uint32_t seq_ = 0U;
+};
+
+}  // namespace
+
+const char* name() { return "host"; }
+
+hal::TimeBase& timeBase() {
+  static HostTimeBase tb;
+  return tb;
+}
+hal::SamplingTick& samplingTick() {
+  static HostSamplingTick t;
+  return t;
+}
+hal::CanPort& canPort() {
+  static StubCanPort c;
+  return c;
+}
+
+}  // namespace rwtacho::platform

@@ -1,0 +1,3 @@
+add_library(rwtacho_platform STATIC stub_platform.cpp)
+target_include_directories(rwtacho_platform PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+rwtacho_flight_target(rwtacho_platform)

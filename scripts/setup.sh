@@ -1,0 +1,44 @@
+#!/usr/bin/env bash
+# Installs what rwtacho needs on Debian 12 (bookworm). Idempotent: installs only what is
+# missing, so a machine that has everything needs neither root nor the network.
+# Usage: scripts/setup.sh [--with-lint]
+set -euo pipefail
+
+packages=(build-essential cmake ninja-build pkg-config
+          libgtest-dev libgmock-dev libbenchmark-dev cpputest
+          valgrind gnuplot-nox python3 binutils)
+if [[ "${1:-}" == "--with-lint" ]]; then
+  packages+=(cppcheck clang-tidy)
+fi
+
+missing=()
+for p in "${packages[@]}"; do
+  if ! dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed"; then
+    missing+=("$p")
+  fi
+done
+
+if ((${#missing[@]} == 0)); then
+  exit 0
+fi
+
+echo "rwtacho setup: installing missing Debian packages: ${missing[*]}"
+if [[ $(id -u) -ne 0 ]]; then
+  if command -v sudo >/dev/null 2>&1 && sudo -n true 2>/dev/null; then
+    SUDO=sudo
+  else
+    echo "error: these packages are missing and installing them needs root:" >&2
+    echo "         ${missing[*]}" >&2
+    echo "       run this command again as root (e.g. with sudo), or install them with" >&2
+    echo "         apt-get install ${missing[*]}" >&2
+    exit 1
+  fi
+else
+  SUDO=
+fi
+export DEBIAN_FRONTEND=noninteractive
+if ! $SUDO apt-get install -y --no-install-recommends "${missing[@]}"; then
+  echo "rwtacho setup: apt-get install failed; refreshing the package lists and retrying" >&2
+  $SUDO apt-get update
+  $SUDO apt-get install -y --no-install-recommends "${missing[@]}"
+fi

@@ -1,0 +1,10 @@
+#!/usr/bin/env bash
+# The test command: sets up a fresh Debian 12 machine, builds everything and runs every suite
+# (CppUTest flight core, GoogleTest host suites, flight-rule checks, CLI and tutorial tests).
+set -euo pipefail
+cd "$(dirname "$0")/.."
+scripts/setup.sh
+jobs=$(nproc 2>/dev/null || echo 2)
+cmake --preset host-release
+cmake --build --preset host-release -j "$jobs"
+ctest --preset host-release -j "$jobs"

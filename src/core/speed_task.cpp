@@ -1,0 +1,103 @@
+// Sampling task: configuration checks and the default instantiation of SpeedTask.
+#include "rwtacho/core/speed_task.hpp"
+
+#include "rwtacho/core/speed_task_impl.hpp"
+
+namespace rwtacho::core {
+
+const char* configErrorName(ConfigError e) {
+  switch (e) {
+    case ConfigError::Ok: return "ok";
+    case ConfigError::PulsesPerRevOutOfRange: return "pulses_per_rev out of range (1..256)";
+    case ConfigError::SamplePeriodOutOfRange: return "sample period out of range (1000..2000000 us)";
+    case ConfigError::WindowOutOfRange: return "window out of range (1..kMaxWindow)";
+    case ConfigError::CounterWidthOutOfRange: return "counter width out of range (8..32 bits)";
+    case ConfigError::CounterTooNarrow: return "counter too narrow: one period at max_rpm wraps it";
+    case ConfigError::ThetaEOutOfRange: return "theta_e out of range (0 .. < 360/P deg)";
+    case ConfigError::MaxRpmOutOfRange: return "max_rpm out of range (1..32767)";
+    case ConfigError::AccelOutOfRange: return "max_accel out of range (0..100000 rpm/s)";
+    case ConfigError::PersistenceOutOfRange: return "persist/clear samples must be >= 1";
+  }
+  return "unknown";
+}
+
+TachoConfig defaultConfig() {
+  return TachoConfig{cfg::kDefaultPulsesPerRev,
+                     cfg::kDefaultSamplePeriodUs,
+                     cfg::kDefaultWindow,
+                     32U,
+                     TachoModel::Nonuniform,
+                     cfg::kDefaultThetaEMilliDeg,
+                     ReferenceSource::OwnAverage,
+                     6000U,
+                     cfg::kDefaultMaxAccelRpmPerSec,
+                     cfg::kDefaultPersistSamples,
+                     cfg::kDefaultClearSamples};
+}
+
+namespace {
+constexpr std::uint32_t kMaxAccelRpmPerSec = 100'000U;
+// accel * P * Ts_us << 16 must fit in 64 bits
+static_assert(std::uint64_t{kMaxAccelRpmPerSec} * cfg::kMaxPulsesPerRev * cfg::kMaxSamplePeriodUs <
+                  (std::uint64_t{1} << (64U - fx::kFracBits)),
+              "acceleration allowance overflows");
+
+std::uint64_t maxCountsPerPeriod(const TachoConfig& c) {
+  // ceil(maxRpm P Ts / 60) + 2: the most a healthy sample can count (countBand with e <= 1)
+  const std::uint64_t num = std::uint64_t{c.maxRpm} * c.pulsesPerRev * c.samplePeriodUs;
+  return (num + model::fixed::kMicrosPerMinute - 1U) / model::fixed::kMicrosPerMinute + 2U;
+}
+}  // namespace
+
+ConfigError validate(const TachoConfig& c) {
+  if (c.pulsesPerRev < cfg::kMinPulsesPerRev || c.pulsesPerRev > cfg::kMaxPulsesPerRev) {
+    return ConfigError::PulsesPerRevOutOfRange;
+  }
+  if (c.samplePeriodUs < cfg::kMinSamplePeriodUs || c.samplePeriodUs > cfg::kMaxSamplePeriodUs) {
+    return ConfigError::SamplePeriodOutOfRange;
+  }
+  if (c.windowSamples < 1U || c.windowSamples > cfg::kMaxWindow) {
+    return ConfigError::WindowOutOfRange;
+  }
+  if (c.counterWidthBits < 8U || c.counterWidthBits > 32U) {
+    return ConfigError::CounterWidthOutOfRange;
+  }
+  if (c.maxRpm < 1U || c.maxRpm > cfg::kMaxRpm) {
+    return ConfigError::MaxRpmOutOfRange;
+  }
+  if (c.maxAccelRpmPerSec > kMaxAccelRpmPerSec) {
+    return ConfigError::AccelOutOfRange;
+  }
+  if (c.persistSamples < 1U || c.clearSamples < 1U) {
+    return ConfigError::PersistenceOutOfRange;
+  }
+  if (c.tachoModel == TachoModel::Nonuniform && std::uint64_t{c.thetaEMilliDeg} * c.pulsesPerRev >= 360'000U) {
+    return ConfigError::ThetaEOutOfRange;
+  }
+  const std::uint64_t counterMax = (c.counterWidthBits >= 32U) ? 0xFFFFFFFFULL : ((1ULL << c.counterWidthBits) - 1U);
+  if (maxCountsPerPeriod(c) > counterMax) {
+    return ConfigError::CounterTooNarrow;
+  }
+  return ConfigError::Ok;
+}
+
+DerivedConstants derive(const TachoConfig& c) {
+  DerivedConstants k{};
+  k.eQ16 = (c.tachoModel == TachoModel::Nonuniform) ? model::fixed::misplacementQ16(c.thetaEMilliDeg, c.pulsesPerRev) : 0U;
+  // a = alpha P Ts^2 / 60 counts per period per period, rounded up in both steps.
+  const std::uint64_t perSecond =
+      ((std::uint64_t{c.maxAccelRpmPerSec} * c.pulsesPerRev * c.samplePeriodUs) << fx::kFracBits) +
+      model::fixed::kMicrosPerMinute - 1U;
+  const std::uint64_t perPeriodPerSecond = perSecond / model::fixed::kMicrosPerMinute;
+  k.accelQ16 = (perPeriodPerSecond * c.samplePeriodUs + 999'999U) / 1'000'000U;
+  const std::uint64_t maxCount = maxCountsPerPeriod(c);
+  k.maxCountsPerPeriod = static_cast<std::uint32_t>(maxCount);
+  const std::uint64_t counterMax = (c.counterWidthBits >= 32U) ? 0xFFFFFFFFULL : ((1ULL << c.counterWidthBits) - 1U);
+  const std::uint64_t unaliased = counterMax / maxCount;  // >= 1 after validate()
+  k.maxPeriodsPerSample = static_cast<std::uint16_t>(unaliased < cfg::kMaxPeriodsPerSample ? unaliased : cfg::kMaxPeriodsPerSample);
+  return k;
+}
+
+template class SpeedTask<MovingAverageEstimator<cfg::kMaxWindow>>;
+
+}  // namespace rwtacho::core

@@ -1,0 +1,5 @@
+foreach(dir core model checks io sim analysis cli bench)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt)
+    add_subdirectory(${dir})
+  endif()
+endforeach()
