@@ -37,6 +37,16 @@ class HostSamplingTick final : public hal::SamplingTick {
  public:
   ~HostSamplingTick() override { (void)stop(); }
 
+  hal::HalStatus attach(hal::TickHandler handler, void* context) override {
+    std::lock_guard<std::mutex> lock(m_);
+    if (running_) {
+      return hal::HalStatus::Busy;
+    }
+    handler_ = handler;
+    context_ = context;
+    return hal::HalStatus::Ok;
+  }
+
   hal::HalStatus start(std::uint32_t periodUs) override {
     if (periodUs < 100U) {
       return hal::HalStatus::InvalidArgument;
@@ -96,6 +106,9 @@ class HostSamplingTick final : public hal::SamplingTick {
         if (!running_) {
           return;
         }
+        if (handler_ != nullptr) {
+          handler_(context_);  // the "tick ISR": latch the counter at the tick instant
+        }
         ++seq_;
       }
       cv_.notify_all();
@@ -108,6 +121,8 @@ class HostSamplingTick final : public hal::SamplingTick {
   bool running_ = false;
   std::uint32_t periodUs_ = 0U;
   std::uint32_t seq_ = 0U;
+  hal::TickHandler handler_ = nullptr;
+  void* context_ = nullptr;
 };
 
 }  // namespace

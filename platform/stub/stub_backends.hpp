@@ -17,6 +17,7 @@ class StubTimeBase final : public hal::TimeBase {
 
 class StubSamplingTick final : public hal::SamplingTick {
  public:
+  hal::HalStatus attach(hal::TickHandler, void*) override { return hal::HalStatus::NotSupported; }
   hal::HalStatus start(std::uint32_t) override { return hal::HalStatus::NotSupported; }
   hal::HalStatus stop() override { return hal::HalStatus::NotStarted; }
   hal::HalStatus waitForTick(std::uint32_t, std::uint32_t, std::uint32_t&) override { return hal::HalStatus::NotStarted; }

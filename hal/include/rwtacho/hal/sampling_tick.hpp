@@ -14,9 +14,16 @@
 
 namespace rwtacho::hal {
 
+/// Called at every tick in interrupt context (the timer ISR, or the tick thread on a host): it
+/// must be O(1) and non-blocking, typically `latch.ISR_onTick(counter.total())`.
+using TickHandler = void (*)(void* context);
+
 class SamplingTick {
  public:
   virtual ~SamplingTick() = default;
+  /// Task context, before start(). Installs the ISR-context handler (nullptr: none).
+  /// Ok, Busy (running), NotSupported.
+  virtual HalStatus attach(TickHandler handler, void* context) = 0;
   /// Task context, non-blocking. Starts a periodic tick of `periodUs` microseconds.
   /// Ok, Busy, InvalidArgument (period not achievable), NotSupported, IoError.
   virtual HalStatus start(std::uint32_t periodUs) = 0;
