@@ -24,8 +24,19 @@ Decomposition decompose(double rpm, int pulsesPerRev, double tsSec, double snapR
 
 std::int64_t idealCount(double rpm, int pulsesPerRev, double tsSec, std::int64_t n) {
   const Decomposition d = decompose(rpm, pulsesPerRev, tsSec);
-  const double f = switchingFunction(d.phiRemDeg, n, pulsesPerRev);  // eq 7
-  return d.nominalCount(pulsesPerRev) + (f >= 0.0 ? 1 : 0);           // eq 6
+  // eq 7, f = mod(phi_rem (n-1), 360/P) + phi_rem - 360/P, with ties decided the way decompose()
+  // decides them: the paper's speeds (50 rpm, 35 rpm, 50/3 rpm, ...) put a pulse exactly on
+  // phi(n) every few samples (f = 0, counted under the half-open convention), and an rpm that is
+  // one ulp low (e.g. 50 rpm written as 30/(6*0.1)) would otherwise miss that pulse and shift
+  // the whole 1,2,1,2 pattern of Table 2 by one sample. Same relative tolerance as decompose.
+  constexpr double kTieRel = 1e-9;
+  const double s = pulseSpacingDeg(pulsesPerRev);
+  double m = std::fmod(d.phiRemDeg * static_cast<double>(n - 1), s);
+  if (m >= s * (1.0 - kTieRel)) {  // (n-1) phi_rem is a whole number of spacings, rounded low
+    m = 0.0;
+  }
+  const double f = m + d.phiRemDeg - s;                                  // eq 7
+  return d.nominalCount(pulsesPerRev) + (f >= -s * kTieRel ? 1 : 0);     // eq 6
 }
 
 CountRange idealCountRange(double rpm, int pulsesPerRev, double tsSec) {

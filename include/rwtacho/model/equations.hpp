@@ -83,7 +83,9 @@ inline double switchingFunction(double phiRemDeg, std::int64_t n, int pulsesPerR
   return std::fmod(phiRemDeg * static_cast<double>(n - 1), s) + phiRemDeg - s;
 }
 
-/// eq 6: mcnt = PN1+N2 if f < 0, PN1+N2+1 if f >= 0 (ideal tacho, phi(0) = 0).
+/// eq 6: mcnt = PN1+N2 if f < 0, PN1+N2+1 if f >= 0 (ideal tacho, phi(0) = 0). f = 0 (a pulse
+/// exactly on phi(n)) is decided within 1e-9 of a spacing, like decompose's snapRel, so an rpm one
+/// ulp off a tie speed (50 rpm as 30/(6*0.1)) still counts Table 2's 1, 2, 1, 2.
 std::int64_t idealCount(double rpm, int pulsesPerRev, double tsSec, std::int64_t n);
 
 /// eq 8: fraction of samples that count PN1+N2+1, phi_rem / (360/P).
