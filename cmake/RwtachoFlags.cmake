@@ -32,10 +32,14 @@ if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_G
   list(APPEND RWTACHO_FLIGHT_ANALYSIS_FLAGS -fcallgraph-info=su -fstack-usage)
 endif()
 
+# The flight options as one list: rwtacho_flight_target applies it, and tests/checks compiles its
+# deliberately bad sources (tests/checks/violations) with exactly the same list.
+set(RWTACHO_FLIGHT_LANGUAGE_FLAGS -fno-exceptions -fno-rtti -fno-threadsafe-statics)
+set(RWTACHO_FLIGHT_COMPILE_OPTIONS ${RWTACHO_FLIGHT_WARNINGS} ${RWTACHO_FLIGHT_ARCH_FLAGS}
+                                   ${RWTACHO_FLIGHT_ANALYSIS_FLAGS} ${RWTACHO_FLIGHT_LANGUAGE_FLAGS})
+
 function(rwtacho_flight_target tgt)
-  target_compile_options(${tgt} PRIVATE ${RWTACHO_FLIGHT_WARNINGS} ${RWTACHO_FLIGHT_ARCH_FLAGS}
-                                        ${RWTACHO_FLIGHT_ANALYSIS_FLAGS}
-                                        -fno-exceptions -fno-rtti -fno-threadsafe-statics)
+  target_compile_options(${tgt} PRIVATE ${RWTACHO_FLIGHT_COMPILE_OPTIONS})
 endfunction()
 
 function(rwtacho_host_target tgt)

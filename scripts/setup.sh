@@ -8,7 +8,7 @@ packages=(build-essential cmake ninja-build pkg-config
           libgtest-dev libgmock-dev libbenchmark-dev cpputest
           valgrind gnuplot-nox python3 binutils)
 if [[ "${1:-}" == "--with-lint" ]]; then
-  packages+=(cppcheck clang-tidy)
+  packages+=(cppcheck clang-tidy clang)  # clang: the Cortex-M0 soft-float layer of tests/checks
 fi
 
 missing=()

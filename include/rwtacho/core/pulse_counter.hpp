@@ -28,7 +28,8 @@ class PulseCounter {
   /// ISR context (tacho edge with a capture timer). `captureTicks` is the timer value latched by
   /// hardware at the edge. O(1): publishes (total+1, captureTicks) together.
   void ISR_onEdgeCaptured(std::uint32_t captureTicks) {
-    const std::uint32_t next = total_.load() + 1U;  // single writer: reading our own value
+    // Single writer: reading back our own value needs no acquire and no critical section.
+    const std::uint32_t next = total_.ISR_loadOwn() + 1U;
     total_.ISR_store(next);
     captured_.ISR_store(WordPair{next, captureTicks});
   }

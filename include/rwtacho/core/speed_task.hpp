@@ -83,7 +83,8 @@ class SpeedTask {
   ConfigError configure(const TachoConfig& c);
 
   /// Task context. Reference for ReferenceSource::External: `rpm` (sign ignored, a tacho counts
-  /// magnitude) with the tracking error bound `toleranceRpm`.
+  /// magnitude) with the tracking error bound `toleranceRpm`. Kept as a speed: configure()
+  /// re-expresses it in counts of the new P and Ts.
   void setExternalReference(fx::RpmQ16 rpm, fx::RpmQ16 toleranceRpm);
   void clearExternalReference();
 
@@ -96,6 +97,7 @@ class SpeedTask {
 
  private:
   void restartWindow();
+  void convertExternalReference();
 
   TachoConfig cfg_{};
   DerivedConstants k_{};
@@ -103,6 +105,9 @@ class SpeedTask {
   BandMonitor monitor_{};
   TachoTelemetry tel_{};
   Reference external_{false, 0U, 0U, 0U, 0U};
+  fx::RpmQ16 externalRpm_{0};
+  fx::RpmQ16 externalTolRpm_{0};
+  bool externalSet_ = false;
   bool configured_ = false;
   bool primed_ = false;
   std::uint32_t lastSeq_ = 0U;

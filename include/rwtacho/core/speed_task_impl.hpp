@@ -23,20 +23,35 @@ ConfigError SpeedTask<Estimator>::configure(const TachoConfig& c) {
   tel_ = TachoTelemetry{};
   configured_ = true;
   primed_ = false;
+  // The external reference is a speed; re-express it in counts of the new P and Ts.
+  convertExternalReference();
   return ConfigError::Ok;
 }
 
 template <typename Estimator>
 void SpeedTask<Estimator>::setExternalReference(fx::RpmQ16 rpm, fx::RpmQ16 toleranceRpm) {
-  const fx::CountQ16 x = model::fixed::mcntExactQ16(rpm, cfg_.pulsesPerRev, cfg_.samplePeriodUs);
-  const fx::CountQ16 u = model::fixed::mcntExactQ16(toleranceRpm, cfg_.pulsesPerRev, cfg_.samplePeriodUs);
-  // +2 LSB: both conversions round down
-  external_ = Reference{true, x.raw, std::uint64_t{u.raw} + 2U, 0U, 0U};
+  externalRpm_ = rpm;
+  externalTolRpm_ = toleranceRpm;
+  externalSet_ = true;
+  convertExternalReference();
 }
 
 template <typename Estimator>
 void SpeedTask<Estimator>::clearExternalReference() {
+  externalSet_ = false;
   external_ = Reference{false, 0U, 0U, 0U, 0U};
+}
+
+template <typename Estimator>
+void SpeedTask<Estimator>::convertExternalReference() {
+  if (!externalSet_ || !configured_) {
+    external_ = Reference{false, 0U, 0U, 0U, 0U};
+    return;
+  }
+  const fx::CountQ16 x = model::fixed::mcntExactQ16(externalRpm_, cfg_.pulsesPerRev, cfg_.samplePeriodUs);
+  const fx::CountQ16 u = model::fixed::mcntExactQ16(externalTolRpm_, cfg_.pulsesPerRev, cfg_.samplePeriodUs);
+  // +2 LSB: both conversions round down
+  external_ = Reference{true, x.raw, std::uint64_t{u.raw} + 2U, 0U, 0U};
 }
 
 template <typename Estimator>
@@ -85,14 +100,20 @@ const TachoTelemetry& SpeedTask<Estimator>::step(const TickSample& tick) {
     st |= status::kOverrun;
   }
   if (span > k_.maxPeriodsPerSample) {
-    // Too long a gap: the counter may have wrapped and the average is stale. Start again.
+    // Too long a gap: the counter may have wrapped and the average is stale. Start again. The
+    // count is reported for diagnosis but is not a sample (no kCountValid), and no stale average
+    // is left next to an empty window.
     restartWindow();
     tel_.periods = span > UINT16_MAX ? UINT16_MAX : static_cast<std::uint16_t>(span);
     tel_.speedRpmQ16 = 0;
+    tel_.avgSpeedRpmQ16 = 0;
+    tel_.avgCountQ16 = 0U;
+    tel_.refCountQ16 = 0U;
+    tel_.refUncertaintyQ16 = 0U;
     tel_.windowFill = 0U;
     tel_.bandLo = 0U;
     tel_.bandHi = UINT32_MAX;
-    tel_.status = st | status::kResync | (monitor_.faultLatched() ? status::kFaultLatched : 0U);
+    tel_.status = (st & ~status::kCountValid) | status::kResync | (monitor_.faultLatched() ? status::kFaultLatched : 0U);
     return tel_;
   }
   const auto periods = static_cast<std::uint16_t>(span);
@@ -129,8 +150,14 @@ const TachoTelemetry& SpeedTask<Estimator>::step(const TickSample& tick) {
   tel_.consecutiveViolations = monitor_.consecutive();
   tel_.maxConsecutiveViolations = monitor_.maxConsecutive();
 
-  // An implausible count (beyond maxRpm) would corrupt the average for a whole window.
-  if (!implausible) {
+  // An implausible count (beyond maxRpm) would corrupt the average for a whole window. Leaving
+  // it out is not enough: the window would then hold two disjoint stretches of rotation, and
+  // both the (1 + e)/p bound (one interval) and the drift allowance (lag = p) would understate
+  // the reference's error, so healthy samples after a burst could be flagged. Start again.
+  if (implausible) {
+    restartWindow();
+    st |= status::kResync;
+  } else {
     estimator_.update(count, periods);
   }
   tel_.windowFill = estimator_.fill();

@@ -44,6 +44,8 @@ struct AtomicSync {
     /// ISR context, single writer: O(1), one relaxed load and one release store.
     void ISR_increment() { v_.store(v_.load(std::memory_order_relaxed) + 1U, std::memory_order_release); }
     void ISR_store(std::uint32_t x) { v_.store(x, std::memory_order_release); }
+    /// ISR context, the writer reading back its own value (no other writer exists): relaxed.
+    std::uint32_t ISR_loadOwn() const { return v_.load(std::memory_order_relaxed); }
     /// Any context. Pairs with the writer's release store.
     std::uint32_t load() const { return v_.load(std::memory_order_acquire); }
 
@@ -93,8 +95,12 @@ struct CriticalSectionSync {
    public:
     void ISR_increment() { v_ = v_ + 1U; }
     void ISR_store(std::uint32_t x) { v_ = x; }
+    /// ISR context, the writer reading back its own value: no guard (an interrupt handler must
+    /// not mask and unmask interrupts on its own account).
+    std::uint32_t ISR_loadOwn() const { return v_; }
+    /// Task context: under CS::Guard.
     std::uint32_t load() const {
-      const typename CS::Guard guard;
+      [[maybe_unused]] const typename CS::Guard guard;  // RAII: masks for this scope
       return v_;
     }
 
@@ -109,7 +115,7 @@ struct CriticalSectionSync {
       b_ = p.b;
     }
     PairRead load() const {
-      const typename CS::Guard guard;
+      [[maybe_unused]] const typename CS::Guard guard;  // RAII: masks for this scope
       return PairRead{WordPair{a_, b_}, true};
     }
 

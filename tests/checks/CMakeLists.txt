@@ -1,0 +1,75 @@
+# Mechanical flight-rule checks (ctest, label "checks"). Each rule has a checker and, under
+# violations/, a deliberately bad source that the checker must reject (run_violation.py).
+#
+#   checks_symbols_core        (a) nm scan of librwtacho_core.a: no heap, exceptions, RTTI,
+#                                  float helpers, libm, OS/libc
+#   checks_callgraph_core      (b) -fcallgraph-info: no recursion, no indirect calls, stack budget
+#   checks_loops_flight        (c) fixed-bound loops: no while/do/goto, constant for-bounds
+#   checks_includes_flight     (d) no OS/POSIX header in the flight core
+#   checks_clang_tidy_flight   (e) clang-tidy, strict flight profile (src/core/.clang-tidy)
+#   checks_cppcheck_flight     (e) cppcheck over the flight dirs
+#   checks_violation_<case>        each bad source is caught (the control `good` passes all)
+find_package(Python3 REQUIRED COMPONENTS Interpreter)
+find_program(RWTACHO_NM NAMES ${CMAKE_NM} nm)
+find_program(RWTACHO_CLANG_TIDY NAMES clang-tidy clang-tidy-16 clang-tidy-15 clang-tidy-14)
+find_program(RWTACHO_CPPCHECK NAMES cppcheck)
+find_program(RWTACHO_CROSS_CLANG NAMES clang++ clang++-16 clang++-15 clang++-14)
+set(checks ${CMAKE_CURRENT_SOURCE_DIR})
+
+# (a) and (b) read the object code: a sanitizer build instruments it (__asan_* calls), so they
+# run only in uninstrumented builds (host-release, host-debug, stub: every CI run has one).
+if(RWTACHO_SANITIZE)
+  message(STATUS "rwtacho checks: sanitizers on: object-code checks (symbols, call graph) not added")
+else()
+  # (a) symbols
+  add_test(NAME checks_symbols_core
+           COMMAND Python3::Interpreter ${checks}/check_symbols.py --nm ${RWTACHO_NM} $<TARGET_FILE:rwtacho_core>)
+
+  # (b) call graph and stack. Budgets: 256 B for an ISR, 1 KiB for the task (they hold at -O0 too;
+  #     measured figures in docs/flight-core.md).
+  if(RWTACHO_FLIGHT_ANALYSIS_FLAGS)
+    add_test(NAME checks_callgraph_core
+             COMMAND Python3::Interpreter ${checks}/check_callgraph.py
+                     --entry "ISR_onEdge=256" --entry "ISR_onTick=256"
+                     --entry "SpeedTask<.*>::step=1024" --entry "SpeedTask<.*>::configure=1024"
+                     $<TARGET_OBJECTS:rwtacho_core>
+             COMMAND_EXPAND_LISTS)
+  else()
+    message(STATUS "rwtacho checks: compiler has no -fcallgraph-info; checks_callgraph_core not added")
+  endif()
+endif()
+
+# (c) loops, (d) includes
+add_test(NAME checks_loops_flight COMMAND Python3::Interpreter ${checks}/check_loops.py --root ${PROJECT_SOURCE_DIR})
+add_test(NAME checks_includes_flight
+         COMMAND Python3::Interpreter ${checks}/check_includes.py --root ${PROJECT_SOURCE_DIR})
+
+# (e) clang-tidy and cppcheck (SKIP, with a message, when not installed)
+add_test(NAME checks_clang_tidy_flight
+         COMMAND Python3::Interpreter ${checks}/run_clang_tidy.py --root ${PROJECT_SOURCE_DIR}
+                 --build ${PROJECT_BINARY_DIR} --clang-tidy "${RWTACHO_CLANG_TIDY}")
+add_test(NAME checks_cppcheck_flight
+         COMMAND Python3::Interpreter ${checks}/run_cppcheck.py --root ${PROJECT_SOURCE_DIR}
+                 --cppcheck "${RWTACHO_CPPCHECK}")
+set_tests_properties(checks_clang_tidy_flight checks_cppcheck_flight PROPERTIES SKIP_RETURN_CODE 77)
+
+# Negative tests: every rule fails when violated. The bad sources are compiled with the flight
+# options exactly as rwtacho_flight_target applies them (RwtachoFlags.cmake), in the build type's
+# optimisation (the call graph depends on it).
+string(TOUPPER "${CMAKE_BUILD_TYPE}" build_type)
+separate_arguments(config_flags UNIX_COMMAND "${CMAKE_CXX_FLAGS} ${CMAKE_CXX_FLAGS_${build_type}}")
+string(JOIN " " violation_flags ${config_flags} ${RWTACHO_FLIGHT_COMPILE_OPTIONS})
+set(violation_cases good uses_float uses_libm calls_new throws uses_rtti recursion big_stack while_loop
+                    do_while uses_goto runtime_loop_bound os_header cppcheck_bug)
+foreach(case IN LISTS violation_cases)
+  add_test(NAME checks_violation_${case}
+           COMMAND Python3::Interpreter ${checks}/run_violation.py --case ${case} --root ${PROJECT_SOURCE_DIR}
+                   --work ${CMAKE_CURRENT_BINARY_DIR}/violations --cxx ${CMAKE_CXX_COMPILER}
+                   "--flags=${violation_flags}" --nm ${RWTACHO_NM}
+                   --clang-tidy "${RWTACHO_CLANG_TIDY}" --cppcheck "${RWTACHO_CPPCHECK}"
+                   --cross-cxx "${RWTACHO_CROSS_CLANG}")
+  set_tests_properties(checks_violation_${case} PROPERTIES SKIP_RETURN_CODE 77)
+endforeach()
+
+get_property(check_tests DIRECTORY PROPERTY TESTS)
+set_tests_properties(${check_tests} PROPERTIES LABELS "checks" TIMEOUT 120)

@@ -1,0 +1,78 @@
+// TickLatch (include/rwtacho/core/pulse_counter.hpp): the sampling tick's ISR latch.
+#include <CppUTest/TestHarness.h>
+#include <cstdint>
+
+#include "fakes/counting_critical_section.hpp"
+#include "rwtacho/core/pulse_counter.hpp"
+
+using rwtacho::core::CriticalSectionSync;
+using rwtacho::core::PulseCounter;
+using rwtacho::core::TickLatch;
+using rwtacho::core::TickSample;
+using rwtacho::fakes::CountingCriticalSection;
+using rwtacho::fakes::IsrScope;
+
+TEST_GROUP(TickLatch){void setup() override{CountingCriticalSection::reset();
+}
+}
+;
+
+TEST(TickLatch, BeforeAnyTickReadsTickZero) {
+  const TickLatch<> latch;
+  const TickSample s = latch.read();
+  CHECK_TRUE(s.consistent);
+  UNSIGNED_LONGS_EQUAL(0U, s.tickSeq);
+  UNSIGNED_LONGS_EQUAL(0U, s.counterRaw);
+}
+
+TEST(TickLatch, EachTickIncrementsTheSequenceAndLatchesTheCounter) {
+  TickLatch<> latch;
+  for (std::uint32_t i = 1U; i <= 100U; ++i) {
+    latch.ISR_onTick(i * 7U + 3U);
+    const TickSample s = latch.read();
+    CHECK_TRUE(s.consistent);
+    UNSIGNED_LONGS_EQUAL(i, s.tickSeq);
+    UNSIGNED_LONGS_EQUAL(i * 7U + 3U, s.counterRaw);
+  }
+}
+
+TEST(TickLatch, LatchesTheCounterAtTheTickNotAtTheRead) {
+  // The sample boundary is the timer's instant: edges after the tick belong to the next sample.
+  PulseCounter<> counter;
+  TickLatch<> latch;
+  for (int i = 0; i < 5; ++i) {
+    counter.ISR_onEdge();
+  }
+  latch.ISR_onTick(counter.total());
+  for (int i = 0; i < 3; ++i) {
+    counter.ISR_onEdge();  // the task is late; these edges arrive before it reads
+  }
+  const TickSample s = latch.read();
+  UNSIGNED_LONGS_EQUAL(5U, s.counterRaw);
+  UNSIGNED_LONGS_EQUAL(8U, counter.total());
+}
+
+TEST(TickLatch, ReadIsRepeatableWithoutNewTicks) {
+  TickLatch<> latch;
+  latch.ISR_onTick(42U);
+  const TickSample a = latch.read();
+  const TickSample b = latch.read();
+  UNSIGNED_LONGS_EQUAL(a.tickSeq, b.tickSeq);
+  UNSIGNED_LONGS_EQUAL(a.counterRaw, b.counterRaw);
+}
+
+TEST(TickLatch, CriticalSectionPolicyMasksOnlyOnTheTaskSide) {
+  TickLatch<CriticalSectionSync<CountingCriticalSection>> latch;
+  {
+    const IsrScope isr;
+    latch.ISR_onTick(9U);
+    latch.ISR_onTick(11U);
+  }
+  UNSIGNED_LONGS_EQUAL(0U, CountingCriticalSection::entered);
+  const TickSample s = latch.read();
+  CHECK_TRUE(s.consistent);
+  UNSIGNED_LONGS_EQUAL(2U, s.tickSeq);
+  UNSIGNED_LONGS_EQUAL(11U, s.counterRaw);
+  UNSIGNED_LONGS_EQUAL(1U, CountingCriticalSection::entered);
+  UNSIGNED_LONGS_EQUAL(0U, CountingCriticalSection::depth);
+}
