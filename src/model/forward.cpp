@@ -69,7 +69,10 @@ std::int64_t PulseGeometry::cumulative(AngleNdeg phi) const {
 }
 
 std::int64_t PulseGeometry::countBetween(AngleNdeg phi0, AngleNdeg phi1) const {
-  return phi1 >= phi0 ? cumulative(phi1) - cumulative(phi0) : cumulative(phi0) - cumulative(phi1);
+  // Reverse rotation is the mirror image in time of the forward rule: a pulse belongs to the
+  // sample in whose interval (t_(n-1), t_n] it is crossed, so at angles phi1 <= p < phi0.
+  // cumulative(x - 1) counts the pulses strictly below x on the integer grid.
+  return phi1 >= phi0 ? cumulative(phi1) - cumulative(phi0) : cumulative(phi0 - 1) - cumulative(phi1 - 1);
 }
 
 AngleNdeg PulseGeometry::pulseAngle(std::int64_t j) const {
@@ -82,12 +85,9 @@ void forwardCounts(const PulseGeometry& geometry, double startDeg, double rpm, d
                    std::int64_t* out, std::size_t samples) {
   const AngleNdeg start = toNdeg(startDeg);
   const AngleNdeg step = toNdeg(rpm * 6.0 * tsSec);
-  std::int64_t prev = geometry.cumulative(start);
   for (std::size_t n = 1; n <= samples; ++n) {
     const AngleNdeg phi = start + static_cast<AngleNdeg>(n) * step;
-    const std::int64_t c = geometry.cumulative(phi);
-    out[n - 1] = step >= 0 ? c - prev : prev - c;
-    prev = c;
+    out[n - 1] = geometry.countBetween(start + static_cast<AngleNdeg>(n - 1) * step, phi);
   }
 }
 

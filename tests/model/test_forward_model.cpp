@@ -46,21 +46,25 @@ TEST(ForwardModel, OneRevolutionCountsEveryPulseOnceFromAnyStart) {
   }
 }
 
-TEST(ForwardModel, ReverseIntervalCountsTheSamePulses) {
+// Reverse rotation is the mirror image in time: the pulses in [phi1, phi0), so that a pulse
+// belongs to the sample (t - Ts, t] in which it is crossed, as in forward rotation.
+TEST(ForwardModel, ReverseIntervalCountsTheMirroredHalfOpenInterval) {
   const m::PulseGeometry g = m::PulseGeometry::ideal(18);
   EXPECT_EQ(g.countBetween(deg(20.5), deg(0.5)), 1);
-  EXPECT_EQ(g.countBetween(deg(20), 0), 1);  // (0, 20]
-  EXPECT_EQ(g.countBetween(deg(40), deg(-1)), 3);
+  EXPECT_EQ(g.countBetween(deg(20), 0), 1);         // [0, 20): the pulse at 0, not the one at 20
+  EXPECT_EQ(g.countBetween(deg(40), deg(-1)), 2);   // [-1, 40): 0 and 20
+  EXPECT_EQ(g.countBetween(deg(0), deg(-20)), 1);   // [-20, 0): -20
 }
 
 TEST(ForwardModel, ReverseRotationCountsTheMirroredPattern) {
-  // -50 rpm from 0: (-30, 0] holds -20 and 0; (-60, -30] holds -40; and so on.
+  // -50 rpm from 0: [-30, 0) holds -20; [-60, -30) holds -40 and -60; and so on: the forward
+  // pattern 1, 2, 1, 2 of Table 2, mirrored.
   std::int64_t c[4] = {};
   m::forwardCounts(m::PulseGeometry::ideal(18), 0.0, -50.0, 0.1, c, 4);
-  EXPECT_EQ(c[0], 2);
-  EXPECT_EQ(c[1], 1);
-  EXPECT_EQ(c[2], 2);
-  EXPECT_EQ(c[3], 1);
+  EXPECT_EQ(c[0], 1);
+  EXPECT_EQ(c[1], 2);
+  EXPECT_EQ(c[2], 1);
+  EXPECT_EQ(c[3], 2);
 }
 
 TEST(ForwardModel, OffsetsWrapAndSortPositions) {

@@ -54,7 +54,8 @@ class PulseGeometry {
   /// differences are meaningful).
   std::int64_t cumulative(AngleNdeg phi) const;
   /// Pulses counted in (phi0, phi1] for a forward rotation, phi1 >= phi0 (half-open); for
-  /// phi1 < phi0 (reverse rotation) the pulses in (phi1, phi0]. Always >= 0.
+  /// phi1 < phi0 (reverse rotation) the pulses in [phi1, phi0): the mirror image in time, so
+  /// that either way a pulse belongs to the sample (t_(n-1), t_n] in which it is crossed. Always >= 0.
   std::int64_t countBetween(AngleNdeg phi0, AngleNdeg phi1) const;
   /// Angle of the j-th pulse in cumulative order: the smallest angle at which C reaches j + 1.
   AngleNdeg pulseAngle(std::int64_t j) const;
