@@ -70,6 +70,19 @@ void ArgParser::positional(const std::string& metavar, const std::string& help, 
                              true, false});
 }
 
+bool ArgParser::isOption(const std::string& word) const {
+  const std::string name = word.substr(0, word.find('='));
+  if (name == "--help" || name == "-h") {
+    return true;
+  }
+  for (const Opt& o : opts_) {
+    if (o.name == name) {
+      return true;
+    }
+  }
+  return false;
+}
+
 ArgParser::Result ArgParser::parse(int argc, char** argv, int first) {
   std::size_t nextPositional = 0;
   for (int i = first; i < argc; ++i) {
@@ -103,7 +116,8 @@ ArgParser::Result ArgParser::parse(int argc, char** argv, int first) {
       }
       opt->seen = true;
       if (opt->takesValue && !inlineValue) {
-        if (i + 1 >= argc) {
+        if (i + 1 >= argc || isOption(argv[i + 1])) {
+          // "--rpm --out x.csv": the value is missing, not "--out"
           message_ = "option " + a + " needs a value " + opt->metavar;
           return Result::Error;
         }

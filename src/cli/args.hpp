@@ -45,6 +45,8 @@ class ArgParser {
   std::string synopsis_;
   std::string description_;
   std::string epilog_;
+  /// `word` is one of this parser's options (possibly with "=value"), or --help.
+  bool isOption(const std::string& word) const;
   std::vector<Opt> opts_;
   std::vector<Opt> positionals_;
   std::string message_;

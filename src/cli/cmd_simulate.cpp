@@ -1,16 +1,24 @@
 // rwtacho simulate: the wheel stand-in. Writes a count log in the CSV contract
 // (include/rwtacho/io/count_log.hpp), optionally the edge timestamps, optionally with the flight
 // core counting the simulated edges through the HAL (--flight-core).
+//
+// Nothing already recorded is lost: --out and --edges are written to temporary files beside
+// their targets and renamed over them only when the whole run has succeeded.
+// Exit status: 0 done; 1 the files could not be written (or out of memory); 2 a bad option or
+// value (one line on stderr naming it).
+#include <sys/stat.h>
 #include <unistd.h>
 
+#include <charconv>
 #include <cmath>
 #include <cstdio>
-#include <fstream>
+#include <new>
 
 #include "args.hpp"
 #include "commands.hpp"
 #include "rwtacho/core/speed_task.hpp"
 #include "rwtacho/effects/registry.hpp"
+#include "rwtacho/io/atomic_file.hpp"
 #include "rwtacho/io/count_log.hpp"
 #include "rwtacho/io/numbers.hpp"
 #include "rwtacho/sim/flight_node.hpp"
@@ -20,12 +28,18 @@ namespace rwtacho::cli {
 
 namespace {
 
+/// The --edges file: "t,pulse", one line per final edge in (tau_0, tau_N]. Times are written in
+/// the shortest form that reads back as the same double, so a reader binning them into
+/// (t - Ts, t] finds exactly the logged counts, ties included.
 class EdgeFileWriter final : public sim::EdgeObserver {
  public:
-  explicit EdgeFileWriter(std::FILE* f) : f_(f) { std::fprintf(f_, "t,pulse\n"); }
+  explicit EdgeFileWriter(std::FILE* f) : f_(f) { std::fputs("t,pulse\n", f_); }
   void onEdge(const effects::Edge& e) override {
     if (started_) {
-      std::fprintf(f_, "%.12f,%d\n", e.tSec, e.pulse);
+      char buf[64];
+      const auto r = std::to_chars(buf, buf + sizeof buf, e.tSec);
+      *r.ptr = '\0';
+      std::fprintf(f_, "%s,%d\n", buf, e.pulse);
     }
   }
   void onTick(std::size_t n, double) override { started_ = started_ || n == 0; }
@@ -34,6 +48,19 @@ class EdgeFileWriter final : public sim::EdgeObserver {
   std::FILE* f_;
   bool started_ = false;
 };
+
+bool sameFile(const std::string& a, const std::string& b) {
+  struct stat sa {};
+  struct stat sb {};
+  return ::stat(a.c_str(), &sa) == 0 && ::stat(b.c_str(), &sb) == 0 && sa.st_dev == sb.st_dev && sa.st_ino == sb.st_ino;
+}
+
+int ioError(const std::string& message) {
+  std::fprintf(stderr, "rwtacho simulate: error: %s\n", message.c_str());
+  return 1;
+}
+
+int runSimulate(int argc, char** argv);
 
 }  // namespace
 
@@ -135,6 +162,17 @@ std::string runFlightCore(const sim::SimRequest& req, const SimOptions& o, std::
 }
 
 int cmdSimulate(int argc, char** argv) {
+  try {
+    return runSimulate(argc, argv);
+  } catch (const std::bad_alloc&) {
+    // the only exception the library forces on this path: a run too large for this machine
+    return ioError("out of memory (use fewer --samples)");
+  }
+}
+
+namespace {
+
+int runSimulate(int argc, char** argv) {
   SimOptions o;
   std::optional<std::int64_t> pulses, samples, seed, window;
   std::optional<double> ts, rpm, phase, thetaE, monitorThetaE;
@@ -146,7 +184,9 @@ int cmdSimulate(int argc, char** argv) {
                "Simulates a reaction wheel's tacho and the OBC's pulse counting, exactly (edge times by\n"
                "inverting the wheel trajectory, no time stepping), and writes a count log:\n"
                "  # pulses_per_rev: P\n  # ts: S\n  t,count,ref_rpm\n"
-               "t is the nominal sample time (s), count the pulses in (t-Ts, t], ref_rpm the true speed.");
+               "t is the nominal sample time (s), count the pulses in (t-Ts, t], ref_rpm the true speed.\n"
+               "An existing LOG.csv (or EDGES.csv) is replaced only when the run succeeds.\n"
+               "Exit status: 0 done, 1 the files could not be written, 2 a bad option or value.");
   ap.integer("--pulses-per-rev", "P", "tacho pulses per revolution, 1..1024 (default 18)", pulses);
   ap.real("--ts", "S", "sampling period in seconds, > 0 (default 0.1)", ts);
   ap.real("--rpm", "RPM", "wheel speed (initial speed with acceleration), rpm; negative: reverse", rpm);
@@ -188,12 +228,23 @@ int cmdSimulate(int argc, char** argv) {
   if (!out) {
     return usageError("simulate", "--out is required");
   }
+  if (out->empty()) {
+    return usageError("simulate", "--out: empty file name");
+  }
   if (*samples < 1) {
     return usageError("simulate", "--samples must be at least 1 (got " + std::to_string(*samples) + ")");
   }
   o.pulsesPerRev = pulses.value_or(18);
+  // check the range before any narrowing cast (2^32 + 18 must not become 18)
   if (o.pulsesPerRev < 1) {
     return usageError("simulate", "--pulses-per-rev must be at least 1 (got " + std::to_string(o.pulsesPerRev) + ")");
+  }
+  if (o.pulsesPerRev > static_cast<std::int64_t>(model::kMaxPulses)) {
+    return usageError("simulate", "--pulses-per-rev must be at most " + std::to_string(model::kMaxPulses) + " (got " +
+                                      std::to_string(o.pulsesPerRev) + ")");
+  }
+  if (seed && *seed < 0) {
+    return usageError("simulate", "--seed must be a non-negative integer (got " + std::to_string(*seed) + ")");
   }
   o.tsSec = ts.value_or(0.1);
   if (!(o.tsSec > 0.0)) {
@@ -211,6 +262,15 @@ int cmdSimulate(int argc, char** argv) {
   if (o.thetaE && *o.thetaE < 0.0) {
     return usageError("simulate", "--theta-e must be >= 0 degrees");
   }
+  if (!(o.monitorThetaE >= 0.0 && o.monitorThetaE < 360.0)) {
+    return usageError("simulate", "--monitor-theta-e must be 0..360 degrees (got " + io::formatReal(o.monitorThetaE) + ")");
+  }
+  if (edges && (edges->empty() || *edges == *out || sameFile(*edges, *out))) {
+    return usageError("simulate", "--edges must name a file other than --out");
+  }
+  if (o.profile && (sameFile(*o.profile, *out) || (edges && sameFile(*o.profile, *edges)))) {
+    return usageError("simulate", "--out/--edges would overwrite the --profile input " + *o.profile);
+  }
   if (o.window < 1 || o.window > core::cfg::kMaxWindow) {
     return usageError("simulate", "--window must be 1.." + std::to_string(core::cfg::kMaxWindow));
   }
@@ -220,31 +280,46 @@ int cmdSimulate(int argc, char** argv) {
   if (!err.empty()) {
     return usageError("simulate", err);
   }
-  const bool showProgress = !quiet && (progress || (isatty(2) != 0 && o.samples >= 200000));
+  // Plan first: a bad value is reported before any file is touched.
+  {
+    sim::RunPlan check;
+    err = sim::plan(req, check);
+    if (!err.empty()) {
+      return usageError("simulate", err);
+    }
+  }
+  const bool terminal = isatty(2) != 0;
+  const bool showProgress = !quiet && (progress || (terminal && o.samples >= 200000));
   if (showProgress) {
-    req.progress = [](double f) {
-      std::fprintf(stderr, "\rrwtacho simulate: %3.0f%%", f * 100.0);
-      if (f >= 1.0) {
-        std::fputc('\n', stderr);
+    // Progress goes to stderr only, never into the log: a rewritten line on a terminal, whole
+    // lines at most every 10 % elsewhere (a CI log or a file).
+    req.progress = [terminal, lastTenth = -1](double f) mutable {
+      if (terminal) {
+        std::fprintf(stderr, "\rrwtacho simulate: %3.0f%%%s", f * 100.0, f >= 1.0 ? "\n" : "");
+      } else if (static_cast<int>(f * 10.0) > lastTenth) {
+        lastTenth = static_cast<int>(f * 10.0);
+        std::fprintf(stderr, "rwtacho simulate: %3.0f%%\n", f * 100.0);
       }
       std::fflush(stderr);
     };
   }
 
-  std::FILE* edgeFile = nullptr;
+  // Open both outputs before the (possibly long) run, so an unwritable path fails at once.
+  io::AtomicFileWriter outFile(*out);
+  if (!outFile.error().empty()) {
+    return ioError(outFile.error());
+  }
+  std::unique_ptr<io::AtomicFileWriter> edgeFile;
   std::unique_ptr<EdgeFileWriter> edgeWriter;
   if (edges) {
-    edgeFile = std::fopen(edges->c_str(), "w");
-    if (edgeFile == nullptr) {
-      return usageError("simulate", *edges + ": cannot open for writing");
+    edgeFile = std::make_unique<io::AtomicFileWriter>(*edges);
+    if (!edgeFile->error().empty()) {
+      return ioError(edgeFile->error());
     }
-    edgeWriter = std::make_unique<EdgeFileWriter>(edgeFile);
+    edgeWriter = std::make_unique<EdgeFileWriter>(edgeFile->file());
   }
   sim::SimResult res;
   err = sim::simulate(req, res, edgeWriter.get());
-  if (edgeFile != nullptr) {
-    std::fclose(edgeFile);
-  }
   if (!err.empty()) {
     return usageError("simulate", err);
   }
@@ -278,11 +353,23 @@ int cmdSimulate(int argc, char** argv) {
                                  ", Ts_us=" + std::to_string(cfg.samplePeriodUs) +
                                  ", window=" + std::to_string(cfg.windowSamples) + ")";
   }
-  err = io::writeCountLog(*out, log);
+  err = io::writeCountLog(outFile.file(), log, *out);
   if (!err.empty()) {
-    return usageError("simulate", err);
+    return ioError(err);
+  }
+  if (edgeFile) {
+    err = edgeFile->commit();
+    if (!err.empty()) {
+      return ioError(err);
+    }
+  }
+  err = outFile.commit();
+  if (!err.empty()) {
+    return ioError(err);
   }
   return 0;
 }
+
+}  // namespace
 
 }  // namespace rwtacho::cli

@@ -12,5 +12,5 @@ add_library(rwtacho_effects STATIC
 )
 add_library(rwtacho::effects ALIAS rwtacho_effects)
 target_include_directories(rwtacho_effects PUBLIC ${PROJECT_SOURCE_DIR}/include)
-target_link_libraries(rwtacho_effects PUBLIC rwtacho_model rwtacho_io)
+target_link_libraries(rwtacho_effects PUBLIC rwtacho_model rwtacho_io rwtacho_numeric)
 rwtacho_host_target(rwtacho_effects)

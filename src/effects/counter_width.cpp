@@ -1,6 +1,9 @@
 // counter_width: the OBC reads an n-bit free-running pulse counter that wraps; the count of a
 // sample is the wrapped difference, (C_n - C_(n-1)) mod 2^bits.
-#include "effect_common.hpp"
+#include <cmath>
+#include <sstream>
+
+#include "term_common.hpp"
 
 namespace rwtacho::effects {
 
@@ -33,7 +36,61 @@ class CounterWidth final : public Effect {
     }
   }
   unsigned counterBits(const Params& p) const override { return static_cast<unsigned>(p.integer("bits", 32)); }
+  std::unique_ptr<ModelTerm> makeTerm() const override;
 };
+
+/// Analysis side: counts are unwrapped against the model's prediction (ModelSlots::counterBits);
+/// the width is chosen by likelihood among those that can hold every logged count.
+class CounterWidthTerm final : public TermBase<CounterWidthTerm> {
+ public:
+  using TermBase::TermBase;
+  std::string setFixed(const Params& p) override {
+    if (p.has("bits")) {
+      bits_ = static_cast<int>(p.integer("bits", 32));
+      fixed_ = true;
+    }
+    return "";
+  }
+  void contribute(ModelSlots& s) override { s.counterBits = bits_ >= 32 ? 0 : bits_; }
+  void fit(FitContext& ctx) override {
+    std::int64_t maxCount = 0;
+    for (auto c : ctx.counts()) {
+      maxCount = std::max(maxCount, c);
+    }
+    int lo = 1;
+    while (lo < 31 && (std::int64_t{1} << lo) <= maxCount) {
+      ++lo;
+    }
+    double best = -INFINITY;
+    int bestBits = 32;
+    for (int b = lo; b <= std::min(lo + 6, 30); ++b) {
+      bits_ = b;
+      const double ll = ctx.refitStructure();
+      if (ll > best + 1e-9) {
+        best = ll;
+        bestBits = b;
+      }
+    }
+    bits_ = bestBits;
+    ctx.refitStructure();
+  }
+  int degreesOfFreedom(int) const override { return fixed_ ? 0 : 1; }
+  std::vector<FittedParam> fitted(const FitContext&) const override {
+    return {{"bits", static_cast<double>(bits_), -1.0, "bit"}};
+  }
+  std::string evidence(const FitContext&) const override {
+    std::ostringstream o;
+    o << "no count reaches " << (std::int64_t{1} << std::min(bits_, 62)) << " and the counts drop by "
+      << (std::int64_t{1} << std::min(bits_, 62)) << " where the wheel's pulses per sample pass it: the OBC reads a "
+      << bits_ << "-bit counter that wraps";
+    return o.str();
+  }
+
+ private:
+  int bits_ = 32;
+};
+
+std::unique_ptr<ModelTerm> CounterWidth::makeTerm() const { return std::make_unique<CounterWidthTerm>(*this); }
 
 }  // namespace
 

@@ -5,7 +5,9 @@
 #include <cmath>
 #include <queue>
 
-#include "effect_common.hpp"
+#include <sstream>
+
+#include "term_common.hpp"
 
 namespace rwtacho::effects {
 
@@ -45,6 +47,7 @@ class MissedPulses final : public Effect {
   }
   bool actsOnEdges() const override { return true; }
   int edgeStageOrder() const override { return 30; }
+  std::unique_ptr<ModelTerm> makeTerm() const override;
 };
 
 // ---------------------------------------------------------------- spurious_pulses
@@ -94,6 +97,7 @@ class SpuriousPulses final : public Effect {
   }
   bool actsOnEdges() const override { return true; }
   int edgeStageOrder() const override { return 20; }
+  std::unique_ptr<ModelTerm> makeTerm() const override;
 };
 
 // ---------------------------------------------------------------- edge_jitter
@@ -148,6 +152,7 @@ class EdgeJitter final : public Effect {
   }
   bool actsOnEdges() const override { return true; }
   int edgeStageOrder() const override { return 10; }
+  std::unique_ptr<ModelTerm> makeTerm() const override;
 };
 
 // ---------------------------------------------------------------- debounce
@@ -188,8 +193,215 @@ class Debounce final : public Effect {
   }
   bool actsOnEdges() const override { return true; }
   int edgeStageOrder() const override { return 40; }
+  std::unique_ptr<ModelTerm> makeTerm() const override;
 };
 
+
+// ================================================================ analysis side
+
+double logBinomial(std::int64_t n, std::int64_t k, double p) {
+  return std::lgamma(static_cast<double>(n) + 1.0) - std::lgamma(static_cast<double>(k) + 1.0) -
+         std::lgamma(static_cast<double>(n - k) + 1.0) + static_cast<double>(k) * std::log(p) +
+         static_cast<double>(n - k) * std::log1p(-p);
+}
+
+/// missed_pulses: delta = pulses lost ~ Binomial(true pulses, p).
+class MissChannel final : public SlipChannel {
+ public:
+  double p = 0.0;
+  void deltaPmf(std::int64_t m, double, int h, double* pmf) const override {
+    if (p <= 0.0 || m <= 0) {
+      pmf[h] = 1.0;
+      return;
+    }
+    for (int d = 0; d <= h && d <= m; ++d) {
+      pmf[h + d] = std::exp(logBinomial(m, d, p));
+    }
+  }
+  double deltaSpread(std::int64_t m, double) const override {
+    const double mm = static_cast<double>(std::max<std::int64_t>(m, 0));
+    return mm * p + std::sqrt(mm * p * (1.0 - p));
+  }
+};
+
+class MissedPulsesTerm final : public TermBase<MissedPulsesTerm> {
+ public:
+  using TermBase::TermBase;
+  std::string setFixed(const Params& prm) override {
+    if (prm.has("p")) {
+      ch_.p = prm.real("p", 0.0);
+      fixed_ = true;
+    }
+    return "";
+  }
+  void contribute(ModelSlots& s) override { s.slips.push_back(&ch_); }
+  void fit(FitContext& ctx) override {
+    std::int64_t lost = 0;
+    std::int64_t extra = 0;
+    ctx.slipCounts(lost, extra);
+    const double pulses = std::max(ctx.truePulses(), 1.0);
+    const double p0 = std::clamp(static_cast<double>(lost) / pulses, 1e-6, 0.3);
+    ch_.p = fitScalarLog(ctx, [this](double x) { ch_.p = x; }, std::max(1e-7, p0 / 30.0), std::min(0.6, p0 * 30.0), err_);
+  }
+  int degreesOfFreedom(int) const override { return fixed_ ? 0 : 1; }
+  std::vector<FittedParam> fitted(const FitContext&) const override { return {{"p", ch_.p, err_, "-"}}; }
+  std::string evidence(const FitContext& ctx) const override {
+    std::int64_t lost = 0;
+    std::int64_t extra = 0;
+    ctx.slipCounts(lost, extra);
+    std::ostringstream o;
+    o.precision(3);
+    o << "some samples count one pulse less than the wheel turned, at random (" << lost
+      << " pulses lost on the most likely path, not tied to the wheel phase): each pulse is lost with "
+         "probability p = "
+      << ch_.p;
+    return o.str();
+  }
+
+ private:
+  MissChannel ch_;
+  double err_ = -1.0;
+};
+
+/// spurious_pulses: delta = -(extra pulses) ~ -Poisson(rate * Ts).
+class SpuriousChannel final : public SlipChannel {
+ public:
+  double rate = 0.0;
+  void deltaPmf(std::int64_t, double ts, int h, double* pmf) const override {
+    const double mu = rate * ts;
+    if (mu <= 0.0) {
+      pmf[h] = 1.0;
+      return;
+    }
+    for (int k = 0; k <= h; ++k) {
+      pmf[h - k] = std::exp(-mu + k * std::log(mu) - std::lgamma(k + 1.0));
+    }
+  }
+  double deltaSpread(std::int64_t, double ts) const override { return rate * ts + std::sqrt(rate * ts); }
+};
+
+class SpuriousPulsesTerm final : public TermBase<SpuriousPulsesTerm> {
+ public:
+  using TermBase::TermBase;
+  std::string setFixed(const Params& prm) override {
+    if (prm.has("rate")) {
+      ch_.rate = prm.real("rate", 0.0);
+      fixed_ = true;
+    }
+    return "";
+  }
+  void contribute(ModelSlots& s) override { s.slips.push_back(&ch_); }
+  void fit(FitContext& ctx) override {
+    std::int64_t lost = 0;
+    std::int64_t extra = 0;
+    ctx.slipCounts(lost, extra);
+    const double duration = static_cast<double>(ctx.samples()) * ctx.tsSec();
+    const double r0 = std::max(static_cast<double>(extra), 0.5) / duration;
+    ch_.rate = fitScalarLog(ctx, [this](double x) { ch_.rate = x; }, r0 / 30.0, r0 * 30.0, err_);
+  }
+  int degreesOfFreedom(int) const override { return fixed_ ? 0 : 1; }
+  std::vector<FittedParam> fitted(const FitContext&) const override { return {{"rate", ch_.rate, err_, "1/s"}}; }
+  std::string evidence(const FitContext& ctx) const override {
+    std::int64_t lost = 0;
+    std::int64_t extra = 0;
+    ctx.slipCounts(lost, extra);
+    std::ostringstream o;
+    o.precision(3);
+    o << "some samples count one pulse more than the wheel turned, at random (" << extra
+      << " extra pulses on the most likely path): noise on the tacho line adds pulses at " << ch_.rate
+      << " per second";
+    return o.str();
+  }
+
+ private:
+  SpuriousChannel ch_;
+  double err_ = -1.0;
+};
+
+class EdgeJitterTerm final : public TermBase<EdgeJitterTerm> {
+ public:
+  using TermBase::TermBase;
+  std::string setFixed(const Params& p) override {
+    if (p.has("sigma")) {
+      sigma_ = p.real("sigma", 0.0);
+      fixed_ = true;
+    }
+    return "";
+  }
+  void contribute(ModelSlots& s) override { s.edgeJitterSec += sigma_; }
+  void fit(FitContext& ctx) override {
+    const double v = maxSpeed(ctx);
+    if (v <= 0.0) {
+      sigma_ = 0.0;
+      return;
+    }
+    const double hi = std::min(0.25 * ctx.tsSec(), 2.0 / v);
+    sigma_ = fitScalarLog(ctx, [this](double x) { sigma_ = x; }, 1e-4 / v, hi, err_);
+  }
+  int degreesOfFreedom(int) const override { return fixed_ ? 0 : 1; }
+  std::vector<FittedParam> fitted(const FitContext& ctx) const override {
+    const double degPerSec = meanSpeed(ctx) * 360.0 / ctx.pulsesPerRev();
+    return {{"sigma", sigma_, err_, "s"}, {"sigma_angle", sigma_ * degPerSec, err_ * degPerSec, "deg"}};
+  }
+  std::string evidence(const FitContext& ctx) const override {
+    std::ostringstream o;
+    o.precision(3);
+    o << "pulses near a sample boundary land on either side at random: each edge's time is off by sigma = "
+      << sigma_ << " s (" << fitted(ctx)[1].value
+      << " deg of rotation); when sigma times the pulse rate is well below one this looks the same as "
+         "sampling_jitter";
+    return o.str();
+  }
+
+ private:
+  double sigma_ = 0.0;
+  double err_ = -1.0;
+};
+
+class DebounceTerm final : public TermBase<DebounceTerm> {
+ public:
+  using TermBase::TermBase;
+  std::string setFixed(const Params& p) override {
+    if (p.has("min_spacing")) {
+      tau_ = p.real("min_spacing", 0.0);
+      fixed_ = true;
+    }
+    return "";
+  }
+  void contribute(ModelSlots& s) override { s.debounceSec = std::max(s.debounceSec, tau_); }
+  void fit(FitContext& ctx) override {
+    const double v = maxSpeed(ctx);
+    if (v <= 0.0) {
+      tau_ = 0.0;
+      return;
+    }
+    const double spacing = 1.0 / v;  // shortest time between nominal pulses
+    tau_ = fitScalarLog(ctx, [this](double x) { tau_ = x; }, 0.2 * spacing, 6.0 * spacing, err_, 16, 12);
+  }
+  int degreesOfFreedom(int) const override { return fixed_ ? 0 : 1; }
+  std::vector<FittedParam> fitted(const FitContext&) const override { return {{"min_spacing", tau_, err_, "s"}}; }
+  std::string evidence(const FitContext& ctx) const override {
+    std::ostringstream o;
+    o.precision(3);
+    o << "the counts fall short of the pulses the wheel passes where pulses come closer than " << tau_
+      << " s (saturation near Ts/min_spacing = " << ctx.tsSec() / std::max(tau_, 1e-12)
+      << " per sample): the input's debounce filter merges them";
+    return o.str();
+  }
+
+ private:
+  double tau_ = 0.0;
+  double err_ = -1.0;
+};
+
+}  // namespace
+
+std::unique_ptr<ModelTerm> MissedPulses::makeTerm() const { return std::make_unique<MissedPulsesTerm>(*this); }
+std::unique_ptr<ModelTerm> SpuriousPulses::makeTerm() const { return std::make_unique<SpuriousPulsesTerm>(*this); }
+std::unique_ptr<ModelTerm> EdgeJitter::makeTerm() const { return std::make_unique<EdgeJitterTerm>(*this); }
+std::unique_ptr<ModelTerm> Debounce::makeTerm() const { return std::make_unique<DebounceTerm>(*this); }
+
+namespace {
 }  // namespace
 
 const Effect& missedPulsesEffect() {

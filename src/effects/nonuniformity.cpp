@@ -2,7 +2,10 @@
 // effect, section 2.2). Forward model: pulse k sits at k*360/P + d_k.
 #include <cmath>
 
-#include "effect_common.hpp"
+#include <algorithm>
+#include <sstream>
+
+#include "term_common.hpp"
 
 namespace rwtacho::effects {
 
@@ -75,7 +78,84 @@ class Nonuniformity final : public Effect {
       }
     }
   }
+  std::unique_ptr<ModelTerm> makeTerm() const override;
 };
+
+/// Analysis side: the engine fits the P offsets from the sample brackets (ModelSlots::fitOffsets);
+/// this term reports them. Offsets are defined up to a common shift (the wheel's phase), so they
+/// are reported relative to their mean.
+class NonuniformityTerm final : public TermBase<NonuniformityTerm> {
+ public:
+  using TermBase::TermBase;
+  std::string setFixed(const Params& p) override {
+    if (p.has("theta_e") && !p.has("offsets")) {
+      return "nonuniformity: the analysis fits the pulse offsets; to fix them give offsets=d0;d1;... (deg)";
+    }
+    if (p.has("offsets")) {
+      offsetsDeg_ = p.realList("offsets");
+      fixed_ = true;
+    }
+    return "";
+  }
+  void contribute(ModelSlots& s) override {
+    if (fixed_) {
+      const double spacing = 360.0 / static_cast<double>(offsetsDeg_.size());
+      fixedSpacings_.resize(offsetsDeg_.size());
+      for (std::size_t k = 0; k < offsetsDeg_.size(); ++k) {
+        fixedSpacings_[k] = offsetsDeg_[k] / spacing;
+      }
+      s.fixedOffsets = &fixedSpacings_;
+    } else {
+      s.fitOffsets = true;
+    }
+  }
+  void fit(FitContext&) override {}  // the offsets are part of the engine's structure fit
+  int degreesOfFreedom(int pulsesPerRev) const override { return fixed_ ? 0 : pulsesPerRev - 1; }
+  std::vector<FittedParam> fitted(const FitContext& ctx) const override {
+    std::vector<FittedParam> out;
+    const double spacing = 360.0 / ctx.pulsesPerRev();
+    const auto& d = ctx.offsets();
+    const auto& e = ctx.offsetErrors();
+    double mean = 0.0;
+    for (double v : d) {
+      mean += v;
+    }
+    mean /= static_cast<double>(d.empty() ? 1 : d.size());
+    double thetaE = 0.0;
+    double err = 0.0;
+    for (std::size_t k = 0; k < d.size(); ++k) {
+      const double deg = (d[k] - mean) * spacing;
+      if (std::fabs(deg) > thetaE) {
+        thetaE = std::fabs(deg);
+        err = e[k] >= 0.0 ? e[k] * spacing : -1.0;
+      }
+      out.push_back(FittedParam{"d" + std::to_string(k), deg, e[k] >= 0.0 ? e[k] * spacing : -1.0, "deg"});
+    }
+    out.insert(out.begin(), FittedParam{"theta_e", thetaE, err, "deg"});
+    return out;
+  }
+  std::string evidence(const FitContext& ctx) const override {
+    const auto f = fitted(ctx);
+    std::ostringstream o;
+    o.precision(3);
+    std::size_t worst = 1;
+    for (std::size_t i = 1; i < f.size(); ++i) {
+      if (std::fabs(f[i].value) > std::fabs(f[worst].value)) {
+        worst = i;
+      }
+    }
+    o << "the counts follow a pattern that repeats every revolution: fitting a position for each of the "
+      << ctx.pulsesPerRev() << " pulses explains it; the largest misplacement is " << f[0].value << " deg (pulse "
+      << (worst - 1) << "), i.e. theta_e ~ " << f[0].value << " deg";
+    return o.str();
+  }
+
+ private:
+  std::vector<double> offsetsDeg_;
+  std::vector<double> fixedSpacings_;
+};
+
+std::unique_ptr<ModelTerm> Nonuniformity::makeTerm() const { return std::make_unique<NonuniformityTerm>(*this); }
 
 }  // namespace
 

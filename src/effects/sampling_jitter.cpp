@@ -1,6 +1,9 @@
 // sampling_jitter: each OBC sampling instant is off by a random error (Gaussian, sigma seconds),
 // independently per instant. Forward model: tau_n = t_n + e_n, e_n ~ N(0, sigma^2).
-#include "effect_common.hpp"
+#include <cmath>
+#include <sstream>
+
+#include "term_common.hpp"
 
 namespace rwtacho::effects {
 
@@ -35,7 +38,51 @@ class SamplingJitter final : public Effect {
       }
     }
   }
+  std::unique_ptr<ModelTerm> makeTerm() const override;
 };
+
+/// Analysis side: each boundary's angle is spread by sigma * speed (ModelSlots::coherentJitterSec);
+/// sigma is fitted by maximum likelihood.
+class SamplingJitterTerm final : public TermBase<SamplingJitterTerm> {
+ public:
+  using TermBase::TermBase;
+  std::string setFixed(const Params& p) override {
+    if (p.has("sigma")) {
+      sigma_ = p.real("sigma", 0.0);
+      fixed_ = true;
+    }
+    return "";
+  }
+  void contribute(ModelSlots& s) override { s.coherentJitterSec += sigma_; }
+  void fit(FitContext& ctx) override {
+    const double v = maxSpeed(ctx);
+    if (v <= 0.0) {
+      sigma_ = 0.0;
+      return;
+    }
+    const double hi = std::min(0.25 * ctx.tsSec(), 2.0 / v);
+    sigma_ = fitScalarLog(ctx, [this](double x) { sigma_ = x; }, 1e-4 / v, hi, err_);
+  }
+  int degreesOfFreedom(int) const override { return fixed_ ? 0 : 1; }
+  std::vector<FittedParam> fitted(const FitContext& ctx) const override {
+    const double degPerSec = meanSpeed(ctx) * 360.0 / ctx.pulsesPerRev();
+    return {{"sigma", sigma_, err_, "s"}, {"sigma_angle", sigma_ * degPerSec, err_ * degPerSec, "deg"}};
+  }
+  std::string evidence(const FitContext& ctx) const override {
+    std::ostringstream o;
+    o.precision(3);
+    o << "counts flip by +-1 in pairs (one sample long, the next short) at random, not tied to the wheel "
+         "phase: each sampling instant is off by sigma = "
+      << sigma_ << " s (" << fitted(ctx)[1].value << " deg of wheel rotation)";
+    return o.str();
+  }
+
+ private:
+  double sigma_ = 0.0;
+  double err_ = -1.0;
+};
+
+std::unique_ptr<ModelTerm> SamplingJitter::makeTerm() const { return std::make_unique<SamplingJitterTerm>(*this); }
 
 class ClockDrift final : public Effect {
  public:
@@ -60,7 +107,113 @@ class ClockDrift final : public Effect {
       x *= scale;
     }
   }
+  std::unique_ptr<ModelTerm> makeTerm() const override;
 };
+
+/// Analysis side: the true instants are t (1 + eps), so the angle gains eps * t * speed: one linear
+/// trajectory basis. Without a reference speed it is the same function as the base speed and
+/// cannot be told apart (the fit then gains nothing and the candidate is not chosen).
+class DriftBasis final : public TrajectoryBasis {
+ public:
+  int size() const override { return 1; }
+  int maxNonZero() const override { return 1; }
+  int eval(const BasisContext& ctx, std::size_t n, int* index, double* value) const override {
+    // the nominal speed, not the current trajectory's: a basis that moved with its own
+    // coefficient would feed back on itself
+    index[0] = 0;
+    value[0] = ctx.tSec[n] * ctx.nominalSpeed[n];
+    return 1;
+  }
+};
+
+class ClockDriftTerm final : public TermBase<ClockDriftTerm> {
+ public:
+  static constexpr double kMaxDrift = 0.02;  // 20000 ppm
+  using TermBase::TermBase;
+  ClockDriftTerm(const ClockDriftTerm& o) : TermBase(o), coef_(o.coef_), err_(o.err_), clamped_(o.clamped_) {}
+  std::string setFixed(const Params& p) override {
+    if (p.has("ppm")) {
+      coef_.assign(1, p.real("ppm", 0.0) * 1e-6);
+      fixed_ = true;
+    }
+    return "";
+  }
+  void contribute(ModelSlots& s) override {
+    basis_ = std::make_unique<DriftBasis>();
+    if (coef_.empty()) {
+      coef_.assign(1, 0.0);
+    }
+    addBasis(s, basis_.get(), &coef_, fixed_ || clamped_);
+  }
+  void fit(FitContext& ctx) override {
+    clamped_ = false;
+    double ll = ctx.refitStructure();
+    if (!coef_.empty() && std::fabs(coef_[0]) > kMaxDrift) {
+      // An OBC clock off by more than 2 % is not a clock error: hold the bound and let the fit
+      // show how little it explains (a gross rate mismatch is another effect).
+      coef_[0] = coef_[0] > 0.0 ? kMaxDrift : -kMaxDrift;
+      clamped_ = true;
+      ll = ctx.refitStructure();
+    }
+    // standard error: the drift at which the log-likelihood has fallen by 1/2 (other parameters
+    // held), found by doubling steps then bisection on each side
+    const double best = coef_.empty() ? 0.0 : coef_[0];
+    double halfWidth = 0.0;
+    for (int side = -1; side <= 1; side += 2) {
+      double step = 1e-7;
+      double inside = 0.0;
+      double outside = 0.0;
+      for (int i = 0; i < 40; ++i) {
+        coef_[0] = best + side * step;
+        if (ctx.logLikelihood() < ll - 0.5) {
+          outside = step;
+          break;
+        }
+        inside = step;
+        step *= 2.0;
+      }
+      if (outside == 0.0) {
+        outside = inside;
+      }
+      for (int i = 0; i < 20; ++i) {
+        const double mid = 0.5 * (inside + outside);
+        coef_[0] = best + side * mid;
+        (ctx.logLikelihood() < ll - 0.5 ? outside : inside) = mid;
+      }
+      halfWidth += 0.5 * outside;
+    }
+    coef_[0] = best;
+    ctx.logLikelihood();
+    err_ = halfWidth;
+    identifiable_ = ctx.hasReference();
+  }
+  int degreesOfFreedom(int) const override { return fixed_ ? 0 : 1; }
+  std::vector<FittedParam> fitted(const FitContext&) const override {
+    const double eps = coef_.empty() ? 0.0 : coef_[0];
+    return {{"ppm", eps * 1e6, err_ >= 0.0 ? err_ * 1e6 : -1.0, "ppm"}};
+  }
+  std::string evidence(const FitContext& ctx) const override {
+    std::ostringstream o;
+    o.precision(4);
+    const double ppm = fitted(ctx)[0].value;
+    if (!identifiable_) {
+      o << "without ref_rpm a clock error is the same as a slightly different speed (" << ppm << " ppm)";
+      return o.str();
+    }
+    o << "against ref_rpm the wheel phase drifts steadily: the OBC's sampling period is off by " << ppm
+      << " ppm (the counts average " << ppm << " ppm " << (ppm >= 0 ? "above" : "below") << " the reference)";
+    return o.str();
+  }
+
+ private:
+  std::vector<double> coef_;
+  double err_ = -1.0;
+  bool clamped_ = false;
+  bool identifiable_ = true;
+  std::unique_ptr<DriftBasis> basis_;
+};
+
+std::unique_ptr<ModelTerm> ClockDrift::makeTerm() const { return std::make_unique<ClockDriftTerm>(*this); }
 
 }  // namespace
 

@@ -70,6 +70,9 @@ void Trajectory::addAngleTerm(std::shared_ptr<const AngleTerm> term) {
 }
 
 double Trajectory::linearSpeedRpm(double t) const {
+  if (!segs_.empty()) {
+    t = std::clamp(t, 0.0, tEnd_);  // before and after the run the wheel holds its end speeds
+  }
   double w = rpm0_;
   if (!profile_.empty()) {
     if (t <= profile_.front().first) {
@@ -147,6 +150,11 @@ std::string Trajectory::finalize(double tEndSec) {
     minSpeed = std::min({minSpeed, w0, w1});
     maxSpeed = std::max({maxSpeed, w0, w1});
     theta += w0 * dt + 0.5 * a * dt * dt;
+    if (i + 1 == bp.size()) {
+      // After tEnd the wheel holds its final speed: edge streams look ahead past the last
+      // sample, and an extrapolated ramp could otherwise stop or reverse there.
+      segs_.push_back(Segment{tEndSec, theta, w1, 0.0});
+    }
   }
   double sineSpeed = 0.0;
   for (const Sine& s : sines_) {
@@ -212,7 +220,13 @@ double Trajectory::linearAngleDeg(double t) const {
     return startDeg_ + rpm0_ * kDegPerSecPerRpm * t;
   }
   auto it = std::upper_bound(segs_.begin(), segs_.end(), t, [](double v, const Segment& s) { return v < s.t0; });
-  const Segment& s = (it == segs_.begin()) ? segs_.front() : *(it - 1);
+  if (it == segs_.begin()) {
+    // Before t = 0 the wheel turns at its initial speed (a ramp starting at 0 must not be
+    // extrapolated backwards: its speed could cross zero and the start angle would be wrong).
+    const Segment& s0 = segs_.front();
+    return s0.theta0 + s0.omega0 * (t - s0.t0);
+  }
+  const Segment& s = *(it - 1);
   const double tau = t - s.t0;
   return s.theta0 + s.omega0 * tau + 0.5 * s.alpha * tau * tau;
 }
@@ -236,7 +250,11 @@ double Trajectory::timeOfLinearAngle(double deg) const {
   // theta0 is monotone in the direction of motion: find the last segment starting before `deg`.
   auto it = std::upper_bound(segs_.begin(), segs_.end(), deg * dir,
                              [dir](double v, const Segment& s) { return v < s.theta0 * dir; });
-  const Segment& s = (it == segs_.begin()) ? segs_.front() : *(it - 1);
+  if (it == segs_.begin()) {
+    const Segment& s0 = segs_.front();  // before t = 0: the initial speed, held (linearAngleDeg)
+    return s0.t0 + (deg - s0.theta0) / s0.omega0;
+  }
+  const Segment& s = *(it - 1);
   const double d = deg - s.theta0;
   const double w = s.omega0;
   const double a = s.alpha;

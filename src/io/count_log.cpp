@@ -1,16 +1,21 @@
 #include "rwtacho/io/count_log.hpp"
 
+#include <sys/stat.h>
+
 #include <cmath>
 #include <cstdio>
 #include <fstream>
 #include <sstream>
 
+#include "rwtacho/io/atomic_file.hpp"
 #include "rwtacho/io/csv.hpp"
 #include "rwtacho/io/numbers.hpp"
 
 namespace rwtacho::io {
 
 namespace {
+
+constexpr double kMaxCount = 9.0e15;  // exact in a double, and far beyond any counter
 
 std::string at(const std::string& name, std::size_t line) { return name + ":" + std::to_string(line) + ": "; }
 
@@ -29,11 +34,57 @@ bool headerPair(const std::string& line, std::string& key, std::string& value) {
   return true;
 }
 
+bool isKnownKey(const std::string& k) { return k == "pulses_per_rev" || k == "ts"; }
+
+// "# ts 0.1" or "# pulses_per_rev=18": a known key and a number without the ':' -> the key.
+// Anything else (prose such as "# ts were logged by ...") is an ordinary comment -> "".
+std::string malformedKnownKey(const std::string& line) {
+  const std::string body = trim(line.substr(1));
+  for (const char* key : {"pulses_per_rev", "ts"}) {
+    const std::string k = key;
+    if (body.compare(0, k.size(), k) != 0 || body.size() == k.size()) {
+      continue;
+    }
+    std::string rest = body.substr(k.size());
+    if (rest[0] != ' ' && rest[0] != '\t' && rest[0] != '=') {
+      continue;  // a longer word such as "tsample"
+    }
+    rest = trim(rest);
+    if (!rest.empty() && rest[0] == '=') {
+      rest = rest.substr(1);
+    }
+    double v = 0.0;
+    if (parseReal(rest, v)) {
+      return k;
+    }
+  }
+  return "";
+}
+
+// LF, CRLF and lone CR line ends all end a line; a UTF-8 byte order mark is dropped.
+std::string normaliseLineEnds(const std::string& text) {
+  std::string out;
+  out.reserve(text.size());
+  std::size_t i = (text.compare(0, 3, "\xEF\xBB\xBF") == 0) ? 3 : 0;
+  for (; i < text.size(); ++i) {
+    const char c = text[i];
+    if (c == '\r') {
+      out.push_back('\n');
+      if (i + 1 < text.size() && text[i + 1] == '\n') {
+        ++i;
+      }
+    } else {
+      out.push_back(c);
+    }
+  }
+  return out;
+}
+
 }  // namespace
 
 std::string parseCountLog(const std::string& text, const std::string& name, CountLog& out) {
   out = CountLog{};
-  std::istringstream in(text);
+  std::istringstream in(normaliseLineEnds(text));
   std::string raw;
   std::size_t lineNo = 0;
   int colT = -1;
@@ -42,6 +93,7 @@ std::string parseCountLog(const std::string& text, const std::string& name, Coun
   std::vector<int> colExtra;
   std::size_t nCols = 0;
   bool haveColumns = false;
+  std::map<std::string, std::size_t> knownLine;  // where each known key was given
   while (std::getline(in, raw)) {
     ++lineNo;
     const std::string line = trim(raw);
@@ -49,13 +101,24 @@ std::string parseCountLog(const std::string& text, const std::string& name, Coun
       continue;
     }
     if (line[0] == '#') {
-      if (haveColumns) {
-        continue;  // a comment between data rows
-      }
       std::string key;
       std::string value;
-      if (!headerPair(line, key, value)) {
-        continue;
+      const bool pair = headerPair(line, key, value);
+      if (!pair && !malformedKnownKey(line).empty()) {
+        return at(name, lineNo) + "malformed header line '" + line + "': expected '# " + malformedKnownKey(line) +
+               ": VALUE'";
+      }
+      if (!pair) {
+        continue;  // a comment
+      }
+      if (haveColumns) {
+        if (isKnownKey(key)) {
+          return at(name, lineNo) + "header '" + key + "' after the column line (headers come first)";
+        }
+        continue;  // a comment between data rows that happens to contain ':'
+      }
+      if (isKnownKey(key) && knownLine.count(key) != 0) {
+        return at(name, lineNo) + key + " given twice (first on line " + std::to_string(knownLine[key]) + ")";
       }
       out.metadata[key] = value;
       if (key == "pulses_per_rev") {
@@ -64,12 +127,14 @@ std::string parseCountLog(const std::string& text, const std::string& name, Coun
           return at(name, lineNo) + "pulses_per_rev must be an integer 1..1024, got '" + value + "'";
         }
         out.pulsesPerRev = static_cast<int>(p);
+        knownLine[key] = lineNo;
       } else if (key == "ts") {
         double ts = 0.0;
         if (!parseReal(value, ts) || !(ts > 0.0)) {
           return at(name, lineNo) + "ts must be a positive number of seconds, got '" + value + "'";
         }
         out.tsSec = ts;
+        knownLine[key] = lineNo;
       }
       continue;
     }
@@ -77,6 +142,11 @@ std::string parseCountLog(const std::string& text, const std::string& name, Coun
     if (!haveColumns) {
       for (std::size_t i = 0; i < f.size(); ++i) {
         const std::string& c = f[i];
+        for (std::size_t j = 0; j < i; ++j) {
+          if (f[j] == c && !c.empty()) {
+            return at(name, lineNo) + "column '" + c + "' appears twice in the column line";
+          }
+        }
         if (c == "t") {
           colT = static_cast<int>(i);
         } else if (c == "count") {
@@ -100,6 +170,7 @@ std::string parseCountLog(const std::string& text, const std::string& name, Coun
       }
       nCols = f.size();
       out.extra.assign(colExtra.size(), {});
+      out.extraText.assign(colExtra.size(), {});
       haveColumns = true;
       continue;
     }
@@ -118,8 +189,11 @@ std::string parseCountLog(const std::string& text, const std::string& name, Coun
     if (cReal < 0.0) {
       return at(name, lineNo) + "count " + cText + " is negative";
     }
-    if (cReal != std::floor(cReal) || cReal > 9.0e15) {
+    if (cReal != std::floor(cReal)) {
       return at(name, lineNo) + "count " + cText + " is not a whole number of pulses";
+    }
+    if (cReal > kMaxCount) {
+      return at(name, lineNo) + "count " + cText + " is too large (at most 9e15)";
     }
     if (!out.t.empty() && !(t > out.t.back())) {
       return at(name, lineNo) + "time does not increase (t=" + f[static_cast<std::size_t>(colT)] + " after " +
@@ -141,6 +215,7 @@ std::string parseCountLog(const std::string& text, const std::string& name, Coun
         v = NAN;  // extra columns are carried, not interpreted
       }
       out.extra[k].push_back(v);
+      out.extraText[k].push_back(s);
     }
   }
   if (!haveColumns) {
@@ -153,20 +228,50 @@ std::string parseCountLog(const std::string& text, const std::string& name, Coun
 }
 
 std::string readCountLog(const std::string& path, CountLog& out) {
+  out = CountLog{};
+  struct stat st {};
+  if (::stat(path.c_str(), &st) == 0 && S_ISDIR(st.st_mode)) {
+    return path + ": is a directory, not a count log";
+  }
   std::ifstream in(path, std::ios::binary);
   if (!in) {
     return path + ": cannot open file";
   }
   std::ostringstream ss;
   ss << in.rdbuf();
+  if (in.bad()) {
+    return path + ": read error";
+  }
   return parseCountLog(ss.str(), path, out);
 }
 
-std::string writeCountLog(const std::string& path, const CountLog& log) {
-  std::FILE* f = std::fopen(path.c_str(), "w");
-  if (f == nullptr) {
-    return path + ": cannot open for writing";
+int timeDecimals(double tsSec) {
+  if (!(tsSec > 0.0) || !std::isfinite(tsSec)) {
+    return 6;
   }
+  // one unit of the last decimal at most 1e-4 Ts, never fewer than the contract's 6
+  const int d = static_cast<int>(std::ceil(-std::log10(tsSec * 1e-4) - 1e-9));
+  return std::min(17, std::max(6, d));
+}
+
+std::string writeCountLog(std::FILE* f, const CountLog& log, const std::string& name) {
+  if (!log.refRpm.empty() && log.refRpm.size() != log.size()) {
+    return name + ": ref_rpm has " + std::to_string(log.refRpm.size()) + " values for " + std::to_string(log.size()) +
+           " samples";
+  }
+  if (log.count.size() != log.size() || log.extra.size() != log.extraColumns.size()) {
+    return name + ": inconsistent count log (column sizes differ)";
+  }
+  for (const auto& col : log.extra) {
+    if (col.size() != log.size()) {
+      return name + ": an extra column has the wrong number of values";
+    }
+  }
+  double ts = log.tsSec.value_or(0.0);
+  if (!log.tsSec && log.size() >= 2) {
+    ts = log.t[1] - log.t[0];
+  }
+  const int decimals = timeDecimals(ts);
   if (log.pulsesPerRev) {
     std::fprintf(f, "# pulses_per_rev: %d\n", *log.pulsesPerRev);
   }
@@ -183,21 +288,35 @@ std::string writeCountLog(const std::string& path, const CountLog& log) {
     std::fprintf(f, ",%s", c.c_str());
   }
   std::fputc('\n', f);
+  const bool haveText = log.extraText.size() == log.extra.size();
   for (std::size_t i = 0; i < log.size(); ++i) {
-    std::fprintf(f, "%.6f,%lld", log.t[i], static_cast<long long>(log.count[i]));
+    std::fprintf(f, "%.*f,%lld", decimals, log.t[i], static_cast<long long>(log.count[i]));
     if (log.hasRef()) {
       std::fprintf(f, ",%.6f", log.refRpm[i]);
     }
-    for (const auto& col : log.extra) {
-      std::fprintf(f, ",%.10g", col[i]);
+    for (std::size_t k = 0; k < log.extra.size(); ++k) {
+      if (haveText && log.extraText[k].size() == log.size()) {
+        std::fprintf(f, ",%s", log.extraText[k][i].c_str());
+      } else {
+        std::fprintf(f, ",%.10g", log.extra[k][i]);
+      }
     }
     std::fputc('\n', f);
   }
-  const bool ok = std::ferror(f) == 0;
-  if (std::fclose(f) != 0 || !ok) {
-    return path + ": write failed (disk full?)";
+  return std::ferror(f) == 0 ? "" : name + ": write failed (disk full?)";
+}
+
+std::string writeCountLog(const std::string& path, const CountLog& log) {
+  AtomicFileWriter w(path);
+  if (!w.error().empty()) {
+    return w.error();
   }
-  return "";
+  const std::string err = writeCountLog(w.file(), log, path);
+  if (!err.empty()) {
+    w.discard();
+    return err;
+  }
+  return w.commit();
 }
 
 }  // namespace rwtacho::io

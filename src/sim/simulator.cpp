@@ -11,7 +11,19 @@ namespace rwtacho::sim {
 namespace {
 constexpr std::size_t kMaxSamples = 200'000'000;
 constexpr double kDegPerSecPerRpm = 6.0;
+constexpr double kMaxDurationSec = 1e9;  // 30 years: keeps every instant a finite double with room
+// Edge effects may look ahead (edge_jitter: 8 sigma, sigma <= 1 s) and the stream starts one
+// period early: the angle range check covers this much time beyond both ends of the run.
+constexpr double kAngleCheckMarginSec = 10.0;
 }  // namespace
+
+model::AngleNdeg sampleAngleNdeg(const RunPlan& p, std::size_t n) {
+  if (p.trajectory->isConstantSpeed()) {
+    return p.startNdeg + static_cast<model::AngleNdeg>(n) * p.stepNdeg +
+           std::llround(p.degPerSec * p.sampleDeviation[n] * static_cast<double>(model::kNdegPerDeg));
+  }
+  return model::toNdeg(p.trajectory->angleDeg(p.sampleTimes[n]));
+}
 
 std::string plan(const SimRequest& req, RunPlan& out) {
   const effects::SimSetup& s = req.setup;
@@ -27,8 +39,15 @@ std::string plan(const SimRequest& req, RunPlan& out) {
   if (!std::isfinite(s.rpm) || std::fabs(s.rpm) > 1e6) {
     return "--rpm must be a finite speed within +-1e6 rpm";
   }
+  if (!std::isfinite(s.phaseDeg) || std::fabs(s.phaseDeg) > 1e6) {
+    return "--phase must be a finite angle within +-1e6 deg (got " + effects::formatReal(s.phaseDeg) + ")";
+  }
   if (s.samples < 1 || s.samples > kMaxSamples) {
     return "--samples must be 1.." + std::to_string(kMaxSamples) + " (got " + std::to_string(s.samples) + ")";
+  }
+  if (!(s.durationSec() <= kMaxDurationSec)) {
+    return "the run is too long: " + std::to_string(s.samples) + " samples x " + effects::formatReal(s.tsSec) +
+           " s = " + effects::formatReal(s.durationSec()) + " s (at most " + effects::formatReal(kMaxDurationSec) + " s)";
   }
   std::set<std::string> seen;
   for (const EffectInstance& e : req.effects) {
@@ -83,6 +102,18 @@ std::string plan(const SimRequest& req, RunPlan& out) {
   if (!terr.empty()) {
     return terr;
   }
+  // Exact angles are int64 nanodegrees: refuse a run that would leave their range (signed
+  // overflow) instead of producing garbage. The angle is monotone, so its ends bound it.
+  const double reachDeg =
+      std::max(std::fabs(out.trajectory->angleDeg(std::min(0.0, out.sampleTimes.front()) - s.tsSec - kAngleCheckMarginSec)),
+               std::fabs(out.trajectory->angleDeg(out.sampleTimes.back() + s.tsSec + kAngleCheckMarginSec)));
+  if (!(reachDeg <= kMaxAbsAngleDeg)) {
+    return "the run turns the wheel through " + effects::formatReal(reachDeg) + " deg, beyond the exact angle range of +-" +
+           effects::formatReal(kMaxAbsAngleDeg) + " deg (int64 nanodegrees, 2.5e7 revolutions): use fewer samples or a lower speed";
+  }
+  out.degPerSec = s.rpm * kDegPerSecPerRpm;
+  out.startNdeg = model::toNdeg(s.phaseDeg);
+  out.stepNdeg = model::toNdeg(out.degPerSec * s.tsSec);
 
   bool edgeEffects = false;
   out.counterBits = 32U;
@@ -128,19 +159,48 @@ EdgeStream::EdgeStream(const SimRequest& req, const RunPlan& plan) : plan_(plan)
   }
   head_ = next;
 
+  // Which pulse sits at each sorted position: the geometry sorts the P misplaced positions, and
+  // a pulse with a large negative offset (pulse 0 at -1 deg = 359 deg) moves to the end.
+  const std::size_t p = static_cast<std::size_t>(plan_.geometry.pulsesPerRev());
+  const model::PulseGeometry ideal = model::PulseGeometry::ideal(static_cast<int>(p));
+  std::vector<std::pair<model::AngleNdeg, std::int32_t>> pos(p);
+  for (std::size_t k = 0; k < p; ++k) {
+    const double d = k < plan_.offsetsDeg.size() ? plan_.offsetsDeg[k] : 0.0;
+    pos[k] = {model::floorMod(ideal.sortedPosition(k) + model::toNdeg(d), model::kNdegPerRev), static_cast<std::int32_t>(k)};
+  }
+  std::sort(pos.begin(), pos.end());
+  pulseOfSorted_.resize(p);
+  for (std::size_t i = 0; i < p; ++i) {
+    pulseOfSorted_[i] = pos[i].second;
+  }
+
   const effects::Trajectory& traj = *plan_.trajectory;
   direction_ = traj.direction();
   constantSpeed_ = traj.isConstantSpeed();
-  startDeg_ = traj.startDeg();
-  degPerSec_ = traj.rpm0() * kDegPerSecPerRpm;
+  startNdeg_ = model::toNdeg(traj.startDeg());
+  secPerNdeg_ = plan_.degPerSec != 0.0 ? 1.0 / (plan_.degPerSec * static_cast<double>(model::kNdegPerDeg)) : 0.0;
   // Start a little before the first sampling instant so stateful edge effects are warmed up.
   const double t0 = std::min(0.0, plan_.sampleTimes.front()) - lookahead_ - req.setup.tsSec;
   const model::AngleNdeg a0 = model::toNdeg(traj.angleDeg(t0));
   const std::int64_t c0 = plan_.geometry.cumulative(a0);
-  nextPulse_ = direction_ >= 0 ? c0 : c0 - 1;
+  // forward: the first pulse above a0 is number c0; reverse: the last one at or below a0
+  const std::int64_t first = direction_ >= 0 ? c0 : c0 - 1;
+  const auto np = static_cast<std::int64_t>(p);
+  const std::int64_t rev = model::floorDiv(first, np);
+  nextIndex_ = static_cast<std::size_t>(first - rev * np);
+  revBaseNdeg_ = rev * model::kNdegPerRev;
+  bin_ = 0;
+  binAngle_ = sampleAngleNdeg(plan_, 0);
 }
 
 EdgeStream::~EdgeStream() = default;
+
+void EdgeStream::advanceBin() {
+  ++bin_;
+  if (bin_ < plan_.sampleTimes.size()) {
+    binAngle_ = sampleAngleNdeg(plan_, bin_);
+  }
+}
 
 void EdgeStream::generateRawUntil(double tSec) {
   if (tSec <= generatedUntil_) {
@@ -148,17 +208,48 @@ void EdgeStream::generateRawUntil(double tSec) {
   }
   if (direction_ != 0) {
     const effects::Trajectory& traj = *plan_.trajectory;
-    const auto p = static_cast<std::int64_t>(plan_.geometry.pulsesPerRev());
-    const model::AngleNdeg startNdeg = model::toNdeg(startDeg_);
-    const double secPerNdeg = 1.0 / (degPerSec_ * static_cast<double>(model::kNdegPerDeg));
+    const std::vector<double>& tau = plan_.sampleTimes;
+    const std::size_t lastBin = tau.size() - 1;  // N
+    const std::size_t p = pulseOfSorted_.size();
     for (;;) {
-      const model::AngleNdeg a = plan_.geometry.pulseAngle(nextPulse_);
-      const double t = constantSpeed_ ? static_cast<double>(a - startNdeg) * secPerNdeg : traj.timeOfAngle(model::toDeg(a));
+      const model::AngleNdeg a = revBaseNdeg_ + plan_.geometry.sortedPosition(nextIndex_);
+      double t = constantSpeed_ ? static_cast<double>(a - startNdeg_) * secPerNdeg_ : traj.timeOfAngle(model::toDeg(a));
+      // Which sample the pulse belongs to is decided on the integer angle grid (the fast path's
+      // rule); the computed time is then kept inside that sample's interval (tau_(n-1), tau_n],
+      // so a pulse exactly on a sample angle is never lost to a rounding of its time.
+      if (direction_ > 0) {
+        while (bin_ <= lastBin && a > binAngle_) {
+          advanceBin();
+        }
+      } else {
+        while (bin_ <= lastBin && a < binAngle_) {
+          advanceBin();
+        }
+      }
+      if (bin_ <= lastBin) {
+        t = std::min(t, tau[bin_]);
+      }
+      if (bin_ > 0 && !(t > tau[bin_ - 1])) {
+        t = std::nextafter(tau[bin_ - 1], std::numeric_limits<double>::infinity());
+      }
+      t = std::max(t, lastRawT_);  // root tolerance must not reorder two close pulses
       if (t > tSec) {
         break;
       }
-      head_->accept(effects::Edge{t, static_cast<std::int32_t>(model::floorMod(nextPulse_, p))});
-      nextPulse_ += direction_;
+      lastRawT_ = t;
+      head_->accept(effects::Edge{t, pulseOfSorted_[nextIndex_]});
+      if (direction_ > 0) {
+        if (++nextIndex_ == p) {
+          nextIndex_ = 0;
+          revBaseNdeg_ += model::kNdegPerRev;
+        }
+      } else {
+        if (nextIndex_ == 0) {
+          nextIndex_ = p;
+          revBaseNdeg_ -= model::kNdegPerRev;
+        }
+        --nextIndex_;
+      }
     }
   }
   head_->flushUntil(tSec);
@@ -196,22 +287,22 @@ std::string simulate(const SimRequest& req, SimResult& out, EdgeObserver* observ
 
   if (p.fastPath && observer == nullptr && !req.forceEdgePath) {
     out.fastPath = true;
-    const double w = s.rpm * kDegPerSecPerRpm;
-    const model::AngleNdeg start = model::toNdeg(s.phaseDeg);
-    const model::AngleNdeg step = model::toNdeg(w * s.tsSec);
-    auto phi = [&](std::size_t i) {
-      return start + static_cast<model::AngleNdeg>(i) * step +
-             std::llround(w * p.sampleDeviation[i] * static_cast<double>(model::kNdegPerDeg));
-    };
-    std::int64_t prev = p.geometry.cumulative(phi(0));
+    // Forward: sample n counts the pulses in (A_(n-1), A_n] = C(A_n) - C(A_(n-1)).
+    // Reverse: the mirror image, [A_n, A_(n-1)): C counts p <= phi, so shift both ends by one
+    // nanodegree to count p < phi. (A pulse is then counted when it is crossed inside
+    // (tau_(n-1), tau_n] in both directions.)
+    const bool forward = p.degPerSec >= 0.0;
+    const model::AngleNdeg shift = forward ? 0 : 1;
+    std::int64_t prev = p.geometry.cumulative(sampleAngleNdeg(p, 0) - shift);
     for (std::size_t i = 1; i <= n; ++i) {
-      const std::int64_t c = p.geometry.cumulative(phi(i));
-      out.counts[i - 1] = (w >= 0.0) ? c - prev : prev - c;
+      const std::int64_t c = p.geometry.cumulative(sampleAngleNdeg(p, i) - shift);
+      out.counts[i - 1] = forward ? c - prev : prev - c;
       prev = c;
       if (req.progress && i % progressEvery == 0) {
         req.progress(static_cast<double>(i) / static_cast<double>(n));
       }
     }
+    out.geometryLookups = n + 1;
   } else {
     EdgeStream stream(req, p);
     std::size_t tick = 0;  // next sampling instant to pass
@@ -232,6 +323,7 @@ std::string simulate(const SimRequest& req, SimResult& out, EdgeObserver* observ
       }
       if (tick > 0) {
         ++out.counts[tick - 1];
+        ++out.edges;
       }
       if (observer != nullptr) {
         observer->onEdge(e);
@@ -250,7 +342,6 @@ std::string simulate(const SimRequest& req, SimResult& out, EdgeObserver* observ
       }
       ++tick;
     }
-    out.edges = stream.emitted();
   }
   for (const EffectInstance& e : req.effects) {
     e.effect->simCounts(e.params, s, out.counts);

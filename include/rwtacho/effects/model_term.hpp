@@ -1,9 +1,153 @@
-// The analysis side of an effect (filled in with the analysis loop, issue 4).
+// The analysis side of an effect: a ModelTerm holds the effect's parameters as fitted to a count
+// log, tells the analysis engine how the effect changes the prediction (ModelSlots), and fits
+// itself (FitContext). The engine (src/analysis/engine.cpp) knows nothing about individual
+// effects: everything an effect does to the model goes through these slots.
+//
+// How the engine predicts a count log (docs/analysis.md has the derivation):
+//   u_n      wheel angle at sample boundary n, in pulse spacings (pulse j sits at j + d_(j mod P)):
+//            u_n = base_n + sum_i coef_i b_i(n) (linear trajectory bases: acceleration, ripple,
+//            clock drift, any new effect);
+//   A_n      the true number of pulses passed by boundary n; its distribution given u_n is the
+//            emission (deterministic, or spread by boundary jitter);
+//   c_n      the logged count = A_n - A_(n-1) minus missed plus spurious pulses (slip channels),
+//            through the counter (counter width).
+// The likelihood of the whole log is computed exactly by a forward pass over the slip state.
 #pragma once
 
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "rwtacho/effects/params.hpp"
+
 namespace rwtacho::effects {
+
+class Effect;
+
+/// What a basis function sees at sample boundary n (all arrays have N+1 entries, n = 0..N).
+struct BasisContext {
+  std::size_t boundaries = 0;       ///< N + 1
+  const double* tSec = nullptr;     ///< nominal time of boundary n (t_0 = t_1 - Ts)
+  const double* uBase = nullptr;    ///< current base trajectory (without the linear terms), pulse spacings
+  const double* speed = nullptr;    ///< current trajectory speed, pulse spacings per second
+  const double* nominalSpeed = nullptr;  ///< fixed during a fit: |ref_rpm| in spacings/s, or the log's
+                                         ///< mean count rate without a reference
+  int pulsesPerRev = 0;
+  double tsSec = 0.0;
+};
+
+/// Linear trajectory terms: u_n += sum_i coef_i * b_i(n). Sparse: each boundary touches at most
+/// maxNonZero() of the size() functions.
+class TrajectoryBasis {
+ public:
+  virtual ~TrajectoryBasis() = default;
+  virtual int size() const = 0;
+  virtual int maxNonZero() const = 0;
+  /// Called once before each pass over the boundaries (for bases that need the whole log, such
+  /// as integrals); the default does nothing.
+  virtual void prepare(const BasisContext& /*ctx*/) const {}
+  /// Writes up to maxNonZero() (index, value) pairs for boundary n; returns how many.
+  virtual int eval(const BasisContext& ctx, std::size_t n, int* index, double* value) const = 0;
+};
+
+/// A count-noise channel: what happens between the pulses passing and the count being logged.
+/// deltaPmf gives the distribution of delta = (true pulses) - (logged count) for a sample in
+/// which `truePulses` pulses passed: delta >= 0 for lost pulses, < 0 for extra ones. Several
+/// channels combine by convolution in the engine.
+class SlipChannel {
+ public:
+  virtual ~SlipChannel() = default;
+  /// Writes pmf[delta + halfWidth] for delta = -halfWidth..halfWidth (mass beyond is dropped).
+  virtual void deltaPmf(std::int64_t truePulses, double tsSec, int halfWidth, double* pmf) const = 0;
+  /// A bound on the spread of delta for `truePulses` pulses, so the engine sizes its window.
+  virtual double deltaSpread(std::int64_t truePulses, double tsSec) const = 0;
+};
+
+/// Everything terms contribute to the prediction. Rebuilt by the engine before each evaluation.
+struct ModelSlots {
+  bool hasReference = false;        ///< input: the log has ref_rpm (set by the engine)
+  std::vector<const TrajectoryBasis*> bases;
+  std::vector<std::vector<double>*> coefficients;  ///< one vector per basis, owned by the term
+  std::vector<char> basisFixed;     ///< per basis: coefficients given by the user, not fitted
+  bool basesSpanAffine = false;     ///< the bases contain constant and linear functions of time
+                                    ///< (a spline): the engine then fits no separate phase/speed
+  bool fitOffsets = false;          ///< nonuniformity: the engine fits the pulse offsets
+  const std::vector<double>* fixedOffsets = nullptr;  ///< or uses these (pulse spacings, P values)
+  double coherentJitterSec = 0.0;   ///< sampling-instant noise (moves the whole boundary)
+  double edgeJitterSec = 0.0;       ///< per-edge timing noise
+  std::vector<const SlipChannel*> slips;
+  double debounceSec = 0.0;         ///< dead time after an accepted edge
+  int counterBits = 0;              ///< 0: no wrap; else counts are taken modulo 2^bits
+};
+
+/// Registers a basis with its coefficient vector (helper for contribute()).
+inline void addBasis(ModelSlots& s, const TrajectoryBasis* b, std::vector<double>* coef, bool fixed) {
+  s.bases.push_back(b);
+  s.coefficients.push_back(coef);
+  s.basisFixed.push_back(fixed ? 1 : 0);
+}
+
+/// One fitted parameter as reported (terminal and JSON).
+struct FittedParam {
+  std::string key;
+  double value = 0.0;
+  double uncertainty = -1.0;  ///< one standard error; < 0 when not estimated
+  std::string unit;
+};
+
+/// What a term may ask of the engine while it fits itself.
+class FitContext {
+ public:
+  virtual ~FitContext() = default;
+  virtual int pulsesPerRev() const = 0;
+  virtual double tsSec() const = 0;
+  virtual bool hasReference() const = 0;
+  virtual std::size_t samples() const = 0;
+  virtual const std::vector<std::int64_t>& counts() const = 0;
+  virtual const std::vector<double>& referenceRpm() const = 0;
+  /// Log-likelihood of the log under the current model (all terms, current parameters), nats.
+  virtual double logLikelihood() = 0;
+  /// Refits everything linear (phase, speed, trajectory bases, pulse offsets) for the current
+  /// noise parameters, then returns the log-likelihood.
+  virtual double refitStructure() = 0;
+  /// The same with at most `iterations` path/fit alternations: a cheap trial for screening.
+  virtual double refitStructureQuick(int iterations) = 0;
+  /// Current trajectory: u_n (pulse spacings) and its speed (spacings/s) at boundaries 0..N.
+  virtual const std::vector<double>& trajectory() const = 0;
+  virtual const std::vector<double>& speed() const = 0;
+  /// The engine's current offsets (pulse spacings) and their standard errors.
+  virtual const std::vector<double>& offsets() const = 0;
+  virtual const std::vector<double>& offsetErrors() const = 0;
+  /// Residual of the bracket fit at each boundary: u_n minus the middle of its bracket.
+  virtual const std::vector<double>& bracketResiduals() const = 0;
+  /// Number of slips (unexplained count jumps) on the most likely path, negative and positive.
+  virtual void slipCounts(std::int64_t& lost, std::int64_t& extra) const = 0;
+  /// Sum of the true counts on the most likely path (pulses that passed).
+  virtual double truePulses() const = 0;
+};
+
 class ModelTerm {
  public:
   virtual ~ModelTerm() = default;
+  virtual const Effect& effect() const = 0;
+  virtual std::unique_ptr<ModelTerm> clone() const = 0;
+  /// User-given values (analyze --effect NAME:key=value). A term whose every parameter is given
+  /// is fixed and not fitted. Returns "" or an error.
+  virtual std::string setFixed(const Params& p) = 0;
+  virtual bool fixed() const { return fixed_; }
+  /// Registers the term's pieces for the next evaluation.
+  virtual void contribute(ModelSlots& slots) = 0;
+  /// Fits the term's own parameters (the engine refits the linear structure as asked).
+  virtual void fit(FitContext& ctx) = 0;
+  /// Free parameters, for the BIC penalty (P: pulses per revolution of the log).
+  virtual int degreesOfFreedom(int pulsesPerRev) const = 0;
+  virtual std::vector<FittedParam> fitted(const FitContext& ctx) const = 0;
+  /// Evidence in words a wheel engineer understands, from the fitted values.
+  virtual std::string evidence(const FitContext& ctx) const = 0;
+
+ protected:
+  bool fixed_ = false;
 };
+
 }  // namespace rwtacho::effects

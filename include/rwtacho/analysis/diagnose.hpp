@@ -1,0 +1,129 @@
+// The analysis loop: compare the model with a count log, locate where it fails, try each
+// candidate effect, name the one that explains the failure, add it, and repeat.
+#pragma once
+
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "rwtacho/analysis/engine.hpp"
+#include "rwtacho/effects/params.hpp"
+
+namespace rwtacho::analysis {
+
+/// Where the model fails: per-sample error (mean negative log-likelihood) binned five ways.
+struct Bin {
+  double lo = 0.0;
+  double hi = 0.0;
+  double meanError = 0.0;   ///< nats per sample in the bin
+  double outside = 0.0;     ///< fraction of the bin's samples outside the predicted set
+  std::size_t samples = 0;
+};
+struct SpectralLine {
+  double cyclesPerSample = 0.0;
+  double hz = 0.0;
+  double perRevolution = 0.0;  ///< frequency / rotation frequency
+  double power = 0.0;          ///< relative to the mean power of the residual spectrum
+};
+struct Location {
+  std::vector<Bin> byTime;        ///< seconds
+  std::vector<Bin> bySpeed;       ///< rpm
+  std::vector<Bin> byPulse;       ///< pulse index k at the end of the sample (wheel phase)
+  std::vector<Bin> byPhiRem;      ///< phi_rem in degrees, 0 .. 360/P
+  std::vector<SpectralLine> lines;///< strongest lines of the count residual's spectrum
+  std::vector<double> spectrumCyclesPerRev;  ///< for the plot
+  std::vector<double> spectrumPower;
+  std::string summary;            ///< in words
+};
+
+/// Speed measured from each count (w_M) against the reference and the paper's bounds.
+struct SpeedCheck {
+  bool againstReference = false;  ///< ref_rpm, else the fitted trajectory
+  double meanErrorRpm = 0.0;
+  double rmsErrorRpm = 0.0;
+  double maxAbsErrorRpm = 0.0;
+  double oneCountRpm = 0.0;       ///< w_M,1CNT (eq 11)
+  double misplacementRpm = 0.0;   ///< w_e (eq 31) from the fitted theta_e (0 if none)
+  double thetaEDeg = 0.0;
+  double withinEq12 = 0.0;        ///< fraction with |w_M - w| <= w_M,1CNT
+  double withinEq21 = 0.0;        ///< <= 3 w_M,1CNT
+  double withinEq30 = 0.0;        ///< <= w_M,1CNT + w_e
+};
+
+struct Candidate {
+  std::string effect;
+  double error = 0.0;       ///< mean NLL with the effect added
+  double deltaBic = 0.0;    ///< BIC(current) - BIC(current + effect): > 0 is better
+  int extraDof = 0;
+  bool accepted = false;
+  std::vector<effects::FittedParam> params;
+  std::string evidence;
+};
+
+struct Step {
+  std::vector<std::string> model;  ///< effects in the model before this step
+  double errorBefore = 0.0;
+  double outsideBefore = 0.0;
+  double noiseFloorBefore = 0.0;
+  std::vector<Candidate> candidates;  ///< best first
+  std::string added;                  ///< "" when none was accepted
+  double errorAfter = 0.0;
+  double outsideAfter = 0.0;
+  double noiseFloorAfter = 0.0;
+  std::string note;                   ///< ties, identifiability
+};
+
+struct AnalyzeOptions {
+  bool diagnose = false;
+  int maxSteps = 3;
+  double acceptDeltaBic = 10.0;    ///< "very strong" evidence (Kass and Raftery)
+  std::size_t screenSamples = 100'000;  ///< longer logs screen candidates on a central block
+  std::vector<effects::EffectSpec> userEffects;
+};
+
+struct AnalysisResult {
+  std::size_t samples = 0;
+  bool refInLog = false;               ///< the log has ref_rpm
+  std::string refNote;                 ///< why ref_rpm was not used, if it was not
+  int initialDof = 0;
+  int finalDof = 0;
+  int pulsesPerRev = 0;
+  double tsSec = 0.0;
+  bool hasRef = false;
+  std::vector<std::string> model;      ///< the model compared (user effects)
+  Evaluation initial;                  ///< the model before diagnosis
+  std::vector<effects::FittedParam> initialParams;
+  Location where;                      ///< where the initial model fails
+  SpeedCheck speed;
+  std::vector<Step> steps;
+  std::vector<std::string> finalModel;
+  Evaluation final;
+  Location whereFinal;
+  std::vector<std::pair<std::string, std::vector<effects::FittedParam>>> finalParams;
+  bool failure = false;                ///< the initial model does not reach its noise floor
+  bool explained = false;
+  std::string missingEffect;           ///< first accepted effect, "" if none
+  std::string verdict;
+  double errorAfter = 0.0;             ///< error with the first step's best candidate
+  std::vector<double> offsetsDeg;      ///< final fitted pulse offsets (deg), if any
+  std::vector<double> offsetErrDeg;
+  std::vector<double> counts;          ///< for plots: observed, initial and final predictions
+  std::vector<double> predictedInitial;
+  std::vector<double> predictedFinal;
+  std::vector<double> speedRpmFinal;
+  std::vector<double> nllInitial;
+  std::vector<double> nllFinal;
+  std::vector<double> t;
+};
+
+/// Runs compare (+ locate, speed check) and, if asked, the diagnosis loop. Returns "" or an error.
+/// With ref_rpm the model predicts from it; if the failure stays unexplained and the counts alone
+/// explain the log much better (BIC), ref_rpm is judged not to describe the wheel (e.g. it holds
+/// aliased samples of a fast ripple) and the result without it is returned, with refNote.
+std::string analyze(const Observations& obs, const AnalyzeOptions& opt, AnalysisResult& out);
+
+/// Where a model fails, from its evaluation.
+Location locate(const Observations& obs, const Evaluation& ev);
+
+}  // namespace rwtacho::analysis

@@ -1,0 +1,547 @@
+#include "rwtacho/analysis/diagnose.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <numeric>
+#include <sstream>
+
+#include "rwtacho/effects/effect.hpp"
+#include "rwtacho/effects/model_term.hpp"
+#include "rwtacho/effects/registry.hpp"
+#include "rwtacho/model/equations.hpp"
+#include "rwtacho/numeric/fft.hpp"
+
+namespace rwtacho::analysis {
+
+namespace {
+
+constexpr double kOutsideNll = 6.907755278982137;  // log(1000): probability below 1e-3
+
+std::vector<Bin> binBy(const std::vector<double>& key, const std::vector<double>& nll, double lo, double hi, int nBins) {
+  std::vector<Bin> bins(static_cast<std::size_t>(nBins));
+  const double w = (hi - lo) / nBins;
+  for (int i = 0; i < nBins; ++i) {
+    bins[static_cast<std::size_t>(i)].lo = lo + w * i;
+    bins[static_cast<std::size_t>(i)].hi = lo + w * (i + 1);
+  }
+  if (!(w > 0.0)) {
+    return bins;
+  }
+  for (std::size_t n = 0; n < key.size(); ++n) {
+    int i = static_cast<int>(std::floor((key[n] - lo) / w));
+    i = std::clamp(i, 0, nBins - 1);
+    Bin& b = bins[static_cast<std::size_t>(i)];
+    b.meanError += nll[n];
+    b.outside += nll[n] > kOutsideNll ? 1.0 : 0.0;
+    ++b.samples;
+  }
+  for (Bin& b : bins) {
+    if (b.samples > 0) {
+      b.meanError /= static_cast<double>(b.samples);
+      b.outside /= static_cast<double>(b.samples);
+    }
+  }
+  return bins;
+}
+
+std::string names(const std::vector<std::string>& v) {
+  if (v.empty()) {
+    return "paper";
+  }
+  std::string s = "paper";
+  for (const auto& x : v) {
+    s += " + " + x;
+  }
+  return s;
+}
+
+std::vector<std::string> termNames(const Engine& e) {
+  std::vector<std::string> v;
+  for (const auto& t : e.terms()) {
+    v.push_back(t->effect().name());
+  }
+  return v;
+}
+
+double bic(const Evaluation& ev, int dof, std::size_t n) {
+  return 2.0 * ev.meanNll * static_cast<double>(n) + dof * std::log(static_cast<double>(std::max<std::size_t>(n, 2)));
+}
+
+// Excess of the error over the model's own noise floor, nats per sample.
+double excess(const Evaluation& ev) { return std::max(0.0, ev.meanNll - std::max(ev.noiseFloor, 0.0)); }
+
+}  // namespace
+
+Location locate(const Observations& obs, const Evaluation& ev) {
+  Location loc;
+  const std::size_t n = obs.size();
+  if (n == 0) {
+    return loc;
+  }
+  loc.byTime = binBy(obs.t, ev.nll, obs.t.front() - obs.tsSec, obs.t.back(), 20);
+  double wLo = *std::min_element(ev.speedRpm.begin(), ev.speedRpm.end());
+  double wHi = *std::max_element(ev.speedRpm.begin(), ev.speedRpm.end());
+  if (obs.hasRef()) {
+    std::vector<double> a(obs.refRpm.size());
+    std::transform(obs.refRpm.begin(), obs.refRpm.end(), a.begin(), [](double v) { return std::fabs(v); });
+    wLo = *std::min_element(a.begin(), a.end());
+    wHi = *std::max_element(a.begin(), a.end());
+    loc.bySpeed = binBy(a, ev.nll, wLo, wHi + 1e-9, 10);
+  } else {
+    loc.bySpeed = binBy(ev.speedRpm, ev.nll, wLo, wHi + 1e-9, 10);
+  }
+  std::vector<double> pulse(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    pulse[i] = static_cast<double>(ev.pulseIndex[i]);
+  }
+  loc.byPulse = binBy(pulse, ev.nll, -0.5, obs.pulsesPerRev - 0.5, obs.pulsesPerRev);
+  const double spacing = 360.0 / obs.pulsesPerRev;
+  std::vector<double> phi(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    phi[i] = ev.phiRemFrac[i] * spacing;
+  }
+  loc.byPhiRem = binBy(phi, ev.nll, 0.0, spacing, 10);
+
+  // spectrum of the count residual, in cycles per revolution
+  std::vector<double> r(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    r[i] = static_cast<double>(obs.counts[i]) - ev.predicted[i];
+  }
+  std::size_t m = 0;
+  const std::vector<double> p = numeric::powerSpectrum(r, m);
+  double meanRpm = 0.0;
+  for (double w : ev.speedRpm) {
+    meanRpm += std::fabs(w);
+  }
+  meanRpm /= static_cast<double>(n);
+  const double revPerSample = meanRpm / 60.0 * obs.tsSec;
+  double meanPower = 0.0;
+  for (std::size_t k = 1; k < p.size(); ++k) {
+    meanPower += p[k];
+  }
+  meanPower /= static_cast<double>(std::max<std::size_t>(p.size() - 1, 1));
+  const std::size_t step = std::max<std::size_t>(1, p.size() / 512);
+  for (std::size_t k = 1; k < p.size(); k += step) {
+    double mx = 0.0;
+    for (std::size_t j = k; j < std::min(p.size(), k + step); ++j) {
+      mx = std::max(mx, p[j]);
+    }
+    const double f = static_cast<double>(k) / static_cast<double>(m);
+    loc.spectrumCyclesPerRev.push_back(revPerSample > 0.0 ? f / revPerSample : 0.0);
+    loc.spectrumPower.push_back(meanPower > 0.0 ? mx / meanPower : 0.0);
+  }
+  std::vector<std::size_t> idx;
+  for (std::size_t k = 2; k + 1 < p.size(); ++k) {
+    if (p[k] > p[k - 1] && p[k] >= p[k + 1] && meanPower > 0.0 && p[k] > 20.0 * meanPower) {
+      idx.push_back(k);
+    }
+  }
+  std::sort(idx.begin(), idx.end(), [&](std::size_t a, std::size_t b) { return p[a] > p[b]; });
+  for (std::size_t i = 0; i < idx.size() && i < 5; ++i) {
+    const double f = static_cast<double>(idx[i]) / static_cast<double>(m);
+    loc.lines.push_back(SpectralLine{f, f / obs.tsSec, revPerSample > 0.0 ? f / revPerSample : 0.0, p[idx[i]] / meanPower});
+  }
+
+  // words
+  std::ostringstream o;
+  o.precision(3);
+  const double total = std::accumulate(ev.nll.begin(), ev.nll.end(), 0.0) / static_cast<double>(n);
+  if (ev.outsideFraction <= 0.0 && total < 1e-3) {
+    o << "the model predicts every count";
+    loc.summary = o.str();
+    return loc;
+  }
+  // phi_rem: edges (first and last bin) vs middle
+  const Bin& first = loc.byPhiRem.front();
+  const Bin& last = loc.byPhiRem.back();
+  double middle = 0.0;
+  std::size_t midN = 0;
+  for (std::size_t i = 2; i + 2 < loc.byPhiRem.size(); ++i) {
+    middle += loc.byPhiRem[i].meanError * static_cast<double>(loc.byPhiRem[i].samples);
+    midN += loc.byPhiRem[i].samples;
+  }
+  middle = midN > 0 ? middle / static_cast<double>(midN) : 0.0;
+  std::vector<std::string> parts;
+  if ((first.meanError + last.meanError) > 4.0 * middle + 1e-3 && (first.samples + last.samples) > 0) {
+    parts.push_back("errors concentrate where phi_rem is near 0 or 360/P (the paper's Fig. 8: counts N-1 and N+2)");
+  }
+  // phase: max pulse bin vs mean
+  double maxPulse = 0.0;
+  std::size_t worst = 0;
+  for (std::size_t i = 0; i < loc.byPulse.size(); ++i) {
+    if (loc.byPulse[i].meanError > maxPulse) {
+      maxPulse = loc.byPulse[i].meanError;
+      worst = i;
+    }
+  }
+  if (maxPulse > 3.0 * total + 1e-3) {
+    o.str("");
+    o << "errors are tied to the wheel phase: worst at pulse " << worst << " (" << maxPulse << " vs " << total
+      << " nats on average)";
+    parts.push_back(o.str());
+  }
+  // time: trend
+  const auto& bt = loc.byTime;
+  if (bt.size() >= 4) {
+    const double edges = (bt.front().meanError + bt.back().meanError) / 2.0;
+    const double centre = (bt[bt.size() / 2].meanError + bt[bt.size() / 2 - 1].meanError) / 2.0;
+    if (edges > 3.0 * centre + 1e-3) {
+      parts.push_back("errors grow toward both ends of the log (a constant speed fits only the middle)");
+    }
+  }
+  for (const SpectralLine& l : loc.lines) {
+    const double k = std::round(l.perRevolution);
+    if (k >= 1.0 && std::fabs(l.perRevolution - k) < 0.02 * std::max(1.0, k)) {
+      o.str("");
+      o << "the count residual has a line at " << l.perRevolution << " cycles per revolution";
+      parts.push_back(o.str());
+      break;
+    }
+  }
+  if (parts.empty()) {
+    o.str("");
+    o << "errors are spread over time, speed and phase (" << ev.outsideFraction * 100.0
+      << " % of samples outside the predicted set)";
+    parts.push_back(o.str());
+  }
+  std::string s;
+  for (const auto& x : parts) {
+    s += (s.empty() ? "" : "; ") + x;
+  }
+  loc.summary = s;
+  return loc;
+}
+
+namespace {
+
+SpeedCheck speedCheck(const Observations& obs, const Evaluation& ev, double thetaEDeg) {
+  SpeedCheck sc;
+  sc.againstReference = obs.hasRef();
+  sc.oneCountRpm = model::oneCountRpm(obs.pulsesPerRev, obs.tsSec);
+  sc.thetaEDeg = thetaEDeg;
+  sc.misplacementRpm = model::misplacementSpeedErrorRpm(thetaEDeg, obs.tsSec);
+  const std::size_t n = obs.size();
+  double s = 0.0;
+  double s2 = 0.0;
+  std::size_t in12 = 0;
+  std::size_t in21 = 0;
+  std::size_t in30 = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    const double wM = model::measuredRpm(static_cast<double>(obs.counts[i]), obs.pulsesPerRev, obs.tsSec);
+    // the reference for a sample is its mean speed: the mean of the instantaneous values at its two ends
+    double w = std::fabs(ev.speedRpm[i]);
+    if (obs.hasRef()) {
+      const double prev = i > 0 ? std::fabs(obs.refRpm[i - 1]) : std::fabs(obs.refRpm[i]);
+      w = 0.5 * (prev + std::fabs(obs.refRpm[i]));
+    }
+    const double e = wM - w;
+    s += e;
+    s2 += e * e;
+    sc.maxAbsErrorRpm = std::max(sc.maxAbsErrorRpm, std::fabs(e));
+    const double tol = 1e-9 * sc.oneCountRpm;
+    in12 += model::speedBoundsIdeal(wM, obs.pulsesPerRev, obs.tsSec).contains(w) || std::fabs(e) <= sc.oneCountRpm + tol ? 1U : 0U;
+    in21 += std::fabs(e) <= 3.0 * sc.oneCountRpm + tol ? 1U : 0U;
+    in30 += std::fabs(e) <= sc.oneCountRpm + sc.misplacementRpm + tol ? 1U : 0U;
+  }
+  const double dn = static_cast<double>(std::max<std::size_t>(n, 1));
+  sc.meanErrorRpm = s / dn;
+  sc.rmsErrorRpm = std::sqrt(s2 / dn);
+  sc.withinEq12 = static_cast<double>(in12) / dn;
+  sc.withinEq21 = static_cast<double>(in21) / dn;
+  sc.withinEq30 = static_cast<double>(in30) / dn;
+  return sc;
+}
+
+std::vector<std::unique_ptr<effects::ModelTerm>> userTerms(const AnalyzeOptions& opt, std::string& err) {
+  std::vector<std::unique_ptr<effects::ModelTerm>> terms;
+  for (const auto& spec : opt.userEffects) {
+    const effects::Effect* e = nullptr;
+    err = effects::resolve(spec, e);
+    if (!err.empty()) {
+      return {};
+    }
+    auto t = e->makeTerm();
+    if (!t) {
+      err = "effect '" + spec.name + "' has no analysis model";
+      return {};
+    }
+    for (const auto& other : terms) {
+      if (other->effect().name() == spec.name) {
+        err = "effect '" + spec.name + "' given twice";
+        return {};
+      }
+    }
+    err = t->setFixed(spec.params);
+    if (!err.empty()) {
+      return {};
+    }
+    terms.push_back(std::move(t));
+  }
+  return terms;
+}
+
+double thetaEOf(const Engine& e) {
+  for (const auto& t : e.terms()) {
+    if (t->effect().name() == "nonuniformity") {
+      for (const auto& p : t->fitted(e)) {
+        if (p.key == "theta_e") {
+          return p.value;
+        }
+      }
+    }
+  }
+  return 0.0;
+}
+
+struct Tried {
+  Candidate c;
+  std::unique_ptr<Engine> engine;
+};
+
+Tried tryCandidate(const Engine& current, const Evaluation& currentEval, const effects::Effect* e) {
+  Tried out;
+  out.c.effect = e->name();
+  auto terms = current.cloneTerms();
+  auto term = e->makeTerm();
+  terms.push_back(std::move(term));
+  auto eng = current.fork(std::move(terms));
+  eng->fitAll();
+  const Evaluation ev = eng->evaluate(false);
+  const std::size_t n = current.observations().size();
+  const int dof0 = current.degreesOfFreedom();
+  const int dof1 = eng->degreesOfFreedom();
+  out.c.error = ev.meanNll;
+  out.c.extraDof = dof1 - dof0;
+  out.c.deltaBic = bic(currentEval, dof0, n) - bic(ev, dof1, n);
+  const effects::ModelTerm& added = *eng->terms().back();
+  out.c.params = added.fitted(*eng);
+  out.c.evidence = added.evidence(*eng);
+  out.engine = std::move(eng);
+  return out;
+}
+
+}  // namespace
+
+namespace {
+std::string analyzeOnce(const Observations& obs, const AnalyzeOptions& opt, AnalysisResult& out);
+}  // namespace
+
+std::string analyze(const Observations& obs, const AnalyzeOptions& opt, AnalysisResult& out) {
+  std::string err = analyzeOnce(obs, opt, out);
+  out.refInLog = obs.hasRef();
+  if (!err.empty() || !obs.hasRef() || !opt.diagnose || !out.failure || out.explained) {
+    return err;
+  }
+  Observations countsOnly = obs;
+  countsOnly.refRpm.clear();
+  AnalysisResult alt;
+  err = analyzeOnce(countsOnly, opt, alt);
+  if (!err.empty()) {
+    return "";
+  }
+  const double n = static_cast<double>(std::max<std::size_t>(obs.size(), 2));
+  const double bicRef = 2.0 * n * out.final.meanNll + out.finalDof * std::log(n);
+  const double bicAlt = 2.0 * n * alt.final.meanNll + alt.finalDof * std::log(n);
+  if (bicAlt + opt.acceptDeltaBic < bicRef) {
+    std::ostringstream o;
+    o.precision(4);
+    o << "ref_rpm does not integrate to the wheel's angle the counts show (best model with it: error "
+      << out.final.meanNll << "; from the counts alone: " << alt.final.meanNll
+      << "): it was not used. A reference sampled at the sample instants cannot follow a speed that "
+         "varies within a sample (a fast ripple), or it is not the true speed";
+    alt.refNote = o.str();
+    alt.refInLog = true;
+    alt.verdict = alt.verdict + " (ref_rpm not used: see the note)";
+    out = std::move(alt);
+  }
+  return "";
+}
+
+namespace {
+
+std::string analyzeOnce(const Observations& obs, const AnalyzeOptions& opt, AnalysisResult& out) {
+  out = AnalysisResult{};
+  out.samples = obs.size();
+  out.pulsesPerRev = obs.pulsesPerRev;
+  out.tsSec = obs.tsSec;
+  out.hasRef = obs.hasRef();
+  std::string err;
+  auto terms = userTerms(opt, err);
+  if (!err.empty()) {
+    return err;
+  }
+  auto current = std::make_unique<Engine>(obs);
+  current->setTerms(std::move(terms));
+  current->fitAll();
+  Evaluation ev = current->evaluate(true);
+  out.model = termNames(*current);
+  out.initial = ev;
+  out.initialDof = current->degreesOfFreedom();
+  for (const auto& t : current->terms()) {
+    for (const auto& p : t->fitted(*current)) {
+      out.initialParams.push_back(p);
+    }
+  }
+  out.where = locate(obs, ev);
+  out.t = obs.t;
+  out.counts.assign(obs.counts.begin(), obs.counts.end());
+  out.predictedInitial = ev.predicted;
+  out.nllInitial = ev.nll;
+  out.failure = excess(ev) > 0.01 || ev.outsideFraction > 0.001;
+
+  const std::size_t n = obs.size();
+  if (opt.diagnose) {
+    // a long log screens the candidates on a central block, then refits the best on all of it
+    const bool screen = n > opt.screenSamples * 2;
+    for (int stepNo = 0; stepNo < opt.maxSteps; ++stepNo) {
+      Step step;
+      step.model = termNames(*current);
+      step.errorBefore = ev.meanNll;
+      step.outsideBefore = ev.outsideFraction;
+      step.noiseFloorBefore = ev.noiseFloor;
+      std::unique_ptr<Engine> screenEngine;
+      Evaluation screenEval;
+      if (screen) {
+        const std::size_t first = (n - opt.screenSamples) / 2;
+        screenEngine = std::make_unique<Engine>(obs.slice(first, opt.screenSamples));
+        screenEngine->setTerms(current->cloneTerms());
+        screenEngine->fitAll();
+        screenEval = screenEngine->evaluate(false);
+      }
+      const Engine& base = screen ? *screenEngine : *current;
+      const Evaluation& baseEval = screen ? screenEval : ev;
+      std::vector<Tried> tried;
+      for (const effects::Effect* e : effects::allEffects()) {
+        bool present = false;
+        for (const auto& name : step.model) {
+          present = present || name == e->name();
+        }
+        if (present || !e->makeTerm()) {
+          continue;
+        }
+        tried.push_back(tryCandidate(base, baseEval, e));
+      }
+      std::stable_sort(tried.begin(), tried.end(), [](const Tried& a, const Tried& b) { return a.c.deltaBic > b.c.deltaBic; });
+      if (screen) {
+        // refit the two most promising on the whole log, then re-rank those two
+        for (std::size_t i = 0; i < tried.size() && i < 2; ++i) {
+          if (tried[i].c.deltaBic <= 0.0) {
+            break;
+          }
+          Tried full = tryCandidate(*current, ev, effects::findEffect(tried[i].c.effect));
+          tried[i] = std::move(full);
+        }
+        std::stable_sort(tried.begin(), tried.begin() + static_cast<std::ptrdiff_t>(std::min<std::size_t>(2, tried.size())),
+                         [](const Tried& a, const Tried& b) { return a.c.deltaBic > b.c.deltaBic; });
+      }
+      if (tried.empty()) {
+        break;
+      }
+      for (Tried& t : tried) {
+        step.candidates.push_back(t.c);
+      }
+      if (stepNo == 0) {
+        out.errorAfter = tried.front().c.error;
+      }
+      Tried& best = tried.front();
+      const bool accept = best.c.deltaBic > opt.acceptDeltaBic && best.engine->observations().size() == n &&
+                          (out.failure || stepNo > 0);
+      if (tried.size() > 1) {
+        const Candidate& second = tried[1].c;
+        if (second.deltaBic > opt.acceptDeltaBic && best.c.deltaBic - second.deltaBic < opt.acceptDeltaBic) {
+          std::ostringstream o;
+          o << best.c.effect << " and " << second.effect << " explain the data almost equally well (delta BIC "
+            << best.c.deltaBic << " vs " << second.deltaBic << ")";
+          step.note = o.str();
+        }
+      }
+      if (!accept) {
+        step.errorAfter = ev.meanNll;
+        step.outsideAfter = ev.outsideFraction;
+        step.noiseFloorAfter = ev.noiseFloor;
+        out.steps.push_back(step);
+        break;
+      }
+      step.candidates.front().accepted = true;
+      step.added = best.c.effect;
+      current = std::move(best.engine);
+      ev = current->evaluate(true);
+      step.errorAfter = ev.meanNll;
+      step.outsideAfter = ev.outsideFraction;
+      step.noiseFloorAfter = ev.noiseFloor;
+      out.steps.push_back(step);
+      if (out.missingEffect.empty()) {
+        out.missingEffect = step.added;
+      }
+      if (excess(ev) < 0.005 && ev.outsideFraction < 0.001) {
+        break;  // at the noise floor: nothing left to explain
+      }
+    }
+  }
+  out.final = ev;
+  out.finalDof = current->degreesOfFreedom();
+  out.finalModel = termNames(*current);
+  for (const auto& t : current->terms()) {
+    out.finalParams.emplace_back(t->effect().name(), t->fitted(*current));
+  }
+  out.whereFinal = locate(obs, ev);
+  out.predictedFinal = ev.predicted;
+  out.nllFinal = ev.nll;
+  out.speedRpmFinal = ev.speedRpm;
+  out.speed = speedCheck(obs, ev, thetaEOf(*current));
+  bool hasOffsets = false;
+  for (const auto& t : current->terms()) {
+    hasOffsets = hasOffsets || t->effect().name() == "nonuniformity";
+  }
+  if (hasOffsets) {
+    const double spacing = 360.0 / obs.pulsesPerRev;
+    for (std::size_t k = 0; k < current->offsets().size(); ++k) {
+      out.offsetsDeg.push_back(current->offsets()[k] * spacing);
+      const double e = current->offsetErrors()[k];
+      out.offsetErrDeg.push_back(e >= 0.0 ? e * spacing : -1.0);
+    }
+  }
+
+  // verdict
+  std::ostringstream v;
+  v.precision(4);
+  const double initialExcess = excess(out.initial);
+  const double finalExcess = excess(out.final);
+  if (!out.failure) {
+    v << "the model (" << names(out.model) << ") already explains the log: error " << out.initial.meanNll
+      << " nats/sample at its noise floor " << out.initial.noiseFloor << "; no effect is missing";
+    if (opt.diagnose && !out.steps.empty() && !out.steps.front().candidates.empty()) {
+      v << " (best candidate " << out.steps.front().candidates.front().effect << ", delta BIC "
+        << out.steps.front().candidates.front().deltaBic << ", not needed)";
+    }
+    out.explained = false;
+  } else if (!opt.diagnose) {
+    v << "the model (" << names(out.model) << ") does not explain the log: error " << out.initial.meanNll
+      << " nats/sample against a noise floor of " << out.initial.noiseFloor << "; run with --diagnose";
+  } else if (out.missingEffect.empty()) {
+    v << "no candidate effect explains the failure (best: "
+      << (out.steps.empty() || out.steps.front().candidates.empty() ? std::string("none")
+                                                                    : out.steps.front().candidates.front().effect)
+      << ", delta BIC below " << opt.acceptDeltaBic << "); the missing effect is not in the library";
+    out.explained = false;
+  } else {
+    out.explained = finalExcess <= std::max(0.1 * initialExcess, 0.01);
+    v << "missing effect: " << out.missingEffect;
+    for (std::size_t i = 1; i < out.steps.size(); ++i) {
+      if (!out.steps[i].added.empty()) {
+        v << ", then " << out.steps[i].added;
+      }
+    }
+    v << "; error " << out.initial.meanNll << " -> " << out.final.meanNll << " nats/sample (noise floor "
+      << out.final.noiseFloor << ")";
+    if (!out.explained) {
+      v << "; part of the failure remains unexplained";
+    }
+  }
+  out.verdict = v.str();
+  return "";
+}
+
+}  // namespace
+
+}  // namespace rwtacho::analysis

@@ -1,0 +1,475 @@
+#include "rwtacho/analysis/report.hpp"
+
+#include <sys/stat.h>
+#include <sys/wait.h>
+
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <fstream>
+#include <sstream>
+
+namespace rwtacho::analysis {
+
+namespace {
+
+std::string fmt(double v, int prec = 4) {
+  if (!std::isfinite(v)) {
+    return "nan";
+  }
+  std::ostringstream o;
+  o.precision(prec);
+  o << v;
+  return o.str();
+}
+
+std::string modelName(const std::vector<std::string>& v) {
+  std::string s = "paper";
+  for (const auto& x : v) {
+    s += " + " + x;
+  }
+  return s;
+}
+
+std::string paramsText(const std::vector<effects::FittedParam>& ps, std::size_t maxItems = 6) {
+  std::string s;
+  std::size_t shown = 0;
+  for (const auto& p : ps) {
+    if (shown == maxItems) {
+      s += " ...";
+      break;
+    }
+    s += (s.empty() ? "" : ", ") + p.key + "=" + fmt(p.value);
+    if (p.uncertainty >= 0.0) {
+      s += "+-" + fmt(p.uncertainty, 2);
+    }
+    if (p.unit != "-" && !p.unit.empty()) {
+      s += " " + p.unit;
+    }
+    ++shown;
+  }
+  return s;
+}
+
+void binTable(std::ostringstream& o, const char* title, const char* unit, const std::vector<Bin>& bins,
+              std::size_t maxRows = 20) {
+  o << "  " << title << " (mean error, nats/sample; % outside):\n";
+  std::size_t shown = 0;
+  for (const Bin& b : bins) {
+    if (b.samples == 0) {
+      continue;
+    }
+    if (++shown > maxRows) {
+      o << "    ...\n";
+      break;
+    }
+    o << "    " << fmt(b.lo, 5) << " .. " << fmt(b.hi, 5) << " " << unit << ": " << fmt(b.meanError, 3) << "  ("
+      << fmt(b.outside * 100.0, 3) << " %, " << b.samples << " samples)\n";
+  }
+}
+
+std::string jsonString(const std::string& s) {
+  std::string o = "\"";
+  for (char c : s) {
+    switch (c) {
+      case '"':
+        o += "\\\"";
+        break;
+      case '\\':
+        o += "\\\\";
+        break;
+      case '\n':
+        o += "\\n";
+        break;
+      default:
+        if (static_cast<unsigned char>(c) < 0x20) {
+          char buf[8];
+          std::snprintf(buf, sizeof buf, "\\u%04x", c);
+          o += buf;
+        } else {
+          o += c;
+        }
+    }
+  }
+  return o + "\"";
+}
+
+std::string jsonNumber(double v) {
+  if (!std::isfinite(v)) {
+    return "null";
+  }
+  char buf[40];
+  std::snprintf(buf, sizeof buf, "%.10g", v);
+  return buf;
+}
+
+std::string jsonNames(const std::vector<std::string>& v) {
+  std::string s = "[\"paper\"";
+  for (const auto& x : v) {
+    s += "," + jsonString(x);
+  }
+  return s + "]";
+}
+
+std::string jsonParams(const std::vector<effects::FittedParam>& ps) {
+  std::string v = "{";
+  std::string u = "{";
+  std::string n = "{";
+  for (std::size_t i = 0; i < ps.size(); ++i) {
+    const auto& p = ps[i];
+    const std::string sep = i == 0 ? "" : ",";
+    v += sep + jsonString(p.key) + ":" + jsonNumber(p.value);
+    u += sep + jsonString(p.key) + ":" + (p.uncertainty >= 0.0 ? jsonNumber(p.uncertainty) : "null");
+    n += sep + jsonString(p.key) + ":" + jsonString(p.unit);
+  }
+  return "\"params\":" + v + "},\"uncertainty\":" + u + "},\"units\":" + n + "}";
+}
+
+std::string jsonBins(const std::vector<Bin>& bins) {
+  std::string s = "[";
+  for (std::size_t i = 0; i < bins.size(); ++i) {
+    const Bin& b = bins[i];
+    s += std::string(i == 0 ? "" : ",") + "{\"lo\":" + jsonNumber(b.lo) + ",\"hi\":" + jsonNumber(b.hi) +
+         ",\"error\":" + jsonNumber(b.meanError) + ",\"outside\":" + jsonNumber(b.outside) +
+         ",\"samples\":" + std::to_string(b.samples) + "}";
+  }
+  return s + "]";
+}
+
+std::string jsonLocation(const Location& l) {
+  std::string lines = "[";
+  for (std::size_t i = 0; i < l.lines.size(); ++i) {
+    const SpectralLine& x = l.lines[i];
+    lines += std::string(i == 0 ? "" : ",") + "{\"cycles_per_sample\":" + jsonNumber(x.cyclesPerSample) +
+             ",\"hz\":" + jsonNumber(x.hz) + ",\"per_revolution\":" + jsonNumber(x.perRevolution) +
+             ",\"relative_power\":" + jsonNumber(x.power) + "}";
+  }
+  lines += "]";
+  return "{\"summary\":" + jsonString(l.summary) + ",\"by_time_s\":" + jsonBins(l.byTime) +
+         ",\"by_speed_rpm\":" + jsonBins(l.bySpeed) + ",\"by_pulse\":" + jsonBins(l.byPulse) +
+         ",\"by_phi_rem_deg\":" + jsonBins(l.byPhiRem) + ",\"spectral_lines\":" + lines + "}";
+}
+
+int runGnuplot(const std::string& script) {
+  const std::string cmd = "gnuplot '" + script + "' 2>&1";
+  std::FILE* p = popen(cmd.c_str(), "r");
+  if (p == nullptr) {
+    return -1;
+  }
+  char buf[256];
+  std::string output;
+  while (std::fgets(buf, sizeof buf, p) != nullptr) {
+    output += buf;
+  }
+  const int st = pclose(p);
+  if (!output.empty()) {
+    std::fprintf(stderr, "%s", output.c_str());
+  }
+  return WIFEXITED(st) ? WEXITSTATUS(st) : -1;
+}
+
+bool haveGnuplot() { return std::system("command -v gnuplot >/dev/null 2>&1") == 0; }
+
+}  // namespace
+
+std::string textReport(const AnalysisResult& r, const std::string& logName) {
+  std::ostringstream o;
+  o << "rwtacho analyze: " << logName << "\n";
+  o << "  " << r.samples << " samples, P = " << r.pulsesPerRev << " pulses/rev, Ts = " << fmt(r.tsSec) << " s, "
+    << (r.hasRef ? "with ref_rpm (the model predicts from it)" : "no ref_rpm (the model fits the speed)") << "\n";
+  o << "  error metric: mean negative log-likelihood of the counts, nats per sample (lower is better; 0 = every "
+       "count predicted with certainty)\n";
+  if (!r.refNote.empty()) {
+    o << "  note: " << r.refNote << "\n";
+  }
+  o << "\n";
+
+  o << "COMPARE  model: " << modelName(r.model) << "\n";
+  o << "  error " << fmt(r.initial.meanNll) << " nats/sample   noise floor " << fmt(r.initial.noiseFloor)
+    << "   samples outside the predicted set: " << fmt(r.initial.outsideFraction * 100.0, 3) << " %\n";
+  if (!r.initialParams.empty()) {
+    o << "  fitted: " << paramsText(r.initialParams) << "\n";
+  }
+  const SpeedCheck& s = r.speed;
+  o << "  speed from each count (w_M) against " << (s.againstReference ? "ref_rpm" : "the fitted speed")
+    << ": mean " << fmt(s.meanErrorRpm) << " rpm, rms " << fmt(s.rmsErrorRpm) << " rpm, max |err| "
+    << fmt(s.maxAbsErrorRpm) << " rpm\n";
+  o << "    within eq 12 (+-w_M,1CNT = " << fmt(s.oneCountRpm) << " rpm): " << fmt(s.withinEq12 * 100.0, 5)
+    << " %;  eq 21 (+-3 w_M,1CNT): " << fmt(s.withinEq21 * 100.0, 5) << " %;  eq 30 (+-(w_M,1CNT + w_e), w_e = "
+    << fmt(s.misplacementRpm) << " rpm for theta_e = " << fmt(s.thetaEDeg, 3) << " deg): " << fmt(s.withinEq30 * 100.0, 5)
+    << " %\n\n";
+
+  o << "LOCATE  where the model fails\n";
+  o << "  " << r.where.summary << "\n";
+  if (r.failure) {
+    binTable(o, "by time", "s", r.where.byTime);
+    binTable(o, "by speed", "rpm", r.where.bySpeed, 10);
+    binTable(o, "by wheel phase (pulse index at the sample's end)", "", r.where.byPulse, 64);
+    binTable(o, "by phi_rem", "deg", r.where.byPhiRem, 10);
+    if (!r.where.lines.empty()) {
+      o << "  residual spectrum, strongest lines:\n";
+      for (const auto& l : r.where.lines) {
+        o << "    " << fmt(l.perRevolution) << " cycles/rev (" << fmt(l.hz) << " Hz), power x" << fmt(l.power, 3)
+          << " the mean\n";
+      }
+    }
+  }
+  o << "\n";
+
+  if (!r.steps.empty()) {
+    o << "DIAGNOSE  candidate effects, best first (delta BIC > 10: the effect is needed)\n";
+    for (std::size_t i = 0; i < r.steps.size(); ++i) {
+      const Step& st = r.steps[i];
+      o << "  step " << (i + 1) << ": model " << modelName(st.model) << ", error " << fmt(st.errorBefore) << "\n";
+      for (const Candidate& c : st.candidates) {
+        o << "    " << (c.accepted ? "* " : "  ") << c.effect << ": error " << fmt(c.error) << ", delta BIC "
+          << fmt(c.deltaBic, 5) << " (+" << c.extraDof << " params)";
+        if (c.accepted || &c == &st.candidates.front()) {
+          o << "\n        " << paramsText(c.params);
+          o << "\n        evidence: " << c.evidence;
+        }
+        o << "\n";
+      }
+      if (!st.note.empty()) {
+        o << "    note: " << st.note << "\n";
+      }
+      if (!st.added.empty()) {
+        o << "    added " << st.added << ": error " << fmt(st.errorBefore) << " -> " << fmt(st.errorAfter)
+          << " nats/sample (noise floor " << fmt(st.noiseFloorAfter) << "), outside "
+          << fmt(st.outsideBefore * 100.0, 3) << " % -> " << fmt(st.outsideAfter * 100.0, 3) << " %\n";
+      } else {
+        o << "    no candidate is needed (delta BIC <= 10)\n";
+      }
+    }
+    o << "\n  error at each step:";
+    o << " " << fmt(r.initial.meanNll);
+    for (const Step& st : r.steps) {
+      if (!st.added.empty()) {
+        o << " -> " << fmt(st.errorAfter) << " (+" << st.added << ")";
+      }
+    }
+    o << "\n";
+    if (!r.finalParams.empty()) {
+      o << "  final model " << modelName(r.finalModel) << ":\n";
+      for (const auto& [name, ps] : r.finalParams) {
+        o << "    " << name << ": " << paramsText(ps, 8) << "\n";
+      }
+    }
+    if (!r.offsetsDeg.empty()) {
+      o << "  pulse offsets (deg, relative to their mean):";
+      for (std::size_t k = 0; k < r.offsetsDeg.size(); ++k) {
+        o << (k % 6 == 0 ? "\n    " : "  ") << "d" << k << "=" << fmt(r.offsetsDeg[k], 3);
+        if (r.offsetErrDeg[k] >= 0.0) {
+          o << "+-" << fmt(r.offsetErrDeg[k], 2);
+        }
+      }
+      o << "\n";
+    }
+    o << "\n";
+  }
+  o << "VERDICT  " << r.verdict << "\n";
+  return o.str();
+}
+
+std::string writeJson(const AnalysisResult& r, const std::string& logName, const std::string& path) {
+  std::ostringstream j;
+  j << "{\n";
+  j << "  \"tool\": \"rwtacho analyze\",\n";
+  j << "  \"log\": " << jsonString(logName) << ",\n";
+  j << "  \"samples\": " << r.samples << ",\n";
+  j << "  \"pulses_per_rev\": " << r.pulsesPerRev << ",\n";
+  j << "  \"ts\": " << jsonNumber(r.tsSec) << ",\n";
+  j << "  \"has_ref\": " << (r.refInLog ? "true" : "false") << ",\n";
+  j << "  \"ref_used\": " << (r.hasRef ? "true" : "false") << ",\n";
+  j << "  \"ref_note\": " << jsonString(r.refNote) << ",\n";
+  j << "  \"error_metric\": \"mean negative log-likelihood of the counts, nats per sample\",\n";
+  j << "  \"model\": " << jsonNames(r.model) << ",\n";
+  j << "  \"error_before\": " << jsonNumber(r.initial.meanNll) << ",\n";
+  j << "  \"noise_floor_before\": " << jsonNumber(r.initial.noiseFloor) << ",\n";
+  j << "  \"outside_fraction_before\": " << jsonNumber(r.initial.outsideFraction) << ",\n";
+  j << "  \"error_after\": " << jsonNumber(r.steps.empty() ? r.initial.meanNll : r.errorAfter) << ",\n";
+  j << "  \"failure\": " << (r.failure ? "true" : "false") << ",\n";
+  j << "  \"explained\": " << (r.explained ? "true" : "false") << ",\n";
+  j << "  \"missing_effect\": " << (r.missingEffect.empty() ? std::string("null") : jsonString(r.missingEffect)) << ",\n";
+  j << "  \"verdict\": " << jsonString(r.verdict) << ",\n";
+  j << "  \"diagnosis\": [";
+  if (!r.steps.empty()) {
+    const auto& cs = r.steps.front().candidates;
+    for (std::size_t i = 0; i < cs.size(); ++i) {
+      const Candidate& c = cs[i];
+      j << (i == 0 ? "\n" : ",\n") << "    {\"effect\": " << jsonString(c.effect) << ", \"error\": " << jsonNumber(c.error)
+        << ", \"delta_bic\": " << jsonNumber(c.deltaBic) << ", \"extra_params\": " << c.extraDof
+        << ", \"accepted\": " << (c.accepted ? "true" : "false") << ", " << jsonParams(c.params)
+        << ", \"evidence\": " << jsonString(c.evidence) << "}";
+    }
+    j << "\n  ";
+  }
+  j << "],\n";
+  j << "  \"steps\": [";
+  for (std::size_t i = 0; i < r.steps.size(); ++i) {
+    const Step& st = r.steps[i];
+    j << (i == 0 ? "\n" : ",\n") << "    {\"model\": " << jsonNames(st.model) << ", \"error_before\": "
+      << jsonNumber(st.errorBefore) << ", \"added\": " << (st.added.empty() ? std::string("null") : jsonString(st.added))
+      << ", \"best_candidate\": " << (st.candidates.empty() ? std::string("null") : jsonString(st.candidates.front().effect))
+      << ", \"error_after\": " << jsonNumber(st.errorAfter) << ", \"noise_floor_after\": " << jsonNumber(st.noiseFloorAfter)
+      << ", \"outside_before\": " << jsonNumber(st.outsideBefore) << ", \"outside_after\": " << jsonNumber(st.outsideAfter)
+      << ", \"note\": " << jsonString(st.note) << "}";
+  }
+  j << (r.steps.empty() ? "" : "\n  ") << "],\n";
+  j << "  \"final_model\": " << jsonNames(r.finalModel) << ",\n";
+  j << "  \"final_error\": " << jsonNumber(r.final.meanNll) << ",\n";
+  j << "  \"final_noise_floor\": " << jsonNumber(r.final.noiseFloor) << ",\n";
+  j << "  \"final_outside_fraction\": " << jsonNumber(r.final.outsideFraction) << ",\n";
+  j << "  \"final_params\": {";
+  for (std::size_t i = 0; i < r.finalParams.size(); ++i) {
+    j << (i == 0 ? "" : ", ") << jsonString(r.finalParams[i].first) << ": {" << jsonParams(r.finalParams[i].second) << "}";
+  }
+  j << "},\n";
+  const SpeedCheck& s = r.speed;
+  j << "  \"speed_error\": {\"against\": " << (s.againstReference ? "\"ref_rpm\"" : "\"fitted_speed\"")
+    << ", \"mean_rpm\": " << jsonNumber(s.meanErrorRpm) << ", \"rms_rpm\": " << jsonNumber(s.rmsErrorRpm)
+    << ", \"max_abs_rpm\": " << jsonNumber(s.maxAbsErrorRpm) << ", \"one_count_rpm\": " << jsonNumber(s.oneCountRpm)
+    << ", \"w_e_rpm\": " << jsonNumber(s.misplacementRpm) << ", \"theta_e_deg\": " << jsonNumber(s.thetaEDeg)
+    << ", \"within_eq12\": " << jsonNumber(s.withinEq12) << ", \"within_eq21\": " << jsonNumber(s.withinEq21)
+    << ", \"within_eq30\": " << jsonNumber(s.withinEq30) << "},\n";
+  j << "  \"locate\": " << jsonLocation(r.where) << ",\n";
+  j << "  \"locate_final\": " << jsonLocation(r.whereFinal) << "\n";
+  j << "}\n";
+  const std::string tmp = path + ".tmp";
+  {
+    std::ofstream f(tmp);
+    if (!f) {
+      return path + ": cannot open for writing";
+    }
+    f << j.str();
+    if (!f) {
+      return path + ": write failed";
+    }
+  }
+  if (std::rename(tmp.c_str(), path.c_str()) != 0) {
+    return path + ": cannot replace the file";
+  }
+  return "";
+}
+
+std::string writePlots(const AnalysisResult& r, const std::string& dir, std::vector<std::string>& written) {
+  written.clear();
+  if (!haveGnuplot()) {
+    return "plots need gnuplot, which is not installed (apt-get install gnuplot-nox)";
+  }
+  ::mkdir(dir.c_str(), 0755);
+  struct stat st {};
+  if (::stat(dir.c_str(), &st) != 0 || !S_ISDIR(st.st_mode)) {
+    return dir + ": cannot create the plot directory";
+  }
+  auto open = [&](const std::string& name) { return std::ofstream(dir + "/" + name); };
+  // data
+  {
+    auto f = open("counts.dat");
+    const std::size_t n = std::min<std::size_t>(r.t.size(), 300);
+    for (std::size_t i = 0; i < n; ++i) {
+      f << r.t[i] << " " << r.counts[i] << " " << r.predictedInitial[i] << " " << r.predictedFinal[i] << "\n";
+    }
+  }
+  {
+    auto f = open("error_time.dat");
+    for (std::size_t i = 0; i < r.where.byTime.size(); ++i) {
+      const Bin& a = r.where.byTime[i];
+      const Bin& b = r.whereFinal.byTime[i];
+      f << 0.5 * (a.lo + a.hi) << " " << a.meanError << " " << b.meanError << "\n";
+    }
+  }
+  {
+    auto f = open("error_phase.dat");
+    for (std::size_t i = 0; i < r.where.byPulse.size(); ++i) {
+      f << i << " " << r.where.byPulse[i].meanError << " " << r.whereFinal.byPulse[i].meanError << "\n";
+    }
+  }
+  {
+    auto f = open("error_phirem.dat");
+    for (std::size_t i = 0; i < r.where.byPhiRem.size(); ++i) {
+      const Bin& a = r.where.byPhiRem[i];
+      f << 0.5 * (a.lo + a.hi) << " " << a.meanError << " " << r.whereFinal.byPhiRem[i].meanError << "\n";
+    }
+  }
+  {
+    auto f = open("spectrum.dat");
+    for (std::size_t i = 0; i < r.where.spectrumPower.size(); ++i) {
+      const double fin = i < r.whereFinal.spectrumPower.size() ? r.whereFinal.spectrumPower[i] : 0.0;
+      f << r.where.spectrumCyclesPerRev[i] << " " << r.where.spectrumPower[i] << " " << fin << "\n";
+    }
+  }
+  {
+    auto f = open("steps.dat");
+    f << "0 \"paper" << (r.model.empty() ? "" : "+user") << "\" " << r.initial.meanNll << " " << std::max(0.0, r.initial.noiseFloor)
+      << "\n";
+    int k = 1;
+    for (const Step& s : r.steps) {
+      if (!s.added.empty()) {
+        f << k++ << " \"+" << s.added << "\" " << s.errorAfter << " " << std::max(0.0, s.noiseFloorAfter) << "\n";
+      }
+    }
+  }
+  {
+    auto f = open("speed.dat");
+    const std::size_t n = r.t.size();
+    const double w1 = r.speed.oneCountRpm;
+    for (std::size_t i = 0; i < n; i += std::max<std::size_t>(1, n / 4000)) {
+      const double wM = 60.0 * r.counts[i] / (r.pulsesPerRev * r.tsSec);
+      f << r.t[i] << " " << wM - r.speedRpmFinal[i] << " " << w1 << " " << w1 + r.speed.misplacementRpm << "\n";
+    }
+  }
+  if (!r.offsetsDeg.empty()) {
+    auto f = open("offsets.dat");
+    for (std::size_t k = 0; k < r.offsetsDeg.size(); ++k) {
+      f << k << " " << r.offsetsDeg[k] << " " << std::max(0.0, r.offsetErrDeg[k]) << "\n";
+    }
+  }
+  // script
+  const std::string gp = dir + "/plots.gp";
+  {
+    std::ofstream g(gp);
+    g << "# gnuplot script written by rwtacho analyze; run: gnuplot plots.gp (in this directory)\n";
+    g << "cd '" << dir << "'\n";
+    g << "set terminal pngcairo size 1000,600 font 'sans,10'\nset grid\nset key outside right top\n";
+    g << "set output 'counts.png'\nset title 'Counts: logged and predicted (first samples)'\n"
+         "set xlabel 't (s)'\nset ylabel 'count'\n"
+         "plot 'counts.dat' u 1:2 w p pt 7 ps 0.6 t 'logged', '' u 1:3 w steps lw 1 t 'model before', "
+         "'' u 1:4 w steps lw 1 dt 2 t 'model after'\n";
+    g << "set output 'error_time.png'\nset title 'Error by time'\nset xlabel 't (s)'\n"
+         "set ylabel 'mean -log p per sample (nats)'\nset style fill solid 0.5\n"
+         "plot 'error_time.dat' u 1:2 w lp t 'before', '' u 1:3 w lp t 'after'\n";
+    g << "set output 'error_phase.png'\nset title 'Error by wheel phase (pulse index)'\nset xlabel 'pulse index'\n"
+         "set boxwidth 0.4\nplot 'error_phase.dat' u ($1-0.2):2 w boxes t 'before', '' u ($1+0.2):3 w boxes t 'after'\n";
+    g << "set output 'error_phirem.png'\nset title 'Error by phi_{rem} (Fig. 8: anomalies near 0 and 360/P)'\n"
+         "set xlabel 'phi_{rem} (deg)'\nset boxwidth 0.8 relative\n"
+         "plot 'error_phirem.dat' u 1:2 w lp t 'before', '' u 1:3 w lp t 'after'\n";
+    g << "set output 'spectrum.png'\nset title 'Spectrum of the count residual'\nset xlabel 'cycles per revolution'\n"
+         "set ylabel 'power / mean power'\nset logscale y\n"
+         "plot 'spectrum.dat' u 1:($2+1e-6) w l t 'before', '' u 1:($3+1e-6) w l t 'after'\nunset logscale y\n";
+    g << "set output 'error_steps.png'\nset title 'The analysis loop: error at each step'\nset xlabel ''\n"
+         "set ylabel 'error (nats/sample)'\nset style fill solid 0.6\nset boxwidth 0.5\n"
+         "plot 'steps.dat' u 1:3:xtic(2) w boxes t 'error', '' u 1:4 w lp pt 7 t 'noise floor'\n";
+    g << "set output 'speed_error.png'\nset title 'Speed from each count minus the model speed, with the paper bounds'\n"
+         "set xlabel 't (s)'\nset ylabel 'rpm'\nunset xtics\nset xtics\n"
+         "plot 'speed.dat' u 1:2 w p pt 7 ps 0.3 t 'w_M - w', '' u 1:3 w l t 'eq 12 +w_{M,1CNT}', '' u 1:(-$3) w l lc 2 t '', "
+         "'' u 1:4 w l dt 2 t 'eq 30 +(w_{M,1CNT}+w_e)', '' u 1:(-$4) w l dt 2 lc 3 t ''\n";
+    if (!r.offsetsDeg.empty()) {
+      g << "set output 'offsets.png'\nset title 'Fitted pulse offsets (nonuniformity)'\nset xlabel 'pulse index'\n"
+           "set ylabel 'offset (deg)'\nplot 'offsets.dat' u 1:2:3 w yerrorbars pt 7 t 'd_k +- 1 s.e.'\n";
+    }
+  }
+  if (runGnuplot(gp) != 0) {
+    return "gnuplot failed on " + gp;
+  }
+  for (const char* name : {"counts.png", "error_time.png", "error_phase.png", "error_phirem.png", "spectrum.png",
+                           "error_steps.png", "speed_error.png", "offsets.png"}) {
+    struct stat s {};
+    if (::stat((dir + "/" + name).c_str(), &s) == 0) {
+      written.push_back(dir + "/" + name);
+    }
+  }
+  return "";
+}
+
+}  // namespace rwtacho::analysis

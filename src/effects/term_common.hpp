@@ -1,0 +1,71 @@
+// Shared by the effects' ModelTerm implementations (not a public header).
+#pragma once
+
+#include <cmath>
+#include <functional>
+#include <memory>
+#include <string>
+
+#include "effect_common.hpp"
+#include "rwtacho/effects/model_term.hpp"
+#include "rwtacho/numeric/optimize.hpp"
+
+namespace rwtacho::effects {
+
+/// CRTP helper: effect() and clone() for a term type Derived of effect E.
+template <typename Derived>
+class TermBase : public ModelTerm {
+ public:
+  explicit TermBase(const Effect& e) : effect_(&e) {}
+  const Effect& effect() const override { return *effect_; }
+  std::unique_ptr<ModelTerm> clone() const override {
+    return std::make_unique<Derived>(static_cast<const Derived&>(*this));
+  }
+
+ private:
+  const Effect* effect_;
+};
+
+/// Mean trajectory speed, pulse spacings per second.
+inline double meanSpeed(const FitContext& ctx) {
+  const auto& s = ctx.speed();
+  double sum = 0.0;
+  for (double v : s) {
+    sum += std::fabs(v);
+  }
+  return s.empty() ? 0.0 : sum / static_cast<double>(s.size());
+}
+
+inline double maxSpeed(const FitContext& ctx) {
+  double m = 0.0;
+  for (double v : ctx.speed()) {
+    m = std::max(m, std::fabs(v));
+  }
+  return m;
+}
+
+/// Maximises the log-likelihood over log10(x) in [lo, hi] for a scalar parameter applied by
+/// `set`, and returns the best x. The model's linear structure is refitted once at the best x.
+/// `stderrOut` gets a standard error from where the log-likelihood falls by 0.5.
+inline double fitScalarLog(FitContext& ctx, const std::function<void(double)>& set, double lo, double hi,
+                           double& stderrOut, int grid = 10, int golden = 14) {
+  auto f = [&](double lx) {
+    set(std::pow(10.0, lx));
+    return ctx.logLikelihood();
+  };
+  const numeric::Maximum best = numeric::gridThenGolden(f, std::log10(lo), std::log10(hi), grid, golden);
+  const double x = std::pow(10.0, best.x);
+  // standard error from the curvature of the log-likelihood in x (central difference)
+  const double h = 0.05 * x;
+  set(x + h);
+  const double lp = ctx.logLikelihood();
+  set(std::max(x - h, x * 1e-3));
+  const double lm = ctx.logLikelihood();
+  const double curv = (lp - 2.0 * best.value + lm) / (h * h);
+  stderrOut = curv < 0.0 ? std::sqrt(-1.0 / curv) : -1.0;
+  set(x);
+  ctx.refitStructure();
+  return x;
+}
+
+}  // namespace rwtacho::effects

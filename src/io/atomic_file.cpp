@@ -1,0 +1,93 @@
+#include "rwtacho/io/atomic_file.hpp"
+
+#include <fcntl.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <cstring>
+
+namespace rwtacho::io {
+
+namespace {
+std::string dirOf(const std::string& path) {
+  const auto slash = path.find_last_of('/');
+  return slash == std::string::npos ? "." : (slash == 0 ? "/" : path.substr(0, slash));
+}
+std::string baseOf(const std::string& path) {
+  const auto slash = path.find_last_of('/');
+  return slash == std::string::npos ? path : path.substr(slash + 1);
+}
+}  // namespace
+
+AtomicFileWriter::AtomicFileWriter(std::string path) : path_(std::move(path)) {
+  struct stat st {};
+  if (!path_.empty() && ::stat(path_.c_str(), &st) == 0 && S_ISDIR(st.st_mode)) {
+    error_ = path_ + ": is a directory";
+    return;
+  }
+  if (path_.empty() || path_.back() == '/') {
+    error_ = "'" + path_ + "': not a file name";
+    return;
+  }
+  const std::string stem = dirOf(path_) + "/." + baseOf(path_) + ".tmp." + std::to_string(::getpid()) + ".";
+  for (int attempt = 0; attempt < 1000; ++attempt) {
+    const std::string candidate = stem + std::to_string(attempt);
+    const int fd = ::open(candidate.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0666);
+    if (fd >= 0) {
+      file_ = ::fdopen(fd, "w");
+      if (file_ == nullptr) {
+        ::close(fd);
+        ::unlink(candidate.c_str());
+        error_ = path_ + ": cannot open for writing (" + std::strerror(errno) + ")";
+        return;
+      }
+      tmpPath_ = candidate;
+      return;
+    }
+    if (errno != EEXIST) {
+      error_ = path_ + ": cannot open for writing (" + std::strerror(errno) + ")";
+      return;
+    }
+  }
+  error_ = path_ + ": cannot create a temporary file beside it";
+}
+
+AtomicFileWriter::~AtomicFileWriter() { discard(); }
+
+void AtomicFileWriter::discard() {
+  if (file_ != nullptr) {
+    std::fclose(file_);
+    file_ = nullptr;
+  }
+  if (!tmpPath_.empty()) {
+    ::unlink(tmpPath_.c_str());
+    tmpPath_.clear();
+  }
+}
+
+std::string AtomicFileWriter::commit() {
+  if (!error_.empty()) {
+    return error_;
+  }
+  if (file_ == nullptr) {
+    return path_ + ": already committed or discarded";
+  }
+  bool ok = std::fflush(file_) == 0 && std::ferror(file_) == 0;
+  ok = ok && ::fsync(::fileno(file_)) == 0;
+  const int closed = std::fclose(file_);
+  file_ = nullptr;
+  if (!ok || closed != 0) {
+    discard();
+    return path_ + ": write failed (disk full?); the existing file is unchanged";
+  }
+  if (::rename(tmpPath_.c_str(), path_.c_str()) != 0) {
+    const std::string why = std::strerror(errno);
+    discard();
+    return path_ + ": cannot replace the file (" + why + ")";
+  }
+  tmpPath_.clear();
+  return "";
+}
+
+}  // namespace rwtacho::io
