@@ -2,5 +2,6 @@
 add_library(rwtacho_analysis STATIC engine.cpp diagnose.cpp report.cpp)
 add_library(rwtacho::analysis ALIAS rwtacho_analysis)
 target_include_directories(rwtacho_analysis PUBLIC ${PROJECT_SOURCE_DIR}/include)
-target_link_libraries(rwtacho_analysis PUBLIC rwtacho_effects rwtacho_numeric rwtacho_io rwtacho_model)
+find_package(Threads REQUIRED)
+target_link_libraries(rwtacho_analysis PUBLIC rwtacho_effects rwtacho_numeric rwtacho_io rwtacho_model Threads::Threads)
 rwtacho_host_target(rwtacho_analysis)

@@ -1,9 +1,14 @@
 #include "rwtacho/analysis/diagnose.hpp"
 
 #include <algorithm>
+#include <atomic>
+#include <thread>
 #include <cmath>
 #include <numeric>
 #include <sstream>
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
 
 #include "rwtacho/effects/effect.hpp"
 #include "rwtacho/effects/model_term.hpp"
@@ -61,6 +66,16 @@ std::vector<std::string> termNames(const Engine& e) {
     v.push_back(t->effect().name());
   }
   return v;
+}
+
+std::size_t registryIndex(const std::string& name) {
+  const auto& all = effects::allEffects();
+  for (std::size_t i = 0; i < all.size(); ++i) {
+    if (all[i]->name() == name) {
+      return i;
+    }
+  }
+  return all.size();
 }
 
 double bic(const Evaluation& ev, int dof, std::size_t n) {
@@ -296,17 +311,53 @@ double thetaEOf(const Engine& e) {
 struct Tried {
   Candidate c;
   std::unique_ptr<Engine> engine;
+  Evaluation eval;
 };
 
-Tried tryCandidate(const Engine& current, const Evaluation& currentEval, const effects::Effect* e) {
+Tried tryCandidate(const Engine& current, const Evaluation& currentEval, const effects::Effect* e,
+                   bool withNoiseFloor = false) {
   Tried out;
   out.c.effect = e->name();
+  if (!e->makeTerm()->identifiable(current)) {
+    // nothing to fit: the log cannot show this effect (its delta BIC is the penalty alone)
+    out.c.error = currentEval.meanNll;
+    out.c.extraDof = 1;
+    out.c.deltaBic = -std::log(static_cast<double>(std::max<std::size_t>(current.observations().size(), 2)));
+    out.c.identifiable = false;
+    out.c.evidence = "not identifiable in this log (e.g. a clock error needs ref_rpm: without it, it is the same as "
+                     "a slightly different speed)";
+    return out;
+  }
   auto terms = current.cloneTerms();
   auto term = e->makeTerm();
   terms.push_back(std::move(term));
   auto eng = current.fork(std::move(terms));
   eng->fitAll();
-  const Evaluation ev = eng->evaluate(false);
+  Evaluation ev = eng->evaluate(withNoiseFloor);
+  {
+    // When the current model's path is full of unexplained slips, or the model predicts almost
+    // nothing, its fitted state is a poor start for a candidate (missed pulses, a counter wrap,
+    // a debounce): fit that candidate from scratch as well and keep the better.
+    std::int64_t lost = 0;
+    std::int64_t extra = 0;
+    current.slipCounts(lost, extra);
+    const bool manySlips = static_cast<double>(lost + extra) > 0.005 * static_cast<double>(current.observations().size());
+    const bool broken = currentEval.outsideFraction > 0.2;  // most counts are not even nearly predicted
+    if (manySlips || broken) {
+      auto fresh = std::make_unique<Engine>(current.observations());
+      fresh->setTerms(current.cloneTerms());
+      auto t2 = fresh->cloneTerms();
+      t2.push_back(e->makeTerm());
+      fresh->setTerms(std::move(t2));
+      fresh->fitAll();
+      Evaluation ev2 = fresh->evaluate(withNoiseFloor);
+      if (ev2.meanNll < ev.meanNll) {
+        eng = std::move(fresh);
+        ev = ev2;
+      }
+    }
+  }
+  out.eval = ev;
   const std::size_t n = current.observations().size();
   const int dof0 = current.degreesOfFreedom();
   const int dof1 = eng->degreesOfFreedom();
@@ -314,6 +365,7 @@ Tried tryCandidate(const Engine& current, const Evaluation& currentEval, const e
   out.c.extraDof = dof1 - dof0;
   out.c.deltaBic = bic(currentEval, dof0, n) - bic(ev, dof1, n);
   const effects::ModelTerm& added = *eng->terms().back();
+  out.c.identifiable = true;
   out.c.params = added.fitted(*eng);
   out.c.evidence = added.evidence(*eng);
   out.engine = std::move(eng);
@@ -329,7 +381,14 @@ std::string analyzeOnce(const Observations& obs, const AnalyzeOptions& opt, Anal
 std::string analyze(const Observations& obs, const AnalyzeOptions& opt, AnalysisResult& out) {
   std::string err = analyzeOnce(obs, opt, out);
   out.refInLog = obs.hasRef();
-  if (!err.empty() || !obs.hasRef() || !opt.diagnose || !out.failure || out.explained) {
+  std::size_t accepted = 0;
+  for (const Step& st : out.steps) {
+    accepted += st.added.empty() ? 0U : 1U;
+  }
+  // A clean answer with the reference (one effect, explained) stands. Otherwise ask the counts
+  // alone: a reference that does not describe the wheel shows up as needing several effects (or
+  // none fitting) where the counts alone need one.
+  if (!err.empty() || !obs.hasRef() || !opt.diagnose || !out.failure || (out.explained && accepted <= 1)) {
     return err;
   }
   Observations countsOnly = obs;
@@ -342,13 +401,18 @@ std::string analyze(const Observations& obs, const AnalyzeOptions& opt, Analysis
   const double n = static_cast<double>(std::max<std::size_t>(obs.size(), 2));
   const double bicRef = 2.0 * n * out.final.meanNll + out.finalDof * std::log(n);
   const double bicAlt = 2.0 * n * alt.final.meanNll + alt.finalDof * std::log(n);
-  if (bicAlt + opt.acceptDeltaBic < bicRef) {
+  // Only when the counts alone need an effect too: if they fit the bare paper model while the
+  // reference disagrees, the reference is what shows the effect (a clock error, a counter wrap)
+  // and dropping it would hide it.
+  if (alt.failure && bicAlt + opt.acceptDeltaBic < bicRef) {
     std::ostringstream o;
     o.precision(4);
-    o << "ref_rpm does not integrate to the wheel's angle the counts show (best model with it: error "
-      << out.final.meanNll << "; from the counts alone: " << alt.final.meanNll
-      << "): it was not used. A reference sampled at the sample instants cannot follow a speed that "
-         "varies within a sample (a fast ripple), or it is not the true speed";
+    o << "ref_rpm was not used: with it the best model is " << names(out.finalModel) << " (error "
+      << out.final.meanNll << ", " << out.finalDof << " parameters), from the counts alone it is "
+      << names(alt.finalModel) << " (error " << alt.final.meanNll << ", " << alt.finalDof
+      << " parameters), better by BIC " << (bicRef - bicAlt)
+      << ". A reference sampled at the sample instants cannot follow a speed that varies within a "
+         "sample (a fast ripple aliases into it), or it is not the true speed";
     alt.refNote = o.str();
     alt.refInLog = true;
     alt.verdict = alt.verdict + " (ref_rpm not used: see the note)";
@@ -359,7 +423,19 @@ std::string analyze(const Observations& obs, const AnalyzeOptions& opt, Analysis
 
 namespace {
 
+struct PhaseTimer {
+  std::chrono::steady_clock::time_point t0 = std::chrono::steady_clock::now();
+  void mark(const char* what) {
+    if (std::getenv("RWTACHO_TIMING") != nullptr) {
+      const auto t = std::chrono::steady_clock::now();
+      std::fprintf(stderr, "timing: %-28s %8.3f s\n", what, std::chrono::duration<double>(t - t0).count());
+      t0 = t;
+    }
+  }
+};
+
 std::string analyzeOnce(const Observations& obs, const AnalyzeOptions& opt, AnalysisResult& out) {
+  PhaseTimer timer;
   out = AnalysisResult{};
   out.samples = obs.size();
   out.pulsesPerRev = obs.pulsesPerRev;
@@ -373,7 +449,9 @@ std::string analyzeOnce(const Observations& obs, const AnalyzeOptions& opt, Anal
   auto current = std::make_unique<Engine>(obs);
   current->setTerms(std::move(terms));
   current->fitAll();
+  timer.mark("fit the model");
   Evaluation ev = current->evaluate(true);
+  timer.mark("evaluate");
   out.model = termNames(*current);
   out.initial = ev;
   out.initialDof = current->degreesOfFreedom();
@@ -407,31 +485,74 @@ std::string analyzeOnce(const Observations& obs, const AnalyzeOptions& opt, Anal
         screenEngine->setTerms(current->cloneTerms());
         screenEngine->fitAll();
         screenEval = screenEngine->evaluate(false);
+        timer.mark("screen block: fit");
       }
       const Engine& base = screen ? *screenEngine : *current;
       const Evaluation& baseEval = screen ? screenEval : ev;
-      std::vector<Tried> tried;
+      std::vector<const effects::Effect*> todo;
       for (const effects::Effect* e : effects::allEffects()) {
         bool present = false;
         for (const auto& name : step.model) {
           present = present || name == e->name();
         }
-        if (present || !e->makeTerm()) {
-          continue;
+        if (!present && e->makeTerm()) {
+          todo.push_back(e);
         }
-        tried.push_back(tryCandidate(base, baseEval, e));
+      }
+      // the candidates are independent (each fits its own copy of the model): try them on all
+      // cores; the results do not depend on the order or the number of threads
+      std::vector<Tried> tried(todo.size());
+      {
+        std::atomic<std::size_t> next{0};
+        auto worker = [&] {
+          for (std::size_t i = next.fetch_add(1); i < todo.size(); i = next.fetch_add(1)) {
+            tried[i] = tryCandidate(base, baseEval, todo[i]);
+          }
+        };
+        unsigned hw = std::max(1U, std::min(opt.threads, std::thread::hardware_concurrency()));
+        if (const char* env = std::getenv("RWTACHO_THREADS")) {
+          hw = static_cast<unsigned>(std::max(1, std::atoi(env)));
+        }
+        std::vector<std::thread> pool;
+        for (unsigned t = 1; t < hw; ++t) {
+          pool.emplace_back(worker);
+        }
+        worker();
+        for (auto& th : pool) {
+          th.join();
+        }
+        timer.mark("candidates");
       }
       std::stable_sort(tried.begin(), tried.end(), [](const Tried& a, const Tried& b) { return a.c.deltaBic > b.c.deltaBic; });
+      // candidates within one unit of delta BIC are tied (no evidence either way): keep the
+      // library's order between them, so a tie always reads the same
+      for (std::size_t i = 1; i < tried.size(); ++i) {
+        for (std::size_t j = i; j > 0 && tried[j - 1].c.deltaBic - tried[j].c.deltaBic < 1.0 &&
+                                registryIndex(tried[j].c.effect) < registryIndex(tried[j - 1].c.effect);
+             --j) {
+          std::swap(tried[j - 1], tried[j]);
+        }
+      }
       if (screen) {
-        // refit the two most promising on the whole log, then re-rank those two
+        // The screen's delta BIC scales with the log's length (the same evidence per sample):
+        // report every candidate on the whole log's scale, then refit the most promising on the
+        // whole log (the runner-up too when the screen cannot separate them).
+        const double scaleUp = static_cast<double>(n) / static_cast<double>(opt.screenSamples);
+        for (Tried& t : tried) {
+          t.c.deltaBic *= scaleUp;
+          t.c.screened = true;
+        }
+        std::size_t refit = 0;
         for (std::size_t i = 0; i < tried.size() && i < 2; ++i) {
-          if (tried[i].c.deltaBic <= 0.0) {
+          if (tried[i].c.deltaBic <= 0.0 || (i == 1 && tried[0].c.deltaBic - tried[1].c.deltaBic > 2.0 * opt.acceptDeltaBic * scaleUp)) {
             break;
           }
-          Tried full = tryCandidate(*current, ev, effects::findEffect(tried[i].c.effect));
+          Tried full = tryCandidate(*current, ev, effects::findEffect(tried[i].c.effect), true);
           tried[i] = std::move(full);
+          ++refit;
+          timer.mark("refit on the whole log");
         }
-        std::stable_sort(tried.begin(), tried.begin() + static_cast<std::ptrdiff_t>(std::min<std::size_t>(2, tried.size())),
+        std::stable_sort(tried.begin(), tried.begin() + static_cast<std::ptrdiff_t>(std::min<std::size_t>(refit, tried.size())),
                          [](const Tried& a, const Tried& b) { return a.c.deltaBic > b.c.deltaBic; });
       }
       if (tried.empty()) {
@@ -465,7 +586,8 @@ std::string analyzeOnce(const Observations& obs, const AnalyzeOptions& opt, Anal
       step.candidates.front().accepted = true;
       step.added = best.c.effect;
       current = std::move(best.engine);
-      ev = current->evaluate(true);
+      ev = best.eval.noiseFloor >= 0.0 ? best.eval : current->evaluate(true);
+      timer.mark("evaluate the new model");
       step.errorAfter = ev.meanNll;
       step.outsideAfter = ev.outsideFraction;
       step.noiseFloorAfter = ev.noiseFloor;
@@ -485,6 +607,7 @@ std::string analyzeOnce(const Observations& obs, const AnalyzeOptions& opt, Anal
     out.finalParams.emplace_back(t->effect().name(), t->fitted(*current));
   }
   out.whereFinal = locate(obs, ev);
+  timer.mark("locate");
   out.predictedFinal = ev.predicted;
   out.nllFinal = ev.nll;
   out.speedRpmFinal = ev.speedRpm;

@@ -2,9 +2,9 @@
 #include "rwtacho/analysis/engine.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
-#include <unordered_map>
 
 #include "rwtacho/effects/effect.hpp"
 #include "rwtacho/effects/registry.hpp"
@@ -20,13 +20,23 @@ constexpr int kBaseHalfWidth = 3;       // states either side of the predicted p
 // weighs a bracket violated by a hair as much as a real one, so many boundaries just outside their
 // bracket (a categorical error: a wrong count) outweigh a few gross outliers (path errors).
 constexpr double kInsideMargin = 0.02;
-constexpr double kFineMargin = 1e-6;      // the fine phase: just inside the half-open bracket
+constexpr double kFineMargin = 1e-5;      // the fine phase: just inside the half-open bracket
+constexpr double kMidWeightFine = 1e-12;  // ... with a centre pull too weak to bias an active row
+constexpr double kFineProximal = 1e-2;    // ... and a pull to the coarse solution (scaled parameters)
 constexpr double kGrossViolation = 0.25;  // the fine phase ignores rows this far outside
+constexpr std::array<double, 5> kAnneal{0.2, 0.1, 0.05, 0.02, 0.01};  // pulse spacings
+constexpr double kAnnealSlipFraction = 0.005;  // anneal when more samples than this slipped
+constexpr double kPathChangeFraction = 1e-5;   // structure fit converged: path this stable
 constexpr double kMidWeight = 1e-6;     // weight of "stay near the bracket centre" in the hinge fit (tiny: it only picks a point inside the feasible set)
 constexpr double kGapFactor = 1.5;      // a time step above 1.5 Ts is a gap (lost samples)
 constexpr double kStructureEmissionFloor = 1e-3;  // see refitStructure()
 constexpr double kHuber = 0.05;
 constexpr std::size_t kProgressiveBlock = 256;
+// States below this (relative to the window's total or maximum) carry no weight worth the work:
+// below the floors' products (1e-6 squared), far below any reported digit.
+constexpr double kPrune = 1e-13;         // forward pass (probabilities, normalised to sum 1)
+constexpr double kPruneViterbi = 1e-24;  // Viterbi (relative to the best state): paths this far
+                                         // behind do not come back within a window of states
 constexpr double kMaxPulsesPerSampleWalk = 1e6;  // a trajectory this fast is broken: do not walk it
 constexpr double kMaxTrajectoryError = 1e4;      // pulses between u and the path: a diverged fit  // samples of the first block of progressiveStart()         // pulse spacings: the hinge fit's robust threshold
 
@@ -85,9 +95,11 @@ struct Engine::Impl {
   std::vector<std::int64_t> acceptedBefore;  // per boundary: number of accepted edges <= u_b, minus 1
   std::int64_t acceptedBase = 0;       // j index of the first candidate pulse
 
-  // ---- slip pmf cache ----
+  // ---- slip pmf cache: one row of 2H+1 values per true count (a single row without channels) ----
   int deltaHalf = kBaseHalfWidth;
-  std::unordered_map<std::int64_t, std::vector<double>> pmfCache;
+  std::vector<double> pmfFlat;
+  std::vector<char> pmfFilled;
+  std::vector<double> pmfMean;
 
   // Viterbi storage
   std::vector<std::int64_t> winLo;
@@ -221,7 +233,8 @@ struct Geometry {
   const std::vector<double>* d;
   int P;
   double pos(std::int64_t j) const {
-    const std::int64_t k = ((j % P) + P) % P;
+    std::int64_t k = j % P;
+    k += k < 0 ? P : 0;
     return static_cast<double>(j) + (*d)[static_cast<std::size_t>(k)];
   }
   /// A(u): the last pulse index with pos(j) <= u.
@@ -357,35 +370,41 @@ struct Emission {
   const std::vector<double>* u;
   const std::vector<double>* speed;
   double floor;
+  double annealSigma = 0.0;  // extra boundary spread (pulse spacings) used only while fitting
+
+  bool debounced() const { return m->slots.debounceSec > 0.0 && !m->acceptedBefore.empty(); }
 
   std::int64_t predicted(std::size_t b) const {
-    if (m->slots.debounceSec > 0.0 && !m->acceptedBefore.empty()) {
+    if (debounced()) {
       return m->acceptedBefore[b];
     }
     return g.index((*u)[b]);
   }
-  // probability that A_b = a (before the floor)
-  double prob(std::size_t b, std::int64_t a) const {
+
+  /// e[i] = P(A_b = lo + i), floored, for i = 0..win-1: one pass per boundary.
+  void row(std::size_t b, std::int64_t lo, int win, double* e) const {
     const double sigT2 = m->slots.coherentJitterSec * m->slots.coherentJitterSec +
                          m->slots.edgeJitterSec * m->slots.edgeJitterSec;
-    if (m->slots.debounceSec > 0.0 && !m->acceptedBefore.empty()) {
-      return a == m->acceptedBefore[b] ? 1.0 : 0.0;
-    }
     const double ub = (*u)[b];
-    if (sigT2 <= 0.0) {
-      return g.index(ub) == a ? 1.0 : 0.0;
+    double sig = 0.0;
+    if (!debounced() && (sigT2 > 0.0 || annealSigma > 0.0)) {
+      const double sigModel = std::sqrt(sigT2) * std::fabs((*speed)[b]);
+      sig = std::sqrt(sigModel * sigModel + annealSigma * annealSigma);
     }
-    const double sig = std::sqrt(sigT2) * std::fabs((*speed)[b]);
     if (sig < 1e-9) {
-      return g.index(ub) == a ? 1.0 : 0.0;
+      const std::int64_t at = predicted(b);
+      for (int i = 0; i < win; ++i) {
+        e[i] = (lo + i == at) ? 1.0 : floor;
+      }
+      return;
     }
-    if (m->slots.edgeJitterSec > 0.0 && m->slots.coherentJitterSec <= 0.0) {
-      // each pulse independently: A = (#pulses whose jittered position <= u) - 1 + base
+    if (m->slots.edgeJitterSec > 0.0 && m->slots.coherentJitterSec <= 0.0 && annealSigma <= 0.0) {
+      // each pulse independently: A = (first - 1) + (#pulses among first..last whose jittered
+      // position is <= u), a Poisson-binomial computed once for the boundary
       const auto span = static_cast<std::int64_t>(std::ceil(7.0 * sig)) + 2;
       const std::int64_t c = g.index(ub);
       const std::int64_t first = c - span;
-      const std::int64_t last = c + span;
-      const auto n = static_cast<std::size_t>(last - first + 1);
+      const auto n = static_cast<std::size_t>(2 * span + 1);
       thread_local std::vector<double> dp;
       dp.assign(n + 1, 0.0);
       dp[0] = 1.0;
@@ -396,33 +415,49 @@ struct Emission {
           dp[k] *= (1.0 - q);
         }
       }
-      // A = (first - 1) + (#counted among first..last)
-      const std::int64_t k = a - (first - 1);
-      return (k >= 0 && static_cast<std::size_t>(k) <= n) ? dp[static_cast<std::size_t>(k)] : 0.0;
+      for (int i = 0; i < win; ++i) {
+        const std::int64_t k = lo + i - (first - 1);
+        const double p = (k >= 0 && static_cast<std::size_t>(k) <= n) ? dp[static_cast<std::size_t>(k)] : 0.0;
+        e[i] = std::max(p, floor);
+      }
+      return;
     }
-    return normalCdf((g.pos(a + 1) - ub) / sig) - normalCdf((g.pos(a) - ub) / sig);
+    // the whole boundary moves: P(pos(a) <= u + noise < pos(a + 1))
+    double prev = normalCdf((ub - g.pos(lo)) / sig);
+    for (int i = 0; i < win; ++i) {
+      const double next = normalCdf((ub - g.pos(lo + i + 1)) / sig);
+      e[i] = std::max(prev - next, floor);
+      prev = next;
+    }
   }
-  double operator()(std::size_t b, std::int64_t a) const { return std::max(prob(b, a), floor); }
 };
 
 }  // namespace
 
-static const std::vector<double>& slipPmf(Engine::Impl& m, std::int64_t truePulses, double slipFloor) {
-  auto it = m.pmfCache.find(truePulses);
-  if (it != m.pmfCache.end()) {
-    return it->second;
-  }
+/// The slip pmf of `truePulses` pulses, pmf[delta + H] for delta = -H..H, cached by count.
+static const double* slipPmf(Engine::Impl& m, std::int64_t truePulses, double slipFloor) {
   const int h = m.deltaHalf;
-  std::vector<double> pmf(static_cast<std::size_t>(2 * h + 1), 0.0);
-  pmf[static_cast<std::size_t>(h)] = 1.0;
-  std::vector<double> one(pmf.size());
-  std::vector<double> conv(pmf.size());
+  const std::size_t width = static_cast<std::size_t>(2 * h + 1);
+  const std::size_t row = m.slots.slips.empty() ? 0U : static_cast<std::size_t>(std::max<std::int64_t>(truePulses, 0));
+  if (row >= m.pmfFilled.size()) {
+    m.pmfFilled.resize(row + 1, 0);
+    m.pmfFlat.resize((row + 1) * width, 0.0);
+    m.pmfMean.resize(row + 1, 0.0);
+  }
+  double* pmf = m.pmfFlat.data() + row * width;
+  if (m.pmfFilled[row] != 0) {
+    return pmf;
+  }
+  std::fill(pmf, pmf + width, 0.0);
+  pmf[h] = 1.0;
+  std::vector<double> one(width);
+  std::vector<double> conv(width);
   for (const auto* ch : m.slots.slips) {
     std::fill(one.begin(), one.end(), 0.0);
-    ch->deltaPmf(truePulses, m.ts, h, one.data());
+    ch->deltaPmf(static_cast<std::int64_t>(row), m.ts, h, one.data());
     std::fill(conv.begin(), conv.end(), 0.0);
     for (int i = -h; i <= h; ++i) {
-      const double a = pmf[static_cast<std::size_t>(i + h)];
+      const double a = pmf[i + h];
       if (a == 0.0) {
         continue;
       }
@@ -433,15 +468,42 @@ static const std::vector<double>& slipPmf(Engine::Impl& m, std::int64_t truePuls
         }
       }
     }
-    pmf.swap(conv);
+    std::copy(conv.begin(), conv.end(), pmf);
   }
   // floor: an unexplained slip of up to kBaseHalfWidth pulses either way
   const double keep = 1.0 - slipFloor * 2.0 * kBaseHalfWidth;
+  double mean = 0.0;
   for (int i = -h; i <= h; ++i) {
-    double& p = pmf[static_cast<std::size_t>(i + h)];
+    double& p = pmf[i + h];
     p = keep * p + ((i != 0 && std::abs(i) <= kBaseHalfWidth) ? slipFloor : 0.0);
+    mean += i * p;
   }
-  return m.pmfCache.emplace(truePulses, std::move(pmf)).first->second;
+  m.pmfMean[row] = mean;
+  m.pmfFilled[row] = 1;
+  return pmf;
+}
+
+static void prepareSlips(Engine::Impl& m) {
+  double spread = 0.0;
+  std::int64_t maxCount = 0;
+  for (auto c : m.countsEff) {
+    maxCount = std::max(maxCount, c);
+  }
+  for (const auto* ch : m.slots.slips) {
+    spread += ch->deltaSpread(maxCount + 2, m.ts);
+  }
+  m.deltaHalf = kBaseHalfWidth + static_cast<int>(std::ceil(5.0 * spread));
+  m.pmfFilled.clear();
+  m.pmfFlat.clear();
+  m.pmfMean.clear();
+}
+
+static double expectedDelta(Engine::Impl& m, std::int64_t c, double slipFloor) {
+  if (m.slots.slips.empty()) {
+    return 0.0;
+  }
+  (void)slipPmf(m, c, slipFloor);
+  return m.pmfMean[static_cast<std::size_t>(std::max<std::int64_t>(c, 0))];
 }
 
 namespace {
@@ -452,51 +514,40 @@ struct ForwardOut {
   std::vector<double>* entropy = nullptr;   // per sample predictive entropy
 };
 
+int argmaxOf(const std::vector<double>& v) {
+  int best = 0;
+  for (int i = 1; i < static_cast<int>(v.size()); ++i) {
+    if (v[static_cast<std::size_t>(i)] > v[static_cast<std::size_t>(best)]) {
+      best = i;
+    }
+  }
+  return best;
+}
+
 }  // namespace
 
-static void prepareSlips(Engine::Impl& m) {
-  m.pmfCache.clear();
-  double spread = 0.0;
-  std::int64_t maxCount = 0;
-  for (auto c : m.countsEff) {
-    maxCount = std::max(maxCount, c);
-  }
-  for (const auto* ch : m.slots.slips) {
-    spread += ch->deltaSpread(maxCount + 2, m.ts);
-  }
-  m.deltaHalf = kBaseHalfWidth + static_cast<int>(std::ceil(5.0 * spread));
-}
-
-static double expectedDelta(Engine::Impl& m, std::int64_t c, double slipFloor) {
-  if (m.slots.slips.empty()) {
-    return 0.0;
-  }
-  const std::vector<double>& pmf = slipPmf(m, c, slipFloor);
-  double e = 0.0;
-  for (int i = -m.deltaHalf; i <= m.deltaHalf; ++i) {
-    e += i * pmf[static_cast<std::size_t>(i + m.deltaHalf)];
-  }
-  return e;
-}
-
+// The forward algorithm over A_b, windowed: the states lo..lo+2H around the most likely
+// previous state advanced by the logged count (and the channels' expected slip).
 static void runForward(Engine::Impl& m, const Emission& em, double slipFloor, ForwardOut& out) {
   const std::size_t B = m.nBoundaries;
   const int H = m.deltaHalf;
   const int win = 2 * H + 1;
   std::vector<double> prev(static_cast<std::size_t>(win), 0.0);
   std::vector<double> cur(static_cast<std::size_t>(win), 0.0);
+  std::vector<double> e(static_cast<std::size_t>(win), 0.0);
+  std::vector<int> active(static_cast<std::size_t>(win), 0);
   std::int64_t prevLo = 0;
   out.logLik = 0.0;
   std::size_t sample = 0;
+  const bool uniform = m.slots.slips.empty();
+  const double* t0 = uniform ? slipPmf(m, 0, slipFloor) : nullptr;
   for (std::size_t b = 0; b < B; ++b) {
     if (m.isReset[b] != 0) {
-      const std::int64_t centre = em.predicted(b);
-      const std::int64_t lo = centre - H;
+      const std::int64_t lo = em.predicted(b) - H;
+      em.row(b, lo, win, cur.data());
       double sum = 0.0;
-      for (int i = 0; i < win; ++i) {
-        const double e = em(b, lo + i);
-        cur[static_cast<std::size_t>(i)] = e;
-        sum += e;
+      for (double x : cur) {
+        sum += x;
       }
       for (double& x : cur) {
         x /= sum;
@@ -506,88 +557,85 @@ static void runForward(Engine::Impl& m, const Emission& em, double slipFloor, Fo
       continue;
     }
     const std::int64_t c = m.countsEff[sample];
-    // centre the window on the most likely previous state advanced by the count
-    int best = 0;
-    for (int i = 1; i < win; ++i) {
-      if (prev[static_cast<std::size_t>(i)] > prev[static_cast<std::size_t>(best)]) {
-        best = i;
+    const double ed = expectedDelta(m, c, slipFloor);
+    const std::int64_t lo = prevLo + argmaxOf(prev) + c + static_cast<std::int64_t>(std::llround(ed)) - H;
+    em.row(b, lo, win, e.data());
+    const std::int64_t shift = lo - prevLo - c;  // delta = shift + i - j
+    // only the previous states that carry weight (the distribution is nearly one-hot)
+    int nActive = 0;
+    for (int j = 0; j < win; ++j) {
+      if (prev[static_cast<std::size_t>(j)] > kPrune) {
+        active[static_cast<std::size_t>(nActive++)] = j;
       }
     }
-    const double ed = expectedDelta(m, c, slipFloor);
-    const std::int64_t centre = prevLo + best + c + static_cast<std::int64_t>(std::llround(ed));
-    const std::int64_t lo = centre - H;
-    {
-      double sum = 0.0;
-      for (int i = 0; i < win; ++i) {
-        const std::int64_t a = lo + i;
-        double acc = 0.0;
+    double sum = 0.0;
+    for (int i = 0; i < win; ++i) {
+      double acc = 0.0;
+      for (int q = 0; q < nActive; ++q) {
+        const int j = active[static_cast<std::size_t>(q)];
+        const std::int64_t delta = shift + i - j;
+        const std::int64_t mTrue = delta + c;
+        if (mTrue < 0 || delta < -H || delta > H) {
+          continue;
+        }
+        const double* t = uniform ? t0 : slipPmf(m, mTrue, slipFloor);
+        acc += prev[static_cast<std::size_t>(j)] * t[delta + H];
+      }
+      cur[static_cast<std::size_t>(i)] = acc * e[static_cast<std::size_t>(i)];
+      sum += cur[static_cast<std::size_t>(i)];
+    }
+    if (out.entropy != nullptr) {
+      // the predictive distribution of the logged count, p(c') for c' near c, and its entropy
+      double total = 0.0;
+      std::vector<double> pc(static_cast<std::size_t>(win), 0.0);
+      std::vector<double> ec(static_cast<std::size_t>(3 * win), 0.0);
+      const std::int64_t eLo = prevLo + c - 2 * H;
+      em.row(b, eLo, 3 * win, ec.data());
+      for (int dc = -H; dc <= H; ++dc) {
+        const std::int64_t cc = c + dc;
+        if (cc < 0) {
+          continue;
+        }
+        double pcc = 0.0;
         for (int j = 0; j < win; ++j) {
           const double pj = prev[static_cast<std::size_t>(j)];
-          if (pj <= 0.0) {
+          if (pj <= 1e-12) {
             continue;
           }
-          const std::int64_t mTrue = a - (prevLo + j);
-          if (mTrue < 0) {
-            continue;
-          }
-          const std::int64_t delta = mTrue - c;
-          if (delta < -H || delta > H) {
-            continue;
-          }
-          acc += pj * slipPmf(m, mTrue, slipFloor)[static_cast<std::size_t>(delta + H)];
-        }
-        cur[static_cast<std::size_t>(i)] = acc * em(b, a);
-        sum += cur[static_cast<std::size_t>(i)];
-      }
-      if (out.entropy != nullptr) {
-        // predictive distribution of the logged count: p(c') for c' near c
-        double h = 0.0;
-        double total = 0.0;
-        std::vector<double> pc(static_cast<std::size_t>(win), 0.0);
-        for (int dc = -H; dc <= H; ++dc) {
-          const std::int64_t cc = c + dc;
-          if (cc < 0) {
-            continue;
-          }
-          double pcc = 0.0;
-          for (int j = 0; j < win; ++j) {
-            const double pj = prev[static_cast<std::size_t>(j)];
-            if (pj <= 1e-12) {
+          for (int dd = -H; dd <= H; ++dd) {
+            const std::int64_t mTrue = cc + dd;
+            const std::int64_t a = prevLo + j + mTrue;
+            const std::int64_t k = a - eLo;
+            if (mTrue < 0 || k < 0 || k >= 3 * win) {
               continue;
             }
-            for (int dd = -H; dd <= H; ++dd) {
-              const std::int64_t mTrue = cc + dd;
-              if (mTrue < 0) {
-                continue;
-              }
-              const double tp = slipPmf(m, mTrue, slipFloor)[static_cast<std::size_t>(dd + H)];
-              if (tp <= 1e-12) {
-                continue;
-              }
-              pcc += pj * tp * em(b, prevLo + j + mTrue);
-            }
-          }
-          pc[static_cast<std::size_t>(dc + H)] = pcc;
-          total += pcc;
-        }
-        for (double p : pc) {
-          if (p > 0.0 && total > 0.0) {
-            const double q = p / total;
-            h -= q * std::log(q);
+            const double* t = uniform ? t0 : slipPmf(m, mTrue, slipFloor);
+            pcc += pj * t[dd + H] * ec[static_cast<std::size_t>(k)];
           }
         }
-        (*out.entropy)[sample] = h;
+        pc[static_cast<std::size_t>(dc + H)] = pcc;
+        total += pcc;
       }
-      if (!(sum > 0.0)) {
-        sum = 1e-300;
+      double h = 0.0;
+      for (double p : pc) {
+        if (p > 0.0 && total > 0.0) {
+          const double q = p / total;
+          h -= q * std::log(q);
+        }
       }
-      out.logLik += std::log(sum);
-      if (out.nll != nullptr) {
-        (*out.nll)[sample] = -std::log(sum);
-      }
-      for (double& x : cur) {
-        x /= sum;
-      }
+      (*out.entropy)[sample] = h;
+    }
+    if (!(sum > 0.0)) {
+      sum = 1e-300;
+    }
+    const double lsum = std::log(sum);
+    out.logLik += lsum;
+    if (out.nll != nullptr) {
+      (*out.nll)[sample] = -lsum;
+    }
+    const double inv = 1.0 / sum;
+    for (double& x : cur) {
+      x *= inv;
     }
     prevLo = lo;
     prev.swap(cur);
@@ -595,7 +643,8 @@ static void runForward(Engine::Impl& m, const Emission& em, double slipFloor, Fo
   }
 }
 
-// Viterbi with explicit end-state handling per segment.
+// Viterbi (max-product in the linear domain, renormalised by the maximum at each boundary),
+// with the back pointers kept per boundary and a backtrack per segment.
 static void runViterbi(Engine::Impl& m, const Emission& em, double slipFloor) {
   const std::size_t B = m.nBoundaries;
   const int H = m.deltaHalf;
@@ -604,20 +653,17 @@ static void runViterbi(Engine::Impl& m, const Emission& em, double slipFloor) {
   m.maxWin = win;
   m.back.assign(B * static_cast<std::size_t>(win), 0);
   m.path.assign(B, 0);
-  std::vector<double> prev(static_cast<std::size_t>(win), kNegInf);
-  std::vector<double> cur(static_cast<std::size_t>(win), kNegInf);
+  std::vector<double> prev(static_cast<std::size_t>(win), 0.0);
+  std::vector<double> cur(static_cast<std::size_t>(win), 0.0);
+  std::vector<double> e(static_cast<std::size_t>(win), 0.0);
+  std::vector<int> active(static_cast<std::size_t>(win), 0);
   std::int64_t prevLo = 0;
   std::size_t sample = 0;
   std::size_t segStart = 0;
+  const bool uniform = m.slots.slips.empty();
+  const double* t0 = uniform ? slipPmf(m, 0, slipFloor) : nullptr;
   auto finishSegment = [&](std::size_t endB) {
-    // backtrack from the best state of boundary endB down to segStart
-    int best = 0;
-    for (int i = 1; i < win; ++i) {
-      if (prev[static_cast<std::size_t>(i)] > prev[static_cast<std::size_t>(best)]) {
-        best = i;
-      }
-    }
-    int s = best;
+    int s = argmaxOf(prev);
     for (std::size_t b = endB + 1; b-- > segStart;) {
       m.path[b] = m.winLo[b] + s;
       if (b > segStart) {
@@ -632,60 +678,55 @@ static void runViterbi(Engine::Impl& m, const Emission& em, double slipFloor) {
       }
       segStart = b;
       const std::int64_t lo = em.predicted(b) - H;
-      for (int i = 0; i < win; ++i) {
-        cur[static_cast<std::size_t>(i)] = std::log(em(b, lo + i));
-      }
+      em.row(b, lo, win, cur.data());
       m.winLo[b] = lo;
       prevLo = lo;
       prev.swap(cur);
       continue;
     }
     const std::int64_t c = m.countsEff[sample];
-    int best = 0;
-    for (int i = 1; i < win; ++i) {
-      if (prev[static_cast<std::size_t>(i)] > prev[static_cast<std::size_t>(best)]) {
-        best = i;
-      }
-    }
+    const int best = argmaxOf(prev);
     const double ed = expectedDelta(m, c, slipFloor);
     const std::int64_t lo = prevLo + best + c + static_cast<std::int64_t>(std::llround(ed)) - H;
+    em.row(b, lo, win, e.data());
+    const std::int64_t shift = lo - prevLo - c;
+    int nActive = 0;
+    for (int j = 0; j < win; ++j) {
+      if (prev[static_cast<std::size_t>(j)] > kPruneViterbi) {
+        active[static_cast<std::size_t>(nActive++)] = j;
+      }
+    }
+    double mx = 0.0;
     for (int i = 0; i < win; ++i) {
-      const std::int64_t a = lo + i;
-      double bestV = kNegInf;
+      double bestV = 0.0;
       int bestJ = best;
-      for (int j = 0; j < win; ++j) {
+      for (int q = 0; q < nActive; ++q) {
+        const int j = active[static_cast<std::size_t>(q)];
         const double pj = prev[static_cast<std::size_t>(j)];
-        if (pj == kNegInf) {
-          continue;
-        }
-        const std::int64_t mTrue = a - (prevLo + j);
-        const std::int64_t delta = mTrue - c;
+        const std::int64_t delta = shift + i - j;
+        const std::int64_t mTrue = delta + c;
         if (mTrue < 0 || delta < -H || delta > H) {
           continue;
         }
-        const double tp = slipPmf(m, mTrue, slipFloor)[static_cast<std::size_t>(delta + H)];
-        if (tp <= 0.0) {
-          continue;
-        }
-        const double v = pj + std::log(tp);
+        const double* t = uniform ? t0 : slipPmf(m, mTrue, slipFloor);
+        const double v = pj * t[delta + H];
         if (v > bestV) {
           bestV = v;
           bestJ = j;
         }
       }
-      cur[static_cast<std::size_t>(i)] = bestV == kNegInf ? kNegInf : bestV + std::log(em(b, a));
+      cur[static_cast<std::size_t>(i)] = bestV * e[static_cast<std::size_t>(i)];
+      mx = std::max(mx, cur[static_cast<std::size_t>(i)]);
       m.back[b * static_cast<std::size_t>(win) + static_cast<std::size_t>(i)] = static_cast<std::uint16_t>(bestJ);
     }
     m.winLo[b] = lo;
-    // renormalise in log space to keep the numbers small
-    double mx = kNegInf;
-    for (double v : cur) {
-      mx = std::max(mx, v);
-    }
-    if (mx != kNegInf) {
+    if (mx > 0.0) {
+      const double inv = 1.0 / mx;
       for (double& v : cur) {
-        v -= mx;
+        v *= inv;
       }
+    } else {
+      std::fill(cur.begin(), cur.end(), 1.0);  // nothing reachable: restart uniformly
     }
     prevLo = lo;
     prev.swap(cur);
@@ -710,7 +751,9 @@ static void computeDebounce(Engine::Impl& m, const Geometry& g, const std::vecto
   const double tau = m.slots.debounceSec;
   m.acceptedBefore.assign(m.nBoundaries, 0);
   std::int64_t acceptedCount = 0;  // accepted edges so far (index of the last one = count - 1)
-  double lastT = -std::numeric_limits<double>::infinity();
+  // Which pulses a dead time accepts depends on when the last one before the log was accepted
+  // (at twice the pulse rate it keeps every other pulse: odd or even ones); the term fits it.
+  double lastT = m.tB[0] - std::max(0.0, m.slots.debounceLeadSec);
   std::int64_t j = g.index(u[0]) + 1;  // next pulse to pass
   // the count before the first boundary: as if every earlier pulse had been accepted
   acceptedCount = g.index(u[0]) + 1;
@@ -803,6 +846,38 @@ static void initialPath(Engine::Impl& m) {
   }
 }
 
+Engine::StructureState Engine::saveState() const {
+  const Impl& m = *impl_;
+  return StructureState{m.theta, m.path, m.haveTheta, m.havePath, m.uShift, u_, speed_, offsets_, offsetErr_,
+                        bracketResid_, m.countsEff, m.acceptedBefore, m.accepted, m.acceptedBase};
+}
+
+void Engine::restoreState(const StructureState& st) {
+  Impl& m = *impl_;
+  m.theta = st.theta;
+  m.path = st.path;
+  m.haveTheta = st.haveTheta;
+  m.havePath = st.havePath;
+  m.uShift = st.uShift;
+  u_ = st.u;
+  speed_ = st.speed;
+  offsets_ = st.offsets;
+  offsetErr_ = st.offsetErr;
+  bracketResid_ = st.resid;
+  m.countsEff = st.countsEff;
+  m.acceptedBefore = st.acceptedBefore;
+  m.accepted = st.accepted;
+  m.acceptedBase = st.acceptedBase;
+}
+
+void Engine::restartStructure() {
+  Impl& m = *impl_;
+  m.havePath = false;
+  m.haveTheta = false;
+  m.uShift = 0.0;
+  std::fill(offsets_.begin(), offsets_.end(), 0.0);
+}
+
 double Engine::refitStructureQuick(int iterations) {
   const int saved = opt_.maxStructureIterations;
   opt_.maxStructureIterations = std::max(1, iterations);
@@ -816,11 +891,18 @@ double Engine::refitStructure() {
   rebuildSlots(terms_, m.slots, m.hasRef);
   const Design d = layout(m);
   if (!m.haveTheta || static_cast<int>(m.theta.size()) != d.nCols || m.nAffine != d.nAffine) {
-    // a new layout: start from a centre fit to the current path (kept: it is the previous
-    // model's most likely path, a far better start than the raw cumulative count)
+    // A new layout (a term added or removed). If the phase/speed columns are the same, keep
+    // them and start the new bases at zero (their terms' coefficients): the fit continues from
+    // the previous model. Otherwise start from a centre fit to the current path (kept: it is
+    // the previous model's most likely path, a far better start than the raw cumulative count).
+    const std::vector<double> old = m.theta;
+    const bool carry = m.haveTheta && m.nAffine == d.nAffine && old.size() >= static_cast<std::size_t>(d.nAffine);
     m.theta.assign(static_cast<std::size_t>(d.nCols), 0.0);
+    if (carry) {
+      std::copy(old.begin(), old.begin() + d.nAffine, m.theta.begin());
+    }
     m.nAffine = d.nAffine;
-    m.haveTheta = false;
+    m.haveTheta = carry;
   }
   // pull the terms' current coefficients into theta
   for (std::size_t i = 0; i < m.slots.bases.size(); ++i) {
@@ -844,7 +926,7 @@ double Engine::refitStructure() {
   unwrapCounts(m, obs_, g, u_, m.haveTheta);
   prepareSlips(m);
   if (!m.havePath) {
-    if (!m.hasRef && d.nAffine == 2 && m.nSamples > 2 * kProgressiveBlock && terms_.empty()) {
+    if (!m.hasRef && d.nAffine == 2 && m.nSamples > 2 * kProgressiveBlock) {
       progressiveStart();
     } else if (m.hasRef) {
       referenceStart();
@@ -853,6 +935,40 @@ double Engine::refitStructure() {
     }
   }
 
+  const bool coldStart = !m.haveTheta;
+  if (!coldStart) {
+    return structureLoop(d, false);
+  }
+  // A cold start (a new layout or a new engine) is fitted twice: plainly, and with deterministic
+  // annealing (the path found first with the boundaries blurred, then sharper), which escapes the
+  // poor fixed points a hard 0/1 emission can lock onto; slips (missed pulses) favour the plain
+  // fit, blurred-looking failures the annealed one. The better likelihood is kept.
+  const StructureState start = saveState();
+  const double plain = structureLoop(d, false);
+  {
+    // a fit whose path needed no more than a few unexplained slips is a genuine fixed point:
+    // annealing is for broken paths (many compensating slips), not for missing effects
+    std::int64_t lost = 0;
+    std::int64_t extra = 0;
+    slipCounts(lost, extra);
+    if (static_cast<double>(lost + extra) <= kAnnealSlipFraction * static_cast<double>(m.nSamples)) {
+      return plain;
+    }
+  }
+  const StructureState plainState = saveState();
+  restoreState(start);
+  const double annealed = structureLoop(d, true);
+  if (plain >= annealed) {
+    restoreState(plainState);
+    return plain;
+  }
+  return annealed;
+}
+
+double Engine::structureLoop(const Design& d, bool anneal) {
+  Impl& m = *impl_;
+  converged_ = false;
+  Geometry g{&offsets_, m.P};
   std::vector<int> idx(static_cast<std::size_t>(std::max(d.maxNnz, 1)));
   std::vector<double> val(idx.size());
   std::vector<double> lo(m.nBoundaries), hi(m.nBoundaries);
@@ -876,7 +992,23 @@ double Engine::refitStructure() {
     best.path = m.path;
     best.uShift = m.uShift;
   };
-  const int iterations = std::max(1, opt_.maxStructureIterations);
+  if (m.haveTheta && m.havePath) {
+    // the state we start from counts as a candidate too: a refit never ends worse than it began
+    // (its trajectory from the current parameters and terms, not whatever u_ last held)
+    computeTrajectory(m, d, u_, speed_);
+    computeDebounce(m, g, u_);
+    unwrapCounts(m, obs_, g, u_, true);
+    Emission em0{&m, g, &u_, &speed_, opt_.emissionFloor};
+    ForwardOut f0;
+    runForward(m, em0, opt_.slipFloor, f0);
+    save(f0.logLik);
+    // and the path is that of the current parameters (a term may just have moved them, e.g. to
+    // a starting value): brackets from an older path would pull the fit back where it was
+    em0.floor = kStructureEmissionFloor;
+    runViterbi(m, em0, opt_.slipFloor);
+  }
+  const bool coldStart = anneal;
+  const int iterations = std::max(1, opt_.maxStructureIterations) + (coldStart ? static_cast<int>(kAnneal.size()) : 0);
   for (int it = 0; it < iterations; ++it) {
     // brackets of u_b from the path
     for (std::size_t b = 0; b < m.nBoundaries; ++b) {
@@ -908,14 +1040,23 @@ double Engine::refitStructure() {
       for (const auto* basis : m.slots.bases) {
         basis->prepare(ctx);
       }
-      // column scales
+      // the design, evaluated once for this iteration (CSR rows), and the column scales
+      std::vector<std::size_t> rowStart(m.nBoundaries + 1, 0);
+      std::vector<int> colIdx;
+      std::vector<double> colVal;
+      std::vector<double> rowFixed(m.nBoundaries, 0.0);
+      colIdx.reserve(m.nBoundaries * static_cast<std::size_t>(std::max(d.maxNnz, 1)));
+      colVal.reserve(colIdx.capacity());
       std::vector<double> scale(static_cast<std::size_t>(d.nCols), 0.0);
       for (std::size_t b = 0; b < m.nBoundaries; ++b) {
-        const int n = designRow(m, d, ctx, b, idx.data(), val.data());
+        const int n = designRow(m, d, ctx, b, idx.data(), val.data(), &rowFixed[b]);
         for (int k = 0; k < n; ++k) {
-          double& s = scale[static_cast<std::size_t>(idx[static_cast<std::size_t>(k)])];
-          s = std::max(s, std::fabs(val[static_cast<std::size_t>(k)]));
+          double& sc = scale[static_cast<std::size_t>(idx[static_cast<std::size_t>(k)])];
+          sc = std::max(sc, std::fabs(val[static_cast<std::size_t>(k)]));
+          colIdx.push_back(idx[static_cast<std::size_t>(k)]);
+          colVal.push_back(val[static_cast<std::size_t>(k)]);
         }
+        rowStart[b + 1] = colIdx.size();
       }
       for (double& s : scale) {
         s = s > 0.0 ? s : 1.0;
@@ -927,14 +1068,17 @@ double Engine::refitStructure() {
       // margin with the gross rows (path errors, fixed by the next Viterbi pass) left out, so
       // every row that can be inside ends inside: a bracket is a yes/no constraint.
       bool finePhase = false;
+      std::vector<double> coarseScaled;
       for (int inner = 0; inner < 60; ++inner) {
         numeric::NormalEquations ne(d.nCols);
         bool changed = false;
         for (std::size_t b = 0; b < m.nBoundaries; ++b) {
-          double fixedPart = 0.0;
-          const int n = designRow(m, d, ctx, b, idx.data(), val.data(), &fixedPart);
+          const double fixedPart = rowFixed[b];
+          const int n = static_cast<int>(rowStart[b + 1] - rowStart[b]);
           for (int k = 0; k < n; ++k) {
-            val[static_cast<std::size_t>(k)] /= scale[static_cast<std::size_t>(idx[static_cast<std::size_t>(k)])];
+            const std::size_t at = rowStart[b] + static_cast<std::size_t>(k);
+            idx[static_cast<std::size_t>(k)] = colIdx[at];
+            val[static_cast<std::size_t>(k)] = colVal[at] / scale[static_cast<std::size_t>(colIdx[at])];
           }
           const double mid = 0.5 * (lo[b] + hi[b]);
           const double y0 = m.refBase[b] + fixedPart + m.uShift;
@@ -967,10 +1111,15 @@ double Engine::refitStructure() {
                 ne.addSparse(idx.data(), val.data(), n, w, target - y0);
               }
             }
-            ne.addSparse(idx.data(), val.data(), n, kMidWeight, mid - y0);
+            ne.addSparse(idx.data(), val.data(), n, finePhase ? kMidWeightFine : kMidWeight, mid - y0);
           } else {
             ne.addSparse(idx.data(), val.data(), n, w, target - y0);
           }
+        }
+        if (finePhase) {
+          // stay near the coarse solution: the fine phase only nudges the few rows still outside,
+          // and the parameters those rows do not pin must not wander off
+          ne.addProximal(coarseScaled, kFineProximal);
         }
         std::vector<double> sol;
         if (!ne.solve(sol)) {
@@ -981,11 +1130,9 @@ double Engine::refitStructure() {
         }
         // u from theta (bases evaluated on the same previous trajectory as the design)
         for (std::size_t b = 0; b < m.nBoundaries; ++b) {
-          double fixedPart = 0.0;
-          const int n = designRow(m, d, ctx, b, idx.data(), val.data(), &fixedPart);
-          double x = m.refBase[b] + fixedPart + m.uShift;
-          for (int k = 0; k < n; ++k) {
-            x += val[static_cast<std::size_t>(k)] * m.theta[static_cast<std::size_t>(idx[static_cast<std::size_t>(k)])];
+          double x = m.refBase[b] + rowFixed[b] + m.uShift;
+          for (std::size_t at = rowStart[b]; at < rowStart[b + 1]; ++at) {
+            x += colVal[at] * m.theta[static_cast<std::size_t>(colIdx[at])];
           }
           u_[b] = x;
         }
@@ -1004,6 +1151,10 @@ double Engine::refitStructure() {
           }
           finePhase = true;
           std::fill(active.begin(), active.end(), 2);
+          coarseScaled.resize(static_cast<std::size_t>(d.nCols));
+          for (int k = 0; k < d.nCols; ++k) {
+            coarseScaled[static_cast<std::size_t>(k)] = m.theta[static_cast<std::size_t>(k)] * scale[static_cast<std::size_t>(k)];
+          }
         }
       }
       computeSpeed(m, u_, speed_);
@@ -1110,18 +1261,35 @@ double Engine::refitStructure() {
     // unexplained slip, so a slightly wrong phase shows up as a violated bracket that the next
     // hinge fit corrects, instead of being explained away by slips that keep the wrong phase.
     Emission em{&m, g, &u_, &speed_, kStructureEmissionFloor};
+    // deterministic annealing on a cold start: the path is first found with boundaries blurred
+    // by a few tenths of a spacing, then sharper, so the fit does not lock onto the first
+    // consistent-looking path (a hard 0/1 emission has many poor fixed points)
+    em.annealSigma = (coldStart && it < static_cast<int>(kAnneal.size())) ? kAnneal[static_cast<std::size_t>(it)] : 0.0;
     lastPath = m.path;
     runViterbi(m, em, opt_.slipFloor);
     em.floor = opt_.emissionFloor;
+    em.annealSigma = 0.0;
     ForwardOut fo;
     runForward(m, em, opt_.slipFloor, fo);
     const double ll = fo.logLik;
     if (ll > best.ll) {
       save(ll);
     }
-    const bool same = lastPath == m.path;
-    if (same && std::fabs(ll - lastLl) <= 1e-9 * std::fabs(ll) + 1e-9) {
+    // converged when (almost) no boundary changes its pulse index any more: on a long log a
+    // handful of boundaries may keep flipping between equally good brackets
+    std::size_t changes = 0;
+    if (lastPath.size() == m.path.size()) {
+      for (std::size_t b = 0; b < m.path.size(); ++b) {
+        changes += lastPath[b] != m.path[b] ? 1U : 0U;
+      }
+    } else {
+      changes = m.path.size();
+    }
+    const bool same = static_cast<double>(changes) <= kPathChangeFraction * static_cast<double>(m.path.size());
+    const bool annealing = coldStart && it < static_cast<int>(kAnneal.size());
+    if (!annealing && same && std::fabs(ll - lastLl) <= 1e-6 * static_cast<double>(m.nSamples) + 1e-9) {
       lastLl = ll;
+      converged_ = true;
       break;
     }
     lastLl = ll;
@@ -1165,6 +1333,7 @@ void Engine::referenceStart() {
         u_[b] = m.refBase[b] + ph;
       }
       computeSpeed(m, u_, speed_);
+      computeDebounce(m, g, u_);
       unwrapCounts(m, obs_, g, u_, true);
       Emission em{&m, g, &u_, &speed_, kStructureEmissionFloor};
       ForwardOut fo;
@@ -1179,11 +1348,29 @@ void Engine::referenceStart() {
     u_[b] = m.refBase[b] + bestPhase;
   }
   computeSpeed(m, u_, speed_);
+  computeDebounce(m, g, u_);
   unwrapCounts(m, obs_, g, u_, true);
   Emission em{&m, g, &u_, &speed_, kStructureEmissionFloor};
   runViterbi(m, em, opt_.slipFloor);
   m.havePath = true;
   m.haveTheta = false;
+}
+
+double Engine::scoreTrajectory(double u0, double nuPerSec) {
+  Impl& m = *impl_;
+  rebuildSlots(terms_, m.slots, m.hasRef);
+  for (std::size_t b = 0; b < m.nBoundaries; ++b) {
+    u_[b] = u0 + nuPerSec * (m.tB[b] - m.tB[0]);
+  }
+  computeSpeed(m, u_, speed_);
+  Geometry g{&offsets_, m.P};
+  computeDebounce(m, g, u_);
+  unwrapCounts(m, obs_, g, u_, true);
+  prepareSlips(m);
+  Emission em{&m, g, &u_, &speed_, kStructureEmissionFloor};
+  ForwardOut fo;
+  runForward(m, em, opt_.slipFloor, fo);
+  return fo.logLik;
 }
 
 void Engine::seedTrajectory(double u0, double nuPerSec) {
@@ -1194,6 +1381,7 @@ void Engine::seedTrajectory(double u0, double nuPerSec) {
   }
   computeSpeed(m, u_, speed_);
   Geometry g{&offsets_, m.P};
+  computeDebounce(m, g, u_);
   unwrapCounts(m, obs_, g, u_, true);
   prepareSlips(m);
   Emission em{&m, g, &u_, &speed_, kStructureEmissionFloor};
@@ -1204,54 +1392,63 @@ void Engine::seedTrajectory(double u0, double nuPerSec) {
 
 namespace {
 
-/// Counts per sample of a constant-speed wheel from the count sequence's strongest line: the
-/// ideal counts floor(u0 + x n) - floor(u0 + x (n-1)) carry a sawtooth at frac(x) cycles per
-/// sample, which missed or spurious pulses do not move (they only shift the mean). The mean count
-/// picks which of n + f and n + 1 - f it is.
-double spectralCountsPerSample(const std::vector<std::int64_t>& counts, std::size_t n) {
-  n = std::min<std::size_t>(n, 1U << 16);
+/// Candidate counts per sample of a constant-speed wheel from the count sequence's spectrum.
+/// The ideal counts floor(u0 + x n) - floor(u0 + x (n-1)) carry a sawtooth at f = frac(x)
+/// cycles per sample and its harmonics k f (folded into 0..1/2), all of similar strength when f
+/// is small; missed or spurious pulses do not move them, they only bias the mean count. So every
+/// strong line is a candidate harmonic of f, and every candidate x = n + f or n + 1 - f within
+/// reach of the mean count is returned, for the likelihood to choose.
+std::vector<double> spectralCandidates(const std::vector<std::int64_t>& counts, std::size_t n) {
+  n = std::min<std::size_t>(n, 1U << 14);
   double mean = 0.0;
   for (std::size_t i = 0; i < n; ++i) {
     mean += static_cast<double>(counts[i]);
   }
   mean /= static_cast<double>(std::max<std::size_t>(n, 1));
+  std::vector<double> out{mean};
   if (n < 64) {
-    return mean;
+    return out;
   }
-  std::vector<double> x(n * 8, 0.0);  // zero padding: 8 bins per 1/n for the peak position
+  std::vector<double> x(n * 4, 0.0);
   for (std::size_t i = 0; i < n; ++i) {
     x[i] = static_cast<double>(counts[i]) - mean;
   }
   std::size_t m = 0;
   const std::vector<double> p = numeric::powerSpectrum(x, m);
-  const std::size_t kMin = std::max<std::size_t>(2, (4 * m) / n);  // skip the lowest frequencies
-  std::size_t best = 0;
-  for (std::size_t k = kMin; k < p.size(); ++k) {
-    if (best == 0 || p[k] > p[best]) {
-      best = k;
+  std::vector<std::pair<double, std::size_t>> peaks;
+  for (std::size_t k = 2; k + 1 < p.size(); ++k) {
+    if (p[k] > p[k - 1] && p[k] >= p[k + 1]) {
+      peaks.emplace_back(p[k], k);
     }
   }
-  if (best == 0 || best + 1 >= p.size()) {
-    return mean;
-  }
-  // parabolic refinement of the peak
-  const double a = p[best - 1];
-  const double b = p[best];
-  const double c = p[best + 1];
-  const double den = a - 2.0 * b + c;
-  const double shift = den < 0.0 ? 0.5 * (a - c) / den : 0.0;
-  const double f = (static_cast<double>(best) + shift) / static_cast<double>(m);
-  double bestX = mean;
-  double bestD = INFINITY;
-  for (int k = static_cast<int>(std::floor(mean)) - 1; k <= static_cast<int>(std::floor(mean)) + 1; ++k) {
-    for (double cand : {k + f, k + 1.0 - f}) {
-      if (cand >= 0.0 && std::fabs(cand - mean) < bestD) {
-        bestD = std::fabs(cand - mean);
-        bestX = cand;
+  std::sort(peaks.rbegin(), peaks.rend());
+  const double reach = 0.35 * std::max(mean, 1.0) + 0.05;
+  for (std::size_t i = 0; i < peaks.size() && i < 6; ++i) {
+    const std::size_t k = peaks[i].second;
+    // parabolic refinement of the peak position
+    const double a = p[k - 1];
+    const double b = p[k];
+    const double c = p[k + 1];
+    const double den = a - 2.0 * b + c;
+    const double fp = (static_cast<double>(k) + (den < 0.0 ? 0.5 * (a - c) / den : 0.0)) / static_cast<double>(m);
+    for (int h = 1; h <= 8; ++h) {
+      for (int j = 0; j < h; ++j) {
+        for (double sign : {1.0, -1.0}) {
+          double f = (sign * fp + j) / h;
+          f -= std::floor(f);
+          for (int base = static_cast<int>(std::floor(mean - reach)) - 1; base <= static_cast<int>(std::ceil(mean + reach)); ++base) {
+            const double cand = base + f;
+            if (cand >= 0.0 && std::fabs(cand - mean) <= reach) {
+              out.push_back(cand);
+            }
+          }
+        }
       }
     }
   }
-  return bestX;
+  std::sort(out.begin(), out.end());
+  out.erase(std::unique(out.begin(), out.end(), [](double u, double v) { return std::fabs(u - v) < 1e-4; }), out.end());
+  return out;
 }
 
 }  // namespace
@@ -1259,11 +1456,17 @@ double spectralCountsPerSample(const std::vector<std::int64_t>& counts, std::siz
 void Engine::progressiveStart() {
   Impl& m = *impl_;
   std::size_t len = kProgressiveBlock;
-  auto sub = std::make_unique<Engine>(obs_.slice(0, len), opt_);
+  // the sub-fits carry the model's terms (a missed-pulse channel matters for the path)
+  auto makeSub = [&](std::size_t n) {
+    auto e = std::make_unique<Engine>(obs_.slice(0, n), opt_);
+    e->setTerms(cloneTerms());
+    return e;
+  };
+  auto sub = makeSub(len);
   {
     // two starts for the first block: the raw cumulative count, and the spectral speed with the
     // best of 32 phases; keep the better
-    auto alt = std::make_unique<Engine>(obs_.slice(0, len), opt_);
+    auto alt = makeSub(len);
     std::size_t first = m.nSamples;
     for (std::size_t i = 1; i < m.nBoundaries; ++i) {
       if (m.isReset[i] != 0) {
@@ -1271,16 +1474,20 @@ void Engine::progressiveStart() {
         break;
       }
     }
-    const double x = spectralCountsPerSample(m.countsEff, first);
+    // every spectral candidate speed at 16 phases on the first block; the best by likelihood
+    const std::vector<double> cands = spectralCandidates(m.countsEff, first);
     double bestLl = kNegInf;
     double bestPhase = 0.0;
-    for (int i = 0; i < 32; ++i) {
-      const double ph = i / 32.0;
-      alt->seedTrajectory(ph, x / m.ts);
-      const double ll = alt->logLikelihood();
-      if (ll > bestLl) {
-        bestLl = ll;
-        bestPhase = ph;
+    double x = cands.front();
+    for (double cand : cands) {
+      for (int i = 0; i < 16; ++i) {
+        const double ph = i / 16.0;
+        const double ll = alt->scoreTrajectory(ph, cand / m.ts);
+        if (ll > bestLl) {
+          bestLl = ll;
+          bestPhase = ph;
+          x = cand;
+        }
       }
     }
     alt->seedTrajectory(bestPhase, x / m.ts);
@@ -1300,12 +1507,37 @@ void Engine::progressiveStart() {
       seedTrajectory(u0, nu);
       return;
     }
-    auto next = std::make_unique<Engine>(obs_.slice(0, len), opt_);
+    auto next = makeSub(len);
     next->seedTrajectory(u0, nu);
     next->refitStructure();
     sub = std::move(next);
   }
   seedTrajectory(sub->u_.front(), (sub->u_.back() - sub->u_.front()) / (sub->impl_->tB.back() - sub->impl_->tB.front()));
+}
+
+void Engine::refresh() {
+  Impl& m = *impl_;
+  rebuildSlots(terms_, m.slots, m.hasRef);
+  const Design d = layout(m);
+  if (!m.haveTheta || static_cast<int>(m.theta.size()) != d.nCols) {
+    refitStructure();
+    return;
+  }
+  for (std::size_t i = 0; i < m.slots.bases.size(); ++i) {
+    if (d.basisOffset[i] < 0) {
+      continue;
+    }
+    const std::vector<double>* c = m.slots.coefficients[i];
+    for (int k = 0; k < m.slots.bases[i]->size(); ++k) {
+      m.theta[static_cast<std::size_t>(d.basisOffset[i] + k)] =
+          (c != nullptr && static_cast<std::size_t>(k) < c->size()) ? (*c)[static_cast<std::size_t>(k)] : 0.0;
+    }
+  }
+  computeTrajectory(m, d, u_, speed_);
+  Geometry g{&offsets_, m.P};
+  computeDebounce(m, g, u_);
+  unwrapCounts(m, obs_, g, u_, true);
+  prepareSlips(m);
 }
 
 double Engine::logLikelihood() {
@@ -1343,21 +1575,30 @@ void Engine::fitAll() {
   // the structure fit alternates path and trajectory; repeat it while it still gains, so that
   // a model is compared at its best and not at the first fixed point it reached
   double ll = refitStructure();
-  for (int i = 0; i < 4; ++i) {
+  for (int i = 0; i < 4 && !converged_; ++i) {
     const double next = refitStructure();
     if (!(next > ll + 1e-6 * static_cast<double>(obs_.size()))) {
       break;
     }
     ll = next;
   }
-  for (int round = 0; round < 2; ++round) {
+  // a second round only helps when terms interact (each refits with the others' new values)
+  std::size_t free = 0;
+  for (const auto& t : terms_) {
+    free += (t->fixed() || t->fittedByStructure()) ? 0U : 1U;
+  }
+  if (free == 0) {
+    return;  // the structure fit above already fitted everything
+  }
+  const int rounds = free > 1 ? 2 : 1;
+  for (int round = 0; round < rounds; ++round) {
     for (auto& t : terms_) {
-      if (!t->fixed()) {
+      if (!t->fixed() && !t->fittedByStructure()) {
         t->fit(*this);
       }
     }
     ll = refitStructure();
-    for (int i = 0; i < 3; ++i) {
+    for (int i = 0; i < 3 && !converged_; ++i) {
       const double next = refitStructure();
       if (!(next > ll + 1e-6 * static_cast<double>(obs_.size()))) {
         break;
@@ -1370,8 +1611,7 @@ void Engine::fitAll() {
 Evaluation Engine::evaluate(bool withNoiseFloor) {
   Impl& m = *impl_;
   Evaluation ev;
-  const double ll = logLikelihood();  // refreshes trajectory, debounce, unwrap, slips
-  (void)ll;
+  refresh();  // trajectory, debounce, unwrap and slips of the current parameters
   Geometry g{&offsets_, m.P};
   Emission em{&m, g, &u_, &speed_, opt_.emissionFloor};
   runViterbi(m, em, opt_.slipFloor);

@@ -171,11 +171,12 @@ class AccelerationTerm final : public TermBase<AccelerationTerm> {
     // engine drops its own); with one it is a correction to the reference's trajectory.
     withRef_ = s.hasReference;
     spline_ = std::make_unique<SplineBasis>(segments_, withRef_);
-    addBasis(s, spline_.get(), &coef_, false);
+    addBasis(s, spline_.get(), &coef_, implausible_);  // an implausible profile stays at zero
     s.basesSpanAffine = !withRef_;
   }
   void fit(FitContext& ctx) override {
     const std::size_t n = ctx.samples();
+    implausible_ = false;
     if (fixedSegments_) {
       coef_.clear();
       ctx.refitStructure();
@@ -203,7 +204,7 @@ class AccelerationTerm final : public TermBase<AccelerationTerm> {
       // the reference back (zero correction): this candidate then explains nothing.
       implausible_ = true;
       std::fill(coef_.begin(), coef_.end(), 0.0);
-      ctx.logLikelihood();
+      ctx.refitStructure();
     }
   }
   /// With a reference: the fitted speed strays more than 5 % of the reference's speed.

@@ -65,6 +65,9 @@ class CounterWidthTerm final : public TermBase<CounterWidthTerm> {
     int bestBits = 32;
     for (int b = lo; b <= std::min(lo + 6, 30); ++b) {
       bits_ = b;
+      // a width changes what every count means: fit it from a cold start, not from the
+      // trajectory that tried to make sense of the wrapped counts
+      ctx.restartStructure();
       const double ll = ctx.refitStructure();
       if (ll > best + 1e-9) {
         best = ll;
@@ -72,6 +75,7 @@ class CounterWidthTerm final : public TermBase<CounterWidthTerm> {
       }
     }
     bits_ = bestBits;
+    ctx.restartStructure();
     ctx.refitStructure();
   }
   int degreesOfFreedom(int) const override { return fixed_ ? 0 : 1; }

@@ -208,7 +208,8 @@ double logBinomial(std::int64_t n, std::int64_t k, double p) {
 /// missed_pulses: delta = pulses lost ~ Binomial(true pulses, p).
 class MissChannel final : public SlipChannel {
  public:
-  double p = 0.0;
+  double p = 1e-3;  // a small loss probability until fitted: a lost pulse is then cheap enough
+                    // for the first path to take it as a loss rather than as a phase error
   void deltaPmf(std::int64_t m, double, int h, double* pmf) const override {
     if (p <= 0.0 || m <= 0) {
       pmf[h] = 1.0;
@@ -240,8 +241,10 @@ class MissedPulsesTerm final : public TermBase<MissedPulsesTerm> {
     std::int64_t extra = 0;
     ctx.slipCounts(lost, extra);
     const double pulses = std::max(ctx.truePulses(), 1.0);
-    const double p0 = std::clamp(static_cast<double>(lost) / pulses, 1e-6, 0.3);
-    ch_.p = fitScalarLog(ctx, [this](double x) { ch_.p = x; }, std::max(1e-7, p0 / 30.0), std::min(0.6, p0 * 30.0), err_);
+    // up to 1 pulse in 4 lost: beyond that the tacho signal is not a tacho signal any more,
+    // and the count model's window would grow with the losses
+    const double p0 = std::clamp(static_cast<double>(lost) / pulses, 1e-6, 0.25);
+    ch_.p = fitScalarLog(ctx, [this](double x) { ch_.p = x; }, std::max(1e-7, p0 / 30.0), std::min(0.25, p0 * 30.0), err_);
   }
   int degreesOfFreedom(int) const override { return fixed_ ? 0 : 1; }
   std::vector<FittedParam> fitted(const FitContext&) const override { return {{"p", ch_.p, err_, "-"}}; }
@@ -266,7 +269,7 @@ class MissedPulsesTerm final : public TermBase<MissedPulsesTerm> {
 /// spurious_pulses: delta = -(extra pulses) ~ -Poisson(rate * Ts).
 class SpuriousChannel final : public SlipChannel {
  public:
-  double rate = 0.0;
+  double rate = 1e-3;  // per second, until fitted (see MissChannel)
   void deltaPmf(std::int64_t, double ts, int h, double* pmf) const override {
     const double mu = rate * ts;
     if (mu <= 0.0) {
@@ -297,7 +300,8 @@ class SpuriousPulsesTerm final : public TermBase<SpuriousPulsesTerm> {
     ctx.slipCounts(lost, extra);
     const double duration = static_cast<double>(ctx.samples()) * ctx.tsSec();
     const double r0 = std::max(static_cast<double>(extra), 0.5) / duration;
-    ch_.rate = fitScalarLog(ctx, [this](double x) { ch_.rate = x; }, r0 / 30.0, r0 * 30.0, err_);
+    const double rMax = 2.0 / ctx.tsSec();  // at most two extra pulses per sample on average
+    ch_.rate = fitScalarLog(ctx, [this](double x) { ch_.rate = x; }, std::min(r0 / 30.0, 0.5 * rMax), std::min(r0 * 30.0, rMax), err_);
   }
   int degreesOfFreedom(int) const override { return fixed_ ? 0 : 1; }
   std::vector<FittedParam> fitted(const FitContext&) const override { return {{"rate", ch_.rate, err_, "1/s"}}; }
@@ -368,7 +372,10 @@ class DebounceTerm final : public TermBase<DebounceTerm> {
     }
     return "";
   }
-  void contribute(ModelSlots& s) override { s.debounceSec = std::max(s.debounceSec, tau_); }
+  void contribute(ModelSlots& s) override {
+    s.debounceSec = std::max(s.debounceSec, tau_);
+    s.debounceLeadSec = lead_;
+  }
   void fit(FitContext& ctx) override {
     const double v = maxSpeed(ctx);
     if (v <= 0.0) {
@@ -376,10 +383,38 @@ class DebounceTerm final : public TermBase<DebounceTerm> {
       return;
     }
     const double spacing = 1.0 / v;  // shortest time between nominal pulses
-    tau_ = fitScalarLog(ctx, [this](double x) { tau_ = x; }, 0.2 * spacing, 6.0 * spacing, err_, 16, 12);
+    // A dead time changes which pulses are counted at all: each coarse value is fitted from a
+    // cold start (the current trajectory made sense of the merged counts some other way), then
+    // the best is refined around it.
+    // ... and with it the time since the last edge accepted before the log (which of every
+    // other pulse, every third, ... the filter keeps): three leads per dead time
+    double bestLl = -INFINITY;
+    double best = spacing;
+    double bestLead = 0.0;
+    for (int i = 0; i < 8; ++i) {
+      const double tau = 0.2 * spacing * std::pow(30.0, i / 7.0);
+      for (int j = 0; j < 3; ++j) {
+        tau_ = tau;
+        lead_ = tau * (0.1 + 0.4 * j);
+        ctx.restartStructure();
+        const double ll = ctx.refitStructureQuick(4);
+        if (ll > bestLl) {
+          bestLl = ll;
+          best = tau;
+          bestLead = lead_;
+        }
+      }
+    }
+    tau_ = best;
+    lead_ = bestLead;
+    ctx.restartStructure();
+    ctx.refitStructure();
+    tau_ = fitScalarLog(ctx, [this](double x) { tau_ = x; }, best / 1.6, best * 1.6, err_, 6, 10);
   }
   int degreesOfFreedom(int) const override { return fixed_ ? 0 : 1; }
-  std::vector<FittedParam> fitted(const FitContext&) const override { return {{"min_spacing", tau_, err_, "s"}}; }
+  std::vector<FittedParam> fitted(const FitContext&) const override {
+    return {{"min_spacing", tau_, err_, "s"}, {"lead", lead_, -1.0, "s"}};
+  }
   std::string evidence(const FitContext& ctx) const override {
     std::ostringstream o;
     o.precision(3);
@@ -391,6 +426,7 @@ class DebounceTerm final : public TermBase<DebounceTerm> {
 
  private:
   double tau_ = 0.0;
+  double lead_ = 0.0;
   double err_ = -1.0;
 };
 

@@ -110,6 +110,7 @@ class NonuniformityTerm final : public TermBase<NonuniformityTerm> {
     }
   }
   void fit(FitContext&) override {}  // the offsets are part of the engine's structure fit
+  bool fittedByStructure() const override { return true; }
   int degreesOfFreedom(int pulsesPerRev) const override { return fixed_ ? 0 : pulsesPerRev - 1; }
   std::vector<FittedParam> fitted(const FitContext& ctx) const override {
     std::vector<FittedParam> out;

@@ -1,5 +1,6 @@
 // sampling_jitter: each OBC sampling instant is off by a random error (Gaussian, sigma seconds),
 // independently per instant. Forward model: tau_n = t_n + e_n, e_n ~ N(0, sigma^2).
+#include <algorithm>
 #include <cmath>
 #include <sstream>
 
@@ -138,6 +139,7 @@ class ClockDriftTerm final : public TermBase<ClockDriftTerm> {
     }
     return "";
   }
+  bool identifiable(const FitContext& ctx) const override { return ctx.hasReference(); }
   void contribute(ModelSlots& s) override {
     basis_ = std::make_unique<DriftBasis>();
     if (coef_.empty()) {
@@ -147,7 +149,33 @@ class ClockDriftTerm final : public TermBase<ClockDriftTerm> {
   }
   void fit(FitContext& ctx) override {
     clamped_ = false;
-    double ll = ctx.refitStructure();
+    // two starts: no drift, and the rate error the totals show (logged pulses over the
+    // reference's pulses; on a long, fast log that puts the phase within a pulse of the truth,
+    // on a short slow one it can be off by more than the drift itself): keep the better fit
+    std::vector<double> starts{0.0};
+    if (ctx.hasReference() && !ctx.referenceRpm().empty()) {
+      double logged = 0.0;
+      double expected = 0.0;
+      for (std::size_t i = 0; i < ctx.counts().size(); ++i) {
+        logged += static_cast<double>(ctx.counts()[i]);
+        expected += std::fabs(ctx.referenceRpm()[i]) * ctx.pulsesPerRev() / 60.0 * ctx.tsSec();
+      }
+      if (expected > 0.0) {
+        starts.push_back(std::clamp(logged / expected - 1.0, -kMaxDrift, kMaxDrift));
+      }
+    }
+    double ll = -INFINITY;
+    std::vector<double> bestCoef;
+    for (double start : starts) {
+      coef_.assign(1, start);
+      const double l = ctx.refitStructure();
+      if (l > ll) {
+        ll = l;
+        bestCoef = coef_;
+      }
+    }
+    coef_ = bestCoef;
+    ll = ctx.refitStructure();
     if (!coef_.empty() && std::fabs(coef_[0]) > kMaxDrift) {
       // An OBC clock off by more than 2 % is not a clock error: hold the bound and let the fit
       // show how little it explains (a gross rate mismatch is another effect).

@@ -48,7 +48,7 @@ inline double maxSpeed(const FitContext& ctx) {
 /// `set`, and returns the best x. The model's linear structure is refitted once at the best x.
 /// `stderrOut` gets a standard error from where the log-likelihood falls by 0.5.
 inline double fitScalarLog(FitContext& ctx, const std::function<void(double)>& set, double lo, double hi,
-                           double& stderrOut, int grid = 10, int golden = 14) {
+                           double& stderrOut, int grid = 8, int golden = 12) {
   auto f = [&](double lx) {
     set(std::pow(10.0, lx));
     return ctx.logLikelihood();

@@ -15,6 +15,14 @@ void NormalEquations::addSparse(const int* idx, const double* val, int nnz, doub
   }
 }
 
+void NormalEquations::addProximal(const std::vector<double>& x0, double weight) {
+  for (int i = 0; i < n_; ++i) {
+    const auto k = static_cast<std::size_t>(i);
+    a_[k * static_cast<std::size_t>(n_) + k] += weight;
+    b_[k] += weight * (k < x0.size() ? x0[k] : 0.0);
+  }
+}
+
 bool choleskyFactor(std::vector<double>& a, int n) {
   const auto N = static_cast<std::size_t>(n);
   for (std::size_t j = 0; j < N; ++j) {

@@ -57,6 +57,8 @@ struct Candidate {
   double deltaBic = 0.0;    ///< BIC(current) - BIC(current + effect): > 0 is better
   int extraDof = 0;
   bool accepted = false;
+  bool screened = false;    ///< fitted on the central block only (error on the block, delta BIC scaled)
+  bool identifiable = true; ///< false: this log cannot show the effect; it was not fitted
   std::vector<effects::FittedParam> params;
   std::string evidence;
 };
@@ -78,8 +80,9 @@ struct AnalyzeOptions {
   bool diagnose = false;
   int maxSteps = 3;
   double acceptDeltaBic = 10.0;    ///< "very strong" evidence (Kass and Raftery)
-  std::size_t screenSamples = 100'000;  ///< longer logs screen candidates on a central block
+  std::size_t screenSamples = 30'000;  ///< logs over twice this screen candidates on a central block
   std::vector<effects::EffectSpec> userEffects;
+  unsigned threads = 8;  ///< candidates are fitted in parallel on up to this many cores
 };
 
 struct AnalysisResult {

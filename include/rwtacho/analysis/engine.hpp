@@ -60,6 +60,8 @@ struct Evaluation {
   std::vector<double> revolutions;   ///< wheel revolutions at the sample's end (u_n / P)
 };
 
+struct Design;  // the column layout of the linear trajectory (src/analysis/engine.cpp)
+
 class Engine final : public effects::FitContext {
  public:
   explicit Engine(const Observations& obs, EngineOptions opt = {});
@@ -93,6 +95,7 @@ class Engine final : public effects::FitContext {
   double logLikelihood() override;
   double refitStructure() override;
   double refitStructureQuick(int iterations) override;
+  void restartStructure() override;
   const std::vector<double>& trajectory() const override { return u_; }
   const std::vector<double>& speed() const override { return speed_; }
   const std::vector<double>& offsets() const override { return offsets_; }
@@ -104,12 +107,30 @@ class Engine final : public effects::FitContext {
   struct Impl;  // opaque: the engine's internal state (src/analysis/engine.cpp)
 
  private:
+  struct StructureState {
+    std::vector<double> theta;
+    std::vector<std::int64_t> path;
+    bool haveTheta;
+    bool havePath;
+    double uShift;
+    std::vector<double> u, speed, offsets, offsetErr, resid;
+    std::vector<std::int64_t> countsEff, acceptedBefore, accepted;
+    std::int64_t acceptedBase;
+  };
+  StructureState saveState() const;
+  void restoreState(const StructureState& st);
+  double structureLoop(const Design& d, bool anneal);
+  /// Recomputes the trajectory and everything derived from it for the current parameters.
+  void refresh();
+  bool converged_ = false;  ///< the last structure loop ended because the path stopped changing
   /// Without a reference speed, a constant-speed phase and speed good to a fraction of a pulse
   /// over the whole log: fitted on a short start of the log, then on 4x longer starts, each
   /// seeded by the last (a slip-tolerant path needs a trajectory already close).
   void progressiveStart();
   /// With a reference speed: the reference's trajectory at the best phase, and its path.
   void referenceStart();
+  /// The log-likelihood of u = u0 + nu (t - t_0) (structure floors), changing nothing else.
+  double scoreTrajectory(double u0, double nuPerSec);
   /// Sets u = u0 + nu (t - t_0) and the most likely path under it.
   void seedTrajectory(double u0, double nuPerSec);
   Observations obs_;

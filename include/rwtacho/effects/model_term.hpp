@@ -78,6 +78,7 @@ struct ModelSlots {
   double edgeJitterSec = 0.0;       ///< per-edge timing noise
   std::vector<const SlipChannel*> slips;
   double debounceSec = 0.0;         ///< dead time after an accepted edge
+  double debounceLeadSec = 0.0;     ///< time since the last accepted edge at the log's start
   int counterBits = 0;              ///< 0: no wrap; else counts are taken modulo 2^bits
 };
 
@@ -113,6 +114,9 @@ class FitContext {
   virtual double refitStructure() = 0;
   /// The same with at most `iterations` path/fit alternations: a cheap trial for screening.
   virtual double refitStructureQuick(int iterations) = 0;
+  /// Forgets the fitted trajectory and path: the next refit starts cold (from the reference or
+  /// from the counts' spectrum), for a term whose value changes what the counts mean.
+  virtual void restartStructure() = 0;
   /// Current trajectory: u_n (pulse spacings) and its speed (spacings/s) at boundaries 0..N.
   virtual const std::vector<double>& trajectory() const = 0;
   virtual const std::vector<double>& speed() const = 0;
@@ -136,10 +140,16 @@ class ModelTerm {
   /// is fixed and not fitted. Returns "" or an error.
   virtual std::string setFixed(const Params& p) = 0;
   virtual bool fixed() const { return fixed_; }
+  /// False when this log cannot show the effect at all (e.g. a clock error without a reference
+  /// speed): the diagnosis then reports it as not identifiable instead of fitting it.
+  virtual bool identifiable(const FitContext& /*ctx*/) const { return true; }
   /// Registers the term's pieces for the next evaluation.
   virtual void contribute(ModelSlots& slots) = 0;
   /// Fits the term's own parameters (the engine refits the linear structure as asked).
   virtual void fit(FitContext& ctx) = 0;
+  /// True when everything the term has is fitted by the engine's structure fit (fit() does
+  /// nothing), so no extra refit is needed for it.
+  virtual bool fittedByStructure() const { return false; }
   /// Free parameters, for the BIC penalty (P: pulses per revolution of the log).
   virtual int degreesOfFreedom(int pulsesPerRev) const = 0;
   virtual std::vector<FittedParam> fitted(const FitContext& ctx) const = 0;

@@ -13,6 +13,8 @@ class NormalEquations {
   explicit NormalEquations(int n) : n_(n), a_(static_cast<std::size_t>(n) * static_cast<std::size_t>(n), 0.0),
                                     b_(static_cast<std::size_t>(n), 0.0) {}
   void addSparse(const int* idx, const double* val, int nnz, double weight, double y);
+  /// Adds weight * |x - x0|^2 (a proximal term: stay near x0 where the rows leave x free).
+  void addProximal(const std::vector<double>& x0, double weight);
   /// Solves; false if the system is empty or not positive definite even with the ridge.
   bool solve(std::vector<double>& x) const;
   /// Diagonal of the inverse of A^T W A (parameter variances up to the residual scale).
