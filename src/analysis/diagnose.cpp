@@ -506,7 +506,12 @@ std::string analyzeOnce(const Observations& obs, const AnalyzeOptions& opt, Anal
         std::atomic<std::size_t> next{0};
         auto worker = [&] {
           for (std::size_t i = next.fetch_add(1); i < todo.size(); i = next.fetch_add(1)) {
+            const auto c0 = std::chrono::steady_clock::now();
             tried[i] = tryCandidate(base, baseEval, todo[i]);
+            if (std::getenv("RWTACHO_TIMING") != nullptr) {
+              std::fprintf(stderr, "timing:   candidate %-18s %8.3f s\n", todo[i]->name().c_str(),
+                           std::chrono::duration<double>(std::chrono::steady_clock::now() - c0).count());
+            }
           }
         };
         unsigned hw = std::max(1U, std::min(opt.threads, std::thread::hardware_concurrency()));
@@ -575,6 +580,21 @@ std::string analyzeOnce(const Observations& obs, const AnalyzeOptions& opt, Anal
             << best.c.deltaBic << " vs " << second.deltaBic << ")";
           step.note = o.str();
         }
+        // a candidate that needs more parameters but predicts the counts far better (a
+        // misplacement pattern against a jitter on a short log): BIC's verdict, said plainly
+        for (std::size_t i = 1; i < tried.size(); ++i) {
+          const Candidate& c = tried[i].c;
+          if (c.deltaBic > opt.acceptDeltaBic && c.extraDof > best.c.extraDof && c.error < 0.5 * best.c.error &&
+              best.c.error > 1e-3) {
+            std::ostringstream o;
+            o << (step.note.empty() ? "" : "; ") << c.effect << " predicts the counts better (error " << c.error
+              << " vs " << best.c.error << ") but needs " << c.extraDof << " parameters against "
+              << best.c.extraDof << ": BIC prefers " << best.c.effect
+              << " on this log; a longer log decides (each parameter costs ln(samples)/2 nats)";
+            step.note += o.str();
+            break;
+          }
+        }
       }
       if (!accept) {
         step.errorAfter = ev.meanNll;
@@ -595,9 +615,11 @@ std::string analyzeOnce(const Observations& obs, const AnalyzeOptions& opt, Anal
       if (out.missingEffect.empty()) {
         out.missingEffect = step.added;
       }
-      if (excess(ev) < 0.005 && ev.outsideFraction < 0.001) {
-        break;  // at the noise floor: nothing left to explain
+      if (excess(ev) < 0.005 && ev.outsideFraction < 0.001 && ev.meanNll < 0.02) {
+        break;  // at a deterministic model's noise floor: nothing left to explain
       }
+      // at a stochastic model's floor another step still runs: a jitter or a loss rate can
+      // absorb a deterministic pattern (a misplacement) that a second effect then explains
     }
   }
   out.final = ev;

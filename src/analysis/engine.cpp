@@ -4,7 +4,9 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <functional>
 #include <limits>
+#include <memory>
 
 #include "rwtacho/effects/effect.hpp"
 #include "rwtacho/effects/registry.hpp"
@@ -89,6 +91,7 @@ struct Engine::Impl {
   std::vector<std::int64_t> path;      // most likely A_b
   bool havePath = false;
   bool haveTheta = false;
+  bool startEvaluable = false;  // referenceStart() left theta describing its trajectory
 
   // ---- debounce (accepted pulses) ----
   std::vector<std::int64_t> accepted;  // pulse indices j of accepted edges, increasing
@@ -868,14 +871,47 @@ void Engine::restoreState(const StructureState& st) {
   m.acceptedBefore = st.acceptedBefore;
   m.accepted = st.accepted;
   m.acceptedBase = st.acceptedBase;
+  // the terms hold their own coefficients: hand them the restored ones
+  const Design d = layout(m);
+  if (static_cast<int>(m.theta.size()) == d.nCols) {
+    for (std::size_t i = 0; i < m.slots.bases.size() && i < d.basisOffset.size(); ++i) {
+      std::vector<double>* c = m.slots.coefficients[i];
+      if (c != nullptr && d.basisOffset[i] >= 0) {
+        c->assign(m.theta.begin() + d.basisOffset[i], m.theta.begin() + d.basisOffset[i] + m.slots.bases[i]->size());
+      }
+    }
+  }
 }
 
 void Engine::restartStructure() {
   Impl& m = *impl_;
   m.havePath = false;
   m.haveTheta = false;
+  m.startEvaluable = false;
   m.uShift = 0.0;
   std::fill(offsets_.begin(), offsets_.end(), 0.0);
+}
+
+namespace {
+struct EngineSnapshot final : effects::StructureSnapshot {
+  EngineSnapshot(const void* o, std::function<void()> restore) : owner(o), restoreFn(std::move(restore)) {}
+  const void* owner;
+  std::function<void()> restoreFn;
+};
+}  // namespace
+
+std::unique_ptr<effects::StructureSnapshot> Engine::saveStructure() const {
+  // a snapshot restores only the engine that took it (it holds that engine's state)
+  auto st = std::make_shared<StructureState>(saveState());
+  auto* self = const_cast<Engine*>(this);
+  return std::make_unique<EngineSnapshot>(this, [self, st]() { self->restoreState(*st); });
+}
+
+void Engine::restoreStructure(const effects::StructureSnapshot& s) {
+  const auto* e = dynamic_cast<const EngineSnapshot*>(&s);
+  if (e != nullptr && e->owner == this) {
+    e->restoreFn();
+  }
 }
 
 double Engine::refitStructureQuick(int iterations) {
@@ -938,6 +974,14 @@ double Engine::refitStructure() {
   const bool coldStart = !m.haveTheta;
   if (!coldStart) {
     return structureLoop(d, false);
+  }
+  if (m.startEvaluable) {
+    // the reference start is a complete model (the reference, the terms, the best phase): it
+    // is a candidate of the fit like any other state, so that a fit that locks onto a worse
+    // fixed point (boundaries pulled onto pulses by a few jitter crossings when the count per
+    // sample is a whole number) never ends worse than where it started
+    m.startEvaluable = false;
+    m.haveTheta = true;
   }
   // A cold start (a new layout or a new engine) is fitted twice: plainly, and with deterministic
   // annealing (the path found first with the boundaries blurred, then sharper), which escapes the
@@ -1166,12 +1210,27 @@ double Engine::structureLoop(const Design& d, bool anneal) {
     // for the next one (one pass; an interval per pulse)
     if (m.slots.fitOffsets) {
       std::vector<std::vector<double>> up(static_cast<std::size_t>(m.P)), dn(static_cast<std::size_t>(m.P));
+      // with a debounce the path counts accepted edges: bracket the accepted pulse and the next
+      // accepted one (the pulses the filter dropped between them say nothing about the boundary)
+      const bool deb = m.slots.debounceSec > 0.0 && !m.acceptedBefore.empty();
+      auto pulseOf = [&](std::int64_t which) -> std::int64_t {
+        if (!deb || which < m.acceptedBase) {
+          return which;
+        }
+        const auto k = static_cast<std::size_t>(which - m.acceptedBase);
+        if (k < m.accepted.size()) {
+          return m.accepted[k];
+        }
+        const std::int64_t beyond = static_cast<std::int64_t>(k - m.accepted.size());
+        return m.accepted.empty() ? which : m.accepted.back() + 1 + beyond;
+      };
       for (std::size_t b = 0; b < m.nBoundaries; ++b) {
-        const std::int64_t a = m.path[b];
+        const std::int64_t a = pulseOf(m.path[b]);
+        const std::int64_t a1 = pulseOf(m.path[b] + 1);
         const auto k0 = static_cast<std::size_t>(((a % m.P) + m.P) % m.P);
-        const auto k1 = static_cast<std::size_t>((((a + 1) % m.P) + m.P) % m.P);
+        const auto k1 = static_cast<std::size_t>(((a1 % m.P) + m.P) % m.P);
         up[k0].push_back(u_[b] - static_cast<double>(a));
-        dn[k1].push_back(u_[b] - static_cast<double>(a) - 1.0);
+        dn[k1].push_back(u_[b] - static_cast<double>(a1));
       }
       for (std::size_t k = 0; k < static_cast<std::size_t>(m.P); ++k) {
         double minUp = std::numeric_limits<double>::infinity();
@@ -1324,13 +1383,35 @@ void Engine::referenceStart() {
   rebuildSlots(terms_, m.slots, m.hasRef);
   Geometry g{&offsets_, m.P};
   prepareSlips(m);
+  // the reference plus the terms' current (or fixed) contributions, without the phase: a term
+  // whose trajectory shift is being scanned (a clock drift, a speed offset) is then started
+  // where its value puts it, not where the bare reference does
+  std::vector<double> base = u_.size() == m.nBoundaries ? u_ : m.refBase;
+  {
+    const Design d = layout(m);
+    if (static_cast<int>(m.theta.size()) == d.nCols) {
+      const double phase = d.nAffine >= 1 ? m.theta[0] : 0.0;
+      if (d.nAffine >= 1) {
+        m.theta[0] = 0.0;
+      }
+      const double shift = m.uShift;
+      m.uShift = 0.0;
+      computeTrajectory(m, d, base, speed_);
+      m.uShift = shift;
+      if (d.nAffine >= 1) {
+        m.theta[0] = phase;
+      }
+    } else {
+      base = m.refBase;
+    }
+  }
   double bestLl = kNegInf;
   double bestPhase = 0.0;
   for (int pass = 0; pass < 2; ++pass) {
     for (int i = 0; i < 32; ++i) {
       const double ph = pass == 0 ? i / 32.0 : bestPhase + (i - 16) / 512.0;
       for (std::size_t b = 0; b < m.nBoundaries; ++b) {
-        u_[b] = m.refBase[b] + ph;
+        u_[b] = base[b] + ph;
       }
       computeSpeed(m, u_, speed_);
       computeDebounce(m, g, u_);
@@ -1345,7 +1426,14 @@ void Engine::referenceStart() {
     }
   }
   for (std::size_t b = 0; b < m.nBoundaries; ++b) {
-    u_[b] = m.refBase[b] + bestPhase;
+    u_[b] = base[b] + bestPhase;
+  }
+  {
+    const Design d = layout(m);
+    if (d.nAffine >= 1 && static_cast<int>(m.theta.size()) == d.nCols) {
+      m.theta[0] = bestPhase - m.uShift;  // computeTrajectory() then gives u_ back
+      m.startEvaluable = true;
+    }
   }
   computeSpeed(m, u_, speed_);
   computeDebounce(m, g, u_);
@@ -1474,8 +1562,31 @@ void Engine::progressiveStart() {
         break;
       }
     }
-    // every spectral candidate speed at 16 phases on the first block; the best by likelihood
-    const std::vector<double> cands = spectralCandidates(m.countsEff, first);
+    // every spectral candidate speed at 16 phases on the first block; the best by likelihood.
+    // Fast wheels have thousands of candidates (every harmonic reading at every whole count
+    // within reach): they are first ranked at 4 phases on the first 64 samples, and only the
+    // best kept for the full scoring.
+    std::vector<double> cands = spectralCandidates(m.countsEff, first);
+    constexpr std::size_t kKeep = 48;
+    constexpr std::size_t kShort = 64;
+    if (cands.size() > kKeep && len > 2 * kShort) {
+      auto shortSub = makeSub(kShort);
+      std::vector<std::pair<double, double>> ranked;  // (score, candidate)
+      ranked.reserve(cands.size());
+      for (double cand : cands) {
+        double best = kNegInf;
+        for (int i = 0; i < 4; ++i) {
+          best = std::max(best, shortSub->scoreTrajectory(i / 4.0 + 0.125, cand / m.ts));
+        }
+        ranked.emplace_back(best, cand);
+      }
+      std::stable_sort(ranked.begin(), ranked.end(), [](const auto& a, const auto& b) { return a.first > b.first; });
+      std::vector<double> kept;
+      for (std::size_t i = 0; i < ranked.size() && kept.size() < kKeep; ++i) {
+        kept.push_back(ranked[i].second);
+      }
+      cands = kept;
+    }
     double bestLl = kNegInf;
     double bestPhase = 0.0;
     double x = cands.front();

@@ -61,9 +61,34 @@ class CounterWidthTerm final : public TermBase<CounterWidthTerm> {
     while (lo < 31 && (std::int64_t{1} << lo) <= maxCount) {
       ++lo;
     }
+    // A width matters only where the true count reaches 2^b. With a reference speed the
+    // reference bounds the true count (with a generous margin for its tracking error); without
+    // one, a wrap shows only as a jump between consecutive counts of at least 2^(b-1) (the
+    // wheel's pulses per sample change by far less than that in Ts). A wheel whose count is
+    // wrapped by the same multiple of 2^b throughout is indistinguishable, without a reference,
+    // from a slower wheel: no width is fitted then.
+    const auto& c = ctx.counts();
+    std::int64_t maxJump = 0;
+    for (std::size_t i = 1; i < c.size(); ++i) {
+      maxJump = std::max(maxJump, c[i] > c[i - 1] ? c[i] - c[i - 1] : c[i - 1] - c[i]);
+    }
+    double maxRefCount = 0.0;
+    if (ctx.hasReference()) {
+      for (double r : ctx.referenceRpm()) {
+        maxRefCount = std::max(maxRefCount, std::fabs(r) / 60.0 * ctx.tsSec() * ctx.pulsesPerRev());
+      }
+    }
+    auto canWrap = [&](int b) {
+      const double mod = std::ldexp(1.0, b);
+      return ctx.hasReference() ? 1.5 * maxRefCount + 2.0 >= mod : 2.0 * static_cast<double>(maxJump) >= mod;
+    };
     double best = -INFINITY;
     int bestBits = 32;
+    std::unique_ptr<StructureSnapshot> bestFit;
     for (int b = lo; b <= std::min(lo + 6, 30); ++b) {
+      if (!canWrap(b)) {
+        continue;
+      }
       bits_ = b;
       // a width changes what every count means: fit it from a cold start, not from the
       // trajectory that tried to make sense of the wrapped counts
@@ -72,11 +97,13 @@ class CounterWidthTerm final : public TermBase<CounterWidthTerm> {
       if (ll > best + 1e-9) {
         best = ll;
         bestBits = b;
+        bestFit = ctx.saveStructure();
       }
     }
     bits_ = bestBits;
-    ctx.restartStructure();
-    ctx.refitStructure();
+    if (bestFit) {
+      ctx.restoreStructure(*bestFit);
+    }
   }
   int degreesOfFreedom(int) const override { return fixed_ ? 0 : 1; }
   std::vector<FittedParam> fitted(const FitContext&) const override {

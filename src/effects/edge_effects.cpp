@@ -340,7 +340,7 @@ class EdgeJitterTerm final : public TermBase<EdgeJitterTerm> {
       return;
     }
     const double hi = std::min(0.25 * ctx.tsSec(), 2.0 / v);
-    sigma_ = fitScalarLog(ctx, [this](double x) { sigma_ = x; }, 1e-4 / v, hi, err_);
+    sigma_ = fitJitterSigma(ctx, [this](double x) { sigma_ = x; }, 1e-4 / v, hi, v, err_);
   }
   int degreesOfFreedom(int) const override { return fixed_ ? 0 : 1; }
   std::vector<FittedParam> fitted(const FitContext& ctx) const override {
@@ -368,7 +368,7 @@ class DebounceTerm final : public TermBase<DebounceTerm> {
   std::string setFixed(const Params& p) override {
     if (p.has("min_spacing")) {
       tau_ = p.real("min_spacing", 0.0);
-      fixed_ = true;
+      tauFixed_ = true;  // the lead (which pulses the filter keeps) is still fitted
     }
     return "";
   }
@@ -382,36 +382,41 @@ class DebounceTerm final : public TermBase<DebounceTerm> {
       tau_ = 0.0;
       return;
     }
+    if (tauFixed_) {
+      fitLead(ctx);
+      return;
+    }
     const double spacing = 1.0 / v;  // shortest time between nominal pulses
+    // A dead time shorter than half the nominal spacing merges nothing (a pulse would have to
+    // be misplaced by more than half a spacing, beyond the paper's precondition theta_e <=
+    // 180/P), so the coarse grid starts there: 0.5 to 6 spacings, 5 values.
     // A dead time changes which pulses are counted at all: each coarse value is fitted from a
-    // cold start (the current trajectory made sense of the merged counts some other way), then
-    // the best is refined around it.
-    // ... and with it the time since the last edge accepted before the log (which of every
-    // other pulse, every third, ... the filter keeps): three leads per dead time
+    // cold start (the current trajectory made sense of the merged counts some other way); the
+    // time since the last edge accepted before the log (which of every other pulse, every
+    // third, ... the filter keeps) is then chosen warm, at the best dead time, among three leads.
     double bestLl = -INFINITY;
     double best = spacing;
-    double bestLead = 0.0;
-    for (int i = 0; i < 8; ++i) {
-      const double tau = 0.2 * spacing * std::pow(30.0, i / 7.0);
-      for (int j = 0; j < 3; ++j) {
-        tau_ = tau;
-        lead_ = tau * (0.1 + 0.4 * j);
-        ctx.restartStructure();
-        const double ll = ctx.refitStructureQuick(4);
-        if (ll > bestLl) {
-          bestLl = ll;
-          best = tau;
-          bestLead = lead_;
-        }
+    std::unique_ptr<StructureSnapshot> bestFit;
+    for (int i = 0; i < 5; ++i) {
+      const double tau = 0.5 * spacing * std::pow(12.0, i / 4.0);
+      tau_ = tau;
+      lead_ = 0.5 * tau;
+      ctx.restartStructure();
+      const double ll = ctx.refitStructureQuick(4);
+      if (ll > bestLl) {
+        bestLl = ll;
+        best = tau;
+        bestFit = ctx.saveStructure();
       }
     }
     tau_ = best;
-    lead_ = bestLead;
-    ctx.restartStructure();
+    lead_ = 0.5 * best;
+    ctx.restoreStructure(*bestFit);
     ctx.refitStructure();
+    fitLead(ctx);
     tau_ = fitScalarLog(ctx, [this](double x) { tau_ = x; }, best / 1.6, best * 1.6, err_, 6, 10);
   }
-  int degreesOfFreedom(int) const override { return fixed_ ? 0 : 1; }
+  int degreesOfFreedom(int) const override { return fixed_ || tauFixed_ ? 0 : 1; }
   std::vector<FittedParam> fitted(const FitContext&) const override {
     return {{"min_spacing", tau_, err_, "s"}, {"lead", lead_, -1.0, "s"}};
   }
@@ -425,9 +430,30 @@ class DebounceTerm final : public TermBase<DebounceTerm> {
   }
 
  private:
+  /// The time since the last edge accepted before the log, among three fractions of the dead
+  /// time, each from a cold start (it decides which pulses are counted); the best fit is kept.
+  void fitLead(FitContext& ctx) {
+    double bestLl = ctx.refitStructure();
+    double bestLead = lead_;
+    std::unique_ptr<StructureSnapshot> bestFit = ctx.saveStructure();
+    for (int j = 0; j < 3; ++j) {
+      lead_ = tau_ * (0.1 + 0.4 * j);
+      ctx.restartStructure();
+      const double ll = ctx.refitStructure();
+      if (ll > bestLl) {
+        bestLl = ll;
+        bestLead = lead_;
+        bestFit = ctx.saveStructure();
+      }
+    }
+    lead_ = bestLead;
+    ctx.restoreStructure(*bestFit);
+  }
+
   double tau_ = 0.0;
   double lead_ = 0.0;
   double err_ = -1.0;
+  bool tauFixed_ = false;
 };
 
 }  // namespace

@@ -117,16 +117,23 @@ class NonuniformityTerm final : public TermBase<NonuniformityTerm> {
     const double spacing = 360.0 / ctx.pulsesPerRev();
     const auto& d = ctx.offsets();
     const auto& e = ctx.offsetErrors();
+    // an offset the counts bound on one side only (error half a spacing or more: a pulse a
+    // debounce always drops, one no boundary came near) says nothing about theta_e
+    auto informed = [&](std::size_t k) { return k < e.size() && e[k] >= 0.0 && e[k] < 0.5; };
     double mean = 0.0;
-    for (double v : d) {
-      mean += v;
+    std::size_t nInformed = 0;
+    for (std::size_t k = 0; k < d.size(); ++k) {
+      if (informed(k)) {
+        mean += d[k];
+        ++nInformed;
+      }
     }
-    mean /= static_cast<double>(d.empty() ? 1 : d.size());
+    mean /= static_cast<double>(nInformed == 0 ? 1 : nInformed);
     double thetaE = 0.0;
     double err = 0.0;
     for (std::size_t k = 0; k < d.size(); ++k) {
       const double deg = (d[k] - mean) * spacing;
-      if (std::fabs(deg) > thetaE) {
+      if (informed(k) && std::fabs(deg) > thetaE) {
         thetaE = std::fabs(deg);
         err = e[k] >= 0.0 ? e[k] * spacing : -1.0;
       }

@@ -62,7 +62,7 @@ class SamplingJitterTerm final : public TermBase<SamplingJitterTerm> {
       return;
     }
     const double hi = std::min(0.25 * ctx.tsSec(), 2.0 / v);
-    sigma_ = fitScalarLog(ctx, [this](double x) { sigma_ = x; }, 1e-4 / v, hi, err_);
+    sigma_ = fitJitterSigma(ctx, [this](double x) { sigma_ = x; }, 1e-4 / v, hi, v, err_);
   }
   int degreesOfFreedom(int) const override { return fixed_ ? 0 : 1; }
   std::vector<FittedParam> fitted(const FitContext& ctx) const override {
@@ -149,10 +149,18 @@ class ClockDriftTerm final : public TermBase<ClockDriftTerm> {
   }
   void fit(FitContext& ctx) override {
     clamped_ = false;
-    // two starts: no drift, and the rate error the totals show (logged pulses over the
-    // reference's pulses; on a long, fast log that puts the phase within a pulse of the truth,
-    // on a short slow one it can be off by more than the drift itself): keep the better fit
-    std::vector<double> starts{0.0};
+    // A drift shifts the wheel phase linearly across the log; a fit started at no drift locks
+    // onto the phase of one part of the log when the total shift is a pulse or more. So besides
+    // the warm fit from no drift, the drift is scanned, held fixed and the phase fitted afresh
+    // at each value: total shifts within 2 pulses of the rate error the totals show (logged
+    // pulses over the reference's; a missed or spurious pulse moves it by one), in half-pulse
+    // steps. The best start is then refined with the drift free; the better of the two fits is
+    // kept.
+    coef_.assign(1, 0.0);
+    double ll = ctx.refitStructure();
+    std::unique_ptr<StructureSnapshot> warm = ctx.saveStructure();
+    std::vector<double> warmCoef = coef_;
+    std::vector<double> starts;
     if (ctx.hasReference() && !ctx.referenceRpm().empty()) {
       double logged = 0.0;
       double expected = 0.0;
@@ -160,21 +168,37 @@ class ClockDriftTerm final : public TermBase<ClockDriftTerm> {
         logged += static_cast<double>(ctx.counts()[i]);
         expected += std::fabs(ctx.referenceRpm()[i]) * ctx.pulsesPerRev() / 60.0 * ctx.tsSec();
       }
-      if (expected > 0.0) {
-        starts.push_back(std::clamp(logged / expected - 1.0, -kMaxDrift, kMaxDrift));
+      if (expected > 1.0) {
+        const double fromTotals = logged / expected - 1.0;
+        for (int k = -4; k <= 4; ++k) {
+          starts.push_back(fromTotals + 0.5 * k / expected);
+        }
       }
     }
-    double ll = -INFINITY;
-    std::vector<double> bestCoef;
-    for (double start : starts) {
-      coef_.assign(1, start);
-      const double l = ctx.refitStructure();
-      if (l > ll) {
-        ll = l;
-        bestCoef = coef_;
+    if (!starts.empty()) {
+      double scanLl = -INFINITY;
+      std::vector<double> bestCoef{0.0};
+      clamped_ = true;
+      for (double start : starts) {
+        coef_.assign(1, std::clamp(start, -kMaxDrift, kMaxDrift));
+        ctx.restartStructure();
+        const double l = ctx.refitStructureQuick(1);
+        if (l > scanLl) {
+          scanLl = l;
+          bestCoef = coef_;
+        }
+      }
+      clamped_ = false;
+      coef_ = bestCoef;
+      ctx.restartStructure();
+      const double scanned = ctx.refitStructure();
+      if (scanned > ll) {
+        ll = scanned;
+      } else {
+        ctx.restoreStructure(*warm);
+        coef_ = warmCoef;
       }
     }
-    coef_ = bestCoef;
     ll = ctx.refitStructure();
     if (!coef_.empty() && std::fabs(coef_[0]) > kMaxDrift) {
       // An OBC clock off by more than 2 % is not a clock error: hold the bound and let the fit

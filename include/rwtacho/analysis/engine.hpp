@@ -96,6 +96,8 @@ class Engine final : public effects::FitContext {
   double refitStructure() override;
   double refitStructureQuick(int iterations) override;
   void restartStructure() override;
+  std::unique_ptr<effects::StructureSnapshot> saveStructure() const override;
+  void restoreStructure(const effects::StructureSnapshot& s) override;
   const std::vector<double>& trajectory() const override { return u_; }
   const std::vector<double>& speed() const override { return speed_; }
   const std::vector<double>& offsets() const override { return offsets_; }

@@ -97,6 +97,12 @@ struct FittedParam {
   std::string unit;
 };
 
+/// An engine's fitted structure, opaque to the terms (FitContext::saveStructure).
+class StructureSnapshot {
+ public:
+  virtual ~StructureSnapshot() = default;
+};
+
 /// What a term may ask of the engine while it fits itself.
 class FitContext {
  public:
@@ -117,6 +123,11 @@ class FitContext {
   /// Forgets the fitted trajectory and path: the next refit starts cold (from the reference or
   /// from the counts' spectrum), for a term whose value changes what the counts mean.
   virtual void restartStructure() = 0;
+  /// The fitted structure (trajectory, path, offsets, the terms' linear coefficients) as an
+  /// opaque copy, and back: a term that tries a cold start keeps the warm fit when it was better
+  /// (e.g. a jitter can make a phase far from the current one the most likely).
+  virtual std::unique_ptr<StructureSnapshot> saveStructure() const = 0;
+  virtual void restoreStructure(const StructureSnapshot& s) = 0;
   /// Current trajectory: u_n (pulse spacings) and its speed (spacings/s) at boundaries 0..N.
   virtual const std::vector<double>& trajectory() const = 0;
   virtual const std::vector<double>& speed() const = 0;

@@ -1,0 +1,10 @@
+# Analysis suite (GoogleTest): the engine, and the loop on data with hidden effects.
+find_package(GTest REQUIRED)
+add_executable(analysis_tests test_engine.cpp test_hidden_effects.cpp)
+target_link_libraries(analysis_tests PRIVATE rwtacho_analysis rwtacho_sim GTest::gtest GTest::gtest_main)
+rwtacho_host_target(analysis_tests)
+include(GoogleTest)
+gtest_discover_tests(analysis_tests DISCOVERY_MODE PRE_TEST PROPERTIES LABELS analysis TIMEOUT 600)
+if(RWTACHO_BUILD_BENCHMARKS)
+  add_subdirectory(bench)
+endif()

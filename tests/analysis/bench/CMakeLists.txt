@@ -1,0 +1,13 @@
+# Analysis benchmark (Google Benchmark, Debian's libbenchmark-dev). Figures and the exact command
+# are in docs/analysis.md ("Speed"). Not a test: run build/<dir>/tests/analysis/bench/analysis_bench.
+find_package(benchmark QUIET)
+if(NOT benchmark_FOUND)
+  message(STATUS "Google Benchmark not found: tests/analysis/bench skipped")
+  return()
+endif()
+add_executable(analysis_bench bench_analysis.cpp)
+target_link_libraries(analysis_bench PRIVATE rwtacho_analysis rwtacho_sim rwtacho_effects benchmark::benchmark)
+rwtacho_host_target(analysis_bench)
+# Smoke run so the benchmark cannot rot: the 100 000-sample case once.
+add_test(NAME analysis_bench_smoke COMMAND analysis_bench --benchmark_filter=BM_CompareAndDiagnose/100000/1)
+set_tests_properties(analysis_bench_smoke PROPERTIES TIMEOUT 300 LABELS "analysis;bench")

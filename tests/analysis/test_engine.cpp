@@ -1,0 +1,151 @@
+// The analysis engine's own behaviour: the likelihood, the structure fit, gaps, determinism.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "rwtacho/analysis/diagnose.hpp"
+#include "rwtacho/analysis/engine.hpp"
+#include "rwtacho/effects/registry.hpp"
+#include "rwtacho/sim/simulator.hpp"
+
+namespace an = rwtacho::analysis;
+namespace fx = rwtacho::effects;
+namespace sim = rwtacho::sim;
+
+namespace {
+
+an::Observations log(int p, double ts, double rpm, std::size_t n, const std::vector<std::string>& effects, bool ref,
+                     std::uint64_t seed = 2) {
+  sim::SimRequest req;
+  req.setup.pulsesPerRev = p;
+  req.setup.tsSec = ts;
+  req.setup.rpm = rpm;
+  req.setup.samples = n;
+  req.setup.seed = seed;
+  req.setup.phaseDeg = 5.0;
+  for (const auto& text : effects) {
+    std::string err;
+    auto spec = fx::parseEffectSpec(text, err);
+    const fx::Effect* e = nullptr;
+    EXPECT_EQ(fx::resolve(*spec, e), "");
+    req.effects.push_back(sim::EffectInstance{e, spec->params});
+  }
+  sim::SimResult r;
+  EXPECT_EQ(sim::simulate(req, r), "");
+  an::Observations o;
+  o.pulsesPerRev = p;
+  o.tsSec = ts;
+  o.t = r.tNominal;
+  o.counts = r.counts;
+  if (ref) {
+    o.refRpm = r.refRpm;
+  }
+  return o;
+}
+
+std::unique_ptr<fx::ModelTerm> term(const std::string& text) {
+  std::string err;
+  auto spec = fx::parseEffectSpec(text, err);
+  auto t = an::makeTerm(spec->name);
+  EXPECT_EQ(t->setFixed(spec->params), "");
+  return t;
+}
+
+}  // namespace
+
+TEST(Engine, IdealWheelIsPredictedWithCertainty) {
+  for (bool ref : {true, false}) {
+    an::Engine e(log(18, 0.1, 47.3, 2000, {}, ref));
+    e.fitAll();
+    const an::Evaluation ev = e.evaluate(true);
+    EXPECT_LT(ev.meanNll, 1e-4) << (ref ? "with" : "without") << " ref";
+    EXPECT_EQ(ev.outsideFraction, 0.0);
+    EXPECT_LT(ev.noiseFloor, 1e-3);
+  }
+}
+
+TEST(Engine, WrongModelScoresWorseThanTheTrueOne) {
+  const an::Observations o = log(18, 0.1, 34, 2000, {"nonuniformity:theta_e=1"}, false);
+  an::Engine base(o);
+  base.fitAll();
+  std::vector<std::unique_ptr<fx::ModelTerm>> terms;
+  terms.push_back(term("nonuniformity"));
+  // the true model, fitted the way the diagnosis fits a candidate: warm from the base fit
+  const std::unique_ptr<an::Engine> full = base.fork(std::move(terms));
+  full->fitAll();
+  EXPECT_GT(base.evaluate().meanNll, 0.1);
+  EXPECT_LT(full->evaluate().meanNll, 1e-4);
+}
+
+TEST(Engine, ErrorOfTheTrueStochasticModelMatchesItsNoiseFloor) {
+  // with the true loss probability fixed, the log-likelihood per sample is the model's entropy rate
+  const an::Observations o = log(18, 0.1, 47, 4000, {"missed_pulses:p=0.02"}, true, 8);
+  std::vector<std::unique_ptr<fx::ModelTerm>> terms;
+  terms.push_back(term("missed_pulses:p=0.02"));
+  an::Engine e(o);
+  e.setTerms(std::move(terms));
+  e.fitAll();
+  const an::Evaluation ev = e.evaluate(true);
+  EXPECT_NEAR(ev.meanNll, ev.noiseFloor, 0.15 * ev.noiseFloor);
+}
+
+TEST(Engine, GapsInTimeAreLostSamplesNotErrors) {
+  an::Observations o = log(18, 0.1, 47.3, 1500, {}, false);
+  // drop 40 samples in the middle: the count across the gap is unknown
+  o.t.erase(o.t.begin() + 700, o.t.begin() + 740);
+  o.counts.erase(o.counts.begin() + 700, o.counts.begin() + 740);
+  an::Engine e(o);
+  e.fitAll();
+  const an::Evaluation ev = e.evaluate();
+  EXPECT_LT(ev.meanNll, 1e-3);
+}
+
+TEST(Engine, FittedSpeedOfAConstantWheelIsExactWithoutAReference) {
+  const an::Observations o = log(18, 0.1, 123.456, 3000, {}, false);
+  an::Engine e(o);
+  e.fitAll();
+  const an::Evaluation ev = e.evaluate();
+  // the counts bracket the angle to one pulse over 300 s: speed within 1e-3 rpm
+  EXPECT_NEAR(ev.speedRpm[1500], 123.456, 1e-3);
+}
+
+TEST(Analyze, ResultDoesNotDependOnTheNumberOfThreads) {
+  const an::Observations o = log(24, 0.125, 200, 1500, {"nonuniformity:theta_e=1"}, true);
+  an::AnalyzeOptions a;
+  a.diagnose = true;
+  a.threads = 1;
+  an::AnalyzeOptions b = a;
+  b.threads = 4;
+  an::AnalysisResult ra;
+  an::AnalysisResult rb;
+  ASSERT_EQ(an::analyze(o, a, ra), "");
+  ASSERT_EQ(an::analyze(o, b, rb), "");
+  ASSERT_EQ(ra.steps.size(), rb.steps.size());
+  ASSERT_EQ(ra.steps[0].candidates.size(), rb.steps[0].candidates.size());
+  for (std::size_t i = 0; i < ra.steps[0].candidates.size(); ++i) {
+    EXPECT_EQ(ra.steps[0].candidates[i].effect, rb.steps[0].candidates[i].effect);
+    EXPECT_DOUBLE_EQ(ra.steps[0].candidates[i].error, rb.steps[0].candidates[i].error);
+  }
+}
+
+TEST(Analyze, UserGivenEffectIsPartOfTheComparedModel) {
+  const an::Observations o = log(18, 0.1, 34, 2000, {"nonuniformity:theta_e=1"}, true);
+  an::AnalyzeOptions opt;
+  std::string err;
+  opt.userEffects.push_back(*fx::parseEffectSpec("nonuniformity", err));
+  an::AnalysisResult r;
+  ASSERT_EQ(an::analyze(o, opt, r), "");
+  ASSERT_EQ(r.model.size(), 1U);
+  EXPECT_EQ(r.model[0], "nonuniformity");
+  EXPECT_LT(r.initial.meanNll, 1e-3);
+  EXPECT_FALSE(r.failure);
+}
+
+TEST(Analyze, UnknownOrInvalidUserEffectIsAnError) {
+  const an::Observations o = log(18, 0.1, 34, 200, {}, true);
+  an::AnalyzeOptions opt;
+  std::string err;
+  opt.userEffects.push_back(*fx::parseEffectSpec("missed_pulses:p=2", err));
+  an::AnalysisResult r;
+  EXPECT_NE(an::analyze(o, opt, r).find("out of range"), std::string::npos);
+}
