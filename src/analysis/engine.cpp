@@ -34,6 +34,7 @@ constexpr double kGapFactor = 1.5;      // a time step above 1.5 Ts is a gap (lo
 constexpr double kStructureEmissionFloor = 1e-3;  // see refitStructure()
 constexpr double kHuber = 0.05;
 constexpr std::size_t kProgressiveBlock = 256;
+constexpr std::size_t kReferenceScanBoundaries = 20000;  // referenceStart()'s phase scan
 // States below this (relative to the window's total or maximum) carry no weight worth the work:
 // below the floors' products (1e-6 squared), far below any reported digit.
 constexpr double kPrune = 1e-13;         // forward pass (probabilities, normalised to sum 1)
@@ -1407,6 +1408,10 @@ void Engine::referenceStart() {
   }
   double bestLl = kNegInf;
   double bestPhase = 0.0;
+  // the phase is scanned on the first kReferenceScanBoundaries boundaries (the reference and the
+  // terms fix the rest of the trajectory; the structure fit then refines it on the whole log)
+  const std::size_t allBoundaries = m.nBoundaries;
+  m.nBoundaries = std::min(allBoundaries, kReferenceScanBoundaries);
   for (int pass = 0; pass < 2; ++pass) {
     for (int i = 0; i < 32; ++i) {
       const double ph = pass == 0 ? i / 32.0 : bestPhase + (i - 16) / 512.0;
@@ -1425,6 +1430,7 @@ void Engine::referenceStart() {
       }
     }
   }
+  m.nBoundaries = allBoundaries;
   for (std::size_t b = 0; b < m.nBoundaries; ++b) {
     u_[b] = base[b] + bestPhase;
   }

@@ -1,5 +1,5 @@
 // The effects library. To add an effect: write src/effects/<name>.cpp defining
-// `const Effect& <camelName>Effect()`, list the file in src/effects/CMakeLists.txt, and add one
+// `const Effect& <camelName>Effect()` (the build globs src/effects/*.cpp) and add one
 // line to RWTACHO_EFFECTS below. The order here is the order of --help and of diagnosis ties.
 #include "rwtacho/effects/registry.hpp"
 

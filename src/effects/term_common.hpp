@@ -73,17 +73,16 @@ inline double fitScalarLog(FitContext& ctx, const std::function<void(double)>& s
 /// A jitter's sigma (seconds), fitted warm and from cold starts at probe values. A jitter
 /// changes how sharply the counts pin the phase: with whole-number counts per sample every
 /// boundary sits at the same pulse phase, a few jitter crossings pull a sharp (jitter-free) fit
-/// onto the pulse edge, and from there no small sigma helps. Cold starts at sigma * v of 0.03,
-/// 0.1 and 0.3 pulse spacings (v: pulse rate, 1/s; only 0.1 without a reference, where a cold
-/// start costs far more) find the phase the jitter implies. The best fit is kept.
+/// onto the pulse edge, and from there no small sigma helps. A cold start at sigma * v = 0.1
+/// pulse spacing (v: pulse rate, 1/s), then the warm fit from there, finds the phase the jitter
+/// implies. The better fit is kept.
 inline double fitJitterSigma(FitContext& ctx, const std::function<void(double)>& set, double lo, double hi,
                              double v, double& stderrOut) {
   double best = fitScalarLog(ctx, set, lo, hi, stderrOut);
   double bestErr = stderrOut;
   double bestLl = ctx.logLikelihood();
   std::unique_ptr<StructureSnapshot> snap = ctx.saveStructure();
-  const std::vector<double> probes = ctx.hasReference() ? std::vector<double>{0.03, 0.1, 0.3} : std::vector<double>{0.1};
-  for (double q : probes) {
+  for (double q : {0.1}) {
     const double s0 = std::clamp(q / v, lo, hi);
     set(s0);
     ctx.restartStructure();
