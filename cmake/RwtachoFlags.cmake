@@ -17,11 +17,12 @@ set(RWTACHO_HOST_WARNINGS
     -Wall -Wextra -Wpedantic -Werror -Wshadow -Wnon-virtual-dtor -Woverloaded-virtual
     -Wimplicit-fallthrough -Wvla -Wformat=2)
 
-# -mgeneral-regs-only is an x86 (and AArch64) flag; cross toolchains for FPU-less cores prove the
-# same with their soft-float symbol scan instead (tests/checks).
-option(RWTACHO_FLIGHT_NO_FPU_CHECK "Compile flight code with -mgeneral-regs-only (x86-64/AArch64)" ON)
+# -mgeneral-regs-only exists for x86-64, AArch64 and (GCC) 32-bit Arm: with it a Cortex-M4F build
+# of the core cannot use its FPU either; FPU-less cores are also covered by the soft-float symbol
+# scan (tests/checks: checks_symbols_core, checks_cross_core_*).
+option(RWTACHO_FLIGHT_NO_FPU_CHECK "Compile flight code with -mgeneral-regs-only (x86-64/AArch64/Arm)" ON)
 set(RWTACHO_FLIGHT_ARCH_FLAGS "")
-if(RWTACHO_FLIGHT_NO_FPU_CHECK AND CMAKE_SYSTEM_PROCESSOR MATCHES "^(x86_64|AMD64|aarch64|arm64)$")
+if(RWTACHO_FLIGHT_NO_FPU_CHECK AND CMAKE_SYSTEM_PROCESSOR MATCHES "^(x86_64|AMD64|aarch64|arm64|arm)$")
   list(APPEND RWTACHO_FLIGHT_ARCH_FLAGS -mgeneral-regs-only)
 endif()
 
@@ -40,6 +41,8 @@ set(RWTACHO_FLIGHT_COMPILE_OPTIONS ${RWTACHO_FLIGHT_WARNINGS} ${RWTACHO_FLIGHT_A
 
 function(rwtacho_flight_target tgt)
   target_compile_options(${tgt} PRIVATE ${RWTACHO_FLIGHT_COMPILE_OPTIONS})
+  # the model's double forms stay out of flight translation units (equations.hpp)
+  target_compile_definitions(${tgt} PRIVATE RWTACHO_MODEL_INTEGER_ONLY=1)
 endfunction()
 
 function(rwtacho_host_target tgt)

@@ -6,7 +6,8 @@ set -euo pipefail
 
 packages=(build-essential cmake ninja-build pkg-config
           libgtest-dev libgmock-dev libbenchmark-dev cpputest
-          valgrind gnuplot-nox python3 binutils)
+          valgrind gnuplot-nox python3 binutils
+          gcc-arm-none-eabi libnewlib-arm-none-eabi libstdc++-arm-none-eabi-newlib)
 if [[ "${1:-}" == "--with-lint" ]]; then
   packages+=(cppcheck clang-tidy clang)  # clang: the Cortex-M0 soft-float layer of tests/checks
 fi

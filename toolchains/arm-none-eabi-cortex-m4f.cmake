@@ -1,13 +1,14 @@
 # Bare-metal Cortex-M4F (hard float ABI available to the application; the flight core itself
 # uses no floating point). Debian package: gcc-arm-none-eabi (+ libnewlib-arm-none-eabi).
-# Builds the target-portable part only: hal, model and core (the core's CppUTest suite on the
-# target, built against a cross-compiled CppUTest, is the roadmap item: tests are off here).
+# Builds the target-portable part only: hal, model and core (tests are off: the core's CppUTest
+# suite on the target needs a cross-compiled CppUTest, the roadmap item).
 #
 #   cmake -S . -B build/m4f -G Ninja -DCMAKE_TOOLCHAIN_FILE=toolchains/arm-none-eabi-cortex-m4f.cmake
 #   cmake --build build/m4f
 #
-# Status: written for the roadmap's cross targets (../shared/ROADMAP.md: run under
-# qemu-system-arm -M mps2-an386 with semihosting); not yet exercised in CI.
+# Status: CI builds the core with this file and checks its object code with the target's nm
+# (ctest -R checks_cross_core, tests/checks/cross_build.sh). Running the core's CppUTest suite
+# on the target (qemu-system-arm -M mps2-an386, semihosting) is the roadmap's next step.
 set(CMAKE_SYSTEM_NAME Generic)
 set(CMAKE_SYSTEM_PROCESSOR arm)
 set(CMAKE_C_COMPILER arm-none-eabi-gcc)

@@ -3,6 +3,8 @@
 #include "rwtacho/core/pulse_counter.hpp"
 
 namespace rwtacho::core {
+#if RWTACHO_HAVE_LOCK_FREE_ATOMIC32
 template class PulseCounter<AtomicSync>;
 template class TickLatch<AtomicSync>;
+#endif
 }  // namespace rwtacho::core

@@ -9,6 +9,8 @@
 #   checks_clang_tidy_flight   (e) clang-tidy, strict flight profile (src/core/.clang-tidy)
 #   checks_cppcheck_flight     (e) cppcheck over the flight dirs
 #   checks_violation_<case>        each bad source is caught (the control `good` passes all)
+#   checks_cross_core_<target> (f) the core cross-compiles for Cortex-M4F / M0 (-Werror) and its
+#                                  object code passes (a) with the target's nm
 find_package(Python3 REQUIRED COMPONENTS Interpreter)
 find_program(RWTACHO_NM NAMES ${CMAKE_NM} nm)
 find_program(RWTACHO_CLANG_TIDY NAMES clang-tidy clang-tidy-16 clang-tidy-15 clang-tidy-14)
@@ -69,6 +71,14 @@ foreach(case IN LISTS violation_cases)
                    --clang-tidy "${RWTACHO_CLANG_TIDY}" --cppcheck "${RWTACHO_CPPCHECK}"
                    --cross-cxx "${RWTACHO_CROSS_CLANG}")
   set_tests_properties(checks_violation_${case} PROPERTIES SKIP_RETURN_CODE 77)
+endforeach()
+
+# (f) cross builds of the core for bare-metal targets (toolchains/), checked with the target's nm
+foreach(target IN ITEMS arm-none-eabi-cortex-m4f arm-none-eabi-cortex-m0)
+  add_test(NAME checks_cross_core_${target}
+           COMMAND bash ${checks}/cross_build.sh ${PROJECT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/toolchains/${target}.cmake
+                   ${CMAKE_CURRENT_BINARY_DIR}/cross-${target} ${checks} ${Python3_EXECUTABLE})
+  set_tests_properties(checks_cross_core_${target} PROPERTIES SKIP_RETURN_CODE 77)
 endforeach()
 
 get_property(check_tests DIRECTORY PROPERTY TESTS)

@@ -18,7 +18,11 @@ namespace rwtacho::core {
 
 /// Counts tacho edges. Optionally latches a capture-timer timestamp per edge (for the T and M/T
 /// methods, ../shared/ROADMAP.md); the timestamp and the total are read as one snapshot.
+#if RWTACHO_HAVE_LOCK_FREE_ATOMIC32
 template <typename Sync = AtomicSync>
+#else
+template <typename Sync>  // no lock-free atomics: the platform names its CriticalSectionSync
+#endif
 class PulseCounter {
  public:
   /// ISR context (tacho edge). O(1): one load and one store. The total wraps at 2^32; the task
@@ -54,7 +58,11 @@ struct TickSample {
 
 /// The sampling tick's latch: taking the counter value in the tick interrupt makes the sample
 /// boundary the timer's instant, not the moment the task happens to run.
+#if RWTACHO_HAVE_LOCK_FREE_ATOMIC32
 template <typename Sync = AtomicSync>
+#else
+template <typename Sync>  // no lock-free atomics: the platform names its CriticalSectionSync
+#endif
 class TickLatch {
  public:
   /// ISR context (sampling timer). O(1). `counterRaw` is PulseCounter::total() or the hardware

@@ -20,6 +20,15 @@
 
 #include "rwtacho/core/config.hpp"
 
+// Lock-free 32-bit atomics (int is 32 bits on every target of the core): AtomicSync exists, and
+// is the default policy, only where they are. Elsewhere (Cortex-M0/M0+) the platform names its
+// CriticalSectionSync<Guard> explicitly.
+#if defined(ATOMIC_INT_LOCK_FREE) && ATOMIC_INT_LOCK_FREE == 2
+#define RWTACHO_HAVE_LOCK_FREE_ATOMIC32 1
+#else
+#define RWTACHO_HAVE_LOCK_FREE_ATOMIC32 0
+#endif
+
 namespace rwtacho::core {
 
 /// Two words published together by an interrupt (e.g. tick number and counter value).
@@ -35,6 +44,7 @@ struct PairRead {
   bool ok;
 };
 
+#if RWTACHO_HAVE_LOCK_FREE_ATOMIC32
 struct AtomicSync {
   static_assert(std::atomic<std::uint32_t>::is_always_lock_free,
                 "AtomicSync needs lock-free 32-bit atomics; use CriticalSectionSync on this target");
@@ -86,6 +96,7 @@ struct AtomicSync {
     std::atomic<std::uint32_t> b_{0U};
   };
 };
+#endif  // RWTACHO_HAVE_LOCK_FREE_ATOMIC32
 
 /// CS must provide a default-constructible RAII `CS::Guard` that masks the interrupts that write
 /// (platform/<name>/ supplies it; tests use a counting fake).

@@ -7,8 +7,9 @@
 // Two forms sit side by side:
 //   namespace rwtacho::model      double precision, for host tools and targets with an FPU;
 //   namespace rwtacho::model::fixed integer twins (Q16, fixed_point.hpp) for the flight core.
-// The flight core is compiled with -mgeneral-regs-only on x86-64, so only the integer twins can
-// reach its object code; the double forms are inline and never emitted there.
+// The flight core is compiled with -mgeneral-regs-only (x86-64, AArch64, Arm) and with
+// RWTACHO_MODEL_INTEGER_ONLY defined, which leaves the double forms (and <cmath>) out: only the
+// integer twins can reach its object code.
 //
 // Conventions (checked against the paper's tables, see ../shared/paper/SUMMARY.md):
 //   angles in degrees, speeds in rpm, Ts in seconds; pulse positions k*360/P (+ misplacement);
@@ -16,11 +17,14 @@
 //   interval (phi(n-1), phi(n)]; phi(0) = 0 unless a start angle is given.
 #pragma once
 
+#if !defined(RWTACHO_MODEL_INTEGER_ONLY)
 #include <cmath>
+#endif
 #include <cstdint>
 
 #include "rwtacho/model/fixed_point.hpp"
 
+#if !defined(RWTACHO_MODEL_INTEGER_ONLY)
 namespace rwtacho::model {
 
 inline constexpr double kDegPerRev = 360.0;
@@ -254,6 +258,7 @@ inline double maxThetaEForEq20Deg(int pulsesPerRev) { return 0.5 * pulseSpacingD
 CountRange countBand(double mcntExactValue, double eSpacings);
 
 }  // namespace rwtacho::model
+#endif  // !RWTACHO_MODEL_INTEGER_ONLY
 
 // =============================================================================================
 // Integer twins for the flight core. Units are in the names; all arithmetic is integer and each
