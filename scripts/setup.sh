@@ -1,16 +1,21 @@
 #!/usr/bin/env bash
 # Installs what rwtacho needs on Debian 12 (bookworm). Idempotent: installs only what is
 # missing, so a machine that has everything needs neither root nor the network.
-# Usage: scripts/setup.sh [--with-lint]
+# Usage: scripts/setup.sh [--tests] [--with-lint]
+#   --tests      also the bare-metal Arm cross compiler (the core's cross-build checks)
+#   --with-lint  also cppcheck, clang-tidy and clang
 set -euo pipefail
 
 packages=(build-essential cmake ninja-build pkg-config
           libgtest-dev libgmock-dev libbenchmark-dev cpputest
-          valgrind gnuplot-nox python3 binutils
-          gcc-arm-none-eabi libnewlib-arm-none-eabi libstdc++-arm-none-eabi-newlib)
-if [[ "${1:-}" == "--with-lint" ]]; then
-  packages+=(cppcheck clang-tidy clang)  # clang: the Cortex-M0 soft-float layer of tests/checks
-fi
+          valgrind gnuplot-nox python3 binutils)
+for arg in "$@"; do
+  case "$arg" in
+    --tests) packages+=(gcc-arm-none-eabi libnewlib-arm-none-eabi libstdc++-arm-none-eabi-newlib) ;;
+    --with-lint) packages+=(cppcheck clang-tidy clang) ;;  # clang: the Cortex-M0 soft-float layer of tests/checks
+    *) echo "scripts/setup.sh: unknown option '$arg' (known: --tests, --with-lint)" >&2; exit 2 ;;
+  esac
+done
 
 missing=()
 for p in "${packages[@]}"; do

@@ -3,7 +3,7 @@
 # (CppUTest flight core, GoogleTest host suites, flight-rule checks, CLI and tutorial tests).
 set -euo pipefail
 cd "$(dirname "$0")/.."
-scripts/setup.sh
+scripts/setup.sh --tests
 jobs=$(nproc 2>/dev/null || echo 2)
 cmake --preset host-release
 cmake --build --preset host-release -j "$jobs"

@@ -9,7 +9,7 @@ src=$1 toolchain=$2 work=$3 checks=$4 python=$5
 cxx=$(sed -n 's/^set(CMAKE_CXX_COMPILER \(.*\))$/\1/p' "$toolchain")
 nm=${cxx%g++}nm
 if ! command -v "$cxx" > /dev/null 2>&1; then
-  echo "SKIP: $cxx not installed (scripts/setup.sh installs gcc-arm-none-eabi)"
+  echo "SKIP: $cxx not installed (scripts/setup.sh --tests installs gcc-arm-none-eabi)"
   exit 77
 fi
 rm -rf "$work"
