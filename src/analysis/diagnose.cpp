@@ -157,6 +157,52 @@ Location locate(const Observations& obs, const Evaluation& ev) {
     loc.lines.push_back(SpectralLine{f, f / obs.tsSec, revPerSample > 0.0 ? f / revPerSample : 0.0, p[idx[i]] / meanPower});
   }
 
+  // spectrum of the wheel angle error: the cumulative count residual, its linear trend removed
+  // (a speed oscillation in time moves the angle at its own frequency; the count residual shows
+  // it only through the counts' quantisation pattern)
+  {
+    std::vector<double> c(n);
+    double acc = 0.0;
+    for (std::size_t i = 0; i < n; ++i) {
+      acc += r[i];
+      c[i] = acc;
+    }
+    double st = 0.0, sc = 0.0, stt = 0.0, stc = 0.0;
+    for (std::size_t i = 0; i < n; ++i) {
+      const double ti = static_cast<double>(i);
+      st += ti;
+      sc += c[i];
+      stt += ti * ti;
+      stc += ti * c[i];
+    }
+    const double dn = static_cast<double>(n);
+    const double den = dn * stt - st * st;
+    const double slope = den > 0.0 ? (dn * stc - st * sc) / den : 0.0;
+    const double icpt = (sc - slope * st) / dn;
+    for (std::size_t i = 0; i < n; ++i) {
+      c[i] -= icpt + slope * static_cast<double>(i);
+    }
+    std::size_t ma = 0;
+    const std::vector<double> pa = numeric::powerSpectrum(c, ma);
+    double meanA = 0.0;
+    for (std::size_t k = 1; k < pa.size(); ++k) {
+      meanA += pa[k];
+    }
+    meanA /= static_cast<double>(std::max<std::size_t>(pa.size() - 1, 1));
+    std::vector<std::size_t> ia;
+    for (std::size_t k = 2; k + 1 < pa.size(); ++k) {
+      if (pa[k] > pa[k - 1] && pa[k] >= pa[k + 1] && meanA > 0.0 && pa[k] > 20.0 * meanA) {
+        ia.push_back(k);
+      }
+    }
+    std::sort(ia.begin(), ia.end(), [&](std::size_t a, std::size_t b) { return pa[a] > pa[b]; });
+    for (std::size_t i = 0; i < ia.size() && i < 3; ++i) {
+      const double f = static_cast<double>(ia[i]) / static_cast<double>(ma);
+      loc.angleLines.push_back(
+          SpectralLine{f, f / obs.tsSec, revPerSample > 0.0 ? f / revPerSample : 0.0, pa[ia[i]] / meanA});
+    }
+  }
+
   // words
   std::ostringstream o;
   o.precision(3);

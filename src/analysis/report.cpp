@@ -145,9 +145,17 @@ std::string jsonLocation(const Location& l) {
              ",\"relative_power\":" + jsonNumber(x.power) + "}";
   }
   lines += "]";
+  std::string angle = "[";
+  for (std::size_t i = 0; i < l.angleLines.size(); ++i) {
+    const SpectralLine& x = l.angleLines[i];
+    angle += std::string(i == 0 ? "" : ",") + "{\"cycles_per_sample\":" + jsonNumber(x.cyclesPerSample) +
+             ",\"hz\":" + jsonNumber(x.hz) + ",\"per_revolution\":" + jsonNumber(x.perRevolution) +
+             ",\"relative_power\":" + jsonNumber(x.power) + "}";
+  }
+  angle += "]";
   return "{\"summary\":" + jsonString(l.summary) + ",\"by_time_s\":" + jsonBins(l.byTime) +
          ",\"by_speed_rpm\":" + jsonBins(l.bySpeed) + ",\"by_pulse\":" + jsonBins(l.byPulse) +
-         ",\"by_phi_rem_deg\":" + jsonBins(l.byPhiRem) + ",\"spectral_lines\":" + lines + "}";
+         ",\"by_phi_rem_deg\":" + jsonBins(l.byPhiRem) + ",\"spectral_lines\":" + lines + ",\"angle_error_lines\":" + angle + "}";
 }
 
 int runGnuplot(const std::string& script) {
@@ -210,6 +218,13 @@ std::string textReport(const AnalysisResult& r, const std::string& logName) {
       o << "  residual spectrum, strongest lines:\n";
       for (const auto& l : r.where.lines) {
         o << "    " << fmt(l.perRevolution) << " cycles/rev (" << fmt(l.hz) << " Hz), power x" << fmt(l.power, 3)
+          << " the mean\n";
+      }
+    }
+    if (!r.where.angleLines.empty()) {
+      o << "  wheel angle error (cumulative count residual) spectrum, strongest lines:\n";
+      for (const auto& l : r.where.angleLines) {
+        o << "    " << fmt(l.hz) << " Hz (" << fmt(l.perRevolution) << " cycles/rev), power x" << fmt(l.power, 3)
           << " the mean\n";
       }
     }

@@ -32,6 +32,9 @@ struct Location {
   std::vector<Bin> byPulse;       ///< pulse index k at the end of the sample (wheel phase)
   std::vector<Bin> byPhiRem;      ///< phi_rem in degrees, 0 .. 360/P
   std::vector<SpectralLine> lines;///< strongest lines of the count residual's spectrum
+  /// strongest lines of the wheel angle error's spectrum (the cumulative count residual, trend
+  /// removed): a speed oscillation in time shows here at its own frequency
+  std::vector<SpectralLine> angleLines;
   std::vector<double> spectrumCyclesPerRev;  ///< for the plot
   std::vector<double> spectrumPower;
   std::string summary;            ///< in words
