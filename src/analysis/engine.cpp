@@ -342,6 +342,31 @@ static void computeSpeed(const Engine::Impl& m, const std::vector<double>& u, st
 }
 
 // Builds u from theta (and the reference). The basis context sees the previous u as its base.
+/// The terms hold their own trajectory coefficients; theta holds the free ones side by side.
+/// Pull: the terms' current values into theta (missing ones 0).
+static void pullCoefficients(Engine::Impl& m, const Design& d) {
+  for (std::size_t i = 0; i < m.slots.bases.size(); ++i) {
+    if (d.basisOffset[i] < 0) {
+      continue;
+    }
+    const std::vector<double>* c = m.slots.coefficients[i];
+    for (int k = 0; k < m.slots.bases[i]->size(); ++k) {
+      m.theta[static_cast<std::size_t>(d.basisOffset[i] + k)] =
+          (c != nullptr && static_cast<std::size_t>(k) < c->size()) ? (*c)[static_cast<std::size_t>(k)] : 0.0;
+    }
+  }
+}
+
+/// Push: theta's values back to their terms.
+static void pushCoefficients(Engine::Impl& m, const Design& d) {
+  for (std::size_t i = 0; i < m.slots.bases.size() && i < d.basisOffset.size(); ++i) {
+    std::vector<double>* c = m.slots.coefficients[i];
+    if (c != nullptr && d.basisOffset[i] >= 0) {
+      c->assign(m.theta.begin() + d.basisOffset[i], m.theta.begin() + d.basisOffset[i] + m.slots.bases[i]->size());
+    }
+  }
+}
+
 static void computeTrajectory(Engine::Impl& m, const Design& d, std::vector<double>& u, std::vector<double>& speed) {
   std::vector<double> prev = u;
   effects::BasisContext ctx{m.nBoundaries, m.tB.data(), prev.data(), speed.data(), m.nominalSpeed.data(), m.P, m.ts};
@@ -850,6 +875,15 @@ static void initialPath(Engine::Impl& m) {
   }
 }
 
+/// Everything that follows from a trajectory u: its speed, the pulses a debounce accepts, the
+/// counts unwrapped against it.
+static void deriveFromTrajectory(Engine::Impl& m, const Observations& obs, const Geometry& g, const std::vector<double>& u,
+                                 std::vector<double>& speed) {
+  computeSpeed(m, u, speed);
+  computeDebounce(m, g, u);
+  unwrapCounts(m, obs, g, u, true);
+}
+
 Engine::StructureState Engine::saveState() const {
   const Impl& m = *impl_;
   return StructureState{m.theta, m.path, m.haveTheta, m.havePath, m.uShift, u_, speed_, offsets_, offsetErr_,
@@ -875,12 +909,7 @@ void Engine::restoreState(const StructureState& st) {
   // the terms hold their own coefficients: hand them the restored ones
   const Design d = layout(m);
   if (static_cast<int>(m.theta.size()) == d.nCols) {
-    for (std::size_t i = 0; i < m.slots.bases.size() && i < d.basisOffset.size(); ++i) {
-      std::vector<double>* c = m.slots.coefficients[i];
-      if (c != nullptr && d.basisOffset[i] >= 0) {
-        c->assign(m.theta.begin() + d.basisOffset[i], m.theta.begin() + d.basisOffset[i] + m.slots.bases[i]->size());
-      }
-    }
+    pushCoefficients(m, d);
   }
 }
 
@@ -941,17 +970,7 @@ double Engine::refitStructure() {
     m.nAffine = d.nAffine;
     m.haveTheta = carry;
   }
-  // pull the terms' current coefficients into theta
-  for (std::size_t i = 0; i < m.slots.bases.size(); ++i) {
-    if (d.basisOffset[i] < 0) {
-      continue;
-    }
-    const std::vector<double>* c = m.slots.coefficients[i];
-    for (int k = 0; k < m.slots.bases[i]->size(); ++k) {
-      m.theta[static_cast<std::size_t>(d.basisOffset[i] + k)] =
-          (c != nullptr && static_cast<std::size_t>(k) < c->size()) ? (*c)[static_cast<std::size_t>(k)] : 0.0;
-    }
-  }
+  pullCoefficients(m, d);
   if (m.slots.fixedOffsets != nullptr && m.slots.fixedOffsets->size() == offsets_.size()) {
     offsets_ = *m.slots.fixedOffsets;
     std::fill(offsetErr_.begin(), offsetErr_.end(), 0.0);
@@ -1367,13 +1386,7 @@ double Engine::structureLoop(const Design& d, bool anneal) {
     computeDebounce(m, g, u_);
     unwrapCounts(m, obs_, g, u_, true);
   }
-  // hand the fitted coefficients back to their terms
-  for (std::size_t i = 0; i < m.slots.bases.size(); ++i) {
-    std::vector<double>* c = m.slots.coefficients[i];
-    if (c != nullptr && d.basisOffset[i] >= 0) {
-      c->assign(m.theta.begin() + d.basisOffset[i], m.theta.begin() + d.basisOffset[i] + m.slots.bases[i]->size());
-    }
-  }
+  pushCoefficients(m, d);  // hand the fitted coefficients back to their terms
   return lastLl;
 }
 
@@ -1418,9 +1431,7 @@ void Engine::referenceStart() {
       for (std::size_t b = 0; b < m.nBoundaries; ++b) {
         u_[b] = base[b] + ph;
       }
-      computeSpeed(m, u_, speed_);
-      computeDebounce(m, g, u_);
-      unwrapCounts(m, obs_, g, u_, true);
+      deriveFromTrajectory(m, obs_, g, u_, speed_);
       Emission em{&m, g, &u_, &speed_, kStructureEmissionFloor};
       ForwardOut fo;
       runForward(m, em, opt_.slipFloor, fo);
@@ -1441,9 +1452,7 @@ void Engine::referenceStart() {
       m.startEvaluable = true;
     }
   }
-  computeSpeed(m, u_, speed_);
-  computeDebounce(m, g, u_);
-  unwrapCounts(m, obs_, g, u_, true);
+  deriveFromTrajectory(m, obs_, g, u_, speed_);
   Emission em{&m, g, &u_, &speed_, kStructureEmissionFloor};
   runViterbi(m, em, opt_.slipFloor);
   m.havePath = true;
@@ -1456,10 +1465,8 @@ double Engine::scoreTrajectory(double u0, double nuPerSec) {
   for (std::size_t b = 0; b < m.nBoundaries; ++b) {
     u_[b] = u0 + nuPerSec * (m.tB[b] - m.tB[0]);
   }
-  computeSpeed(m, u_, speed_);
   Geometry g{&offsets_, m.P};
-  computeDebounce(m, g, u_);
-  unwrapCounts(m, obs_, g, u_, true);
+  deriveFromTrajectory(m, obs_, g, u_, speed_);
   prepareSlips(m);
   Emission em{&m, g, &u_, &speed_, kStructureEmissionFloor};
   ForwardOut fo;
@@ -1473,10 +1480,8 @@ void Engine::seedTrajectory(double u0, double nuPerSec) {
   for (std::size_t b = 0; b < m.nBoundaries; ++b) {
     u_[b] = u0 + nuPerSec * (m.tB[b] - m.tB[0]);
   }
-  computeSpeed(m, u_, speed_);
   Geometry g{&offsets_, m.P};
-  computeDebounce(m, g, u_);
-  unwrapCounts(m, obs_, g, u_, true);
+  deriveFromTrajectory(m, obs_, g, u_, speed_);
   prepareSlips(m);
   Emission em{&m, g, &u_, &speed_, kStructureEmissionFloor};
   runViterbi(m, em, opt_.slipFloor);
@@ -1632,56 +1637,34 @@ void Engine::progressiveStart() {
   seedTrajectory(sub->u_.front(), (sub->u_.back() - sub->u_.front()) / (sub->impl_->tB.back() - sub->impl_->tB.front()));
 }
 
-void Engine::refresh() {
+bool Engine::refreshFitted() {
   Impl& m = *impl_;
   rebuildSlots(terms_, m.slots, m.hasRef);
   const Design d = layout(m);
   if (!m.haveTheta || static_cast<int>(m.theta.size()) != d.nCols) {
-    refitStructure();
-    return;
+    return false;
   }
-  for (std::size_t i = 0; i < m.slots.bases.size(); ++i) {
-    if (d.basisOffset[i] < 0) {
-      continue;
-    }
-    const std::vector<double>* c = m.slots.coefficients[i];
-    for (int k = 0; k < m.slots.bases[i]->size(); ++k) {
-      m.theta[static_cast<std::size_t>(d.basisOffset[i] + k)] =
-          (c != nullptr && static_cast<std::size_t>(k) < c->size()) ? (*c)[static_cast<std::size_t>(k)] : 0.0;
-    }
-  }
+  pullCoefficients(m, d);
   computeTrajectory(m, d, u_, speed_);
   Geometry g{&offsets_, m.P};
   computeDebounce(m, g, u_);
   unwrapCounts(m, obs_, g, u_, true);
   prepareSlips(m);
+  return true;
+}
+
+void Engine::refresh() {
+  if (!refreshFitted()) {
+    refitStructure();
+  }
 }
 
 double Engine::logLikelihood() {
+  if (!refreshFitted()) {
+    return refitStructure();
+  }
   Impl& m = *impl_;
-  rebuildSlots(terms_, m.slots, m.hasRef);
-  if (!m.haveTheta) {
-    return refitStructure();
-  }
-  const Design d = layout(m);
-  if (static_cast<int>(m.theta.size()) != d.nCols) {
-    return refitStructure();
-  }
-  for (std::size_t i = 0; i < m.slots.bases.size(); ++i) {
-    if (d.basisOffset[i] < 0) {
-      continue;
-    }
-    const std::vector<double>* c = m.slots.coefficients[i];
-    for (int k = 0; k < m.slots.bases[i]->size(); ++k) {
-      m.theta[static_cast<std::size_t>(d.basisOffset[i] + k)] =
-          (c != nullptr && static_cast<std::size_t>(k) < c->size()) ? (*c)[static_cast<std::size_t>(k)] : 0.0;
-    }
-  }
-  computeTrajectory(m, d, u_, speed_);
   Geometry g{&offsets_, m.P};
-  computeDebounce(m, g, u_);
-  unwrapCounts(m, obs_, g, u_, true);
-  prepareSlips(m);
   Emission em{&m, g, &u_, &speed_, opt_.emissionFloor};
   ForwardOut fo;
   runForward(m, em, opt_.slipFloor, fo);

@@ -322,31 +322,10 @@ class SpuriousPulsesTerm final : public TermBase<SpuriousPulsesTerm> {
   double err_ = -1.0;
 };
 
-class EdgeJitterTerm final : public TermBase<EdgeJitterTerm> {
+class EdgeJitterTerm final : public JitterTerm<EdgeJitterTerm> {
  public:
-  using TermBase::TermBase;
-  std::string setFixed(const Params& p) override {
-    if (p.has("sigma")) {
-      sigma_ = p.real("sigma", 0.0);
-      fixed_ = true;
-    }
-    return "";
-  }
+  using JitterTerm::JitterTerm;
   void contribute(ModelSlots& s) override { s.edgeJitterSec += sigma_; }
-  void fit(FitContext& ctx) override {
-    const double v = maxSpeed(ctx);
-    if (v <= 0.0) {
-      sigma_ = 0.0;
-      return;
-    }
-    const double hi = std::min(0.25 * ctx.tsSec(), 2.0 / v);
-    sigma_ = fitJitterSigma(ctx, [this](double x) { sigma_ = x; }, 1e-4 / v, hi, v, err_);
-  }
-  int degreesOfFreedom(int) const override { return fixed_ ? 0 : 1; }
-  std::vector<FittedParam> fitted(const FitContext& ctx) const override {
-    const double degPerSec = meanSpeed(ctx) * 360.0 / ctx.pulsesPerRev();
-    return {{"sigma", sigma_, err_, "s"}, {"sigma_angle", sigma_ * degPerSec, err_ * degPerSec, "deg"}};
-  }
   std::string evidence(const FitContext& ctx) const override {
     std::ostringstream o;
     o.precision(3);
@@ -356,10 +335,6 @@ class EdgeJitterTerm final : public TermBase<EdgeJitterTerm> {
          "sampling_jitter";
     return o.str();
   }
-
- private:
-  double sigma_ = 0.0;
-  double err_ = -1.0;
 };
 
 class DebounceTerm final : public TermBase<DebounceTerm> {

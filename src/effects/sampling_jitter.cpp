@@ -44,31 +44,10 @@ class SamplingJitter final : public Effect {
 
 /// Analysis side: each boundary's angle is spread by sigma * speed (ModelSlots::coherentJitterSec);
 /// sigma is fitted by maximum likelihood.
-class SamplingJitterTerm final : public TermBase<SamplingJitterTerm> {
+class SamplingJitterTerm final : public JitterTerm<SamplingJitterTerm> {
  public:
-  using TermBase::TermBase;
-  std::string setFixed(const Params& p) override {
-    if (p.has("sigma")) {
-      sigma_ = p.real("sigma", 0.0);
-      fixed_ = true;
-    }
-    return "";
-  }
+  using JitterTerm::JitterTerm;
   void contribute(ModelSlots& s) override { s.coherentJitterSec += sigma_; }
-  void fit(FitContext& ctx) override {
-    const double v = maxSpeed(ctx);
-    if (v <= 0.0) {
-      sigma_ = 0.0;
-      return;
-    }
-    const double hi = std::min(0.25 * ctx.tsSec(), 2.0 / v);
-    sigma_ = fitJitterSigma(ctx, [this](double x) { sigma_ = x; }, 1e-4 / v, hi, v, err_);
-  }
-  int degreesOfFreedom(int) const override { return fixed_ ? 0 : 1; }
-  std::vector<FittedParam> fitted(const FitContext& ctx) const override {
-    const double degPerSec = meanSpeed(ctx) * 360.0 / ctx.pulsesPerRev();
-    return {{"sigma", sigma_, err_, "s"}, {"sigma_angle", sigma_ * degPerSec, err_ * degPerSec, "deg"}};
-  }
   std::string evidence(const FitContext& ctx) const override {
     std::ostringstream o;
     o.precision(3);
@@ -77,10 +56,6 @@ class SamplingJitterTerm final : public TermBase<SamplingJitterTerm> {
       << sigma_ << " s (" << fitted(ctx)[1].value << " deg of wheel rotation)";
     return o.str();
   }
-
- private:
-  double sigma_ = 0.0;
-  double err_ = -1.0;
 };
 
 std::unique_ptr<ModelTerm> SamplingJitter::makeTerm() const { return std::make_unique<SamplingJitterTerm>(*this); }

@@ -103,4 +103,38 @@ inline double fitJitterSigma(FitContext& ctx, const std::function<void(double)>&
   return best;
 }
 
+/// A jitter term (sampling or edge jitter): one sigma in seconds, fixed by `sigma=` or fitted by
+/// fitJitterSigma over [1e-4, min(0.25 Ts, 2 pulse periods)]. Derived supplies contribute() (which
+/// slot the sigma spreads) and evidence().
+template <typename Derived>
+class JitterTerm : public TermBase<Derived> {
+ public:
+  using TermBase<Derived>::TermBase;
+  std::string setFixed(const Params& p) override {
+    if (p.has("sigma")) {
+      sigma_ = p.real("sigma", 0.0);
+      this->fixed_ = true;
+    }
+    return "";
+  }
+  void fit(FitContext& ctx) override {
+    const double v = maxSpeed(ctx);
+    if (v <= 0.0) {
+      sigma_ = 0.0;
+      return;
+    }
+    const double hi = std::min(0.25 * ctx.tsSec(), 2.0 / v);
+    sigma_ = fitJitterSigma(ctx, [this](double x) { sigma_ = x; }, 1e-4 / v, hi, v, err_);
+  }
+  int degreesOfFreedom(int) const override { return this->fixed_ ? 0 : 1; }
+  std::vector<FittedParam> fitted(const FitContext& ctx) const override {
+    const double degPerSec = meanSpeed(ctx) * 360.0 / ctx.pulsesPerRev();
+    return {{"sigma", sigma_, err_, "s"}, {"sigma_angle", sigma_ * degPerSec, err_ * degPerSec, "deg"}};
+  }
+
+ protected:
+  double sigma_ = 0.0;
+  double err_ = -1.0;
+};
+
 }  // namespace rwtacho::effects

@@ -7,7 +7,7 @@ if(NOT Python3_Interpreter_FOUND)
 endif()
 foreach(_suite IN ITEMS test_cli test_cli_analyze)
   set(_script ${CMAKE_CURRENT_SOURCE_DIR}/${_suite}.py)
-  set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${_script})
+  set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${_script} ${CMAKE_CURRENT_SOURCE_DIR}/cli_main.py)
   execute_process(COMMAND ${Python3_EXECUTABLE} ${_script} --list
                   OUTPUT_VARIABLE _tests OUTPUT_STRIP_TRAILING_WHITESPACE RESULT_VARIABLE _rc)
   if(NOT _rc EQUAL 0)

@@ -12,7 +12,6 @@ import math
 import os
 import shutil
 import subprocess
-import sys
 import tempfile
 import unittest
 
@@ -304,21 +303,7 @@ class Demo(Base):
         self.assertTrue(any(f.endswith(".png") for f in os.listdir(os.path.join(out, "plots"))))
 
 
-def all_test_ids():
-    loader = unittest.TestLoader()
-    ids = []
-    for cls in [BadInput, Contract, HandMade, NothingRecordedIsLost, Demo]:
-        for name in loader.getTestCaseNames(cls):
-            ids.append("%s.%s" % (cls.__name__, name))
-    return ids
-
-
 if __name__ == "__main__":
-    if len(sys.argv) == 2 and sys.argv[1] == "--list":
-        print("\n".join(all_test_ids()))
-        sys.exit(0)
-    RWTACHO = os.path.abspath(sys.argv[1])
-    names = sys.argv[2:] or all_test_ids()
-    suite = unittest.TestLoader().loadTestsFromNames(names, sys.modules[__name__])
-    result = unittest.TextTestRunner(verbosity=2).run(suite)
-    sys.exit(0 if result.wasSuccessful() else 1)
+    import cli_main
+
+    cli_main.main(__name__, [BadInput, Contract, HandMade, NothingRecordedIsLost, Demo])

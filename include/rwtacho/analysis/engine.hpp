@@ -124,6 +124,8 @@ class Engine final : public effects::FitContext {
   double structureLoop(const Design& d, bool anneal);
   /// Recomputes the trajectory and everything derived from it for the current parameters.
   void refresh();
+  /// The same when the structure is fitted for the current layout; false (nothing done) if not.
+  bool refreshFitted();
   bool converged_ = false;  ///< the last structure loop ended because the path stopped changing
   /// Without a reference speed, a constant-speed phase and speed good to a fraction of a pulse
   /// over the whole log: fitted on a short start of the log, then on 4x longer starts, each
