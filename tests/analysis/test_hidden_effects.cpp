@@ -149,8 +149,9 @@ INSTANTIATE_TEST_SUITE_P(
     Alone, HiddenEffect,
     ::testing::Values(
         Case{"nonuniformity_ref_P18_47rpm", 18, 0.1, 47, true, {"nonuniformity:theta_e=1"}, {"nonuniformity"}},
-        // without a reference at 12.4 counts per sample the 24 offsets and the speed are fitted
-        // together: 2000 samples leave the fit in a local optimum (docs/analysis.md), 6000 do not
+        // without a reference at 12.4 counts per sample, 2000 samples let BIC prefer a
+        // one-parameter jitter (delta BIC 850) over the exact 23-parameter offsets (820)
+        // (docs/analysis.md); 6000 samples name nonuniformity
         Case{"nonuniformity_noref_P24_311rpm", 24, 0.125, 311, false, {"nonuniformity:theta_e=0.8"}, {"nonuniformity"}, 6000},
         Case{"acceleration_noref_P18_47rpm", 18, 0.1, 47, false, {"acceleration:rate=0.5"}, {"acceleration"}},
         Case{"acceleration_noref_P30_ramp_down", 30, 0.125, 400, false, {"acceleration:rate=-0.8"}, {"acceleration"}},
@@ -214,7 +215,7 @@ INSTANTIATE_TEST_SUITE_P(
         Case{"acceleration_noref", 18, 0.1, 47, false, {"nonuniformity:theta_e=1", "acceleration:rate=0.4"}, {"acceleration"}},
         // a jitter near theta_e hides most of the misplacement: the 23 offsets pay for
         // themselves by BIC only on a longer log (2000 samples leave nonuniformity at delta
-        // BIC -86 after the jitter; 6000 at +67)
+        // BIC -86 after the jitter; 6000 at +93)
         Case{"sampling_jitter_ref", 24, 0.125, 211, true, {"nonuniformity:theta_e=1", "sampling_jitter:sigma=0.0006"}, kJitter, 6000},
         Case{"clock_drift_ref", 18, 0.1, 311, true, {"nonuniformity:theta_e=1", "clock_drift:ppm=150"}, {"clock_drift"}},
         Case{"missed_pulses_ref", 30, 0.125, 47, true, {"nonuniformity:theta_e=0.8", "missed_pulses:p=0.01"}, {"missed_pulses"}},
