@@ -2,12 +2,11 @@
 // thread sleeping on absolute deadlines (clock_nanosleep, so periods do not accumulate drift).
 // CAN is not available on this host kernel: the CAN port is the stub until the SocketCAN
 // backend lands (../shared/ROADMAP.md).
-#include <time.h>
-
 #include <atomic>
 #include <condition_variable>
 #include <mutex>
 #include <thread>
+#include <time.h>
 
 #include "../stub/stub_backends.hpp"
 #include "rwtacho/platform/platform.hpp"
@@ -15,6 +14,17 @@
 namespace rwtacho::platform {
 
 namespace {
+
+/// deadline += periodUs without overflowing a 32-bit `long` tv_nsec (periodUs * 1000 does above
+/// 2.1 s): whole seconds go to tv_sec, the remainder (< 1e9 ns) to tv_nsec.
+void advanceDeadline(timespec& t, std::uint32_t periodUs) {
+  t.tv_sec += static_cast<time_t>(periodUs / 1'000'000U);
+  t.tv_nsec += static_cast<long>((periodUs % 1'000'000U) * 1000U);
+  if (t.tv_nsec >= 1'000'000'000L) {
+    t.tv_nsec -= 1'000'000'000L;
+    ++t.tv_sec;
+  }
+}
 
 std::uint64_t monotonicUs() {
   timespec ts{};
@@ -47,8 +57,12 @@ class HostSamplingTick final : public hal::SamplingTick {
     return hal::HalStatus::Ok;
   }
 
+  /// Shortest period a thread tick is accepted for: the flight core's shortest Ts (1 ms). A
+  /// sleeping thread at 100 us would be all latency.
+  static constexpr std::uint32_t kMinPeriodUs = 1'000U;
+
   hal::HalStatus start(std::uint32_t periodUs) override {
-    if (periodUs < 100U) {
+    if (periodUs < kMinPeriodUs) {
       return hal::HalStatus::InvalidArgument;
     }
     std::lock_guard<std::mutex> lock(m_);
@@ -81,8 +95,8 @@ class HostSamplingTick final : public hal::SamplingTick {
     if (!running_) {
       return hal::HalStatus::NotStarted;
     }
-    const bool got = cv_.wait_for(lock, std::chrono::microseconds(timeoutUs),
-                                  [&] { return seq_ != lastSeenSeq || !running_; });
+    const bool got =
+        cv_.wait_for(lock, std::chrono::microseconds(timeoutUs), [&] { return seq_ != lastSeenSeq || !running_; });
     if (!got || seq_ == lastSeenSeq) {
       return running_ ? hal::HalStatus::Timeout : hal::HalStatus::NotStarted;
     }
@@ -95,11 +109,7 @@ class HostSamplingTick final : public hal::SamplingTick {
     timespec next{};
     clock_gettime(CLOCK_MONOTONIC, &next);
     for (;;) {
-      next.tv_nsec += static_cast<long>(periodUs_) * 1000L;
-      while (next.tv_nsec >= 1'000'000'000L) {
-        next.tv_nsec -= 1'000'000'000L;
-        ++next.tv_sec;
-      }
+      advanceDeadline(next, periodUs_);
       clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &next, nullptr);
       {
         std::lock_guard<std::mutex> lock(m_);

@@ -17,6 +17,10 @@ const char* configErrorName(ConfigError e) {
     case ConfigError::MaxRpmOutOfRange: return "max_rpm out of range (1..32767)";
     case ConfigError::AccelOutOfRange: return "max_accel out of range (0..100000 rpm/s)";
     case ConfigError::PersistenceOutOfRange: return "persist/clear samples must be >= 1";
+    case ConfigError::TickTimingOutOfRange: return "tick timing out of range (0 .. sample period / 2 us)";
+    case ConfigError::CountSpeedOutOfRange: return "one count is beyond the speed format: P x Ts must be >= 1832 us";
+    case ConfigError::TachoModelOutOfRange: return "tacho model is not Ideal or Nonuniform";
+    case ConfigError::ReferenceSourceOutOfRange: return "reference source is not OwnAverage or External";
   }
   return "unknown";
 }
@@ -32,7 +36,8 @@ TachoConfig defaultConfig() {
                      6000U,
                      cfg::kDefaultMaxAccelRpmPerSec,
                      cfg::kDefaultPersistSamples,
-                     cfg::kDefaultClearSamples};
+                     cfg::kDefaultClearSamples,
+                     cfg::kDefaultTickTimingUs};
 }
 
 namespace {
@@ -43,18 +48,34 @@ static_assert(std::uint64_t{kMaxAccelRpmPerSec} * cfg::kMaxPulsesPerRev * cfg::k
               "acceleration allowance overflows");
 
 std::uint64_t maxCountsPerPeriod(const TachoConfig& c) {
-  // ceil(maxRpm P Ts / 60) + 2: the most a healthy sample can count (countBand with e <= 1)
-  const std::uint64_t num = std::uint64_t{c.maxRpm} * c.pulsesPerRev * c.samplePeriodUs;
+  // ceil(maxRpm P (Ts + d) / 60) + 2: the most a healthy sample can count per period (countBand
+  // with e < 2; a late tick d lengthens a sample by at most d)
+  const std::uint64_t num =
+      std::uint64_t{c.maxRpm} * c.pulsesPerRev * (std::uint64_t{c.samplePeriodUs} + c.tickTimingUs);
   return (num + model::fixed::kMicrosPerMinute - 1U) / model::fixed::kMicrosPerMinute + 2U;
 }
 }  // namespace
 
 ConfigError validate(const TachoConfig& c) {
+  if (c.tachoModel != TachoModel::Ideal && c.tachoModel != TachoModel::Nonuniform) {
+    return ConfigError::TachoModelOutOfRange;
+  }
+  if (c.referenceSource != ReferenceSource::OwnAverage && c.referenceSource != ReferenceSource::External) {
+    return ConfigError::ReferenceSourceOutOfRange;
+  }
   if (c.pulsesPerRev < cfg::kMinPulsesPerRev || c.pulsesPerRev > cfg::kMaxPulsesPerRev) {
     return ConfigError::PulsesPerRevOutOfRange;
   }
   if (c.samplePeriodUs < cfg::kMinSamplePeriodUs || c.samplePeriodUs > cfg::kMaxSamplePeriodUs) {
     return ConfigError::SamplePeriodOutOfRange;
+  }
+  // One count in one period, 60 / (P Ts) rpm, must be below 32 768 rpm (RpmQ16): P Ts > 1831.05 us.
+  if (std::uint64_t{c.pulsesPerRev} * c.samplePeriodUs * (std::uint64_t{cfg::kMaxRpm} + 1U) <=
+      model::fixed::kMicrosPerMinute) {
+    return ConfigError::CountSpeedOutOfRange;
+  }
+  if (c.tickTimingUs > c.samplePeriodUs / 2U) {
+    return ConfigError::TickTimingOutOfRange;
   }
   if (c.windowSamples < 1U || c.windowSamples > cfg::kMaxWindow) {
     return ConfigError::WindowOutOfRange;
@@ -83,7 +104,8 @@ ConfigError validate(const TachoConfig& c) {
 
 DerivedConstants derive(const TachoConfig& c) {
   DerivedConstants k{};
-  k.eQ16 = (c.tachoModel == TachoModel::Nonuniform) ? model::fixed::misplacementQ16(c.thetaEMilliDeg, c.pulsesPerRev) : 0U;
+  k.eQ16 =
+      (c.tachoModel == TachoModel::Nonuniform) ? model::fixed::misplacementQ16(c.thetaEMilliDeg, c.pulsesPerRev) : 0U;
   // a = alpha P Ts^2 / 60 counts per period per period, rounded up in both steps.
   const std::uint64_t perSecond =
       ((std::uint64_t{c.maxAccelRpmPerSec} * c.pulsesPerRev * c.samplePeriodUs) << fx::kFracBits) +
@@ -94,7 +116,12 @@ DerivedConstants derive(const TachoConfig& c) {
   k.maxCountsPerPeriod = static_cast<std::uint32_t>(maxCount);
   const std::uint64_t counterMax = (c.counterWidthBits >= 32U) ? 0xFFFFFFFFULL : ((1ULL << c.counterWidthBits) - 1U);
   const std::uint64_t unaliased = counterMax / maxCount;  // >= 1 after validate()
-  k.maxPeriodsPerSample = static_cast<std::uint16_t>(unaliased < cfg::kMaxPeriodsPerSample ? unaliased : cfg::kMaxPeriodsPerSample);
+  k.maxPeriodsPerSample =
+      static_cast<std::uint16_t>(unaliased < cfg::kMaxPeriodsPerSample ? unaliased : cfg::kMaxPeriodsPerSample);
+  // d / Ts in Q16 periods, rounded up (<= 1/2 after validate())
+  k.timingQ16 = (c.samplePeriodUs == 0U)
+                    ? 0U
+                    : ((std::uint64_t{c.tickTimingUs} << fx::kFracBits) + c.samplePeriodUs - 1U) / c.samplePeriodUs;
   return k;
 }
 

@@ -20,11 +20,26 @@ add_executable(core_tests
   test_estimator.cpp
   test_band_monitor.cpp
   test_speed_task.cpp
+  test_fault_cases.cpp
+  test_tick_timing.cpp
+  test_reconfigure.cpp
+  test_config_range.cpp
+  test_fault_property.cpp
+  test_healthy_sweep.cpp
 )
 target_link_libraries(core_tests PRIVATE rwtacho_core rwtacho_model rwtacho_test_fakes PkgConfig::CPPUTEST)
 target_compile_options(core_tests PRIVATE ${RWTACHO_HOST_WARNINGS})
 add_test(NAME core_tests COMMAND core_tests -v)
 set_tests_properties(core_tests PROPERTIES TIMEOUT 60 LABELS "core")
+
+# The same fault and healthy-wheel properties with RWTACHO_SWEEP_SCALE times the wheels, host only
+# (the target suite above keeps its runtime modest).
+add_executable(core_sweep main.cpp test_fault_property.cpp test_healthy_sweep.cpp)
+target_compile_definitions(core_sweep PRIVATE RWTACHO_SWEEP_SCALE=40)
+target_link_libraries(core_sweep PRIVATE rwtacho_core rwtacho_model rwtacho_test_fakes PkgConfig::CPPUTEST)
+target_compile_options(core_sweep PRIVATE ${RWTACHO_HOST_WARNINGS})
+add_test(NAME core_sweep COMMAND core_sweep)
+set_tests_properties(core_sweep PROPERTIES TIMEOUT 120 LABELS "core;sweep")
 
 # Allocation guard: a plain binary (no CppUTest: its leak detector owns operator new) that
 # replaces malloc/calloc/realloc/free and every global operator new/delete with counting versions

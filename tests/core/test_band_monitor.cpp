@@ -71,7 +71,7 @@ void runHealthyWheel(Rng& rng, const Scenario& sc, Summary& sum) {
   MovingAverageEstimator<128> est;
   est.configure(EstimatorConfig{window, k.eQ16, k.accelQ16, window});
   BandMonitor mon;
-  mon.configure(MonitorConfig{k.eQ16, 1U, 1U});
+  mon.configure(MonitorConfig{k.eQ16, 1U, 1U, 0U, 0U});
 
   std::int64_t offsets[64];
   rwtacho::testing::randomOffsets(rng, pulses, thetaE, offsets);
@@ -159,8 +159,8 @@ void expectGuarantees(const Summary& s, std::uint32_t wheels) {
 MonitorVerdict checkOnce(std::uint32_t count, std::uint64_t xQ16, std::uint64_t uQ16, std::uint64_t eQ16,
                          std::uint16_t periods = 1U) {
   BandMonitor m;
-  m.configure(MonitorConfig{eQ16, 1U, 1U});
-  return m.check(count, periods, Reference{true, xQ16, uQ16, 0U, 0U});
+  m.configure(MonitorConfig{eQ16, 1U, 1U, 0U, 0U});
+  return m.check(count, periods, Reference{true, xQ16, uQ16, 0U, 0U, 0U});
 }
 }  // namespace
 
@@ -235,8 +235,8 @@ TEST(BandMonitor, BandScalesWithPeriodsAndDriftAllowance) {
   // x = 2.5 counts/period, u = 0, a = 0.25 counts/period^2, lag = 6, k = 2 periods:
   // U = k u + k a (lag + k)/2 = 2 * 0.25 * 8 / 2 = 2 counts; band floor(5 - 2) .. ceil(5 + 2).
   BandMonitor m;
-  m.configure(MonitorConfig{0U, 1U, 1U});
-  const MonitorVerdict v = m.check(5U, 2U, Reference{true, 2U * kOne + kOne / 2U, 0U, kOne / 4U, 6U});
+  m.configure(MonitorConfig{0U, 1U, 1U, 0U, 0U});
+  const MonitorVerdict v = m.check(5U, 2U, Reference{true, 2U * kOne + kOne / 2U, 0U, kOne / 4U, 6U, 0U});
   UNSIGNED_LONGS_EQUAL(2U * kOne, v.uncertaintyQ16);
   UNSIGNED_LONGS_EQUAL(3U, v.bandLo);
   UNSIGNED_LONGS_EQUAL(7U, v.bandHi);
@@ -244,20 +244,20 @@ TEST(BandMonitor, BandScalesWithPeriodsAndDriftAllowance) {
 
 TEST(BandMonitor, InvalidReferenceIsNotChecked) {
   BandMonitor m;
-  m.configure(MonitorConfig{0U, 1U, 1U});
-  const MonitorVerdict v = m.check(1'000'000U, 1U, Reference{false, kOne, 0U, 0U, 0U});
+  m.configure(MonitorConfig{0U, 1U, 1U, 0U, 0U});
+  const MonitorVerdict v = m.check(1'000'000U, 1U, Reference{false, kOne, 0U, 0U, 0U, 0U});
   CHECK_FALSE(v.checked);
   CHECK_FALSE(v.low || v.high);
   CHECK_FALSE(m.faultLatched());
   UNSIGNED_LONGS_EQUAL(0U, m.violationsHigh());
-  const MonitorVerdict z = m.check(1'000'000U, 0U, Reference{true, kOne, 0U, 0U, 0U});  // zero periods
+  const MonitorVerdict z = m.check(1'000'000U, 0U, Reference{true, kOne, 0U, 0U, 0U, 0U});  // zero periods
   CHECK_FALSE(z.checked);
 }
 
 TEST(BandMonitor, PersistenceLatchesAfterConsecutiveViolationsAndClearsAfterGoodRun) {
   BandMonitor m;
-  m.configure(MonitorConfig{0U, 3U, 2U});
-  const Reference ref{true, 10U * kOne + 1U, 0U, 0U, 0U};  // healthy: 10 or 11
+  m.configure(MonitorConfig{0U, 3U, 2U, 0U, 0U});
+  const Reference ref{true, 10U * kOne + 1U, 0U, 0U, 0U, 0U};  // healthy: 10 or 11
   CHECK_FALSE(m.check(20U, 1U, ref).low);
   CHECK_FALSE(m.faultLatched());
   (void)m.check(20U, 1U, ref);
@@ -281,8 +281,8 @@ TEST(BandMonitor, PersistenceLatchesAfterConsecutiveViolationsAndClearsAfterGood
 
 TEST(BandMonitor, CountsViolationsAndKeepsHighWaterMark) {
   BandMonitor m;
-  m.configure(MonitorConfig{0U, 1U, 1U});
-  const Reference ref{true, 10U * kOne + 1U, 0U, 0U, 0U};
+  m.configure(MonitorConfig{0U, 1U, 1U, 0U, 0U});
+  const Reference ref{true, 10U * kOne + 1U, 0U, 0U, 0U, 0U};
   for (int i = 0; i < 4; ++i) {
     (void)m.check(3U, 1U, ref);
   }
@@ -300,8 +300,8 @@ TEST(BandMonitor, CountsViolationsAndKeepsHighWaterMark) {
 
 TEST(BandMonitor, ConsecutiveCounterSaturatesInsteadOfWrapping) {
   BandMonitor m;
-  m.configure(MonitorConfig{0U, 1U, 1U});
-  const Reference ref{true, 10U * kOne + 1U, 0U, 0U, 0U};
+  m.configure(MonitorConfig{0U, 1U, 1U, 0U, 0U});
+  const Reference ref{true, 10U * kOne + 1U, 0U, 0U, 0U, 0U};
   for (std::uint32_t i = 0U; i < 70'000U; ++i) {
     (void)m.check(0U, 1U, ref);
   }
@@ -312,8 +312,8 @@ TEST(BandMonitor, ConsecutiveCounterSaturatesInsteadOfWrapping) {
 
 TEST(BandMonitor, ZeroPersistenceIsTreatedAsOne) {
   BandMonitor m;
-  m.configure(MonitorConfig{0U, 0U, 0U});
-  const Reference ref{true, 10U * kOne + 1U, 0U, 0U, 0U};
+  m.configure(MonitorConfig{0U, 0U, 0U, 0U, 0U});
+  const Reference ref{true, 10U * kOne + 1U, 0U, 0U, 0U, 0U};
   (void)m.check(0U, 1U, ref);
   CHECK_TRUE(m.faultLatched());
   (void)m.check(10U, 1U, ref);
@@ -323,8 +323,8 @@ TEST(BandMonitor, ZeroPersistenceIsTreatedAsOne) {
 TEST(BandMonitor, HugeReferenceDoesNotOverflow) {
   // A misconfigured reference saturates instead of wrapping into a narrow band.
   BandMonitor m;
-  m.configure(MonitorConfig{UINT64_MAX, 1U, 1U});
-  const MonitorVerdict v = m.check(5U, 16U, Reference{true, UINT64_MAX, UINT64_MAX, UINT64_MAX, UINT32_MAX});
+  m.configure(MonitorConfig{UINT64_MAX, 1U, 1U, 0U, 0U});
+  const MonitorVerdict v = m.check(5U, 16U, Reference{true, UINT64_MAX, UINT64_MAX, UINT64_MAX, UINT32_MAX, 0U});
   CHECK_TRUE(v.checked);
   UNSIGNED_LONGS_EQUAL(0U, v.bandLo);
   CHECK_TRUE(v.bandHi > 5U);

@@ -147,12 +147,22 @@ TEST(FixedVsDouble, FullRevolutionWindowAgreesWithEq32) {
 
 TEST(FixedVsDouble, NoOverflowAtTheConfiguredLimits) {
   namespace cfg = rwtacho::core::cfg;
-  // the largest window sum the core can hold: every entry at kMaxRpm over 16 periods, P 256, Ts 2 s
-  const std::uint64_t sum = std::uint64_t{cfg::kMaxWindow} * cfg::kMaxPeriodsPerSample * cfg::kMaxCountsPerPeriod;
+  // every entry at kMaxRpm over 16 periods, P 256, Ts 2 s: 279 612 counts per period
   const std::uint32_t periods = std::uint32_t{cfg::kMaxWindow} * cfg::kMaxPeriodsPerSample;
+  const std::uint64_t sum = std::uint64_t{periods} * 279'612U;
   const RpmQ16 w = fixed::speedFromCountsQ16(sum, periods, cfg::kMaxPulsesPerRev, cfg::kMaxSamplePeriodUs);
   CHECK_TRUE(w.raw > 0);
   expectFloorOf(rwtacho::model::measuredRpm(static_cast<double>(sum) / periods, 256, 2.0), w.raw);
+  // the largest window sum the core can hold (the plausibility limit with a tick Ts/2 late,
+  // 419 418 per period, 49 150 rpm) saturates instead of wrapping
+  const std::uint64_t capacity = std::uint64_t{periods} * cfg::kMaxCountsPerPeriod;
+  UNSIGNED_LONGS_EQUAL(419'418U, cfg::kMaxCountsPerPeriod);
+  LONGS_EQUAL(rwtacho::fx::kRpmQ16Max,
+              fixed::speedFromCountsQ16(capacity, periods, cfg::kMaxPulsesPerRev, cfg::kMaxSamplePeriodUs).raw);
+  // the 64-bit eq 9 holds the whole range: 32 767 rpm, P 256, Ts 2 s = 279 611.73 counts
+  const std::uint64_t wide = fixed::mcntExactQ16Wide(RpmQ16::fromInt(32'767), 256U, 2'000'000U);
+  UNSIGNED_LONGS_EQUAL(279'611U, static_cast<std::uint32_t>(wide >> 16U));
+  CHECK_TRUE(wide == (32'767ULL * 65536ULL * 256ULL * 2'000'000ULL) / 60'000'000ULL);
   // mcnt of the largest magnitudes saturates instead of wrapping
   CHECK_EQUAL(UINT32_MAX, fixed::mcntExactQ16(RpmQ16{INT32_MIN}, 256U, 2'000'000U).raw);
   CHECK_EQUAL(UINT32_MAX, fixed::mcntExactQ16(RpmQ16{INT32_MAX}, 256U, 2'000'000U).raw);

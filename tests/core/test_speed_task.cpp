@@ -124,6 +124,15 @@ TEST(SpeedTask, EveryConfigErrorIsReported) {
       {[](TachoConfig& c) { c.maxAccelRpmPerSec = 100'001U; }, ConfigError::AccelOutOfRange},
       {[](TachoConfig& c) { c.persistSamples = 0U; }, ConfigError::PersistenceOutOfRange},
       {[](TachoConfig& c) { c.clearSamples = 0U; }, ConfigError::PersistenceOutOfRange},
+      {[](TachoConfig& c) { c.tickTimingUs = 50'001U; }, ConfigError::TickTimingOutOfRange},
+      {[](TachoConfig& c) {
+         c.pulsesPerRev = 1U;
+         c.samplePeriodUs = 1'000U;
+       },
+       ConfigError::CountSpeedOutOfRange},
+      {[](TachoConfig& c) { c.tachoModel = static_cast<TachoModel>(2); }, ConfigError::TachoModelOutOfRange},
+      {[](TachoConfig& c) { c.referenceSource = static_cast<ReferenceSource>(9); },
+       ConfigError::ReferenceSourceOutOfRange},
   };
   bool seen[16] = {};
   for (const Case& k : cases) {
@@ -136,7 +145,7 @@ TEST(SpeedTask, EveryConfigErrorIsReported) {
     seen[static_cast<int>(k.expected)] = true;
   }
   // every enumerator other than Ok was produced, and each has its own name
-  for (int e = 1; e <= static_cast<int>(ConfigError::PersistenceOutOfRange); ++e) {
+  for (int e = 1; e <= static_cast<int>(rwtacho::core::kLastConfigError); ++e) {
     CHECK_TRUE(seen[e]);
     for (int f = 0; f < e; ++f) {
       CHECK_TRUE(std::strcmp(rwtacho::core::configErrorName(static_cast<ConfigError>(e)),
@@ -333,14 +342,21 @@ TEST(SpeedTask, ResyncAfterLongGap) {
   CHECK_FALSE(has(t, status::kCountValid));  // the counter may have wrapped: not a sample
   CHECK_FALSE(has(t, status::kBandChecked));
   UNSIGNED_LONGS_EQUAL(0U, t.windowFill);
-  LONGS_EQUAL(0, t.avgSpeedRpmQ16);  // no stale average next to an empty window
-  UNSIGNED_LONGS_EQUAL(0U, t.avgCountQ16);
-  // the window refills and the monitor checks again once it is full
+  // the last good average is kept, marked not valid (item 8 of issue 8: it read 0 before)
+  CHECK_FALSE(has(t, status::kAvgValid));
+  LONGS_EQUAL(100 * 65536, t.avgSpeedRpmQ16);
+  UNSIGNED_LONGS_EQUAL(3U * 65536U, t.avgCountQ16);
+  CHECK_TRUE(has(t, status::kHoldingReference));
+  // while the window refills, the monitor checks against the held window, aged by the gap
   for (int i = 0; i < 3; ++i) {
     const TachoTelemetry& r = rig.tick(3U);
-    CHECK_FALSE(has(r, status::kRefValid));
+    CHECK_TRUE(has(r, status::kRefValid) && has(r, status::kBandChecked));
+    CHECK_TRUE(has(r, status::kHoldingReference));
+    CHECK_FALSE(has(r, status::kAvgValid));
   }
-  CHECK_TRUE(has(rig.tick(3U), status::kWindowFull));
+  const TachoTelemetry& f = rig.tick(3U);
+  CHECK_TRUE(has(f, status::kWindowFull) && has(f, status::kAvgValid));
+  CHECK_FALSE(has(f, status::kHoldingReference));
   const TachoTelemetry& c = rig.tick(3U);
   CHECK_TRUE(has(c, status::kBandChecked));
   LONGS_EQUAL(100 * 65536, c.avgSpeedRpmQ16);
@@ -362,8 +378,8 @@ TEST(SpeedTask, ImplausibleCountIsFlaggedAndNotAveraged) {
     (void)rig.tick(3U);
   }
   const std::uint32_t limit = rig.task.derived().maxCountsPerPeriod;
-  // 6000 rpm at P 18, Ts 0.1 s is 180 pulses per period, + 2 for the band
-  UNSIGNED_LONGS_EQUAL(182U, limit);
+  // 6000 rpm at P 18 over Ts + tickTimingUs = 0.10005 s is 180.09 pulses, ceil + 2 for the band
+  UNSIGNED_LONGS_EQUAL(183U, limit);
   const TachoTelemetry& t = rig.tick(limit + 1U);
   CHECK_TRUE(has(t, status::kImplausibleCount));
   CHECK_TRUE(has(t, status::kBandHigh));
@@ -371,8 +387,12 @@ TEST(SpeedTask, ImplausibleCountIsFlaggedAndNotAveraged) {
   // not averaged: the window restarts (a window with a hole would understate its error, see
   // HealthyWheelAfterSpuriousBurstIsNotFlagged), so nothing of the burst reaches the average
   CHECK_TRUE(has(t, status::kResync));
+  CHECK_TRUE(has(t, status::kNotTrustworthy));
   UNSIGNED_LONGS_EQUAL(0U, t.windowFill);
-  UNSIGNED_LONGS_EQUAL(0U, t.avgCountQ16);
+  // the average keeps its last good value, marked not valid (it read 0 before issue 8)
+  CHECK_FALSE(has(t, status::kAvgValid));
+  UNSIGNED_LONGS_EQUAL(3U * 65536U, t.avgCountQ16);
+  LONGS_EQUAL(100 * 65536, t.avgSpeedRpmQ16);
   const TachoTelemetry& n = rig.tick(3U);
   UNSIGNED_LONGS_EQUAL(1U, n.windowFill);
   LONGS_EQUAL(100 * 65536, n.avgSpeedRpmQ16);
@@ -433,11 +453,13 @@ TEST(SpeedTask, MissingPulsesLatchAFaultAfterPersistence) {
 TEST(SpeedTask, SpeedBeyondQ16RangeIsFlaggedSaturated) {
   TachoConfig c = table1Config(1U);
   c.pulsesPerRev = 1U;
-  c.samplePeriodUs = 1'000U;  // one count in 1 ms at P = 1 is 60000 rpm: beyond Q15.16
+  c.samplePeriodUs = 2'000U;  // one count in 2 ms at P = 1 is 30000 rpm, two are beyond Q15.16
   c.thetaEMilliDeg = 0U;
   c.maxRpm = 32'767U;
+  c.tickTimingUs = 0U;
   Rig rig(c);
-  const TachoTelemetry& t = rig.tick(1U);
+  LONGS_EQUAL(30'000 * 65536, rig.tick(1U).speedRpmQ16);
+  const TachoTelemetry& t = rig.tick(2U);
   CHECK_TRUE(has(t, status::kSpeedSaturated));
   LONGS_EQUAL(INT32_MAX, t.speedRpmQ16);
 }

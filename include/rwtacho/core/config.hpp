@@ -23,10 +23,11 @@ inline constexpr std::uint32_t kMaxSamplePeriodUs = model::fixed::kMaxSamplePeri
 
 /// Fastest wheel the Q16 speed format represents (RpmQ16 saturates above).
 inline constexpr std::uint32_t kMaxRpm = 32767U;
-/// Most pulses one sampling period can hold at kMaxRpm, P = 256, Ts = 2 s: 279'612.
-inline constexpr std::uint32_t kMaxCountsPerPeriod =
-    static_cast<std::uint32_t>((std::uint64_t{kMaxRpm} * kMaxPulsesPerRev * kMaxSamplePeriodUs + 59'999'999ULL) /
-                               model::fixed::kMicrosPerMinute);
+/// Most pulses one sampling period can hold at kMaxRpm, P = 256, Ts = 2 s, with a tick up to
+/// Ts/2 late (TachoConfig::tickTimingUs): 419'418.
+inline constexpr std::uint32_t kMaxCountsPerPeriod = static_cast<std::uint32_t>(
+    (std::uint64_t{kMaxRpm} * kMaxPulsesPerRev * (kMaxSamplePeriodUs + kMaxSamplePeriodUs / 2U) + 59'999'999ULL) /
+    model::fixed::kMicrosPerMinute);
 
 /// A sample may span at most this many sampling periods (the task ran late); beyond it the
 /// window restarts (the speed is too stale to average with).
@@ -51,6 +52,15 @@ inline constexpr std::uint32_t kDefaultThetaEMilliDeg = 1'000U;  // 1 deg, the p
 inline constexpr std::uint16_t kDefaultPersistSamples = 3U;
 inline constexpr std::uint16_t kDefaultClearSamples = 18U;
 inline constexpr std::uint32_t kDefaultMaxAccelRpmPerSec = 100U;
+/// 50 us: a hardware timer whose interrupt latches the counter. Cortex-M interrupt entry is
+/// 12-16 cycles (< 1 us at 48 MHz); the rest is headroom for higher-priority interrupts and
+/// masked sections ahead of the tick ISR. A tick from an OS timer thread needs its own measured
+/// bound (the Linux CAN node sets it from its timerfd tick).
+inline constexpr std::uint32_t kDefaultTickTimingUs = 50U;
+
+/// Longest a held reference ages (periods since its window ended) before its drift allowance
+/// stops growing; with 2^20 periods every product of the band stays below 2^63 (band_monitor.cpp).
+inline constexpr std::uint32_t kMaxHoldPeriods = 1U << 20;
 static_assert(kDefaultWindow <= kMaxWindow, "default window exceeds capacity");
 
 }  // namespace rwtacho::core::cfg

@@ -27,17 +27,19 @@ namespace rwtacho::core {
 /// older than the start of the sample (a moving average is centred half a window back).
 struct Reference {
   bool valid;
-  std::uint64_t xQ16;        ///< expected counts per period, Q16
-  std::uint64_t uQ16;        ///< base uncertainty of xQ16, Q16 counts per period
-  std::uint64_t aQ16;        ///< largest change of x per period (acceleration), Q16 counts
-  std::uint32_t lagPeriods;  ///< twice the distance from the estimate's centre to the sample start
+  std::uint64_t xQ16;         ///< expected counts per period, Q16
+  std::uint64_t uQ16;         ///< base uncertainty of xQ16, Q16 counts per period
+  std::uint64_t aQ16;         ///< largest change of x per period (acceleration), Q16 counts
+  std::uint32_t lagPeriods;   ///< twice the distance from the estimate's centre to the sample start
+  std::uint32_t spanPeriods;  ///< periods the estimate was measured over (its boundaries carry tick
+                              ///< timing error too); 0 for a reference not measured by the tacho
 };
 
 struct EstimatorConfig {
-  std::uint16_t windowSamples;   ///< moving-average length (1..cfg::kMaxWindow)
-  std::uint64_t eQ16;            ///< misplacement e = 2 theta_e P/360 in Q16 spacings (0: ideal tacho)
-  std::uint64_t accelQ16;        ///< largest change of counts per period, per period, Q16
-  std::uint16_t minSamplesForRef;///< the reference is valid once the window holds this many entries
+  std::uint16_t windowSamples;     ///< moving-average length (1..cfg::kMaxWindow)
+  std::uint64_t eQ16;              ///< misplacement e = 2 theta_e P/360 in Q16 spacings (0: ideal tacho)
+  std::uint64_t accelQ16;          ///< largest change of counts per period, per period, Q16
+  std::uint16_t minSamplesForRef;  ///< the reference is valid once the window holds this many entries
 };
 
 /// Moving average over a window of counts (eqs 14-16): the paper's estimator.
@@ -59,12 +61,12 @@ class MovingAverageEstimator {
   Reference reference() const {
     const std::uint32_t p = window_.sumPeriods();
     if (p == 0U || window_.fill() < cfg_.minSamplesForRef) {
-      return Reference{false, 0U, 0U, 0U, 0U};
+      return Reference{false, 0U, 0U, 0U, 0U, 0U};
     }
     const std::uint64_t x = (window_.sumCounts() << fx::kFracBits) / p;  // floor: +1 LSB below
     const std::uint64_t num = (std::uint64_t{fx::kOne} + cfg_.eQ16);
     const std::uint64_t u = (num + p - 1U) / p + 1U;
-    return Reference{true, x, u, cfg_.accelQ16, p};
+    return Reference{true, x, u, cfg_.accelQ16, p, p};
   }
 
   std::uint64_t sumCounts() const { return window_.sumCounts(); }

@@ -29,17 +29,21 @@ enum class ReferenceSource : std::uint8_t {
 
 /// Runtime configuration. Units are in the names; validate() checks every field.
 struct TachoConfig {
-  std::uint32_t pulsesPerRev;        ///< P, 1..256
-  std::uint32_t samplePeriodUs;      ///< Ts in microseconds, 1000..2'000'000
-  std::uint16_t windowSamples;       ///< Navg, 1..cfg::kMaxWindow
-  std::uint8_t counterWidthBits;     ///< width of the counter latched per tick: 8..32
+  std::uint32_t pulsesPerRev;     ///< P, 1..256
+  std::uint32_t samplePeriodUs;   ///< Ts in microseconds, 1000..2'000'000
+  std::uint16_t windowSamples;    ///< Navg, 1..cfg::kMaxWindow
+  std::uint8_t counterWidthBits;  ///< width of the counter latched per tick: 8..32
   TachoModel tachoModel;
-  std::uint32_t thetaEMilliDeg;      ///< misplacement bound theta_e, millidegrees (Nonuniform)
+  std::uint32_t thetaEMilliDeg;  ///< misplacement bound theta_e, millidegrees (Nonuniform)
   ReferenceSource referenceSource;
-  std::uint32_t maxRpm;              ///< fastest the wheel can spin, rpm (plausibility, counter width)
-  std::uint32_t maxAccelRpmPerSec;   ///< largest |dw/dt| the wheel can do, rpm/s (monitor drift allowance)
-  std::uint16_t persistSamples;      ///< consecutive violations that latch a fault, >= 1
-  std::uint16_t clearSamples;        ///< consecutive good samples that clear it, >= 1
+  std::uint32_t maxRpm;             ///< fastest the wheel can spin, rpm (plausibility, counter width)
+  std::uint32_t maxAccelRpmPerSec;  ///< largest |dw/dt| the wheel can do, rpm/s (monitor drift allowance)
+  std::uint16_t persistSamples;     ///< consecutive violations that latch a fault, >= 1
+  std::uint16_t clearSamples;       ///< consecutive good samples that clear it, >= 1
+  /// Bound on the tick-ISR timing of each sample boundary, microseconds, 0..samplePeriodUs/2:
+  /// every instant the counter is latched lies within a window of this width around its nominal
+  /// time (latency in [0, d], or jitter +-d/2). The band widens by d times the pulse rate.
+  std::uint32_t tickTimingUs;
 };
 
 enum class ConfigError : std::uint8_t {
@@ -48,12 +52,17 @@ enum class ConfigError : std::uint8_t {
   SamplePeriodOutOfRange,
   WindowOutOfRange,
   CounterWidthOutOfRange,
-  CounterTooNarrow,       ///< one period at maxRpm can wrap the counter
-  ThetaEOutOfRange,       ///< theta_e must be below half a spacing... see validate()
+  CounterTooNarrow,  ///< one period at maxRpm can wrap the counter
+  ThetaEOutOfRange,  ///< theta_e must be below half a spacing... see validate()
   MaxRpmOutOfRange,
   AccelOutOfRange,
   PersistenceOutOfRange,
+  TickTimingOutOfRange,       ///< tickTimingUs above samplePeriodUs / 2
+  CountSpeedOutOfRange,       ///< one count in one period is beyond the RpmQ16 range (P x Ts < 1.832 ms)
+  TachoModelOutOfRange,       ///< not a TachoModel enumerator
+  ReferenceSourceOutOfRange,  ///< not a ReferenceSource enumerator
 };
+inline constexpr ConfigError kLastConfigError = ConfigError::ReferenceSourceOutOfRange;
 
 /// Short name of a ConfigError, for logs and telemetry decoders.
 const char* configErrorName(ConfigError e);
@@ -64,23 +73,34 @@ TachoConfig defaultConfig();
 /// Checks a configuration against the core's capacities (config.hpp).
 /// theta_e may exceed 180/P (the band then widens beyond eq 20, model::countBand) but must stay
 /// below one spacing 360/P, where a pulse could pass its neighbour's nominal position entirely.
-ConfigError validate(const TachoConfig& c);
+[[nodiscard]] ConfigError validate(const TachoConfig& c);
 
 /// Q16 constants derived once from a configuration (configure time, not per step).
 struct DerivedConstants {
-  std::uint64_t eQ16;                   ///< misplacement in spacings (0 for an ideal tacho)
-  std::uint64_t accelQ16;               ///< drift of counts per period, per period
-  std::uint32_t maxCountsPerPeriod;     ///< plausibility limit at maxRpm (+1 for the band)
-  std::uint16_t maxPeriodsPerSample;    ///< longest span that neither wraps the counter nor is stale
+  std::uint64_t eQ16;                 ///< misplacement in spacings (0 for an ideal tacho)
+  std::uint64_t accelQ16;             ///< drift of counts per period, per period
+  std::uint32_t maxCountsPerPeriod;   ///< plausibility limit at maxRpm (+2 for the band)
+  std::uint16_t maxPeriodsPerSample;  ///< longest span that neither wraps the counter nor is stale
+  std::uint64_t timingQ16;            ///< tickTimingUs / samplePeriodUs in Q16 periods, rounded up
 };
 DerivedConstants derive(const TachoConfig& c);
 
 template <typename Estimator = MovingAverageEstimator<cfg::kMaxWindow>>
 class SpeedTask {
  public:
-  /// Task context, at initialisation or reconfiguration: validates and applies `c`, restarts the
-  /// estimator and the monitor. On error the task keeps reporting status::kNotConfigured.
-  ConfigError configure(const TachoConfig& c);
+  /// Task context, at initialisation or reconfiguration: validates and applies `c` and restarts
+  /// the estimator (its counts are in the old P and Ts). The fault latch and every fault counter
+  /// are kept: fault history resets only by command (clearFault, resetFaultHistory).
+  /// On error nothing changes: a running task keeps its configuration (status::kConfigRejected
+  /// and TachoTelemetry::lastConfigError say so); a task never configured reports kNotConfigured.
+  [[nodiscard]] ConfigError configure(const TachoConfig& c);
+
+  /// Task context, by command: unlatches the fault (status::kFaultClearedByCommand until the
+  /// next latch) and zeroes the current violation run. The counters and the monitor's held
+  /// reference are kept: a fault that is still there latches again after persistSamples.
+  void clearFault();
+  /// Task context, by command: zeroes every fault counter and high-water mark of the telemetry.
+  void resetFaultHistory();
 
   /// Task context. Reference for ReferenceSource::External: `rpm` (sign ignored, a tacho counts
   /// magnitude) with the tracking error bound `toleranceRpm`. Kept as a speed: configure()
@@ -96,7 +116,8 @@ class SpeedTask {
   const DerivedConstants& derived() const { return k_; }
 
  private:
-  void restartWindow();
+  void breakWindow(std::uint32_t periods);
+  Reference ownReference() const;
   void convertExternalReference();
 
   TachoConfig cfg_{};
@@ -104,7 +125,12 @@ class SpeedTask {
   Estimator estimator_{};
   BandMonitor monitor_{};
   TachoTelemetry tel_{};
-  Reference external_{false, 0U, 0U, 0U, 0U};
+  Reference external_{false, 0U, 0U, 0U, 0U, 0U};
+  // The held reference: the last window that never absorbed a flagged count, and the periods
+  // since it ended. Used while the refilling window has no reference of its own.
+  Reference held_{false, 0U, 0U, 0U, 0U, 0U};
+  std::uint32_t heldGap_ = 0U;
+  bool holding_ = false;
   fx::RpmQ16 externalRpm_{0};
   fx::RpmQ16 externalTolRpm_{0};
   bool externalSet_ = false;

@@ -7,25 +7,63 @@
 
 namespace rwtacho::core {
 
+namespace detail {
+constexpr std::uint32_t saturatingAdd(std::uint32_t a, std::uint32_t b, std::uint32_t limit) {
+  return (a >= limit || limit - a < b) ? limit : a + b;
+}
+}  // namespace detail
+
 template <typename Estimator>
 ConfigError SpeedTask<Estimator>::configure(const TachoConfig& c) {
   const ConfigError err = validate(c);
+  tel_.lastConfigError = static_cast<std::uint16_t>(err);
   if (err != ConfigError::Ok) {
-    configured_ = false;
-    tel_ = TachoTelemetry{};
-    tel_.status = status::kNotConfigured;
+    // F Prime parameter convention: a rejected value leaves the running one in force.
+    tel_.status =
+        (configured_ ? (tel_.status & ~status::kNotConfigured) : status::kNotConfigured) | status::kConfigRejected;
     return err;
   }
   cfg_ = c;
   k_ = derive(c);
   estimator_.configure(EstimatorConfig{c.windowSamples, k_.eQ16, k_.accelQ16, c.windowSamples});
-  monitor_.configure(MonitorConfig{k_.eQ16, c.persistSamples, c.clearSamples});
-  tel_ = TachoTelemetry{};
+  const MonitorConfig mc{k_.eQ16, c.persistSamples, c.clearSamples, k_.timingQ16,
+                         std::uint64_t{k_.maxCountsPerPeriod} << fx::kFracBits};
+  monitor_.configure(mc);  // keeps the latch and the counters
+  if (!configured_) {
+    monitor_.reset();
+  }
+  // The estimator's counts (and a held reference) are in the old P and Ts: start again. The
+  // fault counters and the latch are history and stay.
+  holding_ = false;
+  heldGap_ = 0U;
+  held_ = Reference{false, 0U, 0U, 0U, 0U, 0U};
+  tel_.status = monitor_.faultLatched() ? status::kFaultLatched : 0U;
+  tel_.windowFill = 0U;
+  tel_.heldGapPeriods = 0U;
   configured_ = true;
   primed_ = false;
   // The external reference is a speed; re-express it in counts of the new P and Ts.
   convertExternalReference();
   return ConfigError::Ok;
+}
+
+template <typename Estimator>
+void SpeedTask<Estimator>::clearFault() {
+  monitor_.clearFault();
+  tel_.status &= ~status::kFaultLatched;
+  tel_.consecutiveViolations = 0U;
+}
+
+template <typename Estimator>
+void SpeedTask<Estimator>::resetFaultHistory() {
+  monitor_.resetHistory();
+  tel_.violationsLow = 0U;
+  tel_.violationsHigh = 0U;
+  tel_.maxConsecutiveViolations = monitor_.maxConsecutive();
+  tel_.overrunTicks = 0U;
+  tel_.duplicateTicks = 0U;
+  tel_.tornSnapshots = 0U;
+  tel_.implausibleCounts = 0U;
 }
 
 template <typename Estimator>
@@ -39,52 +77,87 @@ void SpeedTask<Estimator>::setExternalReference(fx::RpmQ16 rpm, fx::RpmQ16 toler
 template <typename Estimator>
 void SpeedTask<Estimator>::clearExternalReference() {
   externalSet_ = false;
-  external_ = Reference{false, 0U, 0U, 0U, 0U};
+  external_ = Reference{false, 0U, 0U, 0U, 0U, 0U};
 }
 
 template <typename Estimator>
 void SpeedTask<Estimator>::convertExternalReference() {
   if (!externalSet_ || !configured_) {
-    external_ = Reference{false, 0U, 0U, 0U, 0U};
+    external_ = Reference{false, 0U, 0U, 0U, 0U, 0U};
     return;
   }
-  const fx::CountQ16 x = model::fixed::mcntExactQ16(externalRpm_, cfg_.pulsesPerRev, cfg_.samplePeriodUs);
-  const fx::CountQ16 u = model::fixed::mcntExactQ16(externalTolRpm_, cfg_.pulsesPerRev, cfg_.samplePeriodUs);
+  // 64-bit Q16: up to 32 767 rpm at P 256, Ts 2 s (279 612 counts) and beyond without saturating.
+  const std::uint64_t x = model::fixed::mcntExactQ16Wide(externalRpm_, cfg_.pulsesPerRev, cfg_.samplePeriodUs);
+  const std::uint64_t u = model::fixed::mcntExactQ16Wide(externalTolRpm_, cfg_.pulsesPerRev, cfg_.samplePeriodUs);
   // +2 LSB: both conversions round down
-  external_ = Reference{true, x.raw, std::uint64_t{u.raw} + 2U, 0U, 0U};
+  external_ = Reference{true, x, u + 2U, 0U, 0U, 0U};
 }
 
 template <typename Estimator>
-void SpeedTask<Estimator>::restartWindow() {
+Reference SpeedTask<Estimator>::ownReference() const {
+  const Reference r = estimator_.reference();
+  if (r.valid || !holding_) {
+    return r;
+  }
+  // The held window, aged: the sample starts heldGap_ periods after that window ended.
+  Reference h = held_;
+  h.lagPeriods = held_.lagPeriods + 2U * heldGap_;
+  return h;
+}
+
+template <typename Estimator>
+void SpeedTask<Estimator>::breakWindow(std::uint32_t periods) {
+  // A sample that must not enter the estimator (flagged, implausible, or a gap too long to
+  // know): the window restarts so it stays one interval of rotation, and the monitor keeps the
+  // last clean reference, aged by the time since (the band widens at maxAccel, no faster).
+  if (!holding_) {
+    const Reference r = estimator_.reference();
+    if (r.valid) {
+      held_ = r;
+      heldGap_ = 0U;
+      holding_ = true;
+    }
+  }
+  if (holding_) {
+    heldGap_ = detail::saturatingAdd(heldGap_, periods, cfg::kMaxHoldPeriods);
+  }
   estimator_.restart();
 }
 
 template <typename Estimator>
 const TachoTelemetry& SpeedTask<Estimator>::step(const TickSample& tick) {
   std::uint32_t st = 0U;
+  const std::uint32_t sticky = tel_.status & status::kConfigRejected;
   if (!configured_) {
-    tel_.status = status::kNotConfigured;
+    tel_.status = status::kNotConfigured | sticky;
     return tel_;
   }
+  const std::uint32_t latchedBits = monitor_.faultLatched() ? (status::kFaultLatched | status::kNotTrustworthy) : 0U;
   if (!tick.consistent) {
     // No new data this step; the next consistent tick covers the gap exactly (the latch holds
     // the counter value of its own tick), so nothing is lost, only delayed.
     tel_.tornSnapshots = tel_.tornSnapshots == UINT32_MAX ? UINT32_MAX : tel_.tornSnapshots + 1U;
-    tel_.status = status::kTornSnapshot | (tel_.status & status::kFaultLatched);
+    tel_.status = status::kTornSnapshot | latchedBits | sticky;
     return tel_;
   }
   if (!primed_) {
+    if (tick.tickSeq == 0U) {
+      // The latch's power-on value (TickLatch numbers its first tick 1): not a counter value
+      // taken at a tick instant. Priming on it would count everything since power-on.
+      tel_.status = status::kNoTickYet | status::kResync | latchedBits | sticky;
+      return tel_;
+    }
     lastSeq_ = tick.tickSeq;
     lastRaw_ = tick.counterRaw;
     primed_ = true;
     tel_.sampleIndex = tick.tickSeq;
-    tel_.status = status::kResync;
+    tel_.status = status::kResync | latchedBits | sticky;
     return tel_;
   }
   const std::uint32_t span = tick.tickSeq - lastSeq_;  // wrapping: tick numbers wrap at 2^32
   if (span == 0U) {
     tel_.duplicateTicks = tel_.duplicateTicks == UINT32_MAX ? UINT32_MAX : tel_.duplicateTicks + 1U;
-    tel_.status = status::kDuplicateTick | (tel_.status & status::kFaultLatched);
+    tel_.status = status::kDuplicateTick | latchedBits | sticky;
     return tel_;
   }
   const std::uint32_t count = fx::wrappingDelta(tick.counterRaw, lastRaw_, cfg_.counterWidthBits);
@@ -92,7 +165,7 @@ const TachoTelemetry& SpeedTask<Estimator>::step(const TickSample& tick) {
   lastRaw_ = tick.counterRaw;
   tel_.sampleIndex = tick.tickSeq;
   tel_.count = count;
-  st |= status::kCountValid;
+  st |= status::kCountValid | sticky;
 
   if (span > 1U) {
     const std::uint32_t missed = span - 1U;
@@ -101,19 +174,19 @@ const TachoTelemetry& SpeedTask<Estimator>::step(const TickSample& tick) {
   }
   if (span > k_.maxPeriodsPerSample) {
     // Too long a gap: the counter may have wrapped and the average is stale. Start again. The
-    // count is reported for diagnosis but is not a sample (no kCountValid), and no stale average
-    // is left next to an empty window.
-    restartWindow();
+    // count is reported for diagnosis but is not a sample (no kCountValid). A held reference
+    // ages by the gap (it is time, not counts); the averages keep their last values.
+    breakWindow(span);
     tel_.periods = span > UINT16_MAX ? UINT16_MAX : static_cast<std::uint16_t>(span);
     tel_.speedRpmQ16 = 0;
-    tel_.avgSpeedRpmQ16 = 0;
-    tel_.avgCountQ16 = 0U;
     tel_.refCountQ16 = 0U;
     tel_.refUncertaintyQ16 = 0U;
     tel_.windowFill = 0U;
     tel_.bandLo = 0U;
     tel_.bandHi = UINT32_MAX;
-    tel_.status = (st & ~status::kCountValid) | status::kResync | (monitor_.faultLatched() ? status::kFaultLatched : 0U);
+    tel_.heldGapPeriods = heldGap_ > UINT16_MAX ? UINT16_MAX : static_cast<std::uint16_t>(heldGap_);
+    tel_.status =
+        (st & ~status::kCountValid) | status::kResync | latchedBits | (holding_ ? status::kHoldingReference : 0U);
     return tel_;
   }
   const auto periods = static_cast<std::uint16_t>(span);
@@ -127,7 +200,7 @@ const TachoTelemetry& SpeedTask<Estimator>::step(const TickSample& tick) {
 
   // Monitor first, against a reference that does not contain this sample.
   const bool useExternal = cfg_.referenceSource == ReferenceSource::External;
-  const Reference ref = useExternal ? external_ : estimator_.reference();
+  const Reference ref = useExternal ? external_ : ownReference();
   const MonitorVerdict v = monitor_.check(count, periods, ref);
   if (useExternal) {
     st |= status::kExternalRef;
@@ -138,11 +211,11 @@ const TachoTelemetry& SpeedTask<Estimator>::step(const TickSample& tick) {
   if (v.checked) {
     st |= status::kBandChecked;
   }
+  const bool flagged = v.low || v.high;
   st |= v.low ? status::kBandLow : 0U;
   st |= v.high ? status::kBandHigh : 0U;
-  st |= monitor_.faultLatched() ? status::kFaultLatched : 0U;
-  tel_.refCountQ16 = ref.xQ16 > UINT32_MAX ? UINT32_MAX : static_cast<std::uint32_t>(ref.xQ16);
-  tel_.refUncertaintyQ16 = v.uncertaintyQ16 > UINT32_MAX ? UINT32_MAX : static_cast<std::uint32_t>(v.uncertaintyQ16);
+  tel_.refCountQ16 = ref.xQ16;
+  tel_.refUncertaintyQ16 = v.uncertaintyQ16;
   tel_.bandLo = v.bandLo;
   tel_.bandHi = v.bandHi;
   tel_.violationsLow = monitor_.violationsLow();
@@ -150,30 +223,52 @@ const TachoTelemetry& SpeedTask<Estimator>::step(const TickSample& tick) {
   tel_.consecutiveViolations = monitor_.consecutive();
   tel_.maxConsecutiveViolations = monitor_.maxConsecutive();
 
-  // An implausible count (beyond maxRpm) would corrupt the average for a whole window. Leaving
-  // it out is not enough: the window would then hold two disjoint stretches of rotation, and
-  // both the (1 + e)/p bound (one interval) and the drift allowance (lag = p) would understate
-  // the reference's error, so healthy samples after a burst could be flagged. Start again.
-  if (implausible) {
-    restartWindow();
+  // A flagged count never enters the estimator that builds the monitor's reference (else the
+  // reference walks to the faulty rate and the latch clears while the fault is still there).
+  // An implausible count would corrupt the average for a whole window. Leaving either out is
+  // not enough: the window would then hold two disjoint stretches of rotation, and both the
+  // (1 + e)/p bound (one interval) and the drift allowance (lag = p) would understate the
+  // reference's error. So the window restarts and the last clean reference is held.
+  if (implausible || flagged) {
+    breakWindow(periods);
     st |= status::kResync;
   } else {
     estimator_.update(count, periods);
+    if (holding_) {
+      heldGap_ = detail::saturatingAdd(heldGap_, periods, cfg::kMaxHoldPeriods);
+      if (estimator_.reference().valid) {
+        holding_ = false;  // the refilled window is clean: it is the reference from now on
+        heldGap_ = 0U;
+      }
+    }
   }
   tel_.windowFill = estimator_.fill();
+  tel_.heldGapPeriods = heldGap_ > UINT16_MAX ? UINT16_MAX : static_cast<std::uint16_t>(heldGap_);
   st |= estimator_.full() ? status::kWindowFull : 0U;
+  st |= (holding_ && !useExternal) ? status::kHoldingReference : 0U;
 
   const fx::RpmQ16 w = model::fixed::speedFromCountsQ16(count, periods, cfg_.pulsesPerRev, cfg_.samplePeriodUs);
-  const fx::RpmQ16 wAvg = model::fixed::speedFromCountsQ16(estimator_.sumCounts(), estimator_.sumPeriods(),
-                                                           cfg_.pulsesPerRev, cfg_.samplePeriodUs);
-  if (w.raw == fx::kRpmQ16Max || wAvg.raw == fx::kRpmQ16Max) {
+  if (w.raw == fx::kRpmQ16Max) {
     st |= status::kSpeedSaturated;
   }
   tel_.speedRpmQ16 = w.raw;
-  tel_.avgSpeedRpmQ16 = wAvg.raw;
   const std::uint32_t p = estimator_.sumPeriods();
-  const std::uint64_t avg = (p == 0U) ? 0U : (estimator_.sumCounts() << fx::kFracBits) / p;
-  tel_.avgCountQ16 = avg > UINT32_MAX ? UINT32_MAX : static_cast<std::uint32_t>(avg);
+  if (p != 0U) {
+    // an empty window (restart) keeps the last average; kAvgValid says whether it is this step's
+    const fx::RpmQ16 wAvg =
+        model::fixed::speedFromCountsQ16(estimator_.sumCounts(), p, cfg_.pulsesPerRev, cfg_.samplePeriodUs);
+    st |= (wAvg.raw == fx::kRpmQ16Max) ? status::kSpeedSaturated : 0U;
+    tel_.avgSpeedRpmQ16 = wAvg.raw;
+    tel_.avgCountQ16 = (estimator_.sumCounts() << fx::kFracBits) / p;
+    st |= (estimator_.full() && !holding_) ? status::kAvgValid : 0U;
+  }
+  const bool latched = monitor_.faultLatched();
+  st |= latched ? status::kFaultLatched : 0U;
+  st |= (latched || flagged || implausible) ? status::kNotTrustworthy : 0U;
+  if (!latched) {
+    st |= monitor_.lastClear() == FaultClear::ByCommand ? status::kFaultClearedByCommand : 0U;
+    st |= monitor_.lastClear() == FaultClear::BySamples ? status::kFaultClearedBySamples : 0U;
+  }
   tel_.status = st;
   return tel_;
 }

@@ -23,7 +23,7 @@ namespace rwtacho::hal {
 struct EdgeSinkContract;
 
 struct EdgeInputCaps {
-  bool hasCaptureTimer;            ///< ISR_onEdgeCaptured is called with a timer value
+  bool hasCaptureTimer;                 ///< ISR_onEdgeCaptured is called with a timer value
   std::uint32_t captureTicksPerSecond;  ///< capture timer rate; 0 if none
   std::uint8_t hardwareCounterBits;     ///< width of a hardware pulse counter; 0 if none
 };
@@ -47,7 +47,7 @@ class HardwarePulseCounter {
   /// Interrupt or task context, O(1), non-blocking: the raw register value. It wraps at
   /// 2^widthBits(); take differences with fx::wrappingDelta.
   virtual std::uint32_t read() const = 0;
-  /// 1..32.
+  /// 8..32: the widths the flight core accepts (TachoConfig::counterWidthBits, validate()).
   virtual std::uint8_t widthBits() const = 0;
 };
 
