@@ -21,11 +21,11 @@ TEST(HostTick, RefusesPeriodsBelowTheCoresShortestSamplePeriod) {
 }
 
 // periodUs * 1000 overflows a 32-bit long above 2.147 s; the deadline is advanced in seconds and
-// nanoseconds separately, so a 2.5 s tick does not come early (on a 64-bit host the old code was
+// nanoseconds separately, so a 2.2 s tick does not come early (on a 64-bit host the old code was
 // right too; the split is what makes it right on a 32-bit one).
 TEST(HostTick, LongPeriodDoesNotTickEarly) {
   auto& tick = rwtacho::platform::samplingTick();
-  ASSERT_EQ(tick.start(2'500'000U), HalStatus::Ok);
+  ASSERT_EQ(tick.start(2'200'000U), HalStatus::Ok);
   std::uint32_t seq = 0U;
   EXPECT_EQ(tick.waitForTick(0U, 200'000U, seq), HalStatus::Timeout);
   EXPECT_EQ(tick.stop(), HalStatus::Ok);

@@ -54,9 +54,9 @@ inline double oneCountRpm(int pulsesPerRev, double tsSec) { return 60.0 / (pulse
 
 /// eq 1: w_real*6*Ts = N1*360 + N2*360/P + phi_rem, 0 <= phi_rem < 360/P.
 struct Decomposition {
-  std::int64_t n1;   ///< whole revolutions in one sample
-  std::int64_t n2;   ///< whole pulse spacings in the remaining part of a revolution
-  double phiRemDeg;  ///< the rest, 0 <= phi_rem < 360/P, degrees
+  std::int64_t n1;    ///< whole revolutions in one sample
+  std::int64_t n2;    ///< whole pulse spacings in the remaining part of a revolution
+  double phiRemDeg;   ///< the rest, 0 <= phi_rem < 360/P, degrees
   /// N = P*N1 + N2: the smaller of the two ideal counts (eq 6).
   std::int64_t nominalCount(int pulsesPerRev) const { return pulsesPerRev * n1 + n2; }
 };
@@ -93,10 +93,14 @@ inline double switchingFunction(double phiRemDeg, std::int64_t n, int pulsesPerR
 std::int64_t idealCount(double rpm, int pulsesPerRev, double tsSec, std::int64_t n);
 
 /// eq 8: fraction of samples that count PN1+N2+1, phi_rem / (360/P).
-inline double fractionOfNPlus1(double phiRemDeg, int pulsesPerRev) { return phiRemDeg / pulseSpacingDeg(pulsesPerRev); }
+inline double fractionOfNPlus1(double phiRemDeg, int pulsesPerRev) {
+  return phiRemDeg / pulseSpacingDeg(pulsesPerRev);
+}
 
 /// eq 9: mcnt_exact = w_real P Ts / 60 = PN1 + N2 + P phi_rem / 360 (a real number of counts).
-inline double mcntExact(double rpm, int pulsesPerRev, double tsSec) { return rpm * pulsesPerRev * tsSec / 60.0; }
+inline double mcntExact(double rpm, int pulsesPerRev, double tsSec) {
+  return rpm * pulsesPerRev * tsSec / 60.0;
+}
 
 /// eq 10: PN1+N2 <= mcnt_exact <= PN1+N2+1, as the pair (N, N+1).
 struct CountRange {
@@ -188,7 +192,8 @@ struct PhiRemRange {
   double loDeg;
   double hiDeg;
 };
-PhiRemRange table8AnomalyRange(StartRegion s, FinishRegion f, int anomaly, int pulsesPerRev, double thetaEDeg);
+PhiRemRange table8AnomalyRange(StartRegion s, FinishRegion f, int anomaly, int pulsesPerRev,
+                               double thetaEDeg);
 
 /// eq 20: PN1+N2-1 <= mcnt <= PN1+N2+2 (valid when theta_e <= 180/P, see countBand).
 CountRange nonuniformCountRange(double rpm, int pulsesPerRev, double tsSec);
@@ -218,7 +223,8 @@ SpeedBounds plusTwoErrorBand(int pulsesPerRev, double tsSec, double thetaEDeg);
 
 /// eq 30 (missing from the paper's text, restored in SUMMARY.md): the combined refined bound
 /// |w_real - w_M| <= w_M,1CNT + w_e. Example 6: mcnt = 2, theta_e = 1 deg -> 30 .. 103.33 rpm.
-SpeedBounds speedBoundsNonuniform(double measuredRpmValue, int pulsesPerRev, double tsSec, double thetaEDeg);
+SpeedBounds speedBoundsNonuniform(double measuredRpmValue, int pulsesPerRev, double tsSec,
+                                  double thetaEDeg);
 
 // ---------------------------------------------------------------------------------------------
 // Section 2.3: moving average over a full revolution
@@ -279,7 +285,7 @@ inline fx::CountQ16 mcntExactQ16(fx::RpmQ16 rpm, std::uint32_t pulsesPerRev, std
 }
 
 /// eq 9 as mcntExactQ16, in a 64-bit Q16 that never saturates: up to 32 767 rpm at P 256,
-/// Ts 2 s, 279 612 counts (the 32-bit CountQ16 tops out at 65 535). Rounded down.
+/// Ts 2 s, 279 611.73 counts (the 32-bit CountQ16 tops out at 65 535.99). Rounded down.
 inline std::uint64_t mcntExactQ16Wide(fx::RpmQ16 rpm, std::uint32_t pulsesPerRev, std::uint32_t samplePeriodUs) {
   const std::int64_t r = rpm.raw;
   const auto mag = static_cast<std::uint64_t>(r < 0 ? -r : r);

@@ -23,7 +23,7 @@ namespace rwtacho::hal {
 struct EdgeSinkContract;
 
 struct EdgeInputCaps {
-  bool hasCaptureTimer;                 ///< ISR_onEdgeCaptured is called with a timer value
+  bool hasCaptureTimer;            ///< ISR_onEdgeCaptured is called with a timer value
   std::uint32_t captureTicksPerSecond;  ///< capture timer rate; 0 if none
   std::uint8_t hardwareCounterBits;     ///< width of a hardware pulse counter; 0 if none
 };
