@@ -27,7 +27,8 @@ TEST(HostTick, LongPeriodDoesNotTickEarly) {
   auto& tick = rwtacho::platform::samplingTick();
   ASSERT_EQ(tick.start(2'200'000U), HalStatus::Ok);
   std::uint32_t seq = 0U;
-  EXPECT_EQ(tick.waitForTick(0U, 200'000U, seq), HalStatus::Timeout);
+  (void)tick.waitForTick(0U, 0U, seq);  // the current tick number (0 if it never ticked)
+  EXPECT_EQ(tick.waitForTick(seq, 200'000U, seq), HalStatus::Timeout);
   EXPECT_EQ(tick.stop(), HalStatus::Ok);
 }
 
