@@ -2,7 +2,8 @@
 # Installs what rwtacho needs on Debian 12 (bookworm). Idempotent: installs only what is
 # missing, so a machine that has everything needs neither root nor the network.
 # Usage: scripts/setup.sh [--tests] [--with-lint]
-#   --tests      also the bare-metal Arm cross compiler (the core's cross-build checks)
+#   --tests      also the bare-metal Arm cross compiler (the core's cross-build checks) and the
+#                CAN test VM's tools (QEMU, busybox-static, can-utils, python-can, canmatrix)
 #   --with-lint  also cppcheck, clang-tidy and clang
 set -euo pipefail
 
@@ -11,7 +12,10 @@ packages=(build-essential cmake ninja-build pkg-config
           valgrind gnuplot-nox python3 binutils)
 for arg in "$@"; do
   case "$arg" in
-    --tests) packages+=(gcc-arm-none-eabi libnewlib-arm-none-eabi libstdc++-arm-none-eabi-newlib) ;;
+    --tests) packages+=(gcc-arm-none-eabi libnewlib-arm-none-eabi libstdc++-arm-none-eabi-newlib)
+             # the CAN tests: QEMU boots Debian's kernel with vcan (scripts/vm/), can-utils in it,
+             # python-can and canmatrix as the independent decoders of the logs and the DBC
+             packages+=(qemu-system-x86 busybox-static can-utils cpio python3-can python3-canmatrix) ;;
     --with-lint) packages+=(cppcheck clang-tidy clang) ;;  # clang: the Cortex-M0 soft-float layer of tests/checks
     *) echo "scripts/setup.sh: unknown option '$arg' (known: --tests, --with-lint)" >&2; exit 2 ;;
   esac

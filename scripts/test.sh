@@ -8,3 +8,4 @@ jobs=$(nproc 2>/dev/null || echo 2)
 cmake --preset host-release
 cmake --build --preset host-release -j "$jobs"
 ctest --preset host-release -j "$jobs"
+scripts/ci/can-vm.sh build/host-release
