@@ -2,16 +2,18 @@
 # Installs what rwtacho needs on Debian 12 (bookworm). Idempotent: installs only what is
 # missing, so a machine that has everything needs neither root nor the network.
 # Usage: scripts/setup.sh [--tests] [--with-lint]
-#   --tests      also the bare-metal Arm cross compiler (the core's cross-build checks)
+#   --tests      also the bare-metal Arm cross compiler (the core's cross-build checks) and sigrok-cli
+#                (captures written by the real sigrok tool)
 #   --with-lint  also cppcheck, clang-tidy and clang
 set -euo pipefail
 
 packages=(build-essential cmake ninja-build pkg-config
-          libgtest-dev libgmock-dev libbenchmark-dev cpputest
+          zlib1g-dev libgtest-dev libgmock-dev libbenchmark-dev cpputest
           valgrind gnuplot-nox python3 binutils)
 for arg in "$@"; do
   case "$arg" in
-    --tests) packages+=(gcc-arm-none-eabi libnewlib-arm-none-eabi libstdc++-arm-none-eabi-newlib) ;;
+    --tests) packages+=(gcc-arm-none-eabi libnewlib-arm-none-eabi libstdc++-arm-none-eabi-newlib
+                        sigrok-cli) ;;  # capture tests: files written by the real sigrok tool
     --with-lint) packages+=(cppcheck clang-tidy clang) ;;  # clang: the Cortex-M0 soft-float layer of tests/checks
     *) echo "scripts/setup.sh: unknown option '$arg' (known: --tests, --with-lint)" >&2; exit 2 ;;
   esac
@@ -43,8 +45,8 @@ else
   SUDO=
 fi
 export DEBIAN_FRONTEND=noninteractive
-if ! $SUDO apt-get install -y --no-install-recommends "${missing[@]}"; then
+if ! $SUDO apt-get -o DPkg::Lock::Timeout=900 install -y --no-install-recommends "${missing[@]}"; then
   echo "rwtacho setup: apt-get install failed; refreshing the package lists and retrying" >&2
-  $SUDO apt-get update
-  $SUDO apt-get install -y --no-install-recommends "${missing[@]}"
+  $SUDO apt-get -o DPkg::Lock::Timeout=900 update
+  $SUDO apt-get -o DPkg::Lock::Timeout=900 install -y --no-install-recommends "${missing[@]}"
 fi

@@ -4,6 +4,7 @@
 
 #include "args.hpp"
 #include "commands.hpp"
+#include "input_log.hpp"
 #include "rwtacho/analysis/diagnose.hpp"
 #include "rwtacho/analysis/report.hpp"
 #include "rwtacho/effects/registry.hpp"
@@ -75,13 +76,17 @@ int cmdAnalyze(int argc, char** argv) {
   std::vector<std::string> effectTexts;
   bool diagnose = false, quiet = false, noRef = false;
   ArgParser ap("analyze", "LOG [--pulses-per-rev P] [--ts S] [--effect NAME[:key=value,...]]... [--diagnose]\n"
-                          "       [--json FILE] [--plots DIR]",
+                          "       [--json FILE] [--plots DIR]\n"
+                          "       [--format csv|sr|vcd] [--channel C] [--edges E] [--boundary-phase S] [--columns MAP]",
                "Compares the pulse count model (Son 2021) with a count log, shows where it fails, and with\n"
                "--diagnose tries every effect of the library, names the one that explains the failure, adds\n"
                "it and repeats, showing the error before and after each step.\n"
                "Error metric: the mean negative log-likelihood of the logged counts under the model, in nats\n"
                "per sample (0: every count predicted with certainty); candidates are ranked by BIC.");
-  ap.positional("LOG", "count log in the CSV contract (# pulses_per_rev, # ts, t,count[,ref_rpm])", logPath);
+  ap.positional("LOG",
+                "count log in the CSV contract (# pulses_per_rev, # ts, t,count[,ref_rpm]), a telemetry export "
+                "(--columns), or a logic-analyzer capture (.sr sigrok session, .vcd) counted per --ts",
+                logPath);
   ap.integer("--pulses-per-rev", "P", "pulses per revolution (overrides or supplies the log's header)", pulses);
   ap.real("--ts", "S", "sampling period, seconds (overrides or supplies the log's header)", ts);
   ap.repeated("--effect", "NAME[:key=value,...]", "add an effect to the model; parameters not given are fitted",
@@ -92,6 +97,8 @@ int cmdAnalyze(int argc, char** argv) {
   ap.text("--json", "FILE", "write the results as JSON", json);
   ap.text("--plots", "DIR", "write PNG plots (gnuplot) to DIR", plots);
   ap.flag("--quiet", "no report on the terminal", quiet);
+  InputOptions input;
+  addInputOptions(ap, input);
   ap.epilog("effects:\n" + effects::effectsHelp());
   switch (ap.parse(argc, argv, 2)) {
     case ArgParser::Result::Help:
@@ -127,9 +134,13 @@ int cmdAnalyze(int argc, char** argv) {
     opt.userEffects.push_back(*spec);
   }
   io::CountLog log;
-  std::string err = io::readCountLog(*logPath, log);
+  std::string inputNote;
+  std::string err = loadInputLog(*logPath, input, ts, pulses, log, inputNote);
   if (!err.empty()) {
     return usageError("analyze", err);
+  }
+  if (!quiet) {
+    std::fputs(inputNote.c_str(), stderr);
   }
   analysis::Observations obs;
   std::string warn;

@@ -7,8 +7,11 @@ add_executable(io_tests
   test_csv.cpp
   test_numbers.cpp
   test_atomic_file.cpp
+  test_capture_readers.cpp
+  test_column_map.cpp
 )
-target_link_libraries(io_tests PRIVATE rwtacho_io GTest::gtest GTest::gtest_main)
+find_package(ZLIB REQUIRED)
+target_link_libraries(io_tests PRIVATE rwtacho_io ZLIB::ZLIB GTest::gtest GTest::gtest_main)
 target_compile_definitions(io_tests PRIVATE RWTACHO_TEST_DATA_DIR="${PROJECT_SOURCE_DIR}/tests/data")
 rwtacho_host_target(io_tests)
 # Temporary files of the suites go to the build tree, not a /tmp shared with other builds.
