@@ -81,16 +81,16 @@ def write_vcd(path, timescale, end_tick, signals, bus=True):
 
 
 def levels_at_samples(rising, falling, initial, n_samples):
-    """The level at each sample of a channel whose level becomes 1 at each rising tick."""
+    """The level (0 or 1, one byte each) at each sample of a channel whose level becomes 1 at
+    each rising tick and 0 at each falling tick."""
     out = bytearray(n_samples)
     changes = sorted([(t, 1) for t in rising] + [(t, 0) for t in falling])
-    lv = initial
-    c = 0
-    for s in range(n_samples):
-        while c < len(changes) and changes[c][0] <= s:
-            lv = changes[c][1]
-            c += 1
-        out[s] = lv
+    lv, since = initial, 0
+    for t, new in changes + [(n_samples, None)]:
+        t = min(t, n_samples)
+        if lv == 1:
+            out[since:t] = b"\x01" * (t - since)
+        lv, since = new, t
     return out
 
 
@@ -98,11 +98,11 @@ def write_sr(path, samplerate_text, n_samples, channels, chunk_samples=1 << 20, 
     """channels: list of (name, rising, falling, initial) in sample ticks; the k-th channel is
     bit k. probe_numbers: the probeN numbers to write (default 1..len)."""
     probes = probe_numbers or list(range(1, len(channels) + 1))
-    packed = bytearray(n_samples)
+    packed = 0
     for bit, (_, rising, falling, initial) in enumerate(channels):
-        lv = levels_at_samples(rising, falling, initial, n_samples)
-        for s in range(n_samples):
-            packed[s] |= lv[s] << bit
+        # each byte is 0 or 1: shifting the whole array as one integer moves that bit to `bit`
+        packed |= int.from_bytes(levels_at_samples(rising, falling, initial, n_samples), "little") << bit
+    packed = bytearray(packed.to_bytes(n_samples, "little"))
     meta = "[global]\nsigrok version=capture_gen.py\n\n[device 1]\ncapturefile=logic-1\n"
     meta += "total probes=8\nsamplerate=%s\ntotal analog=0\n" % samplerate_text
     for n, (name, _, _, _) in zip(probes, channels):
