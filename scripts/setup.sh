@@ -2,8 +2,8 @@
 # Installs what rwtacho needs on Debian 12 (bookworm). Idempotent: installs only what is
 # missing, so a machine that has everything needs neither root nor the network.
 # Usage: scripts/setup.sh [--tests] [--with-lint]
-#   --tests      also the bare-metal Arm cross compiler (the core's cross-build checks) and sigrok-cli
-#                (captures written by the real sigrok tool)
+#   --tests      also the bare-metal Arm cross compiler (the core's cross-build checks), sigrok-cli
+#                (captures written by the real sigrok tool) and chromium (the HTML report's browser test)
 #   --with-lint  also cppcheck, clang-tidy and clang
 set -euo pipefail
 
@@ -13,7 +13,7 @@ packages=(build-essential cmake ninja-build pkg-config
 for arg in "$@"; do
   case "$arg" in
     --tests) packages+=(gcc-arm-none-eabi libnewlib-arm-none-eabi libstdc++-arm-none-eabi-newlib
-                        sigrok-cli) ;;  # capture tests: files written by the real sigrok tool
+                        sigrok-cli chromium) ;;  # capture tests (the real sigrok tool); the HTML report in a browser
     --with-lint) packages+=(cppcheck clang-tidy clang) ;;  # clang: the Cortex-M0 soft-float layer of tests/checks
     *) echo "scripts/setup.sh: unknown option '$arg' (known: --tests, --with-lint)" >&2; exit 2 ;;
   esac

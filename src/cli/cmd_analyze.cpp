@@ -6,6 +6,7 @@
 #include "commands.hpp"
 #include "input_log.hpp"
 #include "rwtacho/analysis/diagnose.hpp"
+#include "rwtacho/analysis/html_report.hpp"
 #include "rwtacho/analysis/report.hpp"
 #include "rwtacho/effects/registry.hpp"
 #include "rwtacho/io/count_log.hpp"
@@ -70,13 +71,13 @@ std::string toObservations(const io::CountLog& log, std::optional<std::int64_t> 
 }  // namespace
 
 int cmdAnalyze(int argc, char** argv) {
-  std::optional<std::string> logPath, json, plots;
+  std::optional<std::string> logPath, json, plots, report;
   std::optional<std::int64_t> pulses, maxSteps;
   std::optional<double> ts;
   std::vector<std::string> effectTexts;
   bool diagnose = false, quiet = false, noRef = false;
   ArgParser ap("analyze", "LOG [--pulses-per-rev P] [--ts S] [--effect NAME[:key=value,...]]... [--diagnose]\n"
-                          "       [--json FILE] [--plots DIR]\n"
+                          "       [--json FILE] [--plots DIR] [--report FILE.html]\n"
                           "       [--format csv|sr|vcd] [--channel C] [--edges E] [--boundary-phase S] [--columns MAP]",
                "Compares the pulse count model (Son 2021) with a count log, shows where it fails, and with\n"
                "--diagnose tries every effect of the library, names the one that explains the failure, adds\n"
@@ -97,6 +98,8 @@ int cmdAnalyze(int argc, char** argv) {
   ap.text("--json", "FILE", "write the results as JSON", json);
   ap.text("--plots", "DIR", "write PNG plots (gnuplot) to DIR", plots);
   ap.flag("--quiet", "no report on the terminal", quiet);
+  ap.text("--report", "FILE.html", "write one self-contained HTML page (verdict, comparison, candidates, plots)",
+          report);
   InputOptions input;
   addInputOptions(ap, input);
   ap.epilog("effects:\n" + effects::effectsHelp());
@@ -176,6 +179,13 @@ int cmdAnalyze(int argc, char** argv) {
       rc = 1;
     } else if (!quiet) {
       std::printf("plots: %zu PNG files in %s\n", written.size(), plots->c_str());
+    }
+  }
+  if (report) {
+    err = analysis::writeHtmlReport(res, *logPath, analysis::trueEffectsFromMetadata(log.metadata), *report);
+    if (!err.empty()) {
+      std::fprintf(stderr, "rwtacho analyze: error: %s\n", err.c_str());
+      rc = 1;
     }
   }
   return rc;

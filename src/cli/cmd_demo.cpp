@@ -13,10 +13,12 @@
 #include "args.hpp"
 #include "commands.hpp"
 #include "rwtacho/analysis/diagnose.hpp"
+#include "rwtacho/analysis/html_report.hpp"
 #include "rwtacho/analysis/report.hpp"
 #include "rwtacho/core/speed_task.hpp"
 #include "rwtacho/io/count_log.hpp"
 #include "rwtacho/sim/simulator.hpp"
+#include "sim_truth.hpp"
 
 namespace rwtacho::cli {
 
@@ -27,7 +29,7 @@ int cmdDemo(int argc, char** argv) {
   ArgParser ap("demo", "[--out DIR] [--seed N] [--no-plots]",
                "Runs the whole loop on the embedded default configuration: a simulated wheel with a hidden\n"
                "effect, the flight core counting it through the HAL, the analysis naming the effect and the\n"
-               "error falling. Writes DIR/wheel.csv, DIR/analysis.json and DIR/plots/*.png.");
+               "error falling. Writes DIR/wheel.csv, DIR/analysis.json, DIR/report.html and DIR/plots/*.png.");
   ap.text("--out", "DIR", "output directory (default out/demo)", outDir);
   ap.integer("--seed", "N", "seed of the hidden misplacement pattern (default 7)", seed);
   ap.flag("--no-plots", "skip the plots", noPlots);
@@ -137,6 +139,12 @@ int cmdDemo(int argc, char** argv) {
   if (!err.empty()) {
     return usageError("demo", err);
   }
+  // the demo knows the hidden effect: its report shows the true parameters beside the fitted ones
+  err = analysis::writeHtmlReport(ar, logPath, simulationTruth(req, res), dir + "/report.html");
+  if (!err.empty()) {
+    return usageError("demo", err);
+  }
+  std::printf("\nreport: %s/report.html (open it in a browser)\n", dir.c_str());
   int rc = 0;
   if (!noPlots) {
     std::vector<std::string> written;

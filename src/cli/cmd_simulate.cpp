@@ -23,6 +23,7 @@
 #include "rwtacho/io/numbers.hpp"
 #include "rwtacho/sim/flight_node.hpp"
 #include "rwtacho/sim/simulator.hpp"
+#include "sim_truth.hpp"
 
 namespace rwtacho::cli {
 
@@ -177,7 +178,7 @@ int runSimulate(int argc, char** argv) {
   std::optional<std::int64_t> pulses, samples, seed, window;
   std::optional<double> ts, rpm, phase, thetaE, monitorThetaE;
   std::optional<std::string> offsets, out, edges, profile;
-  bool noRef = false, flightCore = false, progress = false, quiet = false;
+  bool noRef = false, flightCore = false, progress = false, quiet = false, truth = false;
   ArgParser ap("simulate",
                "--rpm RPM --samples N --out LOG.csv [--pulses-per-rev P] [--ts S] [--phase DEG]\n"
                "       [--theta-e DEG --seed N | --offsets d0,d1,...] [--effect NAME:key=value,...]...",
@@ -200,6 +201,10 @@ int runSimulate(int argc, char** argv) {
   ap.text("--out", "LOG.csv", "count log to write", out);
   ap.text("--edges", "EDGES.csv", "also write every tacho edge: t (s), pulse index (-1: spurious)", edges);
   ap.flag("--no-ref", "leave out the ref_rpm column (as a real wheel log would)", noRef);
+  ap.flag("--record-truth",
+          "write the true effect parameters into the header ('# true_EFFECT: key=value,...'), which "
+          "analyze --report shows beside the fitted ones",
+          truth);
   ap.flag("--flight-core",
           "count with the flight core: simulated edges drive its ISR entry through the HAL in simulated time;\n"
           "      adds columns sim_count, core_avg_rpm, core_band_lo, core_band_hi, core_status",
@@ -331,6 +336,9 @@ int runSimulate(int argc, char** argv) {
   log.count = res.counts;
   if (!noRef) {
     log.refRpm = res.refRpm;
+  }
+  if (truth) {
+    recordTruth(simulationTruth(req, res), log);
   }
   if (flightCore) {
     std::vector<core::TachoTelemetry> tel;
