@@ -49,9 +49,5 @@ function(rwtacho_host_target tgt)
   target_compile_options(${tgt} PRIVATE ${RWTACHO_HOST_WARNINGS})
 endfunction()
 
-# Sanitizers for the host-asan preset.
-option(RWTACHO_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
-if(RWTACHO_SANITIZE)
-  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all)
-  add_link_options(-fsanitize=address,undefined)
-endif()
+# Sanitizers (host-asan, host-tsan and host-fuzz presets): cmake/RwtachoSanitizers.cmake.
+include(RwtachoSanitizers)

@@ -6,8 +6,11 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
-#include <fstream>
+#include <cstring>
 #include <sstream>
+
+#include "rwtacho/io/atomic_file.hpp"
+#include "rwtacho/io/staged_dir.hpp"
 
 namespace rwtacho::analysis {
 
@@ -158,8 +161,9 @@ std::string jsonLocation(const Location& l) {
          ",\"by_phi_rem_deg\":" + jsonBins(l.byPhiRem) + ",\"spectral_lines\":" + lines + ",\"angle_error_lines\":" + angle + "}";
 }
 
-int runGnuplot(const std::string& script) {
-  const std::string cmd = "gnuplot '" + script + "' 2>&1";
+/// Runs plots.gp in `dir` (its outputs are relative names). `dir` holds no quote (checked).
+int runGnuplot(const std::string& dir) {
+  const std::string cmd = "cd '" + dir + "' && gnuplot plots.gp 2>&1";
   std::FILE* p = popen(cmd.c_str(), "r");
   if (p == nullptr) {
     return -1;
@@ -174,6 +178,19 @@ int runGnuplot(const std::string& script) {
     std::fprintf(stderr, "%s", output.c_str());
   }
   return WIFEXITED(st) ? WEXITSTATUS(st) : -1;
+}
+
+/// A PNG ends with its IEND chunk (length 0, "IEND", CRC AE 42 60 82): a truncated one does not.
+bool pngComplete(const std::string& path) {
+  std::FILE* f = std::fopen(path.c_str(), "rb");
+  if (f == nullptr) {
+    return false;
+  }
+  unsigned char tail[12] = {};
+  const bool ok = std::fseek(f, -12, SEEK_END) == 0 && std::fread(tail, 1, 12, f) == 12;
+  std::fclose(f);
+  static const unsigned char kIend[12] = {0, 0, 0, 0, 'I', 'E', 'N', 'D', 0xAE, 0x42, 0x60, 0x82};
+  return ok && std::memcmp(tail, kIend, 12) == 0;
 }
 
 bool haveGnuplot() { return std::system("command -v gnuplot >/dev/null 2>&1") == 0; }
@@ -350,21 +367,17 @@ std::string writeJson(const AnalysisResult& r, const std::string& logName, const
   j << "  \"locate\": " << jsonLocation(r.where) << ",\n";
   j << "  \"locate_final\": " << jsonLocation(r.whereFinal) << "\n";
   j << "}\n";
-  const std::string tmp = path + ".tmp";
-  {
-    std::ofstream f(tmp);
-    if (!f) {
-      return path + ": cannot open for writing";
-    }
-    f << j.str();
-    if (!f) {
-      return path + ": write failed";
-    }
+  // complete or not at all, and never a fixed temporary name two runs could share (io/atomic_file.hpp)
+  io::AtomicFileWriter f(path);
+  if (!f.error().empty()) {
+    return f.error();
   }
-  if (std::rename(tmp.c_str(), path.c_str()) != 0) {
-    return path + ": cannot replace the file";
+  const std::string text = j.str();
+  if (std::fwrite(text.data(), 1, text.size(), f.file()) != text.size()) {
+    f.discard();
+    return path + ": write failed (disk full?); the existing file is unchanged";
   }
-  return "";
+  return f.commit();
 }
 
 std::string writePlots(const AnalysisResult& r, const std::string& dir, std::vector<std::string>& written) {
@@ -372,12 +385,16 @@ std::string writePlots(const AnalysisResult& r, const std::string& dir, std::vec
   if (!haveGnuplot()) {
     return "plots need gnuplot, which is not installed (apt-get install gnuplot-nox)";
   }
-  ::mkdir(dir.c_str(), 0755);
-  struct stat st {};
-  if (::stat(dir.c_str(), &st) != 0 || !S_ISDIR(st.st_mode)) {
-    return dir + ": cannot create the plot directory";
+  if (dir.find_first_of("'\n") != std::string::npos) {
+    return dir + ": a plot directory name may not contain a quote (') or a newline (it is quoted for gnuplot)";
   }
-  auto open = [&](const std::string& name) { return std::ofstream(dir + "/" + name); };
+  // Everything is written into a staging directory inside `dir` and moved in only when complete:
+  // a kill or a full disk leaves the plots already there as they were (io/staged_dir.hpp).
+  io::StagedDirectory staged(dir);
+  if (!staged.error().empty()) {
+    return staged.error();
+  }
+  auto open = [&](const std::string& name) { return io::StagedDirectory::File(staged, name); };
   // data
   {
     auto f = open("counts.dat");
@@ -443,9 +460,8 @@ std::string writePlots(const AnalysisResult& r, const std::string& dir, std::vec
   // script
   const std::string gp = dir + "/plots.gp";
   {
-    std::ofstream g(gp);
+    auto g = open("plots.gp");
     g << "# gnuplot script written by rwtacho analyze; run: gnuplot plots.gp (in this directory)\n";
-    g << "cd '" << dir << "'\n";
     g << "set terminal pngcairo size 1000,600 font 'sans,10'\nset grid\nset key outside right top\n";
     g << "set output 'counts.png'\nset title 'Counts: logged and predicted (first samples)'\n"
          "set xlabel 't (s)'\nset ylabel 'count'\n"
@@ -474,16 +490,31 @@ std::string writePlots(const AnalysisResult& r, const std::string& dir, std::vec
            "set ylabel 'offset (deg)'\nplot 'offsets.dat' u 1:2:3 w yerrorbars pt 7 t 'd_k +- 1 s.e.'\n";
     }
   }
-  if (runGnuplot(gp) != 0) {
-    return "gnuplot failed on " + gp;
+  if (!staged.error().empty()) {
+    return staged.error();
   }
+  if (runGnuplot(staged.staging()) != 0) {
+    return "gnuplot failed on " + gp + "; the files in " + dir + " are unchanged";
+  }
+  std::vector<std::string> pngs;
   for (const char* name : {"counts.png", "error_time.png", "error_phase.png", "error_phirem.png", "spectrum.png",
                            "error_steps.png", "speed_error.png", "offsets.png"}) {
     struct stat s {};
-    if (::stat((dir + "/" + name).c_str(), &s) == 0) {
-      written.push_back(dir + "/" + name);
+    if (::stat((staged.staging() + "/" + name).c_str(), &s) == 0) {
+      // gnuplot reports no error when the disk fills up under it: check each PNG is whole
+      if (!pngComplete(staged.staging() + "/" + name)) {
+        return dir + "/" + name + ": gnuplot wrote an incomplete PNG (disk full?); the files in " + dir +
+               " are unchanged";
+      }
+      staged.adopt(name);
+      pngs.push_back(dir + "/" + name);
     }
   }
+  const std::string err = staged.commit();
+  if (!err.empty()) {
+    return err;
+  }
+  written = pngs;
   return "";
 }
 

@@ -4,6 +4,7 @@
 #include <string>
 
 #include "commands.hpp"
+#include "rwtacho/io/interrupt_cleanup.hpp"
 
 namespace {
 const char* kUsage =
@@ -19,6 +20,8 @@ const char* kUsage =
 }  // namespace
 
 int main(int argc, char** argv) {
+  // Ctrl-C or SIGTERM: the outputs stay as they were and no temporary file is left behind
+  rwtacho::io::removeTemporariesOnInterrupt();
   if (argc < 2 || std::strcmp(argv[1], "--help") == 0 || std::strcmp(argv[1], "-h") == 0 ||
       std::strcmp(argv[1], "help") == 0) {
     std::fputs(kUsage, argc < 2 ? stderr : stdout);

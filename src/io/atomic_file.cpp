@@ -7,6 +7,9 @@
 #include <cerrno>
 #include <cstring>
 
+#include "rwtacho/io/interrupt_cleanup.hpp"
+#include "rwtacho/io/staged_dir.hpp"
+
 namespace rwtacho::io {
 
 namespace {
@@ -30,6 +33,7 @@ AtomicFileWriter::AtomicFileWriter(std::string path) : path_(std::move(path)) {
     error_ = "'" + path_ + "': not a file name";
     return;
   }
+  removeStaleTemporaries(dirOf(path_), "." + baseOf(path_) + ".tmp.");
   const std::string stem = dirOf(path_) + "/." + baseOf(path_) + ".tmp." + std::to_string(::getpid()) + ".";
   for (int attempt = 0; attempt < 1000; ++attempt) {
     const std::string candidate = stem + std::to_string(attempt);
@@ -43,6 +47,7 @@ AtomicFileWriter::AtomicFileWriter(std::string path) : path_(std::move(path)) {
         return;
       }
       tmpPath_ = candidate;
+      signalSlot_ = registerTemporary(tmpPath_.c_str());
       return;
     }
     if (errno != EEXIST) {
@@ -64,6 +69,8 @@ void AtomicFileWriter::discard() {
     ::unlink(tmpPath_.c_str());
     tmpPath_.clear();
   }
+  unregisterTemporary(signalSlot_);
+  signalSlot_ = -1;
 }
 
 std::string AtomicFileWriter::commit() {
@@ -87,6 +94,8 @@ std::string AtomicFileWriter::commit() {
     return path_ + ": cannot replace the file (" + why + ")";
   }
   tmpPath_.clear();
+  unregisterTemporary(signalSlot_);
+  signalSlot_ = -1;
   return "";
 }
 

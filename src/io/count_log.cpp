@@ -4,11 +4,12 @@
 
 #include <cmath>
 #include <cstdio>
-#include <fstream>
-#include <sstream>
+#include <set>
 
 #include "rwtacho/io/atomic_file.hpp"
 #include "rwtacho/io/csv.hpp"
+#include "rwtacho/io/line_reader.hpp"
+#include "rwtacho/io/message_text.hpp"
 #include "rwtacho/io/numbers.hpp"
 
 namespace rwtacho::io {
@@ -61,30 +62,12 @@ std::string malformedKnownKey(const std::string& line) {
   return "";
 }
 
-// LF, CRLF and lone CR line ends all end a line; a UTF-8 byte order mark is dropped.
-std::string normaliseLineEnds(const std::string& text) {
-  std::string out;
-  out.reserve(text.size());
-  std::size_t i = (text.compare(0, 3, "\xEF\xBB\xBF") == 0) ? 3 : 0;
-  for (; i < text.size(); ++i) {
-    const char c = text[i];
-    if (c == '\r') {
-      out.push_back('\n');
-      if (i + 1 < text.size() && text[i + 1] == '\n') {
-        ++i;
-      }
-    } else {
-      out.push_back(c);
-    }
-  }
-  return out;
-}
-
 }  // namespace
 
-std::string parseCountLog(const std::string& text, const std::string& name, CountLog& out) {
+namespace {
+
+std::string parseLines(LineReader& in, const std::string& name, CountLog& out) {
   out = CountLog{};
-  std::istringstream in(normaliseLineEnds(text));
   std::string raw;
   std::size_t lineNo = 0;
   int colT = -1;
@@ -94,8 +77,22 @@ std::string parseCountLog(const std::string& text, const std::string& name, Coun
   std::size_t nCols = 0;
   bool haveColumns = false;
   std::map<std::string, std::size_t> knownLine;  // where each known key was given
-  while (std::getline(in, raw)) {
+  for (;;) {
+    const LineReader::Status st = in.next(raw);
+    if (st == LineReader::Status::End) {
+      break;
+    }
     ++lineNo;
+    if (st == LineReader::Status::TooLong) {
+      return at(name, lineNo) + "line longer than " + std::to_string(LineReader::kMaxLineBytes) +
+             " bytes: not a count log (a binary file?)";
+    }
+    if (st == LineReader::Status::ReadError) {
+      return at(name, lineNo) + "read error";
+    }
+    if (raw.find('\0') != std::string::npos) {
+      return at(name, lineNo) + "contains a NUL byte: a binary file, not a count log (CSV text)";
+    }
     const std::string line = trim(raw);
     if (line.empty()) {
       continue;
@@ -105,8 +102,8 @@ std::string parseCountLog(const std::string& text, const std::string& name, Coun
       std::string value;
       const bool pair = headerPair(line, key, value);
       if (!pair && !malformedKnownKey(line).empty()) {
-        return at(name, lineNo) + "malformed header line '" + line + "': expected '# " + malformedKnownKey(line) +
-               ": VALUE'";
+        return at(name, lineNo) + "malformed header line '" + forMessage(line) + "': expected '# " +
+               malformedKnownKey(line) + ": VALUE'";
       }
       if (!pair) {
         continue;  // a comment
@@ -124,14 +121,14 @@ std::string parseCountLog(const std::string& text, const std::string& name, Coun
       if (key == "pulses_per_rev") {
         std::int64_t p = 0;
         if (!parseInteger(value, p) || p < 1 || p > 1024) {
-          return at(name, lineNo) + "pulses_per_rev must be an integer 1..1024, got '" + value + "'";
+          return at(name, lineNo) + "pulses_per_rev must be an integer 1..1024, got '" + forMessage(value) + "'";
         }
         out.pulsesPerRev = static_cast<int>(p);
         knownLine[key] = lineNo;
       } else if (key == "ts") {
         double ts = 0.0;
         if (!parseReal(value, ts) || !(ts > 0.0)) {
-          return at(name, lineNo) + "ts must be a positive number of seconds, got '" + value + "'";
+          return at(name, lineNo) + "ts must be a positive number of seconds, got '" + forMessage(value) + "'";
         }
         out.tsSec = ts;
         knownLine[key] = lineNo;
@@ -140,12 +137,11 @@ std::string parseCountLog(const std::string& text, const std::string& name, Coun
     }
     const std::vector<std::string> f = splitCsvLine(line);
     if (!haveColumns) {
+      std::set<std::string> seen;  // a set: a column line of 10^5 names must not take 10^10 compares
       for (std::size_t i = 0; i < f.size(); ++i) {
         const std::string& c = f[i];
-        for (std::size_t j = 0; j < i; ++j) {
-          if (f[j] == c && !c.empty()) {
-            return at(name, lineNo) + "column '" + c + "' appears twice in the column line";
-          }
+        if (!c.empty() && !seen.insert(c).second) {
+          return at(name, lineNo) + "column '" + forMessage(c) + "' appears twice in the column line";
         }
         if (c == "t") {
           colT = static_cast<int>(i);
@@ -155,7 +151,7 @@ std::string parseCountLog(const std::string& text, const std::string& name, Coun
           colRef = static_cast<int>(i);
         } else {
           if (c.empty()) {
-            return at(name, lineNo) + "empty column name in the column line '" + line + "'";
+            return at(name, lineNo) + "empty column name in the column line '" + forMessage(line) + "'";
           }
           colExtra.push_back(static_cast<int>(i));
           out.extraColumns.push_back(c);
@@ -166,7 +162,7 @@ std::string parseCountLog(const std::string& text, const std::string& name, Coun
         if (!f.empty() && parseReal(f[0], dummy)) {
           return at(name, lineNo) + "data before the column line; expected a line 't,count[,ref_rpm]' first";
         }
-        return at(name, lineNo) + "the column line must name 't' and 'count' (got '" + line + "')";
+        return at(name, lineNo) + "the column line must name 't' and 'count' (got '" + forMessage(line) + "')";
       }
       nCols = f.size();
       out.extra.assign(colExtra.size(), {});
@@ -179,32 +175,32 @@ std::string parseCountLog(const std::string& text, const std::string& name, Coun
     }
     double t = 0.0;
     if (!parseReal(f[static_cast<std::size_t>(colT)], t)) {
-      return at(name, lineNo) + "t '" + f[static_cast<std::size_t>(colT)] + "' is not a number";
+      return at(name, lineNo) + "t '" + forMessage(f[static_cast<std::size_t>(colT)]) + "' is not a number";
     }
     double cReal = 0.0;
     const std::string& cText = f[static_cast<std::size_t>(colCount)];
     if (!parseReal(cText, cReal)) {
-      return at(name, lineNo) + "count '" + cText + "' is not a number";
+      return at(name, lineNo) + "count '" + forMessage(cText) + "' is not a number";
     }
     if (cReal < 0.0) {
-      return at(name, lineNo) + "count " + cText + " is negative";
+      return at(name, lineNo) + "count " + forMessage(cText) + " is negative";
     }
     if (cReal != std::floor(cReal)) {
-      return at(name, lineNo) + "count " + cText + " is not a whole number of pulses";
+      return at(name, lineNo) + "count " + forMessage(cText) + " is not a whole number of pulses";
     }
     if (cReal > kMaxCount) {
-      return at(name, lineNo) + "count " + cText + " is too large (at most 9e15)";
+      return at(name, lineNo) + "count " + forMessage(cText) + " is too large (at most 9e15)";
     }
     if (!out.t.empty() && !(t > out.t.back())) {
-      return at(name, lineNo) + "time does not increase (t=" + f[static_cast<std::size_t>(colT)] + " after " +
-             formatReal(out.t.back()) + ")";
+      return at(name, lineNo) + "time does not increase (t=" + forMessage(f[static_cast<std::size_t>(colT)]) +
+             " after " + formatReal(out.t.back()) + ")";
     }
     out.t.push_back(t);
     out.count.push_back(static_cast<std::int64_t>(cReal));
     if (colRef >= 0) {
       double r = 0.0;
       if (!parseReal(f[static_cast<std::size_t>(colRef)], r)) {
-        return at(name, lineNo) + "ref_rpm '" + f[static_cast<std::size_t>(colRef)] + "' is not a number";
+        return at(name, lineNo) + "ref_rpm '" + forMessage(f[static_cast<std::size_t>(colRef)]) + "' is not a number";
       }
       out.refRpm.push_back(r);
     }
@@ -227,22 +223,31 @@ std::string parseCountLog(const std::string& text, const std::string& name, Coun
   return "";
 }
 
+}  // namespace
+
+std::string parseCountLog(const std::string& text, const std::string& name, CountLog& out) {
+  LineReader in(text);
+  return parseLines(in, name, out);
+}
+
 std::string readCountLog(const std::string& path, CountLog& out) {
   out = CountLog{};
   struct stat st {};
   if (::stat(path.c_str(), &st) == 0 && S_ISDIR(st.st_mode)) {
     return path + ": is a directory, not a count log";
   }
-  std::ifstream in(path, std::ios::binary);
-  if (!in) {
+  // streamed line by line: memory is the log's data, not its text (a 10-million-sample log)
+  std::FILE* f = std::fopen(path.c_str(), "rb");
+  if (f == nullptr) {
     return path + ": cannot open file";
   }
-  std::ostringstream ss;
-  ss << in.rdbuf();
-  if (in.bad()) {
-    return path + ": read error";
+  LineReader in(f);
+  std::string err = parseLines(in, path, out);
+  std::fclose(f);
+  if (!err.empty()) {
+    out = CountLog{};
   }
-  return parseCountLog(ss.str(), path, out);
+  return err;
 }
 
 int timeDecimals(double tsSec) {

@@ -25,7 +25,8 @@ bool parseReal(const std::string& s0, double& out) {
   errno = 0;
   char* end = nullptr;
   const double v = std::strtod(s.c_str(), &end);
-  if (end == s.c_str() || *end != '\0' || errno == ERANGE || !std::isfinite(v)) {
+  // the whole string: "1\0junk" (a NUL inside outside input) is not the number 1
+  if (end != s.c_str() + s.size() || errno == ERANGE || !std::isfinite(v)) {
     return false;
   }
   out = v;
@@ -40,7 +41,7 @@ bool parseInteger(const std::string& s0, std::int64_t& out) {
   errno = 0;
   char* end = nullptr;
   const long long v = std::strtoll(s.c_str(), &end, 10);
-  if (end == s.c_str() || *end != '\0' || errno == ERANGE) {
+  if (end != s.c_str() + s.size() || errno == ERANGE) {
     return false;
   }
   out = v;

@@ -7,6 +7,8 @@ add_executable(io_tests
   test_csv.cpp
   test_numbers.cpp
   test_atomic_file.cpp
+  test_message_text.cpp
+  test_line_reader.cpp
 )
 target_link_libraries(io_tests PRIVATE rwtacho_io GTest::gtest GTest::gtest_main)
 target_compile_definitions(io_tests PRIVATE RWTACHO_TEST_DATA_DIR="${PROJECT_SOURCE_DIR}/tests/data")

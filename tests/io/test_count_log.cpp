@@ -172,6 +172,44 @@ TEST(CountLogReader, ArbitraryBytesNeverCrash) {
   EXPECT_NE(parseError(std::string("t,count\n") + std::string(100, '\0')), "");
 }
 
+// Reproducers (issue 12, found by tests/fuzz/fuzz_count_log): messages quoted raw input, so a
+// NUL cut the message short on a terminal and a 1 MB field made a 1 MB message; a field with a
+// NUL after a number was read as that number.
+TEST(CountLogReader, ErrorsAreOneReadableLineWhateverTheInput) {
+  for (const std::string& text :
+       {std::string("t,count\n0.1,1\n") + std::string(30, '\0') + "0.2,2\n",
+        std::string("t,count\n") + std::string(1'000'000, '9') + "x,1\n",
+        std::string("t,count\n0.1,\x1b[2J\n"), std::string("# ts: \xff\xfe\nt,count\n0.1,1\n")}) {
+    const std::string err = parseError(text);
+    ASSERT_NE(err, "");
+    EXPECT_LE(err.size(), 300U) << err.substr(0, 300);
+    for (const char c : err) {
+      EXPECT_TRUE(c >= 0x20 && c <= 0x7E) << "unprintable byte in: " << err;
+    }
+  }
+  EXPECT_EQ(parseError(std::string("t,count\n0.1,1\0" "7\n", 16)),
+            "log.csv:2: contains a NUL byte: a binary file, not a count log (CSV text)");
+}
+
+TEST(CountLogReader, ALineOfMoreThanOneMebibyteIsRefusedByName) {
+  EXPECT_EQ(parseError("t,count\n" + std::string((1U << 20) + 1U, '1') + "\n"),
+            "log.csv:2: line longer than 1048576 bytes: not a count log (a binary file?)");
+}
+
+// Reproducer (issue 12): the duplicate-column check compared every pair of names, so a column
+// line of 200000 names took minutes; with a set it is linear (this test runs in well under 1 s).
+TEST(CountLogReader, AColumnLineWithManyNamesIsReadInLinearTime) {
+  std::string cols = "t,count";
+  std::string row = "0.1,1";
+  for (int i = 0; i < 100000; ++i) {
+    cols += ",c" + std::to_string(i);
+    row += ",0";
+  }
+  CountLog log;
+  ASSERT_EQ(parseCountLog(cols + "\n" + row + "\n", "log.csv", log), "");
+  EXPECT_EQ(log.extraColumns.size(), 100000U);
+}
+
 TEST(CountLogReader, FileErrors) {
   CountLog log;
   EXPECT_EQ(readCountLog("/nonexistent/dir/log.csv", log), "/nonexistent/dir/log.csv: cannot open file");

@@ -1,6 +1,8 @@
 // Strict number parsing (include/rwtacho/io/numbers.hpp): the whole field is one finite number.
 #include <gtest/gtest.h>
 
+#include <string>
+
 #include "rwtacho/io/numbers.hpp"
 
 namespace rwtacho::io {
@@ -26,6 +28,16 @@ TEST(NumbersParseInteger, RejectsFractionsAndOverflow) {
   for (const char* bad : {"", "1.0", "1e3", "0x10", "99999999999999999999", "12a"}) {
     EXPECT_FALSE(parseInteger(bad, v)) << bad;
   }
+}
+
+// Reproducer (issue 12): strtod stops at a NUL, so "1\0junk" from a binary file read as 1.
+TEST(NumbersParse, AnEmbeddedNulIsNotTheEndOfTheNumber) {
+  double v = 0.0;
+  std::int64_t n = 0;
+  EXPECT_FALSE(parseReal(std::string("1\0junk", 7), v));
+  EXPECT_FALSE(parseReal(std::string("2\0", 2), v));
+  const std::string eighteenNulThree{'1', '8', '\0', '3'};
+  EXPECT_FALSE(parseInteger(eighteenNulThree, n));
 }
 
 TEST(NumbersParseRealList, NoEmptyElements) {

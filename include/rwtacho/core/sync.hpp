@@ -45,7 +45,11 @@ struct PairRead {
 };
 
 #if RWTACHO_HAVE_LOCK_FREE_ATOMIC32
-struct AtomicSync {
+/// `Atomic` is std::atomic on every target (AtomicSync below). The host preemption model
+/// (tests/sync_model) substitutes a cell with the same load/store interface whose every access is
+/// a point where its scheduler may run an interrupt, so the real protocol code is what it tests.
+template <template <typename> class Atomic = std::atomic>
+struct BasicAtomicSync {
   static_assert(std::atomic<std::uint32_t>::is_always_lock_free,
                 "AtomicSync needs lock-free 32-bit atomics; use CriticalSectionSync on this target");
 
@@ -60,7 +64,7 @@ struct AtomicSync {
     std::uint32_t load() const { return v_.load(std::memory_order_acquire); }
 
    private:
-    std::atomic<std::uint32_t> v_{0U};
+    Atomic<std::uint32_t> v_{0U};
   };
 
   /// Sequence-counter snapshot of two words (single writer, never blocks the writer).
@@ -91,16 +95,18 @@ struct AtomicSync {
     }
 
    private:
-    std::atomic<std::uint32_t> seq_{0U};
-    std::atomic<std::uint32_t> a_{0U};
-    std::atomic<std::uint32_t> b_{0U};
+    Atomic<std::uint32_t> seq_{0U};
+    Atomic<std::uint32_t> a_{0U};
+    Atomic<std::uint32_t> b_{0U};
   };
 };
+using AtomicSync = BasicAtomicSync<>;
 #endif  // RWTACHO_HAVE_LOCK_FREE_ATOMIC32
 
 /// CS must provide a default-constructible RAII `CS::Guard` that masks the interrupts that write
-/// (platform/<name>/ supplies it; tests use a counting fake).
-template <typename CS>
+/// (platform/<name>/ supplies it; tests use a counting fake). `Cell` is the shared word: volatile
+/// on every target; the host preemption model (tests/sync_model) substitutes a stepping cell.
+template <typename CS, typename Cell = volatile std::uint32_t>
 struct CriticalSectionSync {
   class Word {
    public:
@@ -116,7 +122,7 @@ struct CriticalSectionSync {
     }
 
    private:
-    volatile std::uint32_t v_ = 0U;
+    Cell v_ = 0U;
   };
 
   class Pair {
@@ -131,8 +137,8 @@ struct CriticalSectionSync {
     }
 
    private:
-    volatile std::uint32_t a_ = 0U;
-    volatile std::uint32_t b_ = 0U;
+    Cell a_ = 0U;
+    Cell b_ = 0U;
   };
 };
 

@@ -10,7 +10,8 @@ namespace rwtacho::io {
 
 class AtomicFileWriter {
  public:
-  /// Creates the temporary file "DIR/.NAME.tmp.PID.N" (mode 0666 & ~umask, like fopen "w").
+  /// Creates the temporary file "DIR/.NAME.tmp.PID.N" (mode 0666 & ~umask, like fopen "w"),
+  /// after removing such files of processes that no longer exist (a run killed by SIGKILL).
   /// Check error() before writing.
   explicit AtomicFileWriter(std::string path);
   /// Discards the temporary file unless commit() succeeded.
@@ -35,6 +36,7 @@ class AtomicFileWriter {
   std::string tmpPath_;
   std::FILE* file_ = nullptr;
   std::string error_;
+  int signalSlot_ = -1;  ///< io/interrupt_cleanup.hpp: removed if SIGINT/SIGTERM ends the run
 };
 
 }  // namespace rwtacho::io
