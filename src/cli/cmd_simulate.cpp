@@ -85,9 +85,13 @@ std::string buildSimRequest(const SimOptions& o, sim::SimRequest& req) {
       if (!io::parseRealList(o.offsets, ',', v)) {
         return "--offsets: '" + o.offsets + "' is not a comma-separated list of numbers (degrees)";
       }
+      // the shortest text that reads back as the same double: the simulator gets exactly the
+      // offsets given (formatReal's 10 digits would round them)
       std::string joined;
       for (double x : v) {
-        joined += (joined.empty() ? "" : ";") + io::formatReal(x);
+        char buf[64];
+        const auto r = std::to_chars(buf, buf + sizeof buf, x);
+        joined += (joined.empty() ? "" : ";") + std::string(buf, r.ptr);
       }
       s.params.set("offsets", joined);
     }

@@ -82,6 +82,11 @@ std::optional<EffectSpec> parseEffectSpec(const std::string& text, std::string& 
     error = "effect '" + spec.name + "': ':' but no parameters";
     return std::nullopt;
   }
+  // getline drops a last empty item: "k=1," would pass while "k=1,,j=2" fails
+  if (text.back() == ',') {
+    error = "effect '" + spec.name + "': expected key=value after the last ',' (a trailing comma)";
+    return std::nullopt;
+  }
   spec.params = Params(std::move(kv));
   return spec;
 }

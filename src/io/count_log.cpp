@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <set>
 
 #include "rwtacho/io/atomic_file.hpp"
@@ -294,8 +295,19 @@ std::string writeCountLog(std::FILE* f, const CountLog& log, const std::string& 
   }
   std::fputc('\n', f);
   const bool haveText = log.extraText.size() == log.extra.size();
+  double prevWritten = -HUGE_VAL;
   for (std::size_t i = 0; i < log.size(); ++i) {
-    std::fprintf(f, "%.*f,%lld", decimals, log.t[i], static_cast<long long>(log.count[i]));
+    // t with the contract's decimals, unless that would not read back increasing (times closer
+    // than the decimals resolve, e.g. a log read from outside): then the exact shortest form
+    char tText[400];
+    std::snprintf(tText, sizeof tText, "%.*f", decimals, log.t[i]);
+    double back = std::strtod(tText, nullptr);
+    if (!(back > prevWritten)) {
+      std::snprintf(tText, sizeof tText, "%.17g", log.t[i]);
+      back = log.t[i];
+    }
+    prevWritten = back;
+    std::fprintf(f, "%s,%lld", tText, static_cast<long long>(log.count[i]));
     if (log.hasRef()) {
       std::fprintf(f, ",%.6f", log.refRpm[i]);
     }

@@ -88,7 +88,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   if (r == R::Error) {
     bool named = false;
     for (const std::string& a : args) {
-      named = named || (!a.empty() && message.find(a.substr(0, a.find('='))) != std::string::npos);
+      const std::string shown = a.rfind("--", 0) == 0 ? a.substr(0, a.find('=')) : a;  // "--name=value": the name
+      named = named || message.find("'" + shown + "'") != std::string::npos;
     }
     for (const char* n : kNames) {
       named = named || message.find(n) != std::string::npos;

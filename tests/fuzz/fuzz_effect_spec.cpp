@@ -34,6 +34,15 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     return 0;
   }
   FUZZ_CHECK(!spec->name.empty(), "accepted an empty effect name");
+  // every ','-separated item of the input is one parameter: none silently dropped
+  const auto colon = text.find(':');
+  if (colon != std::string::npos) {
+    std::size_t items = 1;
+    for (std::size_t i = colon + 1; i < text.size(); ++i) {
+      items += text[i] == ',' ? 1U : 0U;
+    }
+    FUZZ_CHECK(items == spec->params.raw().size(), "an item of '" + text + "' was dropped");
+  }
   const std::string canonical = format(*spec);
   std::string err2;
   const auto again = rwtacho::effects::parseEffectSpec(canonical, err2);

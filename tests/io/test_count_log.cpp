@@ -300,6 +300,22 @@ TEST(CountLogWriter, SmallSamplePeriodsKeepTimesIncreasing) {
   EXPECT_EQ(timeDecimals(1e-3), 7);
 }
 
+// Reproducer (issue 12, found by tests/fuzz/fuzz_count_log): times closer together than the
+// writer's decimals (a log read from outside) were written equal, so the written log did not
+// read back ("time does not increase").
+TEST(CountLogWriter, TimesCloserThanTheDecimalsStillReadBackIncreasing) {
+  CountLog in;
+  ASSERT_EQ(parseCountLog("# ts: 0.1\nt,count\n0.1000001,1\n0.1000002,1\n0.2,3\n", "in.csv", in), "");
+  const std::string path = tempPath("close_times.csv");
+  ASSERT_EQ(writeCountLog(path, in), "");
+  CountLog back;
+  ASSERT_EQ(readCountLog(path, back), "");
+  ASSERT_EQ(back.size(), 3U);
+  EXPECT_NEAR(back.t[0], in.t[0], 1e-5);  // the contract's 6 decimals: within 1e-4 Ts
+  EXPECT_EQ(back.t[1], in.t[1]);
+  EXPECT_EQ(slurp(path), "# ts: 0.1\nt,count\n0.100000,1\n0.1000002,1\n0.200000,3\n");
+}
+
 TEST(CountLogWriter, FailedWriteLeavesTheExistingFileAlone) {
   const std::string path = tempPath("precious.csv");
   std::ofstream(path) << "recorded data\n";

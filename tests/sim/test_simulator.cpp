@@ -393,6 +393,16 @@ TEST(SimPlanErrors, UnknownEffectAndUnknownParameter) {
   EXPECT_NE(err.find("out of range 0..1"), std::string::npos) << err;
 }
 
+// Reproducer (issue 12): "k=1," was accepted (the empty last item silently dropped) while
+// "k=1,,j=2" was an error.
+TEST(EffectSpecSyntax, ATrailingCommaIsAnErrorLikeAnEmptyItem) {
+  std::string err;
+  EXPECT_FALSE(effects::parseEffectSpec("missed_pulses:p=0.1,", err).has_value());
+  EXPECT_EQ(err, "effect 'missed_pulses': expected key=value after the last ',' (a trailing comma)");
+  EXPECT_FALSE(effects::parseEffectSpec("missed_pulses:p=0.1,,q=1", err).has_value());
+  EXPECT_TRUE(effects::parseEffectSpec("missed_pulses:p=0.1", err).has_value());
+}
+
 TEST(SimPlanErrors, MissingRequiredParameters) {
   const std::pair<const char*, const char*> required[] = {
       {"nonuniformity", "needs theta_e"},   {"acceleration", "give at least one of"},
