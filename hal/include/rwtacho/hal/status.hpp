@@ -10,7 +10,8 @@
 
 namespace rwtacho::hal {
 
-enum class HalStatus : std::int8_t {
+/// [[nodiscard]]: the result of every call returning a HalStatus must be looked at.
+enum class [[nodiscard]] HalStatus : std::int8_t {
   Ok = 0,
   Timeout = 1,           ///< nothing happened before the timeout
   NotSupported = -1,     ///< this platform or device cannot do it
