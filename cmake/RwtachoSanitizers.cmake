@@ -26,7 +26,10 @@ endif()
 if(_rwtacho_san MATCHES "^(on|yes|true|1|address)$")
   set(RWTACHO_SANITIZER_FLAGS -fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer)
 elseif(_rwtacho_san STREQUAL "thread")
-  set(RWTACHO_SANITIZER_FLAGS -fsanitize=thread -fno-omit-frame-pointer)
+  # -Wno-tsan, the one suppression: GCC warns that TSan does not instrument the seqlock's
+  # standalone fences (sync.hpp); every word they order is itself a std::atomic, so TSan still
+  # sees no plain-memory access it could miss, and the protocol is proven by tests/sync_model.
+  set(RWTACHO_SANITIZER_FLAGS -fsanitize=thread -fno-omit-frame-pointer -Wno-tsan)
 elseif(_rwtacho_san MATCHES "^(off|no|false|0|)$")
   set(RWTACHO_SANITIZER_FLAGS "")
 else()

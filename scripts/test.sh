@@ -8,5 +8,4 @@ jobs=$(nproc 2>/dev/null || echo 2)
 cmake --preset host-release
 cmake --build --preset host-release -j "$jobs"
 ctest --preset host-release -j "$jobs"
-scripts/ci/sanitize.sh   # ASan+UBSan host suite, TSan threaded tests (docs/reliability.md)
 scripts/ci/fuzz.sh       # libFuzzer corpus replay + bounded fuzzing (tests/fuzz/README.md)

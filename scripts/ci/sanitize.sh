@@ -14,12 +14,13 @@ for part in "${parts[@]}"; do
     asan)
       cmake --preset host-asan >/dev/null
       cmake --build --preset host-asan -j "$jobs"
-      # heavy analysis sweeps stay in host-release only (docs/reliability.md, "ASan selection")
-      ctest --preset host-asan -j "$jobs" -LE 'asan_skip'
+      # the hidden-effect sweeps and the tutorial rebuild stay in host-release only
+      # (docs/reliability.md, "ASan selection")
+      ctest --preset host-asan -j "$jobs" -E '(HiddenEffect|HiddenPair)\.|^docs\.'
       ;;
     tsan)
       cmake --preset host-tsan >/dev/null
-      cmake --build --preset host-tsan -j "$jobs" --target core_tests sim_tests analysis_tests sync_model_tests
+      cmake --build --preset host-tsan -j "$jobs" --target core_tests platform_tests sim_tests analysis_tests sync_model_tests
       ctest --preset host-tsan -j "$jobs"
       ;;
     *) echo "scripts/ci/sanitize.sh: unknown part '$part' (asan, tsan)" >&2; exit 2 ;;
