@@ -4,8 +4,8 @@
 # Usage: scripts/setup.sh [--tests] [--with-lint]
 #   --tests      also the bare-metal Arm cross compiler (the core's cross-build checks), the
 #                CAN test VM's tools (QEMU, busybox-static, can-utils, python-can, canmatrix),
-#                sigrok-cli (captures written by the real sigrok tool) and chromium (the HTML
-#                report's browser test)
+#                sigrok-cli (captures written by the real sigrok tool), chromium (the HTML
+#                report's browser test) and clang with libFuzzer (the fuzz targets)
 #   --with-lint  also cppcheck, clang-tidy and clang
 set -euo pipefail
 
@@ -19,7 +19,9 @@ for arg in "$@"; do
              # python-can and canmatrix as the independent decoders of the logs and the DBC
              packages+=(qemu-system-x86 busybox-static can-utils cpio python3-can python3-canmatrix)
              # capture tests (the real sigrok tool); the HTML report in a browser
-             packages+=(sigrok-cli chromium) ;;
+             packages+=(sigrok-cli chromium)
+             # clang + libFuzzer: tests/fuzz (scripts/ci/fuzz.sh)
+             packages+=(clang libfuzzer-14-dev) ;;
     --with-lint) packages+=(cppcheck clang-tidy clang) ;;  # clang: the Cortex-M0 soft-float layer of tests/checks
     *) echo "scripts/setup.sh: unknown option '$arg' (known: --tests, --with-lint)" >&2; exit 2 ;;
   esac

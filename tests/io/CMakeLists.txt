@@ -9,6 +9,8 @@ add_executable(io_tests
   test_atomic_file.cpp
   test_capture_readers.cpp
   test_column_map.cpp
+  test_message_text.cpp
+  test_line_reader.cpp
 )
 find_package(ZLIB REQUIRED)
 target_link_libraries(io_tests PRIVATE rwtacho_io ZLIB::ZLIB GTest::gtest GTest::gtest_main)
