@@ -7,6 +7,7 @@
 #include <numeric>
 #include <sstream>
 #include <chrono>
+#include <mutex>
 #include <cstdio>
 #include <cstdlib>
 
@@ -469,19 +470,61 @@ std::string analyze(const Observations& obs, const AnalyzeOptions& opt, Analysis
 
 namespace {
 
+/// Phase timing (AnalyzeOptions::timing) and progress reports (AnalyzeOptions::progress).
 struct PhaseTimer {
-  std::chrono::steady_clock::time_point t0 = std::chrono::steady_clock::now();
+  explicit PhaseTimer(const AnalyzeOptions& o) : opt(o) {}
+  const AnalyzeOptions& opt;
+  std::chrono::steady_clock::time_point start = std::chrono::steady_clock::now();
+  std::chrono::steady_clock::time_point t0 = start;
+  std::mutex lock;
+  double elapsed() const {
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  }
   void mark(const char* what) {
-    if (std::getenv("RWTACHO_TIMING") != nullptr) {
+    if (opt.timing) {
       const auto t = std::chrono::steady_clock::now();
       std::fprintf(stderr, "timing: %-28s %8.3f s\n", what, std::chrono::duration<double>(t - t0).count());
       t0 = t;
     }
   }
+  /// A phase begins (or a candidate of it ended): one progress report.
+  void report(const std::string& phase, const std::string& candidate = "", std::size_t done = 0,
+              std::size_t total = 0, double phaseStartSec = 0.0) {
+    if (!opt.progress) {
+      return;
+    }
+    Progress p;
+    p.phase = phase;
+    p.candidate = candidate;
+    p.done = done;
+    p.total = total;
+    p.elapsedSec = elapsed();
+    if (done > 0 && total >= done) {
+      // the candidates so far took this long each; the rest run on the same threads
+      p.phaseLeftSec = (p.elapsedSec - phaseStartSec) / static_cast<double>(done) * static_cast<double>(total - done);
+    }
+    const std::lock_guard<std::mutex> g(lock);
+    opt.progress(p);
+  }
 };
 
+/// Threads for the candidate fits: the option, or every core.
+unsigned candidateThreads(const AnalyzeOptions& opt) {
+  const unsigned cores = std::max(1U, std::thread::hardware_concurrency());
+  return opt.threads == 0 ? cores : opt.threads;
+}
+
+/// A screened candidate's delta BIC on the whole log's scale: its gain in log-likelihood per
+/// sample on the block, times the whole log's length, less the whole log's BIC penalty.
+double scaleScreenedDeltaBic(double deltaBicScreen, int extraDof, std::size_t screenSamples, std::size_t n) {
+  const double gainScreen = deltaBicScreen + extraDof * std::log(static_cast<double>(std::max<std::size_t>(screenSamples, 2)));
+  return gainScreen * static_cast<double>(n) / static_cast<double>(screenSamples) -
+         extraDof * std::log(static_cast<double>(std::max<std::size_t>(n, 2)));
+}
+
 std::string analyzeOnce(const Observations& obs, const AnalyzeOptions& opt, AnalysisResult& out) {
-  PhaseTimer timer;
+  PhaseTimer timer(opt);
+  timer.report("fit the model");
   out = AnalysisResult{};
   out.samples = obs.size();
   out.pulsesPerRev = obs.pulsesPerRev;
@@ -516,7 +559,7 @@ std::string analyzeOnce(const Observations& obs, const AnalyzeOptions& opt, Anal
   const std::size_t n = obs.size();
   if (opt.diagnose) {
     // a long log screens the candidates on a central block, then refits the best on all of it
-    const bool screen = n > opt.screenSamples * 2;
+    const bool screen = n > opt.screenAboveSamples && n > opt.screenSamples;
     for (int stepNo = 0; stepNo < opt.maxSteps; ++stepNo) {
       Step step;
       step.model = termNames(*current);
@@ -529,6 +572,7 @@ std::string analyzeOnce(const Observations& obs, const AnalyzeOptions& opt, Anal
         const std::size_t first = (n - opt.screenSamples) / 2;
         screenEngine = std::make_unique<Engine>(obs.slice(first, opt.screenSamples));
         screenEngine->setTerms(current->cloneTerms());
+        timer.report("step " + std::to_string(stepNo + 1) + ": fit the screen block");
         screenEngine->fitAll();
         screenEval = screenEngine->evaluate(false);
         timer.mark("screen block: fit");
@@ -550,20 +594,22 @@ std::string analyzeOnce(const Observations& obs, const AnalyzeOptions& opt, Anal
       std::vector<Tried> tried(todo.size());
       {
         std::atomic<std::size_t> next{0};
+        std::atomic<std::size_t> finished{0};
+        const std::string phase = "step " + std::to_string(stepNo + 1) + ": candidates" + (screen ? " (screen block)" : "");
+        const double phaseStart = timer.elapsed();
+        timer.report(phase, "", 0, todo.size(), phaseStart);
         auto worker = [&] {
           for (std::size_t i = next.fetch_add(1); i < todo.size(); i = next.fetch_add(1)) {
             const auto c0 = std::chrono::steady_clock::now();
             tried[i] = tryCandidate(base, baseEval, todo[i]);
-            if (std::getenv("RWTACHO_TIMING") != nullptr) {
+            if (opt.timing) {
               std::fprintf(stderr, "timing:   candidate %-18s %8.3f s\n", todo[i]->name().c_str(),
                            std::chrono::duration<double>(std::chrono::steady_clock::now() - c0).count());
             }
+            timer.report(phase, todo[i]->name(), finished.fetch_add(1) + 1, todo.size(), phaseStart);
           }
         };
-        unsigned hw = std::max(1U, std::min(opt.threads, std::thread::hardware_concurrency()));
-        if (const char* env = std::getenv("RWTACHO_THREADS")) {
-          hw = static_cast<unsigned>(std::max(1, std::atoi(env)));
-        }
+        const unsigned hw = candidateThreads(opt);
         std::vector<std::thread> pool;
         for (unsigned t = 1; t < hw; ++t) {
           pool.emplace_back(worker);
@@ -590,14 +636,16 @@ std::string analyzeOnce(const Observations& obs, const AnalyzeOptions& opt, Anal
         // whole log (the runner-up too when the screen cannot separate them).
         const double scaleUp = static_cast<double>(n) / static_cast<double>(opt.screenSamples);
         for (Tried& t : tried) {
-          t.c.deltaBic *= scaleUp;
+          t.c.deltaBic = scaleScreenedDeltaBic(t.c.deltaBic, t.c.extraDof, opt.screenSamples, n);
           t.c.screened = true;
         }
+        std::stable_sort(tried.begin(), tried.end(), [](const Tried& a, const Tried& b) { return a.c.deltaBic > b.c.deltaBic; });
         std::size_t refit = 0;
         for (std::size_t i = 0; i < tried.size() && i < 2; ++i) {
           if (tried[i].c.deltaBic <= 0.0 || (i == 1 && tried[0].c.deltaBic - tried[1].c.deltaBic > 2.0 * opt.acceptDeltaBic * scaleUp)) {
             break;
           }
+          timer.report("step " + std::to_string(stepNo + 1) + ": refit " + tried[i].c.effect + " on the whole log");
           Tried full = tryCandidate(*current, ev, effects::findEffect(tried[i].c.effect), true);
           tried[i] = std::move(full);
           ++refit;

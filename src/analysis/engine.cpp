@@ -34,13 +34,17 @@ constexpr double kGapFactor = 1.5;      // a time step above 1.5 Ts is a gap (lo
 constexpr double kStructureEmissionFloor = 1e-3;  // see refitStructure()
 constexpr double kHuber = 0.05;
 constexpr std::size_t kProgressiveBlock = 256;
-constexpr std::size_t kReferenceScanBoundaries = 20000;  // referenceStart()'s phase scan
+// referenceStart()'s phase scan runs on at most this many boundaries: the reference and the terms fix
+// the rest of the trajectory, and a longer scan costs 64 forward passes per cold start (issue 13)
+constexpr std::size_t kReferenceScanBoundaries = 8192;
 // States below this (relative to the window's total or maximum) carry no weight worth the work:
 // below the floors' products (1e-6 squared), far below any reported digit.
 constexpr double kPrune = 1e-13;         // forward pass (probabilities, normalised to sum 1)
 constexpr double kPruneViterbi = 1e-24;  // Viterbi (relative to the best state): paths this far
                                          // behind do not come back within a window of states
 constexpr double kMaxPulsesPerSampleWalk = 1e6;  // a trajectory this fast is broken: do not walk it
+constexpr double kDebounceFastMargin = 1e-9;     // computeDebounce()'s exact fast path: relative margin
+constexpr double kDebounceFastMarginSec = 1e-9;  // ... and absolute (rounding of times up to 1e6 s)
 constexpr double kMaxTrajectoryError = 1e4;      // pulses between u and the path: a diverged fit  // samples of the first block of progressiveStart()         // pulse spacings: the hinge fit's robust threshold
 
 double normalCdf(double z) { return 0.5 * std::erfc(-z * 0.70710678118654752); }
@@ -535,6 +539,22 @@ static double expectedDelta(Engine::Impl& m, std::int64_t c, double slipFloor) {
   return m.pmfMean[static_cast<std::size_t>(std::max<std::int64_t>(c, 0))];
 }
 
+/// The transition probabilities of one sample with logged count c: trans[delta + H] =
+/// P(delta | c + delta true pulses) for delta = -H..H (0 where c + delta < 0). Filled once per
+/// sample, so the forward and Viterbi inner loops read a table instead of the slip cache.
+static void fillTransitions(Engine::Impl& m, std::int64_t c, bool uniform, const double* t0, double slipFloor,
+                            std::vector<double>& trans) {
+  const int h = m.deltaHalf;
+  for (int d = -h; d <= h; ++d) {
+    const std::int64_t mTrue = c + d;
+    double v = 0.0;
+    if (mTrue >= 0) {
+      v = uniform ? t0[d + h] : slipPmf(m, mTrue, slipFloor)[d + h];
+    }
+    trans[static_cast<std::size_t>(d + h)] = v;
+  }
+}
+
 namespace {
 
 struct ForwardOut {
@@ -565,6 +585,7 @@ static void runForward(Engine::Impl& m, const Emission& em, double slipFloor, Fo
   std::vector<double> cur(static_cast<std::size_t>(win), 0.0);
   std::vector<double> e(static_cast<std::size_t>(win), 0.0);
   std::vector<int> active(static_cast<std::size_t>(win), 0);
+  std::vector<double> trans(static_cast<std::size_t>(win), 0.0);
   std::int64_t prevLo = 0;
   out.logLik = 0.0;
   std::size_t sample = 0;
@@ -597,18 +618,17 @@ static void runForward(Engine::Impl& m, const Emission& em, double slipFloor, Fo
         active[static_cast<std::size_t>(nActive++)] = j;
       }
     }
+    fillTransitions(m, c, uniform, t0, slipFloor, trans);
     double sum = 0.0;
     for (int i = 0; i < win; ++i) {
       double acc = 0.0;
       for (int q = 0; q < nActive; ++q) {
         const int j = active[static_cast<std::size_t>(q)];
         const std::int64_t delta = shift + i - j;
-        const std::int64_t mTrue = delta + c;
-        if (mTrue < 0 || delta < -H || delta > H) {
+        if (delta < -H || delta > H) {
           continue;
         }
-        const double* t = uniform ? t0 : slipPmf(m, mTrue, slipFloor);
-        acc += prev[static_cast<std::size_t>(j)] * t[delta + H];
+        acc += prev[static_cast<std::size_t>(j)] * trans[static_cast<std::size_t>(delta + H)];
       }
       cur[static_cast<std::size_t>(i)] = acc * e[static_cast<std::size_t>(i)];
       sum += cur[static_cast<std::size_t>(i)];
@@ -686,6 +706,7 @@ static void runViterbi(Engine::Impl& m, const Emission& em, double slipFloor) {
   std::vector<double> cur(static_cast<std::size_t>(win), 0.0);
   std::vector<double> e(static_cast<std::size_t>(win), 0.0);
   std::vector<int> active(static_cast<std::size_t>(win), 0);
+  std::vector<double> trans(static_cast<std::size_t>(win), 0.0);
   std::int64_t prevLo = 0;
   std::size_t sample = 0;
   std::size_t segStart = 0;
@@ -719,6 +740,7 @@ static void runViterbi(Engine::Impl& m, const Emission& em, double slipFloor) {
     const std::int64_t lo = prevLo + best + c + static_cast<std::int64_t>(std::llround(ed)) - H;
     em.row(b, lo, win, e.data());
     const std::int64_t shift = lo - prevLo - c;
+    fillTransitions(m, c, uniform, t0, slipFloor, trans);
     int nActive = 0;
     for (int j = 0; j < win; ++j) {
       if (prev[static_cast<std::size_t>(j)] > kPruneViterbi) {
@@ -733,12 +755,10 @@ static void runViterbi(Engine::Impl& m, const Emission& em, double slipFloor) {
         const int j = active[static_cast<std::size_t>(q)];
         const double pj = prev[static_cast<std::size_t>(j)];
         const std::int64_t delta = shift + i - j;
-        const std::int64_t mTrue = delta + c;
-        if (mTrue < 0 || delta < -H || delta > H) {
+        if (delta < -H || delta > H) {
           continue;
         }
-        const double* t = uniform ? t0 : slipPmf(m, mTrue, slipFloor);
-        const double v = pj * t[delta + H];
+        const double v = pj * trans[static_cast<std::size_t>(delta + H)];
         if (v > bestV) {
           bestV = v;
           bestJ = j;
@@ -779,6 +799,11 @@ static void computeDebounce(Engine::Impl& m, const Geometry& g, const std::vecto
   }
   const double tau = m.slots.debounceSec;
   m.acceptedBefore.assign(m.nBoundaries, 0);
+  // the shortest distance between neighbouring pulses, in spacings (for the fast path below)
+  double minGap = std::numeric_limits<double>::infinity();
+  for (int k = 0; k < m.P; ++k) {
+    minGap = std::min(minGap, g.pos(k + 1) - g.pos(k));
+  }
   std::int64_t acceptedCount = 0;  // accepted edges so far (index of the last one = count - 1)
   // Which pulses a dead time accepts depends on when the last one before the log was accepted
   // (at twice the pulse rate it keeps every other pulse: odd or even ones); the term fits it.
@@ -807,6 +832,19 @@ static void computeDebounce(Engine::Impl& m, const Geometry& g, const std::vecto
           ++acceptedCount;
         }
       } else if (u1 > u0) {
+        // Fast path, exact: when the first pulse of the sample comes at least the dead time after
+        // the last accepted one and no two pulses in it are closer than the dead time (with a
+        // relative margin far above rounding), the filter accepts every pulse of the sample.
+        const double secPerSpacing = (t1 - t0) / (u1 - u0);
+        const double clear = tau * (1.0 + kDebounceFastMargin) + kDebounceFastMarginSec;
+        if (g.pos(j) <= u1 && minGap * secPerSpacing > clear && t0 + (g.pos(j) - u0) * secPerSpacing - lastT > clear) {
+          const std::int64_t last = g.index(u1);
+          for (; j <= last; ++j) {
+            m.accepted.push_back(j);
+            ++acceptedCount;
+          }
+          lastT = t0 + (g.pos(last) - u0) / (u1 - u0) * (t1 - t0);
+        }
         for (; g.pos(j) <= u1; ++j) {
           const double te = t0 + (g.pos(j) - u0) / (u1 - u0) * (t1 - t0);
           if (te - lastT >= tau) {

@@ -1,3 +1,3 @@
-add_executable(rwtacho main.cpp args.cpp cmd_simulate.cpp cmd_analyze.cpp cmd_demo.cpp)
+add_executable(rwtacho main.cpp args.cpp cmd_simulate.cpp cmd_analyze.cpp analyze_env.cpp cmd_demo.cpp)
 target_link_libraries(rwtacho PRIVATE rwtacho_analysis rwtacho_sim rwtacho_effects rwtacho_io rwtacho_core rwtacho_model)
 rwtacho_host_target(rwtacho)

@@ -2,6 +2,7 @@
 #include <cmath>
 #include <cstdio>
 
+#include "analyze_env.hpp"
 #include "args.hpp"
 #include "commands.hpp"
 #include "rwtacho/analysis/diagnose.hpp"
@@ -140,8 +141,13 @@ int cmdAnalyze(int argc, char** argv) {
   if (!warn.empty()) {
     std::fputs(warn.c_str(), stderr);
   }
+  err = applyAnalyzeEnvironment(opt);
+  if (!err.empty()) {
+    return usageError("analyze", err);
+  }
   analysis::AnalysisResult res;
   err = analysis::analyze(obs, opt, res);
+  endProgress();
   if (!err.empty()) {
     return usageError("analyze", err);
   }

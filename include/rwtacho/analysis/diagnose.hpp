@@ -3,6 +3,7 @@
 #pragma once
 
 #include <cstdint>
+#include <functional>
 #include <memory>
 #include <string>
 #include <vector>
@@ -79,13 +80,30 @@ struct Step {
   std::string note;                   ///< ties, identifiability
 };
 
+/// Where a running analysis is (AnalyzeOptions::progress).
+struct Progress {
+  std::string phase;          ///< "fit the model", "step 1: candidates", "step 1: refit", ...
+  std::string candidate;      ///< the candidate just finished, or ""
+  std::size_t done = 0;       ///< candidates of this phase finished
+  std::size_t total = 0;      ///< candidates of this phase
+  double elapsedSec = 0.0;    ///< since the analysis started
+  double phaseLeftSec = -1.0; ///< estimate of the time left in this phase, or < 0 if unknown
+};
+
 struct AnalyzeOptions {
   bool diagnose = false;
   int maxSteps = 3;
   double acceptDeltaBic = 10.0;    ///< "very strong" evidence (Kass and Raftery)
-  std::size_t screenSamples = 30'000;  ///< logs over twice this screen candidates on a central block
+  /// Logs over screenAboveSamples screen the candidates on a central block of screenSamples
+  /// and refit the most promising on the whole log.
+  std::size_t screenSamples = 5'000;
+  std::size_t screenAboveSamples = 12'000;
   std::vector<effects::EffectSpec> userEffects;
-  unsigned threads = 8;  ///< candidates are fitted in parallel on up to this many cores
+  unsigned threads = 0;  ///< candidates are fitted in parallel on this many threads; 0: all cores
+  bool timing = false;   ///< time each phase and candidate on stderr (the CLI's RWTACHO_TIMING=1)
+  /// Called as the analysis goes (serialised: never two calls at once, possibly from a worker
+  /// thread): the CLI draws a progress line from it on a terminal. Empty: no progress reports.
+  std::function<void(const Progress&)> progress;
 };
 
 struct AnalysisResult {

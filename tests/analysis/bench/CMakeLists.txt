@@ -11,3 +11,7 @@ rwtacho_host_target(analysis_bench)
 # Smoke run so the benchmark cannot rot: the 100 000-sample case once.
 add_test(NAME analysis_bench_smoke COMMAND analysis_bench --benchmark_filter=BM_CompareAndDiagnose/100000/1)
 set_tests_properties(analysis_bench_smoke PROPERTIES TIMEOUT 300 LABELS "analysis;bench")
+# Across the operating range, on logs from the independent generator (tests/analysis/speed_logs.py).
+add_executable(analysis_grid_bench bench_speed_grid.cpp)
+target_link_libraries(analysis_grid_bench PRIVATE rwtacho_analysis rwtacho_io benchmark::benchmark)
+rwtacho_host_target(analysis_grid_bench)

@@ -1,0 +1,177 @@
+#!/usr/bin/env python3
+"""Count logs at real wheel speeds for the analysis speed benchmark (issue 13).
+
+Written independently of the project's simulator (python3 standard library only): the wheel turns
+at a constant speed; pulse j sits at angle (j + d_(j mod P)) * 360/P deg (d: nonuniformity, in
+pulse spacings); each pulse passes at time (angle - PHI0) / (6 rpm) s. Sample n counts the pulse
+events in (tau_(n-1), tau_n], tau_n = n Ts (+ a Gaussian error per instant with sampling jitter).
+Missed pulses drop each pulse with probability p (geometric gaps over the pulse stream), spurious
+pulses add a Poisson process of events in time. The log keeps the nominal times and, with --ref,
+the true speed as ref_rpm.
+
+Clock drift: the true instants are n Ts (1 + ppm 1e-6). Edge jitter: each pulse's time gets its
+own Gaussian error (only pulses within 8 sigma of an instant can change a count, so only those are
+drawn). Counter width: the logged count is taken modulo 2^bits.
+
+usage: speed_logs.py OUT.csv --p P --rpm RPM [--samples N] [--ts TS] [--ref] [--seed S]
+                     [--theta-e DEG] [--missed P] [--spurious RATE] [--jitter SIGMA]
+                     [--edge-jitter SIGMA] [--ppm PPM] [--bits B]
+       speed_logs.py OUT.csv --case NAME [--samples N]   (the issue's cases, see CASES)
+       speed_logs.py DIR --grid [--samples N]            (the benchmark's grid, see GRID)
+"""
+import argparse
+import bisect
+import math
+import os
+import random
+
+PHI0 = 3.7  # deg, wheel angle at t = 0
+
+# the cases of issue 13's table (20 000 samples each unless --samples says otherwise)
+CASES = {
+    "missed_P30_3000": dict(p=30, rpm=3000.0, ref=True, missed=0.002),
+    "spurious_P18_800": dict(p=18, rpm=800.0, ref=True, spurious=0.5),
+    "jitter_P18_1500": dict(p=18, rpm=1500.0, ref=True, jitter=0.002),
+    "nonunif_missed_P18_2400": dict(p=18, rpm=2400.0, ref=True, theta_e=1.0, missed=0.001),
+    "nonunif_P18_317_noref": dict(p=18, rpm=317.0, ref=False, theta_e=1.0),
+    "nonunif_P24_1234": dict(p=24, rpm=1234.0, ref=True, theta_e=1.0),
+}
+
+
+# the benchmark's grid: every effect this script can write, at speeds 10..6000 rpm, P 18 and 36
+GRID_EFFECTS = {
+    "nonuniformity": dict(theta_e=1.0),
+    "missed_pulses": dict(missed=0.002),
+    "spurious_pulses": dict(spurious=0.5),
+    "sampling_jitter": dict(jitter=0.001),
+    "edge_jitter": dict(edge_jitter=0.0005),
+    "clock_drift": dict(ppm=300.0),
+    "counter_width": dict(bits=4),
+}
+GRID_SPEEDS = [10.0, 300.0, 1500.0, 3000.0, 6000.0]
+GRID_P = [18, 36]
+
+
+def offsets(p, theta_e_deg, rng):
+    """Pulse offsets in spacings, mean zero, largest |d| * 360/P = theta_e."""
+    if theta_e_deg <= 0.0:
+        return [0.0] * p
+    d = [rng.uniform(-1.0, 1.0) for _ in range(p)]
+    mean = sum(d) / p
+    d = [x - mean for x in d]
+    peak = max(abs(x) for x in d)
+    scale = theta_e_deg / (360.0 / p) / peak
+    return [x * scale for x in d]
+
+
+def pulses_before(angle_deg, p, d):
+    """The cumulative pulse count at this angle: max j with pos(j) <= angle, plus 1."""
+    spacing = 360.0 / p
+    u = angle_deg / spacing
+    j = math.floor(u) + 2
+    while j + d[j % p] > u:
+        j -= 1
+    return j + 1
+
+
+def write_log(out, p, rpm, samples, ts, ref, seed, theta_e=0.0, missed=0.0, spurious=0.0, jitter=0.0,
+              edge_jitter=0.0, ppm=0.0, bits=0):
+    rng = random.Random(seed)
+    d = offsets(p, theta_e, rng)
+    deg_per_s = 6.0 * rpm
+    spacing = 360.0 / p
+    tau = [0.0] * (samples + 1)
+    for n in range(samples + 1):
+        tau[n] = n * ts * (1.0 + ppm * 1e-6) + (rng.gauss(0.0, jitter) if jitter > 0.0 else 0.0)
+        if n > 0 and tau[n] <= tau[n - 1]:
+            tau[n] = tau[n - 1] + 1e-9
+    # cumulative true pulses at each instant
+    acc = [pulses_before(PHI0 + deg_per_s * t, p, d) for t in tau]
+    if edge_jitter > 0.0:
+        # a pulse counts before instant n when its own jittered time is <= tau_n; only pulses whose
+        # nominal time is within 8 sigma of tau_n can land on the other side
+        reach = 8.0 * edge_jitter * deg_per_s / spacing  # in pulses
+        moved = {}
+        for n in range(samples + 1):
+            lo = acc[n] - int(reach) - 2
+            hi = acc[n] + int(reach) + 2
+            for k in range(max(lo, 1), hi + 1):
+                if k not in moved:
+                    j = k - 1  # the k-th pulse is pulse index j
+                    t_nom = ((j + d[j % p]) * spacing - PHI0) / deg_per_s
+                    moved[k] = t_nom + rng.gauss(0.0, edge_jitter)
+            # pulses up to lo are before tau_n whatever their jitter, those beyond hi after it
+            acc[n] = max(lo, 0) + sum(1 for k in range(max(lo, 1), hi + 1) if moved[k] <= tau[n])
+            if len(moved) > 4096:
+                for k in [k for k in moved if k < lo - 64]:
+                    del moved[k]
+    total = acc[-1]
+    lost = []
+    if missed > 0.0:
+        k = acc[0]
+        lg = math.log(1.0 - missed)
+        while True:
+            k += int(math.log(1.0 - rng.random()) / lg) + 1
+            if k > total:
+                break
+            lost.append(k)  # the k-th pulse (cumulative count) is dropped
+    extra = []
+    if spurious > 0.0:
+        t = tau[0]
+        while True:
+            t += rng.expovariate(spurious)
+            if t > tau[-1]:
+                break
+            extra.append(t)
+    lines = ["# pulses_per_rev: %d" % p, "# ts: %g" % ts, "t,count,ref_rpm" if ref else "t,count"]
+    for n in range(1, samples + 1):
+        c = acc[n] - acc[n - 1]
+        c -= bisect.bisect_right(lost, acc[n]) - bisect.bisect_right(lost, acc[n - 1])
+        c += bisect.bisect_right(extra, tau[n]) - bisect.bisect_right(extra, tau[n - 1])
+        if bits > 0:
+            c %= 1 << bits
+        if ref:
+            lines.append("%.6f,%d,%.6f" % (n * ts, c, rpm))
+        else:
+            lines.append("%.6f,%d" % (n * ts, c))
+    with open(out, "w") as f:
+        f.write("\n".join(lines) + "\n")
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("out")
+    ap.add_argument("--case", choices=sorted(CASES))
+    ap.add_argument("--p", type=int, default=18)
+    ap.add_argument("--rpm", type=float, default=1000.0)
+    ap.add_argument("--samples", type=int, default=20000)
+    ap.add_argument("--ts", type=float, default=0.1)
+    ap.add_argument("--ref", action="store_true")
+    ap.add_argument("--seed", type=int, default=13)
+    ap.add_argument("--theta-e", type=float, default=0.0)
+    ap.add_argument("--missed", type=float, default=0.0)
+    ap.add_argument("--spurious", type=float, default=0.0)
+    ap.add_argument("--jitter", type=float, default=0.0)
+    ap.add_argument("--edge-jitter", type=float, default=0.0)
+    ap.add_argument("--ppm", type=float, default=0.0)
+    ap.add_argument("--bits", type=int, default=0)
+    ap.add_argument("--grid", action="store_true")
+    a = ap.parse_args()
+    if a.grid:
+        os.makedirs(a.out, exist_ok=True)
+        for name, eff in GRID_EFFECTS.items():
+            for p in GRID_P:
+                for rpm in GRID_SPEEDS:
+                    path = os.path.join(a.out, "%s_P%d_%drpm.csv" % (name, p, rpm))
+                    write_log(path, p=p, rpm=rpm, samples=a.samples, ts=a.ts, ref=True, seed=a.seed, **eff)
+        return
+    kw = dict(p=a.p, rpm=a.rpm, ref=a.ref, theta_e=a.theta_e, missed=a.missed, spurious=a.spurious,
+              jitter=a.jitter, edge_jitter=a.edge_jitter, ppm=a.ppm, bits=a.bits)
+    if a.case:
+        kw = dict(p=18, rpm=1000.0, ref=False)
+        kw.update(CASES[a.case])
+    write_log(a.out, samples=a.samples, ts=a.ts, seed=a.seed, **kw)
+
+
+if __name__ == "__main__":
+    main()
