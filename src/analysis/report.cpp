@@ -2,6 +2,9 @@
 
 #include <sys/stat.h>
 #include <sys/wait.h>
+#include <unistd.h>
+
+#include <cerrno>
 
 #include <cmath>
 #include <cstdio>
@@ -158,18 +161,48 @@ std::string jsonLocation(const Location& l) {
          ",\"by_phi_rem_deg\":" + jsonBins(l.byPhiRem) + ",\"spectral_lines\":" + lines + ",\"angle_error_lines\":" + angle + "}";
 }
 
-int runGnuplot(const std::string& script) {
-  const std::string cmd = "gnuplot '" + script + "' 2>&1";
-  std::FILE* p = popen(cmd.c_str(), "r");
-  if (p == nullptr) {
+/// Runs gnuplot on `script` (a file name) inside `dir`, without a shell: no character of either
+/// is ever interpreted. gnuplot's output goes to stderr. Returns its exit status, or -1.
+int runGnuplot(const std::string& dir, const std::string& script) {
+  int out[2];
+  if (::pipe(out) != 0) {
     return -1;
   }
+  const pid_t pid = ::fork();
+  if (pid < 0) {
+    ::close(out[0]);
+    ::close(out[1]);
+    return -1;
+  }
+  if (pid == 0) {
+    ::dup2(out[1], STDOUT_FILENO);
+    ::dup2(out[1], STDERR_FILENO);
+    ::close(out[0]);
+    ::close(out[1]);
+    if (::chdir(dir.c_str()) != 0) {
+      ::_exit(126);
+    }
+    ::execlp("gnuplot", "gnuplot", script.c_str(), static_cast<char*>(nullptr));
+    ::_exit(127);
+  }
+  ::close(out[1]);
   char buf[256];
   std::string output;
-  while (std::fgets(buf, sizeof buf, p) != nullptr) {
-    output += buf;
+  for (;;) {
+    const ssize_t n = ::read(out[0], buf, sizeof buf);
+    if (n > 0) {
+      output.append(buf, static_cast<std::size_t>(n));
+    } else if (n == 0 || errno != EINTR) {
+      break;
+    }
   }
-  const int st = pclose(p);
+  ::close(out[0]);
+  int st = 0;
+  while (::waitpid(pid, &st, 0) < 0) {
+    if (errno != EINTR) {
+      return -1;
+    }
+  }
   if (!output.empty()) {
     std::fprintf(stderr, "%s", output.c_str());
   }
@@ -445,7 +478,6 @@ std::string writePlots(const AnalysisResult& r, const std::string& dir, std::vec
   {
     std::ofstream g(gp);
     g << "# gnuplot script written by rwtacho analyze; run: gnuplot plots.gp (in this directory)\n";
-    g << "cd '" << dir << "'\n";
     g << "set terminal pngcairo size 1000,600 font 'sans,10'\nset grid\nset key outside right top\n";
     g << "set output 'counts.png'\nset title 'Counts: logged and predicted (first samples)'\n"
          "set xlabel 't (s)'\nset ylabel 'count'\n"
@@ -474,7 +506,7 @@ std::string writePlots(const AnalysisResult& r, const std::string& dir, std::vec
            "set ylabel 'offset (deg)'\nplot 'offsets.dat' u 1:2:3 w yerrorbars pt 7 t 'd_k +- 1 s.e.'\n";
     }
   }
-  if (runGnuplot(gp) != 0) {
+  if (runGnuplot(dir, "plots.gp") != 0) {
     return "gnuplot failed on " + gp;
   }
   for (const char* name : {"counts.png", "error_time.png", "error_phase.png", "error_phirem.png", "spectrum.png",

@@ -1,7 +1,8 @@
 #!/usr/bin/env python3
 """Black-box tests of `rwtacho analyze`'s run-time settings (issue 13): RWTACHO_THREADS parsed by
 the CLI (a bad value is an error naming it; the result does not depend on the thread count),
-RWTACHO_TIMING, and the progress line, drawn on stderr only when stderr is a terminal.
+RWTACHO_TIMING, and the progress line, drawn on stderr only when stderr is a terminal; and the
+plot call, made without a shell (a quote or a dollar in --plots is just a character).
 
 usage: test_cli_analyze_env.py RWTACHO_BINARY [TestClass.test_name ...]
        test_cli_analyze_env.py --list           (one test id per line, for CMake)
@@ -102,7 +103,27 @@ class Environment(unittest.TestCase):
         self.assertTrue(text.endswith("\r\x1b[K"), repr(text[-40:]))  # the line is cleared at the end
 
 
+class PlotPaths(unittest.TestCase):
+    def setUp(self):
+        self.dir = tempfile.mkdtemp(prefix="rwtacho-plots-")
+        self.log = os.path.join(self.dir, "log.csv")
+        write_log(self.log, n=300, lose_every=1000)
+
+    def tearDown(self):
+        shutil.rmtree(self.dir, ignore_errors=True)
+
+    @unittest.skipIf(shutil.which("gnuplot") is None, "gnuplot not installed (scripts/setup.sh installs gnuplot-nox)")
+    def test_quote_and_dollar_in_the_plot_directory(self):
+        for name in ["it's plots", "a $HOME `x` dir", 'say "hi"']:
+            out = os.path.join(self.dir, name)
+            r = run(["analyze", self.log, "--quiet", "--plots", out], {})
+            self.assertEqual(r.returncode, 0, name + ": " + r.stderr)
+            pngs = [f for f in os.listdir(out) if f.endswith(".png")]
+            self.assertIn("counts.png", pngs, name)
+            self.assertGreater(os.path.getsize(os.path.join(out, "counts.png")), 0)
+
+
 if __name__ == "__main__":
     import cli_main
 
-    cli_main.main(__name__, [Environment])
+    cli_main.main(__name__, [Environment, PlotPaths])
