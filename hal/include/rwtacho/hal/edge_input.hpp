@@ -47,7 +47,7 @@ class HardwarePulseCounter {
   /// Interrupt or task context, O(1), non-blocking: the raw register value. It wraps at
   /// 2^widthBits(); take differences with fx::wrappingDelta.
   virtual std::uint32_t read() const = 0;
-  /// 1..32.
+  /// 8..32: the widths the flight core accepts (TachoConfig::counterWidthBits, validate()).
   virtual std::uint8_t widthBits() const = 0;
 };
 
