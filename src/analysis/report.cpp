@@ -2,6 +2,9 @@
 
 #include <sys/stat.h>
 #include <sys/wait.h>
+#include <unistd.h>
+
+#include <cerrno>
 
 #include <cmath>
 #include <cstdio>
@@ -161,19 +164,48 @@ std::string jsonLocation(const Location& l) {
          ",\"by_phi_rem_deg\":" + jsonBins(l.byPhiRem) + ",\"spectral_lines\":" + lines + ",\"angle_error_lines\":" + angle + "}";
 }
 
-/// Runs plots.gp in `dir` (its outputs are relative names). `dir` holds no quote (checked).
-int runGnuplot(const std::string& dir) {
-  const std::string cmd = "cd '" + dir + "' && gnuplot plots.gp 2>&1";
-  std::FILE* p = popen(cmd.c_str(), "r");
-  if (p == nullptr) {
+/// Runs gnuplot on `script` (a file name) inside `dir`, without a shell: no character of either
+/// is ever interpreted. gnuplot's output goes to stderr. Returns its exit status, or -1.
+int runGnuplot(const std::string& dir, const std::string& script) {
+  int out[2];
+  if (::pipe(out) != 0) {
     return -1;
   }
+  const pid_t pid = ::fork();
+  if (pid < 0) {
+    ::close(out[0]);
+    ::close(out[1]);
+    return -1;
+  }
+  if (pid == 0) {
+    ::dup2(out[1], STDOUT_FILENO);
+    ::dup2(out[1], STDERR_FILENO);
+    ::close(out[0]);
+    ::close(out[1]);
+    if (::chdir(dir.c_str()) != 0) {
+      ::_exit(126);
+    }
+    ::execlp("gnuplot", "gnuplot", script.c_str(), static_cast<char*>(nullptr));
+    ::_exit(127);
+  }
+  ::close(out[1]);
   char buf[256];
   std::string output;
-  while (std::fgets(buf, sizeof buf, p) != nullptr) {
-    output += buf;
+  for (;;) {
+    const ssize_t n = ::read(out[0], buf, sizeof buf);
+    if (n > 0) {
+      output.append(buf, static_cast<std::size_t>(n));
+    } else if (n == 0 || errno != EINTR) {
+      break;
+    }
   }
-  const int st = pclose(p);
+  ::close(out[0]);
+  int st = 0;
+  while (::waitpid(pid, &st, 0) < 0) {
+    if (errno != EINTR) {
+      return -1;
+    }
+  }
   if (!output.empty()) {
     std::fprintf(stderr, "%s", output.c_str());
   }
@@ -385,9 +417,6 @@ std::string writePlots(const AnalysisResult& r, const std::string& dir, std::vec
   if (!haveGnuplot()) {
     return "plots need gnuplot, which is not installed (apt-get install gnuplot-nox)";
   }
-  if (dir.find_first_of("'\n") != std::string::npos) {
-    return dir + ": a plot directory name may not contain a quote (') or a newline (it is quoted for gnuplot)";
-  }
   // Everything is written into a staging directory inside `dir` and moved in only when complete:
   // a kill or a full disk leaves the plots already there as they were (io/staged_dir.hpp).
   io::StagedDirectory staged(dir);
@@ -493,7 +522,7 @@ std::string writePlots(const AnalysisResult& r, const std::string& dir, std::vec
   if (!staged.error().empty()) {
     return staged.error();
   }
-  if (runGnuplot(staged.staging()) != 0) {
+  if (runGnuplot(staged.staging(), "plots.gp") != 0) {
     return "gnuplot failed on " + gp + "; the files in " + dir + " are unchanged";
   }
   std::vector<std::string> pngs;

@@ -4,7 +4,7 @@ add_library(rwtacho_cli_args STATIC args.cpp)
 target_include_directories(rwtacho_cli_args PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(rwtacho_cli_args PUBLIC rwtacho_io)
 rwtacho_host_target(rwtacho_cli_args)
-add_library(rwtacho_cli STATIC cmd_simulate.cpp cmd_analyze.cpp cmd_demo.cpp input_log.cpp sim_truth.cpp)
+add_library(rwtacho_cli STATIC cmd_simulate.cpp cmd_analyze.cpp cmd_demo.cpp analyze_env.cpp input_log.cpp sim_truth.cpp)
 target_link_libraries(rwtacho_cli PUBLIC rwtacho_cli_args rwtacho_analysis rwtacho_sim rwtacho_effects rwtacho_io
                                          rwtacho_core rwtacho_model)
 rwtacho_host_target(rwtacho_cli)

@@ -2,6 +2,7 @@
 #include <cmath>
 #include <cstdio>
 
+#include "analyze_env.hpp"
 #include "args.hpp"
 #include "commands.hpp"
 #include "input_log.hpp"
@@ -154,8 +155,13 @@ int cmdAnalyze(int argc, char** argv) {
   if (!warn.empty()) {
     std::fputs(warn.c_str(), stderr);
   }
+  err = applyAnalyzeEnvironment(opt);
+  if (!err.empty()) {
+    return usageError("analyze", err);
+  }
   analysis::AnalysisResult res;
   err = analysis::analyze(obs, opt, res);
+  endProgress();
   if (!err.empty()) {
     return usageError("analyze", err);
   }
