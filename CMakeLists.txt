@@ -41,7 +41,7 @@ add_subdirectory(src/core)
 add_subdirectory(platform)
 
 if(RWTACHO_BUILD_HOST_TOOLS)
-  foreach(dir src/io src/numeric src/effects src/sim src/analysis src/cli)
+  foreach(dir src/io src/can src/numeric src/effects src/sim src/analysis src/cli)
     if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt)
       add_subdirectory(${dir})
     endif()

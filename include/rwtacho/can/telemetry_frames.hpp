@@ -1,0 +1,80 @@
+// The flight node's per-sample telemetry on the bus: six frames (TEL_SAMPLE .. TEL_FAULTS) that
+// share one sequence number; the encoder from core::TachoTelemetry and the receiver's
+// reassembler, which counts incomplete (truncated) sets, lost sets, duplicates and reordering.
+#pragma once
+
+#include <array>
+#include <cstdint>
+
+#include "rwtacho/can/protocol.hpp"
+#include "rwtacho/can/sequence.hpp"
+#include "rwtacho/core/telemetry.hpp"
+#include "rwtacho/hal/can_port.hpp"
+
+namespace rwtacho::can {
+
+inline constexpr std::uint32_t kTelemetryFrames = 6U;
+
+/// What the flight node adds to the core's telemetry (totals since start).
+struct NodeCounters {
+  std::uint32_t rxDropped;  ///< SO_RXQ_OVFL
+  std::uint32_t badFrames;
+  std::uint32_t wheelFramesLost;
+  std::uint32_t wheelFramesDisordered;
+  std::uint32_t txDropped;
+  std::uint16_t nodeFlags;  ///< node_flag:: bits
+};
+
+/// One decoded telemetry set, in the protocol's raw units.
+struct TelemetrySet {
+  std::uint8_t seq;
+  std::uint32_t sampleIndex;
+  std::uint32_t count;
+  std::int32_t avgSpeedRpmQ16;
+  std::uint8_t periods;
+  std::uint8_t windowFill;
+  std::uint8_t version;
+  std::uint32_t bandLo;
+  std::uint32_t bandHi;
+  std::uint8_t consecutiveViolations;
+  std::uint32_t status;
+  std::uint16_t nodeFlags;
+  std::uint8_t maxConsecutiveViolations;
+  std::uint32_t overrunTicks;
+  std::uint32_t rxDropped;
+  std::uint32_t badFrames;
+  std::uint32_t wheelFramesLost;
+  std::uint32_t violationsLow;
+  std::uint32_t violationsHigh;
+  std::uint32_t txDropped;
+  std::uint32_t wheelFramesDisordered;
+};
+
+void encodeTelemetry(const core::TachoTelemetry& t, const NodeCounters& n, std::uint8_t seq,
+                     std::array<hal::CanFrame, kTelemetryFrames>& out);
+
+class TelemetryAssembler {
+ public:
+  /// Feeds one frame already checked (checkFrame) as a TEL_* message. Returns true when it
+  /// completes a set, written to `out`. A set still incomplete when a frame of another seq
+  /// arrives is dropped and counted as truncated.
+  bool feed(const hal::CanFrame& f, const MessageDef& def, TelemetrySet& out);
+  std::uint32_t complete() const { return complete_; }
+  std::uint32_t truncated() const { return truncated_; }
+  std::uint32_t duplicateFrames() const { return duplicateFrames_; }
+  /// Sequence accounting of the completed sets (gaps = sets lost on the bus or truncated).
+  const SequenceTracker& sets() const { return sets_; }
+
+ private:
+  TelemetrySet cur_{};
+  std::uint8_t parts_ = 0U;  // bit i: TEL part i received for cur_.seq
+  bool open_ = false;
+  bool haveLast_ = false;
+  std::uint8_t lastComplete_ = 0U;
+  std::uint32_t complete_ = 0U;
+  std::uint32_t truncated_ = 0U;
+  std::uint32_t duplicateFrames_ = 0U;
+  SequenceTracker sets_;
+};
+
+}  // namespace rwtacho::can

@@ -1,0 +1,172 @@
+// candump -L log -> count log (can/candump_count_log.hpp).
+#include "rwtacho/can/candump_count_log.hpp"
+
+#include <cstdio>
+#include <fstream>
+#include <sstream>
+
+#include "rwtacho/can/candump_log.hpp"
+#include "rwtacho/can/signal_codec.hpp"
+#include "rwtacho/can/telemetry_frames.hpp"
+#include "rwtacho/core/telemetry.hpp"
+
+namespace rwtacho::can {
+
+std::string countLogFromCandump(const std::string& text, const std::string& name, io::CountLog& out) {
+  out = io::CountLog{};
+  TelemetryAssembler tel;
+  std::uint64_t lines = 0, fdFrames = 0, foreign = 0, badDlc = 0, errorFrames = 0, configFrames = 0;
+  std::uint64_t notValid = 0, multiPeriod = 0, stale = 0;
+  std::uint32_t p = 0, tsUs = 0;
+  bool haveConfig = false, haveSample = false;
+  std::uint32_t lastIndex = 0;
+  std::uint32_t lastRxDropped = 0, lastBad = 0, lastWheelLost = 0;
+  std::vector<double> avgRpm, status, bandLo, bandHi;
+  std::size_t start = 0;
+  std::uint64_t lineNo = 0;
+  while (start < text.size()) {
+    std::size_t end = text.find('\n', start);
+    if (end == std::string::npos) {
+      end = text.size();
+    }
+    std::string line = text.substr(start, end - start);
+    start = end + 1;
+    ++lineNo;
+    if (!line.empty() && line.back() == '\r') {
+      line.pop_back();
+    }
+    if (line.empty()) {
+      continue;
+    }
+    ++lines;
+    CandumpRecord r;
+    const std::string err = parseCandumpLine(line, r);
+    if (!err.empty()) {
+      return name + ":" + std::to_string(lineNo) + ": " + err;
+    }
+    if (r.fd) {
+      ++fdFrames;
+      continue;
+    }
+    const MessageDef* def = nullptr;
+    const FrameCheck c = checkFrame(r.frame, def);
+    if (c == FrameCheck::ErrorFrame) {
+      ++errorFrames;
+      continue;
+    }
+    if (c == FrameCheck::WrongDlc) {
+      ++badDlc;
+      continue;
+    }
+    if (c != FrameCheck::Ok) {
+      ++foreign;  // other traffic on the bus (commands of other nodes, other protocols)
+      continue;
+    }
+    if (def->msg == Msg::FswConfig) {
+      const auto pp = static_cast<std::uint32_t>(getUnsigned(r.frame, config_fields::kPulsesPerRev));
+      const auto ts = static_cast<std::uint32_t>(getUnsigned(r.frame, config_fields::kSamplePeriodUs));
+      if (pp == 0U || ts == 0U) {
+        return name + ":" + std::to_string(lineNo) + ": FSW_CONFIG with pulses_per_rev or sample_period 0";
+      }
+      if (haveConfig && (pp != p || ts != tsUs)) {
+        return name + ":" + std::to_string(lineNo) + ": the flight node's configuration changes here (P " +
+               std::to_string(p) + " -> " + std::to_string(pp) + ", Ts " + std::to_string(tsUs) + " -> " +
+               std::to_string(ts) + " us): split the log at this line";
+      }
+      p = pp;
+      tsUs = ts;
+      haveConfig = true;
+      ++configFrames;
+      continue;
+    }
+    TelemetrySet s;
+    if (!tel.feed(r.frame, *def, s)) {
+      continue;
+    }
+    lastRxDropped = s.rxDropped;
+    lastBad = s.badFrames;
+    lastWheelLost = s.wheelFramesLost;
+    if ((s.status & core::status::kCountValid) == 0U) {
+      ++notValid;
+      continue;
+    }
+    if (s.periods != 1U) {
+      ++multiPeriod;  // spans several periods (task overrun): not a count per Ts
+      continue;
+    }
+    if (haveSample && static_cast<std::int32_t>(s.sampleIndex - lastIndex) <= 0) {
+      ++stale;  // a repeated or older sample (duplicate or reordered set)
+      continue;
+    }
+    haveSample = true;
+    lastIndex = s.sampleIndex;
+    out.t.push_back(static_cast<double>(s.sampleIndex));  // scaled by Ts below
+    out.count.push_back(static_cast<std::int64_t>(s.count));
+    avgRpm.push_back(static_cast<double>(s.avgSpeedRpmQ16) / 65536.0);
+    status.push_back(static_cast<double>(s.status));
+    bandLo.push_back(static_cast<double>(s.bandLo));
+    bandHi.push_back(static_cast<double>(s.bandHi));
+  }
+  if (lines == 0U) {
+    return name + ": empty candump log";
+  }
+  if (out.t.empty()) {
+    return name + ": no complete flight-node telemetry set (TEL_SAMPLE..TEL_FAULTS, ids 0x202..0x252) in " +
+           std::to_string(lines) + " frames";
+  }
+  if (haveConfig) {
+    out.pulsesPerRev = static_cast<int>(p);
+    out.tsSec = static_cast<double>(tsUs) * 1e-6;
+    for (double& t : out.t) {
+      t *= *out.tsSec;
+    }
+    out.metadata["pulses_per_rev"] = std::to_string(p);
+    char buf[32];
+    std::snprintf(buf, sizeof buf, "%.6f", *out.tsSec);
+    out.metadata["ts"] = buf;
+  } else {
+    return name + ": no FSW_CONFIG frame (id 0x292): the log does not say P and Ts";
+  }
+  out.extraColumns = {"avg_rpm", "status", "band_lo", "band_hi"};
+  out.extra = {avgRpm, status, bandLo, bandHi};
+  auto meta = [&](const char* k, std::uint64_t v) { out.metadata[k] = std::to_string(v); };
+  out.metadata["source"] = "candump";
+  meta("can_frames", lines);
+  meta("can_telemetry_sets", tel.complete());
+  meta("can_telemetry_sets_lost", tel.sets().lost());
+  meta("can_telemetry_sets_truncated", tel.truncated());
+  meta("can_telemetry_duplicate_frames", tel.duplicateFrames());
+  meta("can_telemetry_sets_reordered", tel.sets().reordered());
+  meta("can_samples_not_valid", notValid);
+  meta("can_samples_multi_period", multiPeriod);
+  meta("can_samples_stale", stale);
+  meta("can_wrong_dlc", badDlc);
+  meta("can_error_frames", errorFrames);
+  meta("can_fd_frames", fdFrames);
+  meta("can_other_frames", foreign);
+  meta("can_config_frames", configFrames);
+  meta("fsw_rx_dropped", lastRxDropped);
+  meta("fsw_bad_frames", lastBad);
+  meta("fsw_wheel_frames_lost", lastWheelLost);
+  return "";
+}
+
+std::string readCountLogAnyFormat(const std::string& path, io::CountLog& out) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) {
+    return io::readCountLog(path, out);  // its own "cannot open" message
+  }
+  char head[256];
+  in.read(head, sizeof head);
+  const std::string first(head, static_cast<std::size_t>(in.gcount()));
+  if (!looksLikeCandump(first.substr(0, first.find('\n') == std::string::npos ? first.size() : first.find('\n')))) {
+    return io::readCountLog(path, out);
+  }
+  in.clear();
+  in.seekg(0);
+  std::ostringstream all;
+  all << in.rdbuf();
+  return countLogFromCandump(all.str(), path, out);
+}
+
+}  // namespace rwtacho::can

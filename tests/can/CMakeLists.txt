@@ -1,0 +1,26 @@
+# CAN protocol suites (GoogleTest, host): the table, the codec, sequence accounting, telemetry
+# reassembly and bad frames, candump -L logs, the committed DBC, and the DBC checked by
+# independent decoders (canmatrix + python-can). The tests on a real bus run in the VM
+# (tests/vm, scripts/ci/can-vm.sh).
+find_package(GTest REQUIRED)
+include(GoogleTest)
+add_executable(can_tests
+  test_signal_codec.cpp
+  test_sequence.cpp
+  test_telemetry_frames.cpp
+  test_candump_log.cpp
+  test_candump_count_log.cpp
+  test_dbc.cpp
+)
+target_link_libraries(can_tests PRIVATE rwtacho_can GTest::gtest GTest::gtest_main)
+target_compile_definitions(can_tests PRIVATE RWTACHO_DBC_PATH="${PROJECT_SOURCE_DIR}/docs/rwtacho.dbc")
+rwtacho_host_target(can_tests)
+gtest_discover_tests(can_tests TEST_PREFIX "can." DISCOVERY_MODE PRE_TEST PROPERTIES LABELS "can" TIMEOUT 30)
+
+add_executable(can_vectors can_vectors.cpp)
+target_link_libraries(can_vectors PRIVATE rwtacho_can)
+rwtacho_host_target(can_vectors)
+add_test(NAME can.dbc_independent_decoder
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/check_dbc.py $<TARGET_FILE:can_vectors>
+                 ${PROJECT_SOURCE_DIR}/docs/rwtacho.dbc ${CMAKE_CURRENT_BINARY_DIR}/dbc_check)
+set_tests_properties(can.dbc_independent_decoder PROPERTIES LABELS "can" TIMEOUT 60)

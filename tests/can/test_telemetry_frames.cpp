@@ -1,0 +1,112 @@
+// Telemetry sets: encoder -> frames -> reassembler, and every bad frame sequence counted.
+#include <gtest/gtest.h>
+
+#include "rwtacho/can/signal_codec.hpp"
+#include "rwtacho/can/telemetry_frames.hpp"
+
+using namespace rwtacho;
+using namespace rwtacho::can;
+
+namespace {
+core::TachoTelemetry sample(std::uint32_t index, std::uint32_t count) {
+  core::TachoTelemetry t{};
+  t.sampleIndex = index;
+  t.count = count;
+  t.periods = 1;
+  t.windowFill = 18;
+  t.avgSpeedRpmQ16 = -(50 << 16) - 7;
+  t.bandLo = count - 1;
+  t.bandHi = count + 2;
+  t.status = core::status::kCountValid | core::status::kFaultLatched;
+  t.violationsLow = 70000;  // beyond 16 bits: saturates
+  t.violationsHigh = 4;
+  t.overrunTicks = 3;
+  t.consecutiveViolations = 5;
+  t.maxConsecutiveViolations = 300;  // saturates at 255
+  return t;
+}
+
+struct Bus {
+  TelemetryAssembler a;
+  int sets = 0;
+  TelemetrySet last{};
+  void feed(const hal::CanFrame& f) {
+    const MessageDef* d = nullptr;
+    ASSERT_EQ(checkFrame(f, d), FrameCheck::Ok);
+    if (a.feed(f, *d, last)) {
+      ++sets;
+    }
+  }
+};
+}  // namespace
+
+TEST(TelemetryFrames, RoundTripEveryField) {
+  std::array<hal::CanFrame, kTelemetryFrames> fr{};
+  encodeTelemetry(sample(77, 1234), NodeCounters{11, 12, 13, 14, 15, 0x0209}, 9, fr);
+  Bus b;
+  for (const auto& f : fr)
+    b.feed(f);
+  ASSERT_EQ(b.sets, 1);
+  const TelemetrySet& s = b.last;
+  EXPECT_EQ(s.seq, 9U);
+  EXPECT_EQ(s.sampleIndex, 77U);
+  EXPECT_EQ(s.count, 1234U);
+  EXPECT_EQ(s.avgSpeedRpmQ16, -(50 << 16) - 7);
+  EXPECT_EQ(s.periods, 1U);
+  EXPECT_EQ(s.windowFill, 18U);
+  EXPECT_EQ(s.version, kProtocolVersion);
+  EXPECT_EQ(s.bandLo, 1233U);
+  EXPECT_EQ(s.bandHi, 1236U);
+  EXPECT_EQ(s.status, core::status::kCountValid | core::status::kFaultLatched);
+  EXPECT_EQ(s.nodeFlags, 0x0209U);
+  EXPECT_EQ(s.violationsLow, 65535U);
+  EXPECT_EQ(s.violationsHigh, 4U);
+  EXPECT_EQ(s.overrunTicks, 3U);
+  EXPECT_EQ(s.consecutiveViolations, 5U);
+  EXPECT_EQ(s.maxConsecutiveViolations, 255U);
+  EXPECT_EQ(s.rxDropped, 11U);
+  EXPECT_EQ(s.badFrames, 12U);
+  EXPECT_EQ(s.wheelFramesLost, 13U);
+  EXPECT_EQ(s.wheelFramesDisordered, 14U);
+  EXPECT_EQ(s.txDropped, 15U);
+}
+
+TEST(TelemetryFrames, OrderOfPartsDoesNotMatter) {
+  std::array<hal::CanFrame, kTelemetryFrames> fr{};
+  encodeTelemetry(sample(5, 100), NodeCounters{}, 1, fr);
+  Bus b;
+  for (int i = 5; i >= 0; --i)
+    b.feed(fr[static_cast<std::size_t>(i)]);
+  EXPECT_EQ(b.sets, 1);
+  EXPECT_EQ(b.last.count, 100U);
+}
+
+TEST(TelemetryFrames, TruncatedSetIsCountedAndTheNextOneStillDecodes) {
+  std::array<hal::CanFrame, kTelemetryFrames> a{}, c{};
+  encodeTelemetry(sample(1, 10), NodeCounters{}, 1, a);
+  encodeTelemetry(sample(2, 11), NodeCounters{}, 2, c);
+  Bus b;
+  for (int i = 0; i < 4; ++i)
+    b.feed(a[static_cast<std::size_t>(i)]);  // parts 5 and 6 lost
+  for (const auto& f : c)
+    b.feed(f);
+  EXPECT_EQ(b.sets, 1);
+  EXPECT_EQ(b.last.count, 11U);
+  EXPECT_EQ(b.a.truncated(), 1U);
+  EXPECT_EQ(b.a.complete(), 1U);
+}
+
+TEST(TelemetryFrames, LostSetsAndDuplicatesCountedApart) {
+  Bus b;
+  std::array<hal::CanFrame, kTelemetryFrames> fr{};
+  for (std::uint8_t seq : {std::uint8_t{1}, std::uint8_t{2}, std::uint8_t{5}}) {  // 3 and 4 never sent
+    encodeTelemetry(sample(seq, seq), NodeCounters{}, seq, fr);
+    for (const auto& f : fr)
+      b.feed(f);
+  }
+  b.feed(fr[2]);  // a repeated frame of set 5
+  EXPECT_EQ(b.sets, 3);
+  EXPECT_EQ(b.a.sets().lost(), 2U);
+  EXPECT_EQ(b.a.duplicateFrames(), 1U);
+  EXPECT_EQ(b.a.truncated(), 0U);
+}
