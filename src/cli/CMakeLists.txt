@@ -1,3 +1,4 @@
-add_executable(rwtacho main.cpp args.cpp cmd_simulate.cpp cmd_analyze.cpp cmd_demo.cpp)
-target_link_libraries(rwtacho PRIVATE rwtacho_analysis rwtacho_sim rwtacho_effects rwtacho_io rwtacho_core rwtacho_model)
+add_executable(rwtacho main.cpp args.cpp cmd_simulate.cpp cmd_analyze.cpp cmd_demo.cpp
+  cmd_wheel.cpp cmd_fsw.cpp cmd_record.cpp can_node.cpp)
+target_link_libraries(rwtacho PRIVATE rwtacho_can rwtacho_socketcan rwtacho_analysis rwtacho_sim rwtacho_effects rwtacho_io rwtacho_core rwtacho_model)
 rwtacho_host_target(rwtacho)

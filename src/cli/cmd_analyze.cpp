@@ -6,6 +6,7 @@
 #include "commands.hpp"
 #include "rwtacho/analysis/diagnose.hpp"
 #include "rwtacho/analysis/report.hpp"
+#include "rwtacho/can/candump_count_log.hpp"
 #include "rwtacho/effects/registry.hpp"
 #include "rwtacho/io/count_log.hpp"
 #include "rwtacho/io/numbers.hpp"
@@ -127,7 +128,7 @@ int cmdAnalyze(int argc, char** argv) {
     opt.userEffects.push_back(*spec);
   }
   io::CountLog log;
-  std::string err = io::readCountLog(*logPath, log);
+  std::string err = can::readCountLogAnyFormat(*logPath, log);  // a count-log CSV or a candump -L log
   if (!err.empty()) {
     return usageError("analyze", err);
   }

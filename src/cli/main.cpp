@@ -14,6 +14,9 @@ const char* kUsage =
     "  analyze    compare the pulse-count model with a count log, locate and diagnose failures\n"
     "  demo       the whole loop on the embedded default configuration: a simulated wheel with a\n"
     "             hidden effect, the flight core counting it, the analysis naming the effect\n"
+    "  wheel      the simulated wheel on a CAN bus (SocketCAN): its tacho counter in frames\n"
+    "  fsw        the flight node on a CAN bus: the flight core, the monitor, telemetry frames\n"
+    "  record     write the bus in the candump -L format; --decode: a log into a count log\n"
     "\n"
     "rwtacho <command> --help shows each command's options.\n";
 }  // namespace
@@ -37,6 +40,10 @@ int main(int argc, char** argv) {
   }
   if (cmd == "demo") {
     return rwtacho::cli::cmdDemo(argc, argv);
+  }
+  if (cmd == "wheel" || cmd == "fsw" || cmd == "record") {
+    return cmd == "wheel" ? rwtacho::cli::cmdWheel(argc, argv)
+                          : (cmd == "fsw" ? rwtacho::cli::cmdFsw(argc, argv) : rwtacho::cli::cmdRecord(argc, argv));
   }
   std::fprintf(stderr, "rwtacho: error: unknown command '%s'\n\n%s", cmd.c_str(), kUsage);
   return 2;

@@ -23,6 +23,16 @@ struct CanFrame {
   std::uint64_t timestampUs;         ///< receive time (kernel/controller timestamp), 0 if none
 };
 
+/// The controller's error state (ISO 11898-1 fault confinement), as last reported.
+enum class CanBusState : std::uint8_t {
+  Unknown,       ///< the backend cannot tell
+  Active,        ///< error-active: normal
+  Warning,       ///< an error counter passed 96
+  Passive,       ///< error-passive: an error counter passed 127
+  BusOff,        ///< bus-off: the controller left the bus (until restarted)
+  Down,          ///< the interface is down
+};
+
 /// A receive filter: a frame passes when (frame.id & mask) == (id & mask).
 struct CanFilter {
   std::uint32_t id;
@@ -45,6 +55,16 @@ class CanPort {
   virtual HalStatus receive(CanFrame& frame, std::uint32_t timeoutUs) = 0;
   /// The backend's last OS error number (0 if none or not applicable).
   virtual int lastErrno() const = 0;
+
+  // Additions for a real bus (defaults keep existing backends compiling unchanged).
+  /// Any context. The controller's error state as last reported (error frames, link state).
+  virtual CanBusState busState() const { return CanBusState::Unknown; }
+  /// Any context. Acceptance filters the controller holds (setFilters takes at most this many);
+  /// 0: no fixed limit (software filtering, e.g. SocketCAN).
+  virtual std::uint32_t filterCapacity() const { return 0U; }
+  /// Task context. A descriptor an event loop can wait on for received frames (poll/epoll on
+  /// Linux), or -1 where there is none (an MCU: use receive() with a timeout or an interrupt).
+  virtual int eventDescriptor() const { return -1; }
 };
 
 }  // namespace rwtacho::hal

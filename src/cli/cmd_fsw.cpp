@@ -1,0 +1,403 @@
+// rwtacho fsw: the flight node on a CAN bus. The same flight core as the OBC build
+// (core::TickLatch + core::SpeedTask, the hardware-counter path: the tick latches a counter
+// register), fed from the wheel's WHEEL_COUNTER frames; a periodic sampling task on a POSIX
+// timer (timerfd, CLOCK_MONOTONIC; SCHED_FIFO with --realtime when permitted); the monitor;
+// telemetry out (six TEL_* frames per sample, events, heartbeat, the configuration).
+//
+// Everything the bus does wrong is counted and flagged, never a crash: wrong DLC, unknown ids,
+// remote or extended frames (bad_frames), lost, duplicated or reordered wheel frames (by their
+// sequence numbers), a wheel that goes quiet or restarts, socket drops (SO_RXQ_OVFL), a full
+// transmit queue, the interface going down and up.
+#include <cmath>
+#include <cstdio>
+#include <poll.h>
+#include <sched.h>
+#include <unistd.h>
+
+#include "args.hpp"
+#include "can_node.hpp"
+#include "commands.hpp"
+#include "rwtacho/can/sequence.hpp"
+#include "rwtacho/can/signal_codec.hpp"
+#include "rwtacho/can/telemetry_frames.hpp"
+#include "rwtacho/core/pulse_counter.hpp"
+#include "rwtacho/core/speed_task.hpp"
+
+namespace rwtacho::cli {
+namespace {
+
+struct FswNode {
+  platform::linux_can::SocketCanPort port;
+  core::TickLatch<> latch;
+  core::SpeedTask<> task;
+  core::TachoConfig cfg{};
+  std::uint32_t counterPeriodUs = 1000U;
+  // the counter register rebuilt from the wheel's frames
+  std::uint32_t reg = 0U;
+  std::uint32_t lastWheelCount = 0U;
+  bool wheelPrimed = false;
+  std::uint32_t lastUptimeMs = 0U;
+  bool uptimePrimed = false;
+  can::SequenceTracker wheelSeq;
+  std::uint64_t lastWheelFrameUs = 0U;
+  bool wheelSilent = false;
+  std::uint64_t silentAfterUs = 50000U;
+  // node counters and flags since the last sample
+  can::NodeCounters counters{};
+  std::uint16_t pendingFlags = 0U;
+  std::uint32_t lastRxDropped = 0U;
+  std::uint32_t lastDownEvents = 0U;
+  bool realtime = false;
+  bool latched = false;
+  std::uint32_t maxTickLateUs = 0U;
+  std::uint64_t wheelRestarts = 0U, eventsSent = 0U, setsSent = 0U, commands = 0U;
+  std::uint8_t telSeq = 0U, evSeq = 0U, hbSeq = 0U, cfgSeq = 0U, ackSeq = 0U;
+  std::uint64_t startUs = 0U;
+
+  void send(const hal::CanFrame& f) { (void)port.send(f, 200U); }
+
+  void event(std::uint8_t code, std::uint32_t sample, std::uint32_t detail) {
+    hal::CanFrame f = can::makeFrame(can::messageDef(can::Msg::FswEvent, can::kFswNode), evSeq++);
+    can::putUnsigned(f, can::fsw_event::kCode, code);
+    can::putUnsigned(f, can::fsw_event::kSampleIndex, sample);
+    can::putUnsigned(f, can::fsw_event::kDetail, detail);
+    send(f);
+    ++eventsSent;
+  }
+
+  void sendConfig() {
+    hal::CanFrame f = can::makeFrame(can::messageDef(can::Msg::FswConfig, can::kFswNode), cfgSeq++);
+    can::putUnsigned(f, can::config_fields::kPulsesPerRev, cfg.pulsesPerRev);
+    can::putUnsigned(f, can::config_fields::kSamplePeriodUs, cfg.samplePeriodUs);
+    can::putUnsigned(f, can::config_fields::kWindow, cfg.windowSamples);
+    can::putUnsigned(f, can::config_fields::kThetaE,
+                     cfg.tachoModel == core::TachoModel::Ideal ? 0U : (cfg.thetaEMilliDeg + 50U) / 100U);
+    send(f);
+  }
+
+  void sendHeartbeat() {
+    hal::CanFrame f = can::makeFrame(can::messageDef(can::Msg::FswHeartbeat, can::kFswNode), hbSeq++);
+    const std::uint32_t st = task.telemetry().status;
+    const std::uint8_t state = (st & core::status::kNotConfigured) != 0U ? 0U : wheelSilent ? 3U : latched ? 2U : 1U;
+    can::putUnsigned(f, can::fsw_heartbeat::kState, state);
+    can::putUnsigned(f, can::fsw_heartbeat::kTickTimingUs, tickTimingUs());
+    can::putUnsigned(f, can::fsw_heartbeat::kMaxTickLateUs, maxTickLateUs);
+    can::putUnsigned(f, can::fsw_heartbeat::kUptimeS, (can_node::monotonicUs() - startUs) / 1000000U);
+    send(f);
+  }
+
+  /// The tick-timing bound of this node: the counter it latches is as old as the last wheel
+  /// frame (up to one counter period) and the timer wakes late by up to the measured lateness.
+  std::uint32_t tickTimingUs() const { return counterPeriodUs + maxTickLateUs; }
+
+  void ack(std::uint8_t cmd, std::uint8_t cmdSeq, std::uint8_t result) {
+    hal::CanFrame a = can::makeFrame(can::messageDef(can::Msg::CmdAck, can::kFswNode), ackSeq++);
+    can::putUnsigned(a, can::cmd_ack::kCommand, cmd);
+    can::putUnsigned(a, can::cmd_ack::kResult, result);
+    can::putUnsigned(a, can::cmd_ack::kCmdSeq, cmdSeq);
+    send(a);
+  }
+
+  void onWheelCounter(const hal::CanFrame& f, std::uint64_t nowUs) {
+    const can::SeqVerdict v = wheelSeq.accept(f.data[0]);
+    lastWheelFrameUs = nowUs;
+    if (v == can::SeqVerdict::Duplicate || v == can::SeqVerdict::Reordered) {
+      counters.wheelFramesDisordered = wheelSeq.duplicates() + wheelSeq.reordered();
+      return;  // an old total: nothing new (the cumulative counter makes it harmless)
+    }
+    if (v == can::SeqVerdict::Gap) {
+      pendingFlags |= can::node_flag::kWheelSeqGap;  // nothing lost: the next total carries it
+    }
+    counters.wheelFramesLost = wheelSeq.lost();
+    const auto count = static_cast<std::uint32_t>(can::getUnsigned(f, can::wheel_counter::kEdgeCount));
+    if (!wheelPrimed) {
+      wheelPrimed = true;
+      lastWheelCount = count;
+      return;
+    }
+    const std::uint32_t delta = count - lastWheelCount;  // wrapping difference
+    lastWheelCount = count;
+    if (delta >= 0x80000000U) {
+      onWheelRestart(nowUs);  // the counter went backwards: the wheel electronics restarted
+      return;
+    }
+    reg += delta;
+  }
+
+  void onWheelRestart(std::uint64_t) {
+    ++wheelRestarts;
+    pendingFlags |= can::node_flag::kWheelRestarted;
+    event(6U, task.telemetry().sampleIndex, static_cast<std::uint32_t>(wheelRestarts));
+    wheelSeq.reset();
+  }
+
+  void onWheelHeartbeat(const hal::CanFrame& f, std::uint64_t nowUs) {
+    const auto up = static_cast<std::uint32_t>(can::getUnsigned(f, can::wheel_heartbeat::kUptimeMs));
+    if (uptimePrimed && up < lastUptimeMs) {
+      // a restart the counter frames did not show yet (its counter had not passed the old one)
+      if ((pendingFlags & can::node_flag::kWheelRestarted) == 0U) {
+        onWheelRestart(nowUs);
+      }
+    }
+    uptimePrimed = true;
+    lastUptimeMs = up;
+  }
+
+  void onCommand(const can::MessageDef& def, const hal::CanFrame& f) {
+    ++commands;
+    const std::uint8_t code = static_cast<std::uint8_t>(def.msg);
+    if (def.msg == can::Msg::CmdFswClearFault) {
+      if (can::getUnsigned(f, can::cmd_fsw_clear::kKey) != can::cmd_fsw_clear::kClearKey) {
+        ack(code, f.data[0], can::cmd_ack::kMalformed);
+        return;
+      }
+      // Before the core has its own clear command: reconfiguring restarts the monitor.
+      (void)task.configure(cfg);
+      ack(code, f.data[0], can::cmd_ack::kAccepted);
+      return;
+    }
+    core::TachoConfig c = cfg;
+    c.pulsesPerRev = static_cast<std::uint32_t>(can::getUnsigned(f, can::config_fields::kPulsesPerRev));
+    c.samplePeriodUs = static_cast<std::uint32_t>(can::getUnsigned(f, can::config_fields::kSamplePeriodUs));
+    c.windowSamples = static_cast<std::uint16_t>(can::getUnsigned(f, can::config_fields::kWindow));
+    const auto theta = static_cast<std::uint32_t>(can::getUnsigned(f, can::config_fields::kThetaE));
+    c.tachoModel = theta == 0U ? core::TachoModel::Ideal : core::TachoModel::Nonuniform;
+    c.thetaEMilliDeg = theta * 100U;
+    const core::ConfigError e = core::validate(c);
+    if (e != core::ConfigError::Ok) {
+      const auto reason = static_cast<std::uint8_t>(can::cmd_ack::kConfigRefusedBase + static_cast<std::uint8_t>(e));
+      ack(code, f.data[0], reason);
+      event(9U, task.telemetry().sampleIndex, reason);
+      return;
+    }
+    cfg = c;
+    (void)task.configure(cfg);
+    rearm = true;
+    ack(code, f.data[0], can::cmd_ack::kAccepted);
+    event(10U, task.telemetry().sampleIndex, 0U);
+    sendConfig();
+  }
+  bool rearm = false;
+
+  void drainBus() {
+    for (int i = 0; i < 4096; ++i) {  // bounded: a flood cannot starve the sampling tick
+      hal::CanFrame f{};
+      const hal::HalStatus s = port.receive(f, 0U);
+      if (s == hal::HalStatus::Timeout) {
+        break;
+      }
+      if (s != hal::HalStatus::Ok) {
+        if (port.stats().downEvents != lastDownEvents) {
+          lastDownEvents = port.stats().downEvents;
+          pendingFlags |= can::node_flag::kInterfaceDown;
+          event(7U, task.telemetry().sampleIndex, 1U);
+        }
+        break;
+      }
+      const std::uint64_t now = can_node::monotonicUs();
+      const can::MessageDef* def = nullptr;
+      const can::FrameCheck c = can::checkFrame(f, def);
+      if (c == can::FrameCheck::ErrorFrame) {
+        const hal::CanBusState st = port.busState();
+        pendingFlags |= st == hal::CanBusState::BusOff    ? can::node_flag::kBusOff
+                        : st == hal::CanBusState::Passive ? can::node_flag::kBusErrorPassive
+                                                          : 0U;
+        event(7U, task.telemetry().sampleIndex, static_cast<std::uint32_t>(f.id & 0xFFFFU));
+        continue;
+      }
+      if (c != can::FrameCheck::Ok) {
+        ++counters.badFrames;
+        pendingFlags |= can::node_flag::kBadFrame;
+        continue;
+      }
+      switch (def->msg) {
+        case can::Msg::WheelCounter: onWheelCounter(f, now); break;
+        case can::Msg::WheelHeartbeat: onWheelHeartbeat(f, now); break;
+        case can::Msg::CmdFswClearFault:
+        case can::Msg::CmdFswConfigure: onCommand(*def, f); break;
+        default: break;  // other nodes' traffic (another flight node's telemetry, acks)
+      }
+    }
+    if (port.stats().rxDropped != lastRxDropped) {
+      const std::uint32_t more = port.stats().rxDropped - lastRxDropped;
+      lastRxDropped = port.stats().rxDropped;
+      counters.rxDropped = lastRxDropped;
+      pendingFlags |= can::node_flag::kRxOverflow;
+      event(8U, task.telemetry().sampleIndex, more);
+    }
+  }
+
+  void onTick(std::uint64_t expirations, std::uint64_t nowUs, std::uint64_t expectedUs) {
+    if (nowUs > expectedUs) {
+      const std::uint64_t late = nowUs - expectedUs;
+      maxTickLateUs =
+          late > 0xFFFFU ? 0xFFFFU : static_cast<std::uint32_t>(late > maxTickLateUs ? late : maxTickLateUs);
+    }
+    // The tick "ISR": one latch per expiration, so missed ticks show as a gap in the sequence.
+    for (std::uint64_t i = 0U; i < expirations && i < 64U; ++i) {
+      latch.ISR_onTick(reg);
+    }
+    const core::TachoTelemetry& t = task.step(latch.read());
+    const bool silent = wheelPrimed && nowUs - lastWheelFrameUs > silentAfterUs;
+    if (silent != wheelSilent) {
+      wheelSilent = silent;
+      event(silent ? 5U : 11U, t.sampleIndex, 0U);
+    }
+    if (silent) {
+      pendingFlags |= can::node_flag::kWheelSilent;
+    }
+    if ((t.status & core::status::kBandLow) != 0U) {
+      event(1U, t.sampleIndex, t.count);
+    }
+    if ((t.status & core::status::kBandHigh) != 0U) {
+      event(2U, t.sampleIndex, t.count);
+    }
+    const bool nowLatched = (t.status & core::status::kFaultLatched) != 0U;
+    if (nowLatched != latched) {
+      latched = nowLatched;
+      event(nowLatched ? 3U : 4U, t.sampleIndex, t.consecutiveViolations);
+    }
+    counters.txDropped = port.stats().txDropped + port.stats().txErrors;
+    counters.nodeFlags = static_cast<std::uint16_t>(pendingFlags | (realtime ? can::node_flag::kRealtime : 0U));
+    std::array<hal::CanFrame, can::kTelemetryFrames> fr{};
+    can::encodeTelemetry(t, counters, telSeq++, fr);
+    for (const auto& f : fr) {
+      send(f);
+    }
+    ++setsSent;
+    pendingFlags = 0U;
+    const std::uint32_t perSecond = cfg.samplePeriodUs >= 1000000U ? 1U : 1000000U / cfg.samplePeriodUs;
+    if (t.sampleIndex % perSecond == 0U) {
+      sendHeartbeat();
+      sendConfig();
+    }
+  }
+};
+
+}  // namespace
+
+int cmdFsw(int argc, char** argv) {
+  std::optional<std::string> iface, summary;
+  std::optional<std::int64_t> pulses, window, counterPeriod, maxRpm, silentMs;
+  std::optional<double> ts, thetaE, duration;
+  bool wantRealtime = false;
+  ArgParser ap("fsw", "[--can IFACE] [--pulses-per-rev P] [--ts S] [--window N] [--theta-e DEG] [--realtime]",
+               "The flight node: the flight core counting the wheel's WHEEL_COUNTER frames, sampled by a\n"
+               "POSIX timer, with the monitor; telemetry, events and heartbeat on the bus\n"
+               "(docs/can-protocol.md). Runs until SIGINT/SIGTERM or --duration.\n"
+               "Exit status: 0 done, 1 the bus or the timer failed, 2 a bad option or configuration.");
+  ap.text("--can", "IFACE", "CAN interface (default vcan0)", iface);
+  ap.integer("--pulses-per-rev", "P", "tacho pulses per revolution (default 18)", pulses);
+  ap.real("--ts", "S", "sampling period, seconds (default 0.1)", ts);
+  ap.integer("--window", "N", "moving-average window (default 18)", window);
+  ap.real("--theta-e", "DEG", "misplacement bound the monitor allows (default 1; 0: ideal tacho)", thetaE);
+  ap.integer("--max-rpm", "RPM", "fastest the wheel can spin (default 10000)", maxRpm);
+  ap.integer("--counter-period-us", "US", "the wheel's WHEEL_COUNTER period (default 1000)", counterPeriod);
+  ap.integer("--wheel-silent-ms", "MS", "no wheel frame for this long: the wheel is silent (default 50)", silentMs);
+  ap.flag("--realtime", "run the sampling task SCHED_FIFO when permitted (a warning otherwise)", wantRealtime);
+  ap.real("--duration", "S", "stop after S seconds", duration);
+  ap.text("--summary", "FILE", "write the node's counters as key=value lines at exit", summary);
+  switch (ap.parse(argc, argv, 2)) {
+    case ArgParser::Result::Help: std::fputs(ap.message().c_str(), stdout); return 0;
+    case ArgParser::Result::Error: return usageError("fsw", ap.message());
+    case ArgParser::Result::Ok: break;
+  }
+  static FswNode n;  // large (the moving-average window): static, not on the stack
+  n.cfg = core::defaultConfig();
+  n.cfg.pulsesPerRev = static_cast<std::uint32_t>(pulses.value_or(18));
+  const double tsSec = ts.value_or(0.1);
+  if (!(tsSec > 0.0) || tsSec > 2.0) {
+    return usageError("fsw", "--ts must be in (0, 2] seconds");
+  }
+  n.cfg.samplePeriodUs = static_cast<std::uint32_t>(std::llround(tsSec * 1e6));
+  n.cfg.windowSamples = static_cast<std::uint16_t>(window.value_or(18));
+  const double th = thetaE.value_or(1.0);
+  if (!(th >= 0.0 && th < 360.0)) {
+    return usageError("fsw", "--theta-e must be 0..360 degrees");
+  }
+  n.cfg.thetaEMilliDeg = static_cast<std::uint32_t>(std::llround(th * 1000.0));
+  n.cfg.tachoModel = th > 0.0 ? core::TachoModel::Nonuniform : core::TachoModel::Ideal;
+  n.cfg.maxRpm = static_cast<std::uint32_t>(maxRpm.value_or(10000));
+  n.cfg.counterWidthBits = 32U;
+  n.counterPeriodUs = static_cast<std::uint32_t>(counterPeriod.value_or(1000));
+  n.silentAfterUs = static_cast<std::uint64_t>(silentMs.value_or(50)) * 1000U;
+  const core::ConfigError ce = n.task.configure(n.cfg);
+  if (ce != core::ConfigError::Ok) {
+    return usageError("fsw", std::string("the flight core refuses this configuration: ") + core::configErrorName(ce));
+  }
+  if (!can_node::openBus("fsw", n.port, iface.value_or("vcan0"))) {
+    return 1;
+  }
+  if (wantRealtime) {
+    sched_param sp{};
+    sp.sched_priority = 50;
+    n.realtime = ::sched_setscheduler(0, SCHED_FIFO, &sp) == 0;
+    if (!n.realtime) {
+      std::fprintf(stderr,
+                   "rwtacho fsw: warning: SCHED_FIFO not permitted; running SCHED_OTHER (tick timing bound "
+                   "still applies)\n");
+    }
+  }
+  const int tfd = can_node::periodicTimer(n.cfg.samplePeriodUs);
+  if (tfd < 0) {
+    std::fprintf(stderr, "rwtacho fsw: error: timerfd failed\n");
+    return 1;
+  }
+  can_node::installStopHandlers();
+  n.startUs = can_node::monotonicUs();
+  std::uint64_t tickBaseUs = n.startUs, ticks = 0U;
+  const std::uint64_t endUs = duration ? n.startUs + static_cast<std::uint64_t>(*duration * 1e6) : 0U;
+  n.sendHeartbeat();
+  n.sendConfig();
+  while (!can_node::stopRequested() && (endUs == 0U || can_node::monotonicUs() < endUs)) {
+    pollfd p[2] = {{tfd, POLLIN, 0}, {n.port.eventDescriptor(), POLLIN, 0}};
+    if (::poll(p, 2, 200) < 0) {
+      continue;
+    }
+    n.drainBus();  // the freshest counter before the tick latches it
+    if (n.rearm) {
+      n.rearm = false;
+      can_node::rearmTimer(tfd, n.cfg.samplePeriodUs);
+      tickBaseUs = can_node::monotonicUs();
+      ticks = 0U;
+      continue;
+    }
+    if ((p[0].revents & POLLIN) == 0) {
+      continue;
+    }
+    const std::uint64_t exp = can_node::readTimer(tfd);
+    if (exp == 0U) {
+      continue;
+    }
+    ticks += exp;
+    n.onTick(exp, can_node::monotonicUs(), tickBaseUs + ticks * n.cfg.samplePeriodUs);
+  }
+  ::close(tfd);
+  const auto& st = n.port.stats();
+  const auto& t = n.task.telemetry();
+  char buf[1024];
+  std::snprintf(buf, sizeof buf,
+                "samples=%u\ntelemetry_sets_sent=%llu\nevents_sent=%llu\nviolations_low=%u\nviolations_high=%u\n"
+                "fault_latched=%d\nmax_consecutive_violations=%u\noverrun_ticks=%u\nrx_frames=%llu\nrx_dropped=%u\n"
+                "bad_frames=%u\nwheel_frames_lost=%u\nwheel_frames_disordered=%u\nwheel_restarts=%llu\n"
+                "tx_dropped=%u\ntx_errors=%u\ndown_events=%u\nerror_frames=%u\ncommands=%llu\nmax_tick_late_us=%u\n"
+                "tick_timing_us=%u\nrealtime=%d\n",
+                t.sampleIndex, static_cast<unsigned long long>(n.setsSent),
+                static_cast<unsigned long long>(n.eventsSent), t.violationsLow, t.violationsHigh, n.latched ? 1 : 0,
+                t.maxConsecutiveViolations, t.overrunTicks, static_cast<unsigned long long>(st.rxFrames), st.rxDropped,
+                n.counters.badFrames, n.counters.wheelFramesLost, n.counters.wheelFramesDisordered,
+                static_cast<unsigned long long>(n.wheelRestarts), st.txDropped, st.txErrors, st.downEvents,
+                st.errorFrames, static_cast<unsigned long long>(n.commands), n.maxTickLateUs, n.tickTimingUs(),
+                n.realtime ? 1 : 0);
+  std::fputs(buf, stderr);
+  if (summary) {
+    std::FILE* f = std::fopen(summary->c_str(), "w");
+    if (f == nullptr || std::fputs(buf, f) < 0 || std::fclose(f) != 0) {
+      std::fprintf(stderr, "rwtacho fsw: error: cannot write %s\n", summary->c_str());
+      return 1;
+    }
+  }
+  return 0;
+}
+
+}  // namespace rwtacho::cli

@@ -1,0 +1,101 @@
+// rwtacho record: writes the bus in the candump -L format (can/candump_log.hpp), the one
+// canplayer, python-can and Wireshark read, with the kernel's receive timestamps (CLOCK_REALTIME).
+// Every line is flushed as it is written: stopping the recorder (SIGINT, SIGTERM, --duration)
+// loses nothing already recorded. Frames the kernel dropped at the recorder's socket
+// (SO_RXQ_OVFL) are reported at the end, never hidden.
+// rwtacho record --decode LOG --out CSV: the log decoded into the count-log contract.
+#include <cstdio>
+#include <poll.h>
+
+#include "args.hpp"
+#include "can_node.hpp"
+#include "commands.hpp"
+#include "rwtacho/can/candump_count_log.hpp"
+#include "rwtacho/can/candump_log.hpp"
+
+namespace rwtacho::cli {
+
+int cmdRecord(int argc, char** argv) {
+  std::optional<std::string> iface, out, decode;
+  std::optional<double> duration;
+  ArgParser ap("record", "--out LOG [--can IFACE] [--duration S] | --decode LOG --out CSV",
+               "Records every frame on IFACE in the candump -L format:\n"
+               "  (1700000000.123456) vcan0 123#DEADBEEF\n"
+               "(kernel receive time, CLOCK_REALTIME). With --decode, decodes such a log (the flight\n"
+               "node's telemetry) into the count-log CSV that rwtacho analyze reads.\n"
+               "Exit status: 0 done, 1 the bus or the file failed, 2 a bad option.");
+  ap.text("--can", "IFACE", "CAN interface (default vcan0)", iface);
+  ap.text("--out", "FILE", "log to write (record) or count-log CSV (decode)", out);
+  ap.real("--duration", "S", "stop after S seconds (default: at SIGINT/SIGTERM)", duration);
+  ap.text("--decode", "LOG", "decode a recorded candump -L log instead of recording", decode);
+  switch (ap.parse(argc, argv, 2)) {
+    case ArgParser::Result::Help: std::fputs(ap.message().c_str(), stdout); return 0;
+    case ArgParser::Result::Error: return usageError("record", ap.message());
+    case ArgParser::Result::Ok: break;
+  }
+  if (!out || out->empty()) {
+    return usageError("record", "--out is required");
+  }
+  if (decode) {
+    io::CountLog log;
+    const std::string err = can::readCountLogAnyFormat(*decode, log);
+    if (!err.empty()) {
+      std::fprintf(stderr, "rwtacho record: error: %s\n", err.c_str());
+      return 1;
+    }
+    const std::string werr = io::writeCountLog(*out, log);
+    if (!werr.empty()) {
+      std::fprintf(stderr, "rwtacho record: error: %s\n", werr.c_str());
+      return 1;
+    }
+    return 0;
+  }
+  const std::string name = iface.value_or("vcan0");
+  if (!can::isValidInterfaceName(name.c_str())) {
+    return usageError("record", "--can: '" + name + "' is not an interface name of letters and digits");
+  }
+  if (duration && !(*duration > 0.0)) {
+    return usageError("record", "--duration must be > 0 seconds");
+  }
+  platform::linux_can::SocketCanPort port;
+  if (!can_node::openBus("record", port, name)) {
+    return 1;
+  }
+  std::FILE* f = std::fopen(out->c_str(), "w");
+  if (f == nullptr) {
+    std::fprintf(stderr, "rwtacho record: error: cannot write %s\n", out->c_str());
+    return 1;
+  }
+  can_node::installStopHandlers();
+  const std::uint64_t end = duration ? can_node::monotonicUs() + static_cast<std::uint64_t>(*duration * 1e6) : 0U;
+  std::uint64_t frames = 0, downs = 0;
+  bool ok = true;
+  while (!can_node::stopRequested() && (end == 0U || can_node::monotonicUs() < end)) {
+    hal::CanFrame fr{};
+    const hal::HalStatus s = port.receive(fr, 100000U);
+    if (s == hal::HalStatus::Timeout) {
+      continue;
+    }
+    if (s != hal::HalStatus::Ok) {
+      ++downs;  // interface down: keep the socket, frames come back when it is up again
+      std::fprintf(stderr, "rwtacho record: warning: %s\n", port.errorText());
+      continue;
+    }
+    const std::string line = can::formatCandumpLine(fr, fr.timestampUs, name.c_str());
+    if (std::fprintf(f, "%s\n", line.c_str()) < 0 || std::fflush(f) != 0) {
+      std::fprintf(stderr, "rwtacho record: error: writing %s failed\n", out->c_str());
+      ok = false;
+      break;
+    }
+    ++frames;
+  }
+  if (std::fclose(f) != 0) {
+    ok = false;
+  }
+  std::fprintf(stderr, "rwtacho record: %llu frames written to %s; kernel drops at this socket (SO_RXQ_OVFL): %u\n",
+               static_cast<unsigned long long>(frames), out->c_str(), port.stats().rxDropped);
+  (void)downs;
+  return ok ? 0 : 1;
+}
+
+}  // namespace rwtacho::cli
