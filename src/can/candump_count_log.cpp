@@ -21,7 +21,7 @@ std::string countLogFromCandump(const std::string& text, const std::string& name
   bool haveConfig = false, haveSample = false;
   std::uint32_t lastIndex = 0;
   std::uint32_t lastRxDropped = 0, lastBad = 0, lastWheelLost = 0;
-  std::vector<double> avgRpm, status, bandLo, bandHi;
+  std::vector<double> avgRpm, status, bandLo, bandHi, nodeFlags;
   std::size_t start = 0;
   std::uint64_t lineNo = 0;
   while (start < text.size()) {
@@ -106,6 +106,7 @@ std::string countLogFromCandump(const std::string& text, const std::string& name
     status.push_back(static_cast<double>(s.status));
     bandLo.push_back(static_cast<double>(s.bandLo));
     bandHi.push_back(static_cast<double>(s.bandHi));
+    nodeFlags.push_back(static_cast<double>(s.nodeFlags));
   }
   if (lines == 0U) {
     return name + ": empty candump log";
@@ -127,8 +128,8 @@ std::string countLogFromCandump(const std::string& text, const std::string& name
   } else {
     return name + ": no FSW_CONFIG frame (id 0x292): the log does not say P and Ts";
   }
-  out.extraColumns = {"avg_rpm", "status", "band_lo", "band_hi"};
-  out.extra = {avgRpm, status, bandLo, bandHi};
+  out.extraColumns = {"avg_rpm", "status", "band_lo", "band_hi", "node_flags"};
+  out.extra = {avgRpm, status, bandLo, bandHi, nodeFlags};
   auto meta = [&](const char* k, std::uint64_t v) { out.metadata[k] = std::to_string(v); };
   out.metadata["source"] = "candump";
   meta("can_frames", lines);

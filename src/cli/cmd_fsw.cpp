@@ -86,9 +86,13 @@ struct FswNode {
     send(f);
   }
 
-  /// The tick-timing bound of this node: the counter it latches is as old as the last wheel
-  /// frame (up to one counter period) and the timer wakes late by up to the measured lateness.
-  std::uint32_t tickTimingUs() const { return counterPeriodUs + maxTickLateUs; }
+  /// The tick-timing bound of this node (--tick-timing-us): how far the instant of the latched
+  /// counter may be from the tick's nominal instant: the counter is as old as the last wheel frame
+  /// (one counter period) plus the timer's wake-up lateness. Checked at every tick.
+  std::uint32_t tickTimingBoundUs = 3000U;
+  std::uint32_t tickTimingUs() const { return tickTimingBoundUs; }
+  std::uint32_t timingExceeded = 0U;
+  std::uint64_t maxTimingUs = 0U;  ///< largest tick timing seen (counter age + lateness)
 
   void ack(std::uint8_t cmd, std::uint8_t cmdSeq, std::uint8_t result) {
     hal::CanFrame a = can::makeFrame(can::messageDef(can::Msg::CmdAck, can::kFswNode), ackSeq++);
@@ -178,6 +182,7 @@ struct FswNode {
     sendConfig();
   }
   bool rearm = false;
+  std::uint32_t receiveErrors = 0U;
 
   void drainBus() {
     for (int i = 0; i < 4096; ++i) {  // bounded: a flood cannot starve the sampling tick
@@ -187,6 +192,9 @@ struct FswNode {
         break;
       }
       if (s != hal::HalStatus::Ok) {
+        if (++receiveErrors <= 5U) {
+          std::fprintf(stderr, "rwtacho fsw: warning: %s\n", port.errorText());
+        }
         if (port.stats().downEvents != lastDownEvents) {
           lastDownEvents = port.stats().downEvents;
           pendingFlags |= can::node_flag::kInterfaceDown;
@@ -228,10 +236,18 @@ struct FswNode {
   }
 
   void onTick(std::uint64_t expirations, std::uint64_t nowUs, std::uint64_t expectedUs) {
-    if (nowUs > expectedUs) {
-      const std::uint64_t late = nowUs - expectedUs;
-      maxTickLateUs =
-          late > 0xFFFFU ? 0xFFFFU : static_cast<std::uint32_t>(late > maxTickLateUs ? late : maxTickLateUs);
+    const std::uint64_t late = nowUs > expectedUs ? nowUs - expectedUs : 0U;
+    maxTickLateUs = late > 0xFFFFU ? 0xFFFFU : static_cast<std::uint32_t>(late > maxTickLateUs ? late : maxTickLateUs);
+    // the latched counter's instant is the last wheel frame's (its edges up to one counter period
+    // older); the tick's nominal instant is `expectedUs`
+    const std::uint64_t age = nowUs > lastWheelFrameUs ? nowUs - lastWheelFrameUs : 0U;
+    const std::uint64_t timing = late + age + counterPeriodUs;
+    if (wheelPrimed && timing > maxTimingUs) {
+      maxTimingUs = timing;
+    }
+    if (wheelPrimed && timing > tickTimingBoundUs) {
+      ++timingExceeded;
+      pendingFlags |= can::node_flag::kTickTimingExceeded;
     }
     // The tick "ISR": one latch per expiration, so missed ticks show as a gap in the sequence.
     for (std::uint64_t i = 0U; i < expirations && i < 64U; ++i) {
@@ -293,6 +309,10 @@ int cmdFsw(int argc, char** argv) {
   ap.real("--theta-e", "DEG", "misplacement bound the monitor allows (default 1; 0: ideal tacho)", thetaE);
   ap.integer("--max-rpm", "RPM", "fastest the wheel can spin (default 10000)", maxRpm);
   ap.integer("--counter-period-us", "US", "the wheel's WHEEL_COUNTER period (default 1000)", counterPeriod);
+  std::optional<std::int64_t> tickTiming;
+  ap.integer("--tick-timing-us", "US",
+             "tick-timing bound: latched counter age + timer lateness allowed (default: counter period + 2000)",
+             tickTiming);
   ap.integer("--wheel-silent-ms", "MS", "no wheel frame for this long: the wheel is silent (default 50)", silentMs);
   ap.flag("--realtime", "run the sampling task SCHED_FIFO when permitted (a warning otherwise)", wantRealtime);
   ap.real("--duration", "S", "stop after S seconds", duration);
@@ -320,6 +340,8 @@ int cmdFsw(int argc, char** argv) {
   n.cfg.maxRpm = static_cast<std::uint32_t>(maxRpm.value_or(10000));
   n.cfg.counterWidthBits = 32U;
   n.counterPeriodUs = static_cast<std::uint32_t>(counterPeriod.value_or(1000));
+  n.tickTimingBoundUs =
+      static_cast<std::uint32_t>(tickTiming.value_or(static_cast<std::int64_t>(n.counterPeriodUs) + 2000));
   n.silentAfterUs = static_cast<std::uint64_t>(silentMs.value_or(50)) * 1000U;
   const core::ConfigError ce = n.task.configure(n.cfg);
   if (ce != core::ConfigError::Ok) {
@@ -381,14 +403,14 @@ int cmdFsw(int argc, char** argv) {
                 "fault_latched=%d\nmax_consecutive_violations=%u\noverrun_ticks=%u\nrx_frames=%llu\nrx_dropped=%u\n"
                 "bad_frames=%u\nwheel_frames_lost=%u\nwheel_frames_disordered=%u\nwheel_restarts=%llu\n"
                 "tx_dropped=%u\ntx_errors=%u\ndown_events=%u\nerror_frames=%u\ncommands=%llu\nmax_tick_late_us=%u\n"
-                "tick_timing_us=%u\nrealtime=%d\n",
+                "tick_timing_us=%u\ntick_timing_exceeded=%u\nmax_tick_timing_us=%llu\nrealtime=%d\n",
                 t.sampleIndex, static_cast<unsigned long long>(n.setsSent),
                 static_cast<unsigned long long>(n.eventsSent), t.violationsLow, t.violationsHigh, n.latched ? 1 : 0,
                 t.maxConsecutiveViolations, t.overrunTicks, static_cast<unsigned long long>(st.rxFrames), st.rxDropped,
                 n.counters.badFrames, n.counters.wheelFramesLost, n.counters.wheelFramesDisordered,
                 static_cast<unsigned long long>(n.wheelRestarts), st.txDropped, st.txErrors, st.downEvents,
                 st.errorFrames, static_cast<unsigned long long>(n.commands), n.maxTickLateUs, n.tickTimingUs(),
-                n.realtime ? 1 : 0);
+                n.timingExceeded, static_cast<unsigned long long>(n.maxTimingUs), n.realtime ? 1 : 0);
   std::fputs(buf, stderr);
   if (summary) {
     std::FILE* f = std::fopen(summary->c_str(), "w");

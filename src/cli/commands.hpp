@@ -36,7 +36,7 @@ std::string runFlightCore(const sim::SimRequest& req, const SimOptions& o, std::
 int cmdSimulate(int argc, char** argv);
 int cmdAnalyze(int argc, char** argv);
 int cmdDemo(int argc, char** argv);
-int cmdWheel(int argc, char** argv);   // CAN nodes (cmd_wheel/fsw/record.cpp)
+int cmdWheel(int argc, char** argv);  // CAN nodes (cmd_wheel/fsw/record.cpp)
 int cmdFsw(int argc, char** argv);
 int cmdRecord(int argc, char** argv);
 

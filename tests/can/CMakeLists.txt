@@ -13,7 +13,8 @@ add_executable(can_tests
   test_dbc.cpp
 )
 target_link_libraries(can_tests PRIVATE rwtacho_can GTest::gtest GTest::gtest_main)
-target_compile_definitions(can_tests PRIVATE RWTACHO_DBC_PATH="${PROJECT_SOURCE_DIR}/docs/rwtacho.dbc")
+target_compile_definitions(can_tests PRIVATE RWTACHO_DBC_PATH="${PROJECT_SOURCE_DIR}/docs/rwtacho.dbc"
+                                            RWTACHO_PROTOCOL_DOC_PATH="${PROJECT_SOURCE_DIR}/docs/can-protocol.md")
 rwtacho_host_target(can_tests)
 gtest_discover_tests(can_tests TEST_PREFIX "can." DISCOVERY_MODE PRE_TEST PROPERTIES LABELS "can" TIMEOUT 30)
 

@@ -424,6 +424,10 @@ inline constexpr std::uint16_t kBusOff = 1U << 6;           ///< the controller 
 inline constexpr std::uint16_t kRealtime = 1U << 7;         ///< the sampling task runs SCHED_FIFO
 inline constexpr std::uint16_t kTxDropped = 1U << 8;        ///< a frame could not be sent since last sample
 inline constexpr std::uint16_t kInterfaceDown = 1U << 9;    ///< the interface went down since last sample
+/// The counter latched at this tick was older than the tick-timing bound (the wheel's last frame
+/// arrived too long before the tick, or the timer woke late): the sample boundary is off by more
+/// than the band allows for, so a band verdict on this sample or the next is not the tacho's.
+inline constexpr std::uint16_t kTickTimingExceeded = 1U << 10;
 }  // namespace node_flag
 
 /// The message definition for a received id, or nullptr (an unknown id).

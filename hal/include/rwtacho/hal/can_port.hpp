@@ -25,12 +25,12 @@ struct CanFrame {
 
 /// The controller's error state (ISO 11898-1 fault confinement), as last reported.
 enum class CanBusState : std::uint8_t {
-  Unknown,       ///< the backend cannot tell
-  Active,        ///< error-active: normal
-  Warning,       ///< an error counter passed 96
-  Passive,       ///< error-passive: an error counter passed 127
-  BusOff,        ///< bus-off: the controller left the bus (until restarted)
-  Down,          ///< the interface is down
+  Unknown,  ///< the backend cannot tell
+  Active,   ///< error-active: normal
+  Warning,  ///< an error counter passed 96
+  Passive,  ///< error-passive: an error counter passed 127
+  BusOff,   ///< bus-off: the controller left the bus (until restarted)
+  Down,     ///< the interface is down
 };
 
 /// A receive filter: a frame passes when (frame.id & mask) == (id & mask).

@@ -2,7 +2,7 @@
 # pulses, a dead pulse and a stuck counter; the flight node's monitor flags and latches each in
 # telemetry and clears after CMD_FSW_CLEAR_FAULT. Then a restarting and a silent wheel.
 set -e
-. "$(dirname "$0")/lib.inc"
+. "$(dirname "$0")/../lib.inc"
 P=18; RPM=600
 # CMD_WHEEL_EFFECT (0x191): seq, effect, param (LE16), duration ms (LE16), 0, 0
 effect() { cansend vcan0 "191#01$1$2$3"0000; }
@@ -11,10 +11,10 @@ run_fault() {  # NAME EFFECT PARAM_LE16 DUR_LE16 low|high RPM
   name=$1; RPM=$6
   candump -L vcan0 >bus_$name.log 2>/dev/null &
   dump=$!
-  rwtacho wheel --can vcan0 --pulses-per-rev $P --rpm $RPM --theta-e 1 --seed 3 --duration 8 2>wheel_$name.err &
+  rwtacho wheel --can vcan0 --pulses-per-rev $P --rpm $RPM --theta-e 1 --seed 3 --duration 60 2>wheel_$name.err &
   wheel=$!
   wait_for bus_$name.log 101
-  rwtacho fsw --can vcan0 --pulses-per-rev $P --theta-e 1 --duration 6.5 --summary fsw_$name.txt 2>fsw_$name.err &
+  rwtacho fsw --can vcan0 --pulses-per-rev $P --theta-e 1 --summary fsw_$name.txt 2>fsw_$name.err &
   fsw=$!
   wait_for bus_$name.log 202
   sleep 2.5           # the window fills with healthy samples
@@ -23,6 +23,8 @@ run_fault() {  # NAME EFFECT PARAM_LE16 DUR_LE16 low|high RPM
   effect 00 0000 0000
   sleep 1.0
   clear_fault
+  sleep 1.0
+  kill -TERM $fsw
   wait $fsw || fail "$name: fsw failed: $(cat fsw_$name.err)"
   stop $dump $wheel
   rwtacho record --decode bus_$name.log --out log_$name.csv || fail "$name: decode"
@@ -31,7 +33,10 @@ run_fault() {  # NAME EFFECT PARAM_LE16 DUR_LE16 low|high RPM
   cleared=$(grep -c ' 082#..04' bus_$name.log || true)
   # the acknowledgement of the clear command (FSW_CMD_ACK 0x382: command 0x30, result 0)
   acked=$(grep -c ' 382#..3000' bus_$name.log || true)
-  low=$(kv fsw_$name.txt violations_low); high=$(kv fsw_$name.txt violations_high)
+  # flagged counts from the telemetry itself (status bit 3: below the band, bit 4: above); the
+  # node's totals restart with the clear (it reconfigures the core)
+  low=$(awk -F, '/^[0-9]/ { if (int($4 / 8) % 2) n++ } END { print n + 0 }' log_$name.csv)
+  high=$(awk -F, '/^[0-9]/ { if (int($4 / 16) % 2) n++ } END { print n + 0 }' log_$name.csv)
   echo "$name: violations low=$low high=$high latched-events=$latched cleared-events=$cleared clear-acks=$acked"
   [ "$latched" -ge 1 ] || fail "$name: the monitor never latched"
   [ "$acked" -ge 1 ] || fail "$name: the clear command was not acknowledged"
@@ -52,16 +57,18 @@ RPM=600
 # A wheel that restarts (counter, uptime and sequence back to 0), then goes silent for 0.5 s.
 candump -L vcan0 >bus_restart.log 2>/dev/null &
 dump=$!
-rwtacho wheel --can vcan0 --pulses-per-rev $P --rpm $RPM --duration 6 2>wheel_restart.err &
+rwtacho wheel --can vcan0 --pulses-per-rev $P --rpm $RPM --duration 60 2>wheel_restart.err &
 wheel=$!
 wait_for bus_restart.log 101
-rwtacho fsw --can vcan0 --pulses-per-rev $P --duration 4.5 --summary fsw_restart.txt 2>fsw_restart.err &
+rwtacho fsw --can vcan0 --pulses-per-rev $P --summary fsw_restart.txt 2>fsw_restart.err &
 fsw=$!
 wait_for bus_restart.log 202
 sleep 1.5
 effect 07 0000 0000
 sleep 1
 effect 06 0000 F401
+sleep 1.5
+kill -TERM $fsw
 wait $fsw || fail "restart: fsw failed"
 stop $dump $wheel
 echo "restart: $(tr '\n' ' ' <fsw_restart.txt)"

@@ -3,12 +3,12 @@
 # theta_e = 1 deg: every count stays in the monitor's band, no telemetry set is lost
 # unaccounted, and the averaged speed matches the simulated wheel within the bound.
 set -e
-. "$(dirname "$0")/lib.inc"
+. "$(dirname "$0")/../lib.inc"
 P=18; TS=0.1; NAVG=18; THETA=1
 for rpm in 60 600 3000; do
   candump -L vcan0 >bus_$rpm.log 2>candump_$rpm.err &
   dump=$!
-  rwtacho wheel --can vcan0 --pulses-per-rev $P --rpm $rpm --theta-e $THETA --seed 7 --duration 6 2>wheel_$rpm.err &
+  rwtacho wheel --can vcan0 --pulses-per-rev $P --rpm $rpm --theta-e $THETA --seed 7 --duration 60 2>wheel_$rpm.err &
   wheel=$!
   wait_for bus_$rpm.log 101
   rwtacho fsw --can vcan0 --pulses-per-rev $P --ts $TS --window $NAVG --theta-e $THETA --realtime \
@@ -20,24 +20,30 @@ for rpm in 60 600 3000; do
   got=$(meta log_$rpm.csv can_telemetry_sets)
   lost=$(meta log_$rpm.csv can_telemetry_sets_lost)
   trunc=$(meta log_$rpm.csv can_telemetry_sets_truncated)
+  echo "wheel: $(cat wheel_$rpm.err)"
   echo "rpm=$rpm sent=$sent recorded=$got lost=$lost truncated=$trunc $(tr '\n' ' ' <fsw_$rpm.txt)"
   [ "$sent" -gt 30 ] || fail "$rpm rpm: only $sent telemetry sets"
   [ "$got" -eq "$sent" ] && [ "$lost" -eq 0 ] && [ "$trunc" -eq 0 ] || fail "$rpm rpm: telemetry lost unaccounted"
   [ "$(kv fsw_$rpm.txt rx_dropped)" -eq 0 ] || fail "$rpm rpm: the flight node's socket dropped frames"
   [ "$(kv fsw_$rpm.txt bad_frames)" -eq 0 ] || fail "$rpm rpm: bad frames on a clean bus"
   # every sample with a full window (the wheel running the whole time) checked against the band
-  awk -F, -v rpm=$rpm -v p=$P -v ts=$TS -v navg=$NAVG -v th=$THETA -v tt="$(kv fsw_$rpm.txt tick_timing_us)" '
+  awk -F, -v rpm=$rpm -v p=$P -v ts=$TS -v navg=$NAVG -v th=$THETA -v tt="$(kv fsw_$rpm.txt max_tick_timing_us)" '
     /^#/ || /^t,/ { next }
-    { n++; st = $4 + 0; avg[n] = $3
-      if (int(st / 8) % 2 || int(st / 16) % 2) { bad++; print "out of band: " $0 } }
+    { n++; st = $4 + 0; avg[n] = $3; late = int($7 / 1024) % 2
+      # a sample whose boundary (this tick or the one before) missed the tick-timing bound is
+      # flagged by the node (node_flags bit 10): the band does not cover it, so it is counted apart
+      if (late || prevLate) { skipped++ } else if (int(st / 8) % 2 || int(st / 16) % 2) { bad++; print "out of band: " $0 }
+      else { inband++ }
+      prevLate = late }
     END {
-      # the moving average over a full window (samples navg+2 .. the wheel'\''s end) against the truth:
+      # the moving average over a full window against the truth (the window sums counts, so only
+      # its two boundary instants matter, each off by at most the largest tick timing seen):
       # one count of resolution (eq 16) plus theta_e at both window ends plus the tick timing
       res = 60 / (p * navg * ts)
       bound = res * (1 + 2 * th * p / 360) + rpm * 2 * tt * 1e-6 / (navg * ts)
       checked = 0
       for (i = navg + 2; i <= n; i++) { d = avg[i] - rpm; if (d < 0) d = -d
         if (d > bound) { print "avg " avg[i] " vs " rpm " (bound " bound ")"; badavg++ } checked++ }
-      printf "checked %d samples in band, %d averages within %.3f rpm\n", n, checked, bound
-      exit (bad > 0 || badavg > 0 || checked < 5) }' log_$rpm.csv || fail "$rpm rpm: band or speed"
+      printf "%d samples: %d in band, %d out, %d with the tick timing exceeded; %d averages within %.3f rpm\n", n, inband, bad, skipped, checked, bound
+      if (bad + badavg != 0 || checked < 5 || 2 * inband < n) exit 1 }' log_$rpm.csv || fail "$rpm rpm: band or speed"
 done
