@@ -155,8 +155,7 @@ struct FswNode {
         ack(code, f.data[0], can::cmd_ack::kMalformed);
         return;
       }
-      // Before the core has its own clear command: reconfiguring restarts the monitor.
-      (void)task.configure(cfg);
+      task.clearFault();  // the core's own command: counters and the held reference are kept
       ack(code, f.data[0], can::cmd_ack::kAccepted);
       return;
     }
@@ -342,6 +341,7 @@ int cmdFsw(int argc, char** argv) {
   n.counterPeriodUs = static_cast<std::uint32_t>(counterPeriod.value_or(1000));
   n.tickTimingBoundUs =
       static_cast<std::uint32_t>(tickTiming.value_or(static_cast<std::int64_t>(n.counterPeriodUs) + 2000));
+  n.cfg.tickTimingUs = n.tickTimingBoundUs;  // the band covers the node's measured-and-checked tick timing
   n.silentAfterUs = static_cast<std::uint64_t>(silentMs.value_or(50)) * 1000U;
   const core::ConfigError ce = n.task.configure(n.cfg);
   if (ce != core::ConfigError::Ok) {

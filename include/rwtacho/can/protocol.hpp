@@ -359,7 +359,8 @@ inline constexpr SignalDef kResult{"result",
                                    "with core ConfigError n",
                                    "0 \"accepted\" 1 \"malformed\" 2 \"not_allowed\" 17 \"pulses_per_rev\" "
                                    "18 \"sample_period\" 19 \"window\" 20 \"counter_width\" 21 \"counter_too_narrow\" "
-                                   "22 \"theta_e\" 23 \"max_rpm\" 24 \"accel\" 25 \"persistence\""};
+                                   "22 \"theta_e\" 23 \"max_rpm\" 24 \"accel\" 25 \"persistence\" 26 \"tick_timing\" "
+                                   "27 \"count_speed\" 28 \"tacho_model\" 29 \"reference_source\""};
 inline constexpr SignalDef kCmdSeq{
     "command_seq", 24, 8, false, Overflow::Wrap, "1", "", "sequence number of the command answered", nullptr};
 inline constexpr const SignalDef* kSignals[] = {&kSeq, &kCommand, &kResult, &kCmdSeq};

@@ -3,7 +3,7 @@
 # reason, a frame flood that makes the kernel drop at the node's socket (counted through
 # SO_RXQ_OVFL, not hidden), and the interface going down and up (survived). Never a crash.
 set -e
-. "$(dirname "$0")/../lib.inc"
+. "$(dirname "$0")/lib.inc"
 rwtacho record --can vcan0 --out bus.log 2>record.err &
 rec=$!
 rwtacho fsw --can vcan0 --summary fsw.txt 2>fsw.err &
