@@ -10,7 +10,9 @@ here=$(cd "$(dirname "$0")" && pwd)
 kdir=${1:?KERNEL_DIR}; out=${2:?OUT}; tests=${3:?TESTS_DIR}; shift 3
 
 bb=/bin/busybox
-[[ -x $bb ]] && $bb --help 2>&1 | head -n1 | grep -qi busybox && ! ldd $bb >/dev/null 2>&1 ||
+# (no pipe into head/grep -q here: under pipefail an early close of the pipe fails the check)
+bbhelp=$([[ -x $bb ]] && "$bb" --help 2>&1 || true)
+[[ $bbhelp == *BusyBox* ]] && ! ldd "$bb" >/dev/null 2>&1 ||
   { echo "make-initramfs: error: $bb is not busybox-static (apt-get install busybox-static)" >&2; exit 1; }
 
 root=$(mktemp -d)

@@ -17,8 +17,14 @@ cansend vcan0 101#R               # remote frame
 cansend vcan0 12345678#00         # extended id
 cansend vcan0 312#010000A08601120A  # CMD_FSW_CONFIGURE: P = 0, Ts 100 ms, Navg 18, 1 deg -> refused
 sleep 0.5
-# a flood no receiver keeps up with: 20000 frames from cangen without gaps
+# a flood while the flight node is stalled (SIGSTOP: a task that cannot run), so its socket's
+# receive queue overflows whatever the scheduler does: 20000 frames from cangen without gaps
+kill -STOP $fsw
 cangen vcan0 -g 0 -I 555 -L 8 -D i -n 20000 || true
+kill -CONT $fsw
+sleep 0.5
+# the kernel reports a socket's drop count with the next frame queued after the drops
+for i in 1 2 3; do cansend vcan0 7AC#00; done
 sleep 0.3
 ip link set down vcan0
 sleep 0.5
