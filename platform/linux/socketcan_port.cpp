@@ -142,12 +142,16 @@ hal::HalStatus SocketCanPort::send(const hal::CanFrame& frame, std::uint32_t tim
     const ssize_t n = ::write(fd_, &cf, sizeof cf);
     if (n == static_cast<ssize_t>(sizeof cf)) {
       ++stats_.txFrames;
+      if (state_ == hal::CanBusState::Down) {
+        state_ = hal::CanBusState::Active;  // the interface is back up
+      }
       return hal::HalStatus::Ok;
     }
     const int e = n < 0 ? errno : EIO;
     if (e != EAGAIN && e != ENOBUFS) {
       ++stats_.txErrors;
-      if (e == ENETDOWN) {
+      if (e == ENETDOWN && state_ != hal::CanBusState::Down) {
+        ++stats_.downEvents;  // the kernel reports a down interface to whichever call comes first
         state_ = hal::CanBusState::Down;
       }
       return fail(hal::HalStatus::IoError, e, "send failed");
@@ -232,7 +236,9 @@ hal::HalStatus SocketCanPort::receive(hal::CanFrame& frame, std::uint32_t timeou
         return hal::HalStatus::Timeout;
       }
       if (e == ENETDOWN) {
-        ++stats_.downEvents;
+        if (state_ != hal::CanBusState::Down) {
+          ++stats_.downEvents;
+        }
         state_ = hal::CanBusState::Down;
         return fail(hal::HalStatus::IoError, e, "the interface went down");
       }

@@ -272,6 +272,11 @@ struct FswNode {
       latched = nowLatched;
       event(nowLatched ? 3U : 4U, t.sampleIndex, t.consecutiveViolations);
     }
+    if (port.stats().downEvents != lastDownEvents) {  // seen by a send rather than a receive
+      lastDownEvents = port.stats().downEvents;
+      pendingFlags |= can::node_flag::kInterfaceDown;
+      event(7U, t.sampleIndex, 1U);
+    }
     counters.txDropped = port.stats().txDropped + port.stats().txErrors;
     counters.nodeFlags = static_cast<std::uint16_t>(pendingFlags | (realtime ? can::node_flag::kRealtime : 0U));
     std::array<hal::CanFrame, can::kTelemetryFrames> fr{};
