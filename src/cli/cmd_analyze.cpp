@@ -4,9 +4,10 @@
 
 #include "args.hpp"
 #include "commands.hpp"
+#include "input_log.hpp"
 #include "rwtacho/analysis/diagnose.hpp"
+#include "rwtacho/analysis/html_report.hpp"
 #include "rwtacho/analysis/report.hpp"
-#include "rwtacho/can/candump_count_log.hpp"
 #include "rwtacho/effects/registry.hpp"
 #include "rwtacho/io/count_log.hpp"
 #include "rwtacho/io/numbers.hpp"
@@ -70,19 +71,23 @@ std::string toObservations(const io::CountLog& log, std::optional<std::int64_t> 
 }  // namespace
 
 int cmdAnalyze(int argc, char** argv) {
-  std::optional<std::string> logPath, json, plots;
+  std::optional<std::string> logPath, json, plots, report;
   std::optional<std::int64_t> pulses, maxSteps;
   std::optional<double> ts;
   std::vector<std::string> effectTexts;
   bool diagnose = false, quiet = false, noRef = false;
   ArgParser ap("analyze", "LOG [--pulses-per-rev P] [--ts S] [--effect NAME[:key=value,...]]... [--diagnose]\n"
-                          "       [--json FILE] [--plots DIR]",
+                          "       [--json FILE] [--plots DIR] [--report FILE.html]\n"
+                          "       [--format csv|sr|vcd] [--channel C] [--edges E] [--boundary-phase S] [--columns MAP]",
                "Compares the pulse count model (Son 2021) with a count log, shows where it fails, and with\n"
                "--diagnose tries every effect of the library, names the one that explains the failure, adds\n"
                "it and repeats, showing the error before and after each step.\n"
                "Error metric: the mean negative log-likelihood of the logged counts under the model, in nats\n"
                "per sample (0: every count predicted with certainty); candidates are ranked by BIC.");
-  ap.positional("LOG", "count log in the CSV contract (# pulses_per_rev, # ts, t,count[,ref_rpm])", logPath);
+  ap.positional("LOG",
+                "count log in the CSV contract (# pulses_per_rev, # ts, t,count[,ref_rpm]), a telemetry export "
+                "(--columns), or a logic-analyzer capture (.sr sigrok session, .vcd) counted per --ts",
+                logPath);
   ap.integer("--pulses-per-rev", "P", "pulses per revolution (overrides or supplies the log's header)", pulses);
   ap.real("--ts", "S", "sampling period, seconds (overrides or supplies the log's header)", ts);
   ap.repeated("--effect", "NAME[:key=value,...]", "add an effect to the model; parameters not given are fitted",
@@ -93,6 +98,10 @@ int cmdAnalyze(int argc, char** argv) {
   ap.text("--json", "FILE", "write the results as JSON", json);
   ap.text("--plots", "DIR", "write PNG plots (gnuplot) to DIR", plots);
   ap.flag("--quiet", "no report on the terminal", quiet);
+  ap.text("--report", "FILE.html", "write one self-contained HTML page (verdict, comparison, candidates, plots)",
+          report);
+  InputOptions input;
+  addInputOptions(ap, input);
   ap.epilog("effects:\n" + effects::effectsHelp());
   switch (ap.parse(argc, argv, 2)) {
     case ArgParser::Result::Help:
@@ -128,9 +137,13 @@ int cmdAnalyze(int argc, char** argv) {
     opt.userEffects.push_back(*spec);
   }
   io::CountLog log;
-  std::string err = can::readCountLogAnyFormat(*logPath, log);  // a count-log CSV or a candump -L log
+  std::string inputNote;
+  std::string err = loadInputLog(*logPath, input, ts, pulses, log, inputNote);
   if (!err.empty()) {
     return usageError("analyze", err);
+  }
+  if (!quiet) {
+    std::fputs(inputNote.c_str(), stderr);
   }
   analysis::Observations obs;
   std::string warn;
@@ -166,6 +179,13 @@ int cmdAnalyze(int argc, char** argv) {
       rc = 1;
     } else if (!quiet) {
       std::printf("plots: %zu PNG files in %s\n", written.size(), plots->c_str());
+    }
+  }
+  if (report) {
+    err = analysis::writeHtmlReport(res, *logPath, analysis::trueEffectsFromMetadata(log.metadata), *report);
+    if (!err.empty()) {
+      std::fprintf(stderr, "rwtacho analyze: error: %s\n", err.c_str());
+      rc = 1;
     }
   }
   return rc;
