@@ -9,3 +9,4 @@ cmake --preset host-release
 cmake --build --preset host-release -j "$jobs"
 ctest --preset host-release -j "$jobs"
 scripts/ci/can-vm.sh build/host-release
+scripts/ci/fuzz.sh       # libFuzzer corpus replay + bounded fuzzing (tests/fuzz/README.md)

@@ -2,7 +2,8 @@
 # so each can get a fuzz target), and the logic-analyzer capture readers (sigrok sessions over
 # zlib, VCD) with the edge counter that turns a capture into a count log.
 find_package(ZLIB REQUIRED)
-add_library(rwtacho_io STATIC numbers.cpp csv.cpp count_log.cpp atomic_file.cpp
+add_library(rwtacho_io STATIC numbers.cpp csv.cpp count_log.cpp atomic_file.cpp message_text.cpp line_reader.cpp
+            staged_dir.cpp interrupt_cleanup.cpp
             zip_archive.cpp logic_trace.cpp sigrok_session.cpp vcd.cpp edge_counter.cpp column_map.cpp)
 add_library(rwtacho::io ALIAS rwtacho_io)
 target_include_directories(rwtacho_io PUBLIC ${PROJECT_SOURCE_DIR}/include)
