@@ -2,6 +2,7 @@
 
 #include <fstream>
 
+#include "rwtacho/can/candump_count_log.hpp"
 #include "rwtacho/io/column_map.hpp"
 #include "rwtacho/io/edge_counter.hpp"
 #include "rwtacho/io/numbers.hpp"
@@ -73,7 +74,7 @@ std::string loadInputLog(const std::string& path, const InputOptions& o, std::op
         err = io::readMappedLog(path, map, log);
       }
     } else {
-      err = io::readCountLog(path, log);
+      err = can::readCountLogAnyFormat(path, log);  // a count-log CSV, or a candump -L log (by content)
     }
   } else {
     io::EdgeCountOptions eo;
