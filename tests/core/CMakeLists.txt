@@ -20,6 +20,7 @@ add_executable(core_tests
   test_estimator.cpp
   test_band_monitor.cpp
   test_speed_task.cpp
+  test_calibrated_estimator.cpp
 )
 target_link_libraries(core_tests PRIVATE rwtacho_core rwtacho_model rwtacho_test_fakes PkgConfig::CPPUTEST)
 target_compile_options(core_tests PRIVATE ${RWTACHO_HOST_WARNINGS})

@@ -1,0 +1,51 @@
+// Interval classification for pulse health (include/rwtacho/core/pulse_health.hpp).
+#include "rwtacho/core/pulse_health.hpp"
+
+#include "rwtacho/core/wide_math.hpp"
+#include "rwtacho/model/fixed_point.hpp"
+
+namespace rwtacho::core {
+
+namespace {
+constexpr std::uint64_t kOne = fx::kOne;
+}  // namespace
+
+RatioLimits structuralLimits(std::uint64_t expectedRatioQ16, std::uint64_t eQ16, std::uint64_t marginQ16) {
+  const std::uint64_t e = eQ16 >= kOne ? kOne - 1U : eQ16;
+  const std::uint64_t m = marginQ16 > kOne ? kOne : marginQ16;
+  const std::uint64_t r = expectedRatioQ16 > 4U * kOne ? 4U * kOne : expectedRatioQ16;
+  // r (1-e) / ((1+e)(1+m)) and r (1+e)(1+m) / (1-e), Q16
+  const std::uint64_t lo = wide::mulDivFloor(r * (kOne - e), kOne, (kOne + e) * (kOne + m));
+  const std::uint64_t hi = wide::mulDivCeil(r * (kOne + e), kOne + m, (kOne - e) * kOne);
+  return RatioLimits{lo, hi};
+}
+
+RatioLimits learnedLimits(std::uint64_t expectedRatioQ16, std::uint64_t marginQ16) {
+  const std::uint64_t lo = wide::mulDivFloor(expectedRatioQ16, kOne, kOne + marginQ16);
+  const std::uint64_t hi = wide::mulDivCeil(expectedRatioQ16, kOne + marginQ16, kOne);
+  return RatioLimits{lo, hi};
+}
+
+IntervalVerdict classifyInterval(std::uint64_t dtTicks, std::uint64_t prevTicks, RatioLimits structural,
+                                 const RatioLimits* learned) {
+  if (prevTicks == 0U) {
+    return IntervalVerdict{PulseFault::None, 0U};
+  }
+  const RatioLimits& limits = structural;
+  const std::uint64_t ratio = wide::mulDivFloor(dtTicks, kOne, prevTicks);
+  if (ratio < limits.loQ16) {
+    return IntervalVerdict{PulseFault::Spurious, 0U};
+  }
+  if (ratio > limits.hiQ16) {
+    // n missing pulses make the interval about n + 1 gaps: round the ratio to the nearest whole
+    const std::uint64_t whole = (ratio + kOne / 2U) >> fx::kFracBits;
+    const std::uint64_t missing = whole >= 2U ? whole - 1U : 1U;
+    return IntervalVerdict{PulseFault::Missing, missing > UINT32_MAX ? UINT32_MAX : static_cast<std::uint32_t>(missing)};
+  }
+  if (learned != nullptr && (ratio < learned->loQ16 || ratio > learned->hiQ16)) {
+    return IntervalVerdict{PulseFault::Moved, 0U};
+  }
+  return IntervalVerdict{PulseFault::None, 0U};
+}
+
+}  // namespace rwtacho::core
