@@ -33,16 +33,20 @@ IntervalVerdict classifyInterval(std::uint64_t dtTicks, std::uint64_t prevTicks,
   }
   const RatioLimits& limits = structural;
   const std::uint64_t ratio = wide::mulDivFloor(dtTicks, kOne, prevTicks);
-  if (ratio < limits.loQ16) {
+  // each capture is floored to the timer tick: the true intervals are within one tick of the
+  // measured ones, so a fault needs the ratio outside the limits for every such pair
+  const std::uint64_t ratioHi = wide::mulDivCeil(dtTicks + 1U, kOne, prevTicks > 1U ? prevTicks - 1U : 1U);
+  const std::uint64_t ratioLo = dtTicks > 1U ? wide::mulDivFloor(dtTicks - 1U, kOne, prevTicks + 1U) : 0U;
+  if (ratioHi < limits.loQ16) {
     return IntervalVerdict{PulseFault::Spurious, 0U};
   }
-  if (ratio > limits.hiQ16) {
+  if (ratioLo > limits.hiQ16) {
     // n missing pulses make the interval about n + 1 gaps: round the ratio to the nearest whole
     const std::uint64_t whole = (ratio + kOne / 2U) >> fx::kFracBits;
     const std::uint64_t missing = whole >= 2U ? whole - 1U : 1U;
     return IntervalVerdict{PulseFault::Missing, missing > UINT32_MAX ? UINT32_MAX : static_cast<std::uint32_t>(missing)};
   }
-  if (learned != nullptr && (ratio < learned->loQ16 || ratio > learned->hiQ16)) {
+  if (learned != nullptr && (ratioHi < learned->loQ16 || ratioLo > learned->hiQ16)) {
     return IntervalVerdict{PulseFault::Moved, 0U};
   }
   return IntervalVerdict{PulseFault::None, 0U};

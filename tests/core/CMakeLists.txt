@@ -21,6 +21,11 @@ add_executable(core_tests
   test_band_monitor.cpp
   test_speed_task.cpp
   test_calibrated_estimator.cpp
+  test_edge_ring.cpp
+  test_interval_speed.cpp
+  test_pulse_health.cpp
+  test_t_mt_method.cpp
+  test_wide_math.cpp
 )
 target_link_libraries(core_tests PRIVATE rwtacho_core rwtacho_model rwtacho_test_fakes PkgConfig::CPPUTEST)
 target_compile_options(core_tests PRIVATE ${RWTACHO_HOST_WARNINGS})

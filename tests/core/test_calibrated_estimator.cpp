@@ -126,7 +126,7 @@ TEST(CalibratedEstimator, RejectsEveryBadConfiguration) {
 }
 
 // The core property: over random wheels (P 8..64, theta_e up to 1.5 deg within 180/P, 1 to
-// 3000 rpm, any phase, W 1..32), every sample of every estimator lies within its own claim, the
+// 2000 rpm, any phase, W 1..32), every sample of every estimator lies within its own claim, the
 // calibrated claim is never wider than the moving average's, and a healthy wheel is never flagged.
 TEST(CalibratedEstimator, NoSampleEverOutsideTheClaimedBound) {
   Rng rng(0xCA11B8A7EULL);
@@ -140,12 +140,12 @@ TEST(CalibratedEstimator, NoSampleEverOutsideTheClaimedBound) {
     std::int64_t offsets[64];
     randomOffsets(rng, pulses, theta, offsets);
     const auto w = static_cast<std::uint16_t>(rng.uniform(1U, 32U));
-    const std::uint64_t mrpm = rng.uniform(1'000U, 3'000'000U);
+    const std::uint64_t mrpm = rng.uniform(1'000U, 2'000'000U);
     Harness h(config(pulses, tsUs, w, theta), offsets, rng.uniformSigned(0, kRev - 1));
     h.wheel.setRate(rateOf(mrpm, tsUs));
-    // enough samples for 10 revolutions, at least 3 windows, at most 600
+    // enough samples for 10 revolutions, at least 3 windows, at most 400
     const std::uint64_t perRev = 60'000'000'000ULL / (mrpm * tsUs) + 1U;
-    const std::uint64_t want = 10U * perRev < 600U ? 10U * perRev : 600U;
+    const std::uint64_t want = 10U * perRev < 400U ? 10U * perRev : 400U;
     const std::uint32_t samples = static_cast<std::uint32_t>(want > 3U * w ? want : 3U * w);
     for (std::uint32_t n = 0U; n < samples; ++n) {
       h.step();

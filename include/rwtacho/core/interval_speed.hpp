@@ -12,7 +12,9 @@
 // rounding of x. Nothing else is assumed: no speed model, no statistics.
 //
 // Worked example: A = 18 spacings, eA = 0, T = 1'800'000 ticks at 1 MHz, Ts 0.1 s
-// (100'000 ticks): x = 1 count/period (33.33 rpm at P 18), u = 1/17'999 count + 1 LSB.
+// (100'000 ticks): x = 1 count/period (33.33 rpm at P 18, raw 65'536); the ends are
+// 65'536 * 1.8e6 / (1.8e6 -+ 1) = 65'536 +- 0.036, rounded outwards to 65'537 and 65'535, so
+// u = 1 + 1 LSB = 2 LSB (3e-5 counts, 1e-3 rpm).
 #pragma once
 
 #include <cstdint>

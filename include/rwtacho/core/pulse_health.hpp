@@ -42,7 +42,9 @@ RatioLimits learnedLimits(std::uint64_t expectedRatioQ16, std::uint64_t marginQ1
 RatioLimits structuralLimits(std::uint64_t expectedRatioQ16, std::uint64_t eQ16, std::uint64_t marginQ16);
 
 /// Task context, O(1). `dtTicks` this interval, `prevTicks` the last healthy one (> 0).
-/// Outside `structural`: Missing or Spurious. Inside it but outside `learned` (when given):
+/// Both intervals are taken as uncertain by one timer tick (a capture is floored to the tick):
+/// a verdict needs every ratio they allow outside the limits. Outside `structural`: Missing or
+/// Spurious. Inside it but outside `learned` (when given):
 /// Moved. Otherwise None.
 IntervalVerdict classifyInterval(std::uint64_t dtTicks, std::uint64_t prevTicks, RatioLimits structural,
                                  const RatioLimits* learned);

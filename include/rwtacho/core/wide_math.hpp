@@ -3,7 +3,7 @@
 // which does not fit in 64 bits. No __int128 (absent on 32-bit targets), no libgcc helper
 // beyond the 64-bit shifts: a shift-subtract division with a fixed 64-step loop.
 //
-// Worked example: mulDivFloor(3 << 16, 10'000, 30'000) = 21'845 (1 count in Q16 is 65'536,
+// Worked example: mulDivFloor(1 << 16, 10'000, 30'000) = 21'845 (one count in Q16 is 65'536,
 // 65'536 / 3 = 21'845.33, floor); mulDivCeil of the same is 21'846.
 #pragma once
 
