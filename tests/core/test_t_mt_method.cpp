@@ -86,9 +86,10 @@ TEST(TMethod, OneRevolutionIsExactForAnyMisplacement) {
     }
     CHECK_EQUAL(0U, rev.angleErrQ16);
     CHECK_TRUE(r.holdsOverWindow(rev, 1U));  // constant speed: any interval's mean is the rate
-    CHECK_TRUE(one.valid);
-    CHECK_TRUE(r.holdsOverWindow(one, 1U));
-    CHECK_TRUE(one.uQ16 > rev.uQ16);  // one gap carries e
+    if (one.valid) {  // (two pulses misplaced towards each other can be < 2 timer ticks apart)
+      CHECK_TRUE(r.holdsOverWindow(one, 1U));
+      CHECK_TRUE(one.uQ16 > rev.uQ16);  // one gap carries e
+    }
     CHECK_EQUAL(0U, r.track.health().faults);  // theta_e up to 180/P is healthy
   }
 }
