@@ -74,7 +74,9 @@ void CalibratedEstimator::endSample(std::uint32_t count, std::uint16_t periods, 
     const std::uint64_t u = (std::uint64_t{fx::kOne} + cfg_.eQ16 + p - 1U) / p + 1U;
     ma_ = SpeedEstimate{true, x, u, start.tickTicks, end.tickTicks, cfg_.eQ16};
   }
-  const MtParams mt{window_.fill(), period_, cfg_.accelQ16};
+  // The M/T intervals are about their own span [t_a, t_b] (the edges before the window's two
+  // ticks): no acceleration allowance is needed for a claim about that span.
+  const MtParams mt{window_.fill(), period_, 0U};
   plain_ = mtEstimate(track_, mt, nullptr);
   const SpeedEstimate cal = mtEstimate(track_, mt, &positions_);
 
@@ -87,31 +89,20 @@ void CalibratedEstimator::endSample(std::uint32_t count, std::uint16_t periods, 
     est_ = cal;  // the counts hold the flagged pulses; the edge numbering does not
     return;
   }
-  est_ = ma_;
-  if (!ma_.valid || !cal.valid) {
-    return;
-  }
-  const std::uint64_t maLo = ma_.xQ16 > ma_.uQ16 ? ma_.xQ16 - ma_.uQ16 : 0U;
-  const std::uint64_t calLo = cal.xQ16 > cal.uQ16 ? cal.xQ16 - cal.uQ16 : 0U;
-  const std::uint64_t lo = maLo > calLo ? maLo : calLo;
-  const std::uint64_t maHi = ma_.xQ16 + ma_.uQ16;
-  const std::uint64_t calHi = cal.xQ16 + cal.uQ16;
-  const std::uint64_t hi = maHi < calHi ? maHi : calHi;
-  if (lo > hi) {
-    inconsistencies_ = inconsistencies_ == UINT32_MAX ? UINT32_MAX : inconsistencies_ + 1U;
-    return;
-  }
-  const std::uint64_t mid = lo + (hi - lo) / 2U;
-  const std::uint64_t half = (hi - lo + 1U) / 2U + 1U;
-  const std::uint64_t angleErr = (calHi <= maHi && calLo >= maLo) ? cal.angleErrQ16 : cfg_.eQ16;
-  est_ = SpeedEstimate{true, mid, half, ma_.fromTicks, ma_.toTicks, angleErr};
+  // never a wider claim than the moving average's
+  est_ = (cal.valid && (!ma_.valid || cal.uQ16 <= ma_.uQ16)) ? cal : ma_;
 }
 
 Reference CalibratedEstimator::reference() const {
   if (!est_.valid || !window_.full()) {
     return Reference{false, 0U, 0U, 0U, 0U};
   }
-  return Reference{true, est_.xQ16, est_.uQ16, cfg_.accelQ16, window_.sumPeriods()};
+  // lag: twice the distance from the estimate's centre to the end of the last sample, periods
+  const std::uint64_t centre = est_.fromTicks + (est_.toTicks - est_.fromTicks) / 2U;
+  const std::uint64_t now = track_.boundary(0U).tickTicks;
+  const std::uint64_t lagTicks = now > centre ? 2U * (now - centre) : 0U;
+  const std::uint64_t lag = (lagTicks * PeriodTicks::kDen + period_.num - 1U) / period_.num;
+  return Reference{true, est_.xQ16, est_.uQ16, cfg_.accelQ16, lag > UINT32_MAX ? UINT32_MAX : static_cast<std::uint32_t>(lag)};
 }
 
 }  // namespace rwtacho::core

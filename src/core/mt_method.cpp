@@ -61,10 +61,12 @@ SpeedEstimate mtEstimate(const EdgeTrack& track, const MtParams& p, const PulseP
   if (!s.valid) {
     return kNoEstimate;
   }
-  // drift from [t_a, t_b] to [t_{n-W}, t_n]: a * offsets / Ts, rounded up
+  if (p.accelQ16 == 0U) {
+    return SpeedEstimate{true, s.xQ16, s.uQ16, a.timeTicks, b.timeTicks, ang.errQ16};  // about the span
+  }
+  // about the window: drift from [t_a, t_b] to [t_{n-W}, t_n], a * offsets / Ts, rounded up
   const std::uint64_t offsets = absDiffU(start.tickTicks, a.timeTicks) + absDiffU(end.tickTicks, b.timeTicks);
-  const std::uint64_t drift =
-      p.accelQ16 == 0U ? 0U : wide::mulDivCeil(p.accelQ16 * PeriodTicks::kDen, offsets, p.period.num);
+  const std::uint64_t drift = wide::mulDivCeil(p.accelQ16 * PeriodTicks::kDen, offsets, p.period.num);
   return SpeedEstimate{true, s.xQ16, s.uQ16 + drift, start.tickTicks, end.tickTicks, ang.errQ16};
 }
 

@@ -13,6 +13,7 @@
 #include <cstdint>
 
 #include "rwtacho/core/edge_ring.hpp"
+#include "rwtacho/core/speed_estimate.hpp"
 
 namespace rwtacho::testing {
 
@@ -87,14 +88,18 @@ class CaptureWheel {
       }
       const std::int64_t dist = fwd ? pAngle - phi0 : phi0 - pAngle;
       const std::int64_t mag = fwd ? rate_ : -rate_;
+      const double exact = accel_ == 0 ? static_cast<double>(t_) + static_cast<double>(dist) *
+                                                                         static_cast<double>(periodTicks_) /
+                                                                         static_cast<double>(mag)
+                                       : quadExact(dist);
       const std::int64_t te = t_ + (accel_ == 0 ? mulDiv(dist, periodTicks_, mag) : quadTime(dist));
-      emit(s, te);
+      emit(s, te, pAngle, exact);
       if (k == doubled_) {
-        emit(s, te + extraTicks_);
+        emit(s, te + extraTicks_, pAngle, exact);
       }
       if (k == chatter_) {
         for (std::uint32_t c = 1U; c <= chatterEdges_; ++c) {
-          emit(s, te + extraTicks_ * static_cast<std::int64_t>(c));
+          emit(s, te + extraTicks_ * static_cast<std::int64_t>(c), pAngle, exact);
         }
       }
     }
@@ -104,6 +109,19 @@ class CaptureWheel {
     s.tickRaw = raw(t_);
   }
 
+  /// The true angle and exact time of a recent edge captured at `floorTicks` (the newest such
+  /// edge); false when it is older than the last 4096 edges.
+  bool edgeAt(std::int64_t floorTicks, std::int64_t& angleNdeg, double& exactTicks) const {
+    for (std::uint32_t i = 0U; i < 4096U && i < seq_; ++i) {
+      const Recent& r = recent_[(seq_ - 1U - i) & 4095U];
+      if (r.floorTicks == floorTicks) {
+        angleNdeg = r.angle;
+        exactTicks = r.exact;
+        return true;
+      }
+    }
+    return false;
+  }
   std::int64_t phi() const { return phi_; }
   std::int64_t timeTicks() const { return t_; }
   std::uint32_t edgeTotal() const { return seq_; }
@@ -118,15 +136,19 @@ class CaptureWheel {
   static std::int64_t mulDiv(std::int64_t a, std::int64_t b, std::int64_t c) { return (a * b) / c; }
   // time (ticks into the period) at which the angle has grown by d: (a/2) u^2 + r u = d,
   // u = 2 d / (r + sqrt(r^2 + 2 a d)) (the cancellation-free root), floored to the tick
-  std::int64_t quadTime(std::int64_t d) const {
+  double quadExact(std::int64_t d) const {
     const double r = static_cast<double>(rate_);
     const double a = static_cast<double>(accel_);
     const double dd = static_cast<double>(d);
     const double u = 2.0 * dd / (r + std::sqrt(r * r + 2.0 * a * dd));
-    const auto te = static_cast<std::int64_t>(std::floor(u * static_cast<double>(periodTicks_)));
+    return static_cast<double>(t_) + u * static_cast<double>(periodTicks_);
+  }
+  std::int64_t quadTime(std::int64_t d) const {
+    const auto te = static_cast<std::int64_t>(std::floor(quadExact(d))) - t_;
     return te > periodTicks_ ? periodTicks_ : te;
   }
-  void emit(EdgeSample& s, std::int64_t te) {
+  void emit(EdgeSample& s, std::int64_t te, std::int64_t angle, double exact) {
+    recent_[seq_ & 4095U] = Recent{te, angle, exact};
     ++seq_;
     ++s.count;
     if (s.edges < 1024U) {
@@ -135,6 +157,12 @@ class CaptureWheel {
     }
   }
 
+  struct Recent {
+    std::int64_t floorTicks;
+    std::int64_t angle;
+    double exact;
+  };
+  Recent recent_[4096] = {};
   std::uint32_t p_;
   std::int64_t pos_[256] = {};
   std::int64_t periodTicks_;
@@ -160,6 +188,25 @@ inline std::uint64_t trueMeanQ16(std::int64_t dPhiNdeg, std::uint32_t pulses, st
   const std::uint64_t whole = num / rev;
   const std::uint64_t frac = ((num % rev) << 16U) / rev;
   return ((whole << 16U) + frac) / periods;
+}
+
+/// A claim about the span between two captured edges: the true mean over the exact span,
+/// (angle_b - angle_a) P / 360e9 spacings over (t_b - t_a) exact ticks, times Ts in ticks, is
+/// within x +- u (+1 LSB for double rounding). False when the edges are no longer known.
+inline bool holdsOverEdges(const CaptureWheel& w, const core::SpeedEstimate& e, std::uint32_t pulses,
+                           double periodTicks) {
+  std::int64_t a0 = 0;
+  std::int64_t a1 = 0;
+  double t0 = 0.0;
+  double t1 = 0.0;
+  if (!w.edgeAt(static_cast<std::int64_t>(e.fromTicks), a0, t0) || !w.edgeAt(static_cast<std::int64_t>(e.toTicks), a1, t1)) {
+    return false;
+  }
+  const double da = static_cast<double>(a1 > a0 ? a1 - a0 : a0 - a1) * static_cast<double>(pulses) / 360e9;
+  const double truth = da * periodTicks / (t1 - t0) * 65536.0;
+  const double x = static_cast<double>(e.xQ16);
+  const double err = x > truth ? x - truth : truth - x;
+  return err < static_cast<double>(e.uQ16) + 1.0;
 }
 
 }  // namespace rwtacho::testing

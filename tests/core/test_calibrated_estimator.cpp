@@ -67,6 +67,8 @@ struct Harness {
               c.timerBits, startNdeg),
         pulses(c.pulsesPerRev),
         window(c.windowSamples) {
+    cfgPeriodUs = c.samplePeriodUs;
+    cfgHz = c.timerHz;
     CHECK_TRUE(est.configure(c) == CalibratedConfigError::Ok);
     est.prime(wheel.tickRaw());
     phiAt[0] = wheel.phi();
@@ -87,12 +89,22 @@ struct Harness {
     const std::int64_t d = phiAt[ticks & 255U] - phiAt[(ticks - w) & 255U];
     return rwtacho::testing::trueMeanQ16(d, pulses, w);
   }
-  /// |x - truth| < u, with one LSB for the truth's rounding.
+  /// |x - truth| < u, with one LSB for the truth's rounding. The truth is the mean over the
+  /// span the claim is about: the moving average's window, or the two captured edges' span.
   bool holds(const SpeedEstimate& e) const {
-    const std::uint64_t t = truth();
-    const std::uint64_t err = e.xQ16 > t ? e.xQ16 - t : t - e.xQ16;
-    return err < e.uQ16 + 1U;
+    const SpeedEstimate& ma = est.movingAverage();
+    if (e.fromTicks == ma.fromTicks && e.toTicks == ma.toTicks) {
+      const std::uint64_t t = truth();
+      const std::uint64_t err = e.xQ16 > t ? e.xQ16 - t : t - e.xQ16;
+      return err < e.uQ16 + 1U;
+    }
+    return rwtacho::testing::holdsOverEdges(wheel, e, pulses, static_cast<double>(periodTicks()));
   }
+  std::int64_t periodTicks() const {
+    return static_cast<std::int64_t>(std::uint64_t{cfgPeriodUs} * cfgHz / 1'000'000U);
+  }
+  std::uint32_t cfgPeriodUs = 0U;
+  std::uint32_t cfgHz = 0U;
 };
 
 }  // namespace

@@ -86,6 +86,7 @@ TEST(TMethod, OneRevolutionIsExactForAnyMisplacement) {
     }
     CHECK_EQUAL(0U, rev.angleErrQ16);
     CHECK_TRUE(r.holdsOverWindow(rev, 1U));  // constant speed: any interval's mean is the rate
+    CHECK_TRUE(rwtacho::testing::holdsOverEdges(r.wheel, rev, p, 100'000.0));
     if (one.valid) {  // (two pulses misplaced towards each other can be < 2 timer ticks apart)
       CHECK_TRUE(r.holdsOverWindow(one, 1U));
       CHECK_TRUE(one.uQ16 > rev.uQ16);  // one gap carries e
@@ -117,7 +118,11 @@ TEST(MtMethod, ClaimHoldsOnEverySample) {
       r.step(drop);
       const SpeedEstimate e = rwtacho::core::mtEstimate(r.track, mt, nullptr);
       if (n >= w && e.valid) {
-        CHECK_TRUE(r.holdsOverWindow(e, w));
+        CHECK_TRUE(rwtacho::testing::holdsOverEdges(r.wheel, e, p, static_cast<double>(r.period.num) / 1e6));
+        // and about the window, with an acceleration bound (constant speed: any bound > 0)
+        const SpeedEstimate ew = rwtacho::core::mtEstimate(r.track, MtParams{w, r.period, 1U}, nullptr);
+        CHECK_TRUE(ew.valid);
+        CHECK_TRUE(r.holdsOverWindow(ew, w));
         ++checked;
       }
     }
@@ -137,7 +142,7 @@ TEST(MtMethod, BelowOnePulsePerWindowUsesTheLastInterval) {
     r.step();
     const SpeedEstimate e = rwtacho::core::mtEstimate(r.track, MtParams{1U, r.period, 0U}, nullptr);
     if (e.valid) {
-      CHECK_TRUE(r.holdsOverWindow(e, 1U));
+      CHECK_TRUE(rwtacho::testing::holdsOverEdges(r.wheel, e, 18U, 100'000.0));
       ++valid;
     }
   }

@@ -15,12 +15,15 @@
 // learned pattern (pulse_positions.hpp) removes the second. What is left is one timer tick and
 // the learned positions' bound.
 //
-// Claim: the estimate is the centre of the intersection of two intervals that both hold the
-// window's true mean speed: the moving average's (S/p +- (1 + e)/p, valid for every tacho and
-// phase, estimator.hpp) and the M/T interval (mt_method.hpp; calibrated once both end pulses are
-// learned). So before anything is learned, and whenever no edge is captured, the claim is never
-// wider than the moving average's, and once learned it is the M/T bound with e replaced by the
-// learned error. remainingMisplacementQ16() says how much of e the last window still carried.
+// Claim: the calibrated M/T estimate is about its own span, the mean speed between the last
+// healthy edge before the window's first tick and the last one before its end tick (within one
+// gap of the window), with the bound of interval_speed.hpp: one timer tick, and the learned
+// error of the two end pulses (e until both are learned, 0 when they are the same pulse). It is
+// used when its claim is tighter than the moving average's (S/p +- (1 + e)/p, estimator.hpp);
+// otherwise, and whenever no two edges are captured, the estimate and claim are the moving
+// average's. So the claim is never wider than the moving average's. remainingMisplacementQ16()
+// says how much of e the estimate still carries. For the monitor, reference() gives the lag of
+// the span's centre, so the drift allowance covers the offset from the window.
 // While the window holds a pulse the health check flagged (dead or spurious), the counts are
 // wrong by those pulses and only the M/T interval (which numbers pulses past the fault) is used.
 #pragma once

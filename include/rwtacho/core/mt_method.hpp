@@ -5,10 +5,11 @@
 // same pulse a whole number of revolutions apart, and the learned bound when the pattern is
 // calibrated) and one timer tick of capture quantization (interval_speed.hpp).
 //
-// The claim is about the window of the moving average, [tick n-W, tick n]: the measured interval
-// starts and ends up to one gap away from it, which under acceleration |dx/dt| <= a (counts per
-// period per period) moves the mean by at most a * (|t_{n-W} - t_a| + |t_n - t_b|) / Ts; that
-// allowance is added. With no edge inside the window (below one pulse per window) the last two
+// With MtParams::accelQ16 = 0 the claim is about the measured span itself, [t_a, t_b]. With an
+// acceleration bound a > 0 it is about the moving average's window, [tick n-W, tick n]: the span
+// starts and ends up to one gap away from it, which under |dx/dt| <= a (counts per period per
+// period) moves the mean by at most a * (|t_{n-W} - t_a| + |t_n - t_b|) / Ts; that allowance is
+// added. With no edge inside the window (below one pulse per window) the last two
 // edges are used (the T-method), and the allowance grows with their age.
 #pragma once
 
@@ -24,7 +25,7 @@ namespace rwtacho::core {
 struct MtParams {
   std::uint16_t windowSamples;  ///< W: boundaries back (1..calcfg::kMaxWindow)
   PeriodTicks period;           ///< Ts in timer ticks
-  std::uint64_t accelQ16;       ///< largest change of counts per period, per period, Q16
+  std::uint64_t accelQ16;       ///< 0: claim about the span; else the acceleration bound (Q16), claim about the window
 };
 
 /// Task context, O(1), right after EdgeTrack::onTick. `positions` null: the plain M/T method;
