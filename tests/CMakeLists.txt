@@ -1,4 +1,4 @@
-foreach(dir core model checks io sim analysis cli docs bench)
+foreach(dir core model checks io sim analysis cli docs bench accuracy)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt)
     add_subdirectory(${dir})
   endif()

@@ -42,7 +42,7 @@ void EdgeTrack::reset() {
   epoch_ = 0U;
   haveDir_ = false;
   serial_ = 0U;
-  health_ = PulseHealthStatus{0U, 0U, 0U, 0U, PulseFault::None, 0U, 0U, 0U};
+  health_ = PulseHealthStatus{0U, 0U, 0U, 0U, PulseFault::None, 0U, 0U, 0U, 0U};
   resync();
 }
 
@@ -79,9 +79,11 @@ std::uint64_t EdgeTrack::accelMarginQ16(std::uint64_t gapTicks) const {
   if (periodsQ16 > 16U * fx::kOne) {
     return 4U * fx::kOne;
   }
-  // 2 a dt^2 with a in counts per period^2 (Q16) and dt in periods (Q16): Q16 result
+  // consecutive gaps' mean speeds differ by at most a dt, i.e. by a dt^2 / g relative (g >= 0.8
+  // spacing for any theta_e the health check is meant for): 5/4 a dt^2, a in counts per period^2
+  // (Q16), dt in periods (Q16)
   const std::uint64_t sq = (periodsQ16 * periodsQ16 + fx::kOne - 1U) >> fx::kFracBits;  // Q16, <= 2^24
-  const std::uint64_t m = wide::mulDivCeil(2U * cfg_.accelQ16, sq, fx::kOne);
+  const std::uint64_t m = wide::mulDivCeil(5U * cfg_.accelQ16, sq, 4U * fx::kOne);
   return m > 4U * fx::kOne ? 4U * fx::kOne : m;
 }
 
@@ -156,6 +158,7 @@ void EdgeTrack::onEdge(const CapturedEdge& e) {
       }
       if (v.fault == PulseFault::Spurious) {
         ++health_.spuriousEdges;
+        health_.firstFaultEdge = health_.faults == 0U ? e.seq : health_.firstFaultEdge;
         ++health_.faults;
         health_.lastFault = PulseFault::Spurious;
         health_.lastFaultPulse = last.pulse;
@@ -165,6 +168,7 @@ void EdgeTrack::onEdge(const CapturedEdge& e) {
       if (v.fault == PulseFault::Missing) {
         const std::uint32_t p = cfg_.pulsesPerRev;
         health_.missingPulses += v.missing;
+        health_.firstFaultEdge = health_.faults == 0U ? e.seq : health_.firstFaultEdge;
         ++health_.faults;
         health_.lastFault = PulseFault::Missing;
         health_.lastFaultPulse = static_cast<std::uint16_t>(

@@ -14,7 +14,9 @@
 // between two edges without the task knowing (the direction is given per sample).
 //
 // The health margins include what the configured acceleration can do to the ratio of two
-// consecutive intervals (2 a dt^2, a in spacings per tick^2): a healthy wheel is never flagged.
+// consecutive intervals (5/4 a dt^2 / spacing): a healthy wheel is never flagged. At low speed
+// that allowance grows as 1/v^2 and a dead or doubled pulse can no longer be told from a speed
+// change the acceleration bound allows (docs/accuracy.md measures where).
 // A speed change faster than that bound is not a healthy wheel and may be flagged.
 #pragma once
 
@@ -68,6 +70,7 @@ struct PulseHealthStatus {
   std::uint16_t lastFaultPulse;   ///< pulse index of the last fault
   std::uint32_t lastFaultEdge;    ///< edge sequence number of the last fault
   std::uint32_t faults;           ///< Missing + Spurious events (wrapping): changes when one is flagged
+  std::uint32_t firstFaultEdge;   ///< edge sequence number of the first fault since configure
 };
 
 class EdgeTrack {
@@ -140,7 +143,7 @@ class EdgeTrack {
   std::array<Boundary, calcfg::kMaxWindow + 1U> boundaries_{};
   std::uint32_t head_ = 0U;    // next boundary slot
   std::uint32_t filled_ = 0U;  // boundaries recorded, saturating at the capacity
-  PulseHealthStatus health_{0U, 0U, 0U, 0U, PulseFault::None, 0U, 0U, 0U};
+  PulseHealthStatus health_{0U, 0U, 0U, 0U, PulseFault::None, 0U, 0U, 0U, 0U};
 };
 
 }  // namespace rwtacho::core

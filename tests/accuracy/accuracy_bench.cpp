@@ -1,0 +1,609 @@
+// Accuracy benchmark of the speed estimators against the bounds they claim (docs/accuracy.md).
+//
+//   accuracy_bench [--smoke] [--out DIR] [--doc FILE]
+//
+// Sweep: speed (1 to 6000 rpm, slow speeds, speeds whose mcnt_exact is within 0.003 of an
+// integer), P in {18, 24, 30}, Ts in {0.1, 0.125} s, theta_e in {0, 0.5, 1} deg, random
+// misplacement patterns from seeds, speed steps and ramps. Streams are exact (the capture-wheel
+// generator of the core tests: integer angles, edge times floored to a 1 MHz capture timer).
+// Estimators: raw M-method, M with a fixed 4-sample moving average, M with the eq-32 window,
+// M with the true pattern applied to the two window ends (the best a counts-only calibration can
+// do), the calibrated estimator (W 4), the T-method over one revolution and the M/T method (W 4).
+// Metrics after settling: worst and RMS speed error, the fraction of samples outside each
+// estimator's own claim (must be zero), step-response delay; the goals as pass/fail.
+// Writes DIR/*.dat for gnuplot and the markdown results to --doc. Exit status 1 if a goal or the
+// zero-outside-claim rule fails. --smoke runs a small subset (CI).
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdint>
+#include <cstdio>
+#include <cstring>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "capture_wheel.hpp"
+#include "rwtacho/core/calibrated_estimator.hpp"
+#include "rwtacho/core/t_method.hpp"
+#include "rwtacho/model/equations.hpp"
+#include "test_support.hpp"
+
+namespace {
+
+using rwtacho::core::CalibratedConfig;
+using rwtacho::core::CalibratedEstimator;
+using rwtacho::core::PeriodTicks;
+using rwtacho::core::Rotation;
+using rwtacho::core::SpeedEstimate;
+using rwtacho::testing::CaptureWheel;
+using rwtacho::testing::EdgeSample;
+
+constexpr std::int64_t kRev = CaptureWheel::kRev;
+constexpr std::uint32_t kHz = 1'000'000U;
+constexpr std::uint16_t kW = 4U;
+constexpr std::uint32_t kMaxAccelRpmPerSec = 200U;
+
+enum Est { RawM, Ma4, MaEq32, OracleCounts, Calibrated, TRev, Mt4, kEstimators };
+const char* kName[kEstimators] = {"M (raw, eq 30)",        "M + moving average W=4",
+                                  "M + eq-32 window",      "M + true pattern, counts only (W=4)",
+                                  "calibrated (W=4)",      "T (one revolution)",
+                                  "M/T (W=4)"};
+const char* kKey[kEstimators] = {"raw", "ma4", "eq32", "oracle", "cal", "t", "mt"};
+
+struct Stat {
+  double worstRpm = 0.0;     // max |error|
+  double sumSq = 0.0;
+  double worstRatio = 0.0;   // max |error| / (w_1CNT / W) (W of the estimator; 1 for T and raw)
+  std::uint64_t n = 0;
+  std::uint64_t outside = 0;  // samples outside the estimator's own claim
+  double claimRpm = 0.0;     // largest claim
+  void add(double errRpm, double ratio, bool out, double claim) {
+    worstRpm = std::max(worstRpm, std::fabs(errRpm));
+    worstRatio = std::max(worstRatio, ratio);
+    sumSq += errRpm * errRpm;
+    ++n;
+    outside += out ? 1U : 0U;
+    claimRpm = std::max(claimRpm, claim);
+  }
+  void merge(const Stat& o) {
+    worstRpm = std::max(worstRpm, o.worstRpm);
+    worstRatio = std::max(worstRatio, o.worstRatio);
+    sumSq += o.sumSq;
+    n += o.n;
+    outside += o.outside;
+    claimRpm = std::max(claimRpm, o.claimRpm);
+  }
+  double rms() const { return n ? std::sqrt(sumSq / static_cast<double>(n)) : 0.0; }
+};
+
+struct Case {
+  std::uint32_t pulses;
+  std::uint32_t tsUs;
+  std::uint32_t thetaMdeg;
+  double rpm;
+  std::uint64_t seed;
+};
+
+std::uint64_t eQ16Of(const Case& c) { return rwtacho::model::fixed::misplacementQ16(c.thetaMdeg, c.pulses); }
+
+CalibratedConfig calConfig(const Case& c, std::uint16_t w) {
+  const double accel = kMaxAccelRpmPerSec * c.pulses * (c.tsUs * 1e-6) * (c.tsUs * 1e-6) / 60.0;  // counts/period^2
+  return CalibratedConfig{c.pulses, c.tsUs, kHz, 32U, w, eQ16Of(c), static_cast<std::uint64_t>(accel * 65536.0) + 1U,
+                          131U, 16'384U, 6'554U};
+}
+
+struct Offsets {
+  std::int64_t d[256];
+};
+Offsets makeOffsets(const Case& c) {
+  Offsets o{};
+  rwtacho::testing::Rng rng(c.seed * 7919U + c.pulses);
+  const std::int64_t maxOff = static_cast<std::int64_t>(c.thetaMdeg) * 1'000'000 - 1;
+  for (std::uint32_t k = 0U; k < c.pulses; ++k) {
+    o.d[k] = maxOff <= 0 ? 0 : rng.uniformSigned(-maxOff, maxOff);  // uniform within +-theta_e
+  }
+  return o;
+}
+
+/// Gap index (unwrapped pulse number of the last pulse at or below phi), for the oracle.
+std::int64_t gapOf(std::int64_t phi, const Offsets& o, std::uint32_t p) {
+  const std::int64_t s = kRev / p;
+  std::int64_t j = CaptureWheel::floorDiv(phi, s) + 2;
+  for (int i = 0; i < 6; ++i) {
+    const std::int64_t rev = CaptureWheel::floorDiv(j, p);
+    const std::int64_t k = j - rev * p;
+    const std::int64_t pos = rev * kRev + k * kRev / p + o.d[k];
+    if (pos <= phi) {
+      return j;
+    }
+    --j;
+  }
+  return j;
+}
+
+/// One run: settle, then measure at constant speed. Adds to `st` per estimator.
+struct Run {
+  Case c;
+  double w1;  // w_M,1CNT rpm
+  std::uint32_t eq32;
+  Stat st[kEstimators];
+  bool calConverged = false;
+};
+
+std::uint32_t eq32Window(double rpm, std::uint32_t tsUs) {
+  const double w = std::ceil(60.0 / (rpm * tsUs * 1e-6) - 1e-9);
+  return static_cast<std::uint32_t>(std::clamp(w, 1.0, 128.0));
+}
+
+double rpmOf(std::uint64_t xQ16, const Case& c) { return static_cast<double>(xQ16) / 65536.0 * 60.0 / (c.pulses * c.tsUs * 1e-6); }
+
+Run runCase(const Case& c, bool smoke) {
+  Run r{c, 60.0 / (c.pulses * c.tsUs * 1e-6), eq32Window(c.rpm, c.tsUs), {}, false};
+  const Offsets off = makeOffsets(c);
+  const auto periodTicks = static_cast<std::int64_t>(std::uint64_t{c.tsUs} * kHz / 1'000'000U);
+  rwtacho::testing::Rng rng(c.seed * 31U + 7U);
+  const std::int64_t start = rng.uniformSigned(0, kRev - 1);
+  auto wheel = std::make_unique<CaptureWheel>(c.pulses, off.d, periodTicks, 32U, start);
+  const auto rate = static_cast<std::int64_t>(std::llround(c.rpm * 6.0 * c.tsUs * 1e3));  // ndeg per period
+  wheel->setRate(rate);
+  const double xTrue = static_cast<double>(rate) * c.pulses / static_cast<double>(kRev);  // counts per period
+  auto cal = std::make_unique<CalibratedEstimator>();
+  cal->configure(calConfig(c, kW));
+  cal->prime(wheel->tickRaw());
+  const std::uint64_t e = eQ16Of(c);
+  const double eSp = static_cast<double>(e) / 65536.0;
+  const double samplesPerRev = kRev / static_cast<double>(rate);
+  const auto settle = static_cast<std::uint32_t>(std::max({30.0, 9.0 * samplesPerRev + 10.0, r.eq32 + 2.0}));
+  const auto measure =
+      static_cast<std::uint32_t>(std::min(smoke ? 300.0 : 2000.0, std::max(100.0, 2.0 * samplesPerRev)));
+  std::vector<std::uint32_t> counts;
+  std::vector<std::int64_t> gaps;
+  counts.reserve(settle + measure);
+  gaps.push_back(gapOf(wheel->phi(), off, c.pulses));
+  auto s = std::make_unique<EdgeSample>();
+  const PeriodTicks period{std::uint64_t{c.tsUs} * kHz};
+  for (std::uint32_t n = 1U; n <= settle + measure; ++n) {
+    wheel->turn(*s);
+    cal->beginSample(Rotation::Forward, true);
+    for (std::uint32_t i = 0U; i < s->edges; ++i) {
+      cal->onEdge(s->edge[i]);
+    }
+    cal->endSample(s->count, 1U, s->tickRaw);
+    counts.push_back(s->count);
+    gaps.push_back(gapOf(wheel->phi(), off, c.pulses));
+    if (n <= settle) {
+      continue;
+    }
+    r.calConverged = cal->positions().allConverged();
+    auto addMa = [&](Est which, std::uint32_t w) {
+      double sum = 0.0;
+      for (std::uint32_t i = 0U; i < w; ++i) {
+        sum += counts[counts.size() - 1U - i];
+      }
+      const double x = sum / w;
+      const double err = (x - xTrue) * r.w1;
+      const double claim = (1.0 + eSp) / w * r.w1;
+      r.st[which].add(err, std::fabs(err) / (r.w1 / w), std::fabs(err) >= claim, claim);
+    };
+    addMa(RawM, 1U);
+    addMa(Ma4, kW);
+    addMa(MaEq32, r.eq32);
+    {  // the true pattern on the window ends, counts only: S + m_b - m_a, m_k the gap centre
+      const std::int64_t b = gaps[gaps.size() - 1U];
+      const std::int64_t a = gaps[gaps.size() - 1U - kW];
+      auto mid = [&](std::int64_t j) {
+        const std::int64_t k = ((j % c.pulses) + c.pulses) % c.pulses;
+        const std::int64_t k1 = (k + 1) % c.pulses;
+        return (static_cast<double>(off.d[k]) + static_cast<double>(off.d[k1])) / 2.0 / (kRev / c.pulses);
+      };
+      const double x = (static_cast<double>(b - a) + mid(b) - mid(a)) / kW;
+      const double err = (x - xTrue) * r.w1;
+      const double claim = (1.0 + eSp) / kW * r.w1;
+      r.st[OracleCounts].add(err, std::fabs(err) / (r.w1 / kW), std::fabs(err) >= claim, claim);
+    }
+    auto addEst = [&](Est which, const SpeedEstimate& est, double w) {
+      if (!est.valid) {
+        return;
+      }
+      const double err = (rpmOf(est.xQ16, c) - c.rpm);
+      const double claim = rpmOf(est.uQ16 + 1U, c);  // +1 LSB: the truth here is exact
+      r.st[which].add(err, std::fabs(err) / (r.w1 / w), std::fabs(err) >= claim, claim);
+    };
+    addEst(Calibrated, cal->estimate(), kW);
+    addEst(Mt4, cal->plainMt(), kW);
+    addEst(TRev, rwtacho::core::tEstimate(cal->track(), c.pulses, period), 1.0);
+  }
+  return r;
+}
+
+/// Step response at constant P, Ts, theta_e: hold `from` rpm (learned), ramp at the maximum
+/// acceleration to `to`, hold. Delay: samples from the start of the ramp until the estimate
+/// stays within `tolRpm` of the new speed.
+struct StepResult {
+  std::uint32_t delay[kEstimators + 3];  // + calibrated W 1, 2, 3
+  std::vector<double> trace[kEstimators + 3];
+};
+StepResult stepResponse(const Case& c, double to, double tolRpm, std::FILE* traceOut) {
+  StepResult res{};
+  const Offsets off = makeOffsets(c);
+  const auto periodTicks = static_cast<std::int64_t>(std::uint64_t{c.tsUs} * kHz / 1'000'000U);
+  auto wheel = std::make_unique<CaptureWheel>(c.pulses, off.d, periodTicks, 32U, 12'345'678'901LL);
+  auto rateOf = [&](double rpm) { return static_cast<std::int64_t>(std::llround(rpm * 6.0 * c.tsUs * 1e3)); };
+  wheel->setRate(rateOf(c.rpm));
+  std::unique_ptr<CalibratedEstimator> cal[4];
+  for (std::uint16_t w = 1U; w <= 4U; ++w) {
+    cal[w - 1U] = std::make_unique<CalibratedEstimator>();
+    cal[w - 1U]->configure(calConfig(c, w));
+    cal[w - 1U]->prime(wheel->tickRaw());
+  }
+  const double w1 = 60.0 / (c.pulses * c.tsUs * 1e-6);
+  const std::uint32_t eq32 = eq32Window(std::min(c.rpm, to), c.tsUs);
+  const double samplesPerRev = kRev / static_cast<double>(rateOf(c.rpm));
+  const auto settle = static_cast<std::uint32_t>(9.0 * samplesPerRev + 10.0);
+  const std::uint32_t after = 60U;
+  // ramp: accel (ndeg per period^2) at the maximum rate, rounded to even
+  const double accelNdeg = kMaxAccelRpmPerSec * 6.0 * (c.tsUs * 1e-6) * (c.tsUs * 1e-6) * 1e9;
+  const std::int64_t target = rateOf(to);
+  std::vector<std::uint32_t> counts;
+  auto s = std::make_unique<EdgeSample>();
+  std::uint32_t lastBad[kEstimators + 3] = {};
+  const PeriodTicks period{std::uint64_t{c.tsUs} * kHz};
+  for (std::uint32_t n = 1U; n <= settle + after; ++n) {
+    if (n > settle) {  // ramp towards the target, at most the maximum acceleration per period
+      const std::int64_t rate = wheel->rate();
+      const auto step = static_cast<std::int64_t>(accelNdeg) & ~std::int64_t{1};
+      const std::int64_t diff = target - rate;
+      const std::int64_t a = diff > step ? step : (diff < -step ? -step : (diff & ~std::int64_t{1}));
+      wheel->setAccel(a);
+    }
+    wheel->turn(*s);
+    if (wheel->rate() == target) {
+      wheel->setAccel(0);
+    }
+    for (auto& k : cal) {
+      k->beginSample(Rotation::Forward, true);
+      for (std::uint32_t i = 0U; i < s->edges; ++i) {
+        k->onEdge(s->edge[i]);
+      }
+      k->endSample(s->count, 1U, s->tickRaw);
+    }
+    counts.push_back(s->count);
+    if (n <= settle) {
+      continue;
+    }
+    const std::uint32_t k = n - settle;
+    double x[kEstimators + 3];
+    auto ma = [&](std::uint32_t w) {
+      double sum = 0.0;
+      for (std::uint32_t i = 0U; i < w && i < counts.size(); ++i) {
+        sum += counts[counts.size() - 1U - i];
+      }
+      return sum / w * w1;
+    };
+    x[RawM] = ma(1U);
+    x[Ma4] = ma(kW);
+    x[MaEq32] = ma(eq32);
+    x[OracleCounts] = x[Ma4];
+    x[Calibrated] = rpmOf(cal[3]->estimate().xQ16, c);
+    x[TRev] = rpmOf(rwtacho::core::tEstimate(cal[3]->track(), c.pulses, period).xQ16, c);
+    x[Mt4] = rpmOf(cal[3]->plainMt().xQ16, c);
+    for (std::uint32_t w = 1U; w <= 3U; ++w) {
+      x[kEstimators + w - 1U] = rpmOf(cal[w - 1U]->estimate().xQ16, c);
+    }
+    for (std::uint32_t i = 0U; i < kEstimators + 3U; ++i) {
+      if (std::fabs(x[i] - to) > tolRpm) {
+        lastBad[i] = k;
+      }
+      res.trace[i].push_back(x[i]);
+    }
+    if (traceOut != nullptr) {
+      std::fprintf(traceOut, "%u %.6f", k, wheel->rate() / (6.0 * c.tsUs * 1e3));
+      for (double v : x) {
+        std::fprintf(traceOut, " %.6f", v);
+      }
+      std::fprintf(traceOut, "\n");
+    }
+  }
+  for (std::uint32_t i = 0U; i < kEstimators + 3U; ++i) {
+    res.delay[i] = lastBad[i];  // the estimate is within tol from sample lastBad + 1 on
+  }
+  return res;
+}
+
+/// Pulse health: a dead or doubled pulse appears on a learned wheel; revolutions until flagged
+/// and whether the index is right.
+struct HealthResult {
+  double revsToFlag;  // < 0: never flagged
+  bool indexRight;
+};
+HealthResult healthCase(const Case& c, bool doubled) {
+  const Offsets off = makeOffsets(c);
+  const auto periodTicks = static_cast<std::int64_t>(std::uint64_t{c.tsUs} * kHz / 1'000'000U);
+  const std::int64_t start = 1'000'000'000LL * 360 / c.pulses / 2;  // half a spacing: first edge is pulse 1
+  auto wheel = std::make_unique<CaptureWheel>(c.pulses, off.d, periodTicks, 32U, start);
+  const auto rate = static_cast<std::int64_t>(std::llround(c.rpm * 6.0 * c.tsUs * 1e3));
+  wheel->setRate(rate);
+  auto cal = std::make_unique<CalibratedEstimator>();
+  cal->configure(calConfig(c, kW));
+  cal->prime(wheel->tickRaw());
+  auto s = std::make_unique<EdgeSample>();
+  const double samplesPerRev = kRev / static_cast<double>(rate);
+  const auto settle = static_cast<std::uint32_t>(9.0 * samplesPerRev + 10.0);
+  auto step = [&] {
+    wheel->turn(*s);
+    cal->beginSample(Rotation::Forward, true);
+    for (std::uint32_t i = 0U; i < s->edges; ++i) {
+      cal->onEdge(s->edge[i]);
+    }
+    cal->endSample(s->count, 1U, s->tickRaw);
+  };
+  for (std::uint32_t n = 0U; n < settle; ++n) {
+    step();
+  }
+  const std::uint32_t bad = c.pulses / 3U;
+  const std::uint32_t seqAtFault = wheel->edgeTotal();
+  if (doubled) {
+    wheel->setDoubledPulse(static_cast<std::int32_t>(bad), 25);
+  } else {
+    wheel->setDeadPulse(static_cast<std::int32_t>(bad));
+  }
+  const auto limit = static_cast<std::uint32_t>(3.0 * samplesPerRev + 2.0);
+  for (std::uint32_t n = 1U; n <= limit; ++n) {
+    step();
+    if (cal->health().faults > 0U) {
+      // revolutions of edges from the fault's appearance to the edge that was flagged
+      const std::uint32_t expected = (bad + c.pulses - 1U) % c.pulses;  // first edge (pulse 1) is index 0
+      const double revs = static_cast<double>(cal->health().firstFaultEdge - seqAtFault) / c.pulses;
+      return HealthResult{revs, cal->health().lastFaultPulse == expected};
+    }
+  }
+  return HealthResult{-1.0, false};
+}
+
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wformat-nonliteral"
+std::string fmt(const char* f, double v) {  // f is always one of this file's literals
+  char b[64];
+  std::snprintf(b, sizeof b, f, v);
+  return b;
+}
+#pragma GCC diagnostic pop
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  bool smoke = false;
+  std::string outDir = ".";
+  std::string docPath;
+  for (int i = 1; i < argc; ++i) {
+    if (std::strcmp(argv[i], "--smoke") == 0) {
+      smoke = true;
+    } else if (std::strcmp(argv[i], "--out") == 0 && i + 1 < argc) {
+      outDir = argv[++i];
+    } else if (std::strcmp(argv[i], "--doc") == 0 && i + 1 < argc) {
+      docPath = argv[++i];
+    } else {
+      std::fprintf(stderr, "usage: %s [--smoke] [--out DIR] [--doc FILE]\nunknown argument '%s'\n", argv[0], argv[i]);
+      return 2;
+    }
+  }
+  const auto t0 = std::chrono::steady_clock::now();
+  std::vector<std::uint32_t> pulses = smoke ? std::vector<std::uint32_t>{18U} : std::vector<std::uint32_t>{18U, 24U, 30U};
+  std::vector<std::uint32_t> tss = smoke ? std::vector<std::uint32_t>{100'000U} : std::vector<std::uint32_t>{100'000U, 125'000U};
+  std::vector<std::uint32_t> thetas = smoke ? std::vector<std::uint32_t>{1'000U} : std::vector<std::uint32_t>{0U, 500U, 1'000U};
+  const std::uint64_t seeds = smoke ? 2U : 4U;
+  const std::vector<double> baseSpeeds =
+      smoke ? std::vector<double>{34.0, 123.4, 1234.5}
+            : std::vector<double>{1.0,   2.0,   5.0,    10.0,   100.0 / 6.0, 20.0,   100.0 / 3.0, 34.0,   50.0,
+                                  200.0 / 3.0, 100.0, 150.0, 200.0, 1000.0 / 3.0, 500.0, 600.0, 1000.0, 1500.0,
+                                  2000.0, 3000.0, 4500.0, 6000.0};
+  const std::vector<double> nearInt = smoke ? std::vector<double>{} : std::vector<double>{1.003, 1.997, 3.003, 9.997};
+
+  Stat total[3][kEstimators];  // by theta index
+  Stat byTheta1[kEstimators];
+  std::vector<Run> runs1;  // theta 1 deg, P 18, Ts 0.1: for the speed plot
+  bool calAllConverged = true;
+  std::uint32_t cases = 0U;
+  for (std::uint32_t p : pulses) {
+    for (std::uint32_t ts : tss) {
+      std::vector<double> speeds = baseSpeeds;
+      for (double x : nearInt) {
+        speeds.push_back(x * 60.0 / (p * ts * 1e-6));  // mcnt_exact within 0.003 of an integer
+      }
+      for (std::size_t ti = 0; ti < thetas.size(); ++ti) {
+        for (double rpm : speeds) {
+          Stat perSpeed[kEstimators];
+          Run first{};
+          for (std::uint64_t seed = 1U; seed <= seeds; ++seed) {
+            const Run r = runCase(Case{p, ts, thetas[ti], rpm, seed}, smoke);
+            ++cases;
+            calAllConverged = calAllConverged && r.calConverged;
+            for (int k = 0; k < kEstimators; ++k) {
+              total[ti][k].merge(r.st[k]);
+              perSpeed[k].merge(r.st[k]);
+              if (thetas[ti] == 1'000U) {
+                byTheta1[k].merge(r.st[k]);
+              }
+            }
+            first = r;
+          }
+          if (thetas[ti] == 1'000U && p == 18U && ts == 100'000U) {
+            for (int k = 0; k < kEstimators; ++k) {
+              first.st[k] = perSpeed[k];
+            }
+            runs1.push_back(first);
+          }
+        }
+      }
+    }
+  }
+  // speed plot data
+  {
+    const std::string path = outDir + "/accuracy_speed.dat";
+    std::FILE* f = std::fopen(path.c_str(), "w");
+    if (f == nullptr) {
+      std::fprintf(stderr, "cannot write %s\n", path.c_str());
+      return 2;
+    }
+    std::fprintf(f, "# rpm w1cnt/4 eq30(1+e)w1cnt");
+    for (const char* k : kKey) {
+      std::fprintf(f, " %s", k);
+    }
+    std::fprintf(f, "\n");
+    std::sort(runs1.begin(), runs1.end(), [](const Run& a, const Run& b) { return a.c.rpm < b.c.rpm; });
+    for (const Run& r : runs1) {
+      std::fprintf(f, "%.4f %.6f %.6f", r.c.rpm, r.w1 / kW, r.w1 * 1.1);
+      for (const Stat& s : r.st) {
+        std::fprintf(f, " %.6g", std::max(s.worstRpm, 1e-6));
+      }
+      std::fprintf(f, "\n");
+    }
+    std::fclose(f);
+  }
+  // step response at 33.33 rpm (P 18, Ts 0.1, theta_e 1 deg): 40 -> 33.33 rpm
+  const Case stepCase{18U, 100'000U, 1'000U, 40.0, 1U};
+  const double w1 = 60.0 / (18 * 0.1);
+  const double tol = w1 / 18.0;  // the ideal-tacho accuracy eq 32's window buys at 33.33 rpm
+  std::FILE* tf = std::fopen((outDir + "/accuracy_step.dat").c_str(), "w");
+  if (tf != nullptr) {
+    std::fprintf(tf, "# sample true raw ma4 eq32 oracle cal4 t mt cal1 cal2 cal3\n");
+  }
+  const StepResult step = stepResponse(stepCase, 100.0 / 3.0, tol, tf);
+  if (tf != nullptr) {
+    std::fclose(tf);
+  }
+  // pulse health: every P, Ts, speed above one pulse per sample
+  std::uint32_t healthCases = 0U;
+  std::uint32_t healthOk = 0U;
+  double worstRevs = 0.0;
+  std::string healthFail;
+  const std::vector<double> healthSpeeds = smoke ? std::vector<double>{333.0, 3000.0}
+                                                 : std::vector<double>{35.0, 40.0, 50.0, 70.0, 100.0, 150.0, 200.0, 333.0,
+                                                                       1000.0, 3000.0, 6000.0};
+  std::string healthTable;
+  for (std::uint32_t p : pulses) {
+    for (std::uint32_t ts : tss) {
+      for (double rpm : healthSpeeds) {
+        if (rpm * p * ts * 1e-6 / 60.0 <= 1.0) {
+          continue;  // not above one pulse per sample
+        }
+        for (int doubled = 0; doubled < 2; ++doubled) {
+          const HealthResult h = healthCase(Case{p, ts, 1'000U, rpm, 3U}, doubled != 0);
+          ++healthCases;
+          const bool ok = h.revsToFlag >= 0.0 && h.revsToFlag <= 2.0 && h.indexRight;
+          healthTable += "| " + std::to_string(p) + " | " + fmt("%.3f", ts * 1e-6) + " | " + fmt("%.0f", rpm) + " | " +
+                         fmt("%.2f", rpm * p * ts * 1e-6 / 60.0) + " | " + (doubled ? "doubled" : "dead") + " | " +
+                         (h.revsToFlag < 0 ? std::string("not within 3") : fmt("%.2f", h.revsToFlag)) + " | " +
+                         (h.revsToFlag < 0 ? std::string("-") : (h.indexRight ? std::string("yes") : std::string("NO"))) +
+                         " | " + (ok ? "PASS" : "FAIL") + " |\n";
+          healthOk += ok ? 1U : 0U;
+          worstRevs = std::max(worstRevs, h.revsToFlag < 0 ? 99.0 : h.revsToFlag);
+          if (!ok && healthFail.empty()) {
+            healthFail = "P " + std::to_string(p) + ", Ts " + std::to_string(ts) + " us, " + fmt("%.0f", rpm) +
+                         " rpm, " + (doubled ? "doubled" : "dead");
+          }
+        }
+      }
+    }
+  }
+  const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+
+  // ---- goals ----
+  const bool g1 = byTheta1[Calibrated].worstRatio <= 1.0;
+  const double delayRatio3 = static_cast<double>(step.delay[MaEq32]) / std::max(1U, step.delay[kEstimators + 2]);
+  const double delayRatio2 = static_cast<double>(step.delay[MaEq32]) / std::max(1U, step.delay[kEstimators + 1]);
+  const double delayRatio4 = static_cast<double>(step.delay[MaEq32]) / std::max(1U, step.delay[Calibrated]);
+  const bool g2 = delayRatio3 >= 4.0 || delayRatio2 >= 4.0;
+  const bool g3 = healthOk == healthCases && healthCases > 0U;
+  std::uint64_t outside = 0U;
+  for (int t = 0; t < 3; ++t) {
+    for (int k = 0; k < kEstimators; ++k) {
+      if (k != OracleCounts) {
+        outside += total[t][k].outside;
+      }
+    }
+  }
+  const bool zeroOutside = outside == 0U;
+
+  std::string md;
+  auto line = [&md](const std::string& s) { md += s + "\n"; };
+  line("## Results" + std::string(smoke ? " (smoke subset)" : ""));
+  line("");
+  line("Run: " + std::to_string(cases) + " constant-speed cases (P x Ts x theta_e x speed x " + std::to_string(seeds) +
+       " misplacement seeds), " + std::to_string(healthCases) + " pulse-health cases, one step response; " +
+       fmt("%.1f", secs) + " s on this machine.");
+  line("");
+  line("### Goals");
+  line("");
+  line("| goal | measured | result |");
+  line("|---|---|---|");
+  line("| theta_e = 1 deg: calibrated worst error after convergence within the ideal-tacho bound w_M,1CNT/W (W = 4) | worst " +
+       fmt("%.4f", byTheta1[Calibrated].worstRatio) + " of the bound (moving average W = 4: " +
+       fmt("%.3f", byTheta1[Ma4].worstRatio) + "; true pattern on counts only: " +
+       fmt("%.3f", byTheta1[OracleCounts].worstRatio) + ") | " + (g1 ? "PASS" : "FAIL") + " |");
+  line("| 33.33 rpm: eq-32 accuracy (within w_M,1CNT/18 = " + fmt("%.3f", tol) + " rpm of the new speed) with >= 4x less delay than the eq-32 window | eq-32 window " +
+       std::to_string(step.delay[MaEq32]) + " samples; calibrated W = 2: " + std::to_string(step.delay[kEstimators + 1]) +
+       " (" + fmt("%.1f", delayRatio2) + "x), W = 3: " + std::to_string(step.delay[kEstimators + 2]) + " (" +
+       fmt("%.1f", delayRatio3) + "x), W = 4: " + std::to_string(step.delay[Calibrated]) + " (" + fmt("%.1f", delayRatio4) +
+       "x) | " + (g2 ? "PASS" : "FAIL") + " |");
+  line("| dead and doubled pulse flagged within two revolutions, any speed above one pulse per sample, with the index | " +
+       std::to_string(healthOk) + " of " + std::to_string(healthCases) + " cases, worst " + fmt("%.2f", worstRevs) +
+       " revolutions" + (healthFail.empty() ? "" : "; first failure: " + healthFail) + " | " + (g3 ? "PASS" : "FAIL") + " |");
+  line("| per-step cost O(1) in P and in the window | callgrind, see \"Cost\" below | see below |");
+  line("| no sample outside the bound each estimator claims | " + std::to_string(outside) + " samples outside | " +
+       (zeroOutside ? "PASS" : "FAIL") + " |");
+  line("");
+  line("Every calibrated run converged (all pulses learned) before measurement: " + std::string(calAllConverged ? "yes" : "NO") + ".");
+  line("");
+  const char* thetaLabel[3] = {"0", "0.5", "1"};
+  for (std::size_t ti = 0; ti < thetas.size(); ++ti) {
+    const std::size_t idx = smoke ? 2U : ti;
+    line("### theta_e = " + std::string(thetaLabel[idx]) + " deg, all P, Ts, speeds, seeds");
+    line("");
+    line("| estimator | worst error, rpm | RMS error, rpm | worst error / (w_M,1CNT / W) | largest claim, rpm | samples | outside own claim |");
+    line("|---|---:|---:|---:|---:|---:|---:|");
+    for (int k = 0; k < kEstimators; ++k) {
+      const Stat& s = total[ti][k];
+      line("| " + std::string(kName[k]) + " | " + fmt("%.4g", s.worstRpm) + " | " + fmt("%.4g", s.rms()) + " | " +
+           fmt("%.4f", s.worstRatio) + " | " + fmt("%.4g", s.claimRpm) + " | " + std::to_string(s.n) + " | " +
+           (k == OracleCounts ? "(no claim of its own)" : std::to_string(s.outside)) + " |");
+    }
+    line("");
+  }
+  line("### Pulse health (theta_e 1 deg, maximum acceleration " + std::to_string(kMaxAccelRpmPerSec) + " rpm/s)");
+  line("");
+  line("| P | Ts, s | rpm | pulses per sample | fault | revolutions to flag | index right | result |");
+  line("|---:|---:|---:|---:|---|---:|---|---|");
+  md += healthTable;
+  line("");
+  line("### Step response, P 18, Ts 0.1 s, theta_e 1 deg: 40 -> 33.33 rpm at " + std::to_string(kMaxAccelRpmPerSec) + " rpm/s");
+  line("");
+  line("Samples from the start of the ramp until the estimate stays within " + fmt("%.3f", tol) + " rpm (w_M,1CNT/18) of 33.33 rpm (60 samples observed; 60 = never).");
+  line("");
+  line("| estimator | delay, samples |");
+  line("|---|---:|");
+  for (int k = 0; k < kEstimators; ++k) {
+    if (k == OracleCounts) {
+      continue;
+    }
+    line("| " + std::string(kName[k]) + " | " + std::to_string(step.delay[k]) + " |");
+  }
+  for (std::uint32_t w = 1U; w <= 3U; ++w) {
+    line("| calibrated (W=" + std::to_string(w) + ") | " + std::to_string(step.delay[kEstimators + w - 1U]) + " |");
+  }
+  line("");
+  if (!docPath.empty()) {
+    std::FILE* f = std::fopen(docPath.c_str(), "w");
+    if (f == nullptr) {
+      std::fprintf(stderr, "cannot write %s\n", docPath.c_str());
+      return 2;
+    }
+    std::fputs(md.c_str(), f);
+    std::fclose(f);
+  }
+  std::fputs(md.c_str(), stdout);
+  // The smoke run checks what it covers: claims, goal 1, health; the full run checks all goals.
+  const bool ok = zeroOutside && g1 && g3 && (smoke || g2);
+  return ok ? 0 : 1;
+}
