@@ -15,6 +15,13 @@ static_assert(std::uint64_t{calcfg::kMaxPulses} * (kRebaseTicks + calcfg::kMaxIn
               "revolution sum overflows");
 
 constexpr std::uint64_t absDiffU(std::uint64_t a, std::uint64_t b) { return a > b ? a - b : b - a; }
+
+// 12 mean((i - i_c)^2) over i = 0..P-1 with i_c = P/2: P^2 + 2 (even P), P^2 - 1 (odd P)
+constexpr std::uint64_t meanSquareTimes12(std::uint32_t pulses) {
+  const std::uint64_t sq = std::uint64_t{pulses} * pulses;
+  return (pulses % 2U == 0U) ? sq + 2U : sq - 1U;
+}
+static_assert(meanSquareTimes12(2U) == 6U && meanSquareTimes12(3U) == 8U, "mean square of the window");
 }  // namespace
 
 void EdgeTrack::configure(const EdgeTrackConfig& c, PulsePositions* positions) {
@@ -75,16 +82,17 @@ void EdgeTrack::advance(std::uint32_t pulses) {
 
 std::uint64_t EdgeTrack::accelMarginQ16(std::uint64_t gapTicks) const {
   // the gap in periods, Q16; beyond 16 periods the margin saturates (no ratio check that slow)
-  const std::uint64_t periodsQ16 = wide::mulDivCeil(gapTicks, PeriodTicks::kDen * fx::kOne, cfg_.periodTicksNum);
-  if (periodsQ16 > 16U * fx::kOne) {
-    return 4U * fx::kOne;
+  constexpr std::uint64_t kOne = fx::kOne;
+  const std::uint64_t periodsQ16 = wide::mulDivCeil(gapTicks, PeriodTicks::kDen * kOne, cfg_.periodTicksNum);
+  if (periodsQ16 > 16U * kOne) {
+    return 4U * kOne;
   }
   // consecutive gaps' mean speeds differ by at most a dt, i.e. by a dt^2 / g relative (g >= 0.8
   // spacing for any theta_e the health check is meant for): 5/4 a dt^2, a in counts per period^2
   // (Q16), dt in periods (Q16)
-  const std::uint64_t sq = (periodsQ16 * periodsQ16 + fx::kOne - 1U) >> fx::kFracBits;  // Q16, <= 2^24
-  const std::uint64_t m = wide::mulDivCeil(5U * cfg_.accelQ16, sq, 4U * fx::kOne);
-  return m > 4U * fx::kOne ? 4U * fx::kOne : m;
+  const std::uint64_t sq = (periodsQ16 * periodsQ16 + kOne - 1U) >> fx::kFracBits;  // Q16, <= 2^24
+  const std::uint64_t m = wide::mulDivCeil(5U * cfg_.accelQ16, sq, 4U * kOne);
+  return m > 4U * kOne ? 4U * kOne : m;
 }
 
 bool EdgeTrack::limitsFor(std::uint16_t lastPulse, std::uint64_t accelMargin, RatioLimits& structural,
@@ -114,6 +122,13 @@ bool EdgeTrack::limitsFor(std::uint16_t lastPulse, std::uint64_t accelMargin, Ra
   const std::uint64_t ratio =
       wide::mulDivFloor(static_cast<std::uint64_t>(cur), fx::kOne, static_cast<std::uint64_t>(prev));
   structural = structuralLimits(ratio, cfg_.eQ16, cfg_.healthMarginQ16 + accelMargin);
+  // With the gaps known, a missing pulse adds a whole gap and a spurious edge removes at least
+  // part of one: halfway (x1.5, x0.5 of the expected ratio, widened by the acceleration) tells
+  // them apart whatever e is, where the e-centred band alone no longer can (low speed, large e).
+  const RatioLimits halfway = learnedLimits(ratio, fx::kOne / 2U + accelMargin);
+  const std::uint64_t halfLo = wide::mulDivFloor(ratio, fx::kOne, 2U * (fx::kOne + accelMargin));
+  structural.hiQ16 = halfway.hiQ16 < structural.hiQ16 ? halfway.hiQ16 : structural.hiQ16;
+  structural.loQ16 = halfLo > structural.loQ16 ? halfLo : structural.loQ16;
   learned = learnedLimits(ratio, cfg_.learnedMarginQ16 + accelMargin + 4U * err);
   return true;
 }
@@ -247,7 +262,7 @@ void EdgeTrack::measure() {
   meas -= (static_cast<std::int64_t>(2U * ic) - static_cast<std::int64_t>(p - 1U)) * static_cast<std::int64_t>(fx::kOne / 2U);
   // acceleration: + dT_rev * M2 / (2 P T_rev), M2 = mean (i - i_c)^2 = (P^2 + 2)/12 (even P),
   // (P^2 - 1)/12 (odd P)
-  const std::uint64_t m2num = (p % 2U == 0U) ? std::uint64_t{p} * p + 2U : std::uint64_t{p} * p - 1U;
+  const std::uint64_t m2num = meanSquareTimes12(p);
   const std::uint64_t corr = wide::mulDivFloor(absDiffU(tRev, tRevPrev) * m2num, fx::kOne, std::uint64_t{24U} * p * tRev);
   meas += (tRev >= tRevPrev) ? static_cast<std::int64_t>(corr) : -static_cast<std::int64_t>(corr);
   // The correction assumes constant acceleration over the two revolutions; a change of

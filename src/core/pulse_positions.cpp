@@ -4,9 +4,10 @@
 namespace rwtacho::core {
 
 namespace {
-// Offsets beyond one spacing are not misplacement (validate keeps theta_e below 360/P): clamp so
+// Offsets beyond two spacings are not misplacement (validate keeps theta_e below 360/P): clamp so
 // every sum below stays far inside int32.
-constexpr std::int64_t kMaxOffsetQ16 = std::int64_t{1} << 17;
+constexpr std::int64_t kMaxOffsetQ16 = 131'072;  // 2 spacings, Q16
+constexpr std::int64_t kLearnDiv = static_cast<std::int64_t>(1U << calcfg::kLearnShift);
 constexpr std::uint64_t kMaxErrQ16 = std::uint64_t{1} << 17;
 constexpr std::int64_t clampOffset(std::int64_t v) {
   return v > kMaxOffsetQ16 ? kMaxOffsetQ16 : (v < -kMaxOffsetQ16 ? -kMaxOffsetQ16 : v);
@@ -67,10 +68,9 @@ void PulsePositions::learn(const PositionSample& s) {
     }
     return;
   }
-  // Exponential average: arithmetic shift of a signed difference rounds toward -inf; the bound
-  // below covers the one LSB.
+  // Exponential average (the division truncates toward zero; the bound below covers the LSB).
   const std::int64_t diff = meas - offset_[k];
-  const std::int64_t step = (diff >= 0) ? (diff >> calcfg::kLearnShift) : -((-diff) >> calcfg::kLearnShift);
+  const std::int64_t step = diff / kLearnDiv;
   offset_[k] = static_cast<std::int32_t>(clampOffset(offset_[k] + step));
   const std::uint64_t bound = err + 1U;
   errQ16_[k] = bound > errQ16_[k] ? static_cast<std::uint32_t>(bound) : errQ16_[k];

@@ -33,7 +33,7 @@ if(RWTACHO_HAVE_CALLGRIND_H AND RWTACHO_VALGRIND AND NOT RWTACHO_SANITIZE)
   rwtacho_host_target(callgrind_driver)
   set(callgrind_cmd Python3::Interpreter ${CMAKE_CURRENT_SOURCE_DIR}/run_callgrind.py
                     --valgrind ${RWTACHO_VALGRIND} --driver $<TARGET_FILE:callgrind_driver>
-                    --work ${CMAKE_CURRENT_BINARY_DIR}/callgrind --windows 1 18 128)
+                    --work ${CMAKE_CURRENT_BINARY_DIR}/callgrind --windows 1 18 128 --pulses 18 256)
   add_test(NAME bench_instructions_flat_in_window COMMAND ${callgrind_cmd} --assert-flat)
   set_tests_properties(bench_instructions_flat_in_window PROPERTIES LABELS "bench;checks" TIMEOUT 300
                                                                    SKIP_RETURN_CODE 77)

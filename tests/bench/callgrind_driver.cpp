@@ -1,7 +1,7 @@
 // Callgrind driver: instructions per ISR call and per sampling step, for one window length.
 //
 // Usage (under valgrind, see run_callgrind.py):
-//   valgrind --tool=callgrind --collect-atstart=no callgrind_driver WINDOW [CALLS]
+//   valgrind --tool=callgrind --collect-atstart=no callgrind_driver WINDOW [CALLS [PULSES]]
 // Each phase runs CALLS calls of one entry point between CALLGRIND_TOGGLE_COLLECT client
 // requests and dumps its own profile (CALLGRIND_DUMP_STATS_AT("phase")); run_callgrind.py divides
 // each dump's instruction total by CALLS and subtracts the "baseline" phase (the loop and the
@@ -13,6 +13,7 @@
 #include <cstdlib>
 #include <valgrind/callgrind.h>
 
+#include "rwtacho/core/calibrated_estimator.hpp"
 #include "rwtacho/core/moving_average.hpp"
 #include "rwtacho/core/pulse_counter.hpp"
 #include "rwtacho/core/speed_task.hpp"
@@ -42,6 +43,25 @@ __attribute__((noinline)) void callStep() {
 }
 __attribute__((noinline)) void callPush() { gWindow.push(30U + (gSeq++ & 1U), 1U); }
 
+// The calibrated estimator's sampling step: 8 captured edges per sample (ideal pulses at constant
+// speed, so it learns on every edge), then the end of the sample. Steady state: every pulse
+// learned, the window full.
+rwtacho::core::CalibratedEstimator gCal;
+constexpr std::uint32_t kCalEdgesPerSample = 8U;
+constexpr std::uint32_t kCalPeriodTicks = 100'000U;  // 0.1 s at 1 MHz
+std::uint32_t gCalSeq = 0U;
+std::uint32_t gCalTick = 0U;
+__attribute__((noinline)) void callCalStep() {
+  gCal.beginSample(rwtacho::core::Rotation::Forward, true);
+  for (std::uint32_t i = 1U; i <= kCalEdgesPerSample; ++i) {
+    ++gCalSeq;
+    gCal.onEdge(rwtacho::core::CapturedEdge{gCalSeq, gCalTick + i * (kCalPeriodTicks / kCalEdgesPerSample) - 7U});
+  }
+  gCalTick += kCalPeriodTicks;
+  gCal.endSample(kCalEdgesPerSample, 1U, gCalTick);
+  gSink = static_cast<std::uint32_t>(gCal.estimate().xQ16);
+}
+
 template <void (*F)()>
 void phase(const char* name, std::uint32_t calls) {
   CALLGRIND_ZERO_STATS;
@@ -62,6 +82,7 @@ int main(int argc, char** argv) {
   }
   const auto window = static_cast<std::uint16_t>(std::strtoul(argv[1], nullptr, 10));
   const auto calls = static_cast<std::uint32_t>(argc > 2 ? std::strtoul(argv[2], nullptr, 10) : 1000UL);
+  const auto pulses = static_cast<std::uint32_t>(argc > 3 ? std::strtoul(argv[3], nullptr, 10) : 18UL);
   rwtacho::core::TachoConfig c = rwtacho::core::defaultConfig();
   c.windowSamples = window;
   if (gTask.configure(c) != rwtacho::core::ConfigError::Ok) {
@@ -76,16 +97,30 @@ int main(int argc, char** argv) {
   for (std::uint32_t i = 0U; i < 2U * window + 10U; ++i) {
     callPush();
   }
+  const rwtacho::core::CalibratedConfig cc{pulses, 100'000U, 1'000'000U, 32U, window,
+                                           rwtacho::model::fixed::misplacementQ16(1'000U, pulses) % 60'000U,
+                                           0U, 131U, 16'384U, 6'554U};
+  if (gCal.configure(cc) != rwtacho::core::CalibratedConfigError::Ok) {
+    std::fprintf(stderr, "calibrated estimator: configuration rejected (P %u, W %u)\n", pulses, static_cast<unsigned>(window));
+    return 2;
+  }
+  gCal.prime(0U);
+  const std::uint32_t warm = (8U * pulses) / kCalEdgesPerSample + 2U * window + 20U;  // learn every pulse, fill
+  for (std::uint32_t i = 0U; i < warm; ++i) {
+    callCalStep();
+  }
   phase<callEmpty>("baseline", calls);
   phase<callOnEdge>("isr_on_edge", calls);
   phase<callOnEdgeCaptured>("isr_on_edge_captured", calls);
   phase<callOnTick>("isr_on_tick", calls);
   phase<callStep>("step", calls);
   phase<callPush>("window_push", calls);
+  phase<callCalStep>("cal_step", calls);
   const std::uint32_t s = gTask.telemetry().status;
   const bool flagged = (s & (rwtacho::core::status::kBandLow | rwtacho::core::status::kBandHigh)) != 0U;
   const bool full = (s & rwtacho::core::status::kWindowFull) != 0U;
-  std::printf("window %u: steady state %s, %s\n", static_cast<unsigned>(window), full ? "window full" : "NOT FULL",
-              flagged ? "FLAGGED" : "healthy");
-  return (full && !flagged) ? 0 : 1;
+  const bool learned = gCal.positions().allConverged() && gCal.full() && gCal.health().faults == 0U;
+  std::printf("window %u, P %u: steady state %s, %s, calibrated %s\n", static_cast<unsigned>(window), pulses,
+              full ? "window full" : "NOT FULL", flagged ? "FLAGGED" : "healthy", learned ? "learned" : "NOT LEARNED");
+  return (full && !flagged && learned) ? 0 : 1;
 }

@@ -21,7 +21,7 @@ import shutil
 import subprocess
 import sys
 
-PHASES = ["isr_on_edge", "isr_on_edge_captured", "isr_on_tick", "step", "window_push"]
+PHASES = ["isr_on_edge", "isr_on_edge_captured", "isr_on_tick", "step", "window_push", "cal_step"]
 
 
 def read_dumps(pattern):
@@ -46,6 +46,8 @@ def main():
     ap.add_argument("--work", required=True)
     ap.add_argument("--windows", nargs="+", type=int, default=[1, 18, 128])
     ap.add_argument("--calls", type=int, default=1000)
+    ap.add_argument("--pulses", nargs="+", type=int, default=[18],
+                    help="P values for the calibrated estimator's step (cal_step must be flat in P too)")
     ap.add_argument("--assert-flat", action="store_true")
     a = ap.parse_args()
 
@@ -55,12 +57,13 @@ def main():
         return 77
     os.makedirs(a.work, exist_ok=True)
     table = {}
-    for w in a.windows:
-        for old in glob.glob(os.path.join(a.work, f"callgrind.w{w}.*")):
+    runs = [(w, p) for w in a.windows for p in a.pulses]
+    for w, pulses in runs:
+        for old in glob.glob(os.path.join(a.work, f"callgrind.w{w}.p{pulses}.*")):
             os.remove(old)
-        out = os.path.join(a.work, f"callgrind.w{w}.out")
+        out = os.path.join(a.work, f"callgrind.w{w}.p{pulses}.out")
         cmd = [vg, "--tool=callgrind", "--collect-atstart=no", f"--callgrind-out-file={out}", a.driver, str(w),
-               str(a.calls)]
+               str(a.calls), str(pulses)]
         p = subprocess.run(cmd, capture_output=True, text=True)
         if p.returncode != 0:
             print(p.stdout + p.stderr)
@@ -71,29 +74,30 @@ def main():
             print(f"missing phases in the dumps of window {w}: {sorted(totals)}")
             return 1
         base = totals["baseline"] / a.calls
-        table[w] = {ph: totals[ph] / a.calls - base for ph in PHASES}
-        table[w]["baseline"] = base
+        table[(w, pulses)] = {ph: totals[ph] / a.calls - base for ph in PHASES}
+        table[(w, pulses)]["baseline"] = base
 
     print(f"instructions per call (callgrind Ir, {a.calls} calls per phase, baseline loop+call subtracted)")
-    print(f"{'window':>8} {'ISR_onEdge':>11} {'ISR_onEdgeCaptured':>19} {'ISR_onTick':>11} {'step':>9} "
-          f"{'window push':>12} {'(baseline)':>11}")
-    for w in a.windows:
-        r = table[w]
-        print(f"{w:>8} {r['isr_on_edge']:>11.1f} {r['isr_on_edge_captured']:>19.1f} {r['isr_on_tick']:>11.1f} "
-              f"{r['step']:>9.1f} {r['window_push']:>12.1f} {r['baseline']:>11.1f}")
+    print(f"{'window':>8} {'P':>5} {'ISR_onEdge':>11} {'ISR_onEdgeCaptured':>19} {'ISR_onTick':>11} {'step':>9} "
+          f"{'window push':>12} {'calibrated step (8 edges)':>26} {'(baseline)':>11}")
+    for w, pulses in runs:
+        r = table[(w, pulses)]
+        print(f"{w:>8} {pulses:>5} {r['isr_on_edge']:>11.1f} {r['isr_on_edge_captured']:>19.1f} {r['isr_on_tick']:>11.1f} "
+              f"{r['step']:>9.1f} {r['window_push']:>12.1f} {r['cal_step']:>26.1f} {r['baseline']:>11.1f}")
 
     if a.assert_flat:
         bad = []
-        for ph in ("step", "window_push"):
-            vals = [table[w][ph] for w in a.windows]
+        for ph in ("step", "window_push", "cal_step"):
+            vals = [table[k][ph] for k in runs]
             lo, hi = min(vals), max(vals)
             if hi - lo > max(0.05 * lo, 16.0):
-                bad.append(f"{ph}: {lo:.1f} .. {hi:.1f} instructions across windows {a.windows}")
+                bad.append(f"{ph}: {lo:.1f} .. {hi:.1f} instructions across windows {a.windows} and P {a.pulses}")
         if bad:
             for b in bad:
                 print(f"NOT O(1): {b}")
             return 1
-        print("OK: step and window push cost the same instructions for every window length (O(1))")
+        print("OK: step, window push and the calibrated step cost the same instructions for every window length "
+              "and P (O(1))")
     return 0
 
 

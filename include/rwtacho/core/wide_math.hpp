@@ -1,7 +1,8 @@
 // a * b / d with a 128-bit intermediate, in portable 64-bit integer code: the M/T and T
 // methods multiply an angle (Q16 spacings, up to 2^40) by a period in timer ticks (up to 2^30),
-// which does not fit in 64 bits. No __int128 (absent on 32-bit targets), no libgcc helper
-// beyond the 64-bit shifts: a shift-subtract division with a fixed 64-step loop.
+// which does not fit in 64 bits. No __int128 (absent on 32-bit targets): when the product fits
+// in 64 bits (the common case) one 64-bit division (the same libgcc helper the core already
+// uses on 32-bit targets), otherwise a shift-subtract division with a fixed 64-step loop.
 //
 // Worked example: mulDivFloor(1 << 16, 10'000, 30'000) = 21'845 (one count in Q16 is 65'536,
 // 65'536 / 3 = 21'845.33, floor); mulDivCeil of the same is 21'846.
@@ -10,6 +11,8 @@
 #include <cstdint>
 
 namespace rwtacho::core::wide {
+
+inline constexpr std::uint32_t kWordBits = 64U;
 
 struct U128 {
   std::uint64_t hi;
@@ -43,9 +46,12 @@ constexpr DivResult div(U128 n, std::uint64_t d) {
   if (d == 0U || n.hi >= d) {
     return DivResult{UINT64_MAX, 0U, true};
   }
+  if (n.hi == 0U) {
+    return DivResult{n.lo / d, n.lo % d, false};  // the common case: the product fits in 64 bits
+  }
   std::uint64_t r = n.hi;  // < d
   std::uint64_t q = 0U;
-  for (std::uint32_t i = 0U; i < 64U; ++i) {
+  for (std::uint32_t i = 0U; i < kWordBits; ++i) {
     const bool carry = (r >> 63U) != 0U;  // r * 2 would overflow 64 bits: then it exceeds d
     r = (r << 1U) | ((n.lo >> (63U - i)) & 1U);
     q <<= 1U;
