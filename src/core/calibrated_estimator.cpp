@@ -102,7 +102,8 @@ Reference CalibratedEstimator::reference() const {
   const std::uint64_t now = track_.boundary(0U).tickTicks;
   const std::uint64_t lagTicks = now > centre ? 2U * (now - centre) : 0U;
   const std::uint64_t lag = (lagTicks * PeriodTicks::kDen + period_.num - 1U) / period_.num;
-  return Reference{true, est_.xQ16, est_.uQ16, cfg_.accelQ16, lag > UINT32_MAX ? UINT32_MAX : static_cast<std::uint32_t>(lag)};
+  return Reference{true, est_.xQ16, est_.uQ16, cfg_.accelQ16,
+                   lag > UINT32_MAX ? UINT32_MAX : static_cast<std::uint32_t>(lag)};
 }
 
 }  // namespace rwtacho::core

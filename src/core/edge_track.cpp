@@ -186,8 +186,8 @@ void EdgeTrack::onEdge(const CapturedEdge& e) {
         health_.firstFaultEdge = health_.faults == 0U ? e.seq : health_.firstFaultEdge;
         ++health_.faults;
         health_.lastFault = PulseFault::Missing;
-        health_.lastFaultPulse = static_cast<std::uint16_t>(
-            dir_ == Rotation::Forward ? (last.pulse + 1U) % p : (last.pulse + p - 1U) % p);
+        health_.lastFaultPulse =
+            static_cast<std::uint16_t>(dir_ == Rotation::Forward ? (last.pulse + 1U) % p : (last.pulse + p - 1U) % p);
         health_.lastFaultEdge = e.seq;
         advance(v.missing);
         singleGap = false;
@@ -259,11 +259,13 @@ void EdgeTrack::measure() {
   const std::uint64_t mag = wide::mulDivFloor(neg ? sumTicks_ - scaled : scaled - sumTicks_, fx::kOne, tRev);
   std::int64_t meas = neg ? -static_cast<std::int64_t>(mag) : static_cast<std::int64_t>(mag);
   // minus (i_c - mean i) = (2 i_c - (P - 1)) / 2 spacings
-  meas -= (static_cast<std::int64_t>(2U * ic) - static_cast<std::int64_t>(p - 1U)) * static_cast<std::int64_t>(fx::kOne / 2U);
+  meas -= (static_cast<std::int64_t>(2U * ic) - static_cast<std::int64_t>(p - 1U)) *
+          static_cast<std::int64_t>(fx::kOne / 2U);
   // acceleration: + dT_rev * M2 / (2 P T_rev), M2 = mean (i - i_c)^2 = (P^2 + 2)/12 (even P),
   // (P^2 - 1)/12 (odd P)
   const std::uint64_t m2num = meanSquareTimes12(p);
-  const std::uint64_t corr = wide::mulDivFloor(absDiffU(tRev, tRevPrev) * m2num, fx::kOne, std::uint64_t{24U} * p * tRev);
+  const std::uint64_t corr =
+      wide::mulDivFloor(absDiffU(tRev, tRevPrev) * m2num, fx::kOne, std::uint64_t{24U} * p * tRev);
   meas += (tRev >= tRevPrev) ? static_cast<std::int64_t>(corr) : -static_cast<std::int64_t>(corr);
   // The correction assumes constant acceleration over the two revolutions; a change of
   // acceleration (the second difference of three revolution times) is what it cannot remove.

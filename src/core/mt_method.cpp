@@ -25,8 +25,8 @@ EdgeAngle edgeAngle(const EdgeRecord& from, const EdgeRecord& to, std::uint32_t 
   std::uint64_t err = (from.pulse == to.pulse) ? 0U : eQ16;  // whole revolutions cancel exactly
   if (positions != nullptr && positions->converged(from.pulse) && positions->converged(to.pulse)) {
     // forward the angle is (to + d_to) - (from + d_from); in reverse its mirror
-    const std::int64_t corr =
-        static_cast<std::int64_t>(positions->offsetQ16(to.pulse)) - static_cast<std::int64_t>(positions->offsetQ16(from.pulse));
+    const std::int64_t corr = static_cast<std::int64_t>(positions->offsetQ16(to.pulse)) -
+                              static_cast<std::int64_t>(positions->offsetQ16(from.pulse));
     angle += forward ? corr : -corr;
     const std::uint64_t learned =
         (from.pulse == to.pulse) ? 0U : positions->positionErrQ16(from.pulse) + positions->positionErrQ16(to.pulse);

@@ -44,7 +44,8 @@ IntervalVerdict classifyInterval(std::uint64_t dtTicks, std::uint64_t prevTicks,
     // n missing pulses make the interval about n + 1 gaps: round the ratio to the nearest whole
     const std::uint64_t whole = (ratio + kOne / 2U) >> fx::kFracBits;
     const std::uint64_t missing = whole >= 2U ? whole - 1U : 1U;
-    return IntervalVerdict{PulseFault::Missing, missing > UINT32_MAX ? UINT32_MAX : static_cast<std::uint32_t>(missing)};
+    return IntervalVerdict{PulseFault::Missing,
+                           missing > UINT32_MAX ? UINT32_MAX : static_cast<std::uint32_t>(missing)};
   }
   if (learned != nullptr && (ratioHi < learned->loQ16 || ratioLo > learned->hiQ16)) {
     return IntervalVerdict{PulseFault::Moved, 0U};

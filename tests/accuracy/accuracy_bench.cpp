@@ -45,19 +45,18 @@ constexpr std::uint16_t kW = 4U;
 constexpr std::uint32_t kMaxAccelRpmPerSec = 200U;
 
 enum Est { RawM, Ma4, MaEq32, OracleCounts, Calibrated, TRev, Mt4, kEstimators };
-const char* kName[kEstimators] = {"M (raw, eq 30)",        "M + moving average W=4",
-                                  "M + eq-32 window",      "M + true pattern, counts only (W=4)",
-                                  "calibrated (W=4)",      "T (one revolution)",
-                                  "M/T (W=4)"};
+const char* kName[kEstimators] = {
+    "M (raw, eq 30)",   "M + moving average W=4", "M + eq-32 window", "M + true pattern, counts only (W=4)",
+    "calibrated (W=4)", "T (one revolution)",     "M/T (W=4)"};
 const char* kKey[kEstimators] = {"raw", "ma4", "eq32", "oracle", "cal", "t", "mt"};
 
 struct Stat {
-  double worstRpm = 0.0;     // max |error|
+  double worstRpm = 0.0;  // max |error|
   double sumSq = 0.0;
-  double worstRatio = 0.0;   // max |error| / (w_1CNT / W) (W of the estimator; 1 for T and raw)
+  double worstRatio = 0.0;  // max |error| / (w_1CNT / W) (W of the estimator; 1 for T and raw)
   std::uint64_t n = 0;
   std::uint64_t outside = 0;  // samples outside the estimator's own claim
-  double claimRpm = 0.0;     // largest claim
+  double claimRpm = 0.0;      // largest claim
   void add(double errRpm, double ratio, bool out, double claim) {
     worstRpm = std::max(worstRpm, std::fabs(errRpm));
     worstRatio = std::max(worstRatio, ratio);
@@ -89,8 +88,8 @@ std::uint64_t eQ16Of(const Case& c) { return rwtacho::model::fixed::misplacement
 
 CalibratedConfig calConfig(const Case& c, std::uint16_t w) {
   const double accel = kMaxAccelRpmPerSec * c.pulses * (c.tsUs * 1e-6) * (c.tsUs * 1e-6) / 60.0;  // counts/period^2
-  return CalibratedConfig{c.pulses, c.tsUs, kHz, 32U, w, eQ16Of(c), static_cast<std::uint64_t>(accel * 65536.0) + 1U,
-                          131U, 16'384U, 6'554U};
+  return CalibratedConfig{c.pulses, c.tsUs,  kHz,   32U, w, eQ16Of(c), static_cast<std::uint64_t>(accel * 65536.0) + 1U,
+                          131U,     16'384U, 6'554U};
 }
 
 struct Offsets {
@@ -136,7 +135,9 @@ std::uint32_t eq32Window(double rpm, std::uint32_t tsUs) {
   return static_cast<std::uint32_t>(std::clamp(w, 1.0, 128.0));
 }
 
-double rpmOf(std::uint64_t xQ16, const Case& c) { return static_cast<double>(xQ16) / 65536.0 * 60.0 / (c.pulses * c.tsUs * 1e-6); }
+double rpmOf(std::uint64_t xQ16, const Case& c) {
+  return static_cast<double>(xQ16) / 65536.0 * 60.0 / (c.pulses * c.tsUs * 1e-6);
+}
 
 Run runCase(const Case& c, bool smoke) {
   Run r{c, 60.0 / (c.pulses * c.tsUs * 1e-6), eq32Window(c.rpm, c.tsUs), {}, false};
@@ -389,15 +390,18 @@ int main(int argc, char** argv) {
     }
   }
   const auto t0 = std::chrono::steady_clock::now();
-  std::vector<std::uint32_t> pulses = smoke ? std::vector<std::uint32_t>{18U} : std::vector<std::uint32_t>{18U, 24U, 30U};
-  std::vector<std::uint32_t> tss = smoke ? std::vector<std::uint32_t>{100'000U} : std::vector<std::uint32_t>{100'000U, 125'000U};
-  std::vector<std::uint32_t> thetas = smoke ? std::vector<std::uint32_t>{1'000U} : std::vector<std::uint32_t>{0U, 500U, 1'000U};
+  std::vector<std::uint32_t> pulses =
+      smoke ? std::vector<std::uint32_t>{18U} : std::vector<std::uint32_t>{18U, 24U, 30U};
+  std::vector<std::uint32_t> tss =
+      smoke ? std::vector<std::uint32_t>{100'000U} : std::vector<std::uint32_t>{100'000U, 125'000U};
+  std::vector<std::uint32_t> thetas =
+      smoke ? std::vector<std::uint32_t>{1'000U} : std::vector<std::uint32_t>{0U, 500U, 1'000U};
   const std::uint64_t seeds = smoke ? 2U : 4U;
   const std::vector<double> baseSpeeds =
       smoke ? std::vector<double>{34.0, 123.4, 1234.5}
-            : std::vector<double>{1.0,   2.0,   5.0,    10.0,   100.0 / 6.0, 20.0,   100.0 / 3.0, 34.0,   50.0,
-                                  200.0 / 3.0, 100.0, 150.0, 200.0, 1000.0 / 3.0, 500.0, 600.0, 1000.0, 1500.0,
-                                  2000.0, 3000.0, 4500.0, 6000.0};
+            : std::vector<double>{1.0,    2.0,         5.0,    10.0,   100.0 / 6.0, 20.0,         100.0 / 3.0, 34.0,
+                                  50.0,   200.0 / 3.0, 100.0,  150.0,  200.0,       1000.0 / 3.0, 500.0,       600.0,
+                                  1000.0, 1500.0,      2000.0, 3000.0, 4500.0,      6000.0};
   const std::vector<double> nearInt = smoke ? std::vector<double>{} : std::vector<double>{1.003, 1.997, 3.003, 9.997};
 
   Stat total[3][kEstimators];  // by theta index
@@ -478,9 +482,9 @@ int main(int argc, char** argv) {
   std::uint32_t healthOk = 0U;
   double worstRevs = 0.0;
   std::string healthFail;
-  const std::vector<double> healthSpeeds = smoke ? std::vector<double>{333.0, 3000.0}
-                                                 : std::vector<double>{35.0, 40.0, 50.0, 70.0, 100.0, 150.0, 200.0, 333.0,
-                                                                       1000.0, 3000.0, 6000.0};
+  const std::vector<double> healthSpeeds =
+      smoke ? std::vector<double>{333.0, 3000.0}
+            : std::vector<double>{35.0, 40.0, 50.0, 70.0, 100.0, 150.0, 200.0, 333.0, 1000.0, 3000.0, 6000.0};
   std::string healthTable;
   for (std::uint32_t p : pulses) {
     for (std::uint32_t ts : tss) {
@@ -492,11 +496,12 @@ int main(int argc, char** argv) {
           const HealthResult h = healthCase(Case{p, ts, 1'000U, rpm, 3U}, doubled != 0);
           ++healthCases;
           const bool ok = h.revsToFlag >= 0.0 && h.revsToFlag <= 2.0 && h.indexRight;
-          healthTable += "| " + std::to_string(p) + " | " + fmt("%.3f", ts * 1e-6) + " | " + fmt("%.0f", rpm) + " | " +
-                         fmt("%.2f", rpm * p * ts * 1e-6 / 60.0) + " | " + (doubled ? "doubled" : "dead") + " | " +
-                         (h.revsToFlag < 0 ? std::string("not within 3") : fmt("%.2f", h.revsToFlag)) + " | " +
-                         (h.revsToFlag < 0 ? std::string("-") : (h.indexRight ? std::string("yes") : std::string("NO"))) +
-                         " | " + (ok ? "PASS" : "FAIL") + " |\n";
+          healthTable +=
+              "| " + std::to_string(p) + " | " + fmt("%.3f", ts * 1e-6) + " | " + fmt("%.0f", rpm) + " | " +
+              fmt("%.2f", rpm * p * ts * 1e-6 / 60.0) + " | " + (doubled ? "doubled" : "dead") + " | " +
+              (h.revsToFlag < 0 ? std::string("not within 3") : fmt("%.2f", h.revsToFlag)) + " | " +
+              (h.revsToFlag < 0 ? std::string("-") : (h.indexRight ? std::string("yes") : std::string("NO"))) + " | " +
+              (ok ? "PASS" : "FAIL") + " |\n";
           healthOk += ok ? 1U : 0U;
           worstRevs = std::max(worstRevs, h.revsToFlag < 0 ? 99.0 : h.revsToFlag);
           if (!ok && healthFail.empty()) {
@@ -538,30 +543,41 @@ int main(int argc, char** argv) {
   line("");
   line("| goal | measured | result |");
   line("|---|---|---|");
-  line("| theta_e = 1 deg: calibrated worst error after convergence within the ideal-tacho bound w_M,1CNT/W (W = 4) | worst " +
-       fmt("%.4f", byTheta1[Calibrated].worstRatio) + " of the bound (moving average W = 4: " +
-       fmt("%.3f", byTheta1[Ma4].worstRatio) + "; true pattern on counts only: " +
-       fmt("%.3f", byTheta1[OracleCounts].worstRatio) + ") | " + (g1 ? "PASS" : "FAIL") + " |");
-  line("| 33.33 rpm: eq-32 accuracy (within w_M,1CNT/18 = " + fmt("%.3f", tol) + " rpm of the new speed) with >= 4x less delay than the eq-32 window | eq-32 window " +
-       std::to_string(step.delay[MaEq32]) + " samples; calibrated W = 2: " + std::to_string(step.delay[kEstimators + 1]) +
-       " (" + fmt("%.1f", delayRatio2) + "x), W = 3: " + std::to_string(step.delay[kEstimators + 2]) + " (" +
-       fmt("%.1f", delayRatio3) + "x), W = 4: " + std::to_string(step.delay[Calibrated]) + " (" + fmt("%.1f", delayRatio4) +
-       "x) | " + (g2 ? "PASS" : "FAIL") + " |");
-  line("| dead and doubled pulse flagged within two revolutions, any speed above one pulse per sample, with the index | " +
-       std::to_string(healthOk) + " of " + std::to_string(healthCases) + " cases, worst " + fmt("%.2f", worstRevs) +
-       " revolutions" + (healthFail.empty() ? "" : "; first failure: " + healthFail) + " | " + (g3 ? "PASS" : "FAIL") + " |");
+  line(
+      "| theta_e = 1 deg: calibrated worst error after convergence within the ideal-tacho bound w_M,1CNT/W (W = 4) | "
+      "worst " +
+      fmt("%.4f", byTheta1[Calibrated].worstRatio) +
+      " of the bound (moving average W = 4: " + fmt("%.3f", byTheta1[Ma4].worstRatio) +
+      "; true pattern on counts only: " + fmt("%.3f", byTheta1[OracleCounts].worstRatio) + ") | " +
+      (g1 ? "PASS" : "FAIL") + " |");
+  line("| 33.33 rpm: eq-32 accuracy (within w_M,1CNT/18 = " + fmt("%.3f", tol) +
+       " rpm of the new speed) with >= 4x less delay than the eq-32 window | eq-32 window " +
+       std::to_string(step.delay[MaEq32]) +
+       " samples; calibrated W = 2: " + std::to_string(step.delay[kEstimators + 1]) + " (" + fmt("%.1f", delayRatio2) +
+       "x), W = 3: " + std::to_string(step.delay[kEstimators + 2]) + " (" + fmt("%.1f", delayRatio3) +
+       "x), W = 4: " + std::to_string(step.delay[Calibrated]) + " (" + fmt("%.1f", delayRatio4) + "x) | " +
+       (g2 ? "PASS" : "FAIL") + " |");
+  line(
+      "| dead and doubled pulse flagged within two revolutions, any speed above one pulse per sample, with the index "
+      "| " +
+      std::to_string(healthOk) + " of " + std::to_string(healthCases) + " cases, worst " + fmt("%.2f", worstRevs) +
+      " revolutions" + (healthFail.empty() ? "" : "; first failure: " + healthFail) + " | " + (g3 ? "PASS" : "FAIL") +
+      " |");
   line("| per-step cost O(1) in P and in the window | callgrind, see \"Cost\" below | see below |");
   line("| no sample outside the bound each estimator claims | " + std::to_string(outside) + " samples outside | " +
        (zeroOutside ? "PASS" : "FAIL") + " |");
   line("");
-  line("Every calibrated run converged (all pulses learned) before measurement: " + std::string(calAllConverged ? "yes" : "NO") + ".");
+  line("Every calibrated run converged (all pulses learned) before measurement: " +
+       std::string(calAllConverged ? "yes" : "NO") + ".");
   line("");
   const char* thetaLabel[3] = {"0", "0.5", "1"};
   for (std::size_t ti = 0; ti < thetas.size(); ++ti) {
     const std::size_t idx = smoke ? 2U : ti;
     line("### theta_e = " + std::string(thetaLabel[idx]) + " deg, all P, Ts, speeds, seeds");
     line("");
-    line("| estimator | worst error, rpm | RMS error, rpm | worst error / (w_M,1CNT / W) | largest claim, rpm | samples | outside own claim |");
+    line(
+        "| estimator | worst error, rpm | RMS error, rpm | worst error / (w_M,1CNT / W) | largest claim, rpm | samples "
+        "| outside own claim |");
     line("|---|---:|---:|---:|---:|---:|---:|");
     for (int k = 0; k < kEstimators; ++k) {
       const Stat& s = total[ti][k];
@@ -577,9 +593,11 @@ int main(int argc, char** argv) {
   line("|---:|---:|---:|---:|---|---:|---|---|");
   md += healthTable;
   line("");
-  line("### Step response, P 18, Ts 0.1 s, theta_e 1 deg: 40 -> 33.33 rpm at " + std::to_string(kMaxAccelRpmPerSec) + " rpm/s");
+  line("### Step response, P 18, Ts 0.1 s, theta_e 1 deg: 40 -> 33.33 rpm at " + std::to_string(kMaxAccelRpmPerSec) +
+       " rpm/s");
   line("");
-  line("Samples from the start of the ramp until the estimate stays within " + fmt("%.3f", tol) + " rpm (w_M,1CNT/18) of 33.33 rpm (60 samples observed; 60 = never).");
+  line("Samples from the start of the ramp until the estimate stays within " + fmt("%.3f", tol) +
+       " rpm (w_M,1CNT/18) of 33.33 rpm (60 samples observed; 60 = never).");
   line("");
   line("| estimator | delay, samples |");
   line("|---|---:|");

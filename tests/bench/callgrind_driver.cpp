@@ -97,11 +97,12 @@ int main(int argc, char** argv) {
   for (std::uint32_t i = 0U; i < 2U * window + 10U; ++i) {
     callPush();
   }
-  const rwtacho::core::CalibratedConfig cc{pulses, 100'000U, 1'000'000U, 32U, window,
-                                           rwtacho::model::fixed::misplacementQ16(1'000U, pulses) % 60'000U,
-                                           0U, 131U, 16'384U, 6'554U};
+  const rwtacho::core::CalibratedConfig cc{
+      pulses, 100'000U, 1'000'000U, 32U,   window, rwtacho::model::fixed::misplacementQ16(1'000U, pulses) % 60'000U,
+      0U,     131U,     16'384U,    6'554U};
   if (gCal.configure(cc) != rwtacho::core::CalibratedConfigError::Ok) {
-    std::fprintf(stderr, "calibrated estimator: configuration rejected (P %u, W %u)\n", pulses, static_cast<unsigned>(window));
+    std::fprintf(stderr, "calibrated estimator: configuration rejected (P %u, W %u)\n", pulses,
+                 static_cast<unsigned>(window));
     return 2;
   }
   gCal.prime(0U);

@@ -18,9 +18,9 @@
 namespace rwtacho::testing {
 
 struct EdgeSample {
-  std::uint32_t count;       ///< edges the counter saw in this period (spurious ones included)
-  std::uint32_t tickRaw;     ///< timer value at the tick ending the period
-  std::uint32_t edges;       ///< entries in `edge`
+  std::uint32_t count;    ///< edges the counter saw in this period (spurious ones included)
+  std::uint32_t tickRaw;  ///< timer value at the tick ending the period
+  std::uint32_t edges;    ///< entries in `edge`
   core::CapturedEdge edge[1024];
 };
 
@@ -89,8 +89,8 @@ class CaptureWheel {
       const std::int64_t dist = fwd ? pAngle - phi0 : phi0 - pAngle;
       const std::int64_t mag = fwd ? rate_ : -rate_;
       const double exact = accel_ == 0 ? static_cast<double>(t_) + static_cast<double>(dist) *
-                                                                         static_cast<double>(periodTicks_) /
-                                                                         static_cast<double>(mag)
+                                                                       static_cast<double>(periodTicks_) /
+                                                                       static_cast<double>(mag)
                                        : quadExact(dist);
       const std::int64_t te = t_ + (accel_ == 0 ? mulDiv(dist, periodTicks_, mag) : quadTime(dist));
       emit(s, te, pAngle, exact);
@@ -199,7 +199,8 @@ inline bool holdsOverEdges(const CaptureWheel& w, const core::SpeedEstimate& e, 
   std::int64_t a1 = 0;
   double t0 = 0.0;
   double t1 = 0.0;
-  if (!w.edgeAt(static_cast<std::int64_t>(e.fromTicks), a0, t0) || !w.edgeAt(static_cast<std::int64_t>(e.toTicks), a1, t1)) {
+  if (!w.edgeAt(static_cast<std::int64_t>(e.fromTicks), a0, t0) ||
+      !w.edgeAt(static_cast<std::int64_t>(e.toTicks), a1, t1)) {
     return false;
   }
   const double da = static_cast<double>(a1 > a0 ? a1 - a0 : a0 - a1) * static_cast<double>(pulses) / 360e9;

@@ -34,16 +34,11 @@ namespace {
 constexpr std::int64_t kRev = CaptureWheel::kRev;
 
 CalibratedConfig config(std::uint32_t pulses, std::uint32_t tsUs, std::uint16_t window, std::uint32_t thetaMdeg) {
-  return CalibratedConfig{pulses,
-                          tsUs,
-                          1'000'000U,
-                          32U,
-                          window,
-                          rwtacho::model::fixed::misplacementQ16(thetaMdeg, pulses),
-                          0U,
-                          131U,     // 0.002 spacing
-                          16'384U,  // 0.25
-                          6'554U};  // 0.1
+  return CalibratedConfig{
+      pulses,  tsUs, 1'000'000U, 32U, window, rwtacho::model::fixed::misplacementQ16(thetaMdeg, pulses), 0U,
+      131U,     // 0.002 spacing
+      16'384U,  // 0.25
+      6'554U};  // 0.1
 }
 
 /// rpm -> ndeg per period (rpm * 6 deg/s * Ts).
@@ -63,8 +58,9 @@ struct Harness {
   bool train = true;
 
   Harness(const CalibratedConfig& c, const std::int64_t* offsets, std::int64_t startNdeg)
-      : wheel(c.pulsesPerRev, offsets, static_cast<std::int64_t>(std::uint64_t{c.samplePeriodUs} * c.timerHz / 1'000'000U),
-              c.timerBits, startNdeg),
+      : wheel(c.pulsesPerRev, offsets,
+              static_cast<std::int64_t>(std::uint64_t{c.samplePeriodUs} * c.timerHz / 1'000'000U), c.timerBits,
+              startNdeg),
         pulses(c.pulsesPerRev),
         window(c.windowSamples) {
     cfgPeriodUs = c.samplePeriodUs;
@@ -204,8 +200,8 @@ TEST(CalibratedEstimator, ConvergesWithinEightRevolutionsAndThenBeatsTheIdealBou
       if (convergedAt != 0U && n > convergedAt + 4U) {
         const SpeedEstimate& e = h.est.estimate();
         CHECK_TRUE(h.holds(e));
-        CHECK_TRUE(e.uQ16 < 65'536U / 4U);           // ideal bound 1/W, W = 4
-        CHECK_TRUE(e.angleErrQ16 < 6'554U / 10U);     // < e/10 of misplacement left
+        CHECK_TRUE(e.uQ16 < 65'536U / 4U);         // ideal bound 1/W, W = 4
+        CHECK_TRUE(e.angleErrQ16 < 6'554U / 10U);  // < e/10 of misplacement left
         CHECK_TRUE(h.est.remainingMisplacementQ16() == e.angleErrQ16);
       }
     }
@@ -248,7 +244,7 @@ TEST(CalibratedEstimator, SpeedRampsKeepTheClaimAndStepsRecoverInOneWindow) {
   CalibratedConfig c = config(24U, 125'000U, 6U, 1'000U);
   // 200 rpm/s: x changes by 200 * 24 * 0.125^2 / 60 = 1.25 counts/period per period
   const std::int64_t dRate = rateOf(25'000U, 125'000U);  // 25 rpm per period = 200 rpm/s
-  c.accelQ16 = 2U * 81'920U;                              // 1.25 counts/period^2 in Q16, doubled
+  c.accelQ16 = 2U * 81'920U;                             // 1.25 counts/period^2 in Q16, doubled
   Harness h(c, offsets, 0);
   h.wheel.setRate(rateOf(500'000U, 125'000U));
   for (std::uint32_t n = 0U; n < 150U; ++n) {
@@ -320,7 +316,7 @@ TEST(CalibratedEstimator, DirectionReversalKeepsThePatternAligned) {
       calibrated += h.est.estimate().angleErrQ16 < h.est.track().eQ16() ? 1U : 0U;
     }
   }
-  CHECK_TRUE(calibrated > 100U);  // the forward-learned pattern is used in reverse
+  CHECK_TRUE(calibrated > 100U);                  // the forward-learned pattern is used in reverse
   CHECK_EQUAL(0U, h.est.positions().restarts());  // and reverse measurements agree with it
   CHECK_EQUAL(0U, h.est.health().missingPulses + h.est.health().spuriousEdges);
 }
@@ -405,7 +401,9 @@ TEST(CalibratedEstimator, SixteenBitTimerWrapsHarmlessly) {
 namespace {
 // Expected pulse index: the estimator numbers the first edge it sees 0. Returns the index the
 // estimator gives physical pulse `k` when the first edge crossed was physical pulse `first`.
-std::uint32_t labelOf(std::uint32_t k, std::uint32_t first, std::uint32_t pulses) { return (k + pulses - first) % pulses; }
+std::uint32_t labelOf(std::uint32_t k, std::uint32_t first, std::uint32_t pulses) {
+  return (k + pulses - first) % pulses;
+}
 
 // The physical pulse of the first edge after `startNdeg` (offsets are well inside a spacing).
 std::uint32_t firstPulse(std::int64_t startNdeg, std::uint32_t pulses, const std::int64_t* offsets) {

@@ -36,9 +36,9 @@ struct Rig {
       : wheel(p, offsets, static_cast<std::int64_t>(std::uint64_t{tsUs} * hz / 1'000'000U), bits, start),
         period{std::uint64_t{tsUs} * hz},
         pulses(p) {
-    track.configure(EdgeTrackConfig{p, bits, rwtacho::model::fixed::misplacementQ16(thetaMdeg, p), 16'384U, 6'554U,
-                                    0U, period.num},
-                    nullptr);
+    track.configure(
+        EdgeTrackConfig{p, bits, rwtacho::model::fixed::misplacementQ16(thetaMdeg, p), 16'384U, 6'554U, 0U, period.num},
+        nullptr);
     track.onTick(wheel.tickRaw());
     phiAt[0] = wheel.phi();
   }
@@ -56,8 +56,7 @@ struct Rig {
     phiAt[ticks & 255U] = wheel.phi();
   }
   bool holdsOverWindow(const SpeedEstimate& e, std::uint32_t w) const {
-    const std::uint64_t t =
-        rwtacho::testing::trueMeanQ16(phiAt[ticks & 255U] - phiAt[(ticks - w) & 255U], pulses, w);
+    const std::uint64_t t = rwtacho::testing::trueMeanQ16(phiAt[ticks & 255U] - phiAt[(ticks - w) & 255U], pulses, w);
     const std::uint64_t err = e.xQ16 > t ? e.xQ16 - t : t - e.xQ16;
     return err < e.uQ16 + 1U;
   }

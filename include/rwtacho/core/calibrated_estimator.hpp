@@ -57,9 +57,9 @@ enum class CalibratedConfigError : std::uint8_t {
   Ok,
   PulsesPerRev,
   SamplePeriod,
-  Timer,       ///< frequency out of range, width not 16..32, or one period wraps the timer
+  Timer,  ///< frequency out of range, width not 16..32, or one period wraps the timer
   Window,
-  ThetaE,      ///< e must be below 1 spacing (theta_e < 180/P)
+  ThetaE,  ///< e must be below 1 spacing (theta_e < 180/P)
 };
 CalibratedConfigError validate(const CalibratedConfig& c);
 

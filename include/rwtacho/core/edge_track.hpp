@@ -34,43 +34,43 @@ namespace rwtacho::core {
 enum class Rotation : std::uint8_t { Forward, Reverse };
 
 struct EdgeTrackConfig {
-  std::uint32_t pulsesPerRev;          ///< P
-  std::uint8_t timerBits;              ///< capture timer width, 16..32
-  std::uint64_t eQ16;                  ///< misplacement e = 2 theta_e P / 360, Q16 spacings
-  std::uint64_t healthMarginQ16;       ///< ratio margin before the pattern is learned (accel, timer)
-  std::uint64_t learnedMarginQ16;      ///< ratio margin once the neighbouring pulses are learned
-  std::uint64_t accelQ16;              ///< largest change of counts per period, per period, Q16
-  std::uint64_t periodTicksNum;        ///< Ts in timer ticks times 1e6 (PeriodTicks::num)
+  std::uint32_t pulsesPerRev;      ///< P
+  std::uint8_t timerBits;          ///< capture timer width, 16..32
+  std::uint64_t eQ16;              ///< misplacement e = 2 theta_e P / 360, Q16 spacings
+  std::uint64_t healthMarginQ16;   ///< ratio margin before the pattern is learned (accel, timer)
+  std::uint64_t learnedMarginQ16;  ///< ratio margin once the neighbouring pulses are learned
+  std::uint64_t accelQ16;          ///< largest change of counts per period, per period, Q16
+  std::uint64_t periodTicksNum;    ///< Ts in timer ticks times 1e6 (PeriodTicks::num)
 };
 
 /// One healthy edge.
 struct EdgeRecord {
-  std::uint64_t timeTicks;   ///< extended capture time
-  std::int32_t pulseNo;      ///< unwrapped pulse number (differences are pulses passed)
-  std::uint16_t pulse;       ///< pulse index 0..P-1
-  std::uint16_t direction;   ///< direction epoch: changes at every reversal
+  std::uint64_t timeTicks;  ///< extended capture time
+  std::int32_t pulseNo;     ///< unwrapped pulse number (differences are pulses passed)
+  std::uint16_t pulse;      ///< pulse index 0..P-1
+  std::uint16_t direction;  ///< direction epoch: changes at every reversal
 };
 
 /// What the estimators know at a sampling tick.
 struct Boundary {
-  bool valid;             ///< a tick was recorded here
-  std::uint64_t tickTicks;///< extended time of the tick
+  bool valid;               ///< a tick was recorded here
+  std::uint64_t tickTicks;  ///< extended time of the tick
   bool hasLast;
-  EdgeRecord last;        ///< last healthy edge at or before the tick
+  EdgeRecord last;  ///< last healthy edge at or before the tick
   bool hasPrev;
-  EdgeRecord prev;        ///< the healthy edge before `last` (same direction epoch)
+  EdgeRecord prev;  ///< the healthy edge before `last` (same direction epoch)
 };
 
 struct PulseHealthStatus {
-  std::uint32_t missingPulses;    ///< total pulses flagged dead (wrapping)
-  std::uint32_t spuriousEdges;    ///< total edges flagged spurious
-  std::uint32_t droppedEdges;     ///< total edges whose timestamp the ring dropped
-  std::uint32_t movedPulses;      ///< intervals that disagreed with the learned pattern (relearned)
-  PulseFault lastFault;           ///< kind of the last fault
-  std::uint16_t lastFaultPulse;   ///< pulse index of the last fault
-  std::uint32_t lastFaultEdge;    ///< edge sequence number of the last fault
-  std::uint32_t faults;           ///< Missing + Spurious events (wrapping): changes when one is flagged
-  std::uint32_t firstFaultEdge;   ///< edge sequence number of the first fault since configure
+  std::uint32_t missingPulses;   ///< total pulses flagged dead (wrapping)
+  std::uint32_t spuriousEdges;   ///< total edges flagged spurious
+  std::uint32_t droppedEdges;    ///< total edges whose timestamp the ring dropped
+  std::uint32_t movedPulses;     ///< intervals that disagreed with the learned pattern (relearned)
+  PulseFault lastFault;          ///< kind of the last fault
+  std::uint16_t lastFaultPulse;  ///< pulse index of the last fault
+  std::uint32_t lastFaultEdge;   ///< edge sequence number of the last fault
+  std::uint32_t faults;          ///< Missing + Spurious events (wrapping): changes when one is flagged
+  std::uint32_t firstFaultEdge;  ///< edge sequence number of the first fault since configure
 };
 
 class EdgeTrack {
@@ -133,12 +133,12 @@ class EdgeTrack {
   Rotation lastDir_ = Rotation::Forward;
   // healthy edges
   std::array<EdgeRecord, calcfg::kEdgeHistory> history_{};
-  std::uint32_t serial_ = 0U;       // healthy edges recorded (wrapping)
-  std::uint32_t recorded_ = 0U;     // the same, saturating at the history's capacity
-  std::uint32_t run_ = 0U;          // consecutive healthy single-gap edges, same direction
-  std::uint64_t prevGapTicks_ = 0U; // last healthy single-gap interval
-  std::uint64_t base_ = 0U;         // origin of sumTicks_
-  std::uint64_t sumTicks_ = 0U;     // sum of (t - base_) over the last min(run_, P) edges
+  std::uint32_t serial_ = 0U;        // healthy edges recorded (wrapping)
+  std::uint32_t recorded_ = 0U;      // the same, saturating at the history's capacity
+  std::uint32_t run_ = 0U;           // consecutive healthy single-gap edges, same direction
+  std::uint64_t prevGapTicks_ = 0U;  // last healthy single-gap interval
+  std::uint64_t base_ = 0U;          // origin of sumTicks_
+  std::uint64_t sumTicks_ = 0U;      // sum of (t - base_) over the last min(run_, P) edges
   // boundaries
   std::array<Boundary, calcfg::kMaxWindow + 1U> boundaries_{};
   std::uint32_t head_ = 0U;    // next boundary slot

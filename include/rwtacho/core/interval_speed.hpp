@@ -22,9 +22,9 @@
 namespace rwtacho::core {
 
 struct IntervalSpeed {
-  bool valid;           ///< false when T < 2 ticks or the result does not fit
-  std::uint64_t xQ16;   ///< mean speed over the interval, Q16 counts per sampling period
-  std::uint64_t uQ16;   ///< |x_true - x| < uQ16
+  bool valid;          ///< false when T < 2 ticks or the result does not fit
+  std::uint64_t xQ16;  ///< mean speed over the interval, Q16 counts per sampling period
+  std::uint64_t uQ16;  ///< |x_true - x| < uQ16
 };
 
 /// Ts in timer ticks as the exact ratio samplePeriodUs * timerHz / 1e6 (no rounding).
@@ -34,7 +34,6 @@ struct PeriodTicks {
 };
 
 /// Task context, O(1) (two 128-bit divisions with fixed 64-step loops).
-IntervalSpeed intervalSpeed(std::uint64_t angleQ16, std::uint64_t angleErrQ16, std::uint64_t ticks,
-                            PeriodTicks period);
+IntervalSpeed intervalSpeed(std::uint64_t angleQ16, std::uint64_t angleErrQ16, std::uint64_t ticks, PeriodTicks period);
 
 }  // namespace rwtacho::core
