@@ -284,6 +284,14 @@ inline fx::CountQ16 mcntExactQ16(fx::RpmQ16 rpm, std::uint32_t pulsesPerRev, std
   return fx::CountQ16{q > UINT32_MAX ? UINT32_MAX : static_cast<std::uint32_t>(q)};
 }
 
+/// eq 9 as mcntExactQ16, in a 64-bit Q16 that never saturates: up to 32 767 rpm at P 256,
+/// Ts 2 s, 279 611.73 counts (the 32-bit CountQ16 tops out at 65 535.99). Rounded down.
+inline std::uint64_t mcntExactQ16Wide(fx::RpmQ16 rpm, std::uint32_t pulsesPerRev, std::uint32_t samplePeriodUs) {
+  const std::int64_t r = rpm.raw;
+  const auto mag = static_cast<std::uint64_t>(r < 0 ? -r : r);
+  return (mag * pulsesPerRev * samplePeriodUs) / kMicrosPerMinute;
+}
+
 /// eq 1 on a Q16 count: N = P*N1 + N2 is the integer part, phi_rem/(360/P) the fraction.
 inline std::uint32_t nominalCount(fx::CountQ16 x) { return x.floorInt(); }
 
