@@ -83,3 +83,6 @@ endforeach()
 
 get_property(check_tests DIRECTORY PROPERTY TESTS)
 set_tests_properties(${check_tests} PROPERTIES LABELS "checks" TIMEOUT 120)
+# clang-tidy with the analyzer over every flight translation unit (ten since the capture-timer
+# estimators) needs more than the others on a loaded 2-core machine
+set_tests_properties(checks_clang_tidy_flight PROPERTIES TIMEOUT 300)

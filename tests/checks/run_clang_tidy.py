@@ -11,6 +11,7 @@ double forms are host code). Exits 77 (ctest SKIP) with a clear message when cla
 installed, 1 on any finding, 0 when clean.
 """
 import argparse
+import concurrent.futures
 import json
 import os
 import shlex
@@ -75,9 +76,15 @@ def main():
     with tempfile.TemporaryDirectory() as tmp:
         with open(os.path.join(tmp, "compile_commands.json"), "w", encoding="utf-8") as f:
             json.dump(flight, f)
-        cmd = [tidy, f"--config-file={cfg}", "-p", tmp, "--quiet", "--extra-arg=-Wno-unknown-warning-option",
-               f"--line-filter={json.dumps(lines)}"] + [e["file"] for e in flight]
-        p = subprocess.run(cmd, capture_output=True, text=True)
+        base = [tidy, f"--config-file={cfg}", "-p", tmp, "--quiet", "--extra-arg=-Wno-unknown-warning-option",
+                f"--line-filter={json.dumps(lines)}"]
+        # one clang-tidy per translation unit, as many at once as there are cores (at most 4):
+        # the same checks and the same findings, in a fraction of the wall time
+        jobs = max(1, min(4, os.cpu_count() or 1))
+        with concurrent.futures.ThreadPoolExecutor(max_workers=jobs) as pool:
+            runs = list(pool.map(lambda e: subprocess.run(base + [e["file"]], capture_output=True, text=True), flight))
+    returncode = max(r.returncode for r in runs)
+    p = subprocess.CompletedProcess(base, returncode, "".join(r.stdout for r in runs), "".join(r.stderr for r in runs))
     out = (p.stdout + p.stderr).strip()
     findings = [ln for ln in out.splitlines() if ": error:" in ln or ": warning:" in ln]
     if p.returncode != 0 or findings:
