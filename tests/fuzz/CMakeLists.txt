@@ -30,7 +30,7 @@ endfunction()
 
 rwtacho_fuzz_target(fuzz_count_log LIBS rwtacho_io)
 rwtacho_fuzz_target(fuzz_effect_spec LIBS rwtacho_effects)
-# the simulate command's own request builder, without the analysis the binary also links
-rwtacho_fuzz_target(fuzz_offsets SOURCES ${PROJECT_SOURCE_DIR}/src/cli/cmd_simulate.cpp
-                    LIBS rwtacho_cli_args rwtacho_sim rwtacho_effects rwtacho_io rwtacho_core rwtacho_model)
+# the simulate command's own request builder (and the truth it records, from the analysis)
+rwtacho_fuzz_target(fuzz_offsets SOURCES ${PROJECT_SOURCE_DIR}/src/cli/cmd_simulate.cpp ${PROJECT_SOURCE_DIR}/src/cli/sim_truth.cpp
+                    LIBS rwtacho_cli_args rwtacho_analysis rwtacho_sim rwtacho_effects rwtacho_io rwtacho_core rwtacho_model)
 rwtacho_fuzz_target(fuzz_cli_args LIBS rwtacho_cli_args)
