@@ -2,7 +2,8 @@
 # Installs what rwtacho needs on Debian 12 (bookworm). Idempotent: installs only what is
 # missing, so a machine that has everything needs neither root nor the network.
 # Usage: scripts/setup.sh [--tests] [--with-lint]
-#   --tests      also the bare-metal Arm cross compiler (the core's cross-build checks)
+#   --tests      also the cross compilers (bare-metal Arm, armhf, aarch64, riscv64: the core's
+#                cross-build checks)
 #   --with-lint  also cppcheck, clang-tidy and clang
 set -euo pipefail
 
@@ -11,7 +12,8 @@ packages=(build-essential cmake ninja-build pkg-config
           valgrind gnuplot-nox python3 binutils)
 for arg in "$@"; do
   case "$arg" in
-    --tests) packages+=(gcc-arm-none-eabi libnewlib-arm-none-eabi libstdc++-arm-none-eabi-newlib) ;;
+    --tests) packages+=(gcc-arm-none-eabi libnewlib-arm-none-eabi libstdc++-arm-none-eabi-newlib
+                        g++-arm-linux-gnueabihf g++-aarch64-linux-gnu g++-riscv64-linux-gnu) ;;
     --with-lint) packages+=(cppcheck clang-tidy clang) ;;  # clang: the Cortex-M0 soft-float layer of tests/checks
     *) echo "scripts/setup.sh: unknown option '$arg' (known: --tests, --with-lint)" >&2; exit 2 ;;
   esac

@@ -1,14 +1,7 @@
-# Bare-metal Cortex-M4F (hard float ABI available to the application; the flight core itself
-# uses no floating point). Debian package: gcc-arm-none-eabi (+ libnewlib-arm-none-eabi).
-# Builds the target-portable part only: hal, model and core (tests are off: the core's CppUTest
-# suite on the target needs a cross-compiled CppUTest, the roadmap item).
-#
-#   cmake -S . -B build/m4f -G Ninja -DCMAKE_TOOLCHAIN_FILE=toolchains/arm-none-eabi-cortex-m4f.cmake
-#   cmake --build build/m4f
-#
-# Status: CI builds the core with this file and checks its object code with the target's nm
-# (ctest -R checks_cross_core, tests/checks/cross_build.sh). Running the core's CppUTest suite
-# on the target (qemu-system-arm -M mps2-an386, semihosting) is the roadmap's next step.
+# Bare-metal Cortex-M4F (hard-float ABI with the FPv4-SP FPU; the flight core itself uses no
+# floating point). Debian: gcc-arm-none-eabi, libnewlib-arm-none-eabi, libstdc++-arm-none-eabi-newlib.
+# Compilers, CPU flags and find-root modes only: the platform (platform/mps2) and what is built
+# are chosen by the preset (CMakePresets.json: cortex-m4f) or on the command line.
 set(CMAKE_SYSTEM_NAME Generic)
 set(CMAKE_SYSTEM_PROCESSOR arm)
 set(CMAKE_C_COMPILER arm-none-eabi-gcc)
@@ -17,11 +10,8 @@ set(CMAKE_TRY_COMPILE_TARGET_TYPE STATIC_LIBRARY)
 set(RWTACHO_CPU_FLAGS "-mcpu=cortex-m4 -mthumb -mfloat-abi=hard -mfpu=fpv4-sp-d16")
 set(CMAKE_C_FLAGS_INIT "${RWTACHO_CPU_FLAGS}")
 set(CMAKE_CXX_FLAGS_INIT "${RWTACHO_CPU_FLAGS}")
-set(CMAKE_EXE_LINKER_FLAGS_INIT "--specs=rdimon.specs")
+set(CMAKE_ASM_FLAGS_INIT "${RWTACHO_CPU_FLAGS}")
 set(CMAKE_FIND_ROOT_PATH_MODE_PROGRAM NEVER)
 set(CMAKE_FIND_ROOT_PATH_MODE_LIBRARY ONLY)
 set(CMAKE_FIND_ROOT_PATH_MODE_INCLUDE ONLY)
-set(RWTACHO_PLATFORM stub CACHE STRING "" FORCE)
-set(RWTACHO_BUILD_HOST_TOOLS OFF CACHE BOOL "" FORCE)
-set(RWTACHO_BUILD_BENCHMARKS OFF CACHE BOOL "" FORCE)
-set(RWTACHO_BUILD_TESTS OFF CACHE BOOL "" FORCE)
+set(CMAKE_FIND_ROOT_PATH_MODE_PACKAGE ONLY)

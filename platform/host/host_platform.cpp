@@ -2,12 +2,11 @@
 // thread sleeping on absolute deadlines (clock_nanosleep, so periods do not accumulate drift).
 // CAN is not available on this host kernel: the CAN port is the stub until the SocketCAN
 // backend lands (../shared/ROADMAP.md).
-#include <time.h>
-
 #include <atomic>
 #include <condition_variable>
 #include <mutex>
 #include <thread>
+#include <time.h>
 
 #include "../stub/stub_backends.hpp"
 #include "rwtacho/platform/platform.hpp"
@@ -35,7 +34,7 @@ class HostTimeBase final : public hal::TimeBase {
 /// A thread that ticks every period on absolute deadlines and wakes waiters.
 class HostSamplingTick final : public hal::SamplingTick {
  public:
-  ~HostSamplingTick() override { (void)stop(); }
+  ~HostSamplingTick() { (void)stop(); }
 
   hal::HalStatus attach(hal::TickHandler handler, void* context) override {
     std::lock_guard<std::mutex> lock(m_);
@@ -81,8 +80,8 @@ class HostSamplingTick final : public hal::SamplingTick {
     if (!running_) {
       return hal::HalStatus::NotStarted;
     }
-    const bool got = cv_.wait_for(lock, std::chrono::microseconds(timeoutUs),
-                                  [&] { return seq_ != lastSeenSeq || !running_; });
+    const bool got =
+        cv_.wait_for(lock, std::chrono::microseconds(timeoutUs), [&] { return seq_ != lastSeenSeq || !running_; });
     if (!got || seq_ == lastSeenSeq) {
       return running_ ? hal::HalStatus::Timeout : hal::HalStatus::NotStarted;
     }

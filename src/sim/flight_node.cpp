@@ -9,7 +9,7 @@ FlightNode::FlightNode(const core::TachoConfig& cfg) {
 
 void FlightNode::tickIsr(void* self) {
   auto* n = static_cast<FlightNode*>(self);
-  n->latch_.ISR_onTick(n->counter_.total() & n->mask_);
+  n->latch_.ISR_onTick(n->counter_.ISR_total() & n->mask_);
 }
 
 hal::HalStatus FlightNode::attachTick(hal::SamplingTick& tick) { return tick.attach(&FlightNode::tickIsr, this); }

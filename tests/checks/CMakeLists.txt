@@ -3,14 +3,16 @@
 #
 #   checks_symbols_core        (a) nm scan of librwtacho_core.a: no heap, exceptions, RTTI,
 #                                  float helpers, libm, OS/libc
+#   checks_symbols_hal         (a) the same on one static backend per hal/ contract
 #   checks_callgraph_core      (b) -fcallgraph-info: no recursion, no indirect calls, stack budget
 #   checks_loops_flight        (c) fixed-bound loops: no while/do/goto, constant for-bounds
 #   checks_includes_flight     (d) no OS/POSIX header in the flight core
 #   checks_clang_tidy_flight   (e) clang-tidy, strict flight profile (src/core/.clang-tidy)
 #   checks_cppcheck_flight     (e) cppcheck over the flight dirs
 #   checks_violation_<case>        each bad source is caught (the control `good` passes all)
-#   checks_cross_core_<target> (f) the core cross-compiles for Cortex-M4F / M0 (-Werror) and its
-#                                  object code passes (a) with the target's nm
+#   checks_cross_core_<target> (f) core, HAL contracts and the flight platform cross-compile for
+#                                  each target in toolchains/ (-Werror) and their object code
+#                                  passes (a) with the target's nm; the ISR object is self-contained
 find_package(Python3 REQUIRED COMPONENTS Interpreter)
 find_program(RWTACHO_NM NAMES ${CMAKE_NM} nm)
 find_program(RWTACHO_CLANG_TIDY NAMES clang-tidy clang-tidy-16 clang-tidy-15 clang-tidy-14)
@@ -26,6 +28,11 @@ else()
   # (a) symbols
   add_test(NAME checks_symbols_core
            COMMAND Python3::Interpreter ${checks}/check_symbols.py --nm ${RWTACHO_NM} $<TARGET_FILE:rwtacho_core>)
+  # the HAL's contracts: one statically allocated backend each (tests/checks/hal_contracts.cpp)
+  add_test(NAME checks_symbols_hal
+           COMMAND Python3::Interpreter ${checks}/check_symbols.py --nm ${RWTACHO_NM}
+                   $<TARGET_OBJECTS:rwtacho_hal_contracts>
+           COMMAND_EXPAND_LISTS)
 
   # (b) call graph and stack. Budgets: 256 B for an ISR, 1 KiB for the task (they hold at -O0 too;
   #     measured figures in docs/flight-core.md).
@@ -74,7 +81,8 @@ foreach(case IN LISTS violation_cases)
 endforeach()
 
 # (f) cross builds of the core for bare-metal targets (toolchains/), checked with the target's nm
-foreach(target IN ITEMS arm-none-eabi-cortex-m4f arm-none-eabi-cortex-m0)
+foreach(target IN ITEMS arm-none-eabi-cortex-m4f arm-none-eabi-cortex-m3 arm-none-eabi-cortex-m0
+                       arm-linux-gnueabihf aarch64-linux-gnu riscv64-linux-gnu)
   add_test(NAME checks_cross_core_${target}
            COMMAND bash ${checks}/cross_build.sh ${PROJECT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/toolchains/${target}.cmake
                    ${CMAKE_CURRENT_BINARY_DIR}/cross-${target} ${checks} ${Python3_EXECUTABLE})

@@ -1,35 +1,61 @@
 #!/usr/bin/env bash
-# Flight rule (f): the target-portable part (hal, model, core) cross-compiles for a bare-metal
-# target with the project's warnings-as-errors flags, and its object code passes the symbol
-# check with the target's nm (no heap, exceptions, RTTI, float helpers, OS); the ISR object
-# (pulse_counter) needs no runtime helper at all.
-# usage: cross_build.sh SOURCE_DIR TOOLCHAIN_FILE WORK_DIR CHECKS_DIR PYTHON
+# Flight rule (f): the flight libraries cross-compile for a target with the project's
+# warnings-as-errors flags, and their object code passes the symbol check with the target's nm
+# (no heap, exceptions, RTTI, float helpers, atexit/__dso_handle, OS): the core, the HAL's
+# contracts (one static backend each: tests/checks/hal_contracts.cpp) and the flight platform
+# library. The ISR object (pulse_counter) must define the interrupt paths of both sync policies
+# (or of the critical-section one where there are no lock-free atomics) and need no symbol from
+# outside at all: its guard is unlinkable, so an ISR path that took it would show.
+# usage: cross_build.sh SOURCE_DIR TOOLCHAIN_FILE WORK_DIR CHECKS_DIR PYTHON [PLATFORM]
 set -euo pipefail
-src=$1 toolchain=$2 work=$3 checks=$4 python=$5
+src=$1 toolchain=$2 work=$3 checks=$4 python=$5 platform=${6:-stub}
 cxx=$(sed -n 's/^set(CMAKE_CXX_COMPILER \(.*\))$/\1/p' "$toolchain")
 nm=${cxx%g++}nm
 if ! command -v "$cxx" > /dev/null 2>&1; then
-  echo "SKIP: $cxx not installed (scripts/setup.sh --tests installs gcc-arm-none-eabi)"
+  echo "SKIP: $cxx not installed (scripts/setup.sh --tests installs the cross compilers)"
   exit 77
 fi
 rm -rf "$work"
-cmake -S "$src" -B "$work" -G Ninja -DCMAKE_TOOLCHAIN_FILE="$toolchain" > "$work.configure.log" 2>&1 ||
-  { cat "$work.configure.log"; exit 1; }
+cmake -S "$src" -B "$work" -G Ninja -DCMAKE_TOOLCHAIN_FILE="$toolchain" -DCMAKE_BUILD_TYPE=MinSizeRel \
+  -DRWTACHO_PLATFORM="$platform" -DRWTACHO_BUILD_HOST_TOOLS=OFF -DRWTACHO_BUILD_TESTS=OFF \
+  -DRWTACHO_BUILD_BENCHMARKS=OFF > "$work.configure.log" 2>&1 || { cat "$work.configure.log"; exit 1; }
 cmake --build "$work"
+objects() { find "$work/$1" -name "$2" | sort; }
 "$python" "$checks/check_symbols.py" --nm "$nm" "$work/src/core/librwtacho_core.a"
-isr=$(find "$work/src/core" -name 'pulse_counter.cpp.obj' -o -name 'pulse_counter.cpp.o' | head -1)
-undefined=$("$nm" -u "$isr" | awk '{print $NF}')
-if [ -n "$undefined" ]; then
-  echo "FAIL: the ISR object $isr needs runtime helpers: $undefined"
-  exit 1
-fi
+mapfile -t hal < <(objects hal 'hal_contracts.cpp.o*')
+"$python" "$checks/check_symbols.py" --nm "$nm" "${hal[@]}"
+"$python" "$checks/check_symbols.py" --nm "$nm" "$work/platform/$platform/librwtacho_platform.a"
+
+# isr_self_contained OBJECT: defines the ISR paths, needs nothing from outside
+isr_self_contained() {
+  local undefined defined
+  undefined=$("$nm" -u "$1" | awk '{print $NF}')
+  if [ -n "$undefined" ]; then
+    echo "ISR object $(basename "$1") needs symbols from outside: $undefined"
+    return 1
+  fi
+  defined=$("$nm" -C --defined-only "$1" | grep -c 'ISR_' || true)
+  if [ "$defined" -lt 4 ]; then
+    echo "ISR object $(basename "$1") defines $defined ISR_ functions (< 4): the check would check nothing"
+    return 1
+  fi
+  echo "ISR object $(basename "$1"): $defined ISR_ functions, no external symbol"
+}
+isr=$(objects src/core 'pulse_counter.cpp.o*' | head -1)
+isr_self_contained "$isr" || { echo "FAIL"; exit 1; }
+
 # and a broken rule is caught on this target: by the compiler under the flight flags
 # (-mgeneral-regs-only makes float a compile error even with an FPU) or by the symbol scan
 cpuflags=$(sed -n 's/^set(RWTACHO_CPU_FLAGS "\(.*\)")$/\1/p' "$toolchain")
-for bad in uses_float calls_new throws; do
+compile() {  # compile SOURCE OBJECT [extra flags]: the flight language flags for this target
+  local source=$1 object=$2
+  shift 2
   # shellcheck disable=SC2086
-  if ! "$cxx" $cpuflags -mgeneral-regs-only -std=c++17 -O2 -fno-exceptions -fno-rtti -I"$src/include" \
-      -c "$checks/violations/$bad.cpp" -o "$work/violation_$bad.o" > "$work/violation_$bad.log" 2>&1; then
+  "$cxx" $cpuflags "$@" -std=c++17 -Os -fno-exceptions -fno-rtti -fno-threadsafe-statics \
+    -I"$src/include" -I"$src/hal/include" -c "$source" -o "$object"
+}
+for bad in uses_float calls_new throws; do
+  if ! compile "$checks/violations/$bad.cpp" "$work/violation_$bad.o" -mgeneral-regs-only > "$work/violation_$bad.log" 2>&1; then
     echo "caught: violations/$bad.cpp by the compiler: $(grep -m1 error "$work/violation_$bad.log")"
     continue
   fi
@@ -39,4 +65,18 @@ for bad in uses_float calls_new throws; do
   fi
   echo "caught: violations/$bad.cpp by check_symbols: $(head -1 "$work/violation_$bad.log")"
 done
-echo "OK: $(basename "$toolchain" .cmake): core built with -Werror, symbols clean, ISR object self-contained"
+# an interrupt path that takes the task's critical section (issue 8 item 5)
+compile "$checks/violations/isr_takes_guard.cpp" "$work/violation_isr_takes_guard.o"
+if isr_self_contained "$work/violation_isr_takes_guard.o" > "$work/violation_isr_takes_guard.log"; then
+  echo "FAIL: violations/isr_takes_guard.cpp passed the ISR object check"
+  exit 1
+fi
+echo "caught: violations/isr_takes_guard.cpp: $(head -1 "$work/violation_isr_takes_guard.log")"
+# a HAL interface with a public virtual destructor (issue 8 item 6) needs operator delete
+compile "$checks/violations/virtual_dtor_backend.cpp" "$work/violation_virtual_dtor.o"
+if "$python" "$checks/check_symbols.py" --nm "$nm" "$work/violation_virtual_dtor.o" > "$work/violation_virtual_dtor.log" 2>&1; then
+  echo "FAIL: violations/virtual_dtor_backend.cpp passed check_symbols"
+  exit 1
+fi
+echo "caught: violations/virtual_dtor_backend.cpp by check_symbols: $(head -1 "$work/violation_virtual_dtor.log")"
+echo "OK: $(basename "$toolchain" .cmake): core, HAL contracts and platform '$platform' built with -Werror, symbols clean, ISR object self-contained"

@@ -163,7 +163,8 @@ void driveIsrSide(std::uint32_t rounds) {
   for (std::uint32_t i = 0U; i < rounds; ++i) {
     counter.ISR_onEdge();
     counter.ISR_onEdgeCaptured(i);
-    latch.ISR_onTick(counter.total());
+    latch.ISR_onTick(counter.ISR_total());
+    (void)counter.total();
     (void)latch.read();
     (void)counter.lastCapture();
   }

@@ -105,6 +105,7 @@ TEST(PulseCounter, IsrFunctionsNeverTakeTheCriticalSection) {
     const IsrScope isr;
     c.ISR_onEdge();
     c.ISR_onEdgeCaptured(77U);
+    UNSIGNED_LONGS_EQUAL(2U, c.ISR_total());
   }
   UNSIGNED_LONGS_EQUAL(0U, CountingCriticalSection::takenInIsr);
   UNSIGNED_LONGS_EQUAL(0U, CountingCriticalSection::entered);

@@ -30,6 +30,7 @@ void expectWordBehaviour() {
   w.ISR_increment();
   UNSIGNED_LONGS_EQUAL(2U, w.load());
   UNSIGNED_LONGS_EQUAL(2U, w.ISR_loadOwn());
+  UNSIGNED_LONGS_EQUAL(2U, w.ISR_load());
   w.ISR_store(0xFFFFFFFFU);
   w.ISR_increment();  // unsigned: wraps to 0, no UB
   UNSIGNED_LONGS_EQUAL(0U, w.load());
@@ -136,6 +137,7 @@ TEST(CriticalSectionSync, IsrWritesNeverTakeTheGuard) {
     w.ISR_increment();
     w.ISR_store(5U);
     (void)w.ISR_loadOwn();
+    (void)w.ISR_load();
     p.ISR_store(WordPair{1U, 2U});
   }
   UNSIGNED_LONGS_EQUAL(0U, CountingCriticalSection::entered);

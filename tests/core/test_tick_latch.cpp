@@ -43,7 +43,7 @@ TEST(TickLatch, LatchesTheCounterAtTheTickNotAtTheRead) {
   for (int i = 0; i < 5; ++i) {
     counter.ISR_onEdge();
   }
-  latch.ISR_onTick(counter.total());
+  latch.ISR_onTick(counter.ISR_total());
   for (int i = 0; i < 3; ++i) {
     counter.ISR_onEdge();  // the task is late; these edges arrive before it reads
   }
@@ -75,4 +75,28 @@ TEST(TickLatch, CriticalSectionPolicyMasksOnlyOnTheTaskSide) {
   UNSIGNED_LONGS_EQUAL(11U, s.counterRaw);
   UNSIGNED_LONGS_EQUAL(1U, CountingCriticalSection::entered);
   UNSIGNED_LONGS_EQUAL(0U, CountingCriticalSection::depth);
+}
+
+// Issue 8 item 5: the documented tick ISR body, `latch.ISR_onTick(counter.ISR_total())`, reads
+// the edge counter without the critical section (an RTOS guard such as taskENTER_CRITICAL is
+// illegal in an interrupt). Before the fix the tick ISR read `total()`, the task-side read, and
+// took the guard once per tick.
+TEST(TickLatch, TickIsrReadsTheEdgeCounterWithoutTheGuard) {
+  PulseCounter<CriticalSectionSync<CountingCriticalSection>> counter;
+  TickLatch<CriticalSectionSync<CountingCriticalSection>> latch;
+  {
+    const IsrScope isr;
+    for (std::uint32_t tick = 1U; tick <= 3U; ++tick) {
+      for (std::uint32_t e = 0U; e < 30U; ++e) {
+        counter.ISR_onEdge();
+      }
+      latch.ISR_onTick(counter.ISR_total());
+    }
+  }
+  UNSIGNED_LONGS_EQUAL(0U, CountingCriticalSection::takenInIsr);
+  UNSIGNED_LONGS_EQUAL(0U, CountingCriticalSection::entered);
+  const TickSample s = latch.read();  // the task side takes it, once
+  UNSIGNED_LONGS_EQUAL(3U, s.tickSeq);
+  UNSIGNED_LONGS_EQUAL(90U, s.counterRaw);
+  UNSIGNED_LONGS_EQUAL(1U, CountingCriticalSection::entered);
 }

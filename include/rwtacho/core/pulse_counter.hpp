@@ -1,7 +1,7 @@
 // Tacho edge counting: the interrupt side of the flight core.
 //
 //   tacho edge --ISR--> PulseCounter::ISR_onEdge()            (wrapping 32-bit total, O(1))
-//   tick timer --ISR--> TickLatch::ISR_onTick(counter value)  (publishes tick number + total)
+//   tick timer --ISR--> TickLatch::ISR_onTick(counter.ISR_total())  (publishes tick number + total)
 //   sampling task -----> TickLatch::read() -> SpeedTask::step()
 //
 // Both interrupts do one load and one or two stores and nothing else: no division, no branch
@@ -38,7 +38,11 @@ class PulseCounter {
     captured_.ISR_store(WordPair{next, captureTicks});
   }
 
-  /// Any context: the wrapping total of edges so far.
+  /// ISR context (the sampling-tick interrupt): the wrapping total of edges so far, read without
+  /// the task's critical section (the tick ISR's `latch.ISR_onTick(counter.ISR_total())`).
+  std::uint32_t ISR_total() const { return total_.ISR_load(); }
+
+  /// Task context: the wrapping total of edges so far (CriticalSectionSync: under the guard).
   std::uint32_t total() const { return total_.load(); }
 
   /// Task context: the total at the last captured edge and that edge's capture time.
@@ -65,8 +69,8 @@ template <typename Sync>  // no lock-free atomics: the platform names its Critic
 #endif
 class TickLatch {
  public:
-  /// ISR context (sampling timer). O(1). `counterRaw` is PulseCounter::total() or the hardware
-  /// counter register.
+  /// ISR context (sampling timer). O(1). `counterRaw` is PulseCounter::ISR_total() (never
+  /// total(), the task-side read) or the hardware counter register.
   void ISR_onTick(std::uint32_t counterRaw) {
     seq_ = seq_ + 1U;  // owned by the ISR
     pair_.ISR_store(WordPair{seq_, counterRaw});

@@ -56,7 +56,10 @@ struct AtomicSync {
     void ISR_store(std::uint32_t x) { v_.store(x, std::memory_order_release); }
     /// ISR context, the writer reading back its own value (no other writer exists): relaxed.
     std::uint32_t ISR_loadOwn() const { return v_.load(std::memory_order_relaxed); }
-    /// Any context. Pairs with the writer's release store.
+    /// ISR context, another interrupt reading (the tick ISR reading the edge total): acquire,
+    /// pairs with the writer's release store.
+    std::uint32_t ISR_load() const { return v_.load(std::memory_order_acquire); }
+    /// Task context. Pairs with the writer's release store.
     std::uint32_t load() const { return v_.load(std::memory_order_acquire); }
 
    private:
@@ -109,13 +112,21 @@ struct CriticalSectionSync {
     /// ISR context, the writer reading back its own value: no guard (an interrupt handler must
     /// not mask and unmask interrupts on its own account).
     std::uint32_t ISR_loadOwn() const { return v_; }
-    /// Task context: under CS::Guard.
+    /// ISR context, another interrupt reading (the tick ISR reading the edge total): no guard.
+    /// One aligned 32-bit word: a single load instruction, atomic on every target of this policy
+    /// (every Cortex-M), so the reader sees the value before or after the writer's store, never
+    /// half of it. The two-word Pair has no such read: only the task reads it, under the guard.
+    std::uint32_t ISR_load() const { return v_; }
+    /// Task context: under CS::Guard (an RTOS guard such as taskENTER_CRITICAL may be illegal
+    /// in an interrupt, so no ISR_ function calls this).
     std::uint32_t load() const {
       [[maybe_unused]] const typename CS::Guard guard;  // RAII: masks for this scope
       return v_;
     }
 
    private:
+    static_assert(sizeof(std::uint32_t) == 4U && alignof(std::uint32_t) == 4U,
+                  "ISR_load relies on one aligned 32-bit word being read by one load instruction");
     volatile std::uint32_t v_ = 0U;
   };
 

@@ -74,7 +74,7 @@ class RealTimeEdgeSource final : public hal::EdgeInputControl {
  public:
   /// `req` describes the wheel; its sample count bounds how long the source plays.
   explicit RealTimeEdgeSource(const SimRequest& req);
-  ~RealTimeEdgeSource() override;
+  ~RealTimeEdgeSource();
   const std::string& error() const { return error_; }
   void attachEdgeHook(EdgeHook hook) { hook_ = hook; }
 

@@ -32,7 +32,6 @@ struct CanFilter {
 
 class CanPort {
  public:
-  virtual ~CanPort() = default;
   /// Task context, non-blocking. Opens the interface `name` (e.g. "vcan0", "can1").
   /// Ok, InvalidArgument (no such interface), NotSupported (no CAN on this platform), IoError.
   virtual HalStatus open(const char* name) = 0;
@@ -45,6 +44,14 @@ class CanPort {
   virtual HalStatus receive(CanFrame& frame, std::uint32_t timeoutUs) = 0;
   /// The backend's last OS error number (0 if none or not applicable).
   virtual int lastErrno() const = 0;
+
+ protected:
+  // Not deleted through the interface (backends are statically allocated): a protected
+  // non-virtual destructor needs no deleting destructor, so no operator delete on bare metal.
+  CanPort() = default;
+  ~CanPort() = default;
+  CanPort(const CanPort&) = default;
+  CanPort& operator=(const CanPort&) = default;
 };
 
 }  // namespace rwtacho::hal

@@ -23,14 +23,13 @@ namespace rwtacho::hal {
 struct EdgeSinkContract;
 
 struct EdgeInputCaps {
-  bool hasCaptureTimer;            ///< ISR_onEdgeCaptured is called with a timer value
+  bool hasCaptureTimer;                 ///< ISR_onEdgeCaptured is called with a timer value
   std::uint32_t captureTicksPerSecond;  ///< capture timer rate; 0 if none
   std::uint8_t hardwareCounterBits;     ///< width of a hardware pulse counter; 0 if none
 };
 
 class EdgeInputControl {
  public:
-  virtual ~EdgeInputControl() = default;
   /// Task context, non-blocking. Enables the edge interrupt (or starts the simulated wheel).
   /// Ok, Busy (already started), NotSupported, IoError.
   virtual HalStatus start() = 0;
@@ -38,17 +37,32 @@ class EdgeInputControl {
   virtual HalStatus stop() = 0;
   /// Any context. What this input provides.
   virtual EdgeInputCaps caps() const = 0;
+
+ protected:
+  // Not deleted through the interface (backends are statically allocated): a protected
+  // non-virtual destructor needs no deleting destructor, so no operator delete on bare metal.
+  EdgeInputControl() = default;
+  ~EdgeInputControl() = default;
+  EdgeInputControl(const EdgeInputControl&) = default;
+  EdgeInputControl& operator=(const EdgeInputControl&) = default;
 };
 
 /// A free-running hardware pulse counter (timer in external-clock mode, FPGA register).
 class HardwarePulseCounter {
  public:
-  virtual ~HardwarePulseCounter() = default;
   /// Interrupt or task context, O(1), non-blocking: the raw register value. It wraps at
   /// 2^widthBits(); take differences with fx::wrappingDelta.
   virtual std::uint32_t read() const = 0;
   /// 1..32.
   virtual std::uint8_t widthBits() const = 0;
+
+ protected:
+  // Not deleted through the interface (backends are statically allocated): a protected
+  // non-virtual destructor needs no deleting destructor, so no operator delete on bare metal.
+  HardwarePulseCounter() = default;
+  ~HardwarePulseCounter() = default;
+  HardwarePulseCounter(const HardwarePulseCounter&) = default;
+  HardwarePulseCounter& operator=(const HardwarePulseCounter&) = default;
 };
 
 }  // namespace rwtacho::hal

@@ -1,7 +1,7 @@
 // Sampling tick: the periodic timer that defines the sample boundaries (every Ts).
 //
 // Interrupt path: the platform's timer interrupt calls, directly,
-//     latch.ISR_onTick(counter.total());   // or the hardware counter register value
+//     latch.ISR_onTick(counter.ISR_total());   // or the hardware counter register value
 // on a core::TickLatch, then wakes the sampling task. Taking the counter value in the tick
 // interrupt makes the sample boundary the timer's instant, not the task's start.
 //
@@ -15,12 +15,12 @@
 namespace rwtacho::hal {
 
 /// Called at every tick in interrupt context (the timer ISR, or the tick thread on a host): it
-/// must be O(1) and non-blocking, typically `latch.ISR_onTick(counter.total())`.
+/// must be O(1) and non-blocking, typically `latch.ISR_onTick(counter.ISR_total())`
+/// (ISR_total: the guard-free read; total() is the task's and may take a critical section).
 using TickHandler = void (*)(void* context);
 
 class SamplingTick {
  public:
-  virtual ~SamplingTick() = default;
   /// Task context, before start(). Installs the ISR-context handler (nullptr: none).
   /// Ok, Busy (running), NotSupported.
   virtual HalStatus attach(TickHandler handler, void* context) = 0;
@@ -34,6 +34,14 @@ class SamplingTick {
   /// NotStarted if not running. Ticks are never queued: a late caller sees only the newest one
   /// and the gap in `seq` (the core counts it as an overrun).
   virtual HalStatus waitForTick(std::uint32_t lastSeenSeq, std::uint32_t timeoutUs, std::uint32_t& seq) = 0;
+
+ protected:
+  // Not deleted through the interface (backends are statically allocated): a protected
+  // non-virtual destructor needs no deleting destructor, so no operator delete on bare metal.
+  SamplingTick() = default;
+  ~SamplingTick() = default;
+  SamplingTick(const SamplingTick&) = default;
+  SamplingTick& operator=(const SamplingTick&) = default;
 };
 
 }  // namespace rwtacho::hal
