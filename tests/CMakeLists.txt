@@ -1,4 +1,10 @@
-foreach(dir core model checks io sim analysis cli docs bench)
+# A cross build without the host tools builds the suite that runs on the target: the core's.
+if(RWTACHO_BUILD_HOST_TOOLS)
+  set(rwtacho_test_dirs core model checks io sim analysis cli docs bench)
+else()
+  set(rwtacho_test_dirs core)
+endif()
+foreach(dir IN LISTS rwtacho_test_dirs)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt)
     add_subdirectory(${dir})
   endif()

@@ -1,8 +1,20 @@
 # Flight-core suite (CppUTest): the suite that also runs on emulated targets. CppUTest comes from
 # Debian's package; its CMake config is broken (points at /usr/lib/include), pkg-config works.
 # One test file per module; every property test is seeded (tests/core/test_support.hpp).
-find_package(PkgConfig REQUIRED)
-pkg_check_modules(CPPUTEST REQUIRED IMPORTED_TARGET cpputest)
+# A cross build names a CppUTest built for its target (scripts/ci/cpputest.sh) with
+# RWTACHO_CPPUTEST_PREFIX.
+set(RWTACHO_CPPUTEST_PREFIX "" CACHE PATH "CppUTest built for the target (include/, lib/); empty: pkg-config")
+if(RWTACHO_CPPUTEST_PREFIX)
+  find_library(RWTACHO_CPPUTEST_LIB CppUTest PATHS ${RWTACHO_CPPUTEST_PREFIX}/lib NO_DEFAULT_PATH REQUIRED)
+  add_library(rwtacho_cpputest INTERFACE)
+  target_include_directories(rwtacho_cpputest SYSTEM INTERFACE ${RWTACHO_CPPUTEST_PREFIX}/include)
+  target_link_libraries(rwtacho_cpputest INTERFACE ${RWTACHO_CPPUTEST_LIB})
+else()
+  find_package(PkgConfig REQUIRED)
+  pkg_check_modules(CPPUTEST REQUIRED IMPORTED_TARGET cpputest)
+  add_library(rwtacho_cpputest INTERFACE)
+  target_link_libraries(rwtacho_cpputest INTERFACE PkgConfig::CPPUTEST)
+endif()
 
 # Shared fakes of the hal/ contracts (tests/fakes/README.md), for every suite.
 add_library(rwtacho_test_fakes INTERFACE)
@@ -21,17 +33,37 @@ add_executable(core_tests
   test_band_monitor.cpp
   test_speed_task.cpp
 )
-target_link_libraries(core_tests PRIVATE rwtacho_core rwtacho_model rwtacho_test_fakes PkgConfig::CPPUTEST)
-target_compile_options(core_tests PRIVATE ${RWTACHO_HOST_WARNINGS})
+target_link_libraries(core_tests PRIVATE rwtacho_core rwtacho_model rwtacho_test_fakes rwtacho_cpputest)
+target_compile_options(core_tests PRIVATE $<$<COMPILE_LANGUAGE:CXX>:${RWTACHO_HOST_WARNINGS}>)
+if(TARGET rwtacho_cortex_m_semihosting)
+  # bare metal: the Cortex-M runtime (vector table, reset, linker script), argv and exit status
+  # through semihosting, newlib's console and heap through rdimon (QEMU: tests/core/run_qemu_system.sh)
+  enable_language(C)
+  target_sources(core_tests PRIVATE bare_metal_dso_handle.c)
+  target_link_libraries(core_tests PRIVATE rwtacho_cortex_m_runtime rwtacho_cortex_m_semihosting)
+  target_link_options(core_tests PRIVATE --specs=rdimon.specs)
+  target_compile_definitions(core_tests PRIVATE RWTACHO_TARGET_SEMIHOSTING=1)
+endif()
 add_test(NAME core_tests COMMAND core_tests -v)
-set_tests_properties(core_tests PROPERTIES TIMEOUT 60 LABELS "core")
+if(CMAKE_CROSSCOMPILING)
+  # under an emulator (cmake/RwtachoEmulator.cmake); 77: the emulator is not installed (loud SKIP)
+  set_tests_properties(core_tests PROPERTIES TIMEOUT 900 LABELS "core;target" SKIP_RETURN_CODE 77)
+  # the runner's failure reaches ctest through the emulator: a filter that runs nothing is a
+  # CppUTest error, so this must exit non-zero (a wrapper that lost the status would pass it)
+  add_test(NAME core_tests_failure_reaches_ctest COMMAND core_tests -sg NoSuchTestGroup)
+  set_tests_properties(core_tests_failure_reaches_ctest PROPERTIES TIMEOUT 300 LABELS "core;target"
+                       WILL_FAIL TRUE SKIP_RETURN_CODE 77)
+else()
+  set_tests_properties(core_tests PROPERTIES TIMEOUT 60 LABELS "core")
+endif()
 
 # Allocation guard: a plain binary (no CppUTest: its leak detector owns operator new) that
 # replaces malloc/calloc/realloc/free and every global operator new/delete with counting versions
 # and fails if configure/step/ISR_onEdge/ISR_onTick allocate. The second test proves the guard
 # bites: the same scenario with an estimator that allocates inside step() must be caught.
-# Not in sanitizer builds: ASan owns malloc there (and checks the heap itself).
-if(NOT RWTACHO_SANITIZE)
+# Not in sanitizer builds: ASan owns malloc there (and checks the heap itself). Linux only (glibc's
+# __libc_malloc), on the host and under qemu-user.
+if(NOT RWTACHO_SANITIZE AND CMAKE_SYSTEM_NAME STREQUAL "Linux")
   add_executable(core_alloc_guard alloc_guard.cpp)
   target_link_libraries(core_alloc_guard PRIVATE rwtacho_core rwtacho_model)
   target_compile_options(core_alloc_guard PRIVATE ${RWTACHO_HOST_WARNINGS} -fno-builtin)

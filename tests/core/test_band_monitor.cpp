@@ -142,9 +142,9 @@ void runHealthyWheel(Rng& rng, const Scenario& sc, Summary& sum) {
 
 void expectGuarantees(const Summary& s, std::uint32_t wheels) {
   char line[160];
-  (void)std::snprintf(line, sizeof line, "%u wheels, %llu samples, %llu checked, %llu at a band edge", s.wheels,
-                      static_cast<unsigned long long>(s.samples), static_cast<unsigned long long>(s.checked),
-                      static_cast<unsigned long long>(s.samplesAtBandEdge));
+  (void)std::snprintf(line, sizeof line, "%u wheels, %llu samples, %llu checked, %llu at a band edge",
+                      static_cast<unsigned>(s.wheels), static_cast<unsigned long long>(s.samples),
+                      static_cast<unsigned long long>(s.checked), static_cast<unsigned long long>(s.samplesAtBandEdge));
   UT_PRINT(line);
   UNSIGNED_LONGS_EQUAL(wheels, s.wheels);
   CHECK_TRUE(s.checked > s.samples / 3U);  // not vacuous: most samples were checked

@@ -5,24 +5,25 @@
 #include "fakes/counting_critical_section.hpp"
 #include "rwtacho/core/pulse_counter.hpp"
 #include "rwtacho/model/fixed_point.hpp"
+#include "target_sync.hpp"
 
-using rwtacho::core::AtomicSync;
 using rwtacho::core::CriticalSectionSync;
 using rwtacho::core::PulseCounter;
 using rwtacho::fakes::CountingCriticalSection;
 using rwtacho::fakes::IsrScope;
+using rwtacho::testing::TargetSync;
 
 namespace {
 
-// The real AtomicSync operations, with the total preset near the wrap through the policy's own
-// ISR_store (reaching 2^32 edges one by one would take seconds).
+// The real operations of the target's policy (AtomicSync, or the CS policy on a Cortex-M0), with the total preset near
+// the wrap through the policy's own ISR_store (reaching 2^32 edges one by one would take seconds).
 constexpr std::uint32_t kPreset = 0xFFFFFFFDU;  // 2^32 - 3
-struct NearWrapAtomicSync {
-  class Word : public AtomicSync::Word {
+struct NearWrapTargetSync {
+  class Word : public TargetSync::Word {
    public:
     Word() { ISR_store(kPreset); }
   };
-  using Pair = AtomicSync::Pair;
+  using Pair = TargetSync::Pair;
 };
 struct NearWrapCsSync {
   class Word : public CriticalSectionSync<CountingCriticalSection>::Word {
@@ -52,7 +53,7 @@ TEST_GROUP(PulseCounter){void setup() override{CountingCriticalSection::reset();
 ;
 
 TEST(PulseCounter, StartsAtZeroAndCountsEveryEdge) {
-  PulseCounter<> c;
+  PulseCounter<TargetSync> c;
   UNSIGNED_LONGS_EQUAL(0U, c.total());
   for (std::uint32_t i = 1U; i <= 1000U; ++i) {
     c.ISR_onEdge();
@@ -61,7 +62,7 @@ TEST(PulseCounter, StartsAtZeroAndCountsEveryEdge) {
 }
 
 TEST(PulseCounter, WrapsAt2Pow32) {
-  PulseCounter<NearWrapAtomicSync> c;
+  PulseCounter<NearWrapTargetSync> c;
   expectWrapsAt2Pow32(c);
 }
 
@@ -71,7 +72,7 @@ TEST(PulseCounter, WrapsAt2Pow32WithCriticalSectionSync) {
 }
 
 TEST(PulseCounter, CapturedEdgeSnapshotHoldsTotalAndCaptureTime) {
-  PulseCounter<> c;
+  PulseCounter<TargetSync> c;
   c.ISR_onEdge();
   c.ISR_onEdge();
   c.ISR_onEdgeCaptured(123456U);
@@ -89,7 +90,7 @@ TEST(PulseCounter, CapturedEdgeSnapshotHoldsTotalAndCaptureTime) {
 }
 
 TEST(PulseCounter, CapturedEdgeAcrossWrap) {
-  PulseCounter<NearWrapAtomicSync> c;
+  PulseCounter<NearWrapTargetSync> c;
   for (std::uint32_t i = 0U; i < 4U; ++i) {
     c.ISR_onEdgeCaptured(1000U + i);
   }

@@ -13,7 +13,9 @@
 #include <thread>
 #endif
 
+#if RWTACHO_HAVE_LOCK_FREE_ATOMIC32
 using rwtacho::core::AtomicSync;
+#endif
 using rwtacho::core::CriticalSectionSync;
 using rwtacho::core::PairRead;
 using rwtacho::core::WordPair;
@@ -52,6 +54,7 @@ void expectPairBehaviour() {
 }
 }  // namespace
 
+#if RWTACHO_HAVE_LOCK_FREE_ATOMIC32  // not on a Cortex-M0: sync.hpp leaves AtomicSync out
 TEST_GROUP(AtomicSync){};
 
 TEST(AtomicSync, WordIncrementsLoadsAndWraps) { expectWordBehaviour<AtomicSync::Word>(); }
@@ -107,6 +110,8 @@ TEST(AtomicSync, PairNeverReturnsATornReadAsConsistent) {
   UNSIGNED_LONGS_EQUAL(written, last.value.a);
 }
 #endif
+
+#endif  // RWTACHO_HAVE_LOCK_FREE_ATOMIC32
 
 TEST_GROUP(CriticalSectionSync){void setup() override{CountingCriticalSection::reset();
 }

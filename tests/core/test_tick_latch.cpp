@@ -4,6 +4,7 @@
 
 #include "fakes/counting_critical_section.hpp"
 #include "rwtacho/core/pulse_counter.hpp"
+#include "target_sync.hpp"
 
 using rwtacho::core::CriticalSectionSync;
 using rwtacho::core::PulseCounter;
@@ -11,6 +12,7 @@ using rwtacho::core::TickLatch;
 using rwtacho::core::TickSample;
 using rwtacho::fakes::CountingCriticalSection;
 using rwtacho::fakes::IsrScope;
+using rwtacho::testing::TargetSync;
 
 TEST_GROUP(TickLatch){void setup() override{CountingCriticalSection::reset();
 }
@@ -18,7 +20,7 @@ TEST_GROUP(TickLatch){void setup() override{CountingCriticalSection::reset();
 ;
 
 TEST(TickLatch, BeforeAnyTickReadsTickZero) {
-  const TickLatch<> latch;
+  const TickLatch<TargetSync> latch;
   const TickSample s = latch.read();
   CHECK_TRUE(s.consistent);
   UNSIGNED_LONGS_EQUAL(0U, s.tickSeq);
@@ -26,7 +28,7 @@ TEST(TickLatch, BeforeAnyTickReadsTickZero) {
 }
 
 TEST(TickLatch, EachTickIncrementsTheSequenceAndLatchesTheCounter) {
-  TickLatch<> latch;
+  TickLatch<TargetSync> latch;
   for (std::uint32_t i = 1U; i <= 100U; ++i) {
     latch.ISR_onTick(i * 7U + 3U);
     const TickSample s = latch.read();
@@ -38,8 +40,8 @@ TEST(TickLatch, EachTickIncrementsTheSequenceAndLatchesTheCounter) {
 
 TEST(TickLatch, LatchesTheCounterAtTheTickNotAtTheRead) {
   // The sample boundary is the timer's instant: edges after the tick belong to the next sample.
-  PulseCounter<> counter;
-  TickLatch<> latch;
+  PulseCounter<TargetSync> counter;
+  TickLatch<TargetSync> latch;
   for (int i = 0; i < 5; ++i) {
     counter.ISR_onEdge();
   }
@@ -53,7 +55,7 @@ TEST(TickLatch, LatchesTheCounterAtTheTickNotAtTheRead) {
 }
 
 TEST(TickLatch, ReadIsRepeatableWithoutNewTicks) {
-  TickLatch<> latch;
+  TickLatch<TargetSync> latch;
   latch.ISR_onTick(42U);
   const TickSample a = latch.read();
   const TickSample b = latch.read();

@@ -125,7 +125,7 @@ struct CriticalSectionSync {
     }
 
    private:
-    static_assert(sizeof(std::uint32_t) == 4U && alignof(std::uint32_t) == 4U,
+    static_assert(alignof(std::uint32_t) == 4U,
                   "ISR_load relies on one aligned 32-bit word being read by one load instruction");
     volatile std::uint32_t v_ = 0U;
   };
