@@ -2,8 +2,9 @@
 # Installs what rwtacho needs on Debian 12 (bookworm). Idempotent: installs only what is
 # missing, so a machine that has everything needs neither root nor the network.
 # Usage: scripts/setup.sh [--tests] [--with-lint]
-#   --tests      also the cross compilers (bare-metal Arm, armhf, aarch64, riscv64: the core's
-#                cross-build checks)
+#   --tests      also the cross compilers (bare-metal Arm, armhf, aarch64, riscv64), QEMU (the
+#                core's suite on those targets: scripts/ci/cross.sh) and a deb-src line in its own
+#                file, for `apt-get source cpputest` (scripts/ci/cpputest.sh)
 #   --with-lint  also cppcheck, clang-tidy and clang
 set -euo pipefail
 
@@ -13,11 +14,20 @@ packages=(build-essential cmake ninja-build pkg-config
 for arg in "$@"; do
   case "$arg" in
     --tests) packages+=(gcc-arm-none-eabi libnewlib-arm-none-eabi libstdc++-arm-none-eabi-newlib
-                        g++-arm-linux-gnueabihf g++-aarch64-linux-gnu g++-riscv64-linux-gnu) ;;
+                        g++-arm-linux-gnueabihf g++-aarch64-linux-gnu g++-riscv64-linux-gnu
+                        qemu-system-arm qemu-user dpkg-dev)
+             deb_src=1 ;;
     --with-lint) packages+=(cppcheck clang-tidy clang) ;;  # clang: the Cortex-M0 soft-float layer of tests/checks
     *) echo "scripts/setup.sh: unknown option '$arg' (known: --tests, --with-lint)" >&2; exit 2 ;;
   esac
 done
+
+deb_src=${deb_src:-0}
+deb_src_file=/etc/apt/sources.list.d/rwtacho-deb-src.sources
+need_update=0
+if ((deb_src)) && ! grep -rqs '^Types:.*deb-src\|^deb-src ' /etc/apt/sources.list /etc/apt/sources.list.d/; then
+  need_update=1
+fi
 
 missing=()
 for p in "${packages[@]}"; do
@@ -26,11 +36,11 @@ for p in "${packages[@]}"; do
   fi
 done
 
-if ((${#missing[@]} == 0)); then
+if ((${#missing[@]} == 0 && need_update == 0)); then
   exit 0
 fi
 
-echo "rwtacho setup: installing missing Debian packages: ${missing[*]}"
+echo "rwtacho setup: installing missing Debian packages: ${missing[*]:-none}"
 if [[ $(id -u) -ne 0 ]]; then
   if command -v sudo >/dev/null 2>&1 && sudo -n true 2>/dev/null; then
     SUDO=sudo
@@ -45,8 +55,18 @@ else
   SUDO=
 fi
 export DEBIAN_FRONTEND=noninteractive
-if ! $SUDO apt-get install -y --no-install-recommends "${missing[@]}"; then
+if ((need_update)); then
+  # Debian's source of CppUTest, built for each cross target (scripts/ci/cpputest.sh)
+  echo "rwtacho setup: adding $deb_src_file (deb-src bookworm main) for apt-get source"
+  printf '%s\n' 'Types: deb-src' 'URIs: http://deb.debian.org/debian' 'Suites: bookworm' 'Components: main' \
+    'Signed-By: /usr/share/keyrings/debian-archive-keyring.gpg' | $SUDO tee "$deb_src_file" > /dev/null
+  $SUDO apt-get -o DPkg::Lock::Timeout=900 update
+fi
+if ((${#missing[@]} == 0)); then
+  exit 0
+fi
+if ! $SUDO apt-get -o DPkg::Lock::Timeout=900 install -y --no-install-recommends "${missing[@]}"; then
   echo "rwtacho setup: apt-get install failed; refreshing the package lists and retrying" >&2
-  $SUDO apt-get update
-  $SUDO apt-get install -y --no-install-recommends "${missing[@]}"
+  $SUDO apt-get -o DPkg::Lock::Timeout=900 update
+  $SUDO apt-get -o DPkg::Lock::Timeout=900 install -y --no-install-recommends "${missing[@]}"
 fi

@@ -8,3 +8,4 @@ jobs=$(nproc 2>/dev/null || echo 2)
 cmake --preset host-release
 cmake --build --preset host-release -j "$jobs"
 ctest --preset host-release -j "$jobs"
+scripts/ci/cross.sh   # the core's CppUTest suite on Cortex-M4F/M3/M0 (qemu-system-arm) and armhf/aarch64/riscv64 (qemu-user)

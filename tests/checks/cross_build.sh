@@ -20,6 +20,14 @@ cmake -S "$src" -B "$work" -G Ninja -DCMAKE_TOOLCHAIN_FILE="$toolchain" -DCMAKE_
   -DRWTACHO_PLATFORM="$platform" -DRWTACHO_BUILD_HOST_TOOLS=OFF -DRWTACHO_BUILD_TESTS=OFF \
   -DRWTACHO_BUILD_BENCHMARKS=OFF > "$work.configure.log" 2>&1 || { cat "$work.configure.log"; exit 1; }
 cmake --build "$work"
+cpuflags=$(sed -n 's/^set(RWTACHO_CPU_FLAGS "\(.*\)")$/\1/p' "$toolchain")
+compile() {  # compile SOURCE OBJECT [extra flags]: the flight language flags for this target
+  local source=$1 object=$2
+  shift 2
+  # shellcheck disable=SC2086
+  "$cxx" $cpuflags "$@" -std=c++17 -Os -fno-exceptions -fno-rtti -fno-threadsafe-statics \
+    -I"$src/include" -I"$src/hal/include" -c "$source" -o "$object"
+}
 objects() { find "$work/$1" -name "$2" | sort; }
 "$python" "$checks/check_symbols.py" --nm "$nm" "$work/src/core/librwtacho_core.a"
 mapfile -t hal < <(objects hal 'hal_contracts.cpp.o*')
@@ -44,16 +52,42 @@ isr_self_contained() {
 isr=$(objects src/core 'pulse_counter.cpp.o*' | head -1)
 isr_self_contained "$isr" || { echo "FAIL"; exit 1; }
 
+# stack: worst case of each ISR entry and of one sampling step on this target (-fcallgraph-info
+# of the MinSizeRel flight build), under the budgets of docs/targets.md. The 32-bit targets call
+# libgcc's 64-bit integer helpers (task side only), which are outside the graph: allowed by name.
+libgcc=(__aeabi_uldivmod __aeabi_ldivmod __aeabi_lmul __aeabi_uidiv __aeabi_uidivmod __aeabi_idiv __aeabi_idivmod
+        __udivdi3 __divdi3 __umoddi3 __moddi3 __udivmoddi4 __divmoddi4 __muldi3)
+budgets=(--entry "ISR_onEdge=64" --entry "ISR_onTick=64" --entry "ISR_total=64"
+         --entry "SpeedTask<.*>::step=512" --entry "SpeedTask<.*>::configure=512")
+mapfile -t graphs < <(objects src/core '*.ci')
+"$python" "$checks/check_callgraph.py" "${budgets[@]}" "${libgcc[@]/#/--allow-external=}" "${graphs[@]}"
+
+# heap: the core, the HAL contracts and the platform link into an image with every allocator
+# wrapped and no wrapper defined (bare metal: the image the Cortex-M runtime starts)
+wrap=-Wl,--wrap=malloc,--wrap=free,--wrap=calloc,--wrap=realloc,--wrap=_sbrk,--wrap=_malloc_r,--wrap=_free_r
+wrap+=,--wrap=_Znwj,--wrap=_Znaj,--wrap=_ZdlPv,--wrap=_ZdaPv,--wrap=_ZdlPvj,--wrap=_Znwm,--wrap=_ZdlPvm
+link_image() {  # link_image OUTPUT EXTRA_OBJECT...: the flight libraries with the allocators wrapped
+  local out=$1
+  shift
+  if grep -q 'CMAKE_SYSTEM_NAME Generic' "$toolchain"; then
+    # shellcheck disable=SC2086
+    "$cxx" $cpuflags -Os -nostartfiles -T "$work/platform/runtime/cortex_m/cortex_m.ld" --specs=nano.specs \
+      --specs=nosys.specs "$wrap" "$@" "$work/platform/$platform/librwtacho_platform.a" \
+      "$work/src/core/librwtacho_core.a" "$work/src/model/librwtacho_model.a" \
+      "$(objects platform/runtime 'startup.c.o*')" -o "$out"
+  else
+    # shellcheck disable=SC2086
+    "$cxx" $cpuflags -Os "$wrap" "$@" "$work/platform/$platform/librwtacho_platform.a" \
+      "$work/src/core/librwtacho_core.a" "$work/src/model/librwtacho_model.a" -o "$out"
+  fi
+}
+compile "$checks/flight_link.cpp" "$work/flight_link.o" -I"$src/platform/include"
+link_image "$work/flight_link.elf" "$work/flight_link.o" > "$work/flight_link.log" 2>&1 ||
+  { cat "$work/flight_link.log"; echo "FAIL: the flight libraries do not link with the allocators wrapped"; exit 1; }
+echo "heap: the flight libraries link with malloc/free/new/delete/_sbrk wrapped and no wrapper defined"
+
 # and a broken rule is caught on this target: by the compiler under the flight flags
 # (-mgeneral-regs-only makes float a compile error even with an FPU) or by the symbol scan
-cpuflags=$(sed -n 's/^set(RWTACHO_CPU_FLAGS "\(.*\)")$/\1/p' "$toolchain")
-compile() {  # compile SOURCE OBJECT [extra flags]: the flight language flags for this target
-  local source=$1 object=$2
-  shift 2
-  # shellcheck disable=SC2086
-  "$cxx" $cpuflags "$@" -std=c++17 -Os -fno-exceptions -fno-rtti -fno-threadsafe-statics \
-    -I"$src/include" -I"$src/hal/include" -c "$source" -o "$object"
-}
 for bad in uses_float calls_new throws; do
   if ! compile "$checks/violations/$bad.cpp" "$work/violation_$bad.o" -mgeneral-regs-only > "$work/violation_$bad.log" 2>&1; then
     echo "caught: violations/$bad.cpp by the compiler: $(grep -m1 error "$work/violation_$bad.log")"
@@ -65,6 +99,21 @@ for bad in uses_float calls_new throws; do
   fi
   echo "caught: violations/$bad.cpp by check_symbols: $(head -1 "$work/violation_$bad.log")"
 done
+# a frame over the budget
+compile "$checks/violations/big_stack.cpp" "$work/violation_big_stack.o" -fcallgraph-info=su
+if "$python" "$checks/check_callgraph.py" --entry "ISR_bigFrame=64" "$work/violation_big_stack.ci" \
+    > "$work/violation_big_stack.log" 2>&1; then
+  echo "FAIL: violations/big_stack.cpp passed check_callgraph on this target"
+  exit 1
+fi
+echo "caught: violations/big_stack.cpp by check_callgraph: $(grep -m1 VIOLATED "$work/violation_big_stack.log")"
+# an allocation in an image linked with the allocators wrapped
+if link_image "$work/violation_heap.elf" "$work/flight_link.o" "$work/violation_calls_new.o" \
+    > "$work/violation_heap.log" 2>&1; then
+  echo "FAIL: an image with violations/calls_new.cpp linked with the allocators wrapped"
+  exit 1
+fi
+echo "caught: violations/calls_new.cpp by the wrapped link: $(grep -m1 -o "undefined reference to .*" "$work/violation_heap.log")"
 # an interrupt path that takes the task's critical section (issue 8 item 5)
 compile "$checks/violations/isr_takes_guard.cpp" "$work/violation_isr_takes_guard.o"
 if isr_self_contained "$work/violation_isr_takes_guard.o" > "$work/violation_isr_takes_guard.log"; then
