@@ -5,7 +5,11 @@
 # RWTACHO_CPPUTEST_PREFIX.
 set(RWTACHO_CPPUTEST_PREFIX "" CACHE PATH "CppUTest built for the target (include/, lib/); empty: pkg-config")
 if(RWTACHO_CPPUTEST_PREFIX)
-  find_library(RWTACHO_CPPUTEST_LIB CppUTest PATHS ${RWTACHO_CPPUTEST_PREFIX}/lib NO_DEFAULT_PATH REQUIRED)
+  set(RWTACHO_CPPUTEST_LIB ${RWTACHO_CPPUTEST_PREFIX}/lib/libCppUTest.a)
+  if(NOT EXISTS ${RWTACHO_CPPUTEST_LIB})
+    message(FATAL_ERROR "RWTACHO_CPPUTEST_PREFIX=${RWTACHO_CPPUTEST_PREFIX} has no lib/libCppUTest.a: build it "
+                        "for this target with scripts/ci/cpputest.sh TOOLCHAIN_FILE PREFIX (scripts/ci/cross.sh does)")
+  endif()
   add_library(rwtacho_cpputest INTERFACE)
   target_include_directories(rwtacho_cpputest SYSTEM INTERFACE ${RWTACHO_CPPUTEST_PREFIX}/include)
   target_link_libraries(rwtacho_cpputest INTERFACE ${RWTACHO_CPPUTEST_LIB})

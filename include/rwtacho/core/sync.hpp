@@ -69,7 +69,9 @@ struct AtomicSync {
   /// Sequence-counter snapshot of two words (single writer, never blocks the writer).
   class Pair {
    public:
-    void ISR_store(WordPair p) {
+    /// ISR context. Always inlined: at -Os GCC would otherwise call it out of line from the ISRs
+    /// (10 + 16 instructions for ISR_onTick on the Cortex-M4F instead of one straight path).
+    [[gnu::always_inline]] void ISR_store(WordPair p) {
       const std::uint32_t s = seq_.load(std::memory_order_relaxed);
       seq_.store(s + 1U, std::memory_order_relaxed);  // odd: write in progress
       std::atomic_thread_fence(std::memory_order_release);
