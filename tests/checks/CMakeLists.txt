@@ -91,3 +91,8 @@ endforeach()
 
 get_property(check_tests DIRECTORY PROPERTY TESTS)
 set_tests_properties(${check_tests} PROPERTIES LABELS "checks" TIMEOUT 120)
+# a cross check configures and builds the flight libraries for its target: more than a scan
+foreach(target IN ITEMS arm-none-eabi-cortex-m4f arm-none-eabi-cortex-m3 arm-none-eabi-cortex-m0
+                       arm-linux-gnueabihf aarch64-linux-gnu riscv64-linux-gnu)
+  set_tests_properties(checks_cross_core_${target} PROPERTIES TIMEOUT 600)
+endforeach()
