@@ -81,22 +81,88 @@ RWTACHO_WEAK_HANDLER(SVC_Handler);
 RWTACHO_WEAK_HANDLER(PendSV_Handler);
 RWTACHO_WEAK_HANDLER(SysTick_Handler);
 #define RWTACHO_IRQ(n) RWTACHO_WEAK_HANDLER(Irq##n##_Handler)
-RWTACHO_IRQ(0); RWTACHO_IRQ(1); RWTACHO_IRQ(2); RWTACHO_IRQ(3); RWTACHO_IRQ(4); RWTACHO_IRQ(5);
-RWTACHO_IRQ(6); RWTACHO_IRQ(7); RWTACHO_IRQ(8); RWTACHO_IRQ(9); RWTACHO_IRQ(10); RWTACHO_IRQ(11);
-RWTACHO_IRQ(12); RWTACHO_IRQ(13); RWTACHO_IRQ(14); RWTACHO_IRQ(15); RWTACHO_IRQ(16); RWTACHO_IRQ(17);
-RWTACHO_IRQ(18); RWTACHO_IRQ(19); RWTACHO_IRQ(20); RWTACHO_IRQ(21); RWTACHO_IRQ(22); RWTACHO_IRQ(23);
-RWTACHO_IRQ(24); RWTACHO_IRQ(25); RWTACHO_IRQ(26); RWTACHO_IRQ(27); RWTACHO_IRQ(28); RWTACHO_IRQ(29);
-RWTACHO_IRQ(30); RWTACHO_IRQ(31);
+RWTACHO_IRQ(0);
+RWTACHO_IRQ(1);
+RWTACHO_IRQ(2);
+RWTACHO_IRQ(3);
+RWTACHO_IRQ(4);
+RWTACHO_IRQ(5);
+RWTACHO_IRQ(6);
+RWTACHO_IRQ(7);
+RWTACHO_IRQ(8);
+RWTACHO_IRQ(9);
+RWTACHO_IRQ(10);
+RWTACHO_IRQ(11);
+RWTACHO_IRQ(12);
+RWTACHO_IRQ(13);
+RWTACHO_IRQ(14);
+RWTACHO_IRQ(15);
+RWTACHO_IRQ(16);
+RWTACHO_IRQ(17);
+RWTACHO_IRQ(18);
+RWTACHO_IRQ(19);
+RWTACHO_IRQ(20);
+RWTACHO_IRQ(21);
+RWTACHO_IRQ(22);
+RWTACHO_IRQ(23);
+RWTACHO_IRQ(24);
+RWTACHO_IRQ(25);
+RWTACHO_IRQ(26);
+RWTACHO_IRQ(27);
+RWTACHO_IRQ(28);
+RWTACHO_IRQ(29);
+RWTACHO_IRQ(30);
+RWTACHO_IRQ(31);
 
 typedef void (*Vector)(void);
 /* ARMv6-M/ARMv7-M vector table: initial SP, 15 system exceptions, 32 external interrupts. */
 __attribute__((section(".vectors"), used)) static const Vector kVectors[16 + 32] = {
-    (Vector)__stack_top, Reset_Handler, NMI_Handler, Fault_Handler, Fault_Handler, Fault_Handler,
-    Fault_Handler, 0, 0, 0, 0, SVC_Handler, 0, 0, PendSV_Handler, SysTick_Handler,
-    Irq0_Handler, Irq1_Handler, Irq2_Handler, Irq3_Handler, Irq4_Handler, Irq5_Handler, Irq6_Handler,
-    Irq7_Handler, Irq8_Handler, Irq9_Handler, Irq10_Handler, Irq11_Handler, Irq12_Handler,
-    Irq13_Handler, Irq14_Handler, Irq15_Handler, Irq16_Handler, Irq17_Handler, Irq18_Handler,
-    Irq19_Handler, Irq20_Handler, Irq21_Handler, Irq22_Handler, Irq23_Handler, Irq24_Handler,
-    Irq25_Handler, Irq26_Handler, Irq27_Handler, Irq28_Handler, Irq29_Handler, Irq30_Handler,
+    (Vector)__stack_top,
+    Reset_Handler,
+    NMI_Handler,
+    Fault_Handler,
+    Fault_Handler,
+    Fault_Handler,
+    Fault_Handler,
+    0,
+    0,
+    0,
+    0,
+    SVC_Handler,
+    0,
+    0,
+    PendSV_Handler,
+    SysTick_Handler,
+    Irq0_Handler,
+    Irq1_Handler,
+    Irq2_Handler,
+    Irq3_Handler,
+    Irq4_Handler,
+    Irq5_Handler,
+    Irq6_Handler,
+    Irq7_Handler,
+    Irq8_Handler,
+    Irq9_Handler,
+    Irq10_Handler,
+    Irq11_Handler,
+    Irq12_Handler,
+    Irq13_Handler,
+    Irq14_Handler,
+    Irq15_Handler,
+    Irq16_Handler,
+    Irq17_Handler,
+    Irq18_Handler,
+    Irq19_Handler,
+    Irq20_Handler,
+    Irq21_Handler,
+    Irq22_Handler,
+    Irq23_Handler,
+    Irq24_Handler,
+    Irq25_Handler,
+    Irq26_Handler,
+    Irq27_Handler,
+    Irq28_Handler,
+    Irq29_Handler,
+    Irq30_Handler,
     Irq31_Handler,
 };
