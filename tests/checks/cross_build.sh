@@ -55,7 +55,7 @@ isr_self_contained "$isr" || { echo "FAIL"; exit 1; }
 # stack: worst case of each ISR entry and of one sampling step on this target (-fcallgraph-info
 # of the MinSizeRel flight build), under the budgets of docs/targets.md. The 32-bit targets call
 # libgcc's 64-bit integer helpers (task side only), which are outside the graph: allowed by name.
-libgcc=(__aeabi_uldivmod __aeabi_ldivmod __aeabi_lmul __aeabi_uidiv __aeabi_uidivmod __aeabi_idiv __aeabi_idivmod
+libgcc=(__aeabi_uldivmod __aeabi_ldivmod __aeabi_lmul __aeabi_llsl __aeabi_llsr __aeabi_lasr __aeabi_uidiv __aeabi_uidivmod __aeabi_idiv __aeabi_idivmod
         __udivdi3 __divdi3 __umoddi3 __moddi3 __udivmoddi4 __divmoddi4 __muldi3)
 budgets=(--entry "ISR_onEdge=64" --entry "ISR_onTick=64" --entry "ISR_total=64"
          --entry "SpeedTask<.*>::step=512" --entry "SpeedTask<.*>::configure=512")
