@@ -1,6 +1,6 @@
 # A cross build without the host tools builds the suite that runs on the target: the core's.
 if(RWTACHO_BUILD_HOST_TOOLS)
-  set(rwtacho_test_dirs core model checks io sim analysis cli docs bench)
+  set(rwtacho_test_dirs core model checks io sim analysis cli docs bench platform)
 else()
   set(rwtacho_test_dirs core)
 endif()

@@ -15,6 +15,17 @@ namespace rwtacho::platform {
 
 namespace {
 
+/// deadline += periodUs without overflowing a 32-bit `long` tv_nsec (periodUs * 1000 does above
+/// 2.1 s): whole seconds go to tv_sec, the remainder (< 1e9 ns) to tv_nsec.
+void advanceDeadline(timespec& t, std::uint32_t periodUs) {
+  t.tv_sec += static_cast<time_t>(periodUs / 1'000'000U);
+  t.tv_nsec += static_cast<long>((periodUs % 1'000'000U) * 1000U);
+  if (t.tv_nsec >= 1'000'000'000L) {
+    t.tv_nsec -= 1'000'000'000L;
+    ++t.tv_sec;
+  }
+}
+
 std::uint64_t monotonicUs() {
   timespec ts{};
   clock_gettime(CLOCK_MONOTONIC, &ts);
@@ -46,8 +57,12 @@ class HostSamplingTick final : public hal::SamplingTick {
     return hal::HalStatus::Ok;
   }
 
+  /// Shortest period a thread tick is accepted for: the flight core's shortest Ts (1 ms). A
+  /// sleeping thread at 100 us would be all latency.
+  static constexpr std::uint32_t kMinPeriodUs = 1'000U;
+
   hal::HalStatus start(std::uint32_t periodUs) override {
-    if (periodUs < 100U) {
+    if (periodUs < kMinPeriodUs) {
       return hal::HalStatus::InvalidArgument;
     }
     std::lock_guard<std::mutex> lock(m_);
@@ -94,11 +109,7 @@ class HostSamplingTick final : public hal::SamplingTick {
     timespec next{};
     clock_gettime(CLOCK_MONOTONIC, &next);
     for (;;) {
-      next.tv_nsec += static_cast<long>(periodUs_) * 1000L;
-      while (next.tv_nsec >= 1'000'000'000L) {
-        next.tv_nsec -= 1'000'000'000L;
-        ++next.tv_sec;
-      }
+      advanceDeadline(next, periodUs_);
       clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &next, nullptr);
       {
         std::lock_guard<std::mutex> lock(m_);

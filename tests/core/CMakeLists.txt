@@ -36,6 +36,12 @@ add_executable(core_tests
   test_estimator.cpp
   test_band_monitor.cpp
   test_speed_task.cpp
+  test_fault_cases.cpp
+  test_tick_timing.cpp
+  test_reconfigure.cpp
+  test_config_range.cpp
+  test_fault_property.cpp
+  test_healthy_sweep.cpp
 )
 target_link_libraries(core_tests PRIVATE rwtacho_core rwtacho_model rwtacho_test_fakes rwtacho_cpputest)
 target_compile_options(core_tests PRIVATE $<$<COMPILE_LANGUAGE:CXX>:${RWTACHO_HOST_WARNINGS}>)
@@ -59,6 +65,17 @@ if(CMAKE_CROSSCOMPILING)
                        WILL_FAIL TRUE SKIP_RETURN_CODE 77)
 else()
   set_tests_properties(core_tests PROPERTIES TIMEOUT 60 LABELS "core")
+endif()
+
+# The same fault and healthy-wheel properties with RWTACHO_SWEEP_SCALE times the wheels, host only
+# (the target suite above keeps its runtime modest).
+if(NOT CMAKE_CROSSCOMPILING)
+  add_executable(core_sweep main.cpp test_fault_property.cpp test_healthy_sweep.cpp)
+  target_compile_definitions(core_sweep PRIVATE RWTACHO_SWEEP_SCALE=40)
+  target_link_libraries(core_sweep PRIVATE rwtacho_core rwtacho_model rwtacho_test_fakes rwtacho_cpputest)
+  target_compile_options(core_sweep PRIVATE ${RWTACHO_HOST_WARNINGS})
+  add_test(NAME core_sweep COMMAND core_sweep)
+  set_tests_properties(core_sweep PROPERTIES TIMEOUT 120 LABELS "core;sweep")
 endif()
 
 # Allocation guard: a plain binary (no CppUTest: its leak detector owns operator new) that
