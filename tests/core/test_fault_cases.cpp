@@ -10,6 +10,7 @@
 #include "rwtacho/core/pulse_counter.hpp"
 #include "rwtacho/core/speed_task.hpp"
 #include "tacho_drive.hpp"
+#include "target_sync.hpp"
 
 using rwtacho::core::ConfigError;
 using rwtacho::core::ReferenceSource;
@@ -209,8 +210,8 @@ TEST(FaultCases, ClearCommandUnlatchesAndAPersistingFaultLatchesAgain) {
 // Item 7. Before: the first step primed on the power-on (0, 0), the first sample counted 180
 // instead of 30 and entered the average, and at sample 19 the perfect wheel was flagged low.
 TEST(FaultCases, StepBeforeTheFirstTickDoesNotPrime) {
-  rwtacho::core::PulseCounter<> edges;
-  rwtacho::core::TickLatch<> latch;
+  rwtacho::core::PulseCounter<rwtacho::testing::TargetSync> edges;
+  rwtacho::core::TickLatch<rwtacho::testing::TargetSync> latch;
   SpeedTask<> task;
   LONGS_EQUAL(static_cast<int>(ConfigError::Ok), static_cast<int>(task.configure(rwtacho::core::defaultConfig())));
   std::int64_t offsets[18];
@@ -233,7 +234,7 @@ TEST(FaultCases, StepBeforeTheFirstTickDoesNotPrime) {
   seen = wheel.edgesAt(0);
   std::uint32_t flagged = 0U;
   for (std::uint32_t n = 0U; n <= 60U; ++n) {
-    latch.ISR_onTick(edges.total());
+    latch.ISR_onTick(edges.ISR_total());
     const TachoTelemetry& t = task.step(latch.read());
     if (n == 1U) {
       UNSIGNED_LONGS_EQUAL(30U, t.count);

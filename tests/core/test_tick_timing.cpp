@@ -69,7 +69,7 @@ TEST(TickTiming, LatencyWithinTheBoundNeverAlarmsAtP256Ts10ms) {
   }
   // the term is what makes the difference: without it the same latency alarms
   const std::uint32_t without = alarms(reviewConfig(0U), 50U, 40U, 1000U, 0x71C0U + 50U);
-  std::printf("\ntick latency 50 us with tickTimingUs 0: %u alarms in 40000 samples\n", without);
+  std::printf("\ntick latency 50 us with tickTimingUs 0: %u alarms in 40000 samples\n", static_cast<unsigned>(without));
   CHECK_TRUE(without > 100U);
 }
 
