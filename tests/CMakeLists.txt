@@ -1,4 +1,11 @@
-foreach(dir core model checks io numeric can sim analysis cli capture report docs bench platform sync_model reliability fuzz accuracy)
+# A cross build without the host tools builds the suite that runs on the target: the core's.
+if(RWTACHO_BUILD_HOST_TOOLS)
+  set(rwtacho_test_dirs core model checks io numeric can sim analysis cli capture report docs bench platform
+                        sync_model reliability fuzz accuracy)
+else()
+  set(rwtacho_test_dirs core)
+endif()
+foreach(dir IN LISTS rwtacho_test_dirs)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt)
     add_subdirectory(${dir})
   endif()

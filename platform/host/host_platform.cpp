@@ -45,7 +45,7 @@ class HostTimeBase final : public hal::TimeBase {
 /// A thread that ticks every period on absolute deadlines and wakes waiters.
 class HostSamplingTick final : public hal::SamplingTick {
  public:
-  ~HostSamplingTick() override { (void)stop(); }
+  ~HostSamplingTick() { (void)stop(); }
 
   hal::HalStatus attach(hal::TickHandler handler, void* context) override {
     std::lock_guard<std::mutex> lock(m_);

@@ -13,7 +13,9 @@
 #include <thread>
 #endif
 
+#if RWTACHO_HAVE_LOCK_FREE_ATOMIC32
 using rwtacho::core::AtomicSync;
+#endif
 using rwtacho::core::CriticalSectionSync;
 using rwtacho::core::PairRead;
 using rwtacho::core::WordPair;
@@ -30,6 +32,7 @@ void expectWordBehaviour() {
   w.ISR_increment();
   UNSIGNED_LONGS_EQUAL(2U, w.load());
   UNSIGNED_LONGS_EQUAL(2U, w.ISR_loadOwn());
+  UNSIGNED_LONGS_EQUAL(2U, w.ISR_load());
   w.ISR_store(0xFFFFFFFFU);
   w.ISR_increment();  // unsigned: wraps to 0, no UB
   UNSIGNED_LONGS_EQUAL(0U, w.load());
@@ -51,6 +54,7 @@ void expectPairBehaviour() {
 }
 }  // namespace
 
+#if RWTACHO_HAVE_LOCK_FREE_ATOMIC32  // not on a Cortex-M0: sync.hpp leaves AtomicSync out
 TEST_GROUP(AtomicSync){};
 
 TEST(AtomicSync, WordIncrementsLoadsAndWraps) { expectWordBehaviour<AtomicSync::Word>(); }
@@ -107,6 +111,8 @@ TEST(AtomicSync, PairNeverReturnsATornReadAsConsistent) {
 }
 #endif
 
+#endif  // RWTACHO_HAVE_LOCK_FREE_ATOMIC32
+
 TEST_GROUP(CriticalSectionSync){void setup() override{CountingCriticalSection::reset();
 }
 }
@@ -136,6 +142,7 @@ TEST(CriticalSectionSync, IsrWritesNeverTakeTheGuard) {
     w.ISR_increment();
     w.ISR_store(5U);
     (void)w.ISR_loadOwn();
+    (void)w.ISR_load();
     p.ISR_store(WordPair{1U, 2U});
   }
   UNSIGNED_LONGS_EQUAL(0U, CountingCriticalSection::entered);

@@ -42,7 +42,6 @@ struct CanFilter {
 
 class CanPort {
  public:
-  virtual ~CanPort() = default;
   /// Task context, non-blocking. Opens the interface `name` (e.g. "vcan0", "can1").
   /// Ok, InvalidArgument (no such interface), NotSupported (no CAN on this platform), IoError.
   virtual HalStatus open(const char* name) = 0;
@@ -65,6 +64,14 @@ class CanPort {
   /// Task context. A descriptor an event loop can wait on for received frames (poll/epoll on
   /// Linux), or -1 where there is none (an MCU: use receive() with a timeout or an interrupt).
   virtual int eventDescriptor() const { return -1; }
+
+ protected:
+  // Not deleted through the interface (backends are statically allocated): a protected
+  // non-virtual destructor needs no deleting destructor, so no operator delete on bare metal.
+  CanPort() = default;
+  ~CanPort() = default;
+  CanPort(const CanPort&) = default;
+  CanPort& operator=(const CanPort&) = default;
 };
 
 }  // namespace rwtacho::hal
