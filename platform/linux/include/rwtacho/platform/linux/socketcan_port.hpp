@@ -33,7 +33,7 @@ struct SocketCanStats {
 class SocketCanPort final : public hal::CanPort {
  public:
   SocketCanPort() = default;
-  ~SocketCanPort() override;
+  ~SocketCanPort();
   SocketCanPort(const SocketCanPort&) = delete;
   SocketCanPort& operator=(const SocketCanPort&) = delete;
 
