@@ -1,5 +1,9 @@
 #include "rwtacho/io/logic_trace.hpp"
 
+#include <fstream>
+#include <sstream>
+#include <sys/stat.h>
+
 #include "rwtacho/io/numbers.hpp"
 
 namespace rwtacho::io {
@@ -34,6 +38,24 @@ std::string selectChannel(const std::vector<std::string>& channels, const std::s
     return "channel index " + wanted + " is out of range; the capture's channels are " + list;
   }
   return "no channel '" + wanted + "' in the capture; its channels are " + list;
+}
+
+std::string readCaptureBytes(const std::string& path, std::string& bytes) {
+  struct stat st {};
+  if (::stat(path.c_str(), &st) == 0 && S_ISDIR(st.st_mode)) {
+    return path + ": is a directory, not a capture";
+  }
+  std::ifstream in(path, std::ios::binary);
+  if (!in) {
+    return path + ": cannot open file";
+  }
+  std::ostringstream ss;
+  ss << in.rdbuf();
+  if (in.bad()) {
+    return path + ": read error";
+  }
+  bytes = ss.str();
+  return "";
 }
 
 }  // namespace rwtacho::io

@@ -1,10 +1,8 @@
 #include "rwtacho/io/sigrok_session.hpp"
 
 #include <cmath>
-#include <fstream>
 #include <map>
 #include <sstream>
-#include <sys/stat.h>
 
 #include "rwtacho/io/numbers.hpp"
 #include "rwtacho/io/zip_archive.hpp"
@@ -190,20 +188,12 @@ std::string parseSigrokSession(std::string bytes, const std::string& name, const
 }
 
 std::string readSigrokSession(const std::string& path, const std::string& channel, LogicTrace& out) {
-  struct stat st {};
-  if (::stat(path.c_str(), &st) == 0 && S_ISDIR(st.st_mode)) {
-    return path + ": is a directory, not a capture";
+  std::string bytes;
+  const std::string err = readCaptureBytes(path, bytes);
+  if (!err.empty()) {
+    return err;
   }
-  std::ifstream in(path, std::ios::binary);
-  if (!in) {
-    return path + ": cannot open file";
-  }
-  std::ostringstream ss;
-  ss << in.rdbuf();
-  if (in.bad()) {
-    return path + ": read error";
-  }
-  return parseSigrokSession(ss.str(), path, channel, out);
+  return parseSigrokSession(bytes, path, channel, out);
 }
 
 }  // namespace rwtacho::io

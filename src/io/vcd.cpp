@@ -1,10 +1,8 @@
 #include "rwtacho/io/vcd.hpp"
 
 #include <cctype>
-#include <fstream>
 #include <map>
 #include <sstream>
-#include <sys/stat.h>
 
 #include "rwtacho/io/numbers.hpp"
 
@@ -319,20 +317,12 @@ std::string parseVcd(const std::string& text, const std::string& name, const std
 }
 
 std::string readVcd(const std::string& path, const std::string& channel, LogicTrace& out) {
-  struct stat st {};
-  if (::stat(path.c_str(), &st) == 0 && S_ISDIR(st.st_mode)) {
-    return path + ": is a directory, not a capture";
+  std::string bytes;
+  const std::string err = readCaptureBytes(path, bytes);
+  if (!err.empty()) {
+    return err;
   }
-  std::ifstream in(path, std::ios::binary);
-  if (!in) {
-    return path + ": cannot open file";
-  }
-  std::ostringstream ss;
-  ss << in.rdbuf();
-  if (in.bad()) {
-    return path + ": read error";
-  }
-  return parseVcd(ss.str(), path, channel, out);
+  return parseVcd(bytes, path, channel, out);
 }
 
 }  // namespace rwtacho::io

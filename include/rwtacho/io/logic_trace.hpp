@@ -30,4 +30,8 @@ struct LogicTrace {
 /// Returns "" or an error that lists the channels the capture has.
 std::string selectChannel(const std::vector<std::string>& channels, const std::string& wanted, std::size_t& index);
 
+/// Reads the whole capture file at `path` into `bytes` (the readers parse it in memory).
+/// Returns "" or an error naming the path (a directory, cannot open, read error).
+std::string readCaptureBytes(const std::string& path, std::string& bytes);
+
 }  // namespace rwtacho::io
