@@ -225,10 +225,17 @@ class Signals(Base):
     def test_sigterm_and_sigint_leave_the_old_log_and_no_debris(self):
         for sig in (signal.SIGTERM, signal.SIGINT):
             self.write("log.csv", RECORDED)
-            proc = subprocess.Popen([RWTACHO] + KilledWriters.LONG_SIMULATE + ["--out", self.path("log.csv")],
+            # 100x the killed writers' run (tens of seconds on any machine); the signal goes as soon
+            # as the temporary file exists, so it always lands while the log is being written.
+            args = list(KilledWriters.LONG_SIMULATE)
+            args[args.index("--samples") + 1] = "20000000"
+            proc = subprocess.Popen([RWTACHO] + args + ["--out", self.path("log.csv")],
                                     stdout=subprocess.DEVNULL, stderr=subprocess.PIPE)
-            time.sleep(0.3)
+            deadline = time.monotonic() + 30.0
+            while not self.debris() and proc.poll() is None and time.monotonic() < deadline:
+                time.sleep(0.005)
             self.assertIsNone(proc.poll(), "the run ended before the signal")
+            self.assertNotEqual(self.debris(), [], "no temporary file appeared within 30 s")
             proc.send_signal(sig)
             _, err = proc.communicate()
             self.assertNotEqual(proc.returncode, 0)
