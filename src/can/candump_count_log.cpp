@@ -16,7 +16,7 @@ std::string countLogFromCandump(const std::string& text, const std::string& name
   out = io::CountLog{};
   TelemetryAssembler tel;
   std::uint64_t lines = 0, fdFrames = 0, foreign = 0, badDlc = 0, errorFrames = 0, configFrames = 0;
-  std::uint64_t notValid = 0, multiPeriod = 0, stale = 0;
+  std::uint64_t notValid = 0, multiPeriod = 0, stale = 0, cutLastLine = 0;
   std::uint32_t p = 0, tsUs = 0;
   bool haveConfig = false, haveSample = false;
   std::uint32_t lastIndex = 0;
@@ -26,7 +26,8 @@ std::string countLogFromCandump(const std::string& text, const std::string& name
   std::uint64_t lineNo = 0;
   while (start < text.size()) {
     std::size_t end = text.find('\n', start);
-    if (end == std::string::npos) {
+    const bool unterminated = end == std::string::npos;
+    if (unterminated) {
       end = text.size();
     }
     std::string line = text.substr(start, end - start);
@@ -42,6 +43,13 @@ std::string countLogFromCandump(const std::string& text, const std::string& name
     CandumpRecord r;
     const std::string err = parseCandumpLine(line, r);
     if (!err.empty()) {
+      if (unterminated) {
+        // the recording stopped in the middle of its last line (a recorder killed or out of disk
+        // while writing it): every complete line before it is data, the cut one is counted
+        ++cutLastLine;
+        --lines;
+        continue;
+      }
       return name + ":" + std::to_string(lineNo) + ": " + err;
     }
     if (r.fd) {
@@ -146,6 +154,7 @@ std::string countLogFromCandump(const std::string& text, const std::string& name
   meta("can_fd_frames", fdFrames);
   meta("can_other_frames", foreign);
   meta("can_config_frames", configFrames);
+  meta("can_cut_last_line", cutLastLine);
   meta("fsw_rx_dropped", lastRxDropped);
   meta("fsw_bad_frames", lastBad);
   meta("fsw_wheel_frames_lost", lastWheelLost);

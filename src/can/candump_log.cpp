@@ -92,6 +92,11 @@ std::string parseCandumpLine(const std::string& line, CandumpRecord& out) {
   for (std::size_t d = digits; d < 6U; ++d) {
     frac *= 10U;
   }
+  // microseconds since 1970 in 64 bits: seconds beyond would wrap around into a wrong time
+  constexpr std::uint64_t kMaxUs = ~std::uint64_t{0};
+  if (sec > kMaxUs / 1000000U || sec * 1000000U > kMaxUs - frac) {
+    return "timestamp beyond 64-bit microseconds (at most 18446744073709.551615 s)";
+  }
   out.timestampUs = sec * 1000000U + frac;
   ++i;
   if (i >= line.size() || line[i] != ' ') {

@@ -22,6 +22,7 @@
 #include "rwtacho/can/telemetry_frames.hpp"
 #include "rwtacho/core/pulse_counter.hpp"
 #include "rwtacho/core/speed_task.hpp"
+#include "rwtacho/io/atomic_file.hpp"
 
 namespace rwtacho::cli {
 namespace {
@@ -418,9 +419,14 @@ int cmdFsw(int argc, char** argv) {
                 n.timingExceeded, static_cast<unsigned long long>(n.maxTimingUs), n.realtime ? 1 : 0);
   std::fputs(buf, stderr);
   if (summary) {
-    std::FILE* f = std::fopen(summary->c_str(), "w");
-    if (f == nullptr || std::fputs(buf, f) < 0 || std::fclose(f) != 0) {
-      std::fprintf(stderr, "rwtacho fsw: error: cannot write %s\n", summary->c_str());
+    // complete or absent: a node killed or out of disk never leaves a half summary
+    io::AtomicFileWriter w(*summary);
+    std::string err = w.error();
+    if (err.empty()) {
+      err = std::fputs(buf, w.file()) < 0 ? *summary + ": write failed" : w.commit();
+    }
+    if (!err.empty()) {
+      std::fprintf(stderr, "rwtacho fsw: error: cannot write %s\n", err.c_str());
       return 1;
     }
   }

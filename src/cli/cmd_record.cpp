@@ -1,11 +1,17 @@
 // rwtacho record: writes the bus in the candump -L format (can/candump_log.hpp), the one
 // canplayer, python-can and Wireshark read, with the kernel's receive timestamps (CLOCK_REALTIME).
-// Every line is flushed as it is written: stopping the recorder (SIGINT, SIGTERM, --duration)
-// loses nothing already recorded. Frames the kernel dropped at the recorder's socket
-// (SO_RXQ_OVFL) are reported at the end, never hidden.
+// Every line goes to the file in one write() as it is received: stopping the recorder (SIGINT,
+// SIGTERM, --duration) or killing it (SIGKILL) loses nothing already recorded and leaves whole
+// lines only. A write that fails part-way (full disk, file size limit) is cut back to the last
+// complete line and ends the run with an error. Frames the kernel dropped at the recorder's
+// socket (SO_RXQ_OVFL) are reported at the end, never hidden.
 // rwtacho record --decode LOG --out CSV: the log decoded into the count-log contract.
+#include <cerrno>
+#include <csignal>
 #include <cstdio>
-#include <poll.h>
+#include <cstring>
+#include <fcntl.h>
+#include <unistd.h>
 
 #include "args.hpp"
 #include "can_node.hpp"
@@ -61,14 +67,17 @@ int cmdRecord(int argc, char** argv) {
   if (!can_node::openBus("record", port, name)) {
     return 1;
   }
-  std::FILE* f = std::fopen(out->c_str(), "w");
-  if (f == nullptr) {
-    std::fprintf(stderr, "rwtacho record: error: cannot write %s\n", out->c_str());
+  const int fd = ::open(out->c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0666);
+  if (fd < 0) {
+    std::fprintf(stderr, "rwtacho record: error: cannot write %s: %s\n", out->c_str(), std::strerror(errno));
     return 1;
   }
   can_node::installStopHandlers();
+  // a file size limit then fails the write (EFBIG) instead of killing the recorder mid-line
+  std::signal(SIGXFSZ, SIG_IGN);
   const std::uint64_t end = duration ? can_node::monotonicUs() + static_cast<std::uint64_t>(*duration * 1e6) : 0U;
   std::uint64_t frames = 0, downs = 0;
+  off_t complete = 0;  // bytes of whole lines in the file
   bool ok = true;
   while (!can_node::stopRequested() && (end == 0U || can_node::monotonicUs() < end)) {
     hal::CanFrame fr{};
@@ -81,15 +90,35 @@ int cmdRecord(int argc, char** argv) {
       std::fprintf(stderr, "rwtacho record: warning: %s\n", port.errorText());
       continue;
     }
-    const std::string line = can::formatCandumpLine(fr, fr.timestampUs, name.c_str());
-    if (std::fprintf(f, "%s\n", line.c_str()) < 0 || std::fflush(f) != 0) {
-      std::fprintf(stderr, "rwtacho record: error: writing %s failed\n", out->c_str());
+    const std::string line = can::formatCandumpLine(fr, fr.timestampUs, name.c_str()) + "\n";
+    std::size_t done = 0;
+    while (done < line.size()) {
+      const ssize_t n = ::write(fd, line.data() + done, line.size() - done);
+      if (n < 0 && errno == EINTR) {
+        continue;
+      }
+      if (n <= 0) {
+        break;
+      }
+      done += static_cast<std::size_t>(n);
+    }
+    if (done < line.size()) {
+      const int e = errno;
+      const bool cut = ::ftruncate(fd, complete) == 0;  // no part of a line stays behind
+      std::fprintf(stderr, "rwtacho record: error: writing %s failed (%s)%s; the %llu complete lines before are kept\n",
+                   out->c_str(), std::strerror(e), cut ? "" : " and the partial line could not be removed",
+                   static_cast<unsigned long long>(frames));
       ok = false;
       break;
     }
+    complete += static_cast<off_t>(line.size());
     ++frames;
   }
-  if (std::fclose(f) != 0) {
+  if (::fsync(fd) != 0 && errno != EINVAL) {
+    std::fprintf(stderr, "rwtacho record: error: syncing %s failed: %s\n", out->c_str(), std::strerror(errno));
+    ok = false;
+  }
+  if (::close(fd) != 0) {
     ok = false;
   }
   std::fprintf(stderr, "rwtacho record: %llu frames written to %s; kernel drops at this socket (SO_RXQ_OVFL): %u\n",

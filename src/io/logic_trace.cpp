@@ -4,6 +4,7 @@
 #include <sstream>
 #include <sys/stat.h>
 
+#include "rwtacho/io/message_text.hpp"
 #include "rwtacho/io/numbers.hpp"
 
 namespace rwtacho::io {
@@ -21,7 +22,7 @@ std::string selectChannel(const std::vector<std::string>& channels, const std::s
   }
   std::string list;
   for (std::size_t i = 0; i < channels.size(); ++i) {
-    list += (i == 0 ? "" : ", ") + std::to_string(i) + ":" + channels[i];
+    list += (i == 0 ? "" : ", ") + std::to_string(i) + ":" + forMessage(channels[i]);
   }
   if (channels.empty()) {
     return "the capture has no logic channels";
@@ -35,9 +36,9 @@ std::string selectChannel(const std::vector<std::string>& channels, const std::s
       index = static_cast<std::size_t>(k);
       return "";
     }
-    return "channel index " + wanted + " is out of range; the capture's channels are " + list;
+    return "channel index " + forMessage(wanted) + " is out of range; the capture's channels are " + list;
   }
-  return "no channel '" + wanted + "' in the capture; its channels are " + list;
+  return "no channel '" + forMessage(wanted) + "' in the capture; its channels are " + list;
 }
 
 std::string readCaptureBytes(const std::string& path, std::string& bytes) {

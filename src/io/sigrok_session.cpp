@@ -4,6 +4,7 @@
 #include <map>
 #include <sstream>
 
+#include "rwtacho/io/message_text.hpp"
 #include "rwtacho/io/numbers.hpp"
 #include "rwtacho/io/zip_archive.hpp"
 
@@ -27,7 +28,7 @@ std::string parseIni(const std::string& text, const std::string& where, std::map
     }
     if (line.front() == '[') {
       if (line.back() != ']') {
-        return where + ":" + std::to_string(lineNo) + ": malformed section line '" + line + "'";
+        return where + ":" + std::to_string(lineNo) + ": malformed section line '" + forMessage(line) + "'";
       }
       section = line.substr(1, line.size() - 2);
       out[section];
@@ -35,7 +36,8 @@ std::string parseIni(const std::string& text, const std::string& where, std::map
     }
     const auto eq = line.find('=');
     if (eq == std::string::npos || section.empty()) {
-      return where + ":" + std::to_string(lineNo) + ": expected 'key=value' inside a [section], got '" + line + "'";
+      return where + ":" + std::to_string(lineNo) + ": expected 'key=value' inside a [section], got '" +
+             forMessage(line) + "'";
     }
     out[section][trim(line.substr(0, eq))] = trim(line.substr(eq + 1));
   }
@@ -88,7 +90,8 @@ std::string parseSigrokSession(std::string bytes, const std::string& name, const
   }
   const std::string version = trim(text);
   if (version != "1" && version != "2") {
-    return name + ": sigrok session format version '" + version + "' is not supported (this reader knows 1 and 2)";
+    return name + ": sigrok session format version '" + forMessage(version) +
+           "' is not supported (this reader knows 1 and 2)";
   }
   if (!(err = zip.extract("metadata", text)).empty()) {
     return err;
@@ -113,11 +116,11 @@ std::string parseSigrokSession(std::string bytes, const std::string& name, const
   };
   double rateHz = 0.0;
   if (!parseSampleRate(get("samplerate"), rateHz)) {
-    return name + ": metadata: samplerate '" + get("samplerate") + "' is missing or not a sample rate";
+    return name + ": metadata: samplerate '" + forMessage(get("samplerate")) + "' is missing or not a sample rate";
   }
   std::int64_t unitsize = 0;
   if (!parseInteger(get("unitsize"), unitsize) || unitsize < 1 || unitsize > 8) {
-    return name + ": metadata: unitsize '" + get("unitsize") + "' must be 1..8 bytes per sample";
+    return name + ": metadata: unitsize '" + forMessage(get("unitsize")) + "' must be 1..8 bytes per sample";
   }
   // the enabled channels, in probe-number order: the k-th is bit k of a sample
   std::map<std::int64_t, std::string> probes;
@@ -149,7 +152,8 @@ std::string parseSigrokSession(std::string bytes, const std::string& name, const
     members.push_back(base);
   }
   if (members.empty()) {
-    return name + ": no sample data (no member '" + base + "-1' or '" + base + "' in the archive)";
+    return name + ": no sample data (no member '" + forMessage(base + "-1") + "' or '" + forMessage(base) +
+           "' in the archive)";
   }
   const auto us = static_cast<std::size_t>(unitsize);
   std::int64_t sample = 0;

@@ -4,6 +4,7 @@
 #include <map>
 #include <sstream>
 
+#include "rwtacho/io/message_text.hpp"
 #include "rwtacho/io/numbers.hpp"
 
 namespace rwtacho::io {
@@ -113,7 +114,7 @@ std::string parseVcd(const std::string& text, const std::string& name, const std
   for (std::string t = tok.next(); !t.empty(); t = tok.next()) {
     const std::size_t line = tok.line();
     if (t[0] != '$') {
-      return at(line) + "unexpected '" + t + "' in the VCD header (expected a $keyword)";
+      return at(line) + "unexpected '" + forMessage(t) + "' in the VCD header (expected a $keyword)";
     }
     std::vector<std::string> args;
     bool closed = false;
@@ -133,7 +134,7 @@ std::string parseVcd(const std::string& text, const std::string& name, const std
         joined += a;
       }
       if (!parseTimescale(joined, tickSec)) {
-        return at(line) + "$timescale '" + joined + "' is not 1, 10 or 100 of s, ms, us, ns, ps or fs";
+        return at(line) + "$timescale '" + forMessage(joined) + "' is not 1, 10 or 100 of s, ms, us, ns, ps or fs";
       }
     } else if (t == "$scope") {
       scope.push_back(args.size() >= 2 ? args[1] : "");
@@ -158,7 +159,7 @@ std::string parseVcd(const std::string& text, const std::string& name, const std
       v.lsb = 0;
       if (!range.empty() && v.width > 1) {
         if (!parseRange(range, v.msb, v.lsb)) {
-          return at(line) + "malformed bit range '" + range + "' of $var " + v.ref;
+          return at(line) + "malformed bit range '" + forMessage(range) + "' of $var " + forMessage(v.ref);
         }
         v.hasRange = true;
       }
@@ -250,7 +251,7 @@ std::string parseVcd(const std::string& text, const std::string& name, const std
     if (c == '#') {
       std::int64_t v = 0;
       if (!parseInteger(t.substr(1), v) || v < 0) {
-        return at(line) + "malformed time '" + t + "'";
+        return at(line) + "malformed time '" + forMessage(t) + "'";
       }
       if (haveTime && v < now) {
         return at(line) + "time goes back (#" + std::to_string(v) + " after #" + std::to_string(now) + ")";
@@ -276,10 +277,10 @@ std::string parseVcd(const std::string& text, const std::string& name, const std
     if (c == '0' || c == '1' || c == 'x' || c == 'X' || c == 'z' || c == 'Z') {
       const std::string code = t.substr(1);
       if (code.empty()) {
-        return at(line) + "value change '" + t + "' has no identifier";
+        return at(line) + "value change '" + forMessage(t) + "' has no identifier";
       }
       if (known.count(code) == 0) {
-        return at(line) + "value change for undeclared identifier '" + code + "'";
+        return at(line) + "value change for undeclared identifier '" + forMessage(code) + "'";
       }
       if (code == id) {
         apply(scalarLevel(c));
@@ -289,21 +290,21 @@ std::string parseVcd(const std::string& text, const std::string& name, const std
     if (c == 'b' || c == 'B' || c == 'r' || c == 'R' || c == 's' || c == 'S') {
       const std::string code = tok.next();
       if (code.empty()) {
-        return at(line) + "value '" + t + "' has no identifier: the file is truncated";
+        return at(line) + "value '" + forMessage(t) + "' has no identifier: the file is truncated";
       }
       if (known.count(code) == 0) {
-        return at(tok.line()) + "value change for undeclared identifier '" + code + "'";
+        return at(tok.line()) + "value change for undeclared identifier '" + forMessage(code) + "'";
       }
       if (code == id && (c == 'b' || c == 'B')) {
         const std::string value = t.substr(1);
         if (value.empty() || value.find_first_not_of("01xXzZ") != std::string::npos) {
-          return at(line) + "malformed vector value '" + t + "'";
+          return at(line) + "malformed vector value '" + forMessage(t) + "'";
         }
         apply(chosen->width > 1 ? vectorBit(value, *chosen, bit) : scalarLevel(value.back()));
       }
       continue;
     }
-    return at(line) + "unexpected '" + t + "' among the value changes";
+    return at(line) + "unexpected '" + forMessage(t) + "' among the value changes";
   }
   if (!haveTime) {
     return name + ": no timestamps (#T): the dump holds no value changes";

@@ -2,6 +2,8 @@
 
 #include <zlib.h>
 
+#include "rwtacho/io/message_text.hpp"
+
 namespace rwtacho::io {
 
 namespace {
@@ -74,7 +76,7 @@ std::string ZipArchive::open(std::string bytes, const std::string& name) {
     }
     e.name = bytes_.substr(at + kCentralSize, nameLen);
     if (e.compressedSize == 0xFFFFFFFFU || e.size == 0xFFFFFFFFU || e.localHeaderOffset == 0xFFFFFFFFU) {
-      return name_ + ": member " + e.name + " needs ZIP64, which is not supported";
+      return name_ + ": member " + forMessage(e.name) + " needs ZIP64, which is not supported";
     }
     entries_.push_back(e);
     at += kCentralSize + nameLen + extraLen + commentLen;
@@ -104,7 +106,7 @@ bool ZipArchive::has(const std::string& member) const { return find(member) != n
 
 std::string ZipArchive::extract(const std::string& member, std::string& out) const {
   out.clear();
-  const std::string where = name_ + ": member " + member + ": ";
+  const std::string where = name_ + ": member " + forMessage(member) + ": ";
   const Entry* e = find(member);
   if (e == nullptr) {
     return where + "not in the archive";
@@ -127,7 +129,8 @@ std::string ZipArchive::extract(const std::string& member, std::string& out) con
     }
     out.assign(src, static_cast<std::size_t>(e->size));
   } else if (e->method == 8) {
-    out.resize(static_cast<std::size_t>(e->size));
+    // the output grows with what inflates, never to the claimed size up front: a corrupt or
+    // hostile directory entry cannot make a 100-byte file allocate gigabytes
     z_stream z{};
     if (inflateInit2(&z, -MAX_WBITS) != Z_OK) {
       return where + "zlib could not start";
@@ -135,13 +138,25 @@ std::string ZipArchive::extract(const std::string& member, std::string& out) con
     // zlib counts in uInt; members over 4 GiB were refused above
     z.next_in = reinterpret_cast<Bytef*>(const_cast<char*>(src));
     z.avail_in = static_cast<uInt>(e->compressedSize);
-    z.next_out = reinterpret_cast<Bytef*>(out.data());
-    z.avail_out = static_cast<uInt>(out.size());
-    const int rc = inflate(&z, Z_FINISH);
+    const std::size_t claimed = static_cast<std::size_t>(e->size);
+    std::size_t room = claimed < (std::size_t{1} << 16U) ? claimed : (std::size_t{1} << 16U);
+    out.resize(room);
+    int rc = Z_OK;
+    for (;;) {  // bounded: each pass inflates into fresh room or ends the stream
+      z.next_out = reinterpret_cast<Bytef*>(out.data()) + z.total_out;
+      z.avail_out = static_cast<uInt>(room - z.total_out);
+      rc = inflate(&z, Z_FINISH);
+      if (rc != Z_BUF_ERROR || z.avail_out != 0U || room == claimed) {
+        break;  // done, corrupt, or as long as recorded (a longer stream is corrupt below)
+      }
+      room = claimed - room < room ? claimed : 2U * room;
+      out.resize(room);
+    }
     const std::uint64_t produced = z.total_out;
     inflateEnd(&z);
     if (rc != Z_STREAM_END || produced != e->size) {
       out.clear();
+      out.shrink_to_fit();
       return where + "corrupt compressed data (" +
              (rc == Z_DATA_ERROR  ? "invalid deflate stream"
               : rc == Z_BUF_ERROR ? "the stream ends early or is longer than recorded"

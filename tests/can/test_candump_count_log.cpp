@@ -78,3 +78,39 @@ TEST(CandumpCountLog, NoTelemetryIsAClearError) {
   const std::string err = countLogFromCandump("(1.000000) vcan0 123#00\n", "bus.log", log);
   EXPECT_NE(err.find("no complete flight-node telemetry"), std::string::npos) << err;
 }
+
+// A recorder killed or out of disk while writing leaves its last line cut: whatever byte the
+// recording stops at, the log reads up to its last complete line (the samples a prefix of the
+// whole log's), the cut line is counted, and no line is reported as malformed.
+TEST(CandumpCountLog, ARecordingCutAtAnyByteReadsUpToItsLastCompleteLine) {
+  std::string text = configLine(18, 100000, 1000);
+  for (std::uint32_t i = 1; i <= 3; ++i) {
+    text += setLines(i, 4 + i, 1000 + 100 * i);
+  }
+  io::CountLog whole;
+  ASSERT_EQ(countLogFromCandump(text, "bus.log", whole), "");
+  ASSERT_EQ(whole.size(), 3U);
+  EXPECT_EQ(whole.metadata["can_cut_last_line"], "0");
+  std::size_t cutRead = 0;
+  for (std::size_t k = 1; k < text.size(); ++k) {
+    const std::string part = text.substr(0, k);
+    io::CountLog log;
+    const std::string err = countLogFromCandump(part, "bus.log", log);
+    if (!err.empty()) {
+      // too little left for a sample: a whole-log problem, never a line of it
+      EXPECT_EQ(err.rfind("bus.log: ", 0), 0U) << "cut at byte " << k << ": " << err;
+      continue;
+    }
+    ASSERT_LE(log.size(), whole.size());
+    for (std::size_t i = 0; i < log.size(); ++i) {
+      EXPECT_EQ(log.count[i], whole.count[i]) << "cut at byte " << k;
+      EXPECT_DOUBLE_EQ(log.t[i], whole.t[i]) << "cut at byte " << k;
+    }
+    const bool midLine = part.back() != '\n';
+    CandumpRecord r;
+    const bool lastParses = parseCandumpLine(part.substr(part.rfind('\n') + 1), r).empty();
+    EXPECT_EQ(log.metadata["can_cut_last_line"], midLine && !lastParses ? "1" : "0") << "cut at byte " << k;
+    cutRead += midLine && !lastParses ? 1U : 0U;
+  }
+  EXPECT_GT(cutRead, 100U);  // most cut points read (a whole set complete before them)
+}

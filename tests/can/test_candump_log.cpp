@@ -61,3 +61,14 @@ TEST(CandumpLog, InterfaceNamesLettersAndDigitsOnly) {
   EXPECT_FALSE(isValidInterfaceName(""));
   EXPECT_FALSE(isValidInterfaceName("a b"));
 }
+
+// Microseconds since 1970 in 64 bits reach the year 586 000; seconds beyond that wrapped
+// around silently (found by fuzz_candump): now refused by name, the largest that fits read exactly.
+TEST(CandumpLog, ATimestampBeyondSixtyFourBitMicrosecondsIsRefused) {
+  CandumpRecord r;
+  ASSERT_EQ(parseCandumpLine("(18446744073709.551615) vcan0 123#00", r), "");
+  EXPECT_EQ(r.timestampUs, 18446744073709551615ULL);
+  EXPECT_NE(parseCandumpLine("(18446744073709.551616) vcan0 123#00", r).find("timestamp"), std::string::npos);
+  EXPECT_NE(parseCandumpLine("(18446744073710.000000) vcan0 123#00", r).find("timestamp"), std::string::npos);
+  EXPECT_NE(parseCandumpLine("(9999999999999999999.000000) vcan0 123#00", r).find("timestamp"), std::string::npos);
+}

@@ -34,3 +34,8 @@ rwtacho_fuzz_target(fuzz_effect_spec LIBS rwtacho_effects)
 rwtacho_fuzz_target(fuzz_offsets SOURCES ${PROJECT_SOURCE_DIR}/src/cli/cmd_simulate.cpp ${PROJECT_SOURCE_DIR}/src/cli/sim_truth.cpp
                     LIBS rwtacho_cli_args rwtacho_analysis rwtacho_sim rwtacho_effects rwtacho_io rwtacho_core rwtacho_model)
 rwtacho_fuzz_target(fuzz_cli_args LIBS rwtacho_cli_args)
+# the inputs of the CAN tools and of the capture readers
+rwtacho_fuzz_target(fuzz_candump LIBS rwtacho_can)
+rwtacho_fuzz_target(fuzz_can_frames LIBS rwtacho_can_proto)
+rwtacho_fuzz_target(fuzz_vcd LIBS rwtacho_io)
+rwtacho_fuzz_target(fuzz_sigrok LIBS rwtacho_io)

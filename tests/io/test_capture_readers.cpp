@@ -4,6 +4,7 @@
 #include <cstdint>
 #include <gtest/gtest.h>
 #include <string>
+#include <sys/resource.h>
 #include <vector>
 #include <zlib.h>
 
@@ -105,6 +106,31 @@ TEST(ZipArchive, CutFileIsTruncatedAndTextIsNotAZip) {
   ZipArchive z;
   EXPECT_NE(z.open(zip.substr(0, zip.size() - 5), "t.zip").find("truncated"), std::string::npos);
   EXPECT_NE(z.open("t,count\n", "t.zip").find("not a ZIP archive"), std::string::npos);
+}
+
+// A corrupt (or hostile) 100-byte archive whose directory claims a deflated member of 512 MiB:
+// the reader allocated the claimed size before inflating a byte (found in review while writing
+// fuzz_sigrok; corpus/fuzz_sigrok/regress_claims_4gib makes a 4 GiB claim past libFuzzer's malloc
+// limit). Memory now follows the data inflated.
+TEST(ZipArchive, AMemberClaimingMoreThanItsDataNeverAllocatesTheClaim) {
+  std::string zip = storedZip({{"a", "not a deflate stream"}});
+  const std::size_t central = zip.size() - 22 - (46 + 1);
+  zip[8] = 8;             // local header: method deflate
+  zip[central + 10] = 8;  // directory entry: method deflate
+  zip[central + 24] = 0;  // uncompressed size 0x20000000 (512 MiB)
+  zip[central + 25] = 0;
+  zip[central + 26] = 0;
+  zip[central + 27] = 0x20;
+  ZipArchive z;
+  ASSERT_EQ(z.open(zip, "t.zip"), "");
+  rusage before{};
+  ::getrusage(RUSAGE_SELF, &before);
+  std::string out;
+  EXPECT_NE(z.extract("a", out).find("corrupt compressed data"), std::string::npos);
+  rusage after{};
+  ::getrusage(RUSAGE_SELF, &after);
+  EXPECT_LT(after.ru_maxrss - before.ru_maxrss, 64 * 1024)
+      << "peak RSS grew by " << (after.ru_maxrss - before.ru_maxrss) << " KiB";
 }
 
 TEST(SigrokSession, EnabledChannelsArePackedInProbeOrder) {

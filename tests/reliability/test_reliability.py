@@ -121,18 +121,29 @@ class KilledWriters(Base):
         return time.monotonic() - t0
 
     def kill_at_random_points(self, args, check, kills=KILLS):
-        """Runs `args` once to time it, then `kills` times killed at a uniform random instant of
-        that span; check(run_index) inspects what is left after each kill."""
+        """Runs `args` once to time it, then `kills` times killed at a uniform random fraction of
+        that span; check(run_index) inspects what is left after each kill. The machine's speed
+        changes between runs (load, caches; CI's is faster): a run that ends before its kill
+        instant is checked too, and that instant is drawn again, within the span that run took,
+        up to 4 times, so the kills land while the runs work whatever the speed."""
         span = self.duration(args)
         killed = 0
         for i in range(kills):
-            proc = subprocess.Popen([RWTACHO] + args, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
-            time.sleep(self.rng.uniform(0.0, span * 1.05))
-            if proc.poll() is None:
-                proc.send_signal(signal.SIGKILL)
-                killed += 1
-            proc.wait()
-            check(i)
+            u = self.rng.uniform(0.0, 1.0)
+            for _ in range(5):
+                t0 = time.monotonic()
+                proc = subprocess.Popen([RWTACHO] + args, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+                while proc.poll() is None and time.monotonic() - t0 < u * span:
+                    time.sleep(0.002)
+                working = proc.poll() is None
+                if working:
+                    proc.send_signal(signal.SIGKILL)
+                proc.wait()
+                check(i)
+                if working:
+                    killed += 1
+                    break
+                span = min(span, time.monotonic() - t0)  # this run was faster: draw within it
         return span, killed
 
     def test_simulate_killed_anywhere_leaves_the_old_log_or_a_complete_new_one(self):
