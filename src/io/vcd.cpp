@@ -126,7 +126,7 @@ std::string parseVcd(const std::string& text, const std::string& name, const std
       args.push_back(a);
     }
     if (!closed) {
-      return at(line) + t + " has no $end: the file is truncated";
+      return at(line) + forMessage(t) + " has no $end: the file is truncated";
     }
     if (t == "$timescale") {
       std::string joined;
@@ -154,6 +154,9 @@ std::string parseVcd(const std::string& text, const std::string& name, const std
       if (bracket != std::string::npos) {
         range = v.ref.substr(bracket);
         v.ref = v.ref.substr(0, bracket);
+      }
+      if (v.ref.empty()) {
+        return at(line) + "$var " + forMessage(v.id) + " has no name (only the bit range '" + forMessage(range) + "')";
       }
       v.msb = v.width - 1;
       v.lsb = 0;
@@ -202,7 +205,7 @@ std::string parseVcd(const std::string& text, const std::string& name, const std
           const std::int64_t lo = std::min(v.msb, v.lsb);
           const std::int64_t hi = std::max(v.msb, v.lsb);
           if (k < lo || k > hi) {
-            return name + ": bit " + std::to_string(k) + " is outside " + displayName(v);
+            return name + ": bit " + std::to_string(k) + " is outside " + forMessage(displayName(v));
           }
           chosen = &v;
           bit = k;
@@ -220,8 +223,8 @@ std::string parseVcd(const std::string& text, const std::string& name, const std
     chosen = &vars[index];
   }
   if (chosen->width > 1 && bit < 0) {
-    return name + ": " + displayName(*chosen) + " is a " + std::to_string(chosen->width) +
-           "-bit vector: choose one bit as " + chosen->ref + "[k]";
+    return name + ": " + forMessage(displayName(*chosen)) + " is a " + std::to_string(chosen->width) +
+           "-bit vector: choose one bit as " + forMessage(chosen->ref) + "[k]";
   }
   out.channel = bit >= 0 ? chosen->ref + "[" + std::to_string(bit) + "]" : displayName(*chosen);
   const std::string id = chosen->id;

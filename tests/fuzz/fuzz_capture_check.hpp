@@ -14,6 +14,7 @@ namespace fuzz {
 
 inline void checkTrace(const rwtacho::io::LogicTrace& t) {
   // the chosen channel is one of the capture's, or one bit "NAME[k]" of one of its vectors
+  FUZZ_CHECK(!t.channel.empty(), "a channel without a name");
   const std::string base = t.channel.back() == ']' ? t.channel.substr(0, t.channel.rfind('[')) : t.channel;
   FUZZ_CHECK(std::find(t.channels.begin(), t.channels.end(), t.channel) != t.channels.end() ||
                  std::any_of(t.channels.begin(), t.channels.end(),

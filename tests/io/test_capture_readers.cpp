@@ -172,6 +172,48 @@ TEST(SigrokSession, SampleRates) {
   EXPECT_FALSE(parseSampleRate("-1 Hz", hz));
 }
 
+// Errors quoted the file's bytes raw: a NUL cut the message, escape codes reached the terminal
+// (found by fuzz_vcd and fuzz_sigrok; corpus regress_unprintable_*). Now one printable line.
+static bool printableLine(const std::string& s) {
+  for (const char c : s) {
+    if (c < 0x20 || c > 0x7E) {
+      return false;
+    }
+  }
+  return !s.empty();
+}
+
+TEST(CaptureReaders, ErrorsQuoteTheFileAsOnePrintableLine) {
+  const std::string esc = std::string("\x1b[2J\0\xff", 5);
+  LogicTrace tr;
+  const std::string header = "$timescale 1 ns $end\n$var wire 1 ! t $end\n$enddefinitions $end\n";
+  for (const std::string& text :
+       {"$timescale 1 ns $end\n" + esc + "\n", "$timescale 1 ns $end\n$var" + esc + "\n", header + "#1" + esc + "\n",
+        header + "#1\n1" + esc + "\n", "$timescale 1 " + esc + " $end\n"}) {
+    const std::string err = parseVcd(text, "a.vcd", "t", tr);
+    EXPECT_TRUE(printableLine(err)) << err;
+    EXPECT_EQ(err.rfind("a.vcd:", 0), 0U) << err;
+  }
+  for (const std::string& s :
+       {session("2" + esc, kMeta2ch, "\x01"),
+        session("2", "[device 1]\ncapturefile=logic-1\nsamplerate=1 k" + esc + "\n", "\x01"),
+        session("2", "[device 1]\ncapturefile=" + esc + "\nsamplerate=1 kHz\nunitsize=1\nprobe1=D0\n", "\x01"),
+        session("2", std::string(kMeta2ch) + "probe7=" + esc + "\n", "\x01")}) {
+    const std::string err = parseSigrokSession(s, "a.sr", "nosuch", tr);
+    EXPECT_TRUE(printableLine(err)) << err;
+    EXPECT_EQ(err.rfind("a.sr: ", 0), 0U) << err;
+  }
+}
+
+// A $var whose name is only a bit range ("[7:0]") became a channel without a name (found by
+// fuzz_vcd, corpus regress_var_named_only_by_its_range): now refused with its line.
+TEST(Vcd, AVariableWithoutANameIsRefused) {
+  LogicTrace tr;
+  const std::string err =
+      parseVcd("$timescale 1 us $end\n$var wire 1 ! [7:0] $end\n$enddefinitions $end\n#0\n0!\n", "a.vcd", "", tr);
+  EXPECT_NE(err.find("a.vcd:2: $var ! has no name"), std::string::npos) << err;
+}
+
 TEST(Vcd, ScalarChangesXAndRepeatedValues) {
   // 0 -> x -> 1 is one rising edge, at the 1; a repeated 1 is no edge
   const std::string text =

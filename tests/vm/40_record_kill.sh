@@ -5,7 +5,7 @@
 # Prints "record-kill: ..." lines with the figures (docs/reliability.md).
 set -e
 . "$(dirname "$0")/lib.inc"
-line_re='^([0-9]+\.[0-9]{6}) vcan0 [0-9A-F]{3}([0-9A-F]{5})?#([0-9A-F]{2})*$'
+line_re='^\([0-9]+\.[0-9]{6}\) vcan0 [0-9A-F]{3}([0-9A-F]{5})?#([0-9A-F]{2})*$'
 # whole FILE: every line a candump -L line and the file ends with a newline (or is empty)
 whole() {
   [ ! -s "$1" ] || [ "$(tail -c 1 "$1" | od -An -c | tr -d ' ')" = '\n' ] || fail "$1 ends in a cut line: $(tail -c 60 "$1")"
@@ -19,6 +19,7 @@ cangen vcan0 -g 2 -I 555 -L 8 -D i >/dev/null 2>&1 &
 gen=$!
 kills=0; lines_total=0
 for delay in 0.05 0.13 0.31 0.52 0.77 1.03 1.41 2.2; do
+  rm -f k.log  # wait_for must see this run's frames, not the last run's
   rwtacho record --can vcan0 --out k.log 2>k.err &
   rec=$!
   wait_for k.log 555
@@ -35,6 +36,7 @@ for delay in 0.05 0.13 0.31 0.52 0.77 1.03 1.41 2.2; do
   echo "record-kill: SIGKILL after ${delay} s: $n whole lines, 0 cut"
 done
 for sig in INT TERM; do
+  rm -f s.log
   rwtacho record --can vcan0 --out s.log 2>s.err &
   rec=$!
   wait_for s.log 555
