@@ -1,7 +1,7 @@
 # A cross build without the host tools builds the suite that runs on the target: the core's.
 if(RWTACHO_BUILD_HOST_TOOLS)
   set(rwtacho_test_dirs core model checks io numeric can sim analysis cli capture report docs bench platform
-                        sync_model reliability fuzz accuracy)
+                        sync_model reliability fuzz accuracy sanitize)
 else()
   set(rwtacho_test_dirs core)
 endif()
