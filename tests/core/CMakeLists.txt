@@ -59,9 +59,6 @@ if(TARGET rwtacho_cortex_m_semihosting)
   target_link_libraries(core_tests PRIVATE rwtacho_cortex_m_runtime rwtacho_cortex_m_semihosting)
   target_link_options(core_tests PRIVATE --specs=rdimon.specs)
   target_compile_definitions(core_tests PRIVATE RWTACHO_TARGET_SEMIHOSTING=1)
-  # Some test files print uint32_t with %u; on arm-none-eabi uint32_t is unsigned long (the same
-  # 32 bits, so the output is right): a visible warning there, not an error, until they cast.
-  target_compile_options(core_tests PRIVATE $<$<COMPILE_LANGUAGE:CXX>:-Wno-error=format>)
 endif()
 add_test(NAME core_tests COMMAND core_tests -v)
 if(CMAKE_CROSSCOMPILING)

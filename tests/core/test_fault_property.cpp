@@ -10,6 +10,7 @@
 //   that reference (undetectable by that rule) and is only counted here.
 // The test computes U, e and the fault's shift itself (exact edge timelines, its own bound).
 #include <CppUTest/TestHarness.h>
+#include <cinttypes>
 #include <cstdint>
 #include <cstdio>
 
@@ -146,8 +147,9 @@ void trial(Rng& rng, Fault kind, bool external, Tally& tally) {
     CHECK_TRUE(hasBit(t, status::kNotTrustworthy));
     if (g + 1U >= c.persistSamples) {
       if (!hasBit(t, status::kFaultLatched)) {
-        std::printf("\n%s %s: not latched at fault sample %u (persist %u)\n", rwtacho::testing::faultName(kind),
-                    external ? "external" : "own", g, c.persistSamples);
+        std::printf("\n%s %s: not latched at fault sample %" PRIu32 " (persist %u)\n",
+                    rwtacho::testing::faultName(kind), external ? "external" : "own", g,
+                    static_cast<unsigned>(c.persistSamples));
       }
       CHECK_TRUE(hasBit(t, status::kFaultLatched));  // latched in time, and never cleared while visible
     }
@@ -168,11 +170,11 @@ void runKind(Fault kind, bool external, std::uint64_t seed, std::uint32_t minVis
   for (std::uint32_t i = 0U; i < trials; ++i) {
     trial(rng, kind, external, tally);
   }
-  std::printf(
-      "\nfault %-13s %-8s: %u trials, %u visible from the start (%u for all %u samples), %u below the rule, %llu "
-      "samples asserted",
-      rwtacho::testing::faultName(kind), external ? "external" : "own", tally.trials, tally.visibleFromStart,
-      tally.visibleForGood, kFaultSamples, tally.undetectable, static_cast<unsigned long long>(tally.assertedSamples));
+  std::printf("\nfault %-13s %-8s: %" PRIu32 " trials, %" PRIu32 " visible from the start (%" PRIu32 " for all %" PRIu32
+              " samples), %" PRIu32 " below the rule, %llu samples asserted",
+              rwtacho::testing::faultName(kind), external ? "external" : "own", tally.trials, tally.visibleFromStart,
+              tally.visibleForGood, kFaultSamples, tally.undetectable,
+              static_cast<unsigned long long>(tally.assertedSamples));
   CHECK_TRUE(tally.visibleFromStart >= minVisible * RWTACHO_SWEEP_SCALE);
 }
 

@@ -5,6 +5,7 @@
 // sources), wheels within those bounds on exact edge timelines, the tick latched late by up to
 // tickTimingUs: never a band flag. RWTACHO_SWEEP_SCALE multiplies the wheels (core_sweep, host).
 #include <CppUTest/TestHarness.h>
+#include <cinttypes>
 #include <cstdint>
 #include <cstdio>
 
@@ -128,17 +129,18 @@ TEST(HealthySweep, NoFalseAlarmOverTheWholeAcceptedRangeWithTickTiming) {
       if (flaggedBand(t) || hasBit(t, status::kImplausibleCount)) {
         ++falseAlarms;
         if (falseAlarms <= 3U) {
-          std::printf(
-              "\nfalse alarm: P %u Ts %u W %u theta %u model %u maxRpm %u accel %u timing %u ext %d: count %u band "
-              "%u..%u\n",
-              c.pulsesPerRev, c.samplePeriodUs, c.windowSamples, c.thetaEMilliDeg, static_cast<unsigned>(c.tachoModel),
-              c.maxRpm, c.maxAccelRpmPerSec, c.tickTimingUs, external ? 1 : 0, t.count, t.bandLo, t.bandHi);
+          std::printf("\nfalse alarm: P %" PRIu32 " Ts %" PRIu32 " W %u theta %" PRIu32 " model %u maxRpm %" PRIu32
+                      " accel %" PRIu32 " timing %" PRIu32 " ext %d: count %" PRIu32 " band %" PRIu32 "..%" PRIu32 "\n",
+                      c.pulsesPerRev, c.samplePeriodUs, static_cast<unsigned>(c.windowSamples), c.thetaEMilliDeg,
+                      static_cast<unsigned>(c.tachoModel), c.maxRpm, c.maxAccelRpmPerSec, c.tickTimingUs,
+                      external ? 1 : 0, t.count, t.bandLo, t.bandHi);
         }
       }
     }
   }
-  std::printf("\nhealthy sweep: %u wheels (%u with tick timing), %llu samples checked, %llu false alarms\n", wheels,
-              withTiming, static_cast<unsigned long long>(checked), static_cast<unsigned long long>(falseAlarms));
+  std::printf(
+      "\nhealthy sweep: %" PRIu32 " wheels (%" PRIu32 " with tick timing), %llu samples checked, %llu false alarms\n",
+      wheels, withTiming, static_cast<unsigned long long>(checked), static_cast<unsigned long long>(falseAlarms));
   UNSIGNED_LONGS_EQUAL(0U, falseAlarms);
   CHECK_TRUE(checked > 10'000U * RWTACHO_SWEEP_SCALE);
 }
