@@ -29,7 +29,7 @@ option(RWTACHO_BUILD_BENCHMARKS "Build Google Benchmark programs" ON)
 
 # One variable selects the platform backend (OSAL-style BSP selection); an unknown value fails.
 set(RWTACHO_PLATFORM "host" CACHE STRING "Platform backend: one folder under platform/")
-set(RWTACHO_KNOWN_PLATFORMS host stub)
+set(RWTACHO_KNOWN_PLATFORMS host stub mps2_an386)
 set_property(CACHE RWTACHO_PLATFORM PROPERTY STRINGS ${RWTACHO_KNOWN_PLATFORMS})
 if(NOT RWTACHO_PLATFORM IN_LIST RWTACHO_KNOWN_PLATFORMS)
   message(FATAL_ERROR "RWTACHO_PLATFORM='${RWTACHO_PLATFORM}' is not a known platform. "
@@ -40,6 +40,10 @@ add_subdirectory(hal)
 add_subdirectory(src/model)
 add_subdirectory(src/core)
 add_subdirectory(platform)
+# a board platform builds its firmware (platform/<board>, firmware/: the MPS2-AN386 demo)
+if(RWTACHO_PLATFORM STREQUAL "mps2_an386")
+  add_subdirectory(firmware)
+endif()
 
 if(RWTACHO_BUILD_HOST_TOOLS)
   foreach(dir src/io src/can src/numeric src/effects src/sim src/analysis src/cli)

@@ -72,7 +72,7 @@ def main():
 
     defined, names, graph, problems = {}, {}, {}, []
     for f in a.files:
-        ci = f[:-2] + ".ci" if f.endswith(".o") else f
+        ci = f[:-2] + ".ci" if f.endswith(".o") else (f[:-4] + ".ci" if f.endswith(".obj") else f)
         if not os.path.exists(ci):
             print(f"check_callgraph: missing call graph {ci} (built without -fcallgraph-info?)")
             return 1

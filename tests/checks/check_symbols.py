@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 """Flight rule: the flight library's object code needs nothing a flight target must not have.
 
-Usage: check_symbols.py [--nm NM] [--allow NAME ...] LIBRARY.a|OBJECT.o ...
+Usage: check_symbols.py [--nm NM] [--allow NAME ...] [--image] LIBRARY.a|OBJECT.o|IMAGE.elf ...
 
 Reads the symbol tables with `nm` (both mangled and demangled) and fails if the code
   * uses the heap           malloc/calloc/realloc/free, operator new/delete (any form);
@@ -15,6 +15,9 @@ Reads the symbol tables with `nm` (both mangled and demangled) and fails if the 
   * needs anything else     every undefined symbol must be defined in the given files or be
                             on the freestanding allowlist (memcpy/memset/memmove/memcmp and the
                             integer-division helpers of 32-bit targets).
+With --image the files are linked images (a firmware ELF): everything is defined there, so every
+category applies to the defined symbols too (an image that contains malloc, __aeabi_dadd or
+__cxa_atexit pulled them in). memcpy and the other freestanding helpers may be defined.
 Exit status 0 when clean, 1 on a violation, 2 on a usage error.
 """
 import argparse
@@ -82,6 +85,7 @@ def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--nm", default="nm")
     ap.add_argument("--allow", action="append", default=[])
+    ap.add_argument("--image", action="store_true", help="the files are linked images: check defined symbols too")
     ap.add_argument("files", nargs="+")
     a = ap.parse_args()
 
@@ -101,7 +105,11 @@ def main():
                 defined.add(name)
                 # RTTI or exception tables defined in the flight code itself
                 for cat, pats in CATEGORIES:
-                    if cat in ("rtti", "exceptions") and any(re.search(p, name) or re.search(p, pretty) for p in pats):
+                    if not a.image and cat not in ("rtti", "exceptions"):
+                        continue
+                    if name in FREESTANDING:
+                        continue
+                    if any(re.search(p, name) or re.search(p, pretty) for p in pats):
                         problems.append(f"{cat}: defines {pretty}")
 
     allow = FREESTANDING | set(a.allow)

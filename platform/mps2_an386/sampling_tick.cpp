@@ -1,0 +1,81 @@
+// The MPS2 sampling tick: timer 0 periodic at Ts; its interrupt runs the firmware's tick hook
+// (the counter latch) first, then publishes the tick to the waiting task.
+#include "rwtacho/platform/mps2_an386/sampling_tick.hpp"
+
+#include "rwtacho/platform/mps2_an386/board.hpp"
+#include "rwtacho/platform/mps2_an386/cmsdk_timer.hpp"
+#include "rwtacho/platform/mps2_an386/isr_hooks.hpp"
+#include "rwtacho/platform/mps2_an386/nvic.hpp"
+#include "rwtacho/platform/mps2_an386/time_base.hpp"
+
+namespace rwtacho::platform::mps2 {
+
+namespace {
+constexpr CmsdkTimer kTimer{kTimer0Base};
+constexpr std::uint8_t kTickPriority = 0x00U;  // highest: the sample boundary is the timer's instant
+Mps2SamplingTick gTick;
+}  // namespace
+
+Mps2SamplingTick& samplingTick() { return gTick; }
+
+hal::HalStatus Mps2SamplingTick::attach(hal::TickHandler, void*) { return hal::HalStatus::NotSupported; }
+
+hal::HalStatus Mps2SamplingTick::start(std::uint32_t periodUs) {
+  if (running_) {
+    return hal::HalStatus::Busy;
+  }
+  if (periodUs == 0U || periodUs > 0xFFFF'FFFFU / kCyclesPerUs) {
+    return hal::HalStatus::InvalidArgument;
+  }
+  running_ = true;
+  startCycles_ = timeBase().cycles32();
+  kTimer.startPeriodic(periodUs * kCyclesPerUs);
+  nvicEnable(kTimer0Irq, kTickPriority);
+  return hal::HalStatus::Ok;
+}
+
+hal::HalStatus Mps2SamplingTick::stop() {
+  if (!running_) {
+    return hal::HalStatus::NotStarted;
+  }
+  nvicDisable(kTimer0Irq);
+  kTimer.stop();
+  running_ = false;
+  return hal::HalStatus::Ok;
+}
+
+hal::HalStatus Mps2SamplingTick::waitForTick(std::uint32_t lastSeenSeq, std::uint32_t timeoutUs, std::uint32_t& seq) {
+  if (!running_) {
+    return hal::HalStatus::NotStarted;
+  }
+  const std::uint64_t deadline = timeBase().nowCycles() + std::uint64_t{timeoutUs} * kCyclesPerUs;
+  for (std::uint32_t wake = 0U; wake < kMaxWakeups; ++wake) {
+    const std::uint32_t s = seq_.load(std::memory_order_acquire);
+    if (s != lastSeenSeq) {
+      seq = s;
+      return hal::HalStatus::Ok;
+    }
+    if (timeoutUs == 0U || timeBase().nowCycles() >= deadline) {
+      return hal::HalStatus::Timeout;
+    }
+    // Not under PRIMASK: QEMU 7.2 does not end a WFI for an interrupt PRIMASK masks (the
+    // architecture says it must; measured here, every edge due while the task slept under the
+    // mask was taken one timer period late). Unmasked, a tick landing between the check above
+    // and the WFI is seen at the next interrupt (an edge, the time base, or the next tick: then
+    // the core counts an overrun); the count itself is safe, latched in the tick interrupt.
+    if (seq_.load(std::memory_order_acquire) == lastSeenSeq) {
+      sleepUntilInterrupt();
+    }
+  }
+  return hal::HalStatus::Timeout;
+}
+
+void Mps2SamplingTick::ISR_onTimer() {
+  kTimer.ISR_clear();
+  ISR_onSamplingTick();
+  seq_.store(seq_.load(std::memory_order_relaxed) + 1U, std::memory_order_release);
+}
+
+}  // namespace rwtacho::platform::mps2
+
+extern "C" void Irq8_Handler() { rwtacho::platform::mps2::samplingTick().ISR_onTimer(); }
