@@ -35,6 +35,18 @@ for preset in "${presets[@]}"; do
   task=$(sym '::gTask') counter=$(sym '::gCounter') latch=$(sym '::gLatch')
   rows+=("| $preset | $core | $((task + counter + latch)) ($task + $counter + $latch) | $text | $((data + bss)) |")
 done
+# the firmware demo on the MPS2-AN386 board platform (Cortex-M4F), its flight build
+fw=build/footprint-mps2_an386
+cmake -S . -B "$fw" -G Ninja -DCMAKE_TOOLCHAIN_FILE=toolchains/arm-none-eabi-cortex-m4f.cmake -DCMAKE_BUILD_TYPE=MinSizeRel \
+  -DRWTACHO_PLATFORM=mps2_an386 -DRWTACHO_BUILD_HOST_TOOLS=OFF -DRWTACHO_BUILD_TESTS=OFF -DRWTACHO_BUILD_BENCHMARKS=OFF \
+  > "$fw.log" 2>&1 || { cat "$fw.log"; exit 1; }
+cmake --build "$fw" --target tacho_demo >> "$fw.log" 2>&1 || { tail -30 "$fw.log"; exit 1; }
+fwelf=$fw/firmware/tacho_demo/tacho_demo.elf
+read -r fwtext fwdata fwbss < <(arm-none-eabi-size "$fwelf" | awk 'NR==2{print $1, $2, $3}')
+fwsym() { printf '%d' "0x$(arm-none-eabi-nm -S "$fwelf" | awk -v n="$1" '$4 == n {print $2; exit}')"; }
+edges=$(fwsym _ZN7rwtacho4demo16kWheelEdgeCyclesE)
+platform=$(arm-none-eabi-size -t "$fw/platform/mps2_an386/librwtacho_platform.a" | awk 'END{print $1}')
+stack=$(sed -n 's/^set(RWTACHO_STACK_SIZE "\(.*\)" CACHE.*/\1/p' platform/runtime/cortex_m/CMakeLists.txt)
 {
   echo "# Footprint of the flight core"
   echo
@@ -46,5 +58,16 @@ done
   echo "| target | core code, flash (B): text of librwtacho_core.a | RAM per channel (B): task + counter + latch | image flash (B): core, model, platform, runtime, one channel | image RAM (B): data + bss |"
   echo "|---|---|---|---|---|"
   printf '%s\n' "${rows[@]}"
+  echo
+  echo "## The firmware demo (\`firmware/tacho_demo\`, MPS2-AN386, Cortex-M4F, MinSizeRel)"
+  echo
+  echo "The whole image: the core, one channel, the board platform (\`librwtacho_platform.a\`:"
+  echo "$platform B of code), the runtime, the telemetry text and the demo wheel's recorded edge times"
+  echo "(a table QEMU replays; a real board has a tacho instead). RAM excludes the $((stack)) B stack the"
+  echo "linker script reserves."
+  echo
+  echo "| image | flash (B): text + data | of which the edge table (B) | flash without the table (B) | RAM (B): data + bss |"
+  echo "|---|---|---|---|---|"
+  echo "| tacho_demo | $((fwtext + fwdata)) | $edges | $((fwtext + fwdata - edges)) | $((fwdata + fwbss)) |"
 } > "$out"
 cat "$out"
