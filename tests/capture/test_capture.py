@@ -5,9 +5,9 @@ and the counts it must give) and by the real sigrok tool (sigrok-cli 0.7 / libsi
 demo device, and its srzip and VCD writers converting the script's captures). Bad captures must
 stop with exit status 2 and an error naming the problem.
 
-No capture recorded by a physical logic analyzer is available on this machine (sigrok's example
-captures are not in Debian, and only Debian and npm are reachable); the real-tool cases are
-sigrok-cli's own files.
+One capture recorded by a physical logic analyzer (a ChronoVu LA-16 on an SPI bus, from
+sigrok's public example captures: real/README.md) is read too, exactly against an independent
+reading of the file, directly and after libsigrok converted it.
 
 usage: test_capture.py RWTACHO_BINARY [TestClass.test_name ...]
        test_capture.py --list
@@ -281,6 +281,68 @@ class RealSigrokTool(Base):
             self.assertGreater(sum(a), 1000)
 
 
+REAL = os.path.join(os.path.dirname(os.path.abspath(__file__)), "real")
+
+
+def vcd_edges(path, ident):
+    """An independent reading of a scalar wire's edges in a VCD (times in $timescale units), and
+    the capture's last time: enough for the plain files a logic analyzer exports."""
+    level, t, rising, falling = None, 0, [], []
+    with open(path, newline="") as f:
+        for line in f:
+            line = line.strip()
+            if line.startswith("#"):
+                t = int(line[1:])
+            elif len(line) >= 2 and line[0] in "01" and line[1:] == ident:
+                v = int(line[0])
+                if level == 0 and v == 1:
+                    rising.append(t)
+                elif level == 1 and v == 0:
+                    falling.append(t)
+                level = v
+    return rising, falling, t
+
+
+class RealLogicAnalyzer(Base):
+    """A capture recorded by a physical logic analyzer: a ChronoVu LA-16 (16 channels, 1 ns
+    timescale, CRLF lines, exported by ChronoVu's own software) on an SPI flash read, from
+    sigrok's public example captures (sigrok-dumps, public domain; see real/README.md). Channel_0
+    is the SPI clock: 160 real clock edges in 16 bursts. Its counts are checked against an
+    independent reading of the file, and again after libsigrok converted it to a .sr."""
+
+    LA16 = os.path.join(REAL, "chronovu_la16_spiflash_read16.vcd")
+    TS = "0.00001"  # 10 us: 10 000 ticks of 1 ns; a burst of 8 clocks spans about 8 us
+
+    def test_real_capture_counted_exactly_for_every_edge_kind_and_phase(self):
+        rise, fall, end = vcd_edges(self.LA16, "0")
+        self.assertEqual(len(rise), 160)
+        for edges, want_edges in (("rising", rise), ("falling", fall), ("both", sorted(rise + fall))):
+            counts, header = self.counted(self.LA16, "--channel", "Channel_0", "--ts", self.TS, "--edges", edges)
+            self.assertEqual(counts, gen.expected_counts(want_edges, 10_000, end), edges)
+        self.assertEqual(header["capture_channel"], "Channel_0")
+        counts, _ = self.counted(self.LA16, "--channel", "0", "--ts", self.TS, "--boundary-phase", "0.000003217")
+        self.assertEqual(counts, gen.expected_counts(rise, 10_000, end, phase_ticks=3217))
+        self.assertGreater(max(counts), 1)
+
+    def test_real_capture_through_libsigrok_gives_the_same_counts(self):
+        exe = sigrok_cli()
+        sr = self.path("la16.sr")
+        # every change in the file lies on a 5 ns grid: downsampled to 200 MHz nothing moves
+        r = subprocess.run([exe, "-I", "vcd:downsample=5", "-i", self.LA16, "-o", sr],
+                           capture_output=True, text=True, timeout=120)
+        self.assertEqual(r.returncode, 0, r.stderr)
+        from_sr, _ = self.counted(sr, "--channel", "Channel_0", "--ts", self.TS)
+        from_vcd, _ = self.counted(self.LA16, "--channel", "Channel_0", "--ts", self.TS)
+        self.assertEqual(from_sr, from_vcd[: len(from_sr)])
+        self.assertEqual(sum(from_sr), 160)
+
+    def test_real_capture_wrong_or_flat_channel_is_named(self):
+        err = self.expect_error(self.LA16, ["no channel 'CLK'", "0:Channel_0", "15:Channel_15"], "--channel", "CLK")
+        self.assertNotIn("Traceback", err)
+        # Channel_13 stays low for the whole capture
+        self.expect_error(self.LA16, ["Channel_13", "no rising edges"], "--channel", "Channel_13")
+
+
 class TelemetryExport(Base):
     """A telemetry export with its own names, units and separator, read with --columns."""
 
@@ -351,4 +413,4 @@ class TelemetryExport(Base):
 
 
 if __name__ == "__main__":
-    main(__name__, [IndependentVcd, IndependentSigrok, RealSigrokTool, TelemetryExport])
+    main(__name__, [IndependentVcd, IndependentSigrok, RealSigrokTool, RealLogicAnalyzer, TelemetryExport])
