@@ -8,6 +8,9 @@
 #   firmware_violation_<rule>       an image with that violation linked in is caught
 #   firmware_stack_<image>          worst-case stack of each interrupt handler, the step and main
 #   firmware_stack_budget_bites     the same graphs against a budget below the measured figure fail
+#   firmware_preempt_stress         issue 12: the ISR entries from a fast interrupt while the task
+#                                   reads and steps; nothing torn, lost or duplicated (check_stress.py)
+#   firmware_preempt_stress_catches_unsynced   the same with an unprotected snapshot: caught
 find_package(Python3 REQUIRED COMPONENTS Interpreter)
 include(${PROJECT_SOURCE_DIR}/firmware/tacho_demo/demo_wheel.cmake)
 include(${PROJECT_SOURCE_DIR}/firmware/no_heap_link.cmake)
@@ -46,7 +49,8 @@ set_tests_properties(firmware_telemetry_detects_wrong_wheel PROPERTIES
                      PASS_REGULAR_EXPRESSION "FAIL: sample [0-9]+: count [0-9]+, the wheel crossed")
 
 add_test(NAME firmware_symbols COMMAND ${Python3_EXECUTABLE} ${checks}/check_symbols.py --image --nm ${CMAKE_NM}
-                                       $<TARGET_FILE:tacho_demo> $<TARGET_FILE:tacho_demo_ideal>)
+                                       $<TARGET_FILE:tacho_demo> $<TARGET_FILE:tacho_demo_ideal>
+                                       $<TARGET_FILE:preempt_stress>)
 
 # Images with one violation each (not built by default: the tests build them)
 function(violation_image name source root)
@@ -97,5 +101,15 @@ add_test(NAME firmware_stack_budget_bites
 set_tests_properties(firmware_stack_budget_bites PROPERTIES
                      PASS_REGULAR_EXPRESSION "FLIGHT RULE VIOLATED: stack of void Irq9_Handler[(][)] is [0-9]+ B, budget 4 B")
 
+# Real interrupt preemption (issue 12, firmware/preempt_stress, docs/reliability.md)
+add_test(NAME firmware_preempt_stress
+         COMMAND ${Python3_EXECUTABLE} ${fw}/check_stress.py --qemu ${RWTACHO_QEMU_SYSTEM_ARM}
+                 --elf $<TARGET_FILE:preempt_stress> --log ${CMAKE_CURRENT_BINARY_DIR}/preempt_stress.out
+                 --min-interrupts ${RWTACHO_STRESS_INTERRUPTS} --timeout 600)
+# the same stress with the snapshot unprotected: it must find the tearing (built by the test)
+add_test(NAME firmware_preempt_stress_catches_unsynced
+         COMMAND bash -c "cmake --build '${PROJECT_BINARY_DIR}' --target preempt_stress_unsynced > '${CMAKE_CURRENT_BINARY_DIR}/unsynced.build.log' 2>&1 || { cat '${CMAKE_CURRENT_BINARY_DIR}/unsynced.build.log'; exit 1; }; exec '${Python3_EXECUTABLE}' '${fw}/check_stress.py' --qemu '${RWTACHO_QEMU_SYSTEM_ARM}' --elf '${PROJECT_BINARY_DIR}/firmware/preempt_stress/preempt_stress_unsynced.elf' --log '${CMAKE_CURRENT_BINARY_DIR}/preempt_stress_unsynced.out' --expect torn")
+
 get_property(fw_tests DIRECTORY PROPERTY TESTS)
 set_tests_properties(${fw_tests} PROPERTIES LABELS "firmware;target" TIMEOUT 180 SKIP_RETURN_CODE 77)
+set_tests_properties(firmware_preempt_stress PROPERTIES TIMEOUT 900)
