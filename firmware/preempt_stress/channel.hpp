@@ -1,5 +1,6 @@
 // The stress firmware's channel: the counter and latch its interrupt feeds and the task it runs.
-// The sync policy is the target's (AtomicSync on the Cortex-M4F), or, for the negative test
+// The sync policy is the target's (AtomicSync on the Cortex-M4F; CriticalSectionSync under
+// PRIMASK on the Cortex-M0, which has no lock-free atomics), or, for the negative test
 // (RWTACHO_STRESS_UNSYNCED), a policy that publishes the two words of a snapshot without any
 // protocol, which the stress must catch tearing.
 #pragma once
@@ -9,14 +10,18 @@
 
 #if RWTACHO_STRESS_UNSYNCED
 #include "unsynced_sync.hpp"
+#elif !RWTACHO_HAVE_LOCK_FREE_ATOMIC32
+#include "rwtacho/runtime/primask_guard.hpp"
 #endif
 
 namespace rwtacho::stress {
 
 #if RWTACHO_STRESS_UNSYNCED
 using Sync = UnsyncedSync;
-#else
+#elif RWTACHO_HAVE_LOCK_FREE_ATOMIC32
 using Sync = core::AtomicSync;
+#else
+using Sync = core::CriticalSectionSync<runtime::PrimaskCriticalSection>;
 #endif
 
 core::PulseCounter<Sync>& counter();

@@ -7,16 +7,14 @@
 //             capture pair whose capture is not 7 x its total;
 //   lost/dup: a step whose count differs from the tally's edges between its two ticks, a total
 //             that went backwards, or a final total that differs from the tally's edges.
-// Prints one STRESS line on UART 0 (tests/firmware/check_stress.py reads it); main's status is 0
-// when nothing was torn, lost or duplicated.
+// Prints one STRESS line on the board's console (tests/firmware/check_stress.py reads it); main's
+// status is 0 when nothing was torn, lost or duplicated. Boards: the MPS2-AN386 (Cortex-M4F,
+// AtomicSync) and the micro:bit (Cortex-M0, CriticalSectionSync under PRIMASK): stress_board.hpp.
 #include <cstdint>
 #include <initializer_list>
 
 #include "channel.hpp"
-#include "rwtacho/platform/mps2_an386/board.hpp"
-#include "rwtacho/platform/mps2_an386/cmsdk_uart.hpp"
-#include "rwtacho/platform/mps2_an386/nvic.hpp"
-#include "stress_isr.hpp"
+#include "stress_board.hpp"
 #include "tally.hpp"
 #include "text_line.hpp"
 
@@ -24,7 +22,6 @@ namespace {
 
 using rwtacho::demo::TextLine;
 namespace stress = rwtacho::stress;
-namespace mps2 = rwtacho::platform::mps2;
 
 constexpr std::uint32_t kInterrupts = RWTACHO_STRESS_INTERRUPTS;
 /// Loop bound: an iteration (eight rounds of reads and a step, about 1 500 instructions) sees
@@ -60,14 +57,13 @@ bool inRing(std::uint32_t tick, const stress::Tally& t) { return t.ticks - tick 
 }  // namespace
 
 int main() {
-  mps2::uart0().start();
+  stress::boardStart();
   stress::Tally& t = stress::tally();
   rwtacho::core::TachoConfig cfg = rwtacho::core::defaultConfig();
   cfg.maxRpm = rwtacho::core::cfg::kMaxRpm;  // the stress counts 8 edges per tick whatever the period
   if (stress::task().configure(cfg) != rwtacho::core::ConfigError::Ok) {
     return 3;
   }
-  mps2::nvicEnable(mps2::kTimer1Irq, 0x00U);
   stress::startStress();
 
   Findings f;
@@ -117,7 +113,6 @@ int main() {
     }
   }
   stress::stopStress();
-  mps2::nvicDisable(mps2::kTimer1Irq);
   const std::uint32_t finalTotal = stress::counter().total();
 
   // one text line, written in two parts (each within TextLine's capacity)
@@ -132,7 +127,7 @@ int main() {
   found.field("capture_retries", f.captureRetries).field("backwards", f.backwards);
   found.field("final_total", finalTotal).field("lost_or_duplicated", finalTotal - t.edges).text("\n");
   for (const TextLine* part : {&what, &found}) {
-    if (part->truncated() || mps2::uart0().write(part->data(), part->size()) != rwtacho::hal::HalStatus::Ok) {
+    if (part->truncated() || !stress::print(part->data(), part->size())) {
       return 6;
     }
   }

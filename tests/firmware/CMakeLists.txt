@@ -12,14 +12,21 @@
 #                                   reads and steps; nothing torn, lost or duplicated (check_stress.py)
 #   firmware_preempt_stress_catches_unsynced   the same with an unprotected snapshot: caught
 find_package(Python3 REQUIRED COMPONENTS Interpreter)
-include(${PROJECT_SOURCE_DIR}/firmware/tacho_demo/demo_wheel.cmake)
-include(${PROJECT_SOURCE_DIR}/firmware/no_heap_link.cmake)
 set(checks ${PROJECT_SOURCE_DIR}/tests/checks)
 set(fw ${CMAKE_CURRENT_SOURCE_DIR})
 find_program(RWTACHO_QEMU_SYSTEM_ARM NAMES qemu-system-arm)
 if(NOT RWTACHO_QEMU_SYSTEM_ARM)
-  set(RWTACHO_QEMU_SYSTEM_ARM qemu-system-arm)  # check_telemetry.py reports the SKIP (exit 77)
+  set(RWTACHO_QEMU_SYSTEM_ARM qemu-system-arm)  # the check scripts report the SKIP (exit 77)
 endif()
+include(${CMAKE_CURRENT_SOURCE_DIR}/stress_tests.cmake)  # every board that builds preempt_stress
+if(NOT TARGET tacho_demo)
+  get_property(fw_tests DIRECTORY PROPERTY TESTS)
+  set_tests_properties(${fw_tests} PROPERTIES LABELS "firmware;target" SKIP_RETURN_CODE 77)
+  set_tests_properties(firmware_preempt_stress PROPERTIES TIMEOUT 900)
+  return()
+endif()
+include(${PROJECT_SOURCE_DIR}/firmware/tacho_demo/demo_wheel.cmake)
+include(${PROJECT_SOURCE_DIR}/firmware/no_heap_link.cmake)
 set(wheel --rpm-milli ${RWTACHO_DEMO_RPM_MILLI} --pulses ${RWTACHO_DEMO_PULSES}
           --start-mdeg ${RWTACHO_DEMO_START_MDEG} --seconds ${RWTACHO_DEMO_SECONDS} --clock-hz ${RWTACHO_DEMO_CLOCK_HZ})
 
@@ -100,15 +107,6 @@ add_test(NAME firmware_stack_budget_bites
                  ${checks}/check_callgraph.py --entry "void Irq9_Handler[(]=4" ${libgcc})
 set_tests_properties(firmware_stack_budget_bites PROPERTIES
                      PASS_REGULAR_EXPRESSION "FLIGHT RULE VIOLATED: stack of void Irq9_Handler[(][)] is [0-9]+ B, budget 4 B")
-
-# Real interrupt preemption (issue 12, firmware/preempt_stress, docs/reliability.md)
-add_test(NAME firmware_preempt_stress
-         COMMAND ${Python3_EXECUTABLE} ${fw}/check_stress.py --qemu ${RWTACHO_QEMU_SYSTEM_ARM}
-                 --elf $<TARGET_FILE:preempt_stress> --log ${CMAKE_CURRENT_BINARY_DIR}/preempt_stress.out
-                 --min-interrupts ${RWTACHO_STRESS_INTERRUPTS} --timeout 600)
-# the same stress with the snapshot unprotected: it must find the tearing (built by the test)
-add_test(NAME firmware_preempt_stress_catches_unsynced
-         COMMAND bash -c "cmake --build '${PROJECT_BINARY_DIR}' --target preempt_stress_unsynced > '${CMAKE_CURRENT_BINARY_DIR}/unsynced.build.log' 2>&1 || { cat '${CMAKE_CURRENT_BINARY_DIR}/unsynced.build.log'; exit 1; }; exec '${Python3_EXECUTABLE}' '${fw}/check_stress.py' --qemu '${RWTACHO_QEMU_SYSTEM_ARM}' --elf '${PROJECT_BINARY_DIR}/firmware/preempt_stress/preempt_stress_unsynced.elf' --log '${CMAKE_CURRENT_BINARY_DIR}/preempt_stress_unsynced.out' --expect torn")
 
 get_property(fw_tests DIRECTORY PROPERTY TESTS)
 set_tests_properties(${fw_tests} PROPERTIES LABELS "firmware;target" TIMEOUT 180 SKIP_RETURN_CODE 77)

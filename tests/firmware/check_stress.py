@@ -2,10 +2,11 @@
 """Runs the preemption stress firmware under QEMU and checks its verdict line (issue 12).
 
   check_stress.py --qemu QEMU --elf IMAGE --log FILE [--timeout S] [--min-interrupts N]
-                  [--expect clean|torn]
+                  [--expect clean|torn] [--machine M] [--qemu-option OPT ...] [--console uart|semihosting]
 
-QEMU runs the image on the emulated MPS2-AN386 with -icount (interrupts are taken at exact
-instruction boundaries, deterministically) and UART 0 written to FILE, under a hard timeout. The
+QEMU runs the image on the emulated board (mps2-an386, or microbit for the Cortex-M0) with -icount
+(interrupts are taken at exact instruction boundaries, deterministically) and the firmware's
+console (the first UART, or semihosting) written to FILE, under a hard timeout. The
 firmware (firmware/preempt_stress) checks every value the core handed its task against its stress
 interrupt's own tally and prints one STRESS line; this script reads that line only:
   clean: at least N interrupts, interrupts landed inside the read paths (at several distinct
@@ -33,6 +34,10 @@ def main():
     ap.add_argument("--timeout", type=int, default=300)
     ap.add_argument("--min-interrupts", type=int, default=1)
     ap.add_argument("--expect", choices=("clean", "torn"), default="clean")
+    ap.add_argument("--machine", default="mps2-an386")
+    ap.add_argument("--qemu-option", action="append", default=[], help="one more QEMU argument (repeatable)")
+    ap.add_argument("--console", choices=("uart", "semihosting"), default="uart",
+                    help="where the firmware prints: the first UART (-serial) or semihosting")
     a = ap.parse_args()
     qemu = shutil.which(a.qemu) or (a.qemu if os.path.exists(a.qemu) else None)
     if not qemu:
@@ -40,9 +45,13 @@ def main():
         return 77
     if os.path.exists(a.log):
         os.remove(a.log)
-    cmd = [qemu, "-M", "mps2-an386", "-nodefaults", "-nic", "none", "-display", "none", "-monitor", "none",
-           "-icount", "shift=4,sleep=off", "-serial", f"file:{a.log}", "-semihosting-config", "enable=on,target=native",
-           "-kernel", a.elf]
+    if a.console == "uart":
+        console = ["-serial", f"file:{a.log}", "-semihosting-config", "enable=on,target=native"]
+    else:
+        console = ["-chardev", f"file,id=console,path={a.log}", "-semihosting-config",
+                   "enable=on,target=native,chardev=console"]
+    cmd = [qemu, "-M", a.machine, *a.qemu_option, "-nodefaults", "-display", "none", "-monitor", "none",
+           "-icount", "shift=4,sleep=off", *console, "-kernel", a.elf]
     try:
         p = subprocess.run(cmd, capture_output=True, text=True, timeout=a.timeout)
     except subprocess.TimeoutExpired:
