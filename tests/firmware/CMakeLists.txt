@@ -1,4 +1,4 @@
-# The firmware demo on the emulated MPS2-AN386 (firmware/tacho_demo), label "firmware":
+# The firmware images under QEMU (firmware/), label "firmware": the demo on the MPS2-AN386
 #   firmware_telemetry_<config>     run it under QEMU (hard timeout) and check its telemetry
 #                                   against the model (check_telemetry.py)
 #   firmware_telemetry_detects_wrong_wheel   the checker fails when the firmware's counts are not
@@ -11,6 +11,8 @@
 #   firmware_preempt_stress         issue 12: the ISR entries from a fast interrupt while the task
 #                                   reads and steps; nothing torn, lost or duplicated (check_stress.py)
 #   firmware_preempt_stress_catches_unsynced   the same with an unprotected snapshot: caught
+#   firmware_symbols_preempt_stress the flight-rule symbol check on the stress image
+# (the preemption stress runs on the micro:bit in the cortex-m0 preset too: stress_tests.cmake)
 find_package(Python3 REQUIRED COMPONENTS Interpreter)
 set(checks ${PROJECT_SOURCE_DIR}/tests/checks)
 set(fw ${CMAKE_CURRENT_SOURCE_DIR})
@@ -56,8 +58,7 @@ set_tests_properties(firmware_telemetry_detects_wrong_wheel PROPERTIES
                      PASS_REGULAR_EXPRESSION "FAIL: sample [0-9]+: count [0-9]+, the wheel crossed")
 
 add_test(NAME firmware_symbols COMMAND ${Python3_EXECUTABLE} ${checks}/check_symbols.py --image --nm ${CMAKE_NM}
-                                       $<TARGET_FILE:tacho_demo> $<TARGET_FILE:tacho_demo_ideal>
-                                       $<TARGET_FILE:preempt_stress>)
+                                       $<TARGET_FILE:tacho_demo> $<TARGET_FILE:tacho_demo_ideal>)
 
 # Images with one violation each (not built by default: the tests build them)
 function(violation_image name source root)
