@@ -50,22 +50,19 @@ hal::HalStatus Mps2SamplingTick::waitForTick(std::uint32_t lastSeenSeq, std::uin
   }
   const std::uint64_t deadline = timeBase().nowCycles() + std::uint64_t{timeoutUs} * kCyclesPerUs;
   for (std::uint32_t wake = 0U; wake < kMaxWakeups; ++wake) {
+    maskInterrupts();  // check and sleep under the mask: a tick in between still ends the WFI
     const std::uint32_t s = seq_.load(std::memory_order_acquire);
     if (s != lastSeenSeq) {
+      unmaskInterrupts();
       seq = s;
       return hal::HalStatus::Ok;
     }
     if (timeoutUs == 0U || timeBase().nowCycles() >= deadline) {
+      unmaskInterrupts();
       return hal::HalStatus::Timeout;
     }
-    // Not under PRIMASK: QEMU 7.2 does not end a WFI for an interrupt PRIMASK masks (the
-    // architecture says it must; measured here, every edge due while the task slept under the
-    // mask was taken one timer period late). Unmasked, a tick landing between the check above
-    // and the WFI is seen at the next interrupt (an edge, the time base, or the next tick: then
-    // the core counts an overrun); the count itself is safe, latched in the tick interrupt.
-    if (seq_.load(std::memory_order_acquire) == lastSeenSeq) {
-      sleepUntilInterrupt();
-    }
+    sleepUntilInterrupt();
+    unmaskInterrupts();  // the pending interrupt is taken here
   }
   return hal::HalStatus::Timeout;
 }

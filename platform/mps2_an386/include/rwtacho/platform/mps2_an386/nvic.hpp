@@ -1,5 +1,5 @@
 // The Cortex-M interrupt controller (NVIC, ARMv7-M architecture registers): enable an external
-// interrupt with a priority; and the sleep the sampling task waits in.
+// interrupt with a priority; and the masked check-then-sleep the sampling task waits with.
 #pragma once
 
 #include <cstdint>
@@ -22,7 +22,12 @@ inline void nvicEnable(std::uint32_t irq, std::uint8_t priority) {
 
 inline void nvicDisable(std::uint32_t irq) { reg(kNvicIcer + (irq / 32U) * 4U) = 1U << (irq % 32U); }
 
-/// Task context: sleeps until an interrupt (WFI; the DSB first lets pending writes land).
+/// Task context: masks interrupts (PRIMASK). A pending interrupt still ends sleepUntilInterrupt.
+inline void maskInterrupts() { __asm volatile("cpsid i" ::: "memory"); }
+inline void unmaskInterrupts() { __asm volatile("cpsie i" ::: "memory"); }
+/// Task context, interrupts masked: sleeps until an interrupt is pending (WFI ends on one even
+/// while PRIMASK masks it: ARMv7-M B1.5.19), so a condition checked under the mask cannot be
+/// missed. The DSB first lets pending writes land.
 inline void sleepUntilInterrupt() { __asm volatile("dsb\n\twfi" ::: "memory"); }
 
 }  // namespace rwtacho::platform::mps2
