@@ -40,12 +40,12 @@ add_subdirectory(hal)
 add_subdirectory(src/model)
 add_subdirectory(src/core)
 add_subdirectory(platform)
-# a board platform builds its firmware (platform/<board>, firmware/: the MPS2-AN386 demo); the
+# a board platform builds its firmware (platform/<board>, src/firmware/: the MPS2-AN386 demo); the
 # Cortex-M0's emulated micro:bit runs the preemption stress firmware only (no board platform)
 if(RWTACHO_PLATFORM STREQUAL "mps2_an386")
-  add_subdirectory(firmware)
+  add_subdirectory(src/firmware)
 elseif(RWTACHO_BUILD_TESTS AND RWTACHO_QEMU_MACHINE STREQUAL "microbit")
-  add_subdirectory(firmware/preempt_stress)
+  add_subdirectory(src/firmware/preempt_stress)
 endif()
 
 if(RWTACHO_BUILD_HOST_TOOLS)

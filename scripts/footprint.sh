@@ -41,7 +41,7 @@ cmake -S . -B "$fw" -G Ninja -DCMAKE_TOOLCHAIN_FILE=toolchains/arm-none-eabi-cor
   -DRWTACHO_PLATFORM=mps2_an386 -DRWTACHO_BUILD_HOST_TOOLS=OFF -DRWTACHO_BUILD_TESTS=OFF -DRWTACHO_BUILD_BENCHMARKS=OFF \
   > "$fw.log" 2>&1 || { cat "$fw.log"; exit 1; }
 cmake --build "$fw" --target tacho_demo >> "$fw.log" 2>&1 || { tail -30 "$fw.log"; exit 1; }
-fwelf=$fw/firmware/tacho_demo/tacho_demo.elf
+fwelf=$fw/src/firmware/tacho_demo/tacho_demo.elf
 read -r fwtext fwdata fwbss < <(arm-none-eabi-size "$fwelf" | awk 'NR==2{print $1, $2, $3}')
 fwsym() { printf '%d' "0x$(arm-none-eabi-nm -S "$fwelf" | awk -v n="$1" '$4 == n {print $2; exit}')"; }
 edges=$(fwsym _ZN7rwtacho4demo16kWheelEdgeCyclesE)
@@ -59,7 +59,7 @@ stack=$(sed -n 's/^set(RWTACHO_STACK_SIZE "\(.*\)" CACHE.*/\1/p' platform/runtim
   echo "|---|---|---|---|---|"
   printf '%s\n' "${rows[@]}"
   echo
-  echo "## The firmware demo (\`firmware/tacho_demo\`, MPS2-AN386, Cortex-M4F, MinSizeRel)"
+  echo "## The firmware demo (\`src/firmware/tacho_demo\`, MPS2-AN386, Cortex-M4F, MinSizeRel)"
   echo
   echo "The whole image: the core, one channel, the board platform (\`librwtacho_platform.a\`:"
   echo "$platform B of code), the runtime, the telemetry text and the demo wheel's recorded edge times"

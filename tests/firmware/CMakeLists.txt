@@ -1,4 +1,4 @@
-# The firmware images under QEMU (firmware/), label "firmware": the demo on the MPS2-AN386
+# The firmware images under QEMU (src/firmware/), label "firmware": the demo on the MPS2-AN386
 #   firmware_telemetry_<config>     run it under QEMU (hard timeout) and check its telemetry
 #                                   against the model (check_telemetry.py)
 #   firmware_telemetry_detects_wrong_wheel   the checker fails when the firmware's counts are not
@@ -27,8 +27,8 @@ if(NOT TARGET tacho_demo)
   set_tests_properties(firmware_preempt_stress PROPERTIES TIMEOUT 900)
   return()
 endif()
-include(${PROJECT_SOURCE_DIR}/firmware/tacho_demo/demo_wheel.cmake)
-include(${PROJECT_SOURCE_DIR}/firmware/no_heap_link.cmake)
+include(${PROJECT_SOURCE_DIR}/src/firmware/tacho_demo/demo_wheel.cmake)
+include(${PROJECT_SOURCE_DIR}/src/firmware/no_heap_link.cmake)
 set(wheel --rpm-milli ${RWTACHO_DEMO_RPM_MILLI} --pulses ${RWTACHO_DEMO_PULSES}
           --start-mdeg ${RWTACHO_DEMO_START_MDEG} --seconds ${RWTACHO_DEMO_SECONDS} --clock-hz ${RWTACHO_DEMO_CLOCK_HZ})
 
@@ -62,7 +62,7 @@ add_test(NAME firmware_symbols COMMAND ${Python3_EXECUTABLE} ${checks}/check_sym
 
 # Images with one violation each (not built by default: the tests build them)
 function(violation_image name source root)
-  add_executable(${name} EXCLUDE_FROM_ALL ${PROJECT_SOURCE_DIR}/firmware/tacho_demo/main.cpp ${source})
+  add_executable(${name} EXCLUDE_FROM_ALL ${PROJECT_SOURCE_DIR}/src/firmware/tacho_demo/main.cpp ${source})
   target_compile_definitions(${name} PRIVATE RWTACHO_DEMO_IDEAL=0 RWTACHO_DEMO_SAMPLES=1U
                                              RWTACHO_DEMO_THETA_E_MDEG=${RWTACHO_DEMO_THETA_E_MDEG}U)
   target_link_libraries(${name} PRIVATE rwtacho_demo_common rwtacho_core rwtacho_model rwtacho_platform

@@ -8,8 +8,8 @@
 set -euo pipefail
 build=$1 image=$2 python=$3 checker=$4
 shift 4
-mapfile -t graphs < <(find "$build/firmware/tacho_demo/CMakeFiles/$image.dir" \
-  "$build/firmware/tacho_demo/CMakeFiles/rwtacho_demo_common.dir" "$build/platform/mps2_an386" "$build/src/core" \
+mapfile -t graphs < <(find "$build/src/firmware/tacho_demo/CMakeFiles/$image.dir" \
+  "$build/src/firmware/tacho_demo/CMakeFiles/rwtacho_demo_common.dir" "$build/platform/mps2_an386" "$build/src/core" \
   -name '*.ci' | sort)
 if [ ${#graphs[@]} -lt 10 ]; then
   echo "FAIL: only ${#graphs[@]} call graphs under $build (built with -fcallgraph-info? a compiler cache that" \

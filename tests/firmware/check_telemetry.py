@@ -30,7 +30,7 @@ import subprocess
 import sys
 from fractions import Fraction
 
-sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "firmware", "tacho_demo"))
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "src", "firmware", "tacho_demo"))
 from wheel_edges import edge_times, parse_offsets  # noqa: E402
 
 BAND_LOW, BAND_HIGH, BAND_CHECKED, FAULT, OVERRUN, AVG_VALID = 1 << 3, 1 << 4, 1 << 2, 1 << 5, 1 << 6, 1 << 15

@@ -17,7 +17,7 @@ add_test(NAME firmware_preempt_stress
                  --min-interrupts ${RWTACHO_STRESS_INTERRUPTS} --timeout 600)
 # the same stress with the snapshot unprotected: it must find the tearing (built by the test)
 add_test(NAME firmware_preempt_stress_catches_unsynced
-         COMMAND bash -c "cmake --build '${PROJECT_BINARY_DIR}' --target preempt_stress_unsynced > '${CMAKE_CURRENT_BINARY_DIR}/unsynced.build.log' 2>&1 || { cat '${CMAKE_CURRENT_BINARY_DIR}/unsynced.build.log'; exit 1; }; exec '${Python3_EXECUTABLE}' '${fw}/check_stress.py' --qemu '${RWTACHO_QEMU_SYSTEM_ARM}' --elf '${PROJECT_BINARY_DIR}/firmware/preempt_stress/preempt_stress_unsynced.elf' --log '${CMAKE_CURRENT_BINARY_DIR}/preempt_stress_unsynced.out' --expect torn ${stress_board_text}")
+         COMMAND bash -c "cmake --build '${PROJECT_BINARY_DIR}' --target preempt_stress_unsynced > '${CMAKE_CURRENT_BINARY_DIR}/unsynced.build.log' 2>&1 || { cat '${CMAKE_CURRENT_BINARY_DIR}/unsynced.build.log'; exit 1; }; exec '${Python3_EXECUTABLE}' '${fw}/check_stress.py' --qemu '${RWTACHO_QEMU_SYSTEM_ARM}' --elf '${PROJECT_BINARY_DIR}/src/firmware/preempt_stress/preempt_stress_unsynced.elf' --log '${CMAKE_CURRENT_BINARY_DIR}/preempt_stress_unsynced.out' --expect torn ${stress_board_text}")
 
 # the stress image obeys the flight rules like the firmware (no heap, float helpers, exceptions,
 # RTTI, atexit, OS in the linked image)

@@ -21,7 +21,7 @@ target_include_directories(rwtacho_demo_common PUBLIC ${CMAKE_CURRENT_SOURCE_DIR
 target_link_libraries(rwtacho_demo_common PUBLIC rwtacho_core rwtacho_platform)
 rwtacho_flight_target(rwtacho_demo_common)
 
-include(${PROJECT_SOURCE_DIR}/firmware/no_heap_link.cmake)
+include(${PROJECT_SOURCE_DIR}/src/firmware/no_heap_link.cmake)
 
 function(rwtacho_demo_image name ideal)
   add_executable(${name} main.cpp)

@@ -3,7 +3,7 @@
 # wrapped. One board file: the MPS2-AN386 (Cortex-M4F, platform/mps2_an386) or the micro:bit
 # (Cortex-M0, the cortex-m0 preset's QEMU machine). preempt_stress_unsynced (not built by
 # default): the same with a snapshot published without any protocol, which the stress must catch.
-include(${PROJECT_SOURCE_DIR}/firmware/no_heap_link.cmake)
+include(${PROJECT_SOURCE_DIR}/src/firmware/no_heap_link.cmake)
 if(RWTACHO_PLATFORM STREQUAL "mps2_an386")
   set(board mps2_an386_board.cpp)
   set(default_interrupts 1000000)
@@ -17,8 +17,8 @@ set(RWTACHO_STRESS_INTERRUPTS ${default_interrupts} CACHE STRING "Stress interru
 
 function(rwtacho_stress_image name unsynced interrupts)
   add_executable(${name} ${ARGN} main.cpp channel.cpp stress_interrupt.cpp ${board}
-                         ${PROJECT_SOURCE_DIR}/firmware/tacho_demo/text_line.cpp)
-  target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/firmware/tacho_demo
+                         ${PROJECT_SOURCE_DIR}/src/firmware/tacho_demo/text_line.cpp)
+  target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/src/firmware/tacho_demo
                                              ${PROJECT_SOURCE_DIR}/tests/firmware/violations)
   target_compile_definitions(${name} PRIVATE RWTACHO_STRESS_UNSYNCED=${unsynced}
                                              RWTACHO_STRESS_INTERRUPTS=${interrupts}U)
