@@ -27,6 +27,8 @@ struct EdgeSample {
 class CaptureWheel {
  public:
   static constexpr std::int64_t kRev = 360'000'000'000LL;
+  /// Recent edges remembered for edgeAt (64 KiB; the rigs live in static storage: static_rig.hpp).
+  static constexpr std::uint32_t kRecent = 4096U;
 
   CaptureWheel(std::uint32_t pulses, const std::int64_t* offsetsNdeg, std::int64_t periodTicks, std::uint8_t timerBits,
                std::int64_t startNdeg)
@@ -110,13 +112,13 @@ class CaptureWheel {
   }
 
   /// The true angle and exact time of a recent edge captured at `floorTicks` (the newest such
-  /// edge); false when it is older than the last 4096 edges.
+  /// edge); false when it is older than the last kRecent edges.
   bool edgeAt(std::int64_t floorTicks, std::int64_t& angleNdeg, double& exactTicks) const {
-    for (std::uint32_t i = 0U; i < 4096U && i < seq_; ++i) {
-      const Recent& r = recent_[(seq_ - 1U - i) & 4095U];
-      if (r.floorTicks == floorTicks) {
+    for (std::uint32_t i = 0U; i < kRecent && i < seq_; ++i) {
+      const Recent& r = recent_[(seq_ - 1U - i) & (kRecent - 1U)];
+      if (r.floorLow == static_cast<std::uint32_t>(floorTicks)) {
         angleNdeg = r.angle;
-        exactTicks = r.exact;
+        exactTicks = static_cast<double>(floorTicks) + static_cast<double>(r.frac);
         return true;
       }
     }
@@ -148,7 +150,8 @@ class CaptureWheel {
     return te > periodTicks_ ? periodTicks_ : te;
   }
   void emit(EdgeSample& s, std::int64_t te, std::int64_t angle, double exact) {
-    recent_[seq_ & 4095U] = Recent{te, angle, exact};
+    recent_[seq_ & (kRecent - 1U)] =
+        Recent{angle, static_cast<std::uint32_t>(te), static_cast<float>(exact - static_cast<double>(te))};
     ++seq_;
     ++s.count;
     if (s.edges < 1024U) {
@@ -157,12 +160,14 @@ class CaptureWheel {
     }
   }
 
+  // 16 bytes: the low 32 bits of the captured time (unique within kRecent edges) and the exact
+  // time's fraction above it
   struct Recent {
-    std::int64_t floorTicks;
     std::int64_t angle;
-    double exact;
+    std::uint32_t floorLow;
+    float frac;
   };
-  Recent recent_[4096] = {};
+  Recent recent_[kRecent] = {};
   std::uint32_t p_;
   std::int64_t pos_[256] = {};
   std::int64_t periodTicks_;

@@ -16,6 +16,7 @@
 #include "capture_wheel.hpp"
 #include "rwtacho/core/calibrated_estimator.hpp"
 #include "rwtacho/model/equations.hpp"
+#include "static_rig.hpp"
 #include "test_support.hpp"
 
 using rwtacho::core::CalibratedConfig;
@@ -149,7 +150,8 @@ TEST(CalibratedEstimator, NoSampleEverOutsideTheClaimedBound) {
     randomOffsets(rng, pulses, theta, offsets);
     const auto w = static_cast<std::uint16_t>(rng.uniform(1U, 32U));
     const std::uint64_t mrpm = rng.uniform(1'000U, 2'000'000U);
-    Harness h(config(pulses, tsUs, w, theta), offsets, rng.uniformSigned(0, kRev - 1));
+    Harness& h =
+        rwtacho::testing::freshRig<Harness>(config(pulses, tsUs, w, theta), offsets, rng.uniformSigned(0, kRev - 1));
     h.wheel.setRate(rateOf(mrpm, tsUs));
     // enough samples for 10 revolutions, at least 3 windows, at most 400
     const std::uint64_t perRev = 60'000'000'000ULL / (mrpm * tsUs) + 1U;
@@ -189,7 +191,8 @@ TEST(CalibratedEstimator, ConvergesWithinEightRevolutionsAndThenBeatsTheIdealBou
   for (std::uint32_t trial = 0U; trial < 6U; ++trial) {
     std::int64_t offsets[18];
     randomOffsets(rng, 18U, 1'000U, offsets);
-    Harness h(config(18U, 100'000U, 4U, 1'000U), offsets, rng.uniformSigned(0, kRev - 1));
+    Harness& h =
+        rwtacho::testing::freshRig<Harness>(config(18U, 100'000U, 4U, 1'000U), offsets, rng.uniformSigned(0, kRev - 1));
     h.wheel.setRate(rateOf(33'333U, 100'000U) + 2'000'000);  // 33.33.. rpm (100/3 exactly)
     std::uint32_t convergedAt = 0U;
     for (std::uint32_t n = 1U; n <= 18U * 12U; ++n) {
@@ -217,7 +220,7 @@ TEST(CalibratedEstimator, FlaggedCountsNeverTrainIt) {
   std::int64_t offsets[18];
   Rng rng(0xF1A6ULL);
   randomOffsets(rng, 18U, 1'000U, offsets);
-  Harness h(config(18U, 100'000U, 8U, 1'000U), offsets, 12'345'678);
+  Harness& h = rwtacho::testing::freshRig<Harness>(config(18U, 100'000U, 8U, 1'000U), offsets, 12'345'678);
   h.wheel.setRate(rateOf(130'000U, 100'000U));
   h.train = false;  // every sample flagged by the monitor
   for (std::uint32_t n = 0U; n < 200U; ++n) {
@@ -245,7 +248,7 @@ TEST(CalibratedEstimator, SpeedRampsKeepTheClaimAndStepsRecoverInOneWindow) {
   // 200 rpm/s: x changes by 200 * 24 * 0.125^2 / 60 = 1.25 counts/period per period
   const std::int64_t dRate = rateOf(25'000U, 125'000U);  // 25 rpm per period = 200 rpm/s
   c.accelQ16 = 2U * 81'920U;                             // 1.25 counts/period^2 in Q16, doubled
-  Harness h(c, offsets, 0);
+  Harness& h = rwtacho::testing::freshRig<Harness>(c, offsets, 0);
   h.wheel.setRate(rateOf(500'000U, 125'000U));
   for (std::uint32_t n = 0U; n < 150U; ++n) {
     h.step();  // learn at constant speed
@@ -275,7 +278,7 @@ TEST(CalibratedEstimator, FastSpeedStepKeepsTheClaimAndTheNumbering) {
   randomOffsets(rng, 24U, 1'000U, offsets);
   CalibratedConfig c = config(24U, 125'000U, 6U, 1'000U);
   c.accelQ16 = 2U * 3'276'800U;  // 8000 rpm/s = 50 counts/period^2 at P 24, Ts 0.125 s; doubled
-  Harness h(c, offsets, 0);
+  Harness& h = rwtacho::testing::freshRig<Harness>(c, offsets, 0);
   h.wheel.setRate(rateOf(500'000U, 125'000U));
   for (std::uint32_t n = 0U; n < 150U; ++n) {
     h.step();
@@ -300,7 +303,7 @@ TEST(CalibratedEstimator, DirectionReversalKeepsThePatternAligned) {
   std::int64_t offsets[18];
   Rng rng(0x2E7E25EULL);
   randomOffsets(rng, 18U, 1'000U, offsets);
-  Harness h(config(18U, 100'000U, 4U, 1'000U), offsets, 77'000'000'000);
+  Harness& h = rwtacho::testing::freshRig<Harness>(config(18U, 100'000U, 4U, 1'000U), offsets, 77'000'000'000);
   h.wheel.setRate(rateOf(120'000U, 100'000U));
   for (std::uint32_t n = 0U; n < 120U; ++n) {
     h.step();
@@ -327,7 +330,7 @@ TEST(CalibratedEstimator, ResyncKeepsThePulseIndex) {
   std::int64_t offsets[30];
   Rng rng(0x2E5ECULL);
   randomOffsets(rng, 30U, 1'000U, offsets);
-  Harness h(config(30U, 100'000U, 4U, 1'000U), offsets, 5'000'000'000);
+  Harness& h = rwtacho::testing::freshRig<Harness>(config(30U, 100'000U, 4U, 1'000U), offsets, 5'000'000'000);
   h.wheel.setRate(rateOf(300'000U, 100'000U));
   for (std::uint32_t n = 0U; n < 100U; ++n) {
     h.step();
@@ -360,7 +363,7 @@ TEST(CalibratedEstimator, ReplacedWheelIsRelearned) {
   std::int64_t offsets[18];
   Rng rng(0x0EE1ULL);
   randomOffsets(rng, 18U, 1'000U, offsets);
-  Harness h(config(18U, 100'000U, 4U, 1'000U), offsets, 0);
+  Harness& h = rwtacho::testing::freshRig<Harness>(config(18U, 100'000U, 4U, 1'000U), offsets, 0);
   h.wheel.setRate(rateOf(200'000U, 100'000U));  // 6 samples per revolution
   for (std::uint32_t n = 0U; n < 60U; ++n) {
     h.step();
@@ -388,7 +391,7 @@ TEST(CalibratedEstimator, SixteenBitTimerWrapsHarmlessly) {
   CalibratedConfig c = config(18U, 100'000U, 4U, 1'000U);
   c.timerBits = 16U;
   c.timerHz = 500'000U;
-  Harness h(c, offsets, 0);
+  Harness& h = rwtacho::testing::freshRig<Harness>(c, offsets, 0);
   h.wheel.setRate(rateOf(1'000'000U, 100'000U));
   for (std::uint32_t n = 0U; n < 200U; ++n) {
     h.step();
@@ -430,7 +433,7 @@ TEST(CalibratedEstimator, DeadDoubledAndChatteringPulsesAreFlaggedWithTheirIndex
       std::int64_t offsets[18];
       randomOffsets(rng, 18U, 1'000U, offsets);
       const std::int64_t start = 1'000'000'000;  // 1 deg: the first edge is pulse 1
-      Harness h(config(18U, 100'000U, 4U, 1'000U), offsets, start);
+      Harness& h = rwtacho::testing::freshRig<Harness>(config(18U, 100'000U, 4U, 1'000U), offsets, start);
       const std::int64_t rate = rateOf(mrpm, 100'000U);
       h.wheel.setRate(rate);
       const std::uint32_t perRev = static_cast<std::uint32_t>(kRev / rate) + 1U;

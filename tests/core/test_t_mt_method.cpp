@@ -8,6 +8,7 @@
 #include "rwtacho/core/mt_method.hpp"
 #include "rwtacho/core/t_method.hpp"
 #include "rwtacho/model/equations.hpp"
+#include "static_rig.hpp"
 #include "test_support.hpp"
 
 using rwtacho::core::EdgeTrack;
@@ -73,7 +74,8 @@ TEST(TMethod, OneRevolutionIsExactForAnyMisplacement) {
     const auto p = static_cast<std::uint32_t>(rng.uniform(8U, 64U));
     std::int64_t offsets[64];
     rwtacho::testing::randomOffsets(rng, p, 180'000U / p - 1U, offsets);
-    Rig r(p, offsets, 100'000U, 1'000'000U, 32U, 180'000U / p - 1U, rng.uniformSigned(0, kRev - 1));
+    Rig& r = rwtacho::testing::freshRig<Rig>(p, offsets, 100'000U, 1'000'000U, 32U, 180'000U / p - 1U,
+                                             rng.uniformSigned(0, kRev - 1));
     r.wheel.setRate(static_cast<std::int64_t>(rng.uniform(6U, 1'500U)) * 600'000'000LL);  // 6..1500 rpm
     for (std::uint32_t n = 0U; n < 40U; ++n) {
       r.step();
@@ -107,8 +109,8 @@ TEST(MtMethod, ClaimHoldsOnEverySample) {
     std::int64_t offsets[64];
     rwtacho::testing::randomOffsets(rng, p, theta, offsets);
     const bool narrow = rng.chance(50U);
-    Rig r(p, offsets, 100'000U, narrow ? 500'000U : 1'000'000U, narrow ? 16U : 32U, theta,
-          rng.uniformSigned(0, kRev - 1));
+    Rig& r = rwtacho::testing::freshRig<Rig>(p, offsets, 100'000U, narrow ? 500'000U : 1'000'000U, narrow ? 16U : 32U,
+                                             theta, rng.uniformSigned(0, kRev - 1));
     r.wheel.setRate(static_cast<std::int64_t>(rng.uniform(1'000U, 1'500'000U)) * 600'000);  // 1..1500 rpm
     const auto w = static_cast<std::uint16_t>(rng.uniform(1U, 20U));
     const MtParams mt{w, r.period, 0U};
@@ -134,7 +136,7 @@ TEST(MtMethod, ClaimHoldsOnEverySample) {
 TEST(MtMethod, BelowOnePulsePerWindowUsesTheLastInterval) {
   std::int64_t offsets[18] = {};
   offsets[3] = 900'000'000;
-  Rig r(18U, offsets, 100'000U, 1'000'000U, 32U, 1'000U, 0);
+  Rig& r = rwtacho::testing::freshRig<Rig>(18U, offsets, 100'000U, 1'000'000U, 32U, 1'000U, 0);
   r.wheel.setRate(6'000'000'000LL);  // 6 deg = 0.3 spacing per period
   std::uint32_t valid = 0U;
   for (std::uint32_t n = 0U; n < 100U; ++n) {
@@ -152,8 +154,9 @@ TEST(MtMethod, BelowOnePulsePerWindowUsesTheLastInterval) {
 // passed, so after a drop the edge is still labelled with its physical pulse.
 TEST(MtMethod, DroppedTimestampsKeepThePulseNumbering) {
   std::int64_t offsets[18] = {};
-  Rig r(18U, offsets, 100'000U, 1'000'000U, 32U, 1'000U, 500'000'000);  // first edge: pulse 1
-  r.wheel.setRate(600'000'000LL * 100);                                 // 100 rpm: 3 pulses/period
+  Rig& r = rwtacho::testing::freshRig<Rig>(18U, offsets, 100'000U, 1'000'000U, 32U, 1'000U,
+                                           500'000'000);  // first edge: pulse 1
+  r.wheel.setRate(600'000'000LL * 100);                   // 100 rpm: 3 pulses/period
   for (std::uint32_t n = 0U; n < 30U; ++n) {
     r.step(5U);
   }
