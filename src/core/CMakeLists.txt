@@ -4,7 +4,7 @@
 add_library(rwtacho_core STATIC band_monitor.cpp pulse_counter.cpp speed_task.cpp
   # capture-timer estimators (T, M/T, calibrated) and pulse health
   calibrated_estimator.cpp edge_track.cpp interval_speed.cpp mt_method.cpp pulse_health.cpp pulse_positions.cpp
-  t_method.cpp)
+  t_method.cpp capture_path.cpp)
 add_library(rwtacho::core ALIAS rwtacho_core)
 target_include_directories(rwtacho_core PUBLIC ${PROJECT_SOURCE_DIR}/include)
 target_link_libraries(rwtacho_core PUBLIC rwtacho_hal)

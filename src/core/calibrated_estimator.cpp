@@ -93,21 +93,21 @@ void CalibratedEstimator::endSample(std::uint32_t count, std::uint16_t periods, 
   est_ = (cal.valid && (!ma_.valid || cal.uQ16 <= ma_.uQ16)) ? cal : ma_;
 }
 
-Reference CalibratedEstimator::reference() const {
-  if (!est_.valid || !window_.full()) {
+Reference CalibratedEstimator::referenceOf(const SpeedEstimate& e) const {
+  if (!e.valid || !window_.full()) {
     return Reference{false, 0U, 0U, 0U, 0U, 0U};
   }
   // lag: twice the distance from the estimate's centre to the end of the last sample, periods
-  const std::uint64_t centre = est_.fromTicks + (est_.toTicks - est_.fromTicks) / 2U;
+  const std::uint64_t centre = e.fromTicks + (e.toTicks - e.fromTicks) / 2U;
   const std::uint64_t now = track_.boundary(0U).tickTicks;
   const std::uint64_t lagTicks = now > centre ? 2U * (now - centre) : 0U;
   const std::uint64_t lag = (lagTicks * PeriodTicks::kDen + period_.num - 1U) / period_.num;
   // span: the moving average's boundaries are ticks (their timing error counts); the M/T span's
   // are captured edges, timed by the capture timer itself
-  const bool fromTicks = est_.fromTicks == ma_.fromTicks && est_.toTicks == ma_.toTicks;
+  const bool fromTicks = e.fromTicks == ma_.fromTicks && e.toTicks == ma_.toTicks;
   return Reference{true,
-                   est_.xQ16,
-                   est_.uQ16,
+                   e.xQ16,
+                   e.uQ16,
                    cfg_.accelQ16,
                    lag > UINT32_MAX ? UINT32_MAX : static_cast<std::uint32_t>(lag),
                    fromTicks ? window_.sumPeriods() : 0U};

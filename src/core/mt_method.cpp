@@ -23,7 +23,7 @@ EdgeAngle edgeAngle(const EdgeRecord& from, const EdgeRecord& to, std::uint32_t 
   const std::uint64_t n = static_cast<std::uint64_t>(forward ? dp : -dp);
   std::int64_t angle = static_cast<std::int64_t>(n << fx::kFracBits);
   std::uint64_t err = (from.pulse == to.pulse) ? 0U : eQ16;  // whole revolutions cancel exactly
-  if (positions != nullptr && positions->converged(from.pulse) && positions->converged(to.pulse)) {
+  if (positions != nullptr && positions->trusted(from.pulse) && positions->trusted(to.pulse)) {
     // forward the angle is (to + d_to) - (from + d_from); in reverse its mirror
     const std::int64_t corr = static_cast<std::int64_t>(positions->offsetQ16(to.pulse)) -
                               static_cast<std::int64_t>(positions->offsetQ16(from.pulse));

@@ -27,8 +27,18 @@ void PulsePositions::reset() {
   offset_.fill(0);
   errQ16_.fill(0U);
   updates_.fill(0U);
+  verified_.fill(0U);
+  epoch_ = 0U;
   convergedPulses_ = 0U;
   restarts_ = 0U;
+}
+
+void PulsePositions::suspectAll() {
+  epoch_ = static_cast<std::uint16_t>(epoch_ + 1U);
+  if (epoch_ == 0U) {
+    verified_.fill(UINT16_MAX);  // after 65 536 suspicions: no stale epoch may match again
+    epoch_ = 1U;
+  }
 }
 
 void PulsePositions::forget(std::uint32_t pulse) {
@@ -50,6 +60,7 @@ void PulsePositions::learn(const PositionSample& s) {
   const std::uint32_t k = s.pulse;
   const std::int64_t meas = clampOffset(s.offsetQ16);
   const std::uint64_t err = s.errQ16 > kMaxErrQ16 ? kMaxErrQ16 : s.errQ16;
+  verified_[k] = epoch_;  // a measurement since the last suspicion: agreeing or relearning
   if (updates_[k] == 0U) {
     offset_[k] = static_cast<std::int32_t>(meas);
     errQ16_[k] = static_cast<std::uint32_t>(err);

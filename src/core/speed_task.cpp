@@ -21,6 +21,11 @@ const char* configErrorName(ConfigError e) {
     case ConfigError::CountSpeedOutOfRange: return "one count is beyond the speed format: P x Ts must be >= 1832 us";
     case ConfigError::TachoModelOutOfRange: return "tacho model is not Ideal or Nonuniform";
     case ConfigError::ReferenceSourceOutOfRange: return "reference source is not OwnAverage or External";
+    case ConfigError::EstimatorOutOfRange: return "estimator is not MovingAverage, Calibrated, TMethod or MtMethod";
+    case ConfigError::NoCaptureTimer: return "a capture-timer estimator needs a capture timer (none attached)";
+    case ConfigError::CaptureTimerOutOfRange:
+      return "capture timer out of range (1 kHz..200 MHz, 16..32 bits, one sample period shorter than a wrap)";
+    case ConfigError::CaptureThetaEOutOfRange: return "capture estimators need theta_e below 180/P deg";
   }
   return "unknown";
 }
@@ -62,6 +67,10 @@ ConfigError validate(const TachoConfig& c) {
   }
   if (c.referenceSource != ReferenceSource::OwnAverage && c.referenceSource != ReferenceSource::External) {
     return ConfigError::ReferenceSourceOutOfRange;
+  }
+  if (c.estimator != EstimatorKind::MovingAverage && c.estimator != EstimatorKind::Calibrated &&
+      c.estimator != EstimatorKind::TMethod && c.estimator != EstimatorKind::MtMethod) {
+    return ConfigError::EstimatorOutOfRange;
   }
   if (c.pulsesPerRev < cfg::kMinPulsesPerRev || c.pulsesPerRev > cfg::kMaxPulsesPerRev) {
     return ConfigError::PulsesPerRevOutOfRange;

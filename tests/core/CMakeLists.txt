@@ -48,6 +48,7 @@ add_executable(core_tests
   test_pulse_health.cpp
   test_t_mt_method.cpp
   test_wide_math.cpp
+  test_speed_task_capture.cpp
 )
 target_link_libraries(core_tests PRIVATE rwtacho_core rwtacho_model rwtacho_test_fakes rwtacho_cpputest)
 target_compile_options(core_tests PRIVATE $<$<COMPILE_LANGUAGE:CXX>:${RWTACHO_HOST_WARNINGS}>)
@@ -79,7 +80,7 @@ endif()
 # The same fault and healthy-wheel properties with RWTACHO_SWEEP_SCALE times the wheels, host only
 # (the target suite above keeps its runtime modest).
 if(NOT CMAKE_CROSSCOMPILING)
-  add_executable(core_sweep main.cpp test_fault_property.cpp test_healthy_sweep.cpp)
+  add_executable(core_sweep main.cpp test_fault_property.cpp test_healthy_sweep.cpp test_speed_task_capture.cpp)
   target_compile_definitions(core_sweep PRIVATE RWTACHO_SWEEP_SCALE=40)
   target_link_libraries(core_sweep PRIVATE rwtacho_core rwtacho_model rwtacho_test_fakes rwtacho_cpputest)
   target_compile_options(core_sweep PRIVATE ${RWTACHO_HOST_WARNINGS})

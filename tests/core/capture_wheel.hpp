@@ -24,14 +24,18 @@ struct EdgeSample {
   core::CapturedEdge edge[1024];
 };
 
-class CaptureWheel {
+/// `Recent`: edges remembered for edgeAt, 16 B each (a power of two; 4096: 64 KiB). The rigs
+/// live in static storage (static_rig.hpp).
+template <std::uint32_t Recent = 4096U>
+class BasicCaptureWheel {
+  static_assert((Recent & (Recent - 1U)) == 0U, "Recent must be a power of two");
+
  public:
   static constexpr std::int64_t kRev = 360'000'000'000LL;
-  /// Recent edges remembered for edgeAt (64 KiB; the rigs live in static storage: static_rig.hpp).
-  static constexpr std::uint32_t kRecent = 4096U;
+  static constexpr std::uint32_t kRecent = Recent;
 
-  CaptureWheel(std::uint32_t pulses, const std::int64_t* offsetsNdeg, std::int64_t periodTicks, std::uint8_t timerBits,
-               std::int64_t startNdeg)
+  BasicCaptureWheel(std::uint32_t pulses, const std::int64_t* offsetsNdeg, std::int64_t periodTicks,
+                    std::uint8_t timerBits, std::int64_t startNdeg)
       : p_(pulses), periodTicks_(periodTicks), bits_(timerBits), phi_(startNdeg) {
     for (std::uint32_t k = 0U; k < pulses; ++k) {
       pos_[k] = static_cast<std::int64_t>(k) * kRev / static_cast<std::int64_t>(pulses) + offsetsNdeg[k];
@@ -115,7 +119,7 @@ class CaptureWheel {
   /// edge); false when it is older than the last kRecent edges.
   bool edgeAt(std::int64_t floorTicks, std::int64_t& angleNdeg, double& exactTicks) const {
     for (std::uint32_t i = 0U; i < kRecent && i < seq_; ++i) {
-      const Recent& r = recent_[(seq_ - 1U - i) & (kRecent - 1U)];
+      const RecentEdge& r = recent_[(seq_ - 1U - i) & (kRecent - 1U)];
       if (r.floorLow == static_cast<std::uint32_t>(floorTicks)) {
         angleNdeg = r.angle;
         exactTicks = static_cast<double>(floorTicks) + static_cast<double>(r.frac);
@@ -151,7 +155,7 @@ class CaptureWheel {
   }
   void emit(EdgeSample& s, std::int64_t te, std::int64_t angle, double exact) {
     recent_[seq_ & (kRecent - 1U)] =
-        Recent{angle, static_cast<std::uint32_t>(te), static_cast<float>(exact - static_cast<double>(te))};
+        RecentEdge{angle, static_cast<std::uint32_t>(te), static_cast<float>(exact - static_cast<double>(te))};
     ++seq_;
     ++s.count;
     if (s.edges < 1024U) {
@@ -162,12 +166,12 @@ class CaptureWheel {
 
   // 16 bytes: the low 32 bits of the captured time (unique within kRecent edges) and the exact
   // time's fraction above it
-  struct Recent {
+  struct RecentEdge {
     std::int64_t angle;
     std::uint32_t floorLow;
     float frac;
   };
-  Recent recent_[kRecent] = {};
+  RecentEdge recent_[kRecent] = {};
   std::uint32_t p_;
   std::int64_t pos_[256] = {};
   std::int64_t periodTicks_;
@@ -184,6 +188,8 @@ class CaptureWheel {
   std::int64_t extraTicks_ = 0;
 };
 
+using CaptureWheel = BasicCaptureWheel<>;
+
 /// The true mean speed over the last `periods` periods, Q16 counts per period, rounded down
 /// (exact to < 1 LSB): dPhi * P / (360e9 * periods).
 inline std::uint64_t trueMeanQ16(std::int64_t dPhiNdeg, std::uint32_t pulses, std::uint32_t periods) {
@@ -198,8 +204,8 @@ inline std::uint64_t trueMeanQ16(std::int64_t dPhiNdeg, std::uint32_t pulses, st
 /// A claim about the span between two captured edges: the true mean over the exact span,
 /// (angle_b - angle_a) P / 360e9 spacings over (t_b - t_a) exact ticks, times Ts in ticks, is
 /// within x +- u (+1 LSB for double rounding). False when the edges are no longer known.
-inline bool holdsOverEdges(const CaptureWheel& w, const core::SpeedEstimate& e, std::uint32_t pulses,
-                           double periodTicks) {
+template <typename Wheel>
+bool holdsOverEdges(const Wheel& w, const core::SpeedEstimate& e, std::uint32_t pulses, double periodTicks) {
   std::int64_t a0 = 0;
   std::int64_t a1 = 0;
   double t0 = 0.0;

@@ -9,7 +9,7 @@
 
 namespace rwtacho::testing {
 
-inline constexpr std::size_t kRigArenaBytes = 112U * 1024U;
+inline constexpr std::size_t kRigArenaBytes = 106U * 1024U;
 
 inline unsigned char* rigArena() {
   alignas(std::max_align_t) static unsigned char arena[kRigArenaBytes];

@@ -133,8 +133,14 @@ TEST(SpeedTask, EveryConfigErrorIsReported) {
       {[](TachoConfig& c) { c.tachoModel = static_cast<TachoModel>(2); }, ConfigError::TachoModelOutOfRange},
       {[](TachoConfig& c) { c.referenceSource = static_cast<ReferenceSource>(9); },
        ConfigError::ReferenceSourceOutOfRange},
+      {[](TachoConfig& c) { c.estimator = static_cast<rwtacho::core::EstimatorKind>(4); },
+       ConfigError::EstimatorOutOfRange},
   };
-  bool seen[16] = {};
+  bool seen[32] = {};
+  // valid configurations this platform cannot run (SpeedTaskCapture tests them one by one)
+  seen[static_cast<int>(ConfigError::NoCaptureTimer)] = true;
+  seen[static_cast<int>(ConfigError::CaptureTimerOutOfRange)] = true;
+  seen[static_cast<int>(ConfigError::CaptureThetaEOutOfRange)] = true;
   for (const Case& k : cases) {
     TachoConfig c = rwtacho::core::defaultConfig();
     k.mutate(c);

@@ -72,6 +72,8 @@ class CalibratedEstimator {
   void restart();
   /// Forget the learned pattern too (a new wheel).
   void forgetPattern() { positions_.reset(); }
+  /// The wheel went unseen (a gap): the pattern is kept but untrusted until re-measured.
+  void suspectPattern() { positions_.suspectAll(); }
 
   /// Task context: the first tick (the start boundary of the first sample), as SpeedTask primes.
   void prime(std::uint32_t tickTimerRaw) { track_.onTick(tickTimerRaw); }
@@ -83,7 +85,10 @@ class CalibratedEstimator {
   /// The last estimate: the window's mean speed with the claimed bound.
   const SpeedEstimate& estimate() const { return est_; }
   /// For the monitor (estimator.hpp): the expected count per period of the next sample.
-  Reference reference() const;
+  Reference reference() const { return referenceOf(est_); }
+  /// The same for another estimate of this window (plain M/T, T-method): the lag of its
+  /// centre behind the last tick; no reference before the window is full.
+  Reference referenceOf(const SpeedEstimate& e) const;
   /// Misplacement the last window's ends still carried, Q16 spacings (e before learning).
   std::uint64_t remainingMisplacementQ16() const { return est_.valid ? est_.angleErrQ16 : cfg_.eQ16; }
   /// The plain M/T estimate of the same window (no learned offsets), for comparison.

@@ -39,4 +39,11 @@ inline constexpr std::uint64_t kMaxIntervalTicks = std::uint64_t{1} << 40;
 inline constexpr std::uint32_t kLearnShift = 3U;
 inline constexpr std::uint8_t kConvergedUpdates = 4U;
 
+/// Behind SpeedTask (capture_path.hpp): the learned-position tolerance the timer cannot see
+/// (0.002 spacing), the pulse-health ratio margin before learning (0.25: timer tick and what the
+/// acceleration leaves; the acceleration's own allowance is added per interval) and after (0.1).
+inline constexpr std::uint64_t kPatternTolQ16 = 131U;
+inline constexpr std::uint64_t kHealthMarginQ16 = 16'384U;
+inline constexpr std::uint64_t kLearnedMarginQ16 = 6'554U;
+
 }  // namespace rwtacho::core::calcfg

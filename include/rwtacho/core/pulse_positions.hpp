@@ -50,6 +50,13 @@ class PulsePositions {
   void forget(std::uint32_t pulse);
 
   bool converged(std::uint32_t pulse) const { return pulse < pulses_ && updates_[pulse] >= calcfg::kConvergedUpdates; }
+  /// Converged and confirmed by a measurement since the last suspectAll(): only a trusted
+  /// position may narrow an estimate's claim.
+  bool trusted(std::uint32_t pulse) const { return converged(pulse) && verified_[pulse] == epoch_; }
+  /// Task context, O(1): the task lost sight of the wheel (a gap it could not time): the wheel
+  /// may have been replaced meanwhile. Every position stays learned (for the health limits) but
+  /// untrusted until a new measurement agrees with it (or relearns it).
+  void suspectAll();
   /// Every pulse converged.
   bool allConverged() const { return convergedPulses_ == pulses_ && pulses_ > 0U; }
   std::int32_t offsetQ16(std::uint32_t pulse) const { return pulse < pulses_ ? offset_[pulse] : 0; }
@@ -67,6 +74,8 @@ class PulsePositions {
   std::array<std::int32_t, calcfg::kMaxPulses> offset_{};
   std::array<std::uint32_t, calcfg::kMaxPulses> errQ16_{};
   std::array<std::uint8_t, calcfg::kMaxPulses> updates_{};
+  std::array<std::uint16_t, calcfg::kMaxPulses> verified_{};  // epoch of the last agreeing measurement
+  std::uint16_t epoch_ = 0U;
   std::uint32_t pulses_ = 0U;
   std::uint32_t convergedPulses_ = 0U;
   std::uint32_t restarts_ = 0U;

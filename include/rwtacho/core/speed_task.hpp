@@ -7,6 +7,7 @@
 #include <cstdint>
 
 #include "rwtacho/core/band_monitor.hpp"
+#include "rwtacho/core/capture_path.hpp"
 #include "rwtacho/core/config.hpp"
 #include "rwtacho/core/estimator.hpp"
 #include "rwtacho/core/pulse_counter.hpp"
@@ -44,6 +45,9 @@ struct TachoConfig {
   /// every instant the counter is latched lies within a window of this width around its nominal
   /// time (latency in [0, d], or jitter +-d/2). The band widens by d times the pulse rate.
   std::uint32_t tickTimingUs;
+  /// Which estimator gives the speed and the monitor's reference. The capture kinds need a
+  /// CapturePath (attachCapture); without one configure() rejects them (NoCaptureTimer).
+  EstimatorKind estimator = EstimatorKind::MovingAverage;
 };
 
 enum class ConfigError : std::uint8_t {
@@ -61,8 +65,12 @@ enum class ConfigError : std::uint8_t {
   CountSpeedOutOfRange,       ///< one count in one period is beyond the RpmQ16 range (P x Ts < 1.832 ms)
   TachoModelOutOfRange,       ///< not a TachoModel enumerator
   ReferenceSourceOutOfRange,  ///< not a ReferenceSource enumerator
+  EstimatorOutOfRange,        ///< not an EstimatorKind enumerator
+  NoCaptureTimer,             ///< a capture estimator selected, but no CapturePath attached
+  CaptureTimerOutOfRange,     ///< the capture timer cannot time one sampling period (wraps, out of range)
+  CaptureThetaEOutOfRange,    ///< the capture estimators need theta_e < 180/P (e < 1 spacing)
 };
-inline constexpr ConfigError kLastConfigError = ConfigError::ReferenceSourceOutOfRange;
+inline constexpr ConfigError kLastConfigError = ConfigError::CaptureThetaEOutOfRange;
 
 /// Short name of a ConfigError, for logs and telemetry decoders.
 const char* configErrorName(ConfigError e);
@@ -110,14 +118,30 @@ class SpeedTask {
 
   /// Task context, once per sampling tick, with the tick latch's snapshot. O(1).
   const TachoTelemetry& step(const TickSample& tick);
+  /// The same with a capture timer: `timerTick` is the capture timer's value latched at the same
+  /// tick (a second TickLatch fed with the timer in the tick ISR). A pair from different ticks
+  /// (an ISR between the two reads) is a torn snapshot: nothing is lost, the next tick covers it.
+  /// O(1) per edge of the sample.
+  const TachoTelemetry& step(const TickSample& tick, const TickSample& timerTick);
+
+  /// Task context, at initialisation: the platform's capture timer and edge ring (static
+  /// storage, outlives the task), or nullptr for none. Takes effect at the next configure().
+  void attachCapture(CapturePath* path) { attached_ = path; }
+  /// Task context: the wheel's direction for the following samples (from the motor drive; a
+  /// tacho without a direction signal cannot tell). Used by the capture estimators.
+  void setRotation(Rotation r) { rotation_ = r; }
+  /// The active capture path (nullptr with the moving average).
+  const CapturePath* capture() const { return capture_; }
 
   const TachoTelemetry& telemetry() const { return tel_; }
   const TachoConfig& config() const { return cfg_; }
   const DerivedConstants& derived() const { return k_; }
 
  private:
+  const TachoTelemetry& stepImpl(const TickSample& tick, const TickSample* timerTick);
   void breakWindow(std::uint32_t periods);
   Reference ownReference() const;
+  void captureTelemetry(std::uint32_t& st);
   void convertExternalReference();
 
   TachoConfig cfg_{};
@@ -134,6 +158,12 @@ class SpeedTask {
   fx::RpmQ16 externalRpm_{0};
   fx::RpmQ16 externalTolRpm_{0};
   bool externalSet_ = false;
+  CapturePath* attached_ = nullptr;  // the platform's, if any
+  CapturePath* capture_ = nullptr;   // attached_ while a capture estimator is configured
+  Rotation rotation_ = Rotation::Forward;
+  std::uint32_t lastMissing_ = 0U;
+  std::uint32_t lastSpurious_ = 0U;
+  std::uint32_t lastDropped_ = 0U;
   bool configured_ = false;
   bool primed_ = false;
   std::uint32_t lastSeq_ = 0U;

@@ -8,6 +8,16 @@
 namespace rwtacho::core {
 
 namespace detail {
+/// Q16 counts per period -> RpmQ16: x 60e6 / (P Ts_us), rounded down, saturated.
+constexpr std::int32_t rpmFromCountQ16(std::uint64_t xQ16, std::uint32_t pulsesPerRev, std::uint32_t samplePeriodUs) {
+  constexpr std::uint64_t kMaxX = std::uint64_t{1} << 37;  // x 60e6 < 2^63
+  const std::uint64_t x = xQ16 > kMaxX ? kMaxX : xQ16;
+  const std::uint64_t q = (x * model::fixed::kMicrosPerMinute) / (std::uint64_t{pulsesPerRev} * samplePeriodUs);
+  return q > static_cast<std::uint64_t>(INT32_MAX) ? INT32_MAX : static_cast<std::int32_t>(q);
+}
+static_assert(rpmFromCountQ16(std::uint64_t{3} << 15, 18U, 100'000U) == 3'276'800,
+              "1.5 counts at P 18, Ts 0.1 s: 50 rpm");
+
 constexpr std::uint32_t saturatingAdd(std::uint32_t a, std::uint32_t b, std::uint32_t limit) {
   return (a >= limit || limit - a < b) ? limit : a + b;
 }
@@ -15,7 +25,18 @@ constexpr std::uint32_t saturatingAdd(std::uint32_t a, std::uint32_t b, std::uin
 
 template <typename Estimator>
 ConfigError SpeedTask<Estimator>::configure(const TachoConfig& c) {
-  const ConfigError err = validate(c);
+  ConfigError err = validate(c);
+  if (err == ConfigError::Ok && c.estimator != EstimatorKind::MovingAverage) {
+    const std::uint64_t e = derive(c).eQ16;
+    if (attached_ == nullptr) {
+      err = ConfigError::NoCaptureTimer;
+    } else {
+      const CaptureCheck cc = attached_->check(c.estimator, c.pulsesPerRev, c.samplePeriodUs, c.windowSamples, e);
+      err = cc == CaptureCheck::TimerOutOfRange    ? ConfigError::CaptureTimerOutOfRange
+            : cc == CaptureCheck::ThetaEOutOfRange ? ConfigError::CaptureThetaEOutOfRange
+                                                   : ConfigError::Ok;
+    }
+  }
   tel_.lastConfigError = static_cast<std::uint16_t>(err);
   if (err != ConfigError::Ok) {
     // F Prime parameter convention: a rejected value leaves the running one in force.
@@ -29,6 +50,15 @@ ConfigError SpeedTask<Estimator>::configure(const TachoConfig& c) {
   const MonitorConfig mc{k_.eQ16, c.persistSamples, c.clearSamples, k_.timingQ16,
                          std::uint64_t{k_.maxCountsPerPeriod} << fx::kFracBits};
   monitor_.configure(mc);  // keeps the latch and the counters
+  capture_ = (c.estimator == EstimatorKind::MovingAverage) ? nullptr : attached_;
+  if (capture_ != nullptr) {
+    capture_->configure(c.estimator, c.pulsesPerRev, c.samplePeriodUs, c.windowSamples, k_.eQ16, k_.accelQ16,
+                        c.counterWidthBits);
+    lastMissing_ = capture_->health().missingPulses;
+    lastSpurious_ = capture_->health().spuriousEdges;
+    lastDropped_ = capture_->health().droppedEdges;
+  }
+  tel_.estimatorKind = static_cast<std::uint8_t>(c.estimator);
   if (!configured_) {
     monitor_.reset();
   }
@@ -96,6 +126,14 @@ void SpeedTask<Estimator>::convertExternalReference() {
 template <typename Estimator>
 Reference SpeedTask<Estimator>::ownReference() const {
   const Reference r = estimator_.reference();
+  if (capture_ != nullptr) {
+    // The capture estimator's claim when it is the tighter allowance for the next sample (u and
+    // the drift over lag; either is a bound, so the monitor may use the smaller).
+    const Reference c = capture_->reference();
+    if (c.valid && (!r.valid || 2U * c.uQ16 + c.aQ16 * c.lagPeriods <= 2U * r.uQ16 + r.aQ16 * r.lagPeriods)) {
+      return c;
+    }
+  }
   if (r.valid || !holding_) {
     return r;
   }
@@ -126,6 +164,37 @@ void SpeedTask<Estimator>::breakWindow(std::uint32_t periods) {
 
 template <typename Estimator>
 const TachoTelemetry& SpeedTask<Estimator>::step(const TickSample& tick) {
+  return stepImpl(tick, nullptr);
+}
+
+template <typename Estimator>
+const TachoTelemetry& SpeedTask<Estimator>::step(const TickSample& tick, const TickSample& timerTick) {
+  return stepImpl(tick, &timerTick);
+}
+
+template <typename Estimator>
+void SpeedTask<Estimator>::captureTelemetry(std::uint32_t& st) {
+  if (capture_ == nullptr) {
+    return;
+  }
+  const PulseHealthStatus& h = capture_->health();
+  st |= (h.missingPulses != lastMissing_) ? status::kPulseMissing : 0U;
+  st |= (h.spuriousEdges != lastSpurious_) ? status::kPulseSpurious : 0U;
+  st |= (h.droppedEdges != lastDropped_) ? status::kEdgesDropped : 0U;
+  st |= capture_->patternLearned() ? status::kPatternLearned : 0U;
+  lastMissing_ = h.missingPulses;
+  lastSpurious_ = h.spuriousEdges;
+  lastDropped_ = h.droppedEdges;
+  tel_.missingPulses = h.missingPulses;
+  tel_.spuriousEdges = h.spuriousEdges;
+  tel_.droppedEdges = h.droppedEdges;
+  tel_.pulseFaultEdge = h.lastFaultEdge;
+  tel_.pulseFaultIndex = h.lastFaultPulse;
+  tel_.pulseFaultKind = static_cast<std::uint8_t>(h.lastFault);
+}
+
+template <typename Estimator>
+const TachoTelemetry& SpeedTask<Estimator>::stepImpl(const TickSample& tick, const TickSample* timerTick) {
   std::uint32_t st = 0U;
   const std::uint32_t sticky = tel_.status & status::kConfigRejected;
   if (!configured_) {
@@ -133,7 +202,9 @@ const TachoTelemetry& SpeedTask<Estimator>::step(const TickSample& tick) {
     return tel_;
   }
   const std::uint32_t latchedBits = monitor_.faultLatched() ? (status::kFaultLatched | status::kNotTrustworthy) : 0U;
-  if (!tick.consistent) {
+  const bool timerTorn =
+      capture_ != nullptr && timerTick != nullptr && (!timerTick->consistent || timerTick->tickSeq != tick.tickSeq);
+  if (!tick.consistent || timerTorn) {
     // No new data this step; the next consistent tick covers the gap exactly (the latch holds
     // the counter value of its own tick), so nothing is lost, only delayed.
     tel_.tornSnapshots = tel_.tornSnapshots == UINT32_MAX ? UINT32_MAX : tel_.tornSnapshots + 1U;
@@ -150,6 +221,9 @@ const TachoTelemetry& SpeedTask<Estimator>::step(const TickSample& tick) {
     lastSeq_ = tick.tickSeq;
     lastRaw_ = tick.counterRaw;
     primed_ = true;
+    if (capture_ != nullptr && timerTick != nullptr) {
+      capture_->prime(tick.counterRaw, timerTick->counterRaw);
+    }
     tel_.sampleIndex = tick.tickSeq;
     tel_.status = status::kResync | latchedBits | sticky;
     return tel_;
@@ -177,6 +251,14 @@ const TachoTelemetry& SpeedTask<Estimator>::step(const TickSample& tick) {
     // count is reported for diagnosis but is not a sample (no kCountValid). A held reference
     // ages by the gap (it is time, not counts); the averages keep their last values.
     breakWindow(span);
+    if (capture_ != nullptr) {
+      // the capture timer may have wrapped meanwhile: restart the time chain at this tick
+      if (timerTick != nullptr) {
+        capture_->prime(tick.counterRaw, timerTick->counterRaw);
+      } else {
+        capture_->resync();
+      }
+    }
     tel_.periods = span > UINT16_MAX ? UINT16_MAX : static_cast<std::uint16_t>(span);
     tel_.speedRpmQ16 = 0;
     tel_.refCountQ16 = 0U;
@@ -242,6 +324,34 @@ const TachoTelemetry& SpeedTask<Estimator>::step(const TickSample& tick) {
       }
     }
   }
+  if (capture_ != nullptr) {
+    if (timerTick != nullptr) {
+      // After the verdict: a flagged or implausible count (or any count while a fault is
+      // latched) never trains the learned pattern, and restarts the capture window too.
+      const bool brk = implausible || flagged;
+      capture_->sample(CaptureSampleInput{tick.counterRaw, count, periods, timerTick->counterRaw, rotation_,
+                                          !brk && latchedBits == 0U, brk});
+    } else {
+      capture_->resync();  // no time for this tick: nothing to measure until primed again
+      primed_ = false;
+    }
+  }
+  // The configured estimator's output: the capture estimate when it has one, else the average.
+  const SpeedEstimate ce = capture_ != nullptr ? capture_->estimate() : kNoEstimate;
+  if (ce.valid) {
+    st |= status::kCaptureEstimate;
+    tel_.estCountQ16 = ce.xQ16;
+    tel_.estUncertaintyQ16 = ce.uQ16;
+    tel_.remainingMisplacementQ16 = capture_->remainingMisplacementQ16();
+  } else if (estimator_.sumPeriods() != 0U) {
+    const Reference ma = estimator_.reference();
+    const std::uint32_t pp = estimator_.sumPeriods();
+    tel_.estCountQ16 = (estimator_.sumCounts() << fx::kFracBits) / pp;
+    tel_.estUncertaintyQ16 = ma.valid ? ma.uQ16 : ((std::uint64_t{fx::kOne} + k_.eQ16 + pp - 1U) / pp + 1U);
+    tel_.remainingMisplacementQ16 = k_.eQ16;
+  }
+  tel_.estSpeedRpmQ16 = detail::rpmFromCountQ16(tel_.estCountQ16, cfg_.pulsesPerRev, cfg_.samplePeriodUs);
+  captureTelemetry(st);
   tel_.windowFill = estimator_.fill();
   tel_.heldGapPeriods = heldGap_ > UINT16_MAX ? UINT16_MAX : static_cast<std::uint16_t>(heldGap_);
   st |= estimator_.full() ? status::kWindowFull : 0U;

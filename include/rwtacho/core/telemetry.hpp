@@ -3,6 +3,7 @@
 // the core sees is a bit in `status` and a counter here, never an assert.
 #pragma once
 
+#include <cstddef>
 #include <cstdint>
 
 namespace rwtacho::core {
@@ -42,10 +43,23 @@ inline constexpr std::uint32_t kHoldingReference = 1U << 19;
 inline constexpr std::uint32_t kConfigRejected =
     1U << 20;  ///< the last configure() failed: lastConfigError; the previous configuration runs
 inline constexpr std::uint32_t kNoTickYet = 1U << 21;  ///< the latch has not ticked since power-on: nothing to count
+// ---- capture-timer estimators (TachoConfig::estimator; appended, issue 11) ----
+/// estCountQ16 / estSpeedRpmQ16 / estUncertaintyQ16 are the capture estimator's (else the
+/// moving average's, as avgCountQ16 with its claim)
+inline constexpr std::uint32_t kCaptureEstimate = 1U << 22;
+/// pulse health flagged a dead pulse in this sample (pulseFaultIndex: which; missingPulses)
+inline constexpr std::uint32_t kPulseMissing = 1U << 23;
+/// pulse health flagged a spurious edge in this sample: a doubled pulse, a chattering magnet
+inline constexpr std::uint32_t kPulseSpurious = 1U << 24;
+/// every pulse's position is learned (the calibrated estimator has converged)
+inline constexpr std::uint32_t kPatternLearned = 1U << 25;
+/// the edge ring dropped timestamps in this sample (ring full; the pulses are still numbered)
+inline constexpr std::uint32_t kEdgesDropped = 1U << 26;
 }  // namespace status
 
-/// One sample's telemetry. No implicit padding (the 64-bit fields come first; 88 bytes on every
-/// target): a frame encoder may copy fields one by one. Which field a consumer may use under
+/// One sample's telemetry. No implicit padding (136 bytes on every target): a frame encoder may
+/// copy fields one by one. The first 88 bytes are the layout before issue 11, unchanged; the
+/// capture-estimator and pulse-health fields are appended. Which field a consumer may use under
 /// which status bits: docs/flight-core.md section 4.6.
 struct TachoTelemetry {
   std::uint64_t avgCountQ16;               ///< moving-average count per period, Q16 (64 bit: up to 419 418 counts)
@@ -70,7 +84,21 @@ struct TachoTelemetry {
   std::uint16_t maxConsecutiveViolations;  ///< high-water mark of that run
   std::uint16_t lastConfigError;           ///< ConfigError of the last configure() call (0 = ok)
   std::uint16_t heldGapPeriods;            ///< periods since the held reference's window ended (saturates)
+  // ---- appended (issue 11): the configured estimator's output and pulse health ----
+  std::uint64_t estCountQ16;               ///< the configured estimator's speed, Q16 counts per period
+  std::uint64_t estUncertaintyQ16;         ///< the bound it claims: |true mean - estCountQ16| < this
+  std::uint64_t remainingMisplacementQ16;  ///< misplacement the estimate still carries, Q16 spacings (e until learned)
+  std::int32_t estSpeedRpmQ16;             ///< estCountQ16 as a speed, RpmQ16
+  std::uint32_t missingPulses;             ///< total pulses pulse health flagged dead
+  std::uint32_t spuriousEdges;             ///< total edges pulse health flagged spurious
+  std::uint32_t droppedEdges;              ///< total edge timestamps the ring dropped
+  std::uint32_t pulseFaultEdge;            ///< edge sequence number of the last pulse fault
+  std::uint16_t pulseFaultIndex;           ///< pulse index (0..P-1) of the last pulse fault
+  std::uint8_t pulseFaultKind;             ///< PulseFault of the last pulse fault (0 none, 1 missing, 2 spurious)
+  std::uint8_t estimatorKind;              ///< EstimatorKind in force
 };
-static_assert(sizeof(TachoTelemetry) == 88U, "TachoTelemetry has implicit padding");
+static_assert(sizeof(TachoTelemetry) == 136U, "TachoTelemetry has implicit padding");
+static_assert(offsetof(TachoTelemetry, heldGapPeriods) == 86U && offsetof(TachoTelemetry, estCountQ16) == 88U,
+              "the pre-issue-11 layout (88 bytes) is kept; new fields only appended");
 
 }  // namespace rwtacho::core
