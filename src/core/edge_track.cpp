@@ -55,6 +55,7 @@ void EdgeTrack::reset() {
 
 void EdgeTrack::resync() {
   clock_.reset();
+  pending_ = false;
   recorded_ = 0U;
   run_ = 0U;
   prevGapTicks_ = 0U;
@@ -152,10 +153,22 @@ void EdgeTrack::onEdge(const CapturedEdge& e) {
     prevGapTicks_ = 0U;
     epoch_ = static_cast<std::uint16_t>(epoch_ + 1U);
   }
+  if (dir_ != lastDir_ || run_ < 2U) {
+    pending_ = false;  // a reversal or a broken chain: no two neighbours to judge against
+  }
   haveDir_ = true;
   lastDir_ = dir_;
 
+  if (pending_) {
+    pending_ = false;
+    const std::uint64_t tm = history(0U).timeTicks - history(1U).timeTicks;
+    if (deadPulseAgainstBothNeighbours(pendingPrevGap_, tm, t - history(0U).timeTicks)) {
+      confirmPendingMissing();
+    }
+  }
+
   bool singleGap = run_ >= 1U;
+  bool candidate = false;
   if (run_ >= 1U) {
     const EdgeRecord& last = history(0U);
     const std::uint64_t dt = t - last.timeTicks;
@@ -164,7 +177,14 @@ void EdgeTrack::onEdge(const CapturedEdge& e) {
       RatioLimits learned{0U, 0U};
       const bool isLearned = limitsFor(last.pulse, accelMarginQ16(prevGapTicks_), structural, learned);
       const IntervalVerdict v = classifyInterval(dt, prevGapTicks_, structural, isLearned ? &learned : nullptr);
-      if (v.fault == PulseFault::Moved) {
+      // Long enough to be a dead pulse at constant speed, though the acceleration allows it:
+      // judged again against the next interval too (and meanwhile nothing is relearned).
+      RatioLimits still{0U, 0U};
+      RatioLimits unused{0U, 0U};
+      static_cast<void>(limitsFor(last.pulse, 0U, still, unused));
+      candidate = (v.fault == PulseFault::None || v.fault == PulseFault::Moved) &&
+                  classifyInterval(dt, prevGapTicks_, still, nullptr).fault == PulseFault::Missing;
+      if (v.fault == PulseFault::Moved && !candidate) {
         // within theta_e but not where it was learned: relearn both ends of the gap
         ++health_.movedPulses;
         positions_->forget(last.pulse);
@@ -194,10 +214,118 @@ void EdgeTrack::onEdge(const CapturedEdge& e) {
       }
     }
     if (singleGap) {
+      pending_ = candidate;
+      pendingPrevGap_ = prevGapTicks_;
+      pendingSeq_ = e.seq;
       prevGapTicks_ = dt;
     }
   }
   record(t, singleGap);
+}
+
+void EdgeTrack::gapBounds(std::uint16_t from, std::uint64_t& lo, std::uint64_t& hi) const {
+  const std::uint32_t p = cfg_.pulsesPerRev;
+  const bool fwd = dir_ == Rotation::Forward;
+  const std::uint32_t to = fwd ? (from + 1U) % p : (from + p - 1U) % p;
+  lo = cfg_.eQ16 < fx::kOne ? fx::kOne - cfg_.eQ16 : 0U;
+  hi = fx::kOne + cfg_.eQ16;
+  if (positions_ == nullptr || p < 2U || !positions_->converged(from) || !positions_->converged(to)) {
+    return;
+  }
+  // forward the gap is 1 + d_to - d_from; in reverse (to = from - 1) it is 1 + d_from - d_to
+  const std::int64_t d = static_cast<std::int64_t>(positions_->offsetQ16(to)) - positions_->offsetQ16(from);
+  const std::int64_t g = static_cast<std::int64_t>(fx::kOne) + (fwd ? d : -d);
+  const auto err = static_cast<std::int64_t>(positions_->positionErrQ16(from) + positions_->positionErrQ16(to));
+  const std::int64_t l = g - err;
+  const std::int64_t h = g + err;
+  lo = l > static_cast<std::int64_t>(lo) ? static_cast<std::uint64_t>(l) : lo;  // never beyond e
+  hi = h > 0 && static_cast<std::uint64_t>(h) < hi ? static_cast<std::uint64_t>(h) : hi;
+}
+
+bool EdgeTrack::deadPulseAgainstBothNeighbours(std::uint64_t t1, std::uint64_t tm, std::uint64_t t3) const {
+  // Speeds in Q16 spacings per period, times in timer ticks (each known to one tick). A gap
+  // covered at mean speed v1 over t1 ends at a speed >= v1 - a t1 / 2; the same for the gap
+  // after (v3 over t3, from its start). In between, |dv/dt| <= a keeps the speed above
+  // max(s1 - a t, s3 - a (tm - t)) (the V a slow-down and speed-up at the bound draws). A healthy
+  // one-gap interval needs gap_m / tm at least that V's mean; below it, tm spans a dead pulse.
+  if (t1 < 2U || tm < 2U || t3 < 2U || t1 > calcfg::kMaxIntervalTicks || tm > calcfg::kMaxIntervalTicks ||
+      t3 > calcfg::kMaxIntervalTicks) {
+    return false;
+  }
+  const std::uint32_t p = cfg_.pulsesPerRev;
+  const bool fwd = dir_ == Rotation::Forward;
+  const std::uint16_t b = history(1U).pulse;  // the edge before the pending one
+  const auto prevOf = [p, fwd](std::uint32_t k) {
+    return static_cast<std::uint16_t>(fwd ? (k + p - 1U) % p : (k + 1U) % p);
+  };
+  const auto nextOf = [p, fwd](std::uint32_t k) {
+    return static_cast<std::uint16_t>(fwd ? (k + 1U) % p : (k + p - 1U) % p);
+  };
+  std::uint64_t g1Lo = 0U;
+  std::uint64_t g1Hi = 0U;
+  std::uint64_t gmLo = 0U;
+  std::uint64_t gmHi = 0U;
+  std::uint64_t g3Lo = 0U;
+  std::uint64_t g3Hi = 0U;
+  gapBounds(prevOf(b), g1Lo, g1Hi);
+  gapBounds(b, gmLo, gmHi);
+  gapBounds(nextOf(b), g3Lo, g3Hi);  // the healthy hypothesis: the pending edge is b + 1
+  constexpr std::uint64_t kUs = PeriodTicks::kDen;
+  const std::uint64_t num = cfg_.periodTicksNum;
+  const auto speedLo = [num](std::uint64_t g, std::uint64_t ticks) {
+    return static_cast<std::int64_t>(wide::mulDivFloor(g, num, ticks * kUs));
+  };
+  const auto driftHi = [this, num](std::uint64_t ticks) {  // a * ticks, Q16 spacings per period
+    return static_cast<std::int64_t>(wide::mulDivCeil(cfg_.accelQ16, ticks * kUs, num));
+  };
+  const std::int64_t s1 = speedLo(g1Lo, t1 + 1U) - driftHi(t1 + 1U) / 2 - 1;
+  const std::int64_t s3 = speedLo(g3Lo, t3 + 1U) - driftHi(t3 + 1U) / 2 - 1;
+  if (s1 <= 0 || s3 <= 0) {
+    return false;  // the bound allows the wheel to stop: nothing to conclude
+  }
+  // Lowest mean of max(s1 - a t, s3 - a (tm - t)) over tm, with A = a tm and D = s1 - s3:
+  // (s1 + s3)/2 - A/4 + D^2/(4A) when |D| < A, else max(s1, s3) - A/2 (monotone: rises with s1
+  // and s3, falls with A, so the lower bounds of s and the upper bound of A keep it a bound).
+  const std::int64_t a = driftHi(tm + 1U);
+  const std::int64_t d = s1 - s3;
+  const auto absD = static_cast<std::uint64_t>(d < 0 ? -d : d);
+  std::int64_t floorMean = 0;
+  if (a <= 0) {
+    floorMean = s1 < s3 ? s1 : s3;
+  } else if (absD >= static_cast<std::uint64_t>(a)) {
+    floorMean = (s1 > s3 ? s1 : s3) - a / 2 - 1;
+  } else {
+    const auto sq = static_cast<std::int64_t>(wide::mulDivFloor(absD, absD, 4U * static_cast<std::uint64_t>(a)));
+    floorMean = (s1 + s3) / 2 - (a + 3) / 4 + sq - 1;
+  }
+  const auto midHi = static_cast<std::int64_t>(wide::mulDivCeil(gmHi, num, (tm - 1U) * kUs));
+  return midHi < floorMean;
+}
+
+void EdgeTrack::confirmPendingMissing() {
+  // The pending edge is one pulse further on than numbered: renumber it and restart the chain
+  // at it (the interval before it was two gaps, not one).
+  const std::uint32_t p = cfg_.pulsesPerRev;
+  EdgeRecord& r = history_[(serial_ - 1U) & (calcfg::kEdgeHistory - 1U)];
+  const std::uint16_t dead = r.pulse;
+  if (dir_ == Rotation::Forward) {
+    r.pulseNo = static_cast<std::int32_t>(static_cast<std::uint32_t>(r.pulseNo) + 1U);
+    r.pulse = static_cast<std::uint16_t>((r.pulse + 1U) % p);
+  } else {
+    r.pulseNo = static_cast<std::int32_t>(static_cast<std::uint32_t>(r.pulseNo) - 1U);
+    r.pulse = static_cast<std::uint16_t>((r.pulse + p - 1U) % p);
+  }
+  advance(1U);
+  health_.missingPulses += 1U;
+  health_.firstFaultEdge = health_.faults == 0U ? pendingSeq_ : health_.firstFaultEdge;
+  ++health_.faults;
+  health_.lastFault = PulseFault::Missing;
+  health_.lastFaultPulse = dead;
+  health_.lastFaultEdge = pendingSeq_;
+  run_ = 1U;
+  base_ = r.timeTicks;
+  sumTicks_ = 0U;
+  prevGapTicks_ = pendingPrevGap_;
 }
 
 void EdgeTrack::record(std::uint64_t t, bool singleGap) {
@@ -237,7 +365,7 @@ void EdgeTrack::record(std::uint64_t t, bool singleGap) {
     sumTicks_ -= std::uint64_t{n} * (newBase - base_);
     base_ = newBase;
   }
-  if (learn_ && positions_ != nullptr && run_ >= 3U * p + 1U) {
+  if (learn_ && positions_ != nullptr && run_ >= 3U * p + 1U && !pending_) {
     measure();
   }
 }
@@ -285,12 +413,13 @@ void EdgeTrack::measure() {
 void EdgeTrack::onTick(std::uint32_t tickTimerRaw) {
   const std::uint64_t t = clock_.extend(tickTimerRaw);
   Boundary b{true, t, false, EdgeRecord{0U, 0, 0U, 0U}, false, EdgeRecord{0U, 0, 0U, 0U}};
-  if (recorded_ >= 1U) {
+  const std::uint32_t skip = unconfirmed();  // a pending edge's number may still change
+  if (recorded_ >= 1U + skip) {
     b.hasLast = true;
-    b.last = history(0U);
-    if (recorded_ >= 2U && history(1U).direction == b.last.direction) {
+    b.last = history(skip);
+    if (recorded_ >= 2U + skip && history(skip + 1U).direction == b.last.direction) {
       b.hasPrev = true;
-      b.prev = history(1U);
+      b.prev = history(skip + 1U);
     }
   }
   boundaries_[head_] = b;

@@ -8,7 +8,8 @@ namespace rwtacho::core {
 SpeedEstimate tEstimate(const EdgeTrack& track, std::uint32_t edges, PeriodTicks period) {
   EdgeRecord b{};
   EdgeRecord a{};
-  if (edges < 1U || !track.edge(0U, b) || !track.edge(edges, a)) {
+  const std::uint32_t skip = track.unconfirmed();  // a pending edge's number may still change
+  if (edges < 1U || !track.edge(skip, b) || !track.edge(edges + skip, a)) {
     return kNoEstimate;
   }
   const EdgeAngle ang = edgeAngle(a, b, track.pulsesPerRev(), track.eQ16(), nullptr);

@@ -6,7 +6,6 @@
 // RWTACHO_SWEEP_SCALE multiplies the random wheels (core_sweep, host).
 #include <CppUTest/TestHarness.h>
 #include <cstdint>
-#include <cstdio>
 
 #include "capture_wheel.hpp"
 #include "rwtacho/core/capture_path.hpp"
@@ -258,11 +257,6 @@ TEST(SpeedTaskCapture, NoSampleOutsideTheClaimAndNoFalseAlarm) {
         r.wheel.setAccel(0);  // stay above one pulse per sample (a slower wheel is not checked)
       }
       const TachoTelemetry& t = r.step();
-      if (has(t, status::kPulseMissing) || has(t, status::kPulseSpurious)) {
-        std::printf("DBGH kind %d P %u ts %u w %u theta %u mrpm %llu n %u ramp %d acc %u idx %u kind %u\n",
-                    static_cast<int>(kind), pulses, tsUs, w, theta, (unsigned long long)mrpm, n, ramp ? 1 : 0, maxAccel,
-                    t.pulseFaultIndex, t.pulseFaultKind);
-      }
       CHECK_FALSE(has(t, status::kBandLow) || has(t, status::kBandHigh));
       CHECK_FALSE(has(t, status::kFaultLatched));
       CHECK_FALSE(has(t, status::kPulseMissing) || has(t, status::kPulseSpurious));
@@ -343,12 +337,6 @@ TEST(SpeedTaskCapture, ReplacedWheelIsRelearnedWithoutASampleOutsideTheClaim) {
   bool relearned = false;
   for (std::uint32_t n = 0U; n < 80U; ++n) {
     const TachoTelemetry& t = r.step();
-    if (has(t, status::kCaptureEstimate) && !r.claimHolds(r.path.estimate())) {
-      const SpeedEstimate& e = r.path.estimate();
-      std::printf("DBGR n %u x %llu u %llu from %llu to %llu aerr %llu learned %d\n", n, (unsigned long long)e.xQ16,
-                  (unsigned long long)e.uQ16, (unsigned long long)e.fromTicks, (unsigned long long)e.toTicks,
-                  (unsigned long long)e.angleErrQ16, has(t, status::kPatternLearned) ? 1 : 0);
-    }
     CHECK_FALSE(has(t, status::kBandLow) || has(t, status::kBandHigh) || has(t, status::kFaultLatched));
     CHECK_FALSE(has(t, status::kPulseMissing) || has(t, status::kPulseSpurious));
     if (has(t, status::kCaptureEstimate)) {
@@ -432,5 +420,59 @@ TEST(SpeedTaskCapture, DeadAndDoubledPulsesReachTelemetryWithTheirIndex) {
       }
     }
     CHECK_TRUE((dead ? r.task.telemetry().missingPulses : r.task.telemetry().spuriousEdges) >= 10U);
+  }
+}
+
+// Low speed, high acceleration bound (200 rpm/s): one interval against the previous one cannot
+// tell a dead pulse from a slow-down the bound allows (at 35 rpm, P 24 the one-sided check took
+// 2.67 revolutions and named the wrong pulse); judged against both neighbours it is caught
+// within two revolutions with its index. And a healthy wheel zig-zagging at 95 % of the bound
+// at the same speeds is never flagged.
+TEST(SpeedTaskCapture, DeadPulseAtLowSpeedJudgedAgainstBothNeighbours) {
+  struct Speed {
+    std::uint32_t pulses;
+    std::uint64_t mrpm;
+  };
+  const Speed speeds[] = {{24U, 35'000U}, {24U, 40'000U}, {18U, 40'000U}, {30U, 35'000U}};
+  Rng rng(0x10755EEDULL);
+  for (const Speed& sp : speeds) {
+    std::int64_t offsets[30];
+    rwtacho::testing::randomOffsets(rng, sp.pulses, 1'000U, offsets);
+    const std::uint32_t samplesPerRev = static_cast<std::uint32_t>(600'000U / sp.mrpm) + 1U;  // 60 s/rpm / Ts
+    {
+      Rig& r = freshRig(captureConfig(EstimatorKind::Calibrated, sp.pulses, 100'000U, 4U, 1'000U, 200U), offsets,
+                        kRev / sp.pulses / 2);  // first edge: pulse 1
+      r.wheel.setRate(rateOf(sp.mrpm, 100'000U));
+      for (std::uint32_t n = 0U; n < 12U * samplesPerRev; ++n) {
+        r.step();
+      }
+      CHECK_TRUE(has(r.task.telemetry(), status::kPatternLearned));
+      const std::int32_t bad = static_cast<std::int32_t>(sp.pulses / 3U);
+      r.wheel.setDeadPulse(bad);
+      const std::uint32_t seq0 = r.wheel.edgeTotal();
+      bool flagged = false;
+      for (std::uint32_t n = 0U; n < 2U * samplesPerRev + 1U && !flagged; ++n) {
+        const TachoTelemetry& t = r.step();
+        flagged = has(t, status::kPulseMissing);
+      }
+      CHECK_TRUE(flagged);
+      const TachoTelemetry& t = r.task.telemetry();
+      UNSIGNED_LONGS_EQUAL(static_cast<unsigned>(bad - 1), t.pulseFaultIndex);  // pulse 1 is index 0
+      CHECK_TRUE(t.pulseFaultEdge - seq0 <= 2U * sp.pulses);                    // within two revolutions
+    }
+    {
+      Rig& r = freshRig(captureConfig(EstimatorKind::Calibrated, sp.pulses, 100'000U, 4U, 1'000U, 200U), offsets, 0);
+      r.wheel.setRate(rateOf(sp.mrpm + 10'000U, 100'000U));
+      const std::int64_t a = accelOf(190U, 100'000U) & ~std::int64_t{1};
+      for (std::uint32_t n = 0U; n < 20U * samplesPerRev; ++n) {
+        r.wheel.setAccel(n % 2U == 0U ? -a : a);
+        const TachoTelemetry& t = r.step();
+        CHECK_FALSE(has(t, status::kPulseMissing) || has(t, status::kPulseSpurious));
+        CHECK_FALSE(has(t, status::kBandLow) || has(t, status::kBandHigh));
+        if (has(t, status::kCaptureEstimate)) {
+          CHECK_TRUE(r.claimHolds(r.path.estimate()));
+        }
+      }
+    }
   }
 }

@@ -15,8 +15,15 @@
 //
 // The health margins include what the configured acceleration can do to the ratio of two
 // consecutive intervals (5/4 a dt^2 / spacing): a healthy wheel is never flagged. At low speed
-// that allowance grows as 1/v^2 and a dead or doubled pulse can no longer be told from a speed
-// change the acceleration bound allows (docs/accuracy.md measures where).
+// that allowance grows as 1/v^2 and one interval against the previous one no longer tells a
+// dead pulse from a slow-down the acceleration bound allows. An interval long enough to be a
+// dead pulse at constant speed (but not beyond what the acceleration allows) is therefore held
+// as "pending" and judged again when the next edge arrives, against both neighbours: a healthy
+// wheel that covers one gap that slowly must slow down and speed up again within it, which
+// needs a >= (v - v_mid) / T per gap (deadPulseAgainstBothNeighbours). Until then the pending
+// edge is not used as a boundary, not learned from, and not used by the T-method; a confirmed
+// dead pulse renumbers it. This halves the speed below which a dead pulse is ambiguous
+// (docs/accuracy.md: a v^2 < 60 alpha / P rpm^2 region remains where no timing check can tell).
 // A speed change faster than that bound is not a healthy wheel and may be flagged.
 #pragma once
 
@@ -101,6 +108,8 @@ class EdgeTrack {
   /// The healthy edge `age` edges ago (0 = the newest); false beyond the history or before
   /// the first edge.
   bool edge(std::uint32_t age, EdgeRecord& out) const;
+  /// Newest edges whose interval is still being judged (0 or 1): skip them (T-method).
+  std::uint32_t unconfirmed() const { return pending_ ? 1U : 0U; }
   const PulseHealthStatus& health() const { return health_; }
   std::uint32_t pulsesPerRev() const { return cfg_.pulsesPerRev; }
   std::uint64_t eQ16() const { return cfg_.eQ16; }
@@ -117,6 +126,11 @@ class EdgeTrack {
   bool limitsFor(std::uint16_t lastPulse, std::uint64_t accelMarginQ16, RatioLimits& structural,
                  RatioLimits& learned) const;
   std::uint64_t accelMarginQ16(std::uint64_t gapTicks) const;
+  /// Bounds of the gap from `from` to its neighbour in the current direction, Q16 spacings.
+  void gapBounds(std::uint16_t from, std::uint64_t& lo, std::uint64_t& hi) const;
+  /// The pending interval tm (after t1, before t3) cannot be one gap of a healthy wheel.
+  bool deadPulseAgainstBothNeighbours(std::uint64_t t1, std::uint64_t tm, std::uint64_t t3) const;
+  void confirmPendingMissing();
 
   EdgeTrackConfig cfg_{18U, 32U, 0U, 0U, 0U, 0U, 1U};
   PulsePositions* positions_ = nullptr;
@@ -139,6 +153,10 @@ class EdgeTrack {
   std::uint64_t prevGapTicks_ = 0U;  // last healthy single-gap interval
   std::uint64_t base_ = 0U;          // origin of sumTicks_
   std::uint64_t sumTicks_ = 0U;      // sum of (t - base_) over the last min(run_, P) edges
+  // the newest edge's interval, long enough to be a dead pulse, judged at the next edge
+  bool pending_ = false;
+  std::uint64_t pendingPrevGap_ = 0U;  // the healthy gap before it
+  std::uint32_t pendingSeq_ = 0U;
   // boundaries
   std::array<Boundary, calcfg::kMaxWindow + 1U> boundaries_{};
   std::uint32_t head_ = 0U;    // next boundary slot
