@@ -263,14 +263,6 @@ TEST(SpeedTaskCapture, NoSampleOutsideTheClaimAndNoFalseAlarm) {
       checked += has(t, status::kBandChecked) ? 1U : 0U;
       if (has(t, status::kCaptureEstimate)) {
         ++estimates;
-        if (!r.claimHolds(r.path.estimate())) {
-          const SpeedEstimate& e = r.path.estimate();
-          std::printf(
-              "DBG kind %d P %u ts %u w %u theta %u mrpm %llu n %u x %llu u %llu from %llu to %llu aerr %llu ramp %d\n",
-              static_cast<int>(kind), pulses, tsUs, w, theta, (unsigned long long)mrpm, n, (unsigned long long)e.xQ16,
-              (unsigned long long)e.uQ16, (unsigned long long)e.fromTicks, (unsigned long long)e.toTicks,
-              (unsigned long long)e.angleErrQ16, ramp ? 1 : 0);
-        }
         CHECK_TRUE(r.claimHolds(r.path.estimate()));
         UNSIGNED_LONGS_EQUAL(r.path.estimate().xQ16, t.estCountQ16);
         UNSIGNED_LONGS_EQUAL(r.path.estimate().uQ16, t.estUncertaintyQ16);
