@@ -57,6 +57,17 @@ void CalibratedEstimator::restart() {
   ma_ = kNoEstimate;
 }
 
+void CalibratedEstimator::discardSample(std::uint32_t tickTimerRaw) {
+  if (!configured_) {
+    return;
+  }
+  track_.onTick(tickTimerRaw);
+  window_.reset(cfg_.windowSamples);
+  est_ = kNoEstimate;
+  plain_ = kNoEstimate;
+  ma_ = kNoEstimate;
+}
+
 void CalibratedEstimator::endSample(std::uint32_t count, std::uint16_t periods, std::uint32_t tickTimerRaw) {
   if (!configured_) {
     return;

@@ -106,10 +106,10 @@ void CapturePath::sample(const CaptureSampleInput& in) {
   cal_.beginSample(in.direction, in.trainable);
   if (in.restart) {
     // The window must stay one stretch of clean rotation: start again at this tick. The edges
-    // still number the pulses (and are checked by pulse health), but train nothing.
-    cal_.restart();
+    // still number the pulses and are checked by pulse health (its chain goes on), but train
+    // nothing.
     static_cast<void>(feedEdges(in.counterRaw));
-    cal_.prime(in.tickTimerRaw);
+    cal_.discardSample(in.tickTimerRaw);
     est_ = kNoEstimate;
     ref_ = Reference{false, 0U, 0U, 0U, 0U, 0U};
     return;

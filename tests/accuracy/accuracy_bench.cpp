@@ -6,6 +6,9 @@
 // integer), P in {18, 24, 30}, Ts in {0.1, 0.125} s, theta_e in {0, 0.5, 1} deg, random
 // misplacement patterns from seeds, speed steps and ramps. Streams are exact (the capture-wheel
 // generator of the core tests: integer angles, edge times floored to a 1 MHz capture timer).
+// Every flight estimator runs as the flight core runs it: a SpeedTask configured with it
+// (TachoConfig::estimator; the capture kinds with a CapturePath fed through an EdgeRing, as the
+// edge ISR does), its output read from the telemetry (estCountQ16 / estUncertaintyQ16).
 // Estimators: raw M-method, M with a fixed 4-sample moving average, M with the eq-32 window,
 // M with the true pattern applied to the two window ends (the best a counts-only calibration can
 // do), the calibrated estimator (W 4), the T-method over one revolution and the M/T method (W 4).
@@ -24,18 +27,23 @@
 #include <vector>
 
 #include "capture_wheel.hpp"
-#include "rwtacho/core/calibrated_estimator.hpp"
-#include "rwtacho/core/t_method.hpp"
+#include "rwtacho/core/capture_path.hpp"
+#include "rwtacho/core/speed_task.hpp"
 #include "rwtacho/model/equations.hpp"
 #include "test_support.hpp"
 
 namespace {
 
-using rwtacho::core::CalibratedConfig;
-using rwtacho::core::CalibratedEstimator;
-using rwtacho::core::PeriodTicks;
-using rwtacho::core::Rotation;
+using rwtacho::core::CapturePath;
+using rwtacho::core::CaptureTimer;
+using rwtacho::core::EdgeRing;
+using rwtacho::core::EstimatorKind;
 using rwtacho::core::SpeedEstimate;
+using rwtacho::core::SpeedTask;
+using rwtacho::core::TachoConfig;
+using rwtacho::core::TachoTelemetry;
+using rwtacho::core::TickSample;
+namespace status = rwtacho::core::status;
 using rwtacho::testing::CaptureWheel;
 using rwtacho::testing::EdgeSample;
 
@@ -86,11 +94,58 @@ struct Case {
 
 std::uint64_t eQ16Of(const Case& c) { return rwtacho::model::fixed::misplacementQ16(c.thetaMdeg, c.pulses); }
 
-CalibratedConfig calConfig(const Case& c, std::uint16_t w) {
-  const double accel = kMaxAccelRpmPerSec * c.pulses * (c.tsUs * 1e-6) * (c.tsUs * 1e-6) / 60.0;  // counts/period^2
-  return CalibratedConfig{c.pulses, c.tsUs,  kHz,   32U, w, eQ16Of(c), static_cast<std::uint64_t>(accel * 65536.0) + 1U,
-                          131U,     16'384U, 6'554U};
-}
+/// One estimator as the flight core runs it: a SpeedTask with that estimator configured, a
+/// CapturePath on a 1 MHz 32-bit timer and its edge ring (filled as the edge ISR would).
+class TaskRun {
+ public:
+  TaskRun(const Case& c, EstimatorKind kind, std::uint16_t w, const CaptureWheel& wheel)
+      : path_(ring_, CaptureTimer{kHz, 32U}) {
+    TachoConfig cfg = rwtacho::core::defaultConfig();
+    cfg.pulsesPerRev = c.pulses;
+    cfg.samplePeriodUs = c.tsUs;
+    cfg.windowSamples = w;
+    cfg.thetaEMilliDeg = c.thetaMdeg;
+    cfg.maxRpm = 6'500U;
+    cfg.maxAccelRpmPerSec = kMaxAccelRpmPerSec;
+    cfg.estimator = kind;
+    task_.attachCapture(&path_);
+    if (task_.configure(cfg) != rwtacho::core::ConfigError::Ok) {
+      std::fprintf(stderr, "accuracy_bench: the flight core rejects P %u Ts %u W %u: %s\n", c.pulses, c.tsUs, w,
+                   rwtacho::core::configErrorName(task_.configure(cfg)));
+      std::exit(2);
+    }
+    task_.step(TickSample{tick_, wheel.edgeTotal(), true}, TickSample{tick_, wheel.tickRaw(), true});
+  }
+  const TachoTelemetry& step(const EdgeSample& s, std::uint32_t edgeTotal) {
+    for (std::uint32_t i = 0U; i < s.edges; ++i) {
+      ring_.ISR_push(s.edge[i].seq, s.edge[i].captureTicks);
+    }
+    ++tick_;
+    const TachoTelemetry& t = task_.step(TickSample{tick_, edgeTotal, true}, TickSample{tick_, s.tickRaw, true});
+    flagged_ += (t.status & (status::kBandLow | status::kBandHigh)) != 0U ? 1U : 0U;
+    return t;
+  }
+  /// The configured estimator's output with its claim (telemetry est* fields): a capture
+  /// estimate, or the moving average of a full window.
+  SpeedEstimate estimate() const {
+    const TachoTelemetry& t = task_.telemetry();
+    const bool capture = task_.config().estimator != EstimatorKind::MovingAverage;
+    const bool valid = capture ? (t.status & status::kCaptureEstimate) != 0U : (t.status & status::kWindowFull) != 0U;
+    return SpeedEstimate{valid, t.estCountQ16, t.estUncertaintyQ16, 0U, 0U, t.remainingMisplacementQ16};
+  }
+  const TachoTelemetry& telemetry() const { return task_.telemetry(); }
+  bool learned() const { return path_.patternLearned(); }
+  const rwtacho::core::PulseHealthStatus& health() const { return path_.health(); }
+  /// Counts the flight monitor flagged on this healthy wheel (must stay 0).
+  std::uint32_t flagged() const { return flagged_; }
+
+ private:
+  EdgeRing<> ring_;
+  CapturePath path_;
+  SpeedTask<> task_;
+  std::uint32_t tick_ = 1U;
+  std::uint32_t flagged_ = 0U;
+};
 
 struct Offsets {
   std::int64_t d[256];
@@ -128,6 +183,7 @@ struct Run {
   std::uint32_t eq32;
   Stat st[kEstimators];
   bool calConverged = false;
+  std::uint32_t falseAlarms = 0U;  // counts the flight monitor flagged (healthy wheel: must be 0)
 };
 
 std::uint32_t eq32Window(double rpm, std::uint32_t tsUs) {
@@ -140,7 +196,7 @@ double rpmOf(std::uint64_t xQ16, const Case& c) {
 }
 
 Run runCase(const Case& c, bool smoke) {
-  Run r{c, 60.0 / (c.pulses * c.tsUs * 1e-6), eq32Window(c.rpm, c.tsUs), {}, false};
+  Run r{c, 60.0 / (c.pulses * c.tsUs * 1e-6), eq32Window(c.rpm, c.tsUs), {}, false, 0U};
   const Offsets off = makeOffsets(c);
   const auto periodTicks = static_cast<std::int64_t>(std::uint64_t{c.tsUs} * kHz / 1'000'000U);
   rwtacho::testing::Rng rng(c.seed * 31U + 7U);
@@ -149,9 +205,14 @@ Run runCase(const Case& c, bool smoke) {
   const auto rate = static_cast<std::int64_t>(std::llround(c.rpm * 6.0 * c.tsUs * 1e3));  // ndeg per period
   wheel->setRate(rate);
   const double xTrue = static_cast<double>(rate) * c.pulses / static_cast<double>(kRev);  // counts per period
-  auto cal = std::make_unique<CalibratedEstimator>();
-  cal->configure(calConfig(c, kW));
-  cal->prime(wheel->tickRaw());
+  // the flight estimators, each in its own SpeedTask
+  auto cal = std::make_unique<TaskRun>(c, EstimatorKind::Calibrated, kW, *wheel);
+  auto mt = std::make_unique<TaskRun>(c, EstimatorKind::MtMethod, kW, *wheel);
+  auto tm = std::make_unique<TaskRun>(c, EstimatorKind::TMethod, kW, *wheel);
+  auto raw = std::make_unique<TaskRun>(c, EstimatorKind::MovingAverage, 1U, *wheel);
+  auto ma4 = std::make_unique<TaskRun>(c, EstimatorKind::MovingAverage, kW, *wheel);
+  auto ma32 = std::make_unique<TaskRun>(c, EstimatorKind::MovingAverage, static_cast<std::uint16_t>(r.eq32), *wheel);
+  TaskRun* const runs[] = {cal.get(), mt.get(), tm.get(), raw.get(), ma4.get(), ma32.get()};
   const std::uint64_t e = eQ16Of(c);
   const double eSp = static_cast<double>(e) / 65536.0;
   const double samplesPerRev = kRev / static_cast<double>(rate);
@@ -163,33 +224,17 @@ Run runCase(const Case& c, bool smoke) {
   counts.reserve(settle + measure);
   gaps.push_back(gapOf(wheel->phi(), off, c.pulses));
   auto s = std::make_unique<EdgeSample>();
-  const PeriodTicks period{std::uint64_t{c.tsUs} * kHz};
   for (std::uint32_t n = 1U; n <= settle + measure; ++n) {
     wheel->turn(*s);
-    cal->beginSample(Rotation::Forward, true);
-    for (std::uint32_t i = 0U; i < s->edges; ++i) {
-      cal->onEdge(s->edge[i]);
+    for (TaskRun* t : runs) {
+      t->step(*s, wheel->edgeTotal());
     }
-    cal->endSample(s->count, 1U, s->tickRaw);
     counts.push_back(s->count);
     gaps.push_back(gapOf(wheel->phi(), off, c.pulses));
     if (n <= settle) {
       continue;
     }
-    r.calConverged = cal->positions().allConverged();
-    auto addMa = [&](Est which, std::uint32_t w) {
-      double sum = 0.0;
-      for (std::uint32_t i = 0U; i < w; ++i) {
-        sum += counts[counts.size() - 1U - i];
-      }
-      const double x = sum / w;
-      const double err = (x - xTrue) * r.w1;
-      const double claim = (1.0 + eSp) / w * r.w1;
-      r.st[which].add(err, std::fabs(err) / (r.w1 / w), std::fabs(err) >= claim, claim);
-    };
-    addMa(RawM, 1U);
-    addMa(Ma4, kW);
-    addMa(MaEq32, r.eq32);
+    r.calConverged = cal->learned();
     {  // the true pattern on the window ends, counts only: S + m_b - m_a, m_k the gap centre
       const std::int64_t b = gaps[gaps.size() - 1U];
       const std::int64_t a = gaps[gaps.size() - 1U - kW];
@@ -211,9 +256,15 @@ Run runCase(const Case& c, bool smoke) {
       const double claim = rpmOf(est.uQ16 + 1U, c);  // +1 LSB: the truth here is exact
       r.st[which].add(err, std::fabs(err) / (r.w1 / w), std::fabs(err) >= claim, claim);
     };
+    addEst(RawM, raw->estimate(), 1.0);
+    addEst(Ma4, ma4->estimate(), kW);
+    addEst(MaEq32, ma32->estimate(), r.eq32);
     addEst(Calibrated, cal->estimate(), kW);
-    addEst(Mt4, cal->plainMt(), kW);
-    addEst(TRev, rwtacho::core::tEstimate(cal->track(), c.pulses, period), 1.0);
+    addEst(Mt4, mt->estimate(), kW);
+    addEst(TRev, tm->estimate(), 1.0);
+  }
+  for (const TaskRun* t : runs) {
+    r.falseAlarms += t->flagged();
   }
   return r;
 }
@@ -223,6 +274,7 @@ Run runCase(const Case& c, bool smoke) {
 /// stays within `tolRpm` of the new speed.
 struct StepResult {
   std::uint32_t delay[kEstimators + 3];  // + calibrated W 1, 2, 3
+  std::uint32_t falseAlarms;             // counts the flight monitor flagged during the step (must be 0)
   std::vector<double> trace[kEstimators + 3];
 };
 StepResult stepResponse(const Case& c, double to, double tolRpm, std::FILE* traceOut) {
@@ -232,24 +284,26 @@ StepResult stepResponse(const Case& c, double to, double tolRpm, std::FILE* trac
   auto wheel = std::make_unique<CaptureWheel>(c.pulses, off.d, periodTicks, 32U, 12'345'678'901LL);
   auto rateOf = [&](double rpm) { return static_cast<std::int64_t>(std::llround(rpm * 6.0 * c.tsUs * 1e3)); };
   wheel->setRate(rateOf(c.rpm));
-  std::unique_ptr<CalibratedEstimator> cal[4];
-  for (std::uint16_t w = 1U; w <= 4U; ++w) {
-    cal[w - 1U] = std::make_unique<CalibratedEstimator>();
-    cal[w - 1U]->configure(calConfig(c, w));
-    cal[w - 1U]->prime(wheel->tickRaw());
-  }
-  const double w1 = 60.0 / (c.pulses * c.tsUs * 1e-6);
   const std::uint32_t eq32 = eq32Window(std::min(c.rpm, to), c.tsUs);
+  std::unique_ptr<TaskRun> cal[4];
+  for (std::uint16_t w = 1U; w <= 4U; ++w) {
+    cal[w - 1U] = std::make_unique<TaskRun>(c, EstimatorKind::Calibrated, w, *wheel);
+  }
+  auto tm = std::make_unique<TaskRun>(c, EstimatorKind::TMethod, kW, *wheel);
+  auto mt = std::make_unique<TaskRun>(c, EstimatorKind::MtMethod, kW, *wheel);
+  auto raw = std::make_unique<TaskRun>(c, EstimatorKind::MovingAverage, 1U, *wheel);
+  auto ma4 = std::make_unique<TaskRun>(c, EstimatorKind::MovingAverage, kW, *wheel);
+  auto ma32 = std::make_unique<TaskRun>(c, EstimatorKind::MovingAverage, static_cast<std::uint16_t>(eq32), *wheel);
+  TaskRun* const runs[] = {cal[0].get(), cal[1].get(), cal[2].get(), cal[3].get(), tm.get(),
+                           mt.get(),     raw.get(),    ma4.get(),    ma32.get()};
   const double samplesPerRev = kRev / static_cast<double>(rateOf(c.rpm));
   const auto settle = static_cast<std::uint32_t>(9.0 * samplesPerRev + 10.0);
   const std::uint32_t after = 60U;
   // ramp: accel (ndeg per period^2) at the maximum rate, rounded to even
   const double accelNdeg = kMaxAccelRpmPerSec * 6.0 * (c.tsUs * 1e-6) * (c.tsUs * 1e-6) * 1e9;
   const std::int64_t target = rateOf(to);
-  std::vector<std::uint32_t> counts;
   auto s = std::make_unique<EdgeSample>();
   std::uint32_t lastBad[kEstimators + 3] = {};
-  const PeriodTicks period{std::uint64_t{c.tsUs} * kHz};
   for (std::uint32_t n = 1U; n <= settle + after; ++n) {
     if (n > settle) {  // ramp towards the target, at most the maximum acceleration per period
       const std::int64_t rate = wheel->rate();
@@ -262,38 +316,28 @@ StepResult stepResponse(const Case& c, double to, double tolRpm, std::FILE* trac
     if (wheel->rate() == target) {
       wheel->setAccel(0);
     }
-    for (auto& k : cal) {
-      k->beginSample(Rotation::Forward, true);
-      for (std::uint32_t i = 0U; i < s->edges; ++i) {
-        k->onEdge(s->edge[i]);
-      }
-      k->endSample(s->count, 1U, s->tickRaw);
+    for (TaskRun* t : runs) {
+      t->step(*s, wheel->edgeTotal());
     }
-    counts.push_back(s->count);
     if (n <= settle) {
       continue;
     }
     const std::uint32_t k = n - settle;
     double x[kEstimators + 3];
-    auto ma = [&](std::uint32_t w) {
-      double sum = 0.0;
-      for (std::uint32_t i = 0U; i < w && i < counts.size(); ++i) {
-        sum += counts[counts.size() - 1U - i];
-      }
-      return sum / w * w1;
-    };
-    x[RawM] = ma(1U);
-    x[Ma4] = ma(kW);
-    x[MaEq32] = ma(eq32);
+    x[RawM] = rpmOf(raw->estimate().xQ16, c);
+    x[Ma4] = rpmOf(ma4->estimate().xQ16, c);
+    x[MaEq32] = rpmOf(ma32->estimate().xQ16, c);
     x[OracleCounts] = x[Ma4];
     x[Calibrated] = rpmOf(cal[3]->estimate().xQ16, c);
-    x[TRev] = rpmOf(rwtacho::core::tEstimate(cal[3]->track(), c.pulses, period).xQ16, c);
-    x[Mt4] = rpmOf(cal[3]->plainMt().xQ16, c);
+    x[TRev] = rpmOf(tm->estimate().xQ16, c);
+    x[Mt4] = rpmOf(mt->estimate().xQ16, c);
     for (std::uint32_t w = 1U; w <= 3U; ++w) {
       x[kEstimators + w - 1U] = rpmOf(cal[w - 1U]->estimate().xQ16, c);
     }
     for (std::uint32_t i = 0U; i < kEstimators + 3U; ++i) {
-      if (std::fabs(x[i] - to) > tolRpm) {
+      // strictly within (an ideal tacho's error is below one count over the window), and not by
+      // the flight estimates' Q16 rounding alone: 1e-3 rpm is two LSB at these P and Ts
+      if (std::fabs(x[i] - to) > tolRpm - 1e-3) {
         lastBad[i] = k;
       }
       res.trace[i].push_back(x[i]);
@@ -305,6 +349,9 @@ StepResult stepResponse(const Case& c, double to, double tolRpm, std::FILE* trac
       }
       std::fprintf(traceOut, "\n");
     }
+  }
+  for (const TaskRun* t : runs) {
+    res.falseAlarms += t->flagged();
   }
   for (std::uint32_t i = 0U; i < kEstimators + 3U; ++i) {
     res.delay[i] = lastBad[i];  // the estimate is within tol from sample lastBad + 1 on
@@ -325,19 +372,13 @@ HealthResult healthCase(const Case& c, bool doubled) {
   auto wheel = std::make_unique<CaptureWheel>(c.pulses, off.d, periodTicks, 32U, start);
   const auto rate = static_cast<std::int64_t>(std::llround(c.rpm * 6.0 * c.tsUs * 1e3));
   wheel->setRate(rate);
-  auto cal = std::make_unique<CalibratedEstimator>();
-  cal->configure(calConfig(c, kW));
-  cal->prime(wheel->tickRaw());
+  auto cal = std::make_unique<TaskRun>(c, EstimatorKind::Calibrated, kW, *wheel);
   auto s = std::make_unique<EdgeSample>();
   const double samplesPerRev = kRev / static_cast<double>(rate);
   const auto settle = static_cast<std::uint32_t>(9.0 * samplesPerRev + 10.0);
   auto step = [&] {
     wheel->turn(*s);
-    cal->beginSample(Rotation::Forward, true);
-    for (std::uint32_t i = 0U; i < s->edges; ++i) {
-      cal->onEdge(s->edge[i]);
-    }
-    cal->endSample(s->count, 1U, s->tickRaw);
+    cal->step(*s, wheel->edgeTotal());
   };
   for (std::uint32_t n = 0U; n < settle; ++n) {
     step();
@@ -352,11 +393,13 @@ HealthResult healthCase(const Case& c, bool doubled) {
   const auto limit = static_cast<std::uint32_t>(3.0 * samplesPerRev + 2.0);
   for (std::uint32_t n = 1U; n <= limit; ++n) {
     step();
-    if (cal->health().faults > 0U) {
-      // revolutions of edges from the fault's appearance to the edge that was flagged
+    const TachoTelemetry& t = cal->telemetry();
+    if ((t.status & (status::kPulseMissing | status::kPulseSpurious)) != 0U) {
+      // revolutions of edges from the fault's appearance to the first edge flagged (several
+      // revolutions pass in one sample at high speed: the telemetry names the last one)
       const std::uint32_t expected = (bad + c.pulses - 1U) % c.pulses;  // first edge (pulse 1) is index 0
       const double revs = static_cast<double>(cal->health().firstFaultEdge - seqAtFault) / c.pulses;
-      return HealthResult{revs, cal->health().lastFaultPulse == expected};
+      return HealthResult{revs, t.pulseFaultIndex == expected};
     }
   }
   return HealthResult{-1.0, false};
@@ -409,6 +452,7 @@ int main(int argc, char** argv) {
   std::vector<Run> runs1;  // theta 1 deg, P 18, Ts 0.1: for the speed plot
   bool calAllConverged = true;
   std::uint32_t cases = 0U;
+  std::uint64_t falseAlarms = 0U;
   for (std::uint32_t p : pulses) {
     for (std::uint32_t ts : tss) {
       std::vector<double> speeds = baseSpeeds;
@@ -423,6 +467,7 @@ int main(int argc, char** argv) {
             const Run r = runCase(Case{p, ts, thetas[ti], rpm, seed}, smoke);
             ++cases;
             calAllConverged = calAllConverged && r.calConverged;
+            falseAlarms += r.falseAlarms;
             for (int k = 0; k < kEstimators; ++k) {
               total[ti][k].merge(r.st[k]);
               perSpeed[k].merge(r.st[k]);
@@ -474,12 +519,15 @@ int main(int argc, char** argv) {
     std::fprintf(tf, "# sample true raw ma4 eq32 oracle cal4 t mt cal1 cal2 cal3\n");
   }
   const StepResult step = stepResponse(stepCase, 100.0 / 3.0, tol, tf);
+  falseAlarms += step.falseAlarms;
   if (tf != nullptr) {
     std::fclose(tf);
   }
   // pulse health: every P, Ts, speed above one pulse per sample
   std::uint32_t healthCases = 0U;
   std::uint32_t healthOk = 0U;
+  std::uint32_t decidableCases = 0U;  // not a dead pulse with a T^2 >= 1/2
+  std::uint32_t decidableOk = 0U;
   double worstRevs = 0.0;
   std::string healthFail;
   const std::vector<double> healthSpeeds =
@@ -488,21 +536,34 @@ int main(int argc, char** argv) {
   std::string healthTable;
   for (std::uint32_t p : pulses) {
     for (std::uint32_t ts : tss) {
-      for (double rpm : healthSpeeds) {
+      std::vector<double> speedsHere = healthSpeeds;
+      if (!smoke) {
+        speedsHere.insert(speedsHere.begin(), 1.05 * 60.0 / (p * ts * 1e-6));  // just above one pulse per sample
+      }
+      for (double rpm : speedsHere) {
         if (rpm * p * ts * 1e-6 / 60.0 <= 1.0) {
           continue;  // not above one pulse per sample
         }
+        // a T^2 (a: the acceleration bound in spacings per period^2, T: one gap in periods):
+        // from 1/2 on, a healthy wheel that slows down and speeds up again at the bound within
+        // one gap draws exactly a dead pulse's edges (docs/accuracy.md); no timing check decides.
+        const double aT2 = 60.0 * kMaxAccelRpmPerSec / (p * rpm * rpm);
+        const bool undecidable = aT2 >= 0.5;
         for (int doubled = 0; doubled < 2; ++doubled) {
           const HealthResult h = healthCase(Case{p, ts, 1'000U, rpm, 3U}, doubled != 0);
           ++healthCases;
           const bool ok = h.revsToFlag >= 0.0 && h.revsToFlag <= 2.0 && h.indexRight;
           healthTable +=
-              "| " + std::to_string(p) + " | " + fmt("%.3f", ts * 1e-6) + " | " + fmt("%.0f", rpm) + " | " +
-              fmt("%.2f", rpm * p * ts * 1e-6 / 60.0) + " | " + (doubled ? "doubled" : "dead") + " | " +
+              "| " + std::to_string(p) + " | " + fmt("%.3f", ts * 1e-6) + " | " + fmt("%.1f", rpm) + " | " +
+              fmt("%.2f", rpm * p * ts * 1e-6 / 60.0) + " | " + fmt("%.2f", aT2) + " | " +
+              (doubled ? "doubled" : "dead") + " | " +
               (h.revsToFlag < 0 ? std::string("not within 3") : fmt("%.2f", h.revsToFlag)) + " | " +
               (h.revsToFlag < 0 ? std::string("-") : (h.indexRight ? std::string("yes") : std::string("NO"))) + " | " +
-              (ok ? "PASS" : "FAIL") + " |\n";
+              (ok ? "PASS" : (undecidable && !doubled ? "FAIL (undecidable)" : "FAIL")) + " |\n";
           healthOk += ok ? 1U : 0U;
+          const bool countsAsDecidable = doubled || !undecidable;
+          decidableCases += countsAsDecidable ? 1U : 0U;
+          decidableOk += (countsAsDecidable && ok) ? 1U : 0U;
           worstRevs = std::max(worstRevs, h.revsToFlag < 0 ? 99.0 : h.revsToFlag);
           if (!ok && healthFail.empty()) {
             healthFail = "P " + std::to_string(p) + ", Ts " + std::to_string(ts) + " us, " + fmt("%.0f", rpm) +
@@ -529,7 +590,7 @@ int main(int argc, char** argv) {
       }
     }
   }
-  const bool zeroOutside = outside == 0U;
+  const bool zeroOutside = outside == 0U && falseAlarms == 0U;
 
   std::string md;
   auto line = [&md](const std::string& s) { md += s + "\n"; };
@@ -560,11 +621,14 @@ int main(int argc, char** argv) {
   line(
       "| dead and doubled pulse flagged within two revolutions, any speed above one pulse per sample, with the index "
       "| " +
-      std::to_string(healthOk) + " of " + std::to_string(healthCases) + " cases, worst " + fmt("%.2f", worstRevs) +
-      " revolutions" + (healthFail.empty() ? "" : "; first failure: " + healthFail) + " | " + (g3 ? "PASS" : "FAIL") +
-      " |");
+      std::to_string(healthOk) + " of " + std::to_string(healthCases) + " cases (" + std::to_string(decidableOk) +
+      " of the " + std::to_string(decidableCases) + " a timing check can decide at " +
+      std::to_string(kMaxAccelRpmPerSec) + " rpm/s), worst " + fmt("%.2f", worstRevs) + " revolutions" +
+      (healthFail.empty() ? "" : "; first failure: " + healthFail) + " | " +
+      (g3 ? "PASS" : (decidableOk == decidableCases ? "FAIL (only where undecidable)" : "FAIL")) + " |");
   line("| per-step cost O(1) in P and in the window | callgrind, see \"Cost\" below | see below |");
-  line("| no sample outside the bound each estimator claims | " + std::to_string(outside) + " samples outside | " +
+  line("| no sample outside the bound each estimator claims (and no count flagged by the flight monitor) | " +
+       std::to_string(outside) + " samples outside; " + std::to_string(falseAlarms) + " counts flagged | " +
        (zeroOutside ? "PASS" : "FAIL") + " |");
   line("");
   line("Every calibrated run converged (all pulses learned) before measurement: " +
@@ -589,8 +653,8 @@ int main(int argc, char** argv) {
   }
   line("### Pulse health (theta_e 1 deg, maximum acceleration " + std::to_string(kMaxAccelRpmPerSec) + " rpm/s)");
   line("");
-  line("| P | Ts, s | rpm | pulses per sample | fault | revolutions to flag | index right | result |");
-  line("|---:|---:|---:|---:|---|---:|---|---|");
+  line("| P | Ts, s | rpm | pulses per sample | a T^2 | fault | revolutions to flag | index right | result |");
+  line("|---:|---:|---:|---:|---:|---|---:|---|---|");
   md += healthTable;
   line("");
   line("### Step response, P 18, Ts 0.1 s, theta_e 1 deg: 40 -> 33.33 rpm at " + std::to_string(kMaxAccelRpmPerSec) +

@@ -79,6 +79,10 @@ class CalibratedEstimator {
   void prime(std::uint32_t tickTimerRaw) { track_.onTick(tickTimerRaw); }
   void beginSample(Rotation dir, bool trainable) { track_.beginSample(dir, trainable); }
   void onEdge(const CapturedEdge& e) { track_.onEdge(e); }
+  /// Task context, O(1): closes a sample that must not enter the window (the monitor flagged
+  /// its count): the window restarts at this tick; the edge track (numbering, pulse health, the
+  /// time chain) goes on, since the timer was read on time.
+  void discardSample(std::uint32_t tickTimerRaw);
   /// Task context, O(1): closes the sample and computes the estimate.
   void endSample(std::uint32_t count, std::uint16_t periods, std::uint32_t tickTimerRaw);
 
