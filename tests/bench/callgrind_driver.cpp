@@ -14,6 +14,7 @@
 #include <valgrind/callgrind.h>
 
 #include "rwtacho/core/calibrated_estimator.hpp"
+#include "rwtacho/core/capture_path.hpp"
 #include "rwtacho/core/moving_average.hpp"
 #include "rwtacho/core/pulse_counter.hpp"
 #include "rwtacho/core/speed_task.hpp"
@@ -60,6 +61,52 @@ __attribute__((noinline)) void callCalStep() {
   gCalTick += kCalPeriodTicks;
   gCal.endSample(kCalEdgesPerSample, 1U, gCalTick);
   gSink = static_cast<std::uint32_t>(gCal.estimate().xQ16);
+}
+
+// The SpeedTask step with each capture estimator configured (the flight path: the edge ring
+// filled as the edge ISR does, the tick's counter and timer values), the same 8 edges per sample.
+struct CaptureTask {
+  rwtacho::core::EdgeRing<> ring;
+  rwtacho::core::CapturePath path{ring, rwtacho::core::CaptureTimer{1'000'000U, 32U}};
+  SpeedTask<> task;
+  std::uint32_t seq = 0U;
+  std::uint32_t tickTime = 0U;
+  std::uint32_t tick = 1U;
+};
+CaptureTask gTaskCal;
+CaptureTask gTaskT;
+CaptureTask gTaskMt;
+void captureStep(CaptureTask& k) {
+  for (std::uint32_t i = 1U; i <= kCalEdgesPerSample; ++i) {
+    ++k.seq;
+    k.ring.ISR_push(k.seq, k.tickTime + i * (kCalPeriodTicks / kCalEdgesPerSample) - 7U);
+  }
+  k.tickTime += kCalPeriodTicks;
+  ++k.tick;
+  gSink = k.task.step(TickSample{k.tick, k.seq, true}, TickSample{k.tick, k.tickTime, true}).status;
+}
+__attribute__((noinline)) void callTaskCal() { captureStep(gTaskCal); }
+__attribute__((noinline)) void callTaskT() { captureStep(gTaskT); }
+__attribute__((noinline)) void callTaskMt() { captureStep(gTaskMt); }
+bool configureCapture(CaptureTask& k, rwtacho::core::EstimatorKind kind, std::uint16_t window, std::uint32_t pulses) {
+  rwtacho::core::TachoConfig c = rwtacho::core::defaultConfig();
+  c.windowSamples = window;
+  c.pulsesPerRev = pulses;
+  c.thetaEMilliDeg = 180'000U / pulses - 1U < 1'000U ? 180'000U / pulses - 1U : 1'000U;  // e < 1 spacing
+  c.estimator = kind;
+  k.task.attachCapture(&k.path);
+  if (k.task.configure(c) != rwtacho::core::ConfigError::Ok) {
+    return false;
+  }
+  k.task.step(TickSample{k.tick, k.seq, true}, TickSample{k.tick, k.tickTime, true});
+  return true;
+}
+bool captureHealthy(const CaptureTask& k) {
+  const std::uint32_t s = k.task.telemetry().status;
+  const std::uint32_t bad = rwtacho::core::status::kBandLow | rwtacho::core::status::kBandHigh |
+                            rwtacho::core::status::kPulseMissing | rwtacho::core::status::kPulseSpurious;
+  return (s & bad) == 0U && (s & rwtacho::core::status::kCaptureEstimate) != 0U &&
+         k.task.telemetry().missingPulses == 0U && k.task.telemetry().spuriousEdges == 0U;
 }
 
 template <void (*F)()>
@@ -110,6 +157,18 @@ int main(int argc, char** argv) {
   for (std::uint32_t i = 0U; i < warm; ++i) {
     callCalStep();
   }
+  if (!configureCapture(gTaskCal, rwtacho::core::EstimatorKind::Calibrated, window, pulses) ||
+      !configureCapture(gTaskT, rwtacho::core::EstimatorKind::TMethod, window, pulses) ||
+      !configureCapture(gTaskMt, rwtacho::core::EstimatorKind::MtMethod, window, pulses)) {
+    std::fprintf(stderr, "SpeedTask with a capture estimator: configuration rejected (P %u, W %u)\n", pulses,
+                 static_cast<unsigned>(window));
+    return 2;
+  }
+  for (std::uint32_t i = 0U; i < warm; ++i) {
+    callTaskCal();
+    callTaskT();
+    callTaskMt();
+  }
   phase<callEmpty>("baseline", calls);
   phase<callOnEdge>("isr_on_edge", calls);
   phase<callOnEdgeCaptured>("isr_on_edge_captured", calls);
@@ -117,11 +176,17 @@ int main(int argc, char** argv) {
   phase<callStep>("step", calls);
   phase<callPush>("window_push", calls);
   phase<callCalStep>("cal_step", calls);
+  phase<callTaskCal>("task_cal", calls);
+  phase<callTaskT>("task_t", calls);
+  phase<callTaskMt>("task_mt", calls);
   const std::uint32_t s = gTask.telemetry().status;
   const bool flagged = (s & (rwtacho::core::status::kBandLow | rwtacho::core::status::kBandHigh)) != 0U;
   const bool full = (s & rwtacho::core::status::kWindowFull) != 0U;
   const bool learned = gCal.positions().allConverged() && gCal.full() && gCal.health().faults == 0U;
-  std::printf("window %u, P %u: steady state %s, %s, calibrated %s\n", static_cast<unsigned>(window), pulses,
-              full ? "window full" : "NOT FULL", flagged ? "FLAGGED" : "healthy", learned ? "learned" : "NOT LEARNED");
-  return (full && !flagged && learned) ? 0 : 1;
+  const bool tasksOk =
+      captureHealthy(gTaskCal) && captureHealthy(gTaskT) && captureHealthy(gTaskMt) && gTaskCal.path.patternLearned();
+  std::printf("window %u, P %u: steady state %s, %s, calibrated %s, capture tasks %s\n", static_cast<unsigned>(window),
+              pulses, full ? "window full" : "NOT FULL", flagged ? "FLAGGED" : "healthy",
+              learned ? "learned" : "NOT LEARNED", tasksOk ? "healthy and learned" : "NOT STEADY");
+  return (full && !flagged && learned && tasksOk) ? 0 : 1;
 }

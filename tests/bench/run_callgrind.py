@@ -21,7 +21,8 @@ import shutil
 import subprocess
 import sys
 
-PHASES = ["isr_on_edge", "isr_on_edge_captured", "isr_on_tick", "step", "window_push", "cal_step"]
+PHASES = ["isr_on_edge", "isr_on_edge_captured", "isr_on_tick", "step", "window_push", "cal_step", "task_cal",
+          "task_t", "task_mt"]
 
 
 def read_dumps(pattern):
@@ -79,15 +80,17 @@ def main():
 
     print(f"instructions per call (callgrind Ir, {a.calls} calls per phase, baseline loop+call subtracted)")
     print(f"{'window':>8} {'P':>5} {'ISR_onEdge':>11} {'ISR_onEdgeCaptured':>19} {'ISR_onTick':>11} {'step':>9} "
-          f"{'window push':>12} {'calibrated step (8 edges)':>26} {'(baseline)':>11}")
+          f"{'window push':>12} {'calibrated step (8 edges)':>26} {'step, calibrated':>17} {'step, T':>9} "
+          f"{'step, M/T':>10} {'(baseline)':>11}")
     for w, pulses in runs:
         r = table[(w, pulses)]
         print(f"{w:>8} {pulses:>5} {r['isr_on_edge']:>11.1f} {r['isr_on_edge_captured']:>19.1f} {r['isr_on_tick']:>11.1f} "
-              f"{r['step']:>9.1f} {r['window_push']:>12.1f} {r['cal_step']:>26.1f} {r['baseline']:>11.1f}")
+              f"{r['step']:>9.1f} {r['window_push']:>12.1f} {r['cal_step']:>26.1f} {r['task_cal']:>17.1f} "
+              f"{r['task_t']:>9.1f} {r['task_mt']:>10.1f} {r['baseline']:>11.1f}")
 
     if a.assert_flat:
         bad = []
-        for ph in ("step", "window_push", "cal_step"):
+        for ph in ("step", "window_push", "cal_step", "task_cal", "task_t", "task_mt"):
             vals = [table[k][ph] for k in runs]
             lo, hi = min(vals), max(vals)
             if hi - lo > max(0.05 * lo, 16.0):
@@ -96,8 +99,8 @@ def main():
             for b in bad:
                 print(f"NOT O(1): {b}")
             return 1
-        print("OK: step, window push and the calibrated step cost the same instructions for every window length "
-              "and P (O(1))")
+        print("OK: step (with each estimator), window push and the calibrated step cost the same instructions for "
+              "every window length and P (O(1))")
     return 0
 
 
