@@ -538,7 +538,10 @@ int main(int argc, char** argv) {
     for (std::uint32_t ts : tss) {
       std::vector<double> speedsHere = healthSpeeds;
       if (!smoke) {
-        speedsHere.insert(speedsHere.begin(), 1.05 * 60.0 / (p * ts * 1e-6));  // just above one pulse per sample
+        const double slowest = 1.05 * 60.0 / (p * ts * 1e-6);  // just above one pulse per sample
+        if (std::fabs(slowest - speedsHere.front()) > 0.5) {
+          speedsHere.insert(speedsHere.begin(), slowest);
+        }
       }
       for (double rpm : speedsHere) {
         if (rpm * p * ts * 1e-6 / 60.0 <= 1.0) {
