@@ -168,8 +168,8 @@ void EdgeTrack::onEdge(const CapturedEdge& e) {
   }
 
   bool singleGap = run_ >= 1U;
-  bool candidate = false;
   if (run_ >= 1U) {
+    bool candidate = false;
     const EdgeRecord& last = history(0U);
     const std::uint64_t dt = t - last.timeTicks;
     if (prevGapTicks_ != 0U) {

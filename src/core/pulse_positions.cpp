@@ -34,10 +34,11 @@ void PulsePositions::reset() {
 }
 
 void PulsePositions::suspectAll() {
-  epoch_ = static_cast<std::uint16_t>(epoch_ + 1U);
-  if (epoch_ == 0U) {
-    verified_.fill(UINT16_MAX);  // after 65 536 suspicions: no stale epoch may match again
+  if (epoch_ == UINT16_MAX) {
+    verified_.fill(0U);  // after 65 535 suspicions: no stale epoch may match again
     epoch_ = 1U;
+  } else {
+    ++epoch_;
   }
 }
 

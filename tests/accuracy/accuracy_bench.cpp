@@ -114,14 +114,15 @@ class TaskRun {
                    rwtacho::core::configErrorName(task_.configure(cfg)));
       std::exit(2);
     }
-    task_.step(TickSample{tick_, wheel.edgeTotal(), true}, TickSample{tick_, wheel.tickRaw(), true});
+    task_.sampleWithCapture(TickSample{tick_, wheel.edgeTotal(), true}, TickSample{tick_, wheel.tickRaw(), true});
   }
   const TachoTelemetry& step(const EdgeSample& s, std::uint32_t edgeTotal) {
     for (std::uint32_t i = 0U; i < s.edges; ++i) {
       ring_.ISR_push(s.edge[i].seq, s.edge[i].captureTicks);
     }
     ++tick_;
-    const TachoTelemetry& t = task_.step(TickSample{tick_, edgeTotal, true}, TickSample{tick_, s.tickRaw, true});
+    const TachoTelemetry& t =
+        task_.sampleWithCapture(TickSample{tick_, edgeTotal, true}, TickSample{tick_, s.tickRaw, true});
     flagged_ += (t.status & (status::kBandLow | status::kBandHigh)) != 0U ? 1U : 0U;
     return t;
   }

@@ -83,7 +83,7 @@ void captureStep(CaptureTask& k) {
   }
   k.tickTime += kCalPeriodTicks;
   ++k.tick;
-  gSink = k.task.step(TickSample{k.tick, k.seq, true}, TickSample{k.tick, k.tickTime, true}).status;
+  gSink = k.task.sampleWithCapture(TickSample{k.tick, k.seq, true}, TickSample{k.tick, k.tickTime, true}).status;
 }
 __attribute__((noinline)) void callTaskCal() { captureStep(gTaskCal); }
 __attribute__((noinline)) void callTaskT() { captureStep(gTaskT); }
@@ -98,7 +98,7 @@ bool configureCapture(CaptureTask& k, rwtacho::core::EstimatorKind kind, std::ui
   if (k.task.configure(c) != rwtacho::core::ConfigError::Ok) {
     return false;
   }
-  k.task.step(TickSample{k.tick, k.seq, true}, TickSample{k.tick, k.tickTime, true});
+  k.task.sampleWithCapture(TickSample{k.tick, k.seq, true}, TickSample{k.tick, k.tickTime, true});
   return true;
 }
 bool captureHealthy(const CaptureTask& k) {

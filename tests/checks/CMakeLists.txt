@@ -41,6 +41,7 @@ else()
              COMMAND Python3::Interpreter ${checks}/check_callgraph.py
                      --entry "ISR_onEdge=256" --entry "ISR_onTick=256"
                      --entry "SpeedTask<.*>::step=1024" --entry "SpeedTask<.*>::configure=1024"
+                     --entry "SpeedTask<.*>::sampleWithCapture=2048"
                      $<TARGET_OBJECTS:rwtacho_core>
              COMMAND_EXPAND_LISTS)
   else()

@@ -57,8 +57,11 @@ isr_self_contained "$isr" || { echo "FAIL"; exit 1; }
 # libgcc's 64-bit integer helpers (task side only), which are outside the graph: allowed by name.
 libgcc=(__aeabi_uldivmod __aeabi_ldivmod __aeabi_lmul __aeabi_llsl __aeabi_llsr __aeabi_lasr __aeabi_uidiv __aeabi_uidivmod __aeabi_idiv __aeabi_idivmod
         __udivdi3 __divdi3 __umoddi3 __moddi3 __udivmoddi4 __divmoddi4 __muldi3)
+# The step with a capture estimator (SpeedTask::sampleWithCapture: the step, then the calibrated /
+# T / M/T estimators with their 128-bit interval arithmetic) has its own budget, 1280 B.
 budgets=(--entry "ISR_onEdge=64" --entry "ISR_onTick=64" --entry "ISR_total=64"
-         --entry "SpeedTask<.*>::step=512" --entry "SpeedTask<.*>::configure=512")
+         --entry "SpeedTask<.*>::step=512" --entry "SpeedTask<.*>::configure=512"
+         --entry "SpeedTask<.*>::sampleWithCapture=1280")
 mapfile -t graphs < <(objects src/core '*.ci')
 "$python" "$checks/check_callgraph.py" "${budgets[@]}" "${libgcc[@]/#/--allow-external=}" "${graphs[@]}"
 

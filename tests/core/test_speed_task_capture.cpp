@@ -86,7 +86,7 @@ struct Rig {
     configured = task.configure(c);
     phiAt[0] = wheel.phi();
     // prime on the first tick, at wheel time 0
-    task.step(TickSample{tick, wheel.edgeTotal(), true}, TickSample{tick, wheel.tickRaw(), true});
+    task.sampleWithCapture(TickSample{tick, wheel.edgeTotal(), true}, TickSample{tick, wheel.tickRaw(), true});
   }
   const TachoTelemetry& step() {
     wheel.turn(s);
@@ -95,7 +95,7 @@ struct Rig {
     }
     ++tick;
     phiAt[(tick - 1U) & 511U] = wheel.phi();
-    return task.step(TickSample{tick, wheel.edgeTotal(), true}, TickSample{tick, s.tickRaw, true});
+    return task.sampleWithCapture(TickSample{tick, wheel.edgeTotal(), true}, TickSample{tick, s.tickRaw, true});
   }
   /// The task misses `n` ticks (more than maxPeriodsPerSample: it resyncs on the next step) while
   /// the wheel stands still, e.g. to be replaced.

@@ -118,11 +118,12 @@ class SpeedTask {
 
   /// Task context, once per sampling tick, with the tick latch's snapshot. O(1).
   const TachoTelemetry& step(const TickSample& tick);
-  /// The same with a capture timer: `timerTick` is the capture timer's value latched at the same
+  /// step() with a capture timer: `timerTick` is the capture timer's value latched at the same
   /// tick (a second TickLatch fed with the timer in the tick ISR). A pair from different ticks
   /// (an ISR between the two reads) is a torn snapshot: nothing is lost, the next tick covers it.
-  /// O(1) per edge of the sample.
-  const TachoTelemetry& step(const TickSample& tick, const TickSample& timerTick);
+  /// O(1) per edge of the sample. Its own entry point (and stack budget, docs/targets.md): the
+  /// capture estimators run after step()'s work, not inside it, so step() keeps its budget.
+  const TachoTelemetry& sampleWithCapture(const TickSample& tick, const TickSample& timerTick);
 
   /// Task context, at initialisation: the platform's capture timer and edge ring (static
   /// storage, outlives the task), or nullptr for none. Takes effect at the next configure().
@@ -142,6 +143,7 @@ class SpeedTask {
   void breakWindow(std::uint32_t periods);
   Reference ownReference() const;
   void captureTelemetry(std::uint32_t& st);
+  void captureSample();
   void convertExternalReference();
 
   TachoConfig cfg_{};
@@ -164,6 +166,9 @@ class SpeedTask {
   std::uint32_t lastMissing_ = 0U;
   std::uint32_t lastSpurious_ = 0U;
   std::uint32_t lastDropped_ = 0U;
+  // what stepImpl leaves for the capture stage of sampleWithCapture (a counted sample)
+  bool captureDue_ = false;
+  CaptureSampleInput captureIn_{0U, 0U, 0U, 0U, Rotation::Forward, false, false};
   bool configured_ = false;
   bool primed_ = false;
   std::uint32_t lastSeq_ = 0U;

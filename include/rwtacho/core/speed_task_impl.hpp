@@ -168,8 +168,31 @@ const TachoTelemetry& SpeedTask<Estimator>::step(const TickSample& tick) {
 }
 
 template <typename Estimator>
-const TachoTelemetry& SpeedTask<Estimator>::step(const TickSample& tick, const TickSample& timerTick) {
-  return stepImpl(tick, &timerTick);
+const TachoTelemetry& SpeedTask<Estimator>::sampleWithCapture(const TickSample& tick, const TickSample& timerTick) {
+  static_cast<void>(stepImpl(tick, &timerTick));
+  if (captureDue_) {
+    captureDue_ = false;
+    captureSample();
+  }
+  return tel_;
+}
+
+template <typename Estimator>
+void SpeedTask<Estimator>::captureSample() {
+  // After the verdict (stepImpl): a flagged or implausible count (or any count while a fault is
+  // latched) never trains the learned pattern, and restarts the capture window too.
+  capture_->sample(captureIn_);
+  std::uint32_t st = 0U;
+  const SpeedEstimate& ce = capture_->estimate();
+  if (ce.valid) {
+    st |= status::kCaptureEstimate;
+    tel_.estCountQ16 = ce.xQ16;
+    tel_.estUncertaintyQ16 = ce.uQ16;
+    tel_.remainingMisplacementQ16 = capture_->remainingMisplacementQ16();
+    tel_.estSpeedRpmQ16 = detail::rpmFromCountQ16(ce.xQ16, cfg_.pulsesPerRev, cfg_.samplePeriodUs);
+  }
+  captureTelemetry(st);
+  tel_.status |= st;
 }
 
 template <typename Estimator>
@@ -196,6 +219,7 @@ void SpeedTask<Estimator>::captureTelemetry(std::uint32_t& st) {
 template <typename Estimator>
 const TachoTelemetry& SpeedTask<Estimator>::stepImpl(const TickSample& tick, const TickSample* timerTick) {
   std::uint32_t st = 0U;
+  captureDue_ = false;
   const std::uint32_t sticky = tel_.status & status::kConfigRejected;
   if (!configured_) {
     tel_.status = status::kNotConfigured | sticky;
@@ -326,32 +350,25 @@ const TachoTelemetry& SpeedTask<Estimator>::stepImpl(const TickSample& tick, con
   }
   if (capture_ != nullptr) {
     if (timerTick != nullptr) {
-      // After the verdict: a flagged or implausible count (or any count while a fault is
-      // latched) never trains the learned pattern, and restarts the capture window too.
       const bool brk = implausible || flagged;
-      capture_->sample(CaptureSampleInput{tick.counterRaw, count, periods, timerTick->counterRaw, rotation_,
-                                          !brk && latchedBits == 0U, brk});
+      captureIn_ = CaptureSampleInput{tick.counterRaw,           count, periods, timerTick->counterRaw, rotation_,
+                                      !brk && latchedBits == 0U, brk};
+      captureDue_ = true;  // sampleWithCapture runs the capture stage after this
     } else {
       capture_->resync();  // no time for this tick: nothing to measure until primed again
       primed_ = false;
     }
   }
-  // The configured estimator's output: the capture estimate when it has one, else the average.
-  const SpeedEstimate ce = capture_ != nullptr ? capture_->estimate() : kNoEstimate;
-  if (ce.valid) {
-    st |= status::kCaptureEstimate;
-    tel_.estCountQ16 = ce.xQ16;
-    tel_.estUncertaintyQ16 = ce.uQ16;
-    tel_.remainingMisplacementQ16 = capture_->remainingMisplacementQ16();
-  } else if (estimator_.sumPeriods() != 0U) {
-    const Reference ma = estimator_.reference();
-    const std::uint32_t pp = estimator_.sumPeriods();
-    tel_.estCountQ16 = (estimator_.sumCounts() << fx::kFracBits) / pp;
-    tel_.estUncertaintyQ16 = ma.valid ? ma.uQ16 : ((std::uint64_t{fx::kOne} + k_.eQ16 + pp - 1U) / pp + 1U);
+  // The configured estimator's output: the moving average and its claim here; the capture
+  // stage replaces it with the capture estimate when it has one (kCaptureEstimate).
+  const std::uint32_t pe = estimator_.sumPeriods();
+  if (pe != 0U) {
+    const std::uint64_t u = (std::uint64_t{fx::kOne} + k_.eQ16 + pe - 1U) / pe + 1U;
+    tel_.estCountQ16 = (estimator_.sumCounts() << fx::kFracBits) / pe;
+    tel_.estUncertaintyQ16 = u;
     tel_.remainingMisplacementQ16 = k_.eQ16;
   }
   tel_.estSpeedRpmQ16 = detail::rpmFromCountQ16(tel_.estCountQ16, cfg_.pulsesPerRev, cfg_.samplePeriodUs);
-  captureTelemetry(st);
   tel_.windowFill = estimator_.fill();
   tel_.heldGapPeriods = heldGap_ > UINT16_MAX ? UINT16_MAX : static_cast<std::uint16_t>(heldGap_);
   st |= estimator_.full() ? status::kWindowFull : 0U;
