@@ -49,6 +49,12 @@ std::uint64_t monotonicUs() {
   return static_cast<std::uint64_t>(ts.tv_sec) * 1000000U + static_cast<std::uint64_t>(ts.tv_nsec) / 1000U;
 }
 
+std::uint64_t realtimeUs() {
+  timespec ts{};
+  ::clock_gettime(CLOCK_REALTIME, &ts);
+  return static_cast<std::uint64_t>(ts.tv_sec) * 1000000U + static_cast<std::uint64_t>(ts.tv_nsec) / 1000U;
+}
+
 void installStopHandlers() {
   struct sigaction sa {};
   sa.sa_handler = onSignal;

@@ -18,6 +18,8 @@ bool rearmTimer(int fd, std::uint32_t periodUs);
 /// Expirations since the last read (0 if none).
 std::uint64_t readTimer(int fd);
 std::uint64_t monotonicUs();
+/// CLOCK_REALTIME (the clock of the kernel's SO_TIMESTAMPNS receive timestamps), microseconds.
+std::uint64_t realtimeUs();
 /// Installs SIGINT/SIGTERM handlers that set the flag stopRequested() reads.
 void installStopHandlers();
 bool stopRequested();

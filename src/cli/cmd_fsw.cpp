@@ -8,6 +8,7 @@
 // remote or extended frames (bad_frames), lost, duplicated or reordered wheel frames (by their
 // sequence numbers), a wheel that goes quiet or restarts, socket drops (SO_RXQ_OVFL), a full
 // transmit queue, the interface going down and up.
+#include <array>
 #include <cmath>
 #include <cstdio>
 #include <poll.h>
@@ -87,12 +88,33 @@ struct FswNode {
   }
 
   /// The tick-timing bound of this node (--tick-timing-us): how far the instant of the latched
-  /// counter may be from the tick's nominal instant: the counter is as old as the last wheel frame
-  /// (one counter period) plus the timer's wake-up lateness. Checked at every tick.
+  /// counter may be from the tick's nominal instant. The latched total is the one of the last wheel
+  /// frame, so the boundary is off by |nominal instant - that frame's kernel receive time| plus up
+  /// to one counter period (the wheel reads its counter before the frame reaches the bus). A timer
+  /// that wakes late moves the boundary only if new frames arrived after the nominal instant (on
+  /// a stalled machine the wheel stalls too); the lateness itself is reported apart
+  /// (max_tick_late). Measured at every tick.
   std::uint32_t tickTimingBoundUs = 3000U;
   std::uint32_t tickTimingUs() const { return tickTimingBoundUs; }
   std::uint32_t timingExceeded = 0U;
   std::uint64_t maxTimingUs = 0U;  ///< largest tick timing seen (counter age + lateness)
+  /// Tick timings seen, in 1 ms bins (the last bin: 255 ms and more): the percentiles the node
+  /// reports, so a test or an operator can set --tick-timing-us from what this machine does.
+  std::array<std::uint32_t, 256> timingHistMs{};
+  std::uint32_t timingSamples = 0U;
+  /// The smallest tick timing (us, a bin's upper edge) that at least `permille` / 1000 of the
+  /// ticks stayed within.
+  std::uint64_t timingPercentileUs(std::uint32_t permille) const {
+    const std::uint64_t need = (std::uint64_t{timingSamples} * permille + 999U) / 1000U;
+    std::uint64_t seen = 0U;
+    for (std::size_t i = 0U; i < timingHistMs.size(); ++i) {
+      seen += timingHistMs[i];
+      if (seen >= need && seen > 0U) {
+        return i + 1U == timingHistMs.size() ? maxTimingUs : (i + 1U) * 1000U;
+      }
+    }
+    return 0U;
+  }
 
   void ack(std::uint8_t cmd, std::uint8_t cmdSeq, std::uint8_t result) {
     hal::CanFrame a = can::makeFrame(can::messageDef(can::Msg::CmdAck, can::kFswNode), ackSeq++);
@@ -201,7 +223,11 @@ struct FswNode {
         }
         break;
       }
-      const std::uint64_t now = can_node::monotonicUs();
+      // the frame's kernel receive time (SO_TIMESTAMPNS, CLOCK_REALTIME) on the monotonic clock
+      const std::uint64_t mono = can_node::monotonicUs();
+      const std::uint64_t offsetUs = can_node::realtimeUs() - mono;
+      const std::uint64_t now =
+          f.timestampUs > offsetUs && f.timestampUs - offsetUs <= mono ? f.timestampUs - offsetUs : mono;
       const can::MessageDef* def = nullptr;
       const can::FrameCheck c = can::checkFrame(f, def);
       if (c == can::FrameCheck::ErrorFrame) {
@@ -237,12 +263,14 @@ struct FswNode {
   void onTick(std::uint64_t expirations, std::uint64_t nowUs, std::uint64_t expectedUs) {
     const std::uint64_t late = nowUs > expectedUs ? nowUs - expectedUs : 0U;
     maxTickLateUs = late > 0xFFFFU ? 0xFFFFU : static_cast<std::uint32_t>(late > maxTickLateUs ? late : maxTickLateUs);
-    // the latched counter's instant is the last wheel frame's (its edges up to one counter period
-    // older); the tick's nominal instant is `expectedUs`
-    const std::uint64_t age = nowUs > lastWheelFrameUs ? nowUs - lastWheelFrameUs : 0U;
-    const std::uint64_t timing = late + age + counterPeriodUs;
-    if (wheelPrimed && timing > maxTimingUs) {
-      maxTimingUs = timing;
+    // the latched counter's instant is the last wheel frame's; the tick's nominal one `expectedUs`
+    const std::uint64_t off =
+        expectedUs > lastWheelFrameUs ? expectedUs - lastWheelFrameUs : lastWheelFrameUs - expectedUs;
+    const std::uint64_t timing = off + counterPeriodUs;
+    if (wheelPrimed) {
+      maxTimingUs = timing > maxTimingUs ? timing : maxTimingUs;
+      ++timingHistMs[timing / 1000U < timingHistMs.size() ? timing / 1000U : timingHistMs.size() - 1U];
+      ++timingSamples;
     }
     if (wheelPrimed && timing > tickTimingBoundUs) {
       ++timingExceeded;
@@ -408,14 +436,17 @@ int cmdFsw(int argc, char** argv) {
                 "fault_latched=%d\nmax_consecutive_violations=%u\noverrun_ticks=%u\nrx_frames=%llu\nrx_dropped=%u\n"
                 "bad_frames=%u\nwheel_frames_lost=%u\nwheel_frames_disordered=%u\nwheel_restarts=%llu\n"
                 "tx_dropped=%u\ntx_errors=%u\ndown_events=%u\nerror_frames=%u\ncommands=%llu\nmax_tick_late_us=%u\n"
-                "tick_timing_us=%u\ntick_timing_exceeded=%u\nmax_tick_timing_us=%llu\nrealtime=%d\n",
+                "tick_timing_us=%u\ntick_timing_exceeded=%u\nmax_tick_timing_us=%llu\ntick_timing_p50_us=%llu\n"
+                "tick_timing_p99_us=%llu\nrealtime=%d\n",
                 t.sampleIndex, static_cast<unsigned long long>(n.setsSent),
                 static_cast<unsigned long long>(n.eventsSent), t.violationsLow, t.violationsHigh, n.latched ? 1 : 0,
                 t.maxConsecutiveViolations, t.overrunTicks, static_cast<unsigned long long>(st.rxFrames), st.rxDropped,
                 n.counters.badFrames, n.counters.wheelFramesLost, n.counters.wheelFramesDisordered,
                 static_cast<unsigned long long>(n.wheelRestarts), st.txDropped, st.txErrors, st.downEvents,
                 st.errorFrames, static_cast<unsigned long long>(n.commands), n.maxTickLateUs, n.tickTimingUs(),
-                n.timingExceeded, static_cast<unsigned long long>(n.maxTimingUs), n.realtime ? 1 : 0);
+                n.timingExceeded, static_cast<unsigned long long>(n.maxTimingUs),
+                static_cast<unsigned long long>(n.timingPercentileUs(500U)),
+                static_cast<unsigned long long>(n.timingPercentileUs(990U)), n.realtime ? 1 : 0);
   std::fputs(buf, stderr);
   if (summary) {
     std::FILE* f = std::fopen(summary->c_str(), "w");

@@ -10,3 +10,8 @@ stop() { for p in "$@"; do kill -TERM "$p" 2>/dev/null || true; done; for p in "
 print_file() { echo "RWTACHO-VM-FILE-BEGIN $1"; cat "$2"; echo "RWTACHO-VM-FILE-END"; }
 # wait_for LOG ID: until the candump log LOG holds a frame with id ID (at most 20 s: the VM is slow)
 wait_for() { i=0; until grep -q " $2#" "$1" 2>/dev/null; do i=$((i + 1)); [ $i -le 200 ] || fail "no $2 frame on the bus"; sleep 0.1; done; }
+# The tick-timing bound measured by 08_tick_timing.sh in this boot (us), and the sampling period
+# it allows: the core takes a bound of at most Ts/2, so Ts = the larger of MIN_S and 2 D, in
+# whole tenths of a second.
+tick_timing_us() { [ -s /tmp/rwtacho-tick-timing-us ] || fail "no tick timing measured (08_tick_timing.sh must run first)"; cat /tmp/rwtacho-tick-timing-us; }
+ts_for() { awk -v d="$1" -v min="$2" 'BEGIN { t = int((2 * d / 1e6) * 10 + 0.999) / 10; if (t < min) t = min; printf "%.1f\n", t }'; }

@@ -1,18 +1,24 @@
 # End to end on real vcan: rwtacho wheel -> vcan0 -> rwtacho fsw -> telemetry -> the real
 # can-utils candump -L -> rwtacho record --decode (the count log). At several speeds with
 # theta_e = 1 deg: every count stays in the monitor's band, no telemetry set is lost
-# unaccounted, and the averaged speed matches the simulated wheel within the bound.
+# unaccounted, and the averaged speed matches the simulated wheel within the bound. The flight
+# node's tick-timing bound is the one 08_tick_timing.sh measured in this boot (and Ts the
+# shortest period whose Ts/2 holds it); the recorded logs go to the host, which runs the analysis.
 set -e
-. "$(dirname "$0")/../lib.inc"
-P=18; TS=0.1; NAVG=18; THETA=1
+. "$(dirname "$0")/lib.inc"
+P=18; NAVG=8; THETA=1
+D=$(tick_timing_us)
+TS=$(ts_for "$D" 0.1)
+echo "tick-timing bound $D us, Ts $TS s"
 for rpm in 60 600 3000; do
   candump -L vcan0 >bus_$rpm.log 2>candump_$rpm.err &
   dump=$!
-  rwtacho wheel --can vcan0 --pulses-per-rev $P --rpm $rpm --theta-e $THETA --seed 7 --duration 60 2>wheel_$rpm.err &
+  rwtacho wheel --can vcan0 --pulses-per-rev $P --rpm $rpm --theta-e $THETA --seed 7 --duration 600 2>wheel_$rpm.err &
   wheel=$!
   wait_for bus_$rpm.log 101
-  rwtacho fsw --can vcan0 --pulses-per-rev $P --ts $TS --window $NAVG --theta-e $THETA --realtime \
-    --duration 5 --summary fsw_$rpm.txt 2>fsw_$rpm.err || fail "fsw at $rpm rpm: $(cat fsw_$rpm.err)"
+  dur=$(awk -v t=$TS -v n=$NAVG 'BEGIN { print t * (n + 14) }')
+  rwtacho fsw --can vcan0 --pulses-per-rev $P --ts $TS --window $NAVG --theta-e $THETA --max-rpm 6000 --realtime \
+    --tick-timing-us $D --duration $dur --summary fsw_$rpm.txt 2>fsw_$rpm.err || fail "fsw at $rpm rpm: $(cat fsw_$rpm.err)"
   sleep 0.2
   stop $dump $wheel
   rwtacho record --decode bus_$rpm.log --out log_$rpm.csv || fail "decode at $rpm rpm"
@@ -22,16 +28,18 @@ for rpm in 60 600 3000; do
   trunc=$(meta log_$rpm.csv can_telemetry_sets_truncated)
   echo "wheel: $(cat wheel_$rpm.err)"
   echo "rpm=$rpm sent=$sent recorded=$got lost=$lost truncated=$trunc $(tr '\n' ' ' <fsw_$rpm.txt)"
-  [ "$sent" -gt 30 ] || fail "$rpm rpm: only $sent telemetry sets"
+  [ "$sent" -ge $((NAVG + 8)) ] || fail "$rpm rpm: only $sent telemetry sets"
   [ "$got" -eq "$sent" ] && [ "$lost" -eq 0 ] && [ "$trunc" -eq 0 ] || fail "$rpm rpm: telemetry lost unaccounted"
   [ "$(kv fsw_$rpm.txt rx_dropped)" -eq 0 ] || fail "$rpm rpm: the flight node's socket dropped frames"
   [ "$(kv fsw_$rpm.txt bad_frames)" -eq 0 ] || fail "$rpm rpm: bad frames on a clean bus"
-  # every sample with a full window (the wheel running the whole time) checked against the band
+  [ "$(kv fsw_$rpm.txt violations_low)" -eq 0 ] && [ "$(kv fsw_$rpm.txt violations_high)" -eq 0 ] ||
+    fail "$rpm rpm: the monitor flagged a healthy wheel"
+  # every sample against the band; a sample whose boundary (this tick or the one before) missed
+  # the tick-timing bound is flagged by the node (node_flags bit 10): the band does not cover it,
+  # so it is counted apart (and must not be more than half of them)
   awk -F, -v rpm=$rpm -v p=$P -v ts=$TS -v navg=$NAVG -v th=$THETA -v tt="$(kv fsw_$rpm.txt max_tick_timing_us)" '
     /^#/ || /^t,/ { next }
     { n++; st = $4 + 0; avg[n] = $3; late = int($7 / 1024) % 2
-      # a sample whose boundary (this tick or the one before) missed the tick-timing bound is
-      # flagged by the node (node_flags bit 10): the band does not cover it, so it is counted apart
       if (late || prevLate) { skipped++ } else if (int(st / 8) % 2 || int(st / 16) % 2) { bad++; print "out of band: " $0 }
       else { inband++ }
       prevLate = late }
@@ -42,8 +50,11 @@ for rpm in 60 600 3000; do
       res = 60 / (p * navg * ts)
       bound = res * (1 + 2 * th * p / 360) + rpm * 2 * tt * 1e-6 / (navg * ts)
       checked = 0
-      for (i = navg + 2; i <= n; i++) { d = avg[i] - rpm; if (d < 0) d = -d
+      for (i = navg + 2; i <= n; i++) { d = avg[i] - rpm; if (d < 0) d = -d; worst = d > worst ? d : worst
         if (d > bound) { print "avg " avg[i] " vs " rpm " (bound " bound ")"; badavg++ } checked++ }
-      printf "%d samples: %d in band, %d out, %d with the tick timing exceeded; %d averages within %.3f rpm\n", n, inband, bad, skipped, checked, bound
-      if (bad + badavg != 0 || checked < 5 || 2 * inband < n) exit 1 }' log_$rpm.csv || fail "$rpm rpm: band or speed"
+      printf "%d samples: %d in band, %d out, %d with the tick timing exceeded (not checked); %d averages within %.3f rpm of the truth (largest error %.3f rpm)\n", n, inband, bad, skipped, checked, bound, worst
+      if (bad + badavg != 0 || checked < 5 || 2 * skipped > n) exit 1 }' log_$rpm.csv || fail "$rpm rpm: band or speed"
 done
+# the 600 rpm log without the wheel's frames (ids 0x1xx), to the host for rwtacho analyze
+grep -v -E ' 1[0-9A-F]{2}#' bus_600.log >tel_600.log || true
+print_file tel_600.log tel_600.log

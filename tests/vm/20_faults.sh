@@ -1,0 +1,99 @@
+# Faults on real vcan: the wheel injects (by real cansend command frames) missed and spurious
+# pulses, a dead pulse and a stuck counter; the flight node's monitor flags and latches each in
+# telemetry and clears after CMD_FSW_CLEAR_FAULT. Then a restarting and a silent wheel.
+# The flight node runs with the tick-timing bound d that 08_tick_timing.sh measured in this boot.
+# The band then widens by r d (1 + 1/window) counts, r the pulse rate at the window's boundaries
+# (the core bounds it by the reference plus the 6000 rpm plausibility limit times d), so only a
+# fault that changes a sample's count by more than that is flagged: at 3000 rpm, P = 18,
+# Ts = 0.2 s and d = 10-25 ms (QEMU on a loaded machine) that is 8-17 % of the count. The faults
+# are one edge in 3 missed or doubled (33 %), the dead pulse on a P = 4 tacho (25 %; one dead
+# pulse in 18 is 5.6 %, inside the band at such a d) and a stuck counter.
+set -e
+. "$(dirname "$0")/lib.inc"
+NAVG=8
+D=$(tick_timing_us)
+# CMD_WHEEL_EFFECT (0x191): seq, effect, param (LE16), duration ms (LE16), 0, 0
+effect() { cansend vcan0 "191#01$1$2$3"0000; }
+clear_fault() { cansend vcan0 302#01C1; }
+le16() { printf '%02X%02X' $(($1 % 256)) $(($1 / 256)); }
+run_fault() {  # NAME EFFECT PARAM_LE16 low|high RPM P CHANGE (the fault's relative count change)
+  name=$1; RPM=$5; P=$6
+  TS=$(ts_for "$D" 0.2)
+  hold=$(awk -v t="$TS" 'BEGIN { print int(8 * t * 1000) }')
+  echo "$(cut -d" " -f1 /proc/uptime) $name: P $P, $RPM rpm, Ts $TS s, window $NAVG, tick-timing bound $D us, fault for $hold ms"
+  candump -L vcan0 >bus_$name.log 2>/dev/null &
+  dump=$!
+  rwtacho wheel --can vcan0 --pulses-per-rev $P --rpm $RPM --theta-e 1 --seed 3 --duration 600 2>wheel_$name.err &
+  wheel=$!
+  wait_for bus_$name.log 101
+  rwtacho fsw --can vcan0 --pulses-per-rev $P --ts $TS --window $NAVG --theta-e 1 --max-rpm 6000 --realtime --tick-timing-us $D \
+    --summary fsw_$name.txt 2>fsw_$name.err &
+  fsw=$!
+  wait_for bus_$name.log 202
+  sleep "$(awk -v t="$TS" -v n=$NAVG 'BEGIN { print t * (n + 3) }')"   # the window fills with healthy samples
+  effect "$2" "$3" "$(le16 "$hold")"
+  sleep "$(awk -v t="$TS" 'BEGIN { print t * 8 }')"   # the fault persists long enough to latch (3 samples)
+  effect 00 0000 0000
+  sleep "$(awk -v t="$TS" 'BEGIN { print t * 2 }')"
+  clear_fault
+  sleep "$(awk -v t="$TS" 'BEGIN { print t * 3 }')"
+  kill -TERM $fsw
+  wait $fsw || fail "$name: fsw failed: $(cat fsw_$name.err)"
+  stop $dump $wheel
+  rwtacho record --decode bus_$name.log --out log_$name.csv || fail "$name: decode"
+  # FSW_EVENT (0x082): code in byte 1 - 3 = fault_latched, 4 = fault_cleared
+  latched=$(grep -c ' 082#..03' bus_$name.log || true)
+  cleared=$(grep -c ' 082#..04' bus_$name.log || true)
+  # the acknowledgement of the clear command (FSW_CMD_ACK 0x382: command 0x30, result 0)
+  acked=$(grep -c ' 382#..3000' bus_$name.log || true)
+  # flagged counts from the telemetry itself (status bit 3: below the band, bit 4: above); the
+  # node's totals restart with the clear (it reconfigures the core)
+  low=$(awk -F, '/^[0-9]/ { if (int($4 / 8) % 2) n++ } END { print n + 0 }' log_$name.csv)
+  high=$(awk -F, '/^[0-9]/ { if (int($4 / 16) % 2) n++ } END { print n + 0 }' log_$name.csv)
+  echo "$name: violations low=$low high=$high latched-events=$latched cleared-events=$cleared clear-acks=$acked; $(grep -E 'tick_timing|samples' fsw_$name.txt | tr '\n' ' ')"
+  if [ "$latched" -lt 1 ]; then
+    awk -F, '/^[0-9]/ { print "  t " $1 " count " $2 " band " $5 ".." $6 " status " $4 }' log_$name.csv
+    # tell a monitor that missed a fault from a machine whose tick timing hides it: the healthy
+    # band the node published just before the fault against the count the fault leaves
+    awk -F, -v f="$7" -v n=$NAVG '/^[0-9]/ { k++; if (k == n + 2) { lo = $5; hi = $6; c = $2 } }
+      END { x = c * (1 + f); printf "  healthy band %d..%d before the fault; the fault gives about %d counts: %s\n", lo, hi, x,
+        (x >= lo && x <= hi) ? "INSIDE the band: the tick timing of this machine is too poor to test this fault" : "outside the band: the monitor should have flagged it" }' log_$name.csv
+    fail "$name: the monitor never latched (tick-timing bound $D us)"
+  fi
+  [ "$acked" -ge 1 ] || fail "$name: the clear command was not acknowledged"
+  [ "$(kv fsw_$name.txt fault_latched)" -eq 0 ] || fail "$name: still latched after the clear"
+  case $4 in
+    low) [ "$low" -ge 3 ] || fail "$name: expected counts below the band" ;;
+    high) [ "$high" -ge 3 ] || fail "$name: expected counts above the band" ;;
+  esac
+  # the latch is in the telemetry itself: status bit 5 (kFaultLatched) in TEL_STATUS
+  awk -F, '/^[0-9]/ { if (int($4 / 32) % 2) n++ } END { exit n < 3 }' log_$name.csv || fail "$name: no latched status in telemetry"
+}
+run_fault missed   01 0300 low 3000 18 -0.333   # one edge in 3 missed
+run_fault spurious 02 0300 high 3000 18 0.333  # one extra edge every 3
+run_fault dead     03 0300 low 3000 4 -0.25    # pulse 3 of 4 never fires: a quarter of the count short
+run_fault stuck    04 0000 low 3000 18 -1      # the counter stops
+P=18; RPM=600
+
+# A wheel that restarts (counter, uptime and sequence back to 0), then goes silent for 0.5 s.
+candump -L vcan0 >bus_restart.log 2>/dev/null &
+dump=$!
+rwtacho wheel --can vcan0 --pulses-per-rev $P --rpm $RPM --duration 60 2>wheel_restart.err &
+wheel=$!
+wait_for bus_restart.log 101
+rwtacho fsw --can vcan0 --pulses-per-rev $P --ts "$(ts_for "$D" 0.1)" --tick-timing-us $D --summary fsw_restart.txt 2>fsw_restart.err &
+fsw=$!
+wait_for bus_restart.log 202
+sleep 1.5
+effect 07 0000 0000
+sleep 1
+effect 06 0000 F401
+sleep 1.5
+kill -TERM $fsw
+wait $fsw || fail "restart: fsw failed"
+stop $dump $wheel
+echo "restart: $(tr '\n' ' ' <fsw_restart.txt)"
+[ "$(kv fsw_restart.txt wheel_restarts)" -ge 1 ] || fail "the wheel's restart was not detected"
+grep -q ' 082#..06' bus_restart.log || fail "no wheel_restarted event"
+grep -q ' 082#..05' bus_restart.log || fail "no wheel_silent event"
+grep -q ' 082#..0B' bus_restart.log || fail "no wheel_back event after the silence"
