@@ -3,7 +3,12 @@
 #    rising speed, its counter frames at 1, 2, 5 and 10 kHz; per run the frames the wheel sent,
 #    the ones the flight node lost (sequence gaps) or its socket dropped (SO_RXQ_OVFL), the
 #    telemetry sets sent against those candump recorded, and the monitor's violations.
-# 2. Edge-to-telemetry latency: for each telemetry set, the time on the bus (candump's kernel
+#    The simulated wheel is itself a process in the same emulated CPU and may not reach the rate
+#    asked; so
+# 2. the flight node's own frame-rate capacity: the real can-utils cangen plays a counter board
+#    (id 0x101, DLC 8, incrementing payload: byte 0 is a proper rolling sequence number, bytes 1-4
+#    a rising total) at a fixed gap, 1 ms down to none, and the node counts what it lost.
+# 3. Edge-to-telemetry latency: for each telemetry set, the time on the bus (candump's kernel
 #    timestamps) from the first WHEEL_COUNTER frame carrying the total the node latched to the
 #    set's TEL_SAMPLE frame. With edges in every counter frame this is the latency of the last
 #    counted edge, less the under-one-counter-period from the edge to its frame.
@@ -47,4 +52,22 @@ run() {  # RPM COUNTER_PERIOD_US
 }
 for spec in 6000:1000 12000:1000 24000:1000 6000:500 6000:200 6000:100; do
   run "${spec%%:*}" "${spec##*:}"
+done
+for gap in 1 0.5 0.2 0.1 0; do
+  candump -L vcan0,101:7FF >gen_$gap.log 2>/dev/null &
+  dump=$!
+  rwtacho fsw --can vcan0 --pulses-per-rev $P --ts $TS --window $NAVG --max-rpm 30000 --tick-timing-us 50000 \
+    --realtime --summary fsw_gen_$gap.txt 2>/dev/null &
+  fsw=$!
+  sleep 1
+  start=$(cut -d' ' -f1 /proc/uptime)
+  cangen vcan0 -I 101 -L 8 -D i -g $gap -p 100 -n $((DUR * 1000)) 2>/dev/null || true
+  end=$(cut -d' ' -f1 /proc/uptime)
+  sleep 0.5
+  stop $fsw $dump
+  on=$(wc -l <gen_$gap.log)
+  echo "BENCH cangen gap=${gap}ms frames=$((DUR * 1000)) in $(awk -v a=$start -v b=$end 'BEGIN { printf "%.2f s (%d/s)", b - a, '"$((DUR * 1000))"' / (b - a) }')" \
+    "recorded_by_candump=$on fsw_rx_frames=$(kv fsw_gen_$gap.txt rx_frames) lost=$(kv fsw_gen_$gap.txt wheel_frames_lost)" \
+    "rx_dropped=$(kv fsw_gen_$gap.txt rx_dropped) disordered=$(kv fsw_gen_$gap.txt wheel_frames_disordered)" \
+    "tel_sent=$(kv fsw_gen_$gap.txt telemetry_sets_sent) tick_timing_max_us=$(kv fsw_gen_$gap.txt max_tick_timing_us)"
 done

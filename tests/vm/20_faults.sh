@@ -16,7 +16,7 @@ D=$(tick_timing_us)
 effect() { cansend vcan0 "191#01$1$2$3"0000; }
 clear_fault() { cansend vcan0 302#01C1; }
 le16() { printf '%02X%02X' $(($1 % 256)) $(($1 / 256)); }
-run_fault() {  # NAME EFFECT PARAM_LE16 low|high RPM P CHANGE (the fault's relative count change)
+run_fault_once() {  # NAME EFFECT PARAM_LE16 low|high RPM P CHANGE (the fault's relative count change)
   name=$1; RPM=$5; P=$6
   TS=$(ts_for "$D" 0.2)
   hold=$(awk -v t="$TS" 'BEGIN { print int(8 * t * 1000) }')
@@ -29,6 +29,7 @@ run_fault() {  # NAME EFFECT PARAM_LE16 low|high RPM P CHANGE (the fault's relat
   rwtacho fsw --can vcan0 --pulses-per-rev $P --ts $TS --window $NAVG --theta-e 1 --max-rpm 6000 --realtime --tick-timing-us $D \
     --summary fsw_$name.txt 2>fsw_$name.err &
   fsw=$!
+  echo "$dump $wheel $fsw" >pids_$name
   wait_for bus_$name.log 202
   sleep "$(awk -v t="$TS" -v n=$NAVG 'BEGIN { print t * (n + 3) }')"   # the window fills with healthy samples
   effect "$2" "$3" "$(le16 "$hold")"
@@ -68,6 +69,16 @@ run_fault() {  # NAME EFFECT PARAM_LE16 low|high RPM P CHANGE (the fault's relat
   esac
   # the latch is in the telemetry itself: status bit 5 (kFaultLatched) in TEL_STATUS
   awk -F, '/^[0-9]/ { if (int($4 / 32) % 2) n++ } END { exit n < 3 }' log_$name.csv || fail "$name: no latched status in telemetry"
+}
+# A run during which a tick went beyond the bound (the node flags it: a VM stall of hundreds of
+# ms when the host is saturated) proves nothing either way; it is repeated once, and says so.
+run_fault() {
+  if (run_fault_once "$@"); then return 0; fi
+  stop $(cat pids_$1 2>/dev/null)
+  ex=$(kv fsw_$1.txt tick_timing_exceeded)
+  [ "${ex:-0}" -gt 0 ] || fail "$1 failed"
+  echo "$1: $ex tick(s) beyond the bound (max tick timing $(kv fsw_$1.txt max_tick_timing_us) us, flagged by the node): repeating the run once"
+  (run_fault_once "$@") || { stop $(cat pids_$1 2>/dev/null); fail "$1 failed twice"; }
 }
 run_fault missed   01 0300 low 3000 18 -0.333   # one edge in 3 missed
 run_fault spurious 02 0300 high 3000 18 0.333  # one extra edge every 3
