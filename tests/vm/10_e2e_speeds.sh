@@ -32,8 +32,12 @@ for rpm in 60 600 3000; do
   [ "$got" -eq "$sent" ] && [ "$lost" -eq 0 ] && [ "$trunc" -eq 0 ] || fail "$rpm rpm: telemetry lost unaccounted"
   [ "$(kv fsw_$rpm.txt rx_dropped)" -eq 0 ] || fail "$rpm rpm: the flight node's socket dropped frames"
   [ "$(kv fsw_$rpm.txt bad_frames)" -eq 0 ] || fail "$rpm rpm: bad frames on a clean bus"
-  [ "$(kv fsw_$rpm.txt violations_low)" -eq 0 ] && [ "$(kv fsw_$rpm.txt violations_high)" -eq 0 ] ||
-    fail "$rpm rpm: the monitor flagged a healthy wheel"
+  # with every tick within the bound the monitor must not flag the healthy wheel at all (a tick
+  # beyond it, flagged by the node, is outside what the band covers: checked per sample below)
+  if [ "$(kv fsw_$rpm.txt tick_timing_exceeded)" -eq 0 ]; then
+    [ "$(kv fsw_$rpm.txt violations_low)" -eq 0 ] && [ "$(kv fsw_$rpm.txt violations_high)" -eq 0 ] ||
+      fail "$rpm rpm: the monitor flagged a healthy wheel"
+  fi
   # every sample against the band; a sample whose boundary (this tick or the one before) missed
   # the tick-timing bound is flagged by the node (node_flags bit 10): the band does not cover it,
   # so it is counted apart (and must not be more than half of them)
