@@ -7,7 +7,7 @@
 #                file for `apt-get source cpputest` (scripts/ci/cpputest.sh), the CAN test VM's
 #                tools (QEMU, busybox-static, can-utils, python-can, canmatrix), sigrok-cli
 #                (captures written by the real sigrok tool), chromium (the HTML report's browser
-#                test) and clang with libFuzzer (the fuzz targets)
+#                test), clang with libFuzzer (the fuzz targets) and clang-format (tests/checks)
 #   --with-lint  also cppcheck, clang-tidy and clang
 set -euo pipefail
 
@@ -26,6 +26,8 @@ for arg in "$@"; do
              packages+=(sigrok-cli chromium)
              # clang + libFuzzer: tests/fuzz (scripts/ci/fuzz.sh)
              packages+=(clang libfuzzer-14-dev)
+             # the formatting check (tests/checks/check_format.py, ctest checks_clang_format)
+             packages+=(clang-format)
              deb_src=1 ;;
     --with-lint) packages+=(cppcheck clang-tidy clang) ;;  # clang: the Cortex-M0 soft-float layer of tests/checks
     *) echo "scripts/setup.sh: unknown option '$arg' (known: --tests, --with-lint)" >&2; exit 2 ;;

@@ -17,7 +17,7 @@ namespace rwtacho::analysis {
 
 namespace {
 constexpr double kNegInf = -std::numeric_limits<double>::infinity();
-constexpr int kBaseHalfWidth = 3;       // states either side of the predicted pulse index
+constexpr int kBaseHalfWidth = 3;  // states either side of the predicted pulse index
 // The hinge targets a point this far inside each bracket (pulse spacings): the squared hinge then
 // weighs a bracket violated by a hair as much as a real one, so many boundaries just outside their
 // bracket (a categorical error: a wrong count) outweigh a few gross outliers (path errors).
@@ -27,25 +27,26 @@ constexpr double kMidWeightFine = 1e-12;  // ... with a centre pull too weak to 
 constexpr double kFineProximal = 1e-2;    // ... and a pull to the coarse solution (scaled parameters)
 constexpr double kGrossViolation = 0.25;  // the fine phase ignores rows this far outside
 constexpr std::array<double, 5> kAnneal{0.2, 0.1, 0.05, 0.02, 0.01};  // pulse spacings
-constexpr double kAnnealSlipFraction = 0.005;  // anneal when more samples than this slipped
-constexpr double kPathChangeFraction = 1e-5;   // structure fit converged: path this stable
-constexpr double kMidWeight = 1e-6;     // weight of "stay near the bracket centre" in the hinge fit (tiny: it only picks a point inside the feasible set)
-constexpr double kGapFactor = 1.5;      // a time step above 1.5 Ts is a gap (lost samples)
+constexpr double kAnnealSlipFraction = 0.005;                         // anneal when more samples than this slipped
+constexpr double kPathChangeFraction = 1e-5;                          // structure fit converged: path this stable
+constexpr double kMidWeight = 1e-6;  // weight of "stay near the bracket centre" in the hinge fit (tiny: it only picks a
+                                     // point inside the feasible set)
+constexpr double kGapFactor = 1.5;   // a time step above 1.5 Ts is a gap (lost samples)
 constexpr double kStructureEmissionFloor = 1e-3;  // see refitStructure()
-constexpr double kHuber = 0.05;
-constexpr std::size_t kProgressiveBlock = 256;
+constexpr double kHuber = 0.05;                   // pulse spacings: the hinge fit's robust threshold
+constexpr std::size_t kProgressiveBlock = 256;    // samples of the first block of progressiveStart()
 // referenceStart()'s phase scan runs on at most this many boundaries: the reference and the terms fix
 // the rest of the trajectory, and a longer scan costs 64 forward passes per cold start (issue 13)
 constexpr std::size_t kReferenceScanBoundaries = 8192;
 // States below this (relative to the window's total or maximum) carry no weight worth the work:
 // below the floors' products (1e-6 squared), far below any reported digit.
-constexpr double kPrune = 1e-13;         // forward pass (probabilities, normalised to sum 1)
-constexpr double kPruneViterbi = 1e-24;  // Viterbi (relative to the best state): paths this far
-                                         // behind do not come back within a window of states
+constexpr double kPrune = 1e-13;                 // forward pass (probabilities, normalised to sum 1)
+constexpr double kPruneViterbi = 1e-24;          // Viterbi (relative to the best state): paths this far
+                                                 // behind do not come back within a window of states
 constexpr double kMaxPulsesPerSampleWalk = 1e6;  // a trajectory this fast is broken: do not walk it
 constexpr double kDebounceFastMargin = 1e-9;     // computeDebounce()'s exact fast path: relative margin
 constexpr double kDebounceFastMarginSec = 1e-9;  // ... and absolute (rounding of times up to 1e6 s)
-constexpr double kMaxTrajectoryError = 1e4;      // pulses between u and the path: a diverged fit  // samples of the first block of progressiveStart()         // pulse spacings: the hinge fit's robust threshold
+constexpr double kMaxTrajectoryError = 1e4;      // pulses between u and the path: a diverged fit
 
 double normalCdf(double z) { return 0.5 * std::erfc(-z * 0.70710678118654752); }
 }  // namespace
@@ -56,9 +57,11 @@ Observations Observations::slice(std::size_t first, std::size_t n) const {
   o.tsSec = tsSec;
   const std::size_t end = std::min(size(), first + n);
   o.t.assign(t.begin() + static_cast<std::ptrdiff_t>(first), t.begin() + static_cast<std::ptrdiff_t>(end));
-  o.counts.assign(counts.begin() + static_cast<std::ptrdiff_t>(first), counts.begin() + static_cast<std::ptrdiff_t>(end));
+  o.counts.assign(counts.begin() + static_cast<std::ptrdiff_t>(first),
+                  counts.begin() + static_cast<std::ptrdiff_t>(end));
   if (hasRef()) {
-    o.refRpm.assign(refRpm.begin() + static_cast<std::ptrdiff_t>(first), refRpm.begin() + static_cast<std::ptrdiff_t>(end));
+    o.refRpm.assign(refRpm.begin() + static_cast<std::ptrdiff_t>(first),
+                    refRpm.begin() + static_cast<std::ptrdiff_t>(end));
   }
   return o;
 }
@@ -76,32 +79,32 @@ struct Engine::Impl {
   // ---- data layout ----
   std::size_t nSamples = 0;
   std::size_t nBoundaries = 0;
-  std::vector<std::size_t> sampleEnd;  // boundary index at the end of sample n
-  std::vector<char> isReset;           // boundary starts a segment (no count leads into it)
-  std::vector<double> tB;              // nominal time of each boundary
-  std::vector<double> refBase;         // integrated |ref_rpm| in pulse spacings (0 without ref)
-  std::vector<double> nominalSpeed;    // |ref_rpm| in spacings/s, or the mean count rate
-  std::vector<std::int64_t> countsEff; // counts after the counter model (unwrapped)
+  std::vector<std::size_t> sampleEnd;   // boundary index at the end of sample n
+  std::vector<char> isReset;            // boundary starts a segment (no count leads into it)
+  std::vector<double> tB;               // nominal time of each boundary
+  std::vector<double> refBase;          // integrated |ref_rpm| in pulse spacings (0 without ref)
+  std::vector<double> nominalSpeed;     // |ref_rpm| in spacings/s, or the mean count rate
+  std::vector<std::int64_t> countsEff;  // counts after the counter model (unwrapped)
   int P = 0;
   double ts = 0.0;
   bool hasRef = false;
 
   // ---- model ----
   effects::ModelSlots slots;
-  std::vector<double> theta;           // linear trajectory parameters
-  int nAffine = 0;                     // 0, 1 (phase) or 2 (phase, speed)
+  std::vector<double> theta;  // linear trajectory parameters
+  int nAffine = 0;            // 0, 1 (phase) or 2 (phase, speed)
   double tCentre = 0.0;
   double tScale = 1.0;
-  double uShift = 0.0;                 // fixes the gauge between pulse offsets and phase
-  std::vector<std::int64_t> path;      // most likely A_b
+  double uShift = 0.0;             // fixes the gauge between pulse offsets and phase
+  std::vector<std::int64_t> path;  // most likely A_b
   bool havePath = false;
   bool haveTheta = false;
   bool startEvaluable = false;  // referenceStart() left theta describing its trajectory
 
   // ---- debounce (accepted pulses) ----
-  std::vector<std::int64_t> accepted;  // pulse indices j of accepted edges, increasing
+  std::vector<std::int64_t> accepted;        // pulse indices j of accepted edges, increasing
   std::vector<std::int64_t> acceptedBefore;  // per boundary: number of accepted edges <= u_b, minus 1
-  std::int64_t acceptedBase = 0;       // j index of the first candidate pulse
+  std::int64_t acceptedBase = 0;             // j index of the first candidate pulse
 
   // ---- slip pmf cache: one row of 2H+1 values per true count (a single row without channels) ----
   int deltaHalf = kBaseHalfWidth;
@@ -261,7 +264,6 @@ struct Geometry {
 // model assembly
 // ------------------------------------------------------------------------------------------------
 
-
 // Column layout of the linear trajectory: [phase][speed] then every basis.
 struct Design {
   int nAffine = 0;
@@ -416,8 +418,8 @@ struct Emission {
 
   /// e[i] = P(A_b = lo + i), floored, for i = 0..win-1: one pass per boundary.
   void row(std::size_t b, std::int64_t lo, int win, double* e) const {
-    const double sigT2 = m->slots.coherentJitterSec * m->slots.coherentJitterSec +
-                         m->slots.edgeJitterSec * m->slots.edgeJitterSec;
+    const double sigT2 =
+        m->slots.coherentJitterSec * m->slots.coherentJitterSec + m->slots.edgeJitterSec * m->slots.edgeJitterSec;
     const double ub = (*u)[b];
     double sig = 0.0;
     if (!debounced() && (sigT2 > 0.0 || annealSigma > 0.0)) {
@@ -559,8 +561,8 @@ namespace {
 
 struct ForwardOut {
   double logLik = 0.0;
-  std::vector<double>* nll = nullptr;       // per sample
-  std::vector<double>* entropy = nullptr;   // per sample predictive entropy
+  std::vector<double>* nll = nullptr;      // per sample
+  std::vector<double>* entropy = nullptr;  // per sample predictive entropy
 };
 
 int argmaxOf(const std::vector<double>& v) {
@@ -915,8 +917,8 @@ static void initialPath(Engine::Impl& m) {
 
 /// Everything that follows from a trajectory u: its speed, the pulses a debounce accepts, the
 /// counts unwrapped against it.
-static void deriveFromTrajectory(Engine::Impl& m, const Observations& obs, const Geometry& g, const std::vector<double>& u,
-                                 std::vector<double>& speed) {
+static void deriveFromTrajectory(Engine::Impl& m, const Observations& obs, const Geometry& g,
+                                 const std::vector<double>& u, std::vector<double>& speed) {
   computeSpeed(m, u, speed);
   computeDebounce(m, g, u);
   unwrapCounts(m, obs, g, u, true);
@@ -924,8 +926,8 @@ static void deriveFromTrajectory(Engine::Impl& m, const Observations& obs, const
 
 Engine::StructureState Engine::saveState() const {
   const Impl& m = *impl_;
-  return StructureState{m.theta, m.path, m.haveTheta, m.havePath, m.uShift, u_, speed_, offsets_, offsetErr_,
-                        bracketResid_, m.countsEff, m.acceptedBefore, m.accepted, m.acceptedBase};
+  return StructureState{m.theta,  m.path,     m.haveTheta,   m.havePath,  m.uShift,         u_,         speed_,
+                        offsets_, offsetErr_, bracketResid_, m.countsEff, m.acceptedBefore, m.accepted, m.acceptedBase};
 }
 
 void Engine::restoreState(const StructureState& st) {
@@ -1138,7 +1140,8 @@ double Engine::structureLoop(const Design& d, bool anneal) {
     // squared-hinge least squares on the linear parameters
     if (d.nCols > 0) {
       std::vector<double> prevU = u_;
-      effects::BasisContext ctx{m.nBoundaries, m.tB.data(), prevU.data(), speed_.data(), m.nominalSpeed.data(), m.P, m.ts};
+      effects::BasisContext ctx{m.nBoundaries,         m.tB.data(), prevU.data(), speed_.data(),
+                                m.nominalSpeed.data(), m.P,         m.ts};
       for (const auto* basis : m.slots.bases) {
         basis->prepare(ctx);
       }
@@ -1255,7 +1258,8 @@ double Engine::structureLoop(const Design& d, bool anneal) {
           std::fill(active.begin(), active.end(), 2);
           coarseScaled.resize(static_cast<std::size_t>(d.nCols));
           for (int k = 0; k < d.nCols; ++k) {
-            coarseScaled[static_cast<std::size_t>(k)] = m.theta[static_cast<std::size_t>(k)] * scale[static_cast<std::size_t>(k)];
+            coarseScaled[static_cast<std::size_t>(k)] =
+                m.theta[static_cast<std::size_t>(k)] * scale[static_cast<std::size_t>(k)];
           }
         }
       }
@@ -1573,7 +1577,8 @@ std::vector<double> spectralCandidates(const std::vector<std::int64_t>& counts, 
         for (double sign : {1.0, -1.0}) {
           double f = (sign * fp + j) / h;
           f -= std::floor(f);
-          for (int base = static_cast<int>(std::floor(mean - reach)) - 1; base <= static_cast<int>(std::ceil(mean + reach)); ++base) {
+          for (int base = static_cast<int>(std::floor(mean - reach)) - 1;
+               base <= static_cast<int>(std::ceil(mean + reach)); ++base) {
             const double cand = base + f;
             if (cand >= 0.0 && std::fabs(cand - mean) <= reach) {
               out.push_back(cand);
@@ -1672,7 +1677,8 @@ void Engine::progressiveStart() {
     next->refitStructure();
     sub = std::move(next);
   }
-  seedTrajectory(sub->u_.front(), (sub->u_.back() - sub->u_.front()) / (sub->impl_->tB.back() - sub->impl_->tB.front()));
+  seedTrajectory(sub->u_.front(),
+                 (sub->u_.back() - sub->u_.front()) / (sub->impl_->tB.back() - sub->impl_->tB.front()));
 }
 
 bool Engine::refreshFitted() {

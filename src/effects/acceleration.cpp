@@ -32,8 +32,8 @@ class Acceleration final : public Effect {
         {"sine_amp", "rpm", "sinusoidal speed variation amplitude", ParamKind::Real, 0.0, 1e6, ""},
         {"sine_period", "s", "period of the sinusoidal variation", ParamKind::Real, 1e-6, 1e9, ""},
         {"sine_phase", "deg", "phase of the sinusoidal variation", ParamKind::Real, -360.0, 360.0, "0"},
-        {"profile", "-", "CSV file of t,rpm points (s, rpm), linearly interpolated, replaces --rpm",
-         ParamKind::Text, 0, 0, ""},
+        {"profile", "-", "CSV file of t,rpm points (s, rpm), linearly interpolated, replaces --rpm", ParamKind::Text, 0,
+         0, ""},
         {"segments", "-", "analysis only: segments of the fitted piecewise-linear speed (default: chosen by BIC)",
          ParamKind::Integer, 1.0, 4096.0, ""},
     };
@@ -141,8 +141,15 @@ class AccelerationTerm final : public TermBase<AccelerationTerm> {
  public:
   using TermBase::TermBase;
   AccelerationTerm(const AccelerationTerm& o)
-      : TermBase(o), segments_(o.segments_), fixedSegments_(o.fixedSegments_), rate_(o.rate_), start_(o.start_),
-        hasRate_(o.hasRate_), withRef_(o.withRef_), implausible_(o.implausible_), coef_(o.coef_) {}
+      : TermBase(o),
+        segments_(o.segments_),
+        fixedSegments_(o.fixedSegments_),
+        rate_(o.rate_),
+        start_(o.start_),
+        hasRate_(o.hasRate_),
+        withRef_(o.withRef_),
+        implausible_(o.implausible_),
+        coef_(o.coef_) {}
   std::string setFixed(const Params& p) override {
     if (p.has("segments")) {
       segments_ = static_cast<int>(p.integer("segments", 1));
@@ -265,9 +272,8 @@ class AccelerationTerm final : public TermBase<AccelerationTerm> {
       return "the speed is not constant";
     }
     o << (ctx.hasReference() ? "the wheel does not follow ref_rpm exactly: " : "one constant speed does not fit: ")
-      << "the speed goes from " << f[1].value << " to " << f[2].value << " rpm (mean " << f[0].value
-      << " rpm/s, peak " << f[3].value << " rpm/s), modelled as a piecewise-linear profile of " << segments_
-      << " segment(s)";
+      << "the speed goes from " << f[1].value << " to " << f[2].value << " rpm (mean " << f[0].value << " rpm/s, peak "
+      << f[3].value << " rpm/s), modelled as a piecewise-linear profile of " << segments_ << " segment(s)";
     return o.str();
   }
 

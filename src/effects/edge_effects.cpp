@@ -4,7 +4,6 @@
 #include <algorithm>
 #include <cmath>
 #include <queue>
-
 #include <sstream>
 
 #include "term_common.hpp"
@@ -196,7 +195,6 @@ class Debounce final : public Effect {
   std::unique_ptr<ModelTerm> makeTerm() const override;
 };
 
-
 // ================================================================ analysis side
 
 double logBinomial(std::int64_t n, std::int64_t k, double p) {
@@ -244,7 +242,8 @@ class MissedPulsesTerm final : public TermBase<MissedPulsesTerm> {
     // up to 1 pulse in 4 lost: beyond that the tacho signal is not a tacho signal any more,
     // and the count model's window would grow with the losses
     const double p0 = std::clamp(static_cast<double>(lost) / pulses, 1e-6, 0.25);
-    ch_.p = fitScalarLog(ctx, [this](double x) { ch_.p = x; }, std::max(1e-7, p0 / 30.0), std::min(0.25, p0 * 30.0), err_);
+    ch_.p = fitScalarLog(
+        ctx, [this](double x) { ch_.p = x; }, std::max(1e-7, p0 / 30.0), std::min(0.25, p0 * 30.0), err_);
   }
   int degreesOfFreedom(int) const override { return fixed_ ? 0 : 1; }
   std::vector<FittedParam> fitted(const FitContext&) const override { return {{"p", ch_.p, err_, "-"}}; }
@@ -301,7 +300,8 @@ class SpuriousPulsesTerm final : public TermBase<SpuriousPulsesTerm> {
     const double duration = static_cast<double>(ctx.samples()) * ctx.tsSec();
     const double r0 = std::max(static_cast<double>(extra), 0.5) / duration;
     const double rMax = 2.0 / ctx.tsSec();  // at most two extra pulses per sample on average
-    ch_.rate = fitScalarLog(ctx, [this](double x) { ch_.rate = x; }, std::min(r0 / 30.0, 0.5 * rMax), std::min(r0 * 30.0, rMax), err_);
+    ch_.rate = fitScalarLog(
+        ctx, [this](double x) { ch_.rate = x; }, std::min(r0 / 30.0, 0.5 * rMax), std::min(r0 * 30.0, rMax), err_);
   }
   int degreesOfFreedom(int) const override { return fixed_ ? 0 : 1; }
   std::vector<FittedParam> fitted(const FitContext&) const override { return {{"rate", ch_.rate, err_, "1/s"}}; }
@@ -312,8 +312,7 @@ class SpuriousPulsesTerm final : public TermBase<SpuriousPulsesTerm> {
     std::ostringstream o;
     o.precision(3);
     o << "some samples count one pulse more than the wheel turned, at random (" << extra
-      << " extra pulses on the most likely path): noise on the tacho line adds pulses at " << ch_.rate
-      << " per second";
+      << " extra pulses on the most likely path): noise on the tacho line adds pulses at " << ch_.rate << " per second";
     return o.str();
   }
 
@@ -329,8 +328,8 @@ class EdgeJitterTerm final : public JitterTerm<EdgeJitterTerm> {
   std::string evidence(const FitContext& ctx) const override {
     std::ostringstream o;
     o.precision(3);
-    o << "pulses near a sample boundary land on either side at random: each edge's time is off by sigma = "
-      << sigma_ << " s (" << fitted(ctx)[1].value
+    o << "pulses near a sample boundary land on either side at random: each edge's time is off by sigma = " << sigma_
+      << " s (" << fitted(ctx)[1].value
       << " deg of rotation); when sigma times the pulse rate is well below one this looks the same as "
          "sampling_jitter";
     return o.str();
@@ -389,7 +388,8 @@ class DebounceTerm final : public TermBase<DebounceTerm> {
     ctx.restoreStructure(*bestFit);
     ctx.refitStructure();
     fitLead(ctx);
-    tau_ = fitScalarLog(ctx, [this](double x) { tau_ = x; }, best / 1.6, best * 1.6, err_, 6, 10);
+    tau_ = fitScalarLog(
+        ctx, [this](double x) { tau_ = x; }, best / 1.6, best * 1.6, err_, 6, 10);
   }
   int degreesOfFreedom(int) const override { return fixed_ || tauFixed_ ? 0 : 1; }
   std::vector<FittedParam> fitted(const FitContext&) const override {
@@ -438,8 +438,7 @@ std::unique_ptr<ModelTerm> SpuriousPulses::makeTerm() const { return std::make_u
 std::unique_ptr<ModelTerm> EdgeJitter::makeTerm() const { return std::make_unique<EdgeJitterTerm>(*this); }
 std::unique_ptr<ModelTerm> Debounce::makeTerm() const { return std::make_unique<DebounceTerm>(*this); }
 
-namespace {
-}  // namespace
+namespace {}  // namespace
 
 const Effect& missedPulsesEffect() {
   static const MissedPulses e;

@@ -1,8 +1,7 @@
 // nonuniformity: each tacho pulse misplaced by a fixed offset d_k, |d_k| <= theta_e (the paper's
 // effect, section 2.2). Forward model: pulse k sits at k*360/P + d_k.
-#include <cmath>
-
 #include <algorithm>
+#include <cmath>
 #include <sstream>
 
 #include "term_common.hpp"
@@ -26,8 +25,9 @@ class Nonuniformity final : public Effect {
         {"theta_e", "deg", "largest misplacement; offsets drawn per 'pattern'", ParamKind::Real, 0.0, 180.0, ""},
         {"offsets", "deg", "explicit offsets d_0;d_1;...;d_(P-1) (instead of theta_e)", ParamKind::RealList, -180.0,
          180.0, ""},
-        {"pattern", "-", "random (uniform in +-theta_e, seeded), eccentric (theta_e sin(2 pi k/P + phase): once per "
-                         "revolution), alternating (+theta_e, -theta_e, ...: Example 7)",
+        {"pattern", "-",
+         "random (uniform in +-theta_e, seeded), eccentric (theta_e sin(2 pi k/P + phase): once per "
+         "revolution), alternating (+theta_e, -theta_e, ...: Example 7)",
          ParamKind::Text, 0, 0, "random"},
         {"phase", "deg", "phase of the eccentric pattern", ParamKind::Real, -360.0, 360.0, "0"},
         {"seed", "-", "seed of the random pattern (default: the run's --seed)", ParamKind::Integer, 0.0, 9.0e15, ""},

@@ -1,13 +1,13 @@
 #include "rwtacho/effects/params.hpp"
 
-#include "rwtacho/io/numbers.hpp"
-
 #include <cctype>
 #include <cerrno>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <sstream>
+
+#include "rwtacho/io/numbers.hpp"
 
 namespace rwtacho::effects {
 
@@ -150,6 +150,5 @@ std::string validateParams(const std::string& effectName, const std::vector<Para
   }
   return "";
 }
-
 
 }  // namespace rwtacho::effects

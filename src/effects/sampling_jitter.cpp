@@ -26,7 +26,8 @@ class SamplingJitter final : public Effect {
       return "sampling_jitter: needs sigma=SECONDS";
     }
     if (p.real("sigma", 0.0) > s.tsSec / 4.0) {
-      return "sampling_jitter: sigma must be at most Ts/4 = " + formatReal(s.tsSec / 4.0) + " s (instants stay ordered)";
+      return "sampling_jitter: sigma must be at most Ts/4 = " + formatReal(s.tsSec / 4.0) +
+             " s (instants stay ordered)";
     }
     return "";
   }
@@ -71,8 +72,8 @@ class ClockDrift final : public Effect {
            "phase drifts linearly; without one it is indistinguishable from a speed offset";
   }
   std::vector<ParamSpec> params() const override {
-    return {{"ppm", "ppm", "sampling period error, parts per million (positive: longer true periods)",
-             ParamKind::Real, -1e5, 1e5, ""}};
+    return {{"ppm", "ppm", "sampling period error, parts per million (positive: longer true periods)", ParamKind::Real,
+             -1e5, 1e5, ""}};
   }
   std::string checkForSimulation(const Params& p, const SimSetup&) const override {
     return p.has("ppm") ? "" : "clock_drift: needs ppm=PPM";

@@ -59,7 +59,8 @@ class SpeedRipple final : public Effect {
     return "";
   }
   std::string simTrajectory(const Params& p, const SimSetup& s, Trajectory& traj) const override {
-    traj.addAngleTerm(std::make_shared<RippleTerm>(fraction(p, s), p.real("k", 1.0), p.real("phase", 0.0) / kDegPerRad));
+    traj.addAngleTerm(
+        std::make_shared<RippleTerm>(fraction(p, s), p.real("k", 1.0), p.real("phase", 0.0) / kDegPerRad));
     return "";
   }
   std::unique_ptr<ModelTerm> makeTerm() const override;
@@ -98,8 +99,10 @@ class RippleBasis final : public TrajectoryBasis {
       const double dt = ctx.tSec[n] - ctx.tSec[n - 1];
       const double a0 = theta(ctx, n - 1);
       const double a1 = theta(ctx, n);
-      intSin_[n] = intSin_[n - 1] + 0.5 * dt * (ctx.nominalSpeed[n - 1] * std::sin(a0) + ctx.nominalSpeed[n] * std::sin(a1));
-      intCos_[n] = intCos_[n - 1] + 0.5 * dt * (ctx.nominalSpeed[n - 1] * std::cos(a0) + ctx.nominalSpeed[n] * std::cos(a1));
+      intSin_[n] =
+          intSin_[n - 1] + 0.5 * dt * (ctx.nominalSpeed[n - 1] * std::sin(a0) + ctx.nominalSpeed[n] * std::sin(a1));
+      intCos_[n] =
+          intCos_[n - 1] + 0.5 * dt * (ctx.nominalSpeed[n - 1] * std::cos(a0) + ctx.nominalSpeed[n] * std::cos(a1));
     }
   }
   int eval(const BasisContext& ctx, std::size_t n, int* index, double* value) const override {
@@ -113,7 +116,9 @@ class RippleBasis final : public TrajectoryBasis {
   }
 
  private:
-  double theta(const BasisContext& ctx, std::size_t n) const { return 2.0 * kPi * ctx.uBase[n] / ctx.pulsesPerRev * k_; }
+  double theta(const BasisContext& ctx, std::size_t n) const {
+    return 2.0 * kPi * ctx.uBase[n] / ctx.pulsesPerRev * k_;
+  }
   int k_;
   bool refHasRipple_;
   mutable std::vector<double> intSin_;
@@ -203,8 +208,8 @@ class SpeedRippleTerm final : public TermBase<SpeedRippleTerm> {
     const auto f = fitted(ctx);
     std::ostringstream o;
     o.precision(3);
-    o << "the counts vary with the wheel angle " << k_ << " time(s) per revolution: a speed ripple of "
-      << f[1].value << " rpm (" << f[2].value * 100.0 << " % of the speed, angle amplitude " << f[4].value
+    o << "the counts vary with the wheel angle " << k_ << " time(s) per revolution: a speed ripple of " << f[1].value
+      << " rpm (" << f[2].value * 100.0 << " % of the speed, angle amplitude " << f[4].value
       << " deg) explains it. At one constant speed this is indistinguishable from a sinusoidal pulse misplacement "
          "of the same amplitude; a second speed or a resolved ref_rpm tells them apart";
     return o.str();

@@ -76,8 +76,8 @@ inline double fitScalarLog(FitContext& ctx, const std::function<void(double)>& s
 /// onto the pulse edge, and from there no small sigma helps. A cold start at sigma * v = 0.1
 /// pulse spacing (v: pulse rate, 1/s), then the warm fit from there, finds the phase the jitter
 /// implies. The better fit is kept.
-inline double fitJitterSigma(FitContext& ctx, const std::function<void(double)>& set, double lo, double hi,
-                             double v, double& stderrOut) {
+inline double fitJitterSigma(FitContext& ctx, const std::function<void(double)>& set, double lo, double hi, double v,
+                             double& stderrOut) {
   double best = fitScalarLog(ctx, set, lo, hi, stderrOut);
   double bestErr = stderrOut;
   double bestLl = ctx.logLikelihood();
@@ -124,7 +124,8 @@ class JitterTerm : public TermBase<Derived> {
       return;
     }
     const double hi = std::min(0.25 * ctx.tsSec(), 2.0 / v);
-    sigma_ = fitJitterSigma(ctx, [this](double x) { sigma_ = x; }, 1e-4 / v, hi, v, err_);
+    sigma_ = fitJitterSigma(
+        ctx, [this](double x) { sigma_ = x; }, 1e-4 / v, hi, v, err_);
   }
   int degreesOfFreedom(int) const override { return this->fixed_ ? 0 : 1; }
   std::vector<FittedParam> fitted(const FitContext& ctx) const override {

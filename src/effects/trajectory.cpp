@@ -202,7 +202,8 @@ double Trajectory::speedRpm(double tSec) const {
 double Trajectory::sineAngleDeg(double t) const {
   double a = 0.0;
   for (const Sine& s : sines_) {
-    a -= s.amp * kDegPerSecPerRpm * s.period / kTwoPi * (std::cos(kTwoPi * t / s.period + s.phaseRad) - std::cos(s.phaseRad));
+    a -= s.amp * kDegPerSecPerRpm * s.period / kTwoPi *
+         (std::cos(kTwoPi * t / s.period + s.phaseRad) - std::cos(s.phaseRad));
   }
   return a;
 }

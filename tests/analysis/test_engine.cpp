@@ -1,7 +1,6 @@
 // The analysis engine's own behaviour: the likelihood, the structure fit, gaps, determinism.
-#include <gtest/gtest.h>
-
 #include <cmath>
+#include <gtest/gtest.h>
 
 #include "rwtacho/analysis/diagnose.hpp"
 #include "rwtacho/analysis/engine.hpp"

@@ -2,10 +2,9 @@
 // likelihood of the counts is the sum, over every sequence of true pulse indices A_0..A_N, of
 // P(A_0) prod_n P(A_n | u_n) P(c_n | A_n - A_(n-1)); the engine's windowed forward algorithm must
 // give the same number up to what its window and floors drop (bounded here by 1e-4 nats).
-#include <gtest/gtest.h>
-
 #include <cmath>
 #include <functional>
+#include <gtest/gtest.h>
 #include <memory>
 #include <vector>
 

@@ -5,10 +5,10 @@
 // to the model's noise floor. Effects the counts cannot show in a given log (a clock error
 // without a reference, ...) must leave the analysis saying nothing is missing, and so must a
 // control log without any effect.
-#include <gtest/gtest.h>
-
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
+#include <gtest/gtest.h>
 #include <set>
 #include <string>
 #include <vector>
@@ -63,6 +63,13 @@ an::AnalysisResult diagnose(const an::Observations& obs) {
   opt.diagnose = true;
   an::AnalysisResult r;
   EXPECT_EQ(an::analyze(obs, opt, r), "");
+  // one line per diagnosis, so a change of diagnosis between two builds shows in a diff of the
+  // test output (docs/analysis.md, "Speed": the suite before and after a speed change)
+  std::printf("DIAGNOSIS %s:", ::testing::UnitTest::GetInstance()->current_test_info()->name());
+  for (const auto& s : r.steps) {
+    std::printf(" %s", s.added.empty() ? "-" : s.added.c_str());
+  }
+  std::printf(" | explained=%d error %.4g -> %.4g\n", r.explained ? 1 : 0, r.initial.meanNll, r.final.meanNll);
   return r;
 }
 
@@ -97,8 +104,8 @@ void expectErrorFallsToFloor(const an::AnalysisResult& r) {
   const double excess0 = r.initial.meanNll - floor;
   const double excess1 = r.final.meanNll - floor;
   EXPECT_LT(r.final.meanNll, r.initial.meanNll);
-  EXPECT_LE(excess1, std::max(0.1 * excess0, 0.01)) << "error " << r.initial.meanNll << " -> " << r.final.meanNll
-                                                    << ", floor " << floor;
+  EXPECT_LE(excess1, std::max(0.1 * excess0, 0.01))
+      << "error " << r.initial.meanNll << " -> " << r.final.meanNll << ", floor " << floor;
   EXPECT_TRUE(r.explained) << r.verdict;
 }
 
@@ -152,22 +159,42 @@ INSTANTIATE_TEST_SUITE_P(
         // without a reference at 12.4 counts per sample, 2000 samples let BIC prefer a
         // one-parameter jitter (delta BIC 850) over the exact 23-parameter offsets (820)
         // (docs/analysis.md); 6000 samples name nonuniformity
-        Case{"nonuniformity_noref_P24_311rpm", 24, 0.125, 311, false, {"nonuniformity:theta_e=0.8"}, {"nonuniformity"}, 6000},
+        Case{"nonuniformity_noref_P24_311rpm",
+             24,
+             0.125,
+             311,
+             false,
+             {"nonuniformity:theta_e=0.8"},
+             {"nonuniformity"},
+             6000},
         Case{"acceleration_noref_P18_47rpm", 18, 0.1, 47, false, {"acceleration:rate=0.5"}, {"acceleration"}},
         Case{"acceleration_noref_P30_ramp_down", 30, 0.125, 400, false, {"acceleration:rate=-0.8"}, {"acceleration"}},
         Case{"speed_ripple_noref_P18_47rpm", 18, 0.1, 47, false, {"speed_ripple:k=2,fraction=0.02"}, {"speed_ripple"}},
-        Case{"speed_ripple_instant_ref_P24_613rpm", 24, 0.125, 613, true, {"speed_ripple:k=3,fraction=0.01"}, {"speed_ripple"}},
+        Case{"speed_ripple_instant_ref_P24_613rpm",
+             24,
+             0.125,
+             613,
+             true,
+             {"speed_ripple:k=3,fraction=0.01"},
+             {"speed_ripple"}},
         Case{"sampling_jitter_ref_P30_47rpm", 30, 0.125, 47, true, {"sampling_jitter:sigma=0.002"}, kJitter},
         Case{"sampling_jitter_noref_P18_311rpm", 18, 0.1, 311, false, {"sampling_jitter:sigma=0.002"}, kJitter},
         // a whole number of pulses per sample (200 rpm, P 24, Ts 0.125: exactly 10): every
         // boundary sits at the same pulse phase, which a jitter-free fit pulls onto a pulse edge
-        Case{"sampling_jitter_whole_count_ref_P24_200rpm", 24, 0.125, 200, true, {"sampling_jitter:sigma=0.001"}, kJitter},
+        Case{"sampling_jitter_whole_count_ref_P24_200rpm",
+             24,
+             0.125,
+             200,
+             true,
+             {"sampling_jitter:sigma=0.001"},
+             kJitter},
         Case{"clock_drift_ref_P18_311rpm", 18, 0.1, 311, true, {"clock_drift:ppm=200"}, {"clock_drift"}},
         Case{"clock_drift_ref_P24_47rpm", 24, 0.125, 47, true, {"clock_drift:ppm=-300"}, {"clock_drift"}},
         Case{"missed_pulses_ref_P30_47rpm", 30, 0.125, 47, true, {"missed_pulses:p=0.01"}, {"missed_pulses"}},
         Case{"missed_pulses_noref_P18_311rpm", 18, 0.1, 311, false, {"missed_pulses:p=0.01"}, {"missed_pulses"}},
         Case{"spurious_pulses_ref_P18_47rpm", 18, 0.1, 47, true, {"spurious_pulses:rate=0.2"}, {"spurious_pulses"}},
-        Case{"spurious_pulses_noref_P30_47rpm", 30, 0.125, 47, false, {"spurious_pulses:rate=0.2"}, {"spurious_pulses"}},
+        Case{
+            "spurious_pulses_noref_P30_47rpm", 30, 0.125, 47, false, {"spurious_pulses:rate=0.2"}, {"spurious_pulses"}},
         Case{"edge_jitter_ref_P24_613rpm", 24, 0.125, 613, true, {"edge_jitter:sigma=0.002"}, kJitter},
         Case{"debounce_ref_P30_47rpm", 30, 0.125, 47, true, {"debounce:min_spacing=0.0553"}, {"debounce"}},
         Case{"debounce_ref_P18_311rpm", 18, 0.1, 311, true, {"debounce:min_spacing=0.0139"}, {"debounce"}},
@@ -176,21 +203,20 @@ INSTANTIATE_TEST_SUITE_P(
     [](const ::testing::TestParamInfo<Case>& i) { return std::string(i.param.name); });
 
 // What the counts cannot show: nothing may be named.
-INSTANTIATE_TEST_SUITE_P(
-    NotIdentifiable, HiddenEffect,
-    ::testing::Values(
-        // a true ref_rpm carries the acceleration: the model predicts from it, nothing is missing
-        Case{"acceleration_with_true_ref", 18, 0.1, 47, true, {"acceleration:rate=0.5"}, {}},
-        // at constant speed a clock error, a saturating debounce or a wrapping counter look like
-        // another constant speed when there is no reference
-        Case{"clock_drift_without_ref", 18, 0.1, 311, false, {"clock_drift:ppm=200"}, {}},
-        Case{"debounce_without_ref", 30, 0.125, 47, false, {"debounce:min_spacing=0.0553"}, {}},
-        Case{"counter_width_without_ref", 18, 0.1, 311, false, {"counter_width:bits=3"}, {}},
-        // controls: no effect at all
-        Case{"control_ref_P18_47rpm", 18, 0.1, 47, true, {}, {}},
-        Case{"control_noref_P30_311rpm", 30, 0.125, 311, false, {}, {}},
-        Case{"control_noref_P24_613rpm", 24, 0.125, 613, false, {}, {}}),
-    [](const ::testing::TestParamInfo<Case>& i) { return std::string(i.param.name); });
+INSTANTIATE_TEST_SUITE_P(NotIdentifiable, HiddenEffect,
+                         ::testing::Values(
+                             // a true ref_rpm carries the acceleration: the model predicts from it, nothing is missing
+                             Case{"acceleration_with_true_ref", 18, 0.1, 47, true, {"acceleration:rate=0.5"}, {}},
+                             // at constant speed a clock error, a saturating debounce or a wrapping counter look like
+                             // another constant speed when there is no reference
+                             Case{"clock_drift_without_ref", 18, 0.1, 311, false, {"clock_drift:ppm=200"}, {}},
+                             Case{"debounce_without_ref", 30, 0.125, 47, false, {"debounce:min_spacing=0.0553"}, {}},
+                             Case{"counter_width_without_ref", 18, 0.1, 311, false, {"counter_width:bits=3"}, {}},
+                             // controls: no effect at all
+                             Case{"control_ref_P18_47rpm", 18, 0.1, 47, true, {}, {}},
+                             Case{"control_noref_P30_311rpm", 30, 0.125, 311, false, {}, {}},
+                             Case{"control_noref_P24_613rpm", 24, 0.125, 613, false, {}, {}}),
+                         [](const ::testing::TestParamInfo<Case>& i) { return std::string(i.param.name); });
 
 // Paired with nonuniformity: both must be found (in either order) and the error must fall.
 class HiddenPair : public ::testing::TestWithParam<Case> {};
@@ -212,16 +238,54 @@ TEST_P(HiddenPair, BothAreFoundAndTheErrorFalls) {
 INSTANTIATE_TEST_SUITE_P(
     WithNonuniformity, HiddenPair,
     ::testing::Values(
-        Case{"acceleration_noref", 18, 0.1, 47, false, {"nonuniformity:theta_e=1", "acceleration:rate=0.4"}, {"acceleration"}},
+        Case{"acceleration_noref",
+             18,
+             0.1,
+             47,
+             false,
+             {"nonuniformity:theta_e=1", "acceleration:rate=0.4"},
+             {"acceleration"}},
         // a jitter near theta_e hides most of the misplacement: the 23 offsets pay for
         // themselves by BIC only on a longer log (2000 samples leave nonuniformity at delta
         // BIC -86 after the jitter; 6000 at +93)
-        Case{"sampling_jitter_ref", 24, 0.125, 211, true, {"nonuniformity:theta_e=1", "sampling_jitter:sigma=0.0006"}, kJitter, 6000},
-        Case{"clock_drift_ref", 18, 0.1, 311, true, {"nonuniformity:theta_e=1", "clock_drift:ppm=150"}, {"clock_drift"}},
-        Case{"missed_pulses_ref", 30, 0.125, 47, true, {"nonuniformity:theta_e=0.8", "missed_pulses:p=0.01"}, {"missed_pulses"}},
-        Case{"spurious_pulses_noref", 18, 0.1, 47, false, {"nonuniformity:theta_e=1", "spurious_pulses:rate=0.2"}, {"spurious_pulses"}},
-        Case{"debounce_ref", 18, 0.1, 311, true, {"nonuniformity:theta_e=1", "debounce:min_spacing=0.0139"}, {"debounce"}},
-        Case{"counter_width_ref", 18, 0.1, 311, true, {"nonuniformity:theta_e=1", "counter_width:bits=3"}, {"counter_width"}}),
+        Case{"sampling_jitter_ref",
+             24,
+             0.125,
+             211,
+             true,
+             {"nonuniformity:theta_e=1", "sampling_jitter:sigma=0.0006"},
+             kJitter,
+             6000},
+        Case{
+            "clock_drift_ref", 18, 0.1, 311, true, {"nonuniformity:theta_e=1", "clock_drift:ppm=150"}, {"clock_drift"}},
+        Case{"missed_pulses_ref",
+             30,
+             0.125,
+             47,
+             true,
+             {"nonuniformity:theta_e=0.8", "missed_pulses:p=0.01"},
+             {"missed_pulses"}},
+        Case{"spurious_pulses_noref",
+             18,
+             0.1,
+             47,
+             false,
+             {"nonuniformity:theta_e=1", "spurious_pulses:rate=0.2"},
+             {"spurious_pulses"}},
+        Case{"debounce_ref",
+             18,
+             0.1,
+             311,
+             true,
+             {"nonuniformity:theta_e=1", "debounce:min_spacing=0.0139"},
+             {"debounce"}},
+        Case{"counter_width_ref",
+             18,
+             0.1,
+             311,
+             true,
+             {"nonuniformity:theta_e=1", "counter_width:bits=3"},
+             {"counter_width"}}),
     [](const ::testing::TestParamInfo<Case>& i) { return std::string(i.param.name); });
 
 // The hard case: the misplacement never pushes a count outside N..N+1 (phi_rem stays far from 0

@@ -9,6 +9,7 @@
 #   checks_includes_flight     (d) no OS/POSIX header in the flight core
 #   checks_clang_tidy_flight   (e) clang-tidy, strict flight profile (src/core/.clang-tidy)
 #   checks_cppcheck_flight     (e) cppcheck over the flight dirs
+#   checks_clang_format            every C++ file formatted with the repo's .clang-format
 #   checks_violation_<case>        each bad source is caught (the control `good` passes all)
 #   checks_cross_core_<target> (f) core, HAL contracts and the flight platform cross-compile for
 #                                  each target in toolchains/ (-Werror) and their object code
@@ -61,6 +62,14 @@ add_test(NAME checks_cppcheck_flight
          COMMAND Python3::Interpreter ${checks}/run_cppcheck.py --root ${PROJECT_SOURCE_DIR}
                  --cppcheck "${RWTACHO_CPPCHECK}")
 set_tests_properties(checks_clang_tidy_flight checks_cppcheck_flight PROPERTIES SKIP_RETURN_CODE 77)
+
+# house style: every C++ file of the repository formatted with the repo's .clang-format (the files
+# written before this check are listed in clang_format_pending.txt until their next edit)
+find_program(RWTACHO_CLANG_FORMAT NAMES clang-format clang-format-14 clang-format-15 clang-format-16)
+add_test(NAME checks_clang_format
+         COMMAND Python3::Interpreter ${checks}/check_format.py --root ${PROJECT_SOURCE_DIR}
+                 --clang-format "${RWTACHO_CLANG_FORMAT}" --pending ${checks}/clang_format_pending.txt)
+set_tests_properties(checks_clang_format PROPERTIES SKIP_RETURN_CODE 77)
 
 # Negative tests: every rule fails when violated. The bad sources are compiled with the flight
 # options exactly as rwtacho_flight_target applies them (RwtachoFlags.cmake), in the build type's

@@ -48,16 +48,16 @@ struct EngineOptions {
 
 /// Per-sample results of evaluating the current model.
 struct Evaluation {
-  double logLikelihood = 0.0;  ///< nats, whole log
-  double meanNll = 0.0;        ///< the error metric: -logLikelihood / N, nats per sample
-  double outsideFraction = 0.0;///< samples whose count the model gave probability < 1e-3
-  double noiseFloor = -1.0;    ///< expected meanNll if the model were true (entropy rate), or -1
-  std::vector<double> nll;           ///< -log p(c_n | c_1..c_(n-1))
-  std::vector<double> predicted;     ///< expected logged count per sample
+  double logLikelihood = 0.0;            ///< nats, whole log
+  double meanNll = 0.0;                  ///< the error metric: -logLikelihood / N, nats per sample
+  double outsideFraction = 0.0;          ///< samples whose count the model gave probability < 1e-3
+  double noiseFloor = -1.0;              ///< expected meanNll if the model were true (entropy rate), or -1
+  std::vector<double> nll;               ///< -log p(c_n | c_1..c_(n-1))
+  std::vector<double> predicted;         ///< expected logged count per sample
   std::vector<std::int64_t> pulseIndex;  ///< A_n mod P at the sample's end boundary (MAP path)
-  std::vector<double> phiRemFrac;    ///< fractional part of the sample's angle, u_n - u_(n-1)
-  std::vector<double> speedRpm;      ///< model speed at the sample's end
-  std::vector<double> revolutions;   ///< wheel revolutions at the sample's end (u_n / P)
+  std::vector<double> phiRemFrac;        ///< fractional part of the sample's angle, u_n - u_(n-1)
+  std::vector<double> speedRpm;          ///< model speed at the sample's end
+  std::vector<double> revolutions;       ///< wheel revolutions at the sample's end (u_n / P)
 };
 
 struct Design;  // the column layout of the linear trajectory (src/analysis/engine.cpp)

@@ -80,7 +80,8 @@ class Effect {
 
   virtual void simGeometry(const Params&, const SimSetup&, Rng&, std::vector<double>& /*offsetsDeg*/) const {}
   virtual std::string simTrajectory(const Params&, const SimSetup&, Trajectory&) const { return ""; }
-  virtual void simSampleTimes(const Params&, const SimSetup&, Rng&, std::vector<double>& /*tSec, index 0 = start*/) const {}
+  virtual void simSampleTimes(const Params&, const SimSetup&, Rng&,
+                              std::vector<double>& /*tSec, index 0 = start*/) const {}
   virtual std::unique_ptr<EdgeStage> makeEdgeStage(const Params&, const SimSetup&, Rng*, EdgeSink* /*next*/) const {
     return nullptr;
   }

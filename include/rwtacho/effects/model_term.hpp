@@ -27,10 +27,10 @@ class Effect;
 
 /// What a basis function sees at sample boundary n (all arrays have N+1 entries, n = 0..N).
 struct BasisContext {
-  std::size_t boundaries = 0;       ///< N + 1
-  const double* tSec = nullptr;     ///< nominal time of boundary n (t_0 = t_1 - Ts)
-  const double* uBase = nullptr;    ///< current base trajectory (without the linear terms), pulse spacings
-  const double* speed = nullptr;    ///< current trajectory speed, pulse spacings per second
+  std::size_t boundaries = 0;            ///< N + 1
+  const double* tSec = nullptr;          ///< nominal time of boundary n (t_0 = t_1 - Ts)
+  const double* uBase = nullptr;         ///< current base trajectory (without the linear terms), pulse spacings
+  const double* speed = nullptr;         ///< current trajectory speed, pulse spacings per second
   const double* nominalSpeed = nullptr;  ///< fixed during a fit: |ref_rpm| in spacings/s, or the log's
                                          ///< mean count rate without a reference
   int pulsesPerRev = 0;
@@ -66,20 +66,20 @@ class SlipChannel {
 
 /// Everything terms contribute to the prediction. Rebuilt by the engine before each evaluation.
 struct ModelSlots {
-  bool hasReference = false;        ///< input: the log has ref_rpm (set by the engine)
+  bool hasReference = false;  ///< input: the log has ref_rpm (set by the engine)
   std::vector<const TrajectoryBasis*> bases;
-  std::vector<std::vector<double>*> coefficients;  ///< one vector per basis, owned by the term
-  std::vector<char> basisFixed;     ///< per basis: coefficients given by the user, not fitted
-  bool basesSpanAffine = false;     ///< the bases contain constant and linear functions of time
-                                    ///< (a spline): the engine then fits no separate phase/speed
-  bool fitOffsets = false;          ///< nonuniformity: the engine fits the pulse offsets
+  std::vector<std::vector<double>*> coefficients;     ///< one vector per basis, owned by the term
+  std::vector<char> basisFixed;                       ///< per basis: coefficients given by the user, not fitted
+  bool basesSpanAffine = false;                       ///< the bases contain constant and linear functions of time
+                                                      ///< (a spline): the engine then fits no separate phase/speed
+  bool fitOffsets = false;                            ///< nonuniformity: the engine fits the pulse offsets
   const std::vector<double>* fixedOffsets = nullptr;  ///< or uses these (pulse spacings, P values)
-  double coherentJitterSec = 0.0;   ///< sampling-instant noise (moves the whole boundary)
-  double edgeJitterSec = 0.0;       ///< per-edge timing noise
+  double coherentJitterSec = 0.0;                     ///< sampling-instant noise (moves the whole boundary)
+  double edgeJitterSec = 0.0;                         ///< per-edge timing noise
   std::vector<const SlipChannel*> slips;
-  double debounceSec = 0.0;         ///< dead time after an accepted edge
-  double debounceLeadSec = 0.0;     ///< time since the last accepted edge at the log's start
-  int counterBits = 0;              ///< 0: no wrap; else counts are taken modulo 2^bits
+  double debounceSec = 0.0;      ///< dead time after an accepted edge
+  double debounceLeadSec = 0.0;  ///< time since the last accepted edge at the log's start
+  int counterBits = 0;           ///< 0: no wrap; else counts are taken modulo 2^bits
 };
 
 /// Registers a basis with its coefficient vector (helper for contribute()).

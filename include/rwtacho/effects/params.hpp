@@ -18,7 +18,7 @@ enum class ParamKind : std::uint8_t { Real, Integer, Text, RealList };
 /// One documented parameter of an effect. Units are part of the documentation and of --help.
 struct ParamSpec {
   std::string key;
-  std::string unit;   ///< e.g. "deg", "s", "rpm/s", "1/s", "ppm", "-" for dimensionless
+  std::string unit;  ///< e.g. "deg", "s", "rpm/s", "1/s", "ppm", "-" for dimensionless
   std::string doc;
   ParamKind kind = ParamKind::Real;
   double minValue = 0.0;  ///< inclusive range for Real/Integer (and each RealList element)
@@ -58,10 +58,10 @@ struct EffectSpec {
 /// ("offsets=0.5;-0.2;0"). On error returns nullopt and sets `error`.
 std::optional<EffectSpec> parseEffectSpec(const std::string& text, std::string& error);
 
+using io::formatReal;
 using io::parseInteger;
 using io::parseReal;
 using io::parseRealList;
-using io::formatReal;
 
 /// Checks `p` against `specs`: unknown keys, malformed numbers, out-of-range values.
 /// Returns "" when valid, else a message naming the effect, key and problem.

@@ -61,10 +61,10 @@ class Trajectory {
 
  private:
   struct Segment {
-    double t0;        // start time, s
-    double theta0;    // base angle at t0 without sines, deg
-    double omega0;    // speed at t0+ without sines, deg/s
-    double alpha;     // deg/s^2 on this segment
+    double t0;      // start time, s
+    double theta0;  // base angle at t0 without sines, deg
+    double omega0;  // speed at t0+ without sines, deg/s
+    double alpha;   // deg/s^2 on this segment
   };
   struct Ramp {
     double t0, dur, rate;
@@ -75,8 +75,8 @@ class Trajectory {
   struct Sine {
     double amp, period, phaseRad;
   };
-  double linearSpeedRpm(double t) const;      // piecewise-linear part, right-continuous
-  double linearSlope(double t) const;         // its slope on the segment starting at t
+  double linearSpeedRpm(double t) const;  // piecewise-linear part, right-continuous
+  double linearSlope(double t) const;     // its slope on the segment starting at t
   double sineAngleDeg(double t) const;
   double sineSpeedDegPerSec(double t) const;
   double linearAngleDeg(double t) const;

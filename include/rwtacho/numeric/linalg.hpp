@@ -10,8 +10,10 @@ namespace rwtacho::numeric {
 /// gives the minimum-norm-like solution instead of failing.
 class NormalEquations {
  public:
-  explicit NormalEquations(int n) : n_(n), a_(static_cast<std::size_t>(n) * static_cast<std::size_t>(n), 0.0),
-                                    b_(static_cast<std::size_t>(n), 0.0) {}
+  explicit NormalEquations(int n)
+      : n_(n),
+        a_(static_cast<std::size_t>(n) * static_cast<std::size_t>(n), 0.0),
+        b_(static_cast<std::size_t>(n), 0.0) {}
   void addSparse(const int* idx, const double* val, int nnz, double weight, double y);
   /// Adds weight * |x - x0|^2 (a proximal term: stay near x0 where the rows leave x free).
   void addProximal(const std::vector<double>& x0, double weight);

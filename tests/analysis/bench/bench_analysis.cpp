@@ -4,7 +4,6 @@
 // i.e. what `rwtacho analyze LOG --diagnose` does after reading the file. Figures and the exact
 // command: docs/analysis.md, "Speed".
 #include <benchmark/benchmark.h>
-
 #include <cstdio>
 #include <string>
 
