@@ -47,6 +47,12 @@ constexpr double kMaxPulsesPerSampleWalk = 1e6;  // a trajectory this fast is br
 constexpr double kDebounceFastMargin = 1e-9;     // computeDebounce()'s exact fast path: relative margin
 constexpr double kDebounceFastMarginSec = 1e-9;  // ... and absolute (rounding of times up to 1e6 s)
 constexpr double kMaxTrajectoryError = 1e4;      // pulses between u and the path: a diverged fit
+// The slip tables cover delta = -H..H, H = kBaseHalfWidth + kSlipWindowSpread * (the channels'
+// deltaSpread: mean plus spread); the window of states only kBaseHalfWidth + 1 + kSlipStateSd
+// standard deviations of the slip either side of its mean (prepareSlips()).
+constexpr double kSlipWindowSpread = 5.0;
+constexpr double kSlipStateSd = 5.0;
+constexpr std::int64_t kTransitionCacheCounts = 1 << 16;  // logged counts with a cached transition row
 
 double normalCdf(double z) { return 0.5 * std::erfc(-z * 0.70710678118654752); }
 }  // namespace
@@ -107,7 +113,11 @@ struct Engine::Impl {
   std::int64_t acceptedBase = 0;             // j index of the first candidate pulse
 
   // ---- slip pmf cache: one row of 2H+1 values per true count (a single row without channels) ----
-  int deltaHalf = kBaseHalfWidth;
+  int deltaHalf = kBaseHalfWidth;  // H: the slip tables cover delta = -H..H
+  int stateHalf = kBaseHalfWidth;  // W <= H: the forward/Viterbi window holds 2W+1 states
+  std::vector<double> transFlat;   // per logged count c: the 2H+1 transition probabilities
+  std::vector<char> transFilled;
+  bool fullSlipWindow = false;  // EngineOptions::fullSlipWindow
   std::vector<double> pmfFlat;
   std::vector<char> pmfFilled;
   std::vector<double> pmfMean;
@@ -120,6 +130,7 @@ struct Engine::Impl {
 
 Engine::Engine(const Observations& obs, EngineOptions opt) : obs_(obs), opt_(opt), impl_(std::make_unique<Impl>()) {
   Impl& m = *impl_;
+  m.fullSlipWindow = opt_.fullSlipWindow;
   m.P = obs_.pulsesPerRev;
   m.ts = obs_.tsSec;
   m.hasRef = obs_.hasRef();
@@ -527,8 +538,32 @@ static void prepareSlips(Engine::Impl& m) {
   for (const auto* ch : m.slots.slips) {
     spread += ch->deltaSpread(maxCount + 2, m.ts);
   }
-  m.deltaHalf = kBaseHalfWidth + static_cast<int>(std::ceil(5.0 * spread));
+  m.deltaHalf = kBaseHalfWidth + static_cast<int>(std::ceil(kSlipWindowSpread * spread));
   m.pmfFilled.clear();
+  m.pmfFlat.clear();
+  m.pmfMean.clear();
+  m.transFilled.clear();
+  m.transFlat.clear();
+  m.stateHalf = m.deltaHalf;
+  if (m.slots.slips.empty() || m.fullSlipWindow) {
+    return;
+  }
+  // The window of states is centred on the expected slip (runForward), so it needs to span the
+  // slip's spread about its mean, not the mean itself: at 150 pulses per sample a loss rate of a
+  // few percent moves the mean by several pulses while the spread stays near its square root.
+  // The standard deviation of the widest table (the largest count) sets the width; the states
+  // left out carry the slip distribution's mass beyond kSlipStateSd standard deviations (the
+  // bound in docs/analysis.md, checked against the full window in tests/analysis/test_engine.cpp).
+  const double* pmf = slipPmf(m, maxCount + 2, 1e-6);
+  const std::size_t row = static_cast<std::size_t>(maxCount + 2);
+  const double mean = m.pmfMean[row];
+  double var = 0.0;
+  for (int i = -m.deltaHalf; i <= m.deltaHalf; ++i) {
+    var += (i - mean) * (i - mean) * pmf[i + m.deltaHalf];
+  }
+  const int w = kBaseHalfWidth + 1 + static_cast<int>(std::ceil(kSlipStateSd * std::sqrt(std::max(var, 0.0))));
+  m.stateHalf = std::min(m.deltaHalf, w);
+  m.pmfFilled.clear();  // the row above used a nominal floor: rebuild with the caller's
   m.pmfFlat.clear();
   m.pmfMean.clear();
 }
@@ -542,11 +577,26 @@ static double expectedDelta(Engine::Impl& m, std::int64_t c, double slipFloor) {
 }
 
 /// The transition probabilities of one sample with logged count c: trans[delta + H] =
-/// P(delta | c + delta true pulses) for delta = -H..H (0 where c + delta < 0). Filled once per
-/// sample, so the forward and Viterbi inner loops read a table instead of the slip cache.
-static void fillTransitions(Engine::Impl& m, std::int64_t c, bool uniform, const double* t0, double slipFloor,
-                            std::vector<double>& trans) {
+/// P(delta | c + delta true pulses) for delta = -H..H (0 where c + delta < 0). Cached by count
+/// (they depend on nothing else), so the forward and Viterbi inner loops read a table.
+static const double* transitions(Engine::Impl& m, std::int64_t c, bool uniform, const double* t0, double slipFloor,
+                                 std::vector<double>& scratch) {
   const int h = m.deltaHalf;
+  const std::size_t width = static_cast<std::size_t>(2 * h + 1);
+  const bool cached = c >= 0 && c < kTransitionCacheCounts;
+  double* trans = scratch.data();
+  if (cached) {
+    const auto row = static_cast<std::size_t>(c);
+    if (row >= m.transFilled.size()) {
+      m.transFilled.resize(row + 1, 0);
+      m.transFlat.resize((row + 1) * width, 0.0);
+    }
+    trans = m.transFlat.data() + row * width;
+    if (m.transFilled[row] != 0) {
+      return trans;
+    }
+    m.transFilled[row] = 1;
+  }
   for (int d = -h; d <= h; ++d) {
     const std::int64_t mTrue = c + d;
     double v = 0.0;
@@ -555,6 +605,7 @@ static void fillTransitions(Engine::Impl& m, std::int64_t c, bool uniform, const
     }
     trans[static_cast<std::size_t>(d + h)] = v;
   }
+  return trans;
 }
 
 namespace {
@@ -581,13 +632,15 @@ int argmaxOf(const std::vector<double>& v) {
 // previous state advanced by the logged count (and the channels' expected slip).
 static void runForward(Engine::Impl& m, const Emission& em, double slipFloor, ForwardOut& out) {
   const std::size_t B = m.nBoundaries;
-  const int H = m.deltaHalf;
-  const int win = 2 * H + 1;
+  const int H = m.deltaHalf;  // slips -H..H
+  const int W = m.stateHalf;  // states lo..lo+2W
+  const int win = 2 * W + 1;
+  const int tw = 2 * H + 1;
   std::vector<double> prev(static_cast<std::size_t>(win), 0.0);
   std::vector<double> cur(static_cast<std::size_t>(win), 0.0);
   std::vector<double> e(static_cast<std::size_t>(win), 0.0);
   std::vector<int> active(static_cast<std::size_t>(win), 0);
-  std::vector<double> trans(static_cast<std::size_t>(win), 0.0);
+  std::vector<double> scratch(static_cast<std::size_t>(tw), 0.0);
   std::int64_t prevLo = 0;
   out.logLik = 0.0;
   std::size_t sample = 0;
@@ -595,7 +648,7 @@ static void runForward(Engine::Impl& m, const Emission& em, double slipFloor, Fo
   const double* t0 = uniform ? slipPmf(m, 0, slipFloor) : nullptr;
   for (std::size_t b = 0; b < B; ++b) {
     if (m.isReset[b] != 0) {
-      const std::int64_t lo = em.predicted(b) - H;
+      const std::int64_t lo = em.predicted(b) - W;
       em.row(b, lo, win, cur.data());
       double sum = 0.0;
       for (double x : cur) {
@@ -610,7 +663,7 @@ static void runForward(Engine::Impl& m, const Emission& em, double slipFloor, Fo
     }
     const std::int64_t c = m.countsEff[sample];
     const double ed = expectedDelta(m, c, slipFloor);
-    const std::int64_t lo = prevLo + argmaxOf(prev) + c + static_cast<std::int64_t>(std::llround(ed)) - H;
+    const std::int64_t lo = prevLo + argmaxOf(prev) + c + static_cast<std::int64_t>(std::llround(ed)) - W;
     em.row(b, lo, win, e.data());
     const std::int64_t shift = lo - prevLo - c;  // delta = shift + i - j
     // only the previous states that carry weight (the distribution is nearly one-hot)
@@ -620,7 +673,7 @@ static void runForward(Engine::Impl& m, const Emission& em, double slipFloor, Fo
         active[static_cast<std::size_t>(nActive++)] = j;
       }
     }
-    fillTransitions(m, c, uniform, t0, slipFloor, trans);
+    const double* trans = transitions(m, c, uniform, t0, slipFloor, scratch);
     double sum = 0.0;
     for (int i = 0; i < win; ++i) {
       double acc = 0.0;
@@ -630,7 +683,7 @@ static void runForward(Engine::Impl& m, const Emission& em, double slipFloor, Fo
         if (delta < -H || delta > H) {
           continue;
         }
-        acc += prev[static_cast<std::size_t>(j)] * trans[static_cast<std::size_t>(delta + H)];
+        acc += prev[static_cast<std::size_t>(j)] * trans[delta + H];
       }
       cur[static_cast<std::size_t>(i)] = acc * e[static_cast<std::size_t>(i)];
       sum += cur[static_cast<std::size_t>(i)];
@@ -638,10 +691,10 @@ static void runForward(Engine::Impl& m, const Emission& em, double slipFloor, Fo
     if (out.entropy != nullptr) {
       // the predictive distribution of the logged count, p(c') for c' near c, and its entropy
       double total = 0.0;
-      std::vector<double> pc(static_cast<std::size_t>(win), 0.0);
-      std::vector<double> ec(static_cast<std::size_t>(3 * win), 0.0);
+      std::vector<double> pc(static_cast<std::size_t>(tw), 0.0);
+      std::vector<double> ec(static_cast<std::size_t>(3 * tw), 0.0);
       const std::int64_t eLo = prevLo + c - 2 * H;
-      em.row(b, eLo, 3 * win, ec.data());
+      em.row(b, eLo, 3 * tw, ec.data());
       for (int dc = -H; dc <= H; ++dc) {
         const std::int64_t cc = c + dc;
         if (cc < 0) {
@@ -657,7 +710,7 @@ static void runForward(Engine::Impl& m, const Emission& em, double slipFloor, Fo
             const std::int64_t mTrue = cc + dd;
             const std::int64_t a = prevLo + j + mTrue;
             const std::int64_t k = a - eLo;
-            if (mTrue < 0 || k < 0 || k >= 3 * win) {
+            if (mTrue < 0 || k < 0 || k >= 3 * tw) {
               continue;
             }
             const double* t = uniform ? t0 : slipPmf(m, mTrue, slipFloor);
@@ -698,8 +751,9 @@ static void runForward(Engine::Impl& m, const Emission& em, double slipFloor, Fo
 // with the back pointers kept per boundary and a backtrack per segment.
 static void runViterbi(Engine::Impl& m, const Emission& em, double slipFloor) {
   const std::size_t B = m.nBoundaries;
-  const int H = m.deltaHalf;
-  const int win = 2 * H + 1;
+  const int H = m.deltaHalf;  // slips -H..H
+  const int W = m.stateHalf;  // states lo..lo+2W
+  const int win = 2 * W + 1;
   m.winLo.assign(B, 0);
   m.maxWin = win;
   m.back.assign(B * static_cast<std::size_t>(win), 0);
@@ -708,7 +762,7 @@ static void runViterbi(Engine::Impl& m, const Emission& em, double slipFloor) {
   std::vector<double> cur(static_cast<std::size_t>(win), 0.0);
   std::vector<double> e(static_cast<std::size_t>(win), 0.0);
   std::vector<int> active(static_cast<std::size_t>(win), 0);
-  std::vector<double> trans(static_cast<std::size_t>(win), 0.0);
+  std::vector<double> scratch(static_cast<std::size_t>(2 * H + 1), 0.0);
   std::int64_t prevLo = 0;
   std::size_t sample = 0;
   std::size_t segStart = 0;
@@ -729,7 +783,7 @@ static void runViterbi(Engine::Impl& m, const Emission& em, double slipFloor) {
         finishSegment(b - 1);
       }
       segStart = b;
-      const std::int64_t lo = em.predicted(b) - H;
+      const std::int64_t lo = em.predicted(b) - W;
       em.row(b, lo, win, cur.data());
       m.winLo[b] = lo;
       prevLo = lo;
@@ -739,10 +793,10 @@ static void runViterbi(Engine::Impl& m, const Emission& em, double slipFloor) {
     const std::int64_t c = m.countsEff[sample];
     const int best = argmaxOf(prev);
     const double ed = expectedDelta(m, c, slipFloor);
-    const std::int64_t lo = prevLo + best + c + static_cast<std::int64_t>(std::llround(ed)) - H;
+    const std::int64_t lo = prevLo + best + c + static_cast<std::int64_t>(std::llround(ed)) - W;
     em.row(b, lo, win, e.data());
     const std::int64_t shift = lo - prevLo - c;
-    fillTransitions(m, c, uniform, t0, slipFloor, trans);
+    const double* trans = transitions(m, c, uniform, t0, slipFloor, scratch);
     int nActive = 0;
     for (int j = 0; j < win; ++j) {
       if (prev[static_cast<std::size_t>(j)] > kPruneViterbi) {

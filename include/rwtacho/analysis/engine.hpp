@@ -44,6 +44,9 @@ struct EngineOptions {
   double emissionFloor = 1e-6;  ///< probability of a boundary the model cannot explain
   double slipFloor = 1e-6;      ///< probability of an unexplained count jump (per sample)
   int maxStructureIterations = 8;
+  /// The forward/Viterbi window spans the whole slip table (the mean slip plus its spread either
+  /// side of zero) instead of the slip's spread about its mean: for tests of the narrow window.
+  bool fullSlipWindow = false;
 };
 
 /// Per-sample results of evaluating the current model.
