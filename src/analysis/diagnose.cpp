@@ -22,6 +22,13 @@ namespace rwtacho::analysis {
 namespace {
 
 constexpr double kOutsideNll = 6.907755278982137;  // log(1000): probability below 1e-3
+// Prescreen of long logs (analyzeOnce): above this many samples every candidate is first tried on
+// a central block of kPrescreenSamples; the kPrescreenKeep best by log-likelihood gain (and any
+// within kPrescreenGainFraction of the best gain) go on to the screen block.
+constexpr std::size_t kPrescreenAboveSamples = 12'000;
+constexpr std::size_t kPrescreenSamples = 1'000;
+constexpr std::size_t kPrescreenKeep = 3;
+constexpr double kPrescreenGainFraction = 0.25;
 
 std::vector<Bin> binBy(const std::vector<double>& key, const std::vector<double>& nll, double lo, double hi, int nBins) {
   std::vector<Bin> bins(static_cast<std::size_t>(nBins));
@@ -591,22 +598,21 @@ std::string analyzeOnce(const Observations& obs, const AnalyzeOptions& opt, Anal
       }
       // the candidates are independent (each fits its own copy of the model): try them on all
       // cores; the results do not depend on the order or the number of threads
-      std::vector<Tried> tried(todo.size());
-      {
+      auto tryAll = [&](const Engine& on, const Evaluation& onEval, const std::vector<const effects::Effect*>& list,
+                        std::vector<Tried>& tried, const std::string& phase) {
         std::atomic<std::size_t> next{0};
         std::atomic<std::size_t> finished{0};
-        const std::string phase = "step " + std::to_string(stepNo + 1) + ": candidates" + (screen ? " (screen block)" : "");
         const double phaseStart = timer.elapsed();
-        timer.report(phase, "", 0, todo.size(), phaseStart);
+        timer.report(phase, "", 0, list.size(), phaseStart);
         auto worker = [&] {
-          for (std::size_t i = next.fetch_add(1); i < todo.size(); i = next.fetch_add(1)) {
+          for (std::size_t i = next.fetch_add(1); i < list.size(); i = next.fetch_add(1)) {
             const auto c0 = std::chrono::steady_clock::now();
-            tried[i] = tryCandidate(base, baseEval, todo[i]);
+            tried[i] = tryCandidate(on, onEval, list[i]);
             if (opt.timing) {
-              std::fprintf(stderr, "timing:   candidate %-18s %8.3f s\n", todo[i]->name().c_str(),
+              std::fprintf(stderr, "timing:   candidate %-18s %8.3f s\n", list[i]->name().c_str(),
                            std::chrono::duration<double>(std::chrono::steady_clock::now() - c0).count());
             }
-            timer.report(phase, todo[i]->name(), finished.fetch_add(1) + 1, todo.size(), phaseStart);
+            timer.report(phase, list[i]->name(), finished.fetch_add(1) + 1, list.size(), phaseStart);
           }
         };
         const unsigned hw = candidateThreads(opt);
@@ -619,7 +625,51 @@ std::string analyzeOnce(const Observations& obs, const AnalyzeOptions& opt, Anal
           th.join();
         }
         timer.mark("candidates");
+      };
+      const std::string stepName = "step " + std::to_string(stepNo + 1);
+      // A long log first tries every candidate on a small central block (prescreen): only the
+      // most promising go on to the screen block, the others are reported with the small block's
+      // figures (scaled like the screen's). Ranked by log-likelihood gain per sample, not BIC, so a
+      // many-parameter effect (nonuniformity) is not dropped for its penalty on a short block.
+      std::vector<Tried> pruned;
+      if (screen && n > kPrescreenAboveSamples && todo.size() > kPrescreenKeep) {
+        const std::size_t nPre = std::min(kPrescreenSamples, opt.screenSamples);
+        Engine pre(obs.slice((n - nPre) / 2, nPre));
+        pre.setTerms(current->cloneTerms());
+        pre.fitAll();
+        const Evaluation preEval = pre.evaluate(false);
+        std::vector<Tried> preTried(todo.size());
+        tryAll(pre, preEval, todo, preTried, stepName + ": candidates (prescreen block)");
+        std::vector<double> gain(todo.size());
+        double bestGain = 0.0;
+        for (std::size_t i = 0; i < todo.size(); ++i) {
+          const Candidate& c = preTried[i].c;
+          gain[i] = c.identifiable ? preEval.meanNll - c.error : -INFINITY;
+          bestGain = std::max(bestGain, gain[i]);
+        }
+        std::vector<std::size_t> order(todo.size());
+        std::iota(order.begin(), order.end(), 0U);
+        std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return gain[a] > gain[b]; });
+        std::vector<const effects::Effect*> kept;
+        for (std::size_t r = 0; r < order.size(); ++r) {
+          const std::size_t i = order[r];
+          if (r < kPrescreenKeep || (bestGain > 0.0 && gain[i] >= kPrescreenGainFraction * bestGain)) {
+            kept.push_back(todo[i]);
+          } else {
+            Tried t = std::move(preTried[i]);
+            t.c.deltaBic = scaleScreenedDeltaBic(t.c.deltaBic, t.c.extraDof, nPre, n);
+            t.c.screened = true;
+            pruned.push_back(std::move(t));
+          }
+        }
+        // the kept ones in the library's order, as without the prescreen
+        std::stable_sort(kept.begin(), kept.end(), [](const effects::Effect* a, const effects::Effect* b) {
+          return registryIndex(a->name()) < registryIndex(b->name());
+        });
+        todo = std::move(kept);
       }
+      std::vector<Tried> tried(todo.size());
+      tryAll(base, baseEval, todo, tried, stepName + ": candidates" + (screen ? " (screen block)" : ""));
       std::stable_sort(tried.begin(), tried.end(), [](const Tried& a, const Tried& b) { return a.c.deltaBic > b.c.deltaBic; });
       // candidates within one unit of delta BIC are tied (no evidence either way): keep the
       // library's order between them, so a tie always reads the same
@@ -638,6 +688,9 @@ std::string analyzeOnce(const Observations& obs, const AnalyzeOptions& opt, Anal
         for (Tried& t : tried) {
           t.c.deltaBic = scaleScreenedDeltaBic(t.c.deltaBic, t.c.extraDof, opt.screenSamples, n);
           t.c.screened = true;
+        }
+        for (Tried& t : pruned) {
+          tried.push_back(std::move(t));  // already on the whole log's scale
         }
         std::stable_sort(tried.begin(), tried.end(), [](const Tried& a, const Tried& b) { return a.c.deltaBic > b.c.deltaBic; });
         std::size_t refit = 0;
