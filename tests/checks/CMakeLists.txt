@@ -103,6 +103,8 @@ set_tests_properties(${check_tests} PROPERTIES LABELS "checks" TIMEOUT 120)
 # clang-tidy with the analyzer over every flight translation unit (ten since the capture-timer
 # estimators) needs more than the others on a loaded 2-core machine
 set_tests_properties(checks_clang_tidy_flight PROPERTIES TIMEOUT 300)
+# one clang-format process per 64 files (3 s on an idle machine, 97 s measured at load 18)
+set_tests_properties(checks_clang_format PROPERTIES TIMEOUT 300)
 # a cross check configures and builds the flight libraries for its target: more than a scan
 foreach(target IN ITEMS arm-none-eabi-cortex-m4f arm-none-eabi-cortex-m3 arm-none-eabi-cortex-m0
                        arm-linux-gnueabihf aarch64-linux-gnu riscv64-linux-gnu)
