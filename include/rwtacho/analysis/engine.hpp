@@ -44,20 +44,23 @@ struct EngineOptions {
   double emissionFloor = 1e-6;  ///< probability of a boundary the model cannot explain
   double slipFloor = 1e-6;      ///< probability of an unexplained count jump (per sample)
   int maxStructureIterations = 8;
+  /// The forward/Viterbi window spans the whole slip table (the mean slip plus its spread either
+  /// side of zero) instead of the slip's spread about its mean: for tests of the narrow window.
+  bool fullSlipWindow = false;
 };
 
 /// Per-sample results of evaluating the current model.
 struct Evaluation {
-  double logLikelihood = 0.0;  ///< nats, whole log
-  double meanNll = 0.0;        ///< the error metric: -logLikelihood / N, nats per sample
-  double outsideFraction = 0.0;///< samples whose count the model gave probability < 1e-3
-  double noiseFloor = -1.0;    ///< expected meanNll if the model were true (entropy rate), or -1
-  std::vector<double> nll;           ///< -log p(c_n | c_1..c_(n-1))
-  std::vector<double> predicted;     ///< expected logged count per sample
+  double logLikelihood = 0.0;            ///< nats, whole log
+  double meanNll = 0.0;                  ///< the error metric: -logLikelihood / N, nats per sample
+  double outsideFraction = 0.0;          ///< samples whose count the model gave probability < 1e-3
+  double noiseFloor = -1.0;              ///< expected meanNll if the model were true (entropy rate), or -1
+  std::vector<double> nll;               ///< -log p(c_n | c_1..c_(n-1))
+  std::vector<double> predicted;         ///< expected logged count per sample
   std::vector<std::int64_t> pulseIndex;  ///< A_n mod P at the sample's end boundary (MAP path)
-  std::vector<double> phiRemFrac;    ///< fractional part of the sample's angle, u_n - u_(n-1)
-  std::vector<double> speedRpm;      ///< model speed at the sample's end
-  std::vector<double> revolutions;   ///< wheel revolutions at the sample's end (u_n / P)
+  std::vector<double> phiRemFrac;        ///< fractional part of the sample's angle, u_n - u_(n-1)
+  std::vector<double> speedRpm;          ///< model speed at the sample's end
+  std::vector<double> revolutions;       ///< wheel revolutions at the sample's end (u_n / P)
 };
 
 struct Design;  // the column layout of the linear trajectory (src/analysis/engine.cpp)
