@@ -18,6 +18,7 @@ kdir=$(scripts/vm/fetch-kernel.sh "$cache")
 work="$build/can-bench"
 rm -rf "$work" && mkdir -p "$work/tests"
 cp tests/vm/lib.inc tests/vm-bench/*.sh "$work/tests/"
+echo 800 >"$work/tests/time-limit"  # seconds per guest script (the tests' limit is 150)
 if [[ -n ${RWTACHO_BENCH_SECONDS:-} ]]; then
   sed -i "1i RWTACHO_BENCH_SECONDS=$RWTACHO_BENCH_SECONDS" "$work"/tests/*.sh
 fi

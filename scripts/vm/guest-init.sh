@@ -19,6 +19,7 @@ ip link add dev vcan0 type vcan && ip link set up vcan0 || { echo "RWTACHO-VM: v
 pass=0
 fail=0
 test_limit=150
+[ -s /tests/time-limit ] && test_limit=$(cat /tests/time-limit)  # the benchmark runs longer
 if [ $setup_ok = 1 ]; then
   for t in /tests/*.sh; do
     name=$(basename "$t" .sh)

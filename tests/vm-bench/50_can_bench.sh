@@ -50,10 +50,11 @@ run() {  # RPM COUNTER_PERIOD_US
     "tick_timing_max_us=$(kv fsw_$tag.txt max_tick_timing_us) tick_late_max_us=$(kv fsw_$tag.txt max_tick_late_us)"
   echo "BENCH latency rpm=$rpm counter_hz=$((1000000 / per)): counter frame -> TEL_SAMPLE $lat"
 }
-for spec in 6000:1000 12000:1000 24000:1000 6000:500 6000:200 6000:100; do
+for spec in 6000:1000 24000:1000 6000:500 6000:100; do
   run "${spec%%:*}" "${spec##*:}"
 done
-for gap in 1 0.5 0.2 0.1 0; do
+N=3000
+for gap in 1 0.2 0; do
   candump -L vcan0,101:7FF >gen_$gap.log 2>/dev/null &
   dump=$!
   rwtacho fsw --can vcan0 --pulses-per-rev $P --ts $TS --window $NAVG --max-rpm 30000 --tick-timing-us 50000 \
@@ -61,12 +62,12 @@ for gap in 1 0.5 0.2 0.1 0; do
   fsw=$!
   sleep 1
   start=$(cut -d' ' -f1 /proc/uptime)
-  cangen vcan0 -I 101 -L 8 -D i -g $gap -p 100 -n $((DUR * 1000)) 2>/dev/null || true
+  cangen vcan0 -I 101 -L 8 -D i -g $gap -p 100 -n $N 2>/dev/null || true
   end=$(cut -d' ' -f1 /proc/uptime)
   sleep 0.5
   stop $fsw $dump
   on=$(wc -l <gen_$gap.log)
-  echo "BENCH cangen gap=${gap}ms frames=$((DUR * 1000)) in $(awk -v a=$start -v b=$end 'BEGIN { printf "%.2f s (%d/s)", b - a, '"$((DUR * 1000))"' / (b - a) }')" \
+  echo "BENCH cangen gap=${gap}ms frames=$N in $(awk -v a=$start -v b=$end -v n=$N 'BEGIN { printf "%.2f s (%d/s)", b - a, n / (b - a) }')" \
     "recorded_by_candump=$on fsw_rx_frames=$(kv fsw_gen_$gap.txt rx_frames) lost=$(kv fsw_gen_$gap.txt wheel_frames_lost)" \
     "rx_dropped=$(kv fsw_gen_$gap.txt rx_dropped) disordered=$(kv fsw_gen_$gap.txt wheel_frames_disordered)" \
     "tel_sent=$(kv fsw_gen_$gap.txt telemetry_sets_sent) tick_timing_max_us=$(kv fsw_gen_$gap.txt max_tick_timing_us)"
