@@ -16,9 +16,9 @@ D=$(tick_timing_us)
 effect() { cansend vcan0 "191#01$1$2$3"0000; }
 clear_fault() { cansend vcan0 302#01C1; }
 le16() { printf '%02X%02X' $(($1 % 256)) $(($1 / 256)); }
-run_fault_once() {  # NAME EFFECT PARAM_LE16 low|high RPM P CHANGE (the fault's relative count change)
+run_fault_once() {  # NAME EFFECT PARAM_LE16 low|high RPM P CHANGE (the fault's relative count change) [MIN_TS]
   name=$1; RPM=$5; P=$6
-  TS=$(ts_for "$D" 0.2)
+  TS=$(ts_for "$D" "${8:-0.2}")
   hold=$(awk -v t="$TS" 'BEGIN { print int(8 * t * 1000) }')
   echo "$(cut -d" " -f1 /proc/uptime) $name: P $P, $RPM rpm, Ts $TS s, window $NAVG, tick-timing bound $D us, fault for $hold ms"
   candump -L vcan0 >bus_$name.log 2>/dev/null &
@@ -82,7 +82,9 @@ run_fault() {
 }
 run_fault missed   01 0300 low 3000 18 -0.333   # one edge in 3 missed
 run_fault spurious 02 0300 high 3000 18 0.333  # one extra edge every 3
-run_fault dead     03 0300 low 3000 4 -0.25    # pulse 3 of 4 never fires: a quarter of the count short
+# (P = 4: few pulses per second, so Ts = 0.4 s gives 80 counts a sample while the band's
+# acceleration term, which grows with (P Ts)^2, stays small)
+run_fault dead     03 0300 low 3000 4 -0.25 0.4  # pulse 3 of 4 never fires: a quarter of the count short
 run_fault stuck    04 0000 low 3000 18 -1      # the counter stops
 P=18; RPM=600
 
