@@ -21,6 +21,7 @@
 #include "rwtacho/can/sequence.hpp"
 #include "rwtacho/can/signal_codec.hpp"
 #include "rwtacho/can/telemetry_frames.hpp"
+#include "rwtacho/can/tick_timing.hpp"
 #include "rwtacho/core/pulse_counter.hpp"
 #include "rwtacho/core/speed_task.hpp"
 
@@ -97,24 +98,8 @@ struct FswNode {
   std::uint32_t tickTimingBoundUs = 3000U;
   std::uint32_t tickTimingUs() const { return tickTimingBoundUs; }
   std::uint32_t timingExceeded = 0U;
-  std::uint64_t maxTimingUs = 0U;  ///< largest tick timing seen (counter age + lateness)
-  /// Tick timings seen, in 1 ms bins (the last bin: 255 ms and more): the percentiles the node
-  /// reports, so a test or an operator can set --tick-timing-us from what this machine does.
-  std::array<std::uint32_t, 256> timingHistMs{};
-  std::uint32_t timingSamples = 0U;
-  /// The smallest tick timing (us, a bin's upper edge) that at least `permille` / 1000 of the
-  /// ticks stayed within.
-  std::uint64_t timingPercentileUs(std::uint32_t permille) const {
-    const std::uint64_t need = (std::uint64_t{timingSamples} * permille + 999U) / 1000U;
-    std::uint64_t seen = 0U;
-    for (std::size_t i = 0U; i < timingHistMs.size(); ++i) {
-      seen += timingHistMs[i];
-      if (seen >= need && seen > 0U) {
-        return i + 1U == timingHistMs.size() ? maxTimingUs : (i + 1U) * 1000U;
-      }
-    }
-    return 0U;
-  }
+  std::uint64_t maxTimingUs = 0U;    ///< largest tick timing seen (counter age + lateness)
+  can::TickTimingStats timingStats;  ///< every tick's timing: the percentiles in --summary
 
   void ack(std::uint8_t cmd, std::uint8_t cmdSeq, std::uint8_t result) {
     hal::CanFrame a = can::makeFrame(can::messageDef(can::Msg::CmdAck, can::kFswNode), ackSeq++);
@@ -264,13 +249,10 @@ struct FswNode {
     const std::uint64_t late = nowUs > expectedUs ? nowUs - expectedUs : 0U;
     maxTickLateUs = late > 0xFFFFU ? 0xFFFFU : static_cast<std::uint32_t>(late > maxTickLateUs ? late : maxTickLateUs);
     // the latched counter's instant is the last wheel frame's; the tick's nominal one `expectedUs`
-    const std::uint64_t off =
-        expectedUs > lastWheelFrameUs ? expectedUs - lastWheelFrameUs : lastWheelFrameUs - expectedUs;
-    const std::uint64_t timing = off + counterPeriodUs;
+    const std::uint64_t timing = can::boundaryTimingUs(expectedUs, lastWheelFrameUs, counterPeriodUs);
     if (wheelPrimed) {
       maxTimingUs = timing > maxTimingUs ? timing : maxTimingUs;
-      ++timingHistMs[timing / 1000U < timingHistMs.size() ? timing / 1000U : timingHistMs.size() - 1U];
-      ++timingSamples;
+      timingStats.record(timing);
     }
     if (wheelPrimed && timing > tickTimingBoundUs) {
       ++timingExceeded;
@@ -445,8 +427,8 @@ int cmdFsw(int argc, char** argv) {
                 static_cast<unsigned long long>(n.wheelRestarts), st.txDropped, st.txErrors, st.downEvents,
                 st.errorFrames, static_cast<unsigned long long>(n.commands), n.maxTickLateUs, n.tickTimingUs(),
                 n.timingExceeded, static_cast<unsigned long long>(n.maxTimingUs),
-                static_cast<unsigned long long>(n.timingPercentileUs(500U)),
-                static_cast<unsigned long long>(n.timingPercentileUs(990U)), n.realtime ? 1 : 0);
+                static_cast<unsigned long long>(n.timingStats.percentileUs(500U)),
+                static_cast<unsigned long long>(n.timingStats.percentileUs(990U)), n.realtime ? 1 : 0);
   std::fputs(buf, stderr);
   if (summary) {
     std::FILE* f = std::fopen(summary->c_str(), "w");
