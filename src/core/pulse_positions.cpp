@@ -27,8 +27,19 @@ void PulsePositions::reset() {
   offset_.fill(0);
   errQ16_.fill(0U);
   updates_.fill(0U);
+  verified_.fill(0U);
+  epoch_ = 0U;
   convergedPulses_ = 0U;
   restarts_ = 0U;
+}
+
+void PulsePositions::suspectAll() {
+  if (epoch_ == UINT16_MAX) {
+    verified_.fill(0U);  // after 65 535 suspicions: no stale epoch may match again
+    epoch_ = 1U;
+  } else {
+    ++epoch_;
+  }
 }
 
 void PulsePositions::forget(std::uint32_t pulse) {
@@ -50,6 +61,7 @@ void PulsePositions::learn(const PositionSample& s) {
   const std::uint32_t k = s.pulse;
   const std::int64_t meas = clampOffset(s.offsetQ16);
   const std::uint64_t err = s.errQ16 > kMaxErrQ16 ? kMaxErrQ16 : s.errQ16;
+  verified_[k] = epoch_;  // a measurement since the last suspicion: agreeing or relearning
   if (updates_[k] == 0U) {
     offset_[k] = static_cast<std::int32_t>(meas);
     errQ16_[k] = static_cast<std::uint32_t>(err);
