@@ -14,16 +14,17 @@ parts=("$@")
 
 # Left out of the ASan run, each with its reason (docs/reliability.md, "ASan selection"); the
 # script prints the list before the run:
-#   (Alone|NotIdentifiable)/HiddenEffect.*, WithNonuniformity/HiddenPair.*  the analysis's
-#       full-size hidden-effect sweeps (34 cases, about 63 s CPU each under ASan: over 30 min);
-#       they run at reduced size instead: sanitize_reduced.* (tests/sanitize), every effect
-#       alone and paired with nonuniformity through the same simulate + diagnose code
+#   (Alone|NotIdentifiable)/HiddenEffect.*, WithNonuniformity/HiddenPair.*, HiddenEffectParameters.*,
+#   HiddenEffectHardCase.*  the analysis's full-size hidden-effect cases (42, about 60 s CPU each
+#       under ASan: over 40 min); they run at reduced size instead: sanitize_reduced.*
+#       (tests/sanitize), every effect alone and paired with nonuniformity through the same
+#       simulate + diagnose code
 #   reliability.HugeInputs.test_ten_million_sample_log_*  its figure is peak RSS, which ASan's
 #       shadow memory and quarantine change; the binary-file and 1 MB-line cases still run
 #   checks_*  source and object-code scans and cross compiles: no code of this build runs in them
 #   docs.tutorial_analysis_loop  builds the repository again in a fresh copy with the release
 #       preset: no sanitized code of this build runs in it
-asan_exclude='^((Alone|NotIdentifiable)/HiddenEffect\..*|WithNonuniformity/HiddenPair\..*|'
+asan_exclude='^((Alone|NotIdentifiable)/HiddenEffect\..*|WithNonuniformity/HiddenPair\..*|HiddenEffect(Parameters|HardCase)\..*|'
 asan_exclude+='reliability\.HugeInputs\.test_ten_million_sample_log_.*|checks_.*|docs\.tutorial_analysis_loop)$'
 
 for part in "${parts[@]}"; do
