@@ -1,5 +1,5 @@
 // The hidden-effect sweep of tests/analysis/test_hidden_effects.cpp at reduced size: every effect
-// of the library hidden alone, and paired with nonuniformity, in a 120-sample log, simulated and
+// of the library hidden alone, and paired with nonuniformity, in a 300-sample log, simulated and
 // diagnosed by the same code. At this size the statistics cannot promise the full test's verdicts
 // (which effect is named first, the error reaching the floor), so this asserts what any log must
 // give: the analysis completes without error, every error figure is finite, no step makes the
@@ -40,7 +40,7 @@ TEST_P(HiddenEffectReduced, TheDiagnosisCompletesWithFiniteErrorsThatDoNotGrow) 
   req.setup.pulsesPerRev = c.p;
   req.setup.tsSec = c.ts;
   req.setup.rpm = c.rpm;
-  req.setup.samples = 120;
+  req.setup.samples = 300;
   req.setup.seed = 11;
   req.setup.phaseDeg = 3.0;
   for (const std::string& text : c.hidden) {
