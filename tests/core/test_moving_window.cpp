@@ -17,11 +17,15 @@ struct Pushed {
   std::uint16_t periods;
 };
 
+// One history for every capacity (static: 32 KiB, not on a Cortex-M0 stack; one per template
+// instantiation would be 128 KiB of the M0 image's 256 KiB of RAM).
+Pushed gHistory[4096];
+
 template <std::uint16_t Capacity>
 void runAgainstBruteForce(std::uint64_t seed, std::uint32_t operations) {
   Rng rng(seed);
   MovingWindow<Capacity> w;
-  static Pushed history[4096];
+  Pushed* const history = gHistory;
   std::uint32_t n = 0U;  // pushes since the last reset
   std::uint16_t length = Capacity;
   w.reset(length);

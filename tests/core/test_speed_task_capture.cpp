@@ -141,17 +141,18 @@ TEST_GROUP(SpeedTaskCapture){};
 // A capture estimator without a capture timer is a bad configuration like any other: rejected
 // with kConfigRejected, the running configuration stays in force. With one, each kind runs.
 TEST(SpeedTaskCapture, EstimatorSelectedByConfigurationAndRejectedWithoutCaptureTimer) {
-  static SpeedTask<> task;
-  task = SpeedTask<>{};
-  CHECK_TRUE(task.configure(rwtacho::core::defaultConfig()) == ConfigError::Ok);
-  for (const EstimatorKind k : kCaptureKinds) {
-    TachoConfig c = rwtacho::core::defaultConfig();
-    c.estimator = k;
-    CHECK_TRUE(rwtacho::core::validate(c) == ConfigError::Ok);  // valid as such: the platform lacks the timer
-    CHECK_TRUE(task.configure(c) == ConfigError::NoCaptureTimer);
-    CHECK_TRUE(has(task.telemetry(), status::kConfigRejected));
-    CHECK_TRUE(task.config().estimator == EstimatorKind::MovingAverage);  // the previous one runs
-    CHECK_TRUE(task.capture() == nullptr);
+  {
+    SpeedTask<>& task = rwtacho::testing::freshRig<SpeedTask<>>();
+    CHECK_TRUE(task.configure(rwtacho::core::defaultConfig()) == ConfigError::Ok);
+    for (const EstimatorKind k : kCaptureKinds) {
+      TachoConfig c = rwtacho::core::defaultConfig();
+      c.estimator = k;
+      CHECK_TRUE(rwtacho::core::validate(c) == ConfigError::Ok);  // valid as such: the platform lacks the timer
+      CHECK_TRUE(task.configure(c) == ConfigError::NoCaptureTimer);
+      CHECK_TRUE(has(task.telemetry(), status::kConfigRejected));
+      CHECK_TRUE(task.config().estimator == EstimatorKind::MovingAverage);  // the previous one runs
+      CHECK_TRUE(task.capture() == nullptr);
+    }
   }
   std::int64_t offsets[18] = {};
   Rig& r = freshRig(captureConfig(EstimatorKind::MovingAverage, 18U, 100'000U, 4U, 1'000U, 100U), offsets, 0);
@@ -166,16 +167,30 @@ TEST(SpeedTaskCapture, EstimatorSelectedByConfigurationAndRejectedWithoutCapture
   CHECK_TRUE(r.task.configure(captureConfig(EstimatorKind::Calibrated, 18U, 100'000U, 4U, 10'000U, 100U)) ==
              ConfigError::CaptureThetaEOutOfRange);
   CHECK_TRUE(r.task.config().estimator == EstimatorKind::MtMethod);
-  // a 16-bit timer at 1 MHz wraps within Ts = 0.1 s
-  static EdgeRing<> ring16;
-  static CapturePath narrow(ring16, CaptureTimer{1'000'000U, 16U});
-  r.task.attachCapture(&narrow);
-  CHECK_TRUE(r.task.configure(captureConfig(EstimatorKind::Calibrated, 18U, 100'000U, 4U, 1'000U, 100U)) ==
-             ConfigError::CaptureTimerOutOfRange);
-  CHECK_TRUE(has(r.task.telemetry(), status::kConfigRejected));
   TachoConfig bad = rwtacho::core::defaultConfig();
   bad.estimator = static_cast<EstimatorKind>(7);
   CHECK_TRUE(rwtacho::core::validate(bad) == ConfigError::EstimatorOutOfRange);
+}
+
+namespace {
+struct NarrowTimer {
+  EdgeRing<> ring;
+  CapturePath path{ring, CaptureTimer{1'000'000U, 16U}};
+  SpeedTask<> task;
+};
+}  // namespace
+
+// A 16-bit timer at 1 MHz wraps within Ts = 0.1 s: the capture estimators cannot time a period.
+TEST(SpeedTaskCapture, CaptureTimerThatWrapsWithinAPeriodIsRejected) {
+  NarrowTimer& n = rwtacho::testing::freshRig<NarrowTimer>();
+  n.task.attachCapture(&n.path);
+  CHECK_TRUE(n.task.configure(captureConfig(EstimatorKind::Calibrated, 18U, 100'000U, 4U, 1'000U, 100U)) ==
+             ConfigError::CaptureTimerOutOfRange);
+  CHECK_TRUE(has(n.task.telemetry(), status::kConfigRejected));
+  CHECK_TRUE(has(n.task.telemetry(), status::kNotConfigured));
+  // at Ts = 50 ms it fits (50 000 ticks < 65 536)
+  CHECK_TRUE(n.task.configure(captureConfig(EstimatorKind::Calibrated, 18U, 50'000U, 4U, 1'000U, 100U)) ==
+             ConfigError::Ok);
 }
 
 // Convergence through the task: within 10 revolutions every pulse is learned, the estimate is
