@@ -17,7 +17,7 @@ namespace rwtacho::analysis {
 
 namespace {
 constexpr double kNegInf = -std::numeric_limits<double>::infinity();
-constexpr int kBaseHalfWidth = 3;       // states either side of the predicted pulse index
+constexpr int kBaseHalfWidth = 3;  // states either side of the predicted pulse index
 // The hinge targets a point this far inside each bracket (pulse spacings): the squared hinge then
 // weighs a bracket violated by a hair as much as a real one, so many boundaries just outside their
 // bracket (a categorical error: a wrong count) outweigh a few gross outliers (path errors).
@@ -27,25 +27,32 @@ constexpr double kMidWeightFine = 1e-12;  // ... with a centre pull too weak to 
 constexpr double kFineProximal = 1e-2;    // ... and a pull to the coarse solution (scaled parameters)
 constexpr double kGrossViolation = 0.25;  // the fine phase ignores rows this far outside
 constexpr std::array<double, 5> kAnneal{0.2, 0.1, 0.05, 0.02, 0.01};  // pulse spacings
-constexpr double kAnnealSlipFraction = 0.005;  // anneal when more samples than this slipped
-constexpr double kPathChangeFraction = 1e-5;   // structure fit converged: path this stable
-constexpr double kMidWeight = 1e-6;     // weight of "stay near the bracket centre" in the hinge fit (tiny: it only picks a point inside the feasible set)
-constexpr double kGapFactor = 1.5;      // a time step above 1.5 Ts is a gap (lost samples)
+constexpr double kAnnealSlipFraction = 0.005;                         // anneal when more samples than this slipped
+constexpr double kPathChangeFraction = 1e-5;                          // structure fit converged: path this stable
+constexpr double kMidWeight = 1e-6;  // weight of "stay near the bracket centre" in the hinge fit (tiny: it only picks a
+                                     // point inside the feasible set)
+constexpr double kGapFactor = 1.5;   // a time step above 1.5 Ts is a gap (lost samples)
 constexpr double kStructureEmissionFloor = 1e-3;  // see refitStructure()
-constexpr double kHuber = 0.05;
-constexpr std::size_t kProgressiveBlock = 256;
+constexpr double kHuber = 0.05;                   // pulse spacings: the hinge fit's robust threshold
+constexpr std::size_t kProgressiveBlock = 256;    // samples of the first block of progressiveStart()
 // referenceStart()'s phase scan runs on at most this many boundaries: the reference and the terms fix
 // the rest of the trajectory, and a longer scan costs 64 forward passes per cold start (issue 13)
 constexpr std::size_t kReferenceScanBoundaries = 8192;
 // States below this (relative to the window's total or maximum) carry no weight worth the work:
 // below the floors' products (1e-6 squared), far below any reported digit.
-constexpr double kPrune = 1e-13;         // forward pass (probabilities, normalised to sum 1)
-constexpr double kPruneViterbi = 1e-24;  // Viterbi (relative to the best state): paths this far
-                                         // behind do not come back within a window of states
+constexpr double kPrune = 1e-13;                 // forward pass (probabilities, normalised to sum 1)
+constexpr double kPruneViterbi = 1e-24;          // Viterbi (relative to the best state): paths this far
+                                                 // behind do not come back within a window of states
 constexpr double kMaxPulsesPerSampleWalk = 1e6;  // a trajectory this fast is broken: do not walk it
 constexpr double kDebounceFastMargin = 1e-9;     // computeDebounce()'s exact fast path: relative margin
 constexpr double kDebounceFastMarginSec = 1e-9;  // ... and absolute (rounding of times up to 1e6 s)
-constexpr double kMaxTrajectoryError = 1e4;      // pulses between u and the path: a diverged fit  // samples of the first block of progressiveStart()         // pulse spacings: the hinge fit's robust threshold
+constexpr double kMaxTrajectoryError = 1e4;      // pulses between u and the path: a diverged fit
+// The slip tables cover delta = -H..H, H = kBaseHalfWidth + kSlipWindowSpread * (the channels'
+// deltaSpread: mean plus spread); the window of states only kBaseHalfWidth + 1 + kSlipStateSd
+// standard deviations of the slip either side of its mean (prepareSlips()).
+constexpr double kSlipWindowSpread = 5.0;
+constexpr double kSlipStateSd = 5.0;
+constexpr std::int64_t kTransitionCacheCounts = 1 << 16;  // logged counts with a cached transition row
 
 double normalCdf(double z) { return 0.5 * std::erfc(-z * 0.70710678118654752); }
 }  // namespace
@@ -56,9 +63,11 @@ Observations Observations::slice(std::size_t first, std::size_t n) const {
   o.tsSec = tsSec;
   const std::size_t end = std::min(size(), first + n);
   o.t.assign(t.begin() + static_cast<std::ptrdiff_t>(first), t.begin() + static_cast<std::ptrdiff_t>(end));
-  o.counts.assign(counts.begin() + static_cast<std::ptrdiff_t>(first), counts.begin() + static_cast<std::ptrdiff_t>(end));
+  o.counts.assign(counts.begin() + static_cast<std::ptrdiff_t>(first),
+                  counts.begin() + static_cast<std::ptrdiff_t>(end));
   if (hasRef()) {
-    o.refRpm.assign(refRpm.begin() + static_cast<std::ptrdiff_t>(first), refRpm.begin() + static_cast<std::ptrdiff_t>(end));
+    o.refRpm.assign(refRpm.begin() + static_cast<std::ptrdiff_t>(first),
+                    refRpm.begin() + static_cast<std::ptrdiff_t>(end));
   }
   return o;
 }
@@ -76,35 +85,39 @@ struct Engine::Impl {
   // ---- data layout ----
   std::size_t nSamples = 0;
   std::size_t nBoundaries = 0;
-  std::vector<std::size_t> sampleEnd;  // boundary index at the end of sample n
-  std::vector<char> isReset;           // boundary starts a segment (no count leads into it)
-  std::vector<double> tB;              // nominal time of each boundary
-  std::vector<double> refBase;         // integrated |ref_rpm| in pulse spacings (0 without ref)
-  std::vector<double> nominalSpeed;    // |ref_rpm| in spacings/s, or the mean count rate
-  std::vector<std::int64_t> countsEff; // counts after the counter model (unwrapped)
+  std::vector<std::size_t> sampleEnd;   // boundary index at the end of sample n
+  std::vector<char> isReset;            // boundary starts a segment (no count leads into it)
+  std::vector<double> tB;               // nominal time of each boundary
+  std::vector<double> refBase;          // integrated |ref_rpm| in pulse spacings (0 without ref)
+  std::vector<double> nominalSpeed;     // |ref_rpm| in spacings/s, or the mean count rate
+  std::vector<std::int64_t> countsEff;  // counts after the counter model (unwrapped)
   int P = 0;
   double ts = 0.0;
   bool hasRef = false;
 
   // ---- model ----
   effects::ModelSlots slots;
-  std::vector<double> theta;           // linear trajectory parameters
-  int nAffine = 0;                     // 0, 1 (phase) or 2 (phase, speed)
+  std::vector<double> theta;  // linear trajectory parameters
+  int nAffine = 0;            // 0, 1 (phase) or 2 (phase, speed)
   double tCentre = 0.0;
   double tScale = 1.0;
-  double uShift = 0.0;                 // fixes the gauge between pulse offsets and phase
-  std::vector<std::int64_t> path;      // most likely A_b
+  double uShift = 0.0;             // fixes the gauge between pulse offsets and phase
+  std::vector<std::int64_t> path;  // most likely A_b
   bool havePath = false;
   bool haveTheta = false;
   bool startEvaluable = false;  // referenceStart() left theta describing its trajectory
 
   // ---- debounce (accepted pulses) ----
-  std::vector<std::int64_t> accepted;  // pulse indices j of accepted edges, increasing
+  std::vector<std::int64_t> accepted;        // pulse indices j of accepted edges, increasing
   std::vector<std::int64_t> acceptedBefore;  // per boundary: number of accepted edges <= u_b, minus 1
-  std::int64_t acceptedBase = 0;       // j index of the first candidate pulse
+  std::int64_t acceptedBase = 0;             // j index of the first candidate pulse
 
   // ---- slip pmf cache: one row of 2H+1 values per true count (a single row without channels) ----
-  int deltaHalf = kBaseHalfWidth;
+  int deltaHalf = kBaseHalfWidth;  // H: the slip tables cover delta = -H..H
+  int stateHalf = kBaseHalfWidth;  // W <= H: the forward/Viterbi window holds 2W+1 states
+  std::vector<double> transFlat;   // per logged count c: the 2H+1 transition probabilities
+  std::vector<char> transFilled;
+  bool fullSlipWindow = false;  // EngineOptions::fullSlipWindow
   std::vector<double> pmfFlat;
   std::vector<char> pmfFilled;
   std::vector<double> pmfMean;
@@ -117,6 +130,7 @@ struct Engine::Impl {
 
 Engine::Engine(const Observations& obs, EngineOptions opt) : obs_(obs), opt_(opt), impl_(std::make_unique<Impl>()) {
   Impl& m = *impl_;
+  m.fullSlipWindow = opt_.fullSlipWindow;
   m.P = obs_.pulsesPerRev;
   m.ts = obs_.tsSec;
   m.hasRef = obs_.hasRef();
@@ -260,7 +274,6 @@ struct Geometry {
 // ------------------------------------------------------------------------------------------------
 // model assembly
 // ------------------------------------------------------------------------------------------------
-
 
 // Column layout of the linear trajectory: [phase][speed] then every basis.
 struct Design {
@@ -416,8 +429,8 @@ struct Emission {
 
   /// e[i] = P(A_b = lo + i), floored, for i = 0..win-1: one pass per boundary.
   void row(std::size_t b, std::int64_t lo, int win, double* e) const {
-    const double sigT2 = m->slots.coherentJitterSec * m->slots.coherentJitterSec +
-                         m->slots.edgeJitterSec * m->slots.edgeJitterSec;
+    const double sigT2 =
+        m->slots.coherentJitterSec * m->slots.coherentJitterSec + m->slots.edgeJitterSec * m->slots.edgeJitterSec;
     const double ub = (*u)[b];
     double sig = 0.0;
     if (!debounced() && (sigT2 > 0.0 || annealSigma > 0.0)) {
@@ -525,8 +538,32 @@ static void prepareSlips(Engine::Impl& m) {
   for (const auto* ch : m.slots.slips) {
     spread += ch->deltaSpread(maxCount + 2, m.ts);
   }
-  m.deltaHalf = kBaseHalfWidth + static_cast<int>(std::ceil(5.0 * spread));
+  m.deltaHalf = kBaseHalfWidth + static_cast<int>(std::ceil(kSlipWindowSpread * spread));
   m.pmfFilled.clear();
+  m.pmfFlat.clear();
+  m.pmfMean.clear();
+  m.transFilled.clear();
+  m.transFlat.clear();
+  m.stateHalf = m.deltaHalf;
+  if (m.slots.slips.empty() || m.fullSlipWindow) {
+    return;
+  }
+  // The window of states is centred on the expected slip (runForward), so it needs to span the
+  // slip's spread about its mean, not the mean itself: at 150 pulses per sample a loss rate of a
+  // few percent moves the mean by several pulses while the spread stays near its square root.
+  // The standard deviation of the widest table (the largest count) sets the width; the states
+  // left out carry the slip distribution's mass beyond kSlipStateSd standard deviations (the
+  // bound in docs/analysis.md, checked against the full window in tests/analysis/test_engine.cpp).
+  const double* pmf = slipPmf(m, maxCount + 2, 1e-6);
+  const std::size_t row = static_cast<std::size_t>(maxCount + 2);
+  const double mean = m.pmfMean[row];
+  double var = 0.0;
+  for (int i = -m.deltaHalf; i <= m.deltaHalf; ++i) {
+    var += (i - mean) * (i - mean) * pmf[i + m.deltaHalf];
+  }
+  const int w = kBaseHalfWidth + 1 + static_cast<int>(std::ceil(kSlipStateSd * std::sqrt(std::max(var, 0.0))));
+  m.stateHalf = std::min(m.deltaHalf, w);
+  m.pmfFilled.clear();  // the row above used a nominal floor: rebuild with the caller's
   m.pmfFlat.clear();
   m.pmfMean.clear();
 }
@@ -540,11 +577,26 @@ static double expectedDelta(Engine::Impl& m, std::int64_t c, double slipFloor) {
 }
 
 /// The transition probabilities of one sample with logged count c: trans[delta + H] =
-/// P(delta | c + delta true pulses) for delta = -H..H (0 where c + delta < 0). Filled once per
-/// sample, so the forward and Viterbi inner loops read a table instead of the slip cache.
-static void fillTransitions(Engine::Impl& m, std::int64_t c, bool uniform, const double* t0, double slipFloor,
-                            std::vector<double>& trans) {
+/// P(delta | c + delta true pulses) for delta = -H..H (0 where c + delta < 0). Cached by count
+/// (they depend on nothing else), so the forward and Viterbi inner loops read a table.
+static const double* transitions(Engine::Impl& m, std::int64_t c, bool uniform, const double* t0, double slipFloor,
+                                 std::vector<double>& scratch) {
   const int h = m.deltaHalf;
+  const std::size_t width = static_cast<std::size_t>(2 * h + 1);
+  const bool cached = c >= 0 && c < kTransitionCacheCounts;
+  double* trans = scratch.data();
+  if (cached) {
+    const auto row = static_cast<std::size_t>(c);
+    if (row >= m.transFilled.size()) {
+      m.transFilled.resize(row + 1, 0);
+      m.transFlat.resize((row + 1) * width, 0.0);
+    }
+    trans = m.transFlat.data() + row * width;
+    if (m.transFilled[row] != 0) {
+      return trans;
+    }
+    m.transFilled[row] = 1;
+  }
   for (int d = -h; d <= h; ++d) {
     const std::int64_t mTrue = c + d;
     double v = 0.0;
@@ -553,14 +605,15 @@ static void fillTransitions(Engine::Impl& m, std::int64_t c, bool uniform, const
     }
     trans[static_cast<std::size_t>(d + h)] = v;
   }
+  return trans;
 }
 
 namespace {
 
 struct ForwardOut {
   double logLik = 0.0;
-  std::vector<double>* nll = nullptr;       // per sample
-  std::vector<double>* entropy = nullptr;   // per sample predictive entropy
+  std::vector<double>* nll = nullptr;      // per sample
+  std::vector<double>* entropy = nullptr;  // per sample predictive entropy
 };
 
 int argmaxOf(const std::vector<double>& v) {
@@ -579,13 +632,15 @@ int argmaxOf(const std::vector<double>& v) {
 // previous state advanced by the logged count (and the channels' expected slip).
 static void runForward(Engine::Impl& m, const Emission& em, double slipFloor, ForwardOut& out) {
   const std::size_t B = m.nBoundaries;
-  const int H = m.deltaHalf;
-  const int win = 2 * H + 1;
+  const int H = m.deltaHalf;  // slips -H..H
+  const int W = m.stateHalf;  // states lo..lo+2W
+  const int win = 2 * W + 1;
+  const int tw = 2 * H + 1;
   std::vector<double> prev(static_cast<std::size_t>(win), 0.0);
   std::vector<double> cur(static_cast<std::size_t>(win), 0.0);
   std::vector<double> e(static_cast<std::size_t>(win), 0.0);
   std::vector<int> active(static_cast<std::size_t>(win), 0);
-  std::vector<double> trans(static_cast<std::size_t>(win), 0.0);
+  std::vector<double> scratch(static_cast<std::size_t>(tw), 0.0);
   std::int64_t prevLo = 0;
   out.logLik = 0.0;
   std::size_t sample = 0;
@@ -593,7 +648,7 @@ static void runForward(Engine::Impl& m, const Emission& em, double slipFloor, Fo
   const double* t0 = uniform ? slipPmf(m, 0, slipFloor) : nullptr;
   for (std::size_t b = 0; b < B; ++b) {
     if (m.isReset[b] != 0) {
-      const std::int64_t lo = em.predicted(b) - H;
+      const std::int64_t lo = em.predicted(b) - W;
       em.row(b, lo, win, cur.data());
       double sum = 0.0;
       for (double x : cur) {
@@ -608,7 +663,7 @@ static void runForward(Engine::Impl& m, const Emission& em, double slipFloor, Fo
     }
     const std::int64_t c = m.countsEff[sample];
     const double ed = expectedDelta(m, c, slipFloor);
-    const std::int64_t lo = prevLo + argmaxOf(prev) + c + static_cast<std::int64_t>(std::llround(ed)) - H;
+    const std::int64_t lo = prevLo + argmaxOf(prev) + c + static_cast<std::int64_t>(std::llround(ed)) - W;
     em.row(b, lo, win, e.data());
     const std::int64_t shift = lo - prevLo - c;  // delta = shift + i - j
     // only the previous states that carry weight (the distribution is nearly one-hot)
@@ -618,7 +673,7 @@ static void runForward(Engine::Impl& m, const Emission& em, double slipFloor, Fo
         active[static_cast<std::size_t>(nActive++)] = j;
       }
     }
-    fillTransitions(m, c, uniform, t0, slipFloor, trans);
+    const double* trans = transitions(m, c, uniform, t0, slipFloor, scratch);
     double sum = 0.0;
     for (int i = 0; i < win; ++i) {
       double acc = 0.0;
@@ -628,7 +683,7 @@ static void runForward(Engine::Impl& m, const Emission& em, double slipFloor, Fo
         if (delta < -H || delta > H) {
           continue;
         }
-        acc += prev[static_cast<std::size_t>(j)] * trans[static_cast<std::size_t>(delta + H)];
+        acc += prev[static_cast<std::size_t>(j)] * trans[delta + H];
       }
       cur[static_cast<std::size_t>(i)] = acc * e[static_cast<std::size_t>(i)];
       sum += cur[static_cast<std::size_t>(i)];
@@ -636,10 +691,10 @@ static void runForward(Engine::Impl& m, const Emission& em, double slipFloor, Fo
     if (out.entropy != nullptr) {
       // the predictive distribution of the logged count, p(c') for c' near c, and its entropy
       double total = 0.0;
-      std::vector<double> pc(static_cast<std::size_t>(win), 0.0);
-      std::vector<double> ec(static_cast<std::size_t>(3 * win), 0.0);
+      std::vector<double> pc(static_cast<std::size_t>(tw), 0.0);
+      std::vector<double> ec(static_cast<std::size_t>(3 * tw), 0.0);
       const std::int64_t eLo = prevLo + c - 2 * H;
-      em.row(b, eLo, 3 * win, ec.data());
+      em.row(b, eLo, 3 * tw, ec.data());
       for (int dc = -H; dc <= H; ++dc) {
         const std::int64_t cc = c + dc;
         if (cc < 0) {
@@ -655,7 +710,7 @@ static void runForward(Engine::Impl& m, const Emission& em, double slipFloor, Fo
             const std::int64_t mTrue = cc + dd;
             const std::int64_t a = prevLo + j + mTrue;
             const std::int64_t k = a - eLo;
-            if (mTrue < 0 || k < 0 || k >= 3 * win) {
+            if (mTrue < 0 || k < 0 || k >= 3 * tw) {
               continue;
             }
             const double* t = uniform ? t0 : slipPmf(m, mTrue, slipFloor);
@@ -696,8 +751,9 @@ static void runForward(Engine::Impl& m, const Emission& em, double slipFloor, Fo
 // with the back pointers kept per boundary and a backtrack per segment.
 static void runViterbi(Engine::Impl& m, const Emission& em, double slipFloor) {
   const std::size_t B = m.nBoundaries;
-  const int H = m.deltaHalf;
-  const int win = 2 * H + 1;
+  const int H = m.deltaHalf;  // slips -H..H
+  const int W = m.stateHalf;  // states lo..lo+2W
+  const int win = 2 * W + 1;
   m.winLo.assign(B, 0);
   m.maxWin = win;
   m.back.assign(B * static_cast<std::size_t>(win), 0);
@@ -706,7 +762,7 @@ static void runViterbi(Engine::Impl& m, const Emission& em, double slipFloor) {
   std::vector<double> cur(static_cast<std::size_t>(win), 0.0);
   std::vector<double> e(static_cast<std::size_t>(win), 0.0);
   std::vector<int> active(static_cast<std::size_t>(win), 0);
-  std::vector<double> trans(static_cast<std::size_t>(win), 0.0);
+  std::vector<double> scratch(static_cast<std::size_t>(2 * H + 1), 0.0);
   std::int64_t prevLo = 0;
   std::size_t sample = 0;
   std::size_t segStart = 0;
@@ -727,7 +783,7 @@ static void runViterbi(Engine::Impl& m, const Emission& em, double slipFloor) {
         finishSegment(b - 1);
       }
       segStart = b;
-      const std::int64_t lo = em.predicted(b) - H;
+      const std::int64_t lo = em.predicted(b) - W;
       em.row(b, lo, win, cur.data());
       m.winLo[b] = lo;
       prevLo = lo;
@@ -737,10 +793,10 @@ static void runViterbi(Engine::Impl& m, const Emission& em, double slipFloor) {
     const std::int64_t c = m.countsEff[sample];
     const int best = argmaxOf(prev);
     const double ed = expectedDelta(m, c, slipFloor);
-    const std::int64_t lo = prevLo + best + c + static_cast<std::int64_t>(std::llround(ed)) - H;
+    const std::int64_t lo = prevLo + best + c + static_cast<std::int64_t>(std::llround(ed)) - W;
     em.row(b, lo, win, e.data());
     const std::int64_t shift = lo - prevLo - c;
-    fillTransitions(m, c, uniform, t0, slipFloor, trans);
+    const double* trans = transitions(m, c, uniform, t0, slipFloor, scratch);
     int nActive = 0;
     for (int j = 0; j < win; ++j) {
       if (prev[static_cast<std::size_t>(j)] > kPruneViterbi) {
@@ -915,8 +971,8 @@ static void initialPath(Engine::Impl& m) {
 
 /// Everything that follows from a trajectory u: its speed, the pulses a debounce accepts, the
 /// counts unwrapped against it.
-static void deriveFromTrajectory(Engine::Impl& m, const Observations& obs, const Geometry& g, const std::vector<double>& u,
-                                 std::vector<double>& speed) {
+static void deriveFromTrajectory(Engine::Impl& m, const Observations& obs, const Geometry& g,
+                                 const std::vector<double>& u, std::vector<double>& speed) {
   computeSpeed(m, u, speed);
   computeDebounce(m, g, u);
   unwrapCounts(m, obs, g, u, true);
@@ -924,8 +980,8 @@ static void deriveFromTrajectory(Engine::Impl& m, const Observations& obs, const
 
 Engine::StructureState Engine::saveState() const {
   const Impl& m = *impl_;
-  return StructureState{m.theta, m.path, m.haveTheta, m.havePath, m.uShift, u_, speed_, offsets_, offsetErr_,
-                        bracketResid_, m.countsEff, m.acceptedBefore, m.accepted, m.acceptedBase};
+  return StructureState{m.theta,  m.path,     m.haveTheta,   m.havePath,  m.uShift,         u_,         speed_,
+                        offsets_, offsetErr_, bracketResid_, m.countsEff, m.acceptedBefore, m.accepted, m.acceptedBase};
 }
 
 void Engine::restoreState(const StructureState& st) {
@@ -1138,7 +1194,8 @@ double Engine::structureLoop(const Design& d, bool anneal) {
     // squared-hinge least squares on the linear parameters
     if (d.nCols > 0) {
       std::vector<double> prevU = u_;
-      effects::BasisContext ctx{m.nBoundaries, m.tB.data(), prevU.data(), speed_.data(), m.nominalSpeed.data(), m.P, m.ts};
+      effects::BasisContext ctx{m.nBoundaries,         m.tB.data(), prevU.data(), speed_.data(),
+                                m.nominalSpeed.data(), m.P,         m.ts};
       for (const auto* basis : m.slots.bases) {
         basis->prepare(ctx);
       }
@@ -1255,7 +1312,8 @@ double Engine::structureLoop(const Design& d, bool anneal) {
           std::fill(active.begin(), active.end(), 2);
           coarseScaled.resize(static_cast<std::size_t>(d.nCols));
           for (int k = 0; k < d.nCols; ++k) {
-            coarseScaled[static_cast<std::size_t>(k)] = m.theta[static_cast<std::size_t>(k)] * scale[static_cast<std::size_t>(k)];
+            coarseScaled[static_cast<std::size_t>(k)] =
+                m.theta[static_cast<std::size_t>(k)] * scale[static_cast<std::size_t>(k)];
           }
         }
       }
@@ -1573,7 +1631,8 @@ std::vector<double> spectralCandidates(const std::vector<std::int64_t>& counts, 
         for (double sign : {1.0, -1.0}) {
           double f = (sign * fp + j) / h;
           f -= std::floor(f);
-          for (int base = static_cast<int>(std::floor(mean - reach)) - 1; base <= static_cast<int>(std::ceil(mean + reach)); ++base) {
+          for (int base = static_cast<int>(std::floor(mean - reach)) - 1;
+               base <= static_cast<int>(std::ceil(mean + reach)); ++base) {
             const double cand = base + f;
             if (cand >= 0.0 && std::fabs(cand - mean) <= reach) {
               out.push_back(cand);
@@ -1672,7 +1731,8 @@ void Engine::progressiveStart() {
     next->refitStructure();
     sub = std::move(next);
   }
-  seedTrajectory(sub->u_.front(), (sub->u_.back() - sub->u_.front()) / (sub->impl_->tB.back() - sub->impl_->tB.front()));
+  seedTrajectory(sub->u_.front(),
+                 (sub->u_.back() - sub->u_.front()) / (sub->impl_->tB.back() - sub->impl_->tB.front()));
 }
 
 bool Engine::refreshFitted() {
