@@ -53,6 +53,14 @@ constexpr double kMaxTrajectoryError = 1e4;      // pulses between u and the pat
 constexpr double kSlipWindowSpread = 5.0;
 constexpr double kSlipStateSd = 5.0;
 constexpr std::int64_t kTransitionCacheCounts = 1 << 16;  // logged counts with a cached transition row
+constexpr double kNominalSlipFloor = 1e-6;                // prepareSlips(): the floor of the row that sizes the window
+constexpr double kSharpBoundary = 1e-9;                   // pulse spacings: a boundary spread below this is sharp
+constexpr double kEntropyPrune = 1e-12;                   // the noise floor's predictive sum skips states below this
+constexpr double kMinSum = 1e-300;                        // a sample nothing explains: its probability, not zero
+// fitAll() and structureLoop(): a refit that gains less than this (nats per sample) has converged
+constexpr double kGainPerSample = 1e-6;
+constexpr int kFitAllRefits = 4;       // fitAll(): structure refits while they still gain ...
+constexpr int kFitAllRoundRefits = 3;  // ... and after each round of the terms' own fits
 
 double normalCdf(double z) { return 0.5 * std::erfc(-z * 0.70710678118654752); }
 }  // namespace
@@ -437,7 +445,7 @@ struct Emission {
       const double sigModel = std::sqrt(sigT2) * std::fabs((*speed)[b]);
       sig = std::sqrt(sigModel * sigModel + annealSigma * annealSigma);
     }
-    if (sig < 1e-9) {
+    if (sig < kSharpBoundary) {
       const std::int64_t at = predicted(b);
       for (int i = 0; i < win; ++i) {
         e[i] = (lo + i == at) ? 1.0 : floor;
@@ -554,7 +562,7 @@ static void prepareSlips(Engine::Impl& m) {
   // The standard deviation of the widest table (the largest count) sets the width; the states
   // left out carry the slip distribution's mass beyond kSlipStateSd standard deviations (the
   // bound in docs/analysis.md, checked against the full window in tests/analysis/test_engine.cpp).
-  const double* pmf = slipPmf(m, maxCount + 2, 1e-6);
+  const double* pmf = slipPmf(m, maxCount + 2, kNominalSlipFloor);
   const std::size_t row = static_cast<std::size_t>(maxCount + 2);
   const double mean = m.pmfMean[row];
   double var = 0.0;
@@ -703,7 +711,7 @@ static void runForward(Engine::Impl& m, const Emission& em, double slipFloor, Fo
         double pcc = 0.0;
         for (int j = 0; j < win; ++j) {
           const double pj = prev[static_cast<std::size_t>(j)];
-          if (pj <= 1e-12) {
+          if (pj <= kEntropyPrune) {
             continue;
           }
           for (int dd = -H; dd <= H; ++dd) {
@@ -730,7 +738,7 @@ static void runForward(Engine::Impl& m, const Emission& em, double slipFloor, Fo
       (*out.entropy)[sample] = h;
     }
     if (!(sum > 0.0)) {
-      sum = 1e-300;
+      sum = kMinSum;
     }
     const double lsum = std::log(sum);
     out.logLik += lsum;
@@ -1462,7 +1470,7 @@ double Engine::structureLoop(const Design& d, bool anneal) {
     }
     const bool same = static_cast<double>(changes) <= kPathChangeFraction * static_cast<double>(m.path.size());
     const bool annealing = coldStart && it < static_cast<int>(kAnneal.size());
-    if (!annealing && same && std::fabs(ll - lastLl) <= 1e-6 * static_cast<double>(m.nSamples) + 1e-9) {
+    if (!annealing && same && std::fabs(ll - lastLl) <= kGainPerSample * static_cast<double>(m.nSamples) + 1e-9) {
       lastLl = ll;
       converged_ = true;
       break;
@@ -1773,9 +1781,9 @@ void Engine::fitAll() {
   // the structure fit alternates path and trajectory; repeat it while it still gains, so that
   // a model is compared at its best and not at the first fixed point it reached
   double ll = refitStructure();
-  for (int i = 0; i < 4 && !converged_; ++i) {
+  for (int i = 0; i < kFitAllRefits && !converged_; ++i) {
     const double next = refitStructure();
-    if (!(next > ll + 1e-6 * static_cast<double>(obs_.size()))) {
+    if (!(next > ll + kGainPerSample * static_cast<double>(obs_.size()))) {
       break;
     }
     ll = next;
@@ -1796,9 +1804,9 @@ void Engine::fitAll() {
       }
     }
     ll = refitStructure();
-    for (int i = 0; i < 3 && !converged_; ++i) {
+    for (int i = 0; i < kFitAllRoundRefits && !converged_; ++i) {
       const double next = refitStructure();
-      if (!(next > ll + 1e-6 * static_cast<double>(obs_.size()))) {
+      if (!(next > ll + kGainPerSample * static_cast<double>(obs_.size()))) {
         break;
       }
       ll = next;
