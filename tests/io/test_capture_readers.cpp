@@ -4,6 +4,7 @@
 #include <cstdint>
 #include <gtest/gtest.h>
 #include <string>
+#include <sys/resource.h>
 #include <vector>
 #include <zlib.h>
 
@@ -107,6 +108,31 @@ TEST(ZipArchive, CutFileIsTruncatedAndTextIsNotAZip) {
   EXPECT_NE(z.open("t,count\n", "t.zip").find("not a ZIP archive"), std::string::npos);
 }
 
+// A corrupt (or hostile) 100-byte archive whose directory claims a deflated member of 512 MiB:
+// the reader allocated the claimed size before inflating a byte (found in review while writing
+// fuzz_sigrok; corpus/fuzz_sigrok/regress_claims_4gib makes a 4 GiB claim past libFuzzer's malloc
+// limit). Memory now follows the data inflated.
+TEST(ZipArchive, AMemberClaimingMoreThanItsDataNeverAllocatesTheClaim) {
+  std::string zip = storedZip({{"a", "not a deflate stream"}});
+  const std::size_t central = zip.size() - 22 - (46 + 1);
+  zip[8] = 8;             // local header: method deflate
+  zip[central + 10] = 8;  // directory entry: method deflate
+  zip[central + 24] = 0;  // uncompressed size 0x20000000 (512 MiB)
+  zip[central + 25] = 0;
+  zip[central + 26] = 0;
+  zip[central + 27] = 0x20;
+  ZipArchive z;
+  ASSERT_EQ(z.open(zip, "t.zip"), "");
+  rusage before{};
+  ::getrusage(RUSAGE_SELF, &before);
+  std::string out;
+  EXPECT_NE(z.extract("a", out).find("corrupt compressed data"), std::string::npos);
+  rusage after{};
+  ::getrusage(RUSAGE_SELF, &after);
+  EXPECT_LT(after.ru_maxrss - before.ru_maxrss, 64 * 1024)
+      << "peak RSS grew by " << (after.ru_maxrss - before.ru_maxrss) << " KiB";
+}
+
 TEST(SigrokSession, EnabledChannelsArePackedInProbeOrder) {
   // probe2 (clk) is bit 0, probe5 (tacho) bit 1: tacho rises at samples 2 and 6
   const std::string samples = {0, 1, 2, 3, 0, 1, 2, 2};
@@ -144,6 +170,48 @@ TEST(SigrokSession, SampleRates) {
   EXPECT_DOUBLE_EQ(hz, 2.5e6);
   EXPECT_FALSE(parseSampleRate("", hz));
   EXPECT_FALSE(parseSampleRate("-1 Hz", hz));
+}
+
+// Errors quoted the file's bytes raw: a NUL cut the message, escape codes reached the terminal
+// (found by fuzz_vcd and fuzz_sigrok; corpus regress_unprintable_*). Now one printable line.
+static bool printableLine(const std::string& s) {
+  for (const char c : s) {
+    if (c < 0x20 || c > 0x7E) {
+      return false;
+    }
+  }
+  return !s.empty();
+}
+
+TEST(CaptureReaders, ErrorsQuoteTheFileAsOnePrintableLine) {
+  const std::string esc = std::string("\x1b[2J\0\xff", 5);
+  LogicTrace tr;
+  const std::string header = "$timescale 1 ns $end\n$var wire 1 ! t $end\n$enddefinitions $end\n";
+  for (const std::string& text :
+       {"$timescale 1 ns $end\n" + esc + "\n", "$timescale 1 ns $end\n$var" + esc + "\n", header + "#1" + esc + "\n",
+        header + "#1\n1" + esc + "\n", "$timescale 1 " + esc + " $end\n"}) {
+    const std::string err = parseVcd(text, "a.vcd", "t", tr);
+    EXPECT_TRUE(printableLine(err)) << err;
+    EXPECT_EQ(err.rfind("a.vcd:", 0), 0U) << err;
+  }
+  for (const std::string& s :
+       {session("2" + esc, kMeta2ch, "\x01"),
+        session("2", "[device 1]\ncapturefile=logic-1\nsamplerate=1 k" + esc + "\n", "\x01"),
+        session("2", "[device 1]\ncapturefile=" + esc + "\nsamplerate=1 kHz\nunitsize=1\nprobe1=D0\n", "\x01"),
+        session("2", std::string(kMeta2ch) + "probe7=" + esc + "\n", "\x01")}) {
+    const std::string err = parseSigrokSession(s, "a.sr", "nosuch", tr);
+    EXPECT_TRUE(printableLine(err)) << err;
+    EXPECT_EQ(err.rfind("a.sr: ", 0), 0U) << err;
+  }
+}
+
+// A $var whose name is only a bit range ("[7:0]") became a channel without a name (found by
+// fuzz_vcd, corpus regress_var_named_only_by_its_range): now refused with its line.
+TEST(Vcd, AVariableWithoutANameIsRefused) {
+  LogicTrace tr;
+  const std::string err =
+      parseVcd("$timescale 1 us $end\n$var wire 1 ! [7:0] $end\n$enddefinitions $end\n#0\n0!\n", "a.vcd", "", tr);
+  EXPECT_NE(err.find("a.vcd:2: $var ! has no name"), std::string::npos) << err;
 }
 
 TEST(Vcd, ScalarChangesXAndRepeatedValues) {
