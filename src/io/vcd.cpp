@@ -244,7 +244,14 @@ std::string parseVcd(const std::string& text, const std::string& name, const std
       out.initialLevel = level;
     }
     if (lastKnown >= 0 && level != lastKnown) {
-      (level == 1 ? out.rising : out.falling).push_back(now);
+      // a change that undoes an edge of the same instant leaves no edge: the level at a time is
+      // its last value there (a zero-width glitch has no order and no duration)
+      std::vector<std::int64_t>& undone = level == 1 ? out.falling : out.rising;
+      if (!undone.empty() && undone.back() == now) {
+        undone.pop_back();
+      } else {
+        (level == 1 ? out.rising : out.falling).push_back(now);
+      }
     }
     lastKnown = level;
   };

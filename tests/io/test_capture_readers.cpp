@@ -270,3 +270,16 @@ TEST(EdgeCounter, NoEdgesAndTooShortCapturesAreNamed) {
   o.tsSec = 0.01;
   EXPECT_NE(countEdges(tr, o, log).find("shorter than one sample"), std::string::npos);
 }
+
+// Found by fuzz_vcd in CI (tests/fuzz/corpus/fuzz_vcd/regress_change_undone_in_the_same_instant):
+// a rise and a fall of one signal at one time were both recorded, at the same tick, so the trace
+// held a falling edge from level 0. The level at a time is its last value there: no edge.
+TEST(CaptureReaders, AChangeUndoneInTheSameInstantIsNoEdge) {
+  LogicTrace tr;
+  const std::string text =
+      "$timescale 1 us $end\n$var wire 1 ! t $end\n$enddefinitions $end\n#0\n0!\n"
+      "#10\n1!\n0!\n#20\n1!\n#30\n0!\n1!\n0!\n#40\n";
+  ASSERT_EQ(parseVcd(text, "a.vcd", "t", tr), "");
+  EXPECT_EQ(tr.rising, (std::vector<std::int64_t>{20}));
+  EXPECT_EQ(tr.falling, (std::vector<std::int64_t>{30}));
+}
