@@ -76,6 +76,10 @@ std::string countLogFromCandump(const std::string& text, const std::string& name
       if (pp == 0U || ts == 0U) {
         return name + ":" + std::to_string(lineNo) + ": FSW_CONFIG with pulses_per_rev or sample_period 0";
       }
+      if (pp > 1024U) {  // the count-log contract's range (src/io/count_log.cpp)
+        return name + ":" + std::to_string(lineNo) + ": FSW_CONFIG with pulses_per_rev " + std::to_string(pp) +
+               ": a count log takes 1..1024";
+      }
       if (haveConfig && (pp != p || ts != tsUs)) {
         return name + ":" + std::to_string(lineNo) + ": the flight node's configuration changes here (P " +
                std::to_string(p) + " -> " + std::to_string(pp) + ", Ts " + std::to_string(tsUs) + " -> " +
