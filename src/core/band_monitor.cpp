@@ -1,6 +1,8 @@
 // Error-bound monitor (include/rwtacho/core/band_monitor.hpp).
 #include "rwtacho/core/band_monitor.hpp"
 
+#include "rwtacho/model/narrow_div.hpp"
+
 namespace rwtacho::core {
 
 namespace {
@@ -90,7 +92,7 @@ MonitorVerdict BandMonitor::check(std::uint32_t count, std::uint16_t periods, co
     const std::uint64_t r = clampTo(rate, cfg_.maxRateQ16);
     const std::uint64_t rd = (r * cfg_.timingQ16 + fx::kFracMask) >> fx::kFracBits;
     const std::uint64_t span = ref.spanPeriods;
-    u += rd + ((span == 0U) ? 0U : (rd * k + span - 1U) / span);
+    u += rd + ((span == 0U) ? 0U : fx::divU64(rd * k + span - 1U, span));
   }
   const model::fixed::CountBandU32 band = model::fixed::countBandQ16(x * k, u, cfg_.eQ16);
 

@@ -8,6 +8,7 @@
 
 #include "rwtacho/core/config.hpp"
 #include "rwtacho/core/speed_task.hpp"
+#include "rwtacho/core/wide_math.hpp"
 #include "rwtacho/model/equations.hpp"
 #include "rwtacho/model/forward.hpp"
 #include "test_support.hpp"
@@ -212,4 +213,30 @@ TEST(FixedVsDouble, TaskAverageSpeedAgreesWithTheModelAndEq16) {
     CHECK_TRUE(err < res + 1e-6 && -err < res + kLsb + 1e-6);
     CHECK_FALSE((t.status & (rwtacho::core::status::kBandLow | rwtacho::core::status::kBandHigh)) != 0U);
   }
+}
+
+TEST_GROUP(SpeedFromCountsExact){};
+
+// speedFromCountsQ16 is floor(sum 60e6 2^16 / (periods P Ts)), saturated, on both sides of the
+// sum (4.69e6 counts) where it switches from one 64-bit division to two: the reference is the
+// 128-bit quotient of wide::mulDivFloor, not the function's own arithmetic.
+TEST(SpeedFromCountsExact, EqualsTheExactQuotientOnBothSidesOfTheOneDivisionLimit) {
+  namespace wide = rwtacho::core::wide;
+  Rng rng(0x5FEEDU);
+  const std::uint64_t limit = ((std::uint64_t{1} << 48U) - 1U) / fixed::kMicrosPerMinute;  // last sum on one division
+  std::uint32_t saturated = 0U;
+  std::uint32_t exact = 0U;
+  for (std::uint32_t i = 0U; i < 20'000U; ++i) {
+    const auto pulses = static_cast<std::uint32_t>(rng.uniform(1U, 256U));
+    const auto ts = static_cast<std::uint32_t>(rng.uniform(1'000U, 2'000'000U));
+    const auto periods = static_cast<std::uint32_t>(rng.uniform(1U, 2'048U));
+    const std::uint64_t sum =
+        (i % 2U == 0U) ? rng.uniform(limit - 1'000U, limit + 1'000U) : rng.uniform(0U, fixed::kMaxSumCounts);
+    const std::uint64_t den = std::uint64_t{periods} * pulses * ts;
+    const std::uint64_t q = wide::mulDivFloor(sum * fixed::kMicrosPerMinute, std::uint64_t{1} << 16U, den);
+    const std::int32_t expected = q > static_cast<std::uint64_t>(INT32_MAX) ? INT32_MAX : static_cast<std::int32_t>(q);
+    LONGS_EQUAL(expected, fixed::speedFromCountsQ16(sum, periods, pulses, ts).raw);
+    (expected == INT32_MAX ? saturated : exact) += 1U;
+  }
+  CHECK_TRUE(saturated > 1'000U && exact > 1'000U);  // both outcomes drawn
 }

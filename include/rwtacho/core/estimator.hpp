@@ -16,6 +16,7 @@
 #include "rwtacho/core/config.hpp"
 #include "rwtacho/core/moving_average.hpp"
 #include "rwtacho/model/equations.hpp"
+#include "rwtacho/model/narrow_div.hpp"
 
 namespace rwtacho::core {
 
@@ -63,10 +64,17 @@ class MovingAverageEstimator {
     if (p == 0U || window_.fill() < cfg_.minSamplesForRef) {
       return Reference{false, 0U, 0U, 0U, 0U, 0U};
     }
-    const std::uint64_t x = (window_.sumCounts() << fx::kFracBits) / p;  // floor: +1 LSB below
-    const std::uint64_t num = (std::uint64_t{fx::kOne} + cfg_.eQ16);
-    const std::uint64_t u = (num + p - 1U) / p + 1U;
-    return Reference{true, x, u, cfg_.accelQ16, p, p};
+    return Reference{true, meanQ16(), uncertaintyQ16(), cfg_.accelQ16, p, p};
+  }
+  /// The window's mean count per period, Q16, rounded down (+1 LSB in uncertaintyQ16). 0 when empty.
+  std::uint64_t meanQ16() const {
+    const std::uint32_t p = window_.sumPeriods();
+    return p == 0U ? 0U : fx::divU64(window_.sumCounts() << fx::kFracBits, p);
+  }
+  /// (1 + e) / p rounded up, + 1 LSB for meanQ16's rounding: the bound of |true mean - meanQ16|.
+  std::uint64_t uncertaintyQ16() const {
+    const std::uint32_t p = window_.sumPeriods();
+    return p == 0U ? 0U : fx::divU64(std::uint64_t{fx::kOne} + cfg_.eQ16 + p - 1U, p) + 1U;
   }
 
   std::uint64_t sumCounts() const { return window_.sumCounts(); }

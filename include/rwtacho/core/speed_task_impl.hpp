@@ -4,6 +4,7 @@
 
 #include "rwtacho/core/speed_task.hpp"
 #include "rwtacho/model/equations.hpp"
+#include "rwtacho/model/narrow_div.hpp"
 
 namespace rwtacho::core {
 
@@ -361,11 +362,12 @@ const TachoTelemetry& SpeedTask<Estimator>::stepImpl(const TickSample& tick, con
   }
   // The configured estimator's output: the moving average and its claim here; the capture
   // stage replaces it with the capture estimate when it has one (kCaptureEstimate).
-  const std::uint32_t pe = estimator_.sumPeriods();
-  if (pe != 0U) {
-    const std::uint64_t u = (std::uint64_t{fx::kOne} + k_.eQ16 + pe - 1U) / pe + 1U;
-    tel_.estCountQ16 = (estimator_.sumCounts() << fx::kFracBits) / pe;
-    tel_.estUncertaintyQ16 = u;
+  // The window's mean (Q16, rounded down) is this estimate and the average telemetry below.
+  const std::uint32_t p = estimator_.sumPeriods();
+  const std::uint64_t meanQ16 = (p == 0U) ? 0U : fx::divU64(estimator_.sumCounts() << fx::kFracBits, p);
+  if (p != 0U) {
+    tel_.estCountQ16 = meanQ16;
+    tel_.estUncertaintyQ16 = fx::divU64(std::uint64_t{fx::kOne} + k_.eQ16 + p - 1U, p) + 1U;
     tel_.remainingMisplacementQ16 = k_.eQ16;
   }
   tel_.estSpeedRpmQ16 = detail::rpmFromCountQ16(tel_.estCountQ16, cfg_.pulsesPerRev, cfg_.samplePeriodUs);
@@ -379,14 +381,13 @@ const TachoTelemetry& SpeedTask<Estimator>::stepImpl(const TickSample& tick, con
     st |= status::kSpeedSaturated;
   }
   tel_.speedRpmQ16 = w.raw;
-  const std::uint32_t p = estimator_.sumPeriods();
   if (p != 0U) {
     // an empty window (restart) keeps the last average; kAvgValid says whether it is this step's
     const fx::RpmQ16 wAvg =
         model::fixed::speedFromCountsQ16(estimator_.sumCounts(), p, cfg_.pulsesPerRev, cfg_.samplePeriodUs);
     st |= (wAvg.raw == fx::kRpmQ16Max) ? status::kSpeedSaturated : 0U;
     tel_.avgSpeedRpmQ16 = wAvg.raw;
-    tel_.avgCountQ16 = (estimator_.sumCounts() << fx::kFracBits) / p;
+    tel_.avgCountQ16 = meanQ16;
     st |= (estimator_.full() && !holding_) ? status::kAvgValid : 0U;
   }
   const bool latched = monitor_.faultLatched();

@@ -23,6 +23,7 @@
 #include <cstdint>
 
 #include "rwtacho/model/fixed_point.hpp"
+#include "rwtacho/model/narrow_div.hpp"
 
 #if !defined(RWTACHO_MODEL_INTEGER_ONLY)
 namespace rwtacho::model {
@@ -297,7 +298,8 @@ inline std::uint32_t nominalCount(fx::CountQ16 x) { return x.floorInt(); }
 
 /// Table 1 (w_M) and eq 16: the speed of `sumCounts` pulses counted over `periods` sampling
 /// periods, 60 * sum / (periods * P * Ts) in Q16 rpm, rounded down (exact floor), saturated at
-/// the Q16 maximum. Two 64-bit divisions (task context only, never on the ISR path).
+/// the Q16 maximum. One 64-bit division while sum * 60e6 * 2^16 fits in 64 bits (sum below
+/// 4.69e6 counts), else two (task context only, never on the ISR path).
 inline constexpr std::uint64_t kMaxSumCounts = std::uint64_t{1} << 31;
 inline constexpr std::uint32_t kMaxPeriodsInSum = 1U << 16;
 static_assert(kMaxSumCounts * kMicrosPerMinute < (std::uint64_t{1} << 63), "eq 16 numerator overflows");
@@ -311,6 +313,15 @@ inline fx::RpmQ16 speedFromCountsQ16(std::uint64_t sumCounts, std::uint32_t peri
   const std::uint64_t sum = (sumCounts > kMaxSumCounts) ? kMaxSumCounts : sumCounts;
   const std::uint64_t num = sum * kMicrosPerMinute;
   const std::uint64_t den = std::uint64_t{periods} * pulsesPerRev * samplePeriodUs;
+  if (num < (std::uint64_t{1} << (64U - fx::kFracBits))) {
+    // floor(num 2^16 / den) = (whole << 16) | frac of the two divisions below, exactly: with
+    // num = whole den + rem, it is whole 2^16 + floor(rem 2^16 / den), and rem < den.
+    const std::uint64_t q = fx::divU64(num << fx::kFracBits, den);
+    if ((q >> fx::kFracBits) > static_cast<std::uint64_t>(INT32_MAX >> fx::kFracBits)) {
+      return fx::RpmQ16{fx::kRpmQ16Max};
+    }
+    return fx::RpmQ16{static_cast<std::int32_t>(q)};
+  }
   const std::uint64_t whole = num / den;
   if (whole > static_cast<std::uint64_t>(INT32_MAX >> fx::kFracBits)) {
     return fx::RpmQ16{fx::kRpmQ16Max};

@@ -3,27 +3,48 @@
 # against this build's flight libraries (the preset's MinSizeRel), counted by single-stepping
 # under qemu-system-arm and gdb (count_instructions.sh). Instruction counts under QEMU are
 # deterministic, so this is a benchmark gate, not a timed test: the step must stay under its
-# budget at every window and flat in the window.
+# budget at every window and must not grow with the window (check_step_cost.sh).
 #   Cortex-M4F, M3  1 000 instructions: issue 10's goal (the soft-float M3 must not be slower)
 #   Cortex-M0       a no-regression ceiling (no goal in the issue): ARMv6-M has no hardware
-#                   divide and no 32 x 32 -> 64 multiply, its figure is the measured one + ~5 %
+#                   divide and no 32 x 32 -> 64 multiply; measured 3 488 at window 1, + ~5 %
 string(FIND "${CMAKE_CXX_FLAGS}" "-mcpu=cortex-m0" _rwtacho_m0)
 if(_rwtacho_m0 GREATER_EQUAL 0)
-  set(RWTACHO_STEP_INSTRUCTION_BUDGET 3000 CACHE STRING "most instructions one SpeedTask::step may execute")
+  set(RWTACHO_STEP_INSTRUCTION_BUDGET 3650)
 else()
-  set(RWTACHO_STEP_INSTRUCTION_BUDGET 1000 CACHE STRING "most instructions one SpeedTask::step may execute")
+  set(RWTACHO_STEP_INSTRUCTION_BUDGET 1000)
 endif()
+# one image of step_cost.cpp at a window, with further compile definitions
+function(rwtacho_step_cost_image name window)
+  add_executable(${name} step_cost.cpp)
+  target_compile_definitions(${name} PRIVATE STEP_COST_WINDOW=${window} RWTACHO_MODEL_INTEGER_ONLY=1 ${ARGN})
+  target_compile_options(${name} PRIVATE ${RWTACHO_FLIGHT_LANGUAGE_FLAGS} ${RWTACHO_HOST_WARNINGS})
+  target_link_libraries(${name} PRIVATE rwtacho_core rwtacho_model rwtacho_cortex_m_runtime rwtacho_cortex_m_semihosting)
+  target_link_options(${name} PRIVATE --specs=nano.specs --specs=nosys.specs)
+endfunction()
 set(_images "")
 foreach(window 1 18 128)
-  add_executable(step_cost_w${window} step_cost.cpp)
-  target_compile_definitions(step_cost_w${window} PRIVATE STEP_COST_WINDOW=${window} RWTACHO_MODEL_INTEGER_ONLY=1)
-  target_compile_options(step_cost_w${window} PRIVATE ${RWTACHO_FLIGHT_LANGUAGE_FLAGS} ${RWTACHO_HOST_WARNINGS})
-  target_link_libraries(step_cost_w${window} PRIVATE rwtacho_core rwtacho_model rwtacho_cortex_m_runtime
-                                                     rwtacho_cortex_m_semihosting)
-  target_link_options(step_cost_w${window} PRIVATE --specs=nano.specs --specs=nosys.specs)
+  rwtacho_step_cost_image(step_cost_w${window} ${window})
   list(APPEND _images $<TARGET_FILE:step_cost_w${window}>)
+endforeach()
+# the negative tests build the same images with a per-entry loop over the window in the step
+set(_grows "")
+foreach(window 1 128)
+  rwtacho_step_cost_image(step_cost_grows_w${window} ${window} STEP_COST_INJECT_WINDOW_LOOP=1)
+  list(APPEND _grows $<TARGET_FILE:step_cost_grows_w${window}>)
 endforeach()
 add_test(NAME bench_step_instructions
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/check_step_cost.sh ${RWTACHO_STEP_INSTRUCTION_BUDGET}
                  "${RWTACHO_QEMU_MACHINE}" "${RWTACHO_QEMU_OPTIONS}" ${_images})
 set_tests_properties(bench_step_instructions PROPERTIES LABELS "bench;target" TIMEOUT 600 SKIP_RETURN_CODE 77)
+# the gate bites: a budget below the step, and a step that grows with the window (the verdict
+# must name the reason, so a gate that failed for another one does not pass these)
+list(GET _images 0 _w1)
+add_test(NAME bench_step_budget_bites COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/check_step_cost.sh 100
+                                              "${RWTACHO_QEMU_MACHINE}" "${RWTACHO_QEMU_OPTIONS}" ${_w1})
+add_test(NAME bench_step_growth_bites
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/check_step_cost.sh 100000 "${RWTACHO_QEMU_MACHINE}"
+                 "${RWTACHO_QEMU_OPTIONS}" ${_grows})
+set_tests_properties(bench_step_budget_bites PROPERTIES PASS_REGULAR_EXPRESSION "OVER BUDGET by")
+set_tests_properties(bench_step_growth_bites PROPERTIES PASS_REGULAR_EXPRESSION "GROWS WITH THE WINDOW")
+set_tests_properties(bench_step_budget_bites bench_step_growth_bites PROPERTIES LABELS "bench;target" TIMEOUT 600
+                                                                                SKIP_RETURN_CODE 77)

@@ -1,22 +1,27 @@
 #!/usr/bin/env bash
 # Counts the instructions one SpeedTask::step executes on an emulated Cortex-M (the method of
-# docs/targets.md): builds tests/bench/target/step_cost.cpp for the target with the MinSizeRel
-# flight libraries of scripts/footprint.sh's build, runs it under qemu-system-arm with its gdb
-# stub, and single-steps (stepi) from measureBegin() to measureEnd(), counting. QEMU here has
-# no TCG plugins, so single-stepping is the exact count. Needs gdb-multiarch.
-# usage: count_step.sh PRESET WINDOW   (e.g. cortex-m4f 18); prints "step: N instructions"
+# docs/targets.md), by hand for one window: builds the MinSizeRel flight libraries of PRESET's
+# target in build/step-cost-PRESET (incrementally: never a stale library), links
+# tests/bench/target/step_cost.cpp against them and counts with count_instructions.sh. The CI
+# gate is the ctest bench_step_instructions of each bare-metal preset (CMakeLists.txt here).
+# usage: count_step.sh PRESET WINDOW [--gdb]   (e.g. cortex-m4f 18); prints "step: N instructions"
 set -euo pipefail
 cd "$(dirname "$0")/../../.."
-preset=$1 window=$2
+preset=$1 window=$2 method=${3:-}
 declare -A toolchain=([cortex-m4f]=arm-none-eabi-cortex-m4f [cortex-m3]=arm-none-eabi-cortex-m3
                       [cortex-m0]=arm-none-eabi-cortex-m0)
 declare -A machine=([cortex-m4f]=mps2-an386 [cortex-m3]=mps2-an385 [cortex-m0]=microbit)
-# the footprint build links for 4 MiB of flash and RAM (the MPS2 memory); the micro:bit's nRF51
-# is enlarged to match, as for the test suite (docs/targets.md)
+# the build links for 4 MiB of flash and RAM (the MPS2 memory); the micro:bit's nRF51 is
+# enlarged to match, as for the test suite (docs/targets.md)
 declare -A options=([cortex-m4f]="" [cortex-m3]="" [cortex-m0]="-global nrf51-soc.sram-size=0x400000 -global nrf51-soc.flash-size=0x400000")
-tc=toolchains/${toolchain[$preset]:?unknown preset}.cmake
-b=build/footprint-$preset
-[ -f "$b/src/core/librwtacho_core.a" ] || scripts/footprint.sh "$preset" > /dev/null
+tc=toolchains/${toolchain[$preset]:?unknown preset $preset}.cmake
+b=build/step-cost-$preset
+if [ ! -f "$b/build.ninja" ]; then
+  cmake -S . -B "$b" -G Ninja -DCMAKE_TOOLCHAIN_FILE="$tc" -DCMAKE_BUILD_TYPE=MinSizeRel -DRWTACHO_PLATFORM=stub \
+    -DRWTACHO_BUILD_HOST_TOOLS=OFF -DRWTACHO_BUILD_TESTS=OFF -DRWTACHO_BUILD_BENCHMARKS=OFF > "$b.log" 2>&1 ||
+    { cat "$b.log"; exit 1; }
+fi
+cmake --build "$b" >> "$b.log" 2>&1 || { tail -30 "$b.log"; exit 1; }
 cpu=$(sed -n 's/^set(RWTACHO_CPU_FLAGS "\(.*\)")$/\1/p' "$tc")
 elf=$b/step_cost_w$window.elf
 # shellcheck disable=SC2086
@@ -25,19 +30,5 @@ arm-none-eabi-g++ $cpu -std=c++17 -Os -g -fno-exceptions -fno-rtti -fno-threadsa
   --specs=nano.specs --specs=nosys.specs tests/bench/target/step_cost.cpp platform/runtime/cortex_m/semihosting.c \
   "$(find "$b/platform/runtime" -name 'startup.c.o*')" "$b/src/core/librwtacho_core.a" "$b/src/model/librwtacho_model.a" \
   -Iplatform/runtime/cortex_m/include -o "$elf"
-port=$((20000 + RANDOM % 20000))
-# shellcheck disable=SC2086
-qemu-system-arm -M "${machine[$preset]}" ${options[$preset]} -nodefaults -nic none -display none -monitor none \
-  -semihosting-config enable=on,target=native -kernel "$elf" -gdb "tcp::$port" -S &
-qemu=$!
-trap 'kill $qemu 2>/dev/null || true' EXIT
-sleep 1
-gdb-multiarch -q -batch -nx "$elf" -ex "target remote :$port" -ex "break measureBegin" -ex "continue" \
-  -ex "python
-end = int(gdb.parse_and_eval('(unsigned)&measureEnd')) & ~1
-n = 0
-while (int(gdb.parse_and_eval('\$pc')) & ~1) != end and n < 100000:
-    gdb.execute('stepi', to_string=True)
-    n += 1
-print('step: %d instructions (measureBegin..measureEnd, window %s, ${preset})' % (n, '$window'))
-" 2>&1 | grep '^step:'
+n=$(tests/bench/target/count_instructions.sh $method "${machine[$preset]}" "${options[$preset]}" "$elf")
+echo "step: $n instructions (measureBegin..measureEnd, window $window, $preset${method:+, $method})"

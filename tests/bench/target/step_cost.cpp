@@ -42,6 +42,12 @@ int main() {
   const rwtacho::core::TickSample s{seq, raw, true};
   measureBegin();
   gSink = gTask.step(s).count;
+#ifdef STEP_COST_INJECT_WINDOW_LOOP
+  // the gate's negative test (bench_step_growth_bites): a per-entry pass over the window
+  for (std::uint32_t i = 0U; i < STEP_COST_WINDOW; ++i) {
+    gSink = i;
+  }
+#endif
   measureEnd();
   return 0;
 }
