@@ -13,7 +13,8 @@
 #   checks_violation_<case>        each bad source is caught (the control `good` passes all)
 #   checks_cross_core_<target> (f) core, HAL contracts and the flight platform cross-compile for
 #                                  each target in toolchains/ (-Werror) and their object code
-#                                  passes (a) with the target's nm; the ISR object is self-contained
+#                                  passes (a) with the target's nm; the ISR object is self-contained;
+#                                  bare metal: each ISR entry straight-line, <= 20 instructions
 find_package(Python3 REQUIRED COMPONENTS Interpreter)
 find_program(RWTACHO_NM NAMES ${CMAKE_NM} nm)
 find_program(RWTACHO_CLANG_TIDY NAMES clang-tidy clang-tidy-16 clang-tidy-15 clang-tidy-14)

@@ -51,6 +51,21 @@ isr_self_contained() {
 }
 isr=$(objects src/core 'pulse_counter.cpp.o*' | head -1)
 isr_self_contained "$isr" || { echo "FAIL"; exit 1; }
+# the cycle goal on the bare-metal targets (docs/targets.md): each ISR entry straight-line and
+# within 20 instructions, excluding exception entry and exit; a long and a branching one are caught
+if grep -q 'CMAKE_SYSTEM_NAME Generic' "$toolchain"; then
+  objdump=${cxx%g++}objdump
+  "$python" "$checks/check_isr_length.py" --objdump "$objdump" --max 20 "$isr"
+  compile "$checks/violations/isr_too_long.cpp" "$work/violation_isr_too_long.o"
+  if "$python" "$checks/check_isr_length.py" --objdump "$objdump" --max 20 "$work/violation_isr_too_long.o" \
+      > "$work/violation_isr_too_long.log" 2>&1 || ! grep -q 'OVER 20' "$work/violation_isr_too_long.log" ||
+      ! grep -q 'NOT STRAIGHT-LINE' "$work/violation_isr_too_long.log"; then
+    cat "$work/violation_isr_too_long.log"
+    echo "FAIL: violations/isr_too_long.cpp was not reported as too long and branching"
+    exit 1
+  fi
+  echo "caught: violations/isr_too_long.cpp by check_isr_length: $(tail -1 "$work/violation_isr_too_long.log")"
+fi
 
 # stack: worst case of each ISR entry and of one sampling step on this target (-fcallgraph-info
 # of the MinSizeRel flight build), under the budgets of docs/targets.md. The 32-bit targets call
