@@ -7,7 +7,7 @@ Every #include of a flight source, and transitively of every project header it i
   * a standard header on the freestanding-safe allowlist below (header-only, no OS: the
     functions of <cmath> are still caught by the libm symbol scan), or
   * a project header that is itself flight code (rwtacho/core/*, rwtacho/model/fixed_point.hpp,
-    rwtacho/model/equations.hpp, rwtacho/hal/*).
+    rwtacho/model/narrow_div.hpp, rwtacho/model/equations.hpp, rwtacho/hal/*).
 OS/POSIX headers (unistd.h, pthread.h, sys/*, <thread>, <mutex>, <chrono>, <cstdio>, ...) and
 anything else are violations. Exit status 0 when clean, 1 otherwise.
 """
@@ -27,7 +27,8 @@ OS_HEADERS = re.compile(r"^(unistd\.h|pthread\.h|sched\.h|semaphore\.h|signal\.h
                         r"shared_mutex|condition_variable|future|chrono|semaphore|stop_token|iostream|fstream|"
                         r"sstream|filesystem|cstring|string|memory|new|exception|stdexcept|functional|vector|"
                         r"map|set|unordered_map|unordered_set|deque|list|random|regex|locale)$")
-FLIGHT_PROJECT = re.compile(r"^rwtacho/(core/[\w./]+|model/fixed_point\.hpp|model/equations\.hpp|hal/[\w./]+)$")
+FLIGHT_PROJECT = re.compile(r"^rwtacho/(core/[\w./]+|model/fixed_point\.hpp|model/narrow_div\.hpp|model/equations\.hpp|"
+                            r"hal/[\w./]+)$")
 SEARCH = ["include", "hal/include"]
 
 
@@ -65,7 +66,7 @@ def main():
                     problems.append(f"{where}: <{name}> is not on the freestanding allowlist")
                 continue
             if not FLIGHT_PROJECT.match(name):
-                problems.append(f'{where}: "{name}" is not a flight header (core, fixed_point, equations, hal)')
+                problems.append(f'{where}: "{name}" is not a flight header (core, fixed_point, narrow_div, equations, hal)')
                 continue
             for d in SEARCH:
                 cand = os.path.join(d, name)

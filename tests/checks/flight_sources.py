@@ -10,6 +10,7 @@ FLIGHT_GLOBS = [
 ]
 FLIGHT_PARTS = [
     "include/rwtacho/model/fixed_point.hpp",
+    "include/rwtacho/model/narrow_div.hpp",
     "include/rwtacho/model/equations.hpp@rwtacho::model::fixed",
 ]
 
