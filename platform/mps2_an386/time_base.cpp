@@ -9,11 +9,13 @@
 namespace rwtacho::platform::mps2 {
 
 namespace {
-constexpr std::uintptr_t kLoad = kDualTimerBase + 0x00U;
-constexpr std::uintptr_t kValue = kDualTimerBase + 0x04U;
-constexpr std::uintptr_t kControl = kDualTimerBase + 0x08U;
-constexpr std::uintptr_t kIntClear = kDualTimerBase + 0x0CU;
-constexpr std::uintptr_t kRawStatus = kDualTimerBase + 0x10U;
+constexpr RegisterBlock kRegs{kDualTimerBase};  // timer 1 of the dual timer
+// register offsets (Arm DDI 0479C section 4.5)
+constexpr std::uintptr_t kLoad = 0x00U;
+constexpr std::uintptr_t kValue = 0x04U;
+constexpr std::uintptr_t kControl = 0x08U;
+constexpr std::uintptr_t kIntClear = 0x0CU;
+constexpr std::uintptr_t kRawStatus = 0x10U;
 constexpr std::uint32_t kSize32 = 1U << 1;
 constexpr std::uint32_t kIrqEnable = 1U << 5;
 constexpr std::uint32_t kEnable = 1U << 7;  // mode bit 6 clear: free-running
@@ -25,22 +27,22 @@ Mps2TimeBase gTimeBase;
 Mps2TimeBase& timeBase() { return gTimeBase; }
 
 void Mps2TimeBase::start() {
-  reg(kControl) = 0U;
-  reg(kLoad) = 0xFFFF'FFFFU;
-  reg(kIntClear) = 1U;
+  kRegs[kControl] = 0U;
+  kRegs[kLoad] = 0xFFFF'FFFFU;
+  kRegs[kIntClear] = 1U;
   wraps_.store(0U, std::memory_order_relaxed);
-  reg(kControl) = kEnable | kSize32 | kIrqEnable;
+  kRegs[kControl] = kEnable | kSize32 | kIrqEnable;
   nvicEnable(kDualTimerIrq, 0x00U);
 }
 
-std::uint32_t Mps2TimeBase::cycles32() const { return 0xFFFF'FFFFU - reg(kValue); }
+std::uint32_t Mps2TimeBase::cycles32() const { return 0xFFFF'FFFFU - kRegs[kValue]; }
 
 std::uint64_t Mps2TimeBase::nowCycles() const {
   std::uint64_t t = 0U;
   for (std::uint32_t attempt = 0U; attempt < kMaxReadAttempts; ++attempt) {
     const std::uint32_t hi = wraps_.load(std::memory_order_acquire);
     const std::uint32_t lo = cycles32();
-    const bool wrapPending = (reg(kRawStatus) & 1U) != 0U;
+    const bool wrapPending = (kRegs[kRawStatus] & 1U) != 0U;
     if (hi == wraps_.load(std::memory_order_acquire)) {
       // a wrap the interrupt has not counted yet (read from an equal or higher priority): the
       // counter is already past it, so lo is small
@@ -53,7 +55,7 @@ std::uint64_t Mps2TimeBase::nowCycles() const {
 }
 
 void Mps2TimeBase::ISR_onWrap() {
-  reg(kIntClear) = 1U;
+  kRegs[kIntClear] = 1U;
   wraps_.store(wraps_.load(std::memory_order_relaxed) + 1U, std::memory_order_release);
 }
 
