@@ -7,12 +7,19 @@
 #   --gdb    the cross-check: gdb starts QEMU behind a pipe (`target remote | qemu ... -gdb stdio
 #            -S`), runs to measureBegin and single-steps (stepi) to measureEnd. Slower (a few ms
 #            per instruction); it gave the same count on every image of the three presets.
-# usage: count_instructions.sh [--gdb] MACHINE "QEMU OPTIONS" IMAGE     prints the count
-# Exit 77 (a loud ctest SKIP) when qemu-system-arm (or, with --gdb, gdb-multiarch) is missing.
+#   --from-marker  for an image with a long run before the markers (capture_cost.cpp): gdb runs
+#            QEMU to measureBegin, turns one instruction per block and the execution log on there
+#            (`monitor singlestep on`, `monitor log exec,nochain`) and the log off at measureEnd;
+#            the count is the logged blocks (the same as with -singlestep from the start).
+# usage: count_instructions.sh [--gdb|--from-marker] MACHINE "QEMU OPTIONS" IMAGE   prints the count
+# Exit 77 (a loud ctest SKIP) when qemu-system-arm (or, with gdb, gdb-multiarch) is missing.
 set -euo pipefail
-gdb=0
+gdb=0 from=0
 if [ "${1:-}" = "--gdb" ]; then
   gdb=1
+  shift
+elif [ "${1:-}" = "--from-marker" ]; then
+  gdb=1 from=1
   shift
 fi
 machine=$1 options=$2 image=$3
@@ -25,10 +32,23 @@ for tool in "${tools[@]}"; do
   fi
 done
 limit=100000  # a step that runs away (a loop gone unbounded) ends the count here and fails
-# shellcheck disable=SC2206
+# shellcheck disable=SC2206,SC2054  # $options splits on purpose; the commas are one QEMU option
 qemu=(qemu-system-arm -M "$machine" $options -nodefaults -nic none -display none -monitor none
       -semihosting-config enable=on,target=native -kernel "$image")
-if [ "$gdb" -eq 1 ]; then
+if [ "$from" -eq 1 ]; then
+  log=$(mktemp)
+  trap 'rm -f "$log"' EXIT
+  timeout 600 gdb-multiarch -q -batch -nx "$image" \
+    -ex "target remote | exec ${qemu[*]} -D $log -gdb stdio -S" -ex "break measureBegin" -ex "break measureEnd" \
+    -ex "continue" -ex "monitor singlestep on" -ex "monitor log exec,nochain" -ex "continue" -ex "monitor log none" \
+    -ex "python print('at: ' + gdb.selected_frame().name())" > "$log.gdb" 2>&1 || true
+  if grep -q '^at: measureEnd$' "$log.gdb"; then
+    n=$(grep -c '^Trace ' "$log")
+  else
+    n='' out=$(cat "$log.gdb")
+  fi
+  rm -f "$log.gdb"
+elif [ "$gdb" -eq 1 ]; then
   out=$(timeout 600 gdb-multiarch -q -batch -nx "$image" -ex "target remote | exec ${qemu[*]} -gdb stdio -S" \
     -ex "break measureBegin" -ex "continue" -ex "python
 end = int(gdb.parse_and_eval('(unsigned)&measureEnd')) & ~1
@@ -61,7 +81,7 @@ if [ -z "$n" ]; then
   echo "count_instructions.sh: no count from $image (did it reach both markers?)" >&2
   exit 1
 fi
-if [ "$n" -ge "$limit" ]; then
+if [ "$from" -eq 0 ] && [ "$n" -ge "$limit" ]; then
   echo "count_instructions.sh: measureEnd not reached within $limit instructions" >&2
   exit 1
 fi

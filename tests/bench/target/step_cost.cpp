@@ -1,22 +1,17 @@
-// Instruction count of one sampling step on a bare-metal target (tests/bench/target/count_step.sh
-// runs it under qemu-system-arm and gdb). The task is configured (default configuration, window
-// from argv-free build define STEP_COST_WINDOW), its window is filled with a healthy wheel's
-// counts, then one more step runs between measureBegin() and measureEnd(): gdb single-steps
-// from the first to the second and counts the instructions executed.
+// Instruction count of one sampling step on a bare-metal target (the ctest
+// bench_step_instructions and tests/bench/target/count_step.sh run it under qemu-system-arm).
+// The task is configured (default configuration, window from the build define
+// STEP_COST_WINDOW), its window is filled with a healthy wheel's counts, then one more step runs
+// between measureBegin() and measureEnd(): count_instructions.sh counts the instructions
+// executed from the first to the second.
 #include <cstdint>
 
+#include "markers.hpp"
 #include "rwtacho/core/speed_task.hpp"
 
 #ifndef STEP_COST_WINDOW
 #define STEP_COST_WINDOW 18
 #endif
-
-extern "C" {
-__attribute__((noinline, used)) void measureBegin();
-__attribute__((noinline, used)) void measureEnd();
-void measureBegin() { __asm volatile("" ::: "memory"); }
-void measureEnd() { __asm volatile("" ::: "memory"); }
-}
 
 namespace {
 rwtacho::core::SpeedTask<> gTask;
