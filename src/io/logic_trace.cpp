@@ -20,9 +20,17 @@ std::string selectChannel(const std::vector<std::string>& channels, const std::s
       return "";
     }
   }
+  // the channels as "0:NAME, 1:NAME, ...", cut to one short line (a capture may hold hundreds of
+  // channels with long names: the list stops with how many there are in all)
+  constexpr std::size_t kListMax = 160;
   std::string list;
   for (std::size_t i = 0; i < channels.size(); ++i) {
-    list += (i == 0 ? "" : ", ") + std::to_string(i) + ":" + forMessage(channels[i]);
+    const std::string item = (i == 0 ? "" : ", ") + std::to_string(i) + ":" + forMessage(channels[i]);
+    if (i > 0 && list.size() + item.size() > kListMax) {
+      list += ", ... " + std::to_string(channels.size()) + " channels in all";
+      break;
+    }
+    list += item;
   }
   if (channels.empty()) {
     return "the capture has no logic channels";

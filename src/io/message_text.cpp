@@ -1,26 +1,31 @@
 #include "rwtacho/io/message_text.hpp"
 
 #include <cstdio>
+#include <string>
 
 namespace rwtacho::io {
 
 std::string forMessage(const std::string& s) {
   std::string out;
-  const std::size_t n = s.size() < kMessageTextMax ? s.size() : kMessageTextMax;
-  out.reserve(n + 24);
-  for (std::size_t i = 0; i < n; ++i) {
-    const auto c = static_cast<unsigned char>(s[i]);
+  out.reserve(kMessageTextMax + 24);
+  std::size_t shown = 0;  // input bytes shown
+  for (; shown < s.size(); ++shown) {
+    const auto c = static_cast<unsigned char>(s[shown]);
+    char piece[8];
     if (c == '\\') {
-      out += "\\\\";
+      std::snprintf(piece, sizeof piece, "\\\\");
     } else if (c >= 0x20 && c <= 0x7E) {
-      out.push_back(static_cast<char>(c));
+      std::snprintf(piece, sizeof piece, "%c", c);
     } else {
-      char buf[8];
-      std::snprintf(buf, sizeof buf, "\\x%02X", c);
-      out += buf;
+      std::snprintf(piece, sizeof piece, "\\x%02X", c);
     }
+    const std::size_t len = std::char_traits<char>::length(piece);
+    if (out.size() + len > kMessageTextMax) {
+      break;
+    }
+    out.append(piece, len);
   }
-  if (n < s.size()) {
+  if (shown < s.size()) {
     out += "...(" + std::to_string(s.size()) + " bytes)";
   }
   return out;

@@ -1,10 +1,13 @@
 // A recorded bus log decoded into the count-log contract; losses counted, bad input named.
+#include <cstdio>
 #include <gtest/gtest.h>
+#include <string>
 
 #include "rwtacho/can/candump_count_log.hpp"
 #include "rwtacho/can/candump_log.hpp"
 #include "rwtacho/can/signal_codec.hpp"
 #include "rwtacho/can/telemetry_frames.hpp"
+#include "rwtacho/io/count_log.hpp"
 
 using namespace rwtacho;
 using namespace rwtacho::can;
@@ -71,6 +74,34 @@ TEST(CandumpCountLog, AMalformedLineIsNamed) {
   io::CountLog log;
   const std::string err = countLogFromCandump(configLine(18, 100000, 0) + "(1.0) vcan0 12#00\n", "bus.log", log);
   EXPECT_NE(err.find("bus.log:2:"), std::string::npos) << err;
+}
+
+// Defect 20 (fuzz_candump, corpus regress_pulses_per_rev_beyond_the_count_log): an FSW_CONFIG
+// with pulses_per_rev 35 328 decoded into a count log that the count-log reader refuses
+// (1..1024). Such a recording is refused by name, with its line; 1024 still decodes and reads back.
+TEST(CandumpCountLog, PulsesPerRevBeyondTheCountLogIsRefusedWithItsLine) {
+  io::CountLog log;
+  std::string err = countLogFromCandump(configLine(35328, 100000, 0) + setLines(1, 5, 10), "bus.log", log);
+  EXPECT_NE(err.find("bus.log:1: FSW_CONFIG with pulses_per_rev 35328"), std::string::npos) << err;
+  err = countLogFromCandump(setLines(1, 5, 10) + configLine(1025, 100000, 20) + setLines(2, 5, 30), "bus.log", log);
+  EXPECT_NE(err.find("bus.log:7: FSW_CONFIG with pulses_per_rev 1025"), std::string::npos) << err;
+  ASSERT_EQ(countLogFromCandump(configLine(1024, 100000, 0) + setLines(1, 5, 10) + setLines(2, 6, 20), "bus.log", log),
+            "");
+  EXPECT_EQ(log.pulsesPerRev, 1024);
+  std::FILE* f = std::tmpfile();
+  ASSERT_NE(f, nullptr);
+  ASSERT_EQ(io::writeCountLog(f, log, "bus.csv"), "");
+  std::rewind(f);
+  std::string text;
+  char buf[4096];
+  for (std::size_t n; (n = std::fread(buf, 1, sizeof buf, f)) > 0;) {
+    text.append(buf, n);
+  }
+  std::fclose(f);
+  io::CountLog back;
+  ASSERT_EQ(io::parseCountLog(text, "bus.csv", back), "");
+  EXPECT_EQ(back.pulsesPerRev, 1024);
+  EXPECT_EQ(back.count, log.count);
 }
 
 TEST(CandumpCountLog, NoTelemetryIsAClearError) {

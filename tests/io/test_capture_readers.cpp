@@ -205,6 +205,35 @@ TEST(CaptureReaders, ErrorsQuoteTheFileAsOnePrintableLine) {
   }
 }
 
+// fuzz_vcd (CI, 2026-12-15; corpus regress_channel_list_*): a capture of many channels with long,
+// unprintable names got an error of 807 bytes, the whole channel list with every name quoted.
+// The message stays one short line: the names are cut, the list stops with the count in all.
+TEST(CaptureReaders, AChannelListInAnErrorIsOneShortLine) {
+  const std::string ugly = std::string(40, '\xb3') + std::string(20, '\x10');
+  std::string text = "$timescale 1 us $end\n";
+  for (int i = 0; i < 30; ++i) {
+    text += "$var wire 1 " + std::string(1, static_cast<char>('!' + i)) + " " + ugly + std::to_string(i) + " $end\n";
+  }
+  text += "$enddefinitions $end\n#0\n#10\n";
+  LogicTrace tr;
+  for (const std::string& wanted : {std::string("nosuch"), std::string("99"), std::string()}) {
+    const std::string err = parseVcd(text, "a.vcd", wanted, tr);
+    EXPECT_TRUE(printableLine(err)) << err;
+    EXPECT_EQ(err.rfind("a.vcd: ", 0), 0U) << err;
+    EXPECT_LE(err.size(), 400U) << err;
+    EXPECT_NE(err.find("30 channels"), std::string::npos) << err;
+    EXPECT_NE(err.find("0:\\xB3\\xB3"), std::string::npos) << err;  // the first names are still listed
+  }
+  std::string meta = "[device 1]\ncapturefile=logic-1\nsamplerate=1 kHz\nunitsize=4\n";
+  for (int i = 1; i <= 32; ++i) {
+    meta += "probe" + std::to_string(i) + "=" + ugly + "\n";
+  }
+  const std::string err = parseSigrokSession(session("2", meta, std::string(4, '\0')), "a.sr", "nosuch", tr);
+  EXPECT_TRUE(printableLine(err)) << err;
+  EXPECT_LE(err.size(), 400U) << err;
+  EXPECT_NE(err.find("32 channels"), std::string::npos) << err;
+}
+
 // A $var whose name is only a bit range ("[7:0]") became a channel without a name (found by
 // fuzz_vcd, corpus regress_var_named_only_by_its_range): now refused with its line.
 TEST(Vcd, AVariableWithoutANameIsRefused) {

@@ -20,5 +20,15 @@ TEST(MessageText, LongTextIsCutWithItsLength) {
   EXPECT_EQ(m, std::string(kMessageTextMax, '7') + "...(1000000 bytes)");
 }
 
+// An escaped byte takes four characters: 60 unprintable bytes made 240 (two of them in one
+// message and it was no longer short). The cut counts what the message shows.
+TEST(MessageText, EscapedTextIsCutToTheSameLength) {
+  const std::string m = forMessage(std::string(1000, '\xb3'));
+  EXPECT_LE(m.size(), kMessageTextMax + 20U) << m;
+  EXPECT_EQ(m.rfind("\\xB3\\xB3", 0), 0U) << m;
+  EXPECT_NE(m.find("...(1000 bytes)"), std::string::npos) << m;
+  EXPECT_EQ(forMessage(std::string(kMessageTextMax / 4, '\x01')).find("..."), std::string::npos);
+}
+
 }  // namespace
 }  // namespace rwtacho::io

@@ -8,11 +8,11 @@
 
 namespace rwtacho::io {
 
-/// Longest input text a message quotes, in bytes of the original.
+/// Longest input text a message quotes, in characters of the message (an escaped byte takes 4).
 inline constexpr std::size_t kMessageTextMax = 60;
 
-/// `s` printable: bytes outside 0x20..0x7E as \xNN (and '\' as \\), cut after kMessageTextMax
-/// input bytes with "...(N bytes)" appended.
+/// `s` printable: bytes outside 0x20..0x7E as \xNN (and '\' as \\), cut where the quoted text
+/// would pass kMessageTextMax characters, with "...(N bytes)" (the input's size) appended.
 std::string forMessage(const std::string& s);
 
 }  // namespace rwtacho::io
