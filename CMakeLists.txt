@@ -20,6 +20,7 @@ set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 list(APPEND CMAKE_MODULE_PATH "${CMAKE_CURRENT_SOURCE_DIR}/cmake")
 include(RwtachoFlags)
 include(RwtachoEmulator)
+include(RwtachoPythonTests)
 
 # Host tools (simulator, analysis, CLI, GoogleTest suites) need a hosted C++ library. A bare-metal
 # cross build turns them off and builds only the target-portable part (hal, model, core, tests/core).

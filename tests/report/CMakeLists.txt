@@ -7,13 +7,6 @@ if(NOT Python3_Interpreter_FOUND)
   return()
 endif()
 set(_script ${CMAKE_CURRENT_SOURCE_DIR}/test_report.py)
-set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${_script})
-execute_process(COMMAND ${Python3_EXECUTABLE} ${_script} --list
-                OUTPUT_VARIABLE _tests OUTPUT_STRIP_TRAILING_WHITESPACE RESULT_VARIABLE _rc)
-if(NOT _rc EQUAL 0)
-  message(FATAL_ERROR "tests/report/test_report.py --list failed")
-endif()
-string(REPLACE "\n" ";" _tests "${_tests}")
 # the page is made once (a fixture) and every Report test reads it
 set(_page ${CMAKE_CURRENT_BINARY_DIR}/page)
 add_test(NAME report.clean_page COMMAND ${CMAKE_COMMAND} -E rm -rf ${_page})
@@ -21,8 +14,5 @@ add_test(NAME report.page COMMAND ${Python3_EXECUTABLE} ${_script} $<TARGET_FILE
 set_tests_properties(report.clean_page PROPERTIES LABELS "report" FIXTURES_SETUP report_clean)
 set_tests_properties(report.page PROPERTIES LABELS "report" TIMEOUT 300 FIXTURES_SETUP report_page
                                             FIXTURES_REQUIRED report_clean)
-foreach(t IN LISTS _tests)
-  add_test(NAME report.${t} COMMAND ${Python3_EXECUTABLE} ${_script} $<TARGET_FILE:rwtacho> ${t})
-  set_tests_properties(report.${t} PROPERTIES LABELS "report" TIMEOUT 300 SKIP_RETURN_CODE 77
-                                              FIXTURES_REQUIRED report_page ENVIRONMENT "RWTACHO_REPORT_DIR=${_page}")
-endforeach()
+rwtacho_python_tests(report ${_script} LABELS report TIMEOUT 300 SKIP_RETURN_CODE 77
+                     PROPERTIES FIXTURES_REQUIRED report_page ENVIRONMENT "RWTACHO_REPORT_DIR=${_page}")
