@@ -6,6 +6,7 @@ if(NOT RWTACHO_FUZZ)
   return()
 endif()
 set(RWTACHO_FUZZ_SECONDS 15 CACHE STRING "Seconds of fuzzing per target in the fuzz.*.run tests")
+set(RWTACHO_FUZZ_SEED 0 CACHE STRING "libFuzzer -seed of the fuzz.*.run tests (0: a new seed each run)")
 set(corpus ${CMAKE_CURRENT_SOURCE_DIR}/corpus)
 add_custom_target(fuzz_all)
 
@@ -24,7 +25,7 @@ function(rwtacho_fuzz_target name)
   # new inputs go to the build tree's corpus; the repository's corpus is read only
   add_test(NAME fuzz.${name}.run
            COMMAND ${name} -max_total_time=${RWTACHO_FUZZ_SECONDS} -max_len=4096 -timeout=10 -rss_limit_mb=1536
-                   -print_final_stats=1 -artifact_prefix=${work}/artifacts/ ${work}/corpus ${corpus}/${name})
+                   -print_final_stats=1 -seed=${RWTACHO_FUZZ_SEED} -artifact_prefix=${work}/artifacts/ ${work}/corpus ${corpus}/${name})
   set_tests_properties(fuzz.${name}.run PROPERTIES LABELS "fuzz;fuzz_run" TIMEOUT 300)
 endfunction()
 
