@@ -20,9 +20,10 @@ std::string selectChannel(const std::vector<std::string>& channels, const std::s
       return "";
     }
   }
-  // the channels as "0:NAME, 1:NAME, ...", cut to one short line (a capture may hold hundreds of
-  // channels with long names: the list stops with how many there are in all)
-  constexpr std::size_t kListMax = 160;
+  // the channels as "0:NAME, 1:NAME, ...", cut to one short line: a real logic analyzer has up to
+  // about 32 channels (all 16 of a ChronoVu LA-16 fit), a file may name hundreds with long names,
+  // so the list stops with how many there are in all
+  constexpr std::size_t kListMax = 320;
   std::string list;
   for (std::size_t i = 0; i < channels.size(); ++i) {
     const std::string item = (i == 0 ? "" : ", ") + std::to_string(i) + ":" + forMessage(channels[i]);

@@ -220,7 +220,7 @@ TEST(CaptureReaders, AChannelListInAnErrorIsOneShortLine) {
     const std::string err = parseVcd(text, "a.vcd", wanted, tr);
     EXPECT_TRUE(printableLine(err)) << err;
     EXPECT_EQ(err.rfind("a.vcd: ", 0), 0U) << err;
-    EXPECT_LE(err.size(), 400U) << err;
+    EXPECT_LE(err.size(), 480U) << err;
     EXPECT_NE(err.find("30 channels"), std::string::npos) << err;
     EXPECT_NE(err.find("0:\\xB3\\xB3"), std::string::npos) << err;  // the first names are still listed
   }
@@ -230,7 +230,7 @@ TEST(CaptureReaders, AChannelListInAnErrorIsOneShortLine) {
   }
   const std::string err = parseSigrokSession(session("2", meta, std::string(4, '\0')), "a.sr", "nosuch", tr);
   EXPECT_TRUE(printableLine(err)) << err;
-  EXPECT_LE(err.size(), 400U) << err;
+  EXPECT_LE(err.size(), 480U) << err;
   EXPECT_NE(err.find("32 channels"), std::string::npos) << err;
 }
 
