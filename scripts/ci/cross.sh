@@ -29,4 +29,15 @@ for preset in "${presets[@]}"; do
   ctest --preset "$preset"
   summary+=("$preset: $(($(date +%s) - start)) s")
 done
+# issue 10: the soft-float Cortex-M3 must not be slower than the hard-float M4F (the core has no
+# float); and the comparison bites (a step with a loop over the window as the "soft" image)
+if [[ " ${presets[*]} " == *" cortex-m4f "* && " ${presets[*]} " == *" cortex-m3 "* ]]; then
+  img=tests/bench/target/step_cost
+  tests/bench/target/check_soft_not_slower.sh mps2-an386 "build/cortex-m4f/${img}_w18" mps2-an385 "build/cortex-m3/${img}_w18"
+  if tests/bench/target/check_soft_not_slower.sh mps2-an386 "build/cortex-m4f/${img}_w18" mps2-an385 \
+      "build/cortex-m3/${img}_grows_w128" > /dev/null 2>&1; then
+    echo "cross.sh: check_soft_not_slower.sh passed a slower soft-float step" >&2
+    exit 1
+  fi
+fi
 echo "cross.sh: the core's suite passed on: ${summary[*]}"
