@@ -6,6 +6,7 @@
 #include <sstream>
 #include <sys/stat.h>
 
+#include "rwtacho/io/message_text.hpp"
 #include "rwtacho/io/numbers.hpp"
 
 namespace rwtacho::io {
@@ -13,6 +14,7 @@ namespace rwtacho::io {
 namespace {
 
 constexpr double kPi = 3.14159265358979323846;
+constexpr double kMaxCount = 9007199254740992.0;  // 2^53: every whole number up to it is exact in a double
 
 // unit -> factor into the contract's unit, per target
 bool unitScale(const std::string& target, const std::string& unit, double& scale, bool& cumulative) {
@@ -81,14 +83,16 @@ const ColumnMapping::Item* ColumnMapping::find(const std::string& target) const 
 
 std::string parseColumnMapping(const std::string& spec, ColumnMapping& out) {
   out = ColumnMapping{};
-  const std::string what = "--columns '" + spec + "': ";
+  // every piece of the mapping or the export a message quotes goes through forMessage: one
+  // printable line of bounded length whatever bytes they hold
+  const std::string what = "--columns '" + forMessage(spec) + "': ";
   if (trim(spec).empty()) {
     return what + "empty mapping (expected t=COLUMN,count=COLUMN[,ref_rpm=COLUMN[:UNIT]])";
   }
   for (const std::string& itemText : split(spec, ',')) {
     const auto eq = itemText.find('=');
     if (eq == std::string::npos) {
-      return what + "item '" + itemText + "' is not TARGET=COLUMN[:UNIT]";
+      return what + "item '" + forMessage(itemText) + "' is not TARGET=COLUMN[:UNIT]";
     }
     ColumnMapping::Item it;
     it.target = trim(itemText.substr(0, eq));
@@ -100,7 +104,7 @@ std::string parseColumnMapping(const std::string& spec, ColumnMapping& out) {
     }
     it.source = rhs;
     if (it.target != "t" && it.target != "count" && it.target != "ref_rpm") {
-      return what + "unknown target '" + it.target + "' (the count log's columns are t, count, ref_rpm)";
+      return what + "unknown target '" + forMessage(it.target) + "' (the count log's columns are t, count, ref_rpm)";
     }
     if (it.source.empty()) {
       return what + it.target + " has no source column";
@@ -109,7 +113,7 @@ std::string parseColumnMapping(const std::string& spec, ColumnMapping& out) {
       return what + it.target + " is mapped twice";
     }
     if (!unitScale(it.target, it.unit, it.scale, it.cumulative)) {
-      return what + "unit '" + it.unit + "' of " + it.target + " is not one of " + unitList(it.target);
+      return what + "unit '" + forMessage(it.unit) + "' of " + it.target + " is not one of " + unitList(it.target);
     }
     out.items.push_back(it);
   }
@@ -148,23 +152,30 @@ std::string parseMappedLog(const std::string& text, const std::string& name, con
       for (auto& n : names) {
         n = unquote(n);
       }
+      // the export's columns for the message, cut like a capture's channel list (logic_trace.cpp)
+      constexpr std::size_t kListMax = 320;
       std::string list;
-      for (const auto& n : names) {
-        list += (list.empty() ? "'" : ", '") + n + "'";
+      for (std::size_t i = 0; i < names.size(); ++i) {
+        const std::string item = (i == 0 ? "'" : ", '") + forMessage(names[i]) + "'";
+        if (i > 0 && list.size() + item.size() > kListMax) {
+          list += ", ... " + std::to_string(names.size()) + " columns in all";
+          break;
+        }
+        list += item;
       }
       for (const auto& item : map.items) {
         bool found = false;
         for (std::size_t i = 0; i < names.size(); ++i) {
           if (names[i] == item.source) {
             if (found) {
-              return at(lineNo) + "column '" + item.source + "' appears twice in the header line";
+              return at(lineNo) + "column '" + forMessage(item.source) + "' appears twice in the header line";
             }
             col[item.target] = i;
             found = true;
           }
         }
         if (!found) {
-          return at(lineNo) + "no column '" + item.source + "' (mapped to " + item.target +
+          return at(lineNo) + "no column '" + forMessage(item.source) + "' (mapped to " + item.target +
                  ") in the header line; the export's columns are " + list;
         }
       }
@@ -185,7 +196,8 @@ std::string parseMappedLog(const std::string& text, const std::string& name, con
       }
       const std::string& s = f[col[targets[k]]];
       if (!parseReal(s, v[k])) {
-        return at(lineNo) + "column '" + item->source + "' (" + targets[k] + "): '" + s + "' is not a number";
+        return at(lineNo) + "column '" + forMessage(item->source) + "' (" + targets[k] + "): '" + forMessage(s) +
+               "' is not a number";
       }
       v[k] *= item->scale;
     }
@@ -200,13 +212,17 @@ std::string parseMappedLog(const std::string& text, const std::string& name, con
       c = v[1] - counterBase;
       counterBase = v[1];
       if (c < 0.0) {
-        return at(lineNo) + "the cumulative counter '" + countItem->source + "' goes back by " + formatReal(-c) +
-               " (a counter that wraps or was reset?)";
+        return at(lineNo) + "the cumulative counter '" + forMessage(countItem->source) + "' goes back by " +
+               formatReal(-c) + " (a counter that wraps or was reset?)";
       }
     }
     if (c < 0.0 || c != std::floor(c)) {
-      return at(lineNo) + "count from column '" + countItem->source + "' is " + formatReal(c) +
+      return at(lineNo) + "count from column '" + forMessage(countItem->source) + "' is " + formatReal(c) +
              ", not a whole non-negative number of pulses";
+    }
+    if (c > kMaxCount) {  // the cast below would be undefined
+      return at(lineNo) + "count from column '" + forMessage(countItem->source) + "' is " + formatReal(c) +
+             ", more pulses than a count log holds (2^53)";
     }
     if (!out.t.empty() && !(v[0] > out.t.back())) {
       return at(lineNo) + "time does not increase (t = " + formatReal(v[0]) + " s after " + formatReal(out.t.back()) +

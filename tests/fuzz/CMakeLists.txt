@@ -39,4 +39,6 @@ rwtacho_fuzz_target(fuzz_cli_args LIBS rwtacho_cli_args)
 rwtacho_fuzz_target(fuzz_candump LIBS rwtacho_can)
 rwtacho_fuzz_target(fuzz_can_frames LIBS rwtacho_can_proto)
 rwtacho_fuzz_target(fuzz_vcd LIBS rwtacho_io)
+# a telemetry export read through a --columns mapping
+rwtacho_fuzz_target(fuzz_column_map LIBS rwtacho_io)
 rwtacho_fuzz_target(fuzz_sigrok LIBS rwtacho_io)

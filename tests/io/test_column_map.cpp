@@ -59,3 +59,53 @@ TEST(ColumnMap, BadExportsAreNamed) {
   EXPECT_EQ(has(parseMappedLog("time,n\n0.2,1\n0.1,1\n", "x.csv", m, log), "x.csv:3: time does not increase"), "");
   EXPECT_EQ(has(parseMappedLog("# nothing\n", "x.csv", m, log), "empty export"), "");
 }
+
+namespace {
+bool printableLine(const std::string& s) {
+  for (const char c : s) {
+    if (c < 0x20 || c > 0x7E) {
+      return false;
+    }
+  }
+  return !s.empty();
+}
+}  // namespace
+
+// fuzz_column_map (its first minute; corpus regress_unprintable_field): a field that is not a
+// number was quoted raw, so a binary export put its bytes on the terminal. Every quoted piece of
+// the export or the mapping is escaped and cut, and the list of the export's columns is cut too.
+TEST(ColumnMap, ErrorsQuoteTheExportAsOnePrintableLine) {
+  const std::string bin = std::string("\x1b[2J\0\xff", 5) + std::string(200, '\xb3');
+  ColumnMapping m;
+  ASSERT_EQ(parseColumnMapping("t=time,count=n", m), "");
+  CountLog log;
+  std::string err = parseMappedLog("time,n\n0.1,1\n0.2" + bin + ",2\n", "x.csv", m, log);
+  EXPECT_TRUE(printableLine(err)) << err;
+  EXPECT_EQ(has(err, "x.csv:3: column 'time' (t): '0.2\\x1B[2J\\x00\\xB3"), "");
+  EXPECT_LE(err.size(), 200U) << err;
+  std::string header = "time";
+  for (int i = 0; i < 300; ++i) {
+    header += "," + bin + std::to_string(i);
+  }
+  err = parseMappedLog(header + "\n0.1,1\n", "x.csv", m, log);
+  EXPECT_TRUE(printableLine(err)) << err;
+  EXPECT_EQ(has(err, "x.csv:1: no column 'n'"), "");
+  EXPECT_EQ(has(err, "301 columns in all"), "");
+  EXPECT_LE(err.size(), 600U) << err;
+  for (const std::string& spec : {"t=time,count=n,ref_rpm=" + bin + ":" + bin, "t=time,count=n," + bin,
+                                  "t=time," + bin + "=n", "t=time,count=n:" + bin}) {
+    ColumnMapping bad;
+    err = parseColumnMapping(spec, bad);
+    EXPECT_TRUE(printableLine(err)) << err;
+    EXPECT_LE(err.size(), 400U) << err;
+  }
+}
+
+// A count beyond what a count log holds (1e300 pulses) became a negative count through the cast
+// to a 64-bit integer (undefined behaviour); it is refused by name.
+TEST(ColumnMap, ACountBeyondSixtyFourBitsIsRefused) {
+  ColumnMapping m;
+  ASSERT_EQ(parseColumnMapping("t=time,count=n", m), "");
+  CountLog log;
+  EXPECT_EQ(has(parseMappedLog("time,n\n0.1,1\n0.2,1e300\n", "x.csv", m, log), "x.csv:3: count from column 'n'"), "");
+}
