@@ -1,0 +1,54 @@
+// The telemetry frames' bytes on the wire, pinned for known values: any change to the encoder
+// (a refactor, a table edit) that moves a bit of a protocol-version-1 frame fails here.
+#include <gtest/gtest.h>
+
+#include <cstdio>
+#include <string>
+
+#include "rwtacho/can/telemetry_frames.hpp"
+
+using namespace rwtacho;
+using namespace rwtacho::can;
+
+namespace {
+std::string hex(const hal::CanFrame& f) {
+  char b[64];
+  int n = std::snprintf(b, sizeof b, "%03X#", static_cast<unsigned>(f.id));
+  for (unsigned i = 0; i < f.dlc; ++i) {
+    n += std::snprintf(b + n, sizeof b - static_cast<std::size_t>(n), "%02X", f.data[i]);
+  }
+  return b;
+}
+
+core::TachoTelemetry known() {
+  core::TachoTelemetry t{};
+  t.sampleIndex = 0x89ABCDEFU;
+  t.count = 0x123456U;
+  t.periods = 2U;
+  t.windowFill = 18U;
+  t.avgSpeedRpmQ16 = -(3000 << 16) - 0x1234;
+  t.bandLo = 0x123400U;
+  t.bandHi = 0x1234FFU;
+  t.consecutiveViolations = 7U;
+  t.status = 0x07654321U;
+  t.maxConsecutiveViolations = 300U;  // saturates at 255
+  t.overrunTicks = 0xBEEFU;
+  t.violationsLow = 70000U;  // saturates at 65535
+  t.violationsHigh = 0x0102U;
+  return t;
+}
+}  // namespace
+
+TEST(TelemetryWire, ProtocolVersion1FramesAreByteExact) {
+  std::array<hal::CanFrame, kTelemetryFrames> fr{};
+  // worked by hand: TEL_SAMPLE = seq 5A, sample_index EF CD AB 89 (LE), count 56 34 12;
+  // TEL_SPEED avg -196 612 660 = 0xF447EDCC -> CC ED 47 F4, periods 02, fill 12, version 01;
+  // saturations: max_consecutive 300 -> FF, violations_low 70000 -> FFFF, wheel_frames_lost -> FF
+  encodeTelemetry(known(), NodeCounters{0x0A0BU, 0x0C0DU, 0x1FFU, 0x33U, 0x0E0FU, 0x0405U}, 0x5A, fr);
+  EXPECT_EQ(hex(fr[0]), "202#5AEFCDAB89563412");
+  EXPECT_EQ(hex(fr[1]), "212#5ACCED47F4021201");
+  EXPECT_EQ(hex(fr[2]), "222#5A003412FF341207");
+  EXPECT_EQ(hex(fr[3]), "232#5A214365070504FF");
+  EXPECT_EQ(hex(fr[4]), "242#5AEFBE0B0A0D0CFF");
+  EXPECT_EQ(hex(fr[5]), "252#5AFFFF02010F0E33");
+}
