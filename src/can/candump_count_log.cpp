@@ -95,30 +95,30 @@ std::string countLogFromCandump(const std::string& text, const std::string& name
     if (!tel.feed(r.frame, *def, s)) {
       continue;
     }
-    lastRxDropped = s.rxDropped;
-    lastBad = s.badFrames;
-    lastWheelLost = s.wheelFramesLost;
-    if ((s.status & core::status::kCountValid) == 0U) {
+    lastRxDropped = s.node.rxDropped;
+    lastBad = s.node.badFrames;
+    lastWheelLost = s.node.wheelFramesLost;
+    if ((s.tel.status & core::status::kCountValid) == 0U) {
       ++notValid;
       continue;
     }
-    if (s.periods != 1U) {
+    if (s.tel.periods != 1U) {
       ++multiPeriod;  // spans several periods (task overrun): not a count per Ts
       continue;
     }
-    if (haveSample && static_cast<std::int32_t>(s.sampleIndex - lastIndex) <= 0) {
+    if (haveSample && static_cast<std::int32_t>(s.tel.sampleIndex - lastIndex) <= 0) {
       ++stale;  // a repeated or older sample (duplicate or reordered set)
       continue;
     }
     haveSample = true;
-    lastIndex = s.sampleIndex;
-    out.t.push_back(static_cast<double>(s.sampleIndex));  // scaled by Ts below
-    out.count.push_back(static_cast<std::int64_t>(s.count));
-    avgRpm.push_back(static_cast<double>(s.avgSpeedRpmQ16) / 65536.0);
-    status.push_back(static_cast<double>(s.status));
-    bandLo.push_back(static_cast<double>(s.bandLo));
-    bandHi.push_back(static_cast<double>(s.bandHi));
-    nodeFlags.push_back(static_cast<double>(s.nodeFlags));
+    lastIndex = s.tel.sampleIndex;
+    out.t.push_back(static_cast<double>(s.tel.sampleIndex));  // scaled by Ts below
+    out.count.push_back(static_cast<std::int64_t>(s.tel.count));
+    avgRpm.push_back(static_cast<double>(s.tel.avgSpeedRpmQ16) / 65536.0);
+    status.push_back(static_cast<double>(s.tel.status));
+    bandLo.push_back(static_cast<double>(s.tel.bandLo));
+    bandHi.push_back(static_cast<double>(s.tel.bandHi));
+    nodeFlags.push_back(static_cast<double>(s.node.nodeFlags));
   }
   if (lines == 0U) {
     return name + ": empty candump log";

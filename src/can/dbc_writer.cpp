@@ -43,8 +43,8 @@ std::string generateDbc() {
     const std::uint32_t id = frameId(m.msg, m.node);
     o +=
         "\nBO_ " + std::to_string(id) + " " + m.name + ": " + std::to_string(m.dlc) + " " + senderName(m.sender) + "\n";
-    for (std::uint32_t i = 0U; i < m.signalCount; ++i) {
-      const SignalDef& s = *m.signals[i];
+    for (const SignalDef* sig : m.signals) {
+      const SignalDef& s = *sig;
       const double factor = std::strtod(s.factor, nullptr);
       const double rawMin = s.isSigned ? -static_cast<double>(1ULL << (s.bits - 1U)) : 0.0;
       const double rawMax = s.isSigned ? static_cast<double>((1ULL << (s.bits - 1U)) - 1ULL)
@@ -58,8 +58,8 @@ std::string generateDbc() {
   for (const MessageDef& m : kMessages) {
     const std::uint32_t id = frameId(m.msg, m.node);
     o += "CM_ BO_ " + std::to_string(id) + " \"" + m.comment + "\";\n";
-    for (std::uint32_t i = 0U; i < m.signalCount; ++i) {
-      const SignalDef& s = *m.signals[i];
+    for (const SignalDef* sig : m.signals) {
+      const SignalDef& s = *sig;
       o += "CM_ SG_ " + std::to_string(id) + " " + s.name + " \"" + s.comment +
            (s.overflow == Overflow::Wrap ? " (wraps)" : " (saturates)") + "\";\n";
     }
@@ -73,8 +73,8 @@ std::string generateDbc() {
     }
   }
   for (const MessageDef& m : kMessages) {
-    for (std::uint32_t i = 0U; i < m.signalCount; ++i) {
-      const SignalDef& s = *m.signals[i];
+    for (const SignalDef* sig : m.signals) {
+      const SignalDef& s = *sig;
       if (s.values != nullptr) {
         o += "VAL_ " + std::to_string(frameId(m.msg, m.node)) + " " + s.name + " " + s.values + " ;\n";
       }

@@ -19,8 +19,8 @@ std::string generateSignalTables() {
     o += buf;
     o += "| signal | bits | type | factor | unit | range (raw) | overflow | meaning |\n";
     o += "|---|---|---|---|---|---|---|---|\n";
-    for (std::uint32_t i = 0U; i < m.signalCount; ++i) {
-      const SignalDef& s = *m.signals[i];
+    for (const SignalDef* sig : m.signals) {
+      const SignalDef& s = *sig;
       const unsigned long long maxU = (1ULL << s.bits) - 1ULL;
       std::string range = s.isSigned ? "-" + std::to_string(1ULL << (s.bits - 1U)) + ".." +
                                            std::to_string((1ULL << (s.bits - 1U)) - 1ULL)

@@ -1,62 +1,118 @@
-// Telemetry frames: encoder and reassembler (can/telemetry_frames.hpp).
+// Telemetry frames: encoder and reassembler (can/telemetry_frames.hpp), both driven by the
+// protocol table's TEL_* messages and one binding per signal.
 #include "rwtacho/can/telemetry_frames.hpp"
+
+#include <type_traits>
 
 #include "rwtacho/can/signal_codec.hpp"
 
 namespace rwtacho::can {
+namespace {
+
+/// Encodes and decodes the member `Field` of the part `Part` of a set (Part is the set itself
+/// for its own members): signed members through the signed codec, unsigned ones the unsigned.
+template <auto Part, auto Field>
+struct Member {
+  static auto& of(TelemetrySet& s) { return s.*Part.*Field; }
+  static const auto& of(const TelemetrySet& s) { return s.*Part.*Field; }
+  static void encode(hal::CanFrame& f, const SignalDef& sig, const TelemetrySet& s) {
+    using T = std::remove_cv_t<std::remove_reference_t<decltype(of(s))>>;
+    if constexpr (std::is_signed_v<T>) {
+      (void)putSigned(f, sig, static_cast<std::int64_t>(of(s)));
+    } else {
+      (void)putUnsigned(f, sig, static_cast<std::uint64_t>(of(s)));
+    }
+  }
+  static void decode(const hal::CanFrame& f, const SignalDef& sig, TelemetrySet& s) {
+    using T = std::remove_reference_t<decltype(of(s))>;
+    if constexpr (std::is_signed_v<T>) {
+      of(s) = static_cast<T>(getSigned(f, sig));
+    } else {
+      of(s) = static_cast<T>(getUnsigned(f, sig));
+    }
+  }
+};
+
+template <auto Field>
+struct Own {  // a member of the set itself
+  static void encode(hal::CanFrame& f, const SignalDef& sig, const TelemetrySet& s) {
+    (void)putUnsigned(f, sig, s.*Field);
+  }
+  static void decode(const hal::CanFrame& f, const SignalDef& sig, TelemetrySet& s) {
+    s.*Field = static_cast<std::remove_reference_t<decltype(s.*Field)>>(getUnsigned(f, sig));
+  }
+};
+
+template <typename M>
+constexpr TelemetryBinding bind(const SignalDef& sig) {
+  return {&sig, &M::encode, &M::decode};
+}
+template <auto Field>
+using Tel = Member<&TelemetrySet::tel, Field>;
+template <auto Field>
+using Node = Member<&TelemetrySet::node, Field>;
+using core::TachoTelemetry;
+
+// One row per telemetry signal (the sequence number aside): which member it carries.
+const TelemetryBinding kBindings[] = {
+    bind<Tel<&TachoTelemetry::sampleIndex>>(tel_sample::kSampleIndex),
+    bind<Tel<&TachoTelemetry::count>>(tel_sample::kCount),
+    bind<Tel<&TachoTelemetry::avgSpeedRpmQ16>>(tel_speed::kAvgSpeed),
+    bind<Tel<&TachoTelemetry::periods>>(tel_speed::kPeriods),
+    bind<Tel<&TachoTelemetry::windowFill>>(tel_speed::kWindowFill),
+    bind<Own<&TelemetrySet::version>>(tel_speed::kVersion),
+    bind<Tel<&TachoTelemetry::bandLo>>(tel_band::kBandLo),
+    bind<Tel<&TachoTelemetry::bandHi>>(tel_band::kBandHi),
+    bind<Tel<&TachoTelemetry::consecutiveViolations>>(tel_band::kConsecutive),
+    bind<Tel<&TachoTelemetry::status>>(tel_status::kStatus),
+    bind<Node<&NodeCounters::nodeFlags>>(tel_status::kNodeFlags),
+    bind<Tel<&TachoTelemetry::maxConsecutiveViolations>>(tel_status::kMaxConsecutive),
+    bind<Tel<&TachoTelemetry::overrunTicks>>(tel_counters::kOverrunTicks),
+    bind<Node<&NodeCounters::rxDropped>>(tel_counters::kRxDropped),
+    bind<Node<&NodeCounters::badFrames>>(tel_counters::kBadFrames),
+    bind<Node<&NodeCounters::wheelFramesLost>>(tel_counters::kWheelLost),
+    bind<Tel<&TachoTelemetry::violationsLow>>(tel_faults::kViolationsLow),
+    bind<Tel<&TachoTelemetry::violationsHigh>>(tel_faults::kViolationsHigh),
+    bind<Node<&NodeCounters::txDropped>>(tel_faults::kTxDropped),
+    bind<Node<&NodeCounters::wheelFramesDisordered>>(tel_faults::kWheelDisorder),
+};
+
+int partOf(Msg m) {
+  for (std::uint32_t i = 0U; i < kTelemetryFrames; ++i) {
+    if (kTelemetryParts[i] == m) {
+      return static_cast<int>(i);
+    }
+  }
+  return -1;
+}
+
+}  // namespace
+
+const Msg kTelemetryParts[kTelemetryFrames] = {Msg::TelSample, Msg::TelSpeed,    Msg::TelBand,
+                                               Msg::TelStatus, Msg::TelCounters, Msg::TelFaults};
+
+const TelemetryBinding* telemetryBinding(const SignalDef& s) {
+  for (const TelemetryBinding& b : kBindings) {
+    if (b.signal == &s) {
+      return &b;
+    }
+  }
+  return nullptr;
+}
 
 void encodeTelemetry(const core::TachoTelemetry& t, const NodeCounters& n, std::uint8_t seq,
                      std::array<hal::CanFrame, kTelemetryFrames>& out) {
-  hal::CanFrame& a = out[0];
-  a = makeFrame(messageDef(Msg::TelSample, kFswNode), seq);
-  putUnsigned(a, tel_sample::kSampleIndex, t.sampleIndex);
-  putUnsigned(a, tel_sample::kCount, t.count);
-  hal::CanFrame& b = out[1];
-  b = makeFrame(messageDef(Msg::TelSpeed, kFswNode), seq);
-  putSigned(b, tel_speed::kAvgSpeed, t.avgSpeedRpmQ16);
-  putUnsigned(b, tel_speed::kPeriods, t.periods);
-  putUnsigned(b, tel_speed::kWindowFill, t.windowFill);
-  putUnsigned(b, tel_speed::kVersion, kProtocolVersion);
-  hal::CanFrame& c = out[2];
-  c = makeFrame(messageDef(Msg::TelBand, kFswNode), seq);
-  putUnsigned(c, tel_band::kBandLo, t.bandLo);
-  putUnsigned(c, tel_band::kBandHi, t.bandHi);
-  putUnsigned(c, tel_band::kConsecutive, t.consecutiveViolations);
-  hal::CanFrame& d = out[3];
-  d = makeFrame(messageDef(Msg::TelStatus, kFswNode), seq);
-  putUnsigned(d, tel_status::kStatus, t.status);
-  putUnsigned(d, tel_status::kNodeFlags, n.nodeFlags);
-  putUnsigned(d, tel_status::kMaxConsecutive, t.maxConsecutiveViolations);
-  hal::CanFrame& e = out[4];
-  e = makeFrame(messageDef(Msg::TelCounters, kFswNode), seq);
-  putUnsigned(e, tel_counters::kOverrunTicks, t.overrunTicks);
-  putUnsigned(e, tel_counters::kRxDropped, n.rxDropped);
-  putUnsigned(e, tel_counters::kBadFrames, n.badFrames);
-  putUnsigned(e, tel_counters::kWheelLost, n.wheelFramesLost);
-  hal::CanFrame& g = out[5];
-  g = makeFrame(messageDef(Msg::TelFaults, kFswNode), seq);
-  putUnsigned(g, tel_faults::kViolationsLow, t.violationsLow);
-  putUnsigned(g, tel_faults::kViolationsHigh, t.violationsHigh);
-  putUnsigned(g, tel_faults::kTxDropped, n.txDropped);
-  putUnsigned(g, tel_faults::kWheelDisorder, n.wheelFramesDisordered);
-}
-
-namespace {
-int partOf(Msg m) {
-  switch (m) {
-    case Msg::TelSample: return 0;
-    case Msg::TelSpeed: return 1;
-    case Msg::TelBand: return 2;
-    case Msg::TelStatus: return 3;
-    case Msg::TelCounters: return 4;
-    case Msg::TelFaults: return 5;
-    default: return -1;
+  const TelemetrySet s{seq, kProtocolVersion, t, n};
+  for (std::uint32_t i = 0U; i < kTelemetryFrames; ++i) {
+    const MessageDef& def = messageDef(kTelemetryParts[i], kFswNode);
+    out[i] = makeFrame(def, seq);
+    for (const SignalDef* sig : def.signals) {
+      if (const TelemetryBinding* b = telemetryBinding(*sig)) {
+        b->encode(out[i], *sig, s);
+      }
+    }
   }
 }
-
-std::uint32_t u32(const hal::CanFrame& f, const SignalDef& s) { return static_cast<std::uint32_t>(getUnsigned(f, s)); }
-std::uint8_t u8(const hal::CanFrame& f, const SignalDef& s) { return static_cast<std::uint8_t>(getUnsigned(f, s)); }
-}  // namespace
 
 bool TelemetryAssembler::feed(const hal::CanFrame& f, const MessageDef& def, TelemetrySet& out) {
   const int part = partOf(def.msg);
@@ -83,39 +139,10 @@ bool TelemetryAssembler::feed(const hal::CanFrame& f, const MessageDef& def, Tel
     return false;
   }
   parts_ = static_cast<std::uint8_t>(parts_ | bit);
-  switch (def.msg) {
-    case Msg::TelSample:
-      cur_.sampleIndex = u32(f, tel_sample::kSampleIndex);
-      cur_.count = u32(f, tel_sample::kCount);
-      break;
-    case Msg::TelSpeed:
-      cur_.avgSpeedRpmQ16 = static_cast<std::int32_t>(getSigned(f, tel_speed::kAvgSpeed));
-      cur_.periods = u8(f, tel_speed::kPeriods);
-      cur_.windowFill = u8(f, tel_speed::kWindowFill);
-      cur_.version = u8(f, tel_speed::kVersion);
-      break;
-    case Msg::TelBand:
-      cur_.bandLo = u32(f, tel_band::kBandLo);
-      cur_.bandHi = u32(f, tel_band::kBandHi);
-      cur_.consecutiveViolations = u8(f, tel_band::kConsecutive);
-      break;
-    case Msg::TelStatus:
-      cur_.status = u32(f, tel_status::kStatus);
-      cur_.nodeFlags = static_cast<std::uint16_t>(getUnsigned(f, tel_status::kNodeFlags));
-      cur_.maxConsecutiveViolations = u8(f, tel_status::kMaxConsecutive);
-      break;
-    case Msg::TelCounters:
-      cur_.overrunTicks = u32(f, tel_counters::kOverrunTicks);
-      cur_.rxDropped = u32(f, tel_counters::kRxDropped);
-      cur_.badFrames = u32(f, tel_counters::kBadFrames);
-      cur_.wheelFramesLost = u32(f, tel_counters::kWheelLost);
-      break;
-    default:  // TelFaults (partOf filtered the rest)
-      cur_.violationsLow = u32(f, tel_faults::kViolationsLow);
-      cur_.violationsHigh = u32(f, tel_faults::kViolationsHigh);
-      cur_.txDropped = u32(f, tel_faults::kTxDropped);
-      cur_.wheelFramesDisordered = u32(f, tel_faults::kWheelDisorder);
-      break;
+  for (const SignalDef* sig : def.signals) {
+    if (const TelemetryBinding* b = telemetryBinding(*sig)) {
+      b->decode(f, *sig, cur_);
+    }
   }
   if (parts_ != 0x3FU) {
     return false;

@@ -129,6 +129,9 @@ int cmdWheel(int argc, char** argv) {
   std::uint32_t edgeCount = 0, lastEdgeUs = 0;
   std::uint8_t seq = 0, hbSeq = 0, ackSeq = 0;
   std::uint64_t bootUs = startUs, nextHbUs = startUs, edgesPlayed = 0, sent = 0;
+  // timer expirations, and those that passed while the process was not running (one frame is
+  // sent per wake-up, carrying the total: a frame a starved sender could not send is not queued)
+  std::uint64_t expirations = 0, expirationsMissed = 0;
   Injection inj;
   const std::uint64_t endUs = startUs + static_cast<std::uint64_t>(horizon * 1e6);
   auto ack = [&](std::uint8_t cmd, std::uint8_t cmdSeq, std::uint8_t result) {
@@ -186,9 +189,15 @@ int cmdWheel(int argc, char** argv) {
         ack(static_cast<std::uint8_t>(def->msg), in.data[0], can::cmd_ack::kAccepted);
       }
     }
-    if ((p[0].revents & POLLIN) == 0 || can_node::readTimer(tfd) == 0U) {
+    if ((p[0].revents & POLLIN) == 0) {
       continue;
     }
+    const std::uint64_t fired = can_node::readTimer(tfd);
+    if (fired == 0U) {
+      continue;
+    }
+    expirations += fired;
+    expirationsMissed += fired - 1U;
     const std::uint64_t now = can_node::monotonicUs();
     if (now >= endUs) {
       break;
@@ -232,9 +241,10 @@ int cmdWheel(int argc, char** argv) {
   const auto& st = port.stats();
   std::fprintf(stderr,
                "rwtacho wheel: %llu edges played, %u counted, %llu counter frames sent, %u not sent (queue full), "
-               "%u send errors\n",
+               "%u send errors; %llu timer periods, %llu of them passed while the wheel was not running\n",
                static_cast<unsigned long long>(edgesPlayed), edgeCount, static_cast<unsigned long long>(sent),
-               st.txDropped, st.txErrors);
+               st.txDropped, st.txErrors, static_cast<unsigned long long>(expirations),
+               static_cast<unsigned long long>(expirationsMissed));
   return 0;
 }
 

@@ -40,8 +40,8 @@ int main(int argc, char** argv) {
     for (int round = 0; round < 6; ++round) {
       hal::CanFrame f = can::makeFrame(m, 0U);
       std::fprintf(exp, "%" PRIu32, f.id);
-      for (std::uint32_t i = 0U; i < m.signalCount; ++i) {
-        const can::SignalDef& s = *m.signals[i];
+      for (const can::SignalDef* sig : m.signals) {
+        const can::SignalDef& s = *sig;
         const double factor = std::strtod(s.factor, nullptr);
         if (s.isSigned) {
           const std::int64_t max = static_cast<std::int64_t>((1ULL << (s.bits - 1U)) - 1U);

@@ -12,8 +12,8 @@ using namespace rwtacho::can;
 TEST(ProtocolTable, SignalsFitTheirFramesAndDoNotOverlap) {
   for (const MessageDef& m : kMessages) {
     std::uint64_t used = 0U;
-    for (std::uint32_t i = 0U; i < m.signalCount; ++i) {
-      const SignalDef& s = *m.signals[i];
+    for (const SignalDef* sig : m.signals) {
+      const SignalDef& s = *sig;
       ASSERT_GE(s.bits, 1U) << m.name << "." << s.name;
       ASSERT_LE(s.bits, 32U) << m.name << "." << s.name;
       ASSERT_LE(s.startBit + s.bits, 8U * m.dlc) << m.name << "." << s.name << " beyond the DLC";
@@ -22,8 +22,8 @@ TEST(ProtocolTable, SignalsFitTheirFramesAndDoNotOverlap) {
       used |= mask;
       EXPECT_GT(std::strtod(s.factor, nullptr), 0.0) << m.name << "." << s.name;
     }
-    ASSERT_GE(m.signalCount, 1U);
-    EXPECT_EQ(m.signals[0], &kSeq) << m.name << ": byte 0 must be the sequence number";
+    ASSERT_GE(m.signals.count, 1U);
+    EXPECT_EQ(m.signals.items[0], &kSeq) << m.name << ": byte 0 must be the sequence number";
   }
 }
 

@@ -49,26 +49,26 @@ TEST(TelemetryFrames, RoundTripEveryField) {
   ASSERT_EQ(b.sets, 1);
   const TelemetrySet& s = b.last;
   EXPECT_EQ(s.seq, 9U);
-  EXPECT_EQ(s.sampleIndex, 77U);
-  EXPECT_EQ(s.count, 1234U);
-  EXPECT_EQ(s.avgSpeedRpmQ16, -(50 << 16) - 7);
-  EXPECT_EQ(s.periods, 1U);
-  EXPECT_EQ(s.windowFill, 18U);
+  EXPECT_EQ(s.tel.sampleIndex, 77U);
+  EXPECT_EQ(s.tel.count, 1234U);
+  EXPECT_EQ(s.tel.avgSpeedRpmQ16, -(50 << 16) - 7);
+  EXPECT_EQ(s.tel.periods, 1U);
+  EXPECT_EQ(s.tel.windowFill, 18U);
   EXPECT_EQ(s.version, kProtocolVersion);
-  EXPECT_EQ(s.bandLo, 1233U);
-  EXPECT_EQ(s.bandHi, 1236U);
-  EXPECT_EQ(s.status, core::status::kCountValid | core::status::kFaultLatched);
-  EXPECT_EQ(s.nodeFlags, 0x0209U);
-  EXPECT_EQ(s.violationsLow, 65535U);
-  EXPECT_EQ(s.violationsHigh, 4U);
-  EXPECT_EQ(s.overrunTicks, 3U);
-  EXPECT_EQ(s.consecutiveViolations, 5U);
-  EXPECT_EQ(s.maxConsecutiveViolations, 255U);
-  EXPECT_EQ(s.rxDropped, 11U);
-  EXPECT_EQ(s.badFrames, 12U);
-  EXPECT_EQ(s.wheelFramesLost, 13U);
-  EXPECT_EQ(s.wheelFramesDisordered, 14U);
-  EXPECT_EQ(s.txDropped, 15U);
+  EXPECT_EQ(s.tel.bandLo, 1233U);
+  EXPECT_EQ(s.tel.bandHi, 1236U);
+  EXPECT_EQ(s.tel.status, core::status::kCountValid | core::status::kFaultLatched);
+  EXPECT_EQ(s.node.nodeFlags, 0x0209U);
+  EXPECT_EQ(s.tel.violationsLow, 65535U);
+  EXPECT_EQ(s.tel.violationsHigh, 4U);
+  EXPECT_EQ(s.tel.overrunTicks, 3U);
+  EXPECT_EQ(s.tel.consecutiveViolations, 5U);
+  EXPECT_EQ(s.tel.maxConsecutiveViolations, 255U);
+  EXPECT_EQ(s.node.rxDropped, 11U);
+  EXPECT_EQ(s.node.badFrames, 12U);
+  EXPECT_EQ(s.node.wheelFramesLost, 13U);
+  EXPECT_EQ(s.node.wheelFramesDisordered, 14U);
+  EXPECT_EQ(s.node.txDropped, 15U);
 }
 
 TEST(TelemetryFrames, OrderOfPartsDoesNotMatter) {
@@ -78,7 +78,7 @@ TEST(TelemetryFrames, OrderOfPartsDoesNotMatter) {
   for (int i = 5; i >= 0; --i)
     b.feed(fr[static_cast<std::size_t>(i)]);
   EXPECT_EQ(b.sets, 1);
-  EXPECT_EQ(b.last.count, 100U);
+  EXPECT_EQ(b.last.tel.count, 100U);
 }
 
 TEST(TelemetryFrames, TruncatedSetIsCountedAndTheNextOneStillDecodes) {
@@ -91,7 +91,7 @@ TEST(TelemetryFrames, TruncatedSetIsCountedAndTheNextOneStillDecodes) {
   for (const auto& f : c)
     b.feed(f);
   EXPECT_EQ(b.sets, 1);
-  EXPECT_EQ(b.last.count, 11U);
+  EXPECT_EQ(b.last.tel.count, 11U);
   EXPECT_EQ(b.a.truncated(), 1U);
   EXPECT_EQ(b.a.complete(), 1U);
 }
@@ -109,4 +109,26 @@ TEST(TelemetryFrames, LostSetsAndDuplicatesCountedApart) {
   EXPECT_EQ(b.a.sets().lost(), 2U);
   EXPECT_EQ(b.a.duplicateFrames(), 1U);
   EXPECT_EQ(b.a.truncated(), 0U);
+}
+
+TEST(TelemetryFrames, EverySignalOfEveryPartHasExactlyOneBinding) {
+  std::size_t bound = 0;
+  for (Msg m : kTelemetryParts) {
+    for (const SignalDef* sig : messageDef(m, kFswNode).signals) {
+      if (sig == &kSeq) {
+        EXPECT_EQ(telemetryBinding(*sig), nullptr) << "the sequence number is the set's, not a member";
+        continue;
+      }
+      EXPECT_NE(telemetryBinding(*sig), nullptr) << messageDef(m, kFswNode).name << "." << sig->name << " unbound";
+      ++bound;
+    }
+  }
+  // a binding to a signal of no telemetry part would be one the loops never reach
+  std::size_t all = 0;
+  for (const MessageDef& d : kMessages) {
+    for (const SignalDef* sig : d.signals) {
+      all += telemetryBinding(*sig) != nullptr ? 1U : 0U;
+    }
+  }
+  EXPECT_EQ(all, bound);
 }

@@ -1,8 +1,7 @@
 // The telemetry frames' bytes on the wire, pinned for known values: any change to the encoder
 // (a refactor, a table edit) that moves a bit of a protocol-version-1 frame fails here.
-#include <gtest/gtest.h>
-
 #include <cstdio>
+#include <gtest/gtest.h>
 #include <string>
 
 #include "rwtacho/can/telemetry_frames.hpp"

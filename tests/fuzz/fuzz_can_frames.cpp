@@ -1,12 +1,12 @@
 // libFuzzer target: the CAN frame decoders (can/signal_codec.hpp, can/telemetry_frames.hpp,
 // can/sequence.hpp) on any sequence of frames, as a receiver meets them on a bus (wheel counter
-// and heartbeat frames, the six telemetry frames of each sample, commands, foreign and broken
+// and heartbeat frames, the telemetry frames of each sample, commands, foreign and broken
 // frames). Each input is frames of 11 bytes: a message choice, a mangling byte, 8 data bytes, a
 // flags byte. Properties:
 //   * checkFrame accepts exactly the table's id and DLC, classic data frames only;
 //   * every signal of an accepted frame decodes within its width and encodes back to the same
 //     payload bits (decode -> encode is the identity, for signed and unsigned signals);
-//   * the telemetry reassembler completes a set only from six frames it was fed with that set's
+//   * the telemetry reassembler completes a set only from the frames it was fed with that set's
 //     sequence number, each field as decoded from one of them; re-encoded (encodeTelemetry) and
 //     reassembled again, the set is the same; its counters never exceed the frames fed;
 //   * the sequence accounting of the wheel counter frames adds up.
@@ -52,8 +52,8 @@ CanFrame frameFrom(const std::uint8_t* b) {
 }
 
 void checkSignals(const CanFrame& f, const can::MessageDef& def) {
-  for (std::uint32_t k = 0; k < def.signalCount; ++k) {
-    const can::SignalDef& s = *def.signals[k];
+  for (const can::SignalDef* sig : def.signals) {
+    const can::SignalDef& s = *sig;
     FUZZ_CHECK(s.bits >= 1U && s.bits <= 32U && s.startBit + s.bits <= 8U * def.dlc,
                std::string(def.name) + "." + s.name + " lies outside the frame");
     CanFrame g = f;
@@ -71,37 +71,45 @@ void checkSignals(const CanFrame& f, const can::MessageDef& def) {
   }
 }
 
+/// One part of a set, encoded from the set's members.
+CanFrame encodedPart(const can::TelemetrySet& s, const can::MessageDef& def) {
+  CanFrame f = can::makeFrame(def, s.seq);
+  for (const can::SignalDef* sig : def.signals) {
+    if (const can::TelemetryBinding* b = can::telemetryBinding(*sig)) {
+      b->encode(f, *sig, s);
+    }
+  }
+  return f;
+}
+
+/// Every member the bus carries, compared through the frames: two sets are the same when each
+/// TEL_* signal encodes to the same raw bits from both (one loop over the protocol table).
 bool sameSet(const can::TelemetrySet& a, const can::TelemetrySet& b) {
-  return a.seq == b.seq && a.sampleIndex == b.sampleIndex && a.count == b.count &&
-         a.avgSpeedRpmQ16 == b.avgSpeedRpmQ16 && a.periods == b.periods && a.windowFill == b.windowFill &&
-         a.bandLo == b.bandLo && a.bandHi == b.bandHi && a.consecutiveViolations == b.consecutiveViolations &&
-         a.status == b.status && a.nodeFlags == b.nodeFlags &&
-         a.maxConsecutiveViolations == b.maxConsecutiveViolations && a.overrunTicks == b.overrunTicks &&
-         a.rxDropped == b.rxDropped && a.badFrames == b.badFrames && a.wheelFramesLost == b.wheelFramesLost &&
-         a.violationsLow == b.violationsLow && a.violationsHigh == b.violationsHigh && a.txDropped == b.txDropped &&
-         a.wheelFramesDisordered == b.wheelFramesDisordered;
+  if (a.seq != b.seq) {
+    return false;
+  }
+  for (can::Msg m : can::kTelemetryParts) {
+    const can::MessageDef& def = can::messageDef(m, can::kFswNode);
+    for (const can::SignalDef* sig : def.signals) {
+      const can::TelemetryBinding* bind = can::telemetryBinding(*sig);
+      if (bind == nullptr) {
+        continue;
+      }
+      CanFrame fa = can::makeFrame(def, 0U), fb = fa;
+      bind->encode(fa, *sig, a);
+      bind->encode(fb, *sig, b);
+      if (fa.data != fb.data) {
+        return false;
+      }
+    }
+  }
+  return true;
 }
 
 /// The set as the frames' encoder would send it, reassembled by a fresh receiver.
 can::TelemetrySet reencoded(const can::TelemetrySet& s) {
-  rwtacho::core::TachoTelemetry t{};
-  t.sampleIndex = s.sampleIndex;
-  t.count = s.count;
-  t.avgSpeedRpmQ16 = s.avgSpeedRpmQ16;
-  t.periods = s.periods;
-  t.windowFill = s.windowFill;
-  t.bandLo = s.bandLo;
-  t.bandHi = s.bandHi;
-  t.consecutiveViolations = s.consecutiveViolations;
-  t.status = s.status;
-  t.maxConsecutiveViolations = s.maxConsecutiveViolations;
-  t.overrunTicks = s.overrunTicks;
-  t.violationsLow = s.violationsLow;
-  t.violationsHigh = s.violationsHigh;
-  const can::NodeCounters n{s.rxDropped, s.badFrames, s.wheelFramesLost, s.wheelFramesDisordered,
-                            s.txDropped, s.nodeFlags};
   std::array<CanFrame, can::kTelemetryFrames> frames{};
-  can::encodeTelemetry(t, n, s.seq, frames);
+  can::encodeTelemetry(s.tel, s.node, s.seq, frames);
   can::TelemetryAssembler again;
   can::TelemetrySet out{};
   bool done = false;
@@ -110,64 +118,44 @@ can::TelemetrySet reencoded(const can::TelemetrySet& s) {
     FUZZ_CHECK(can::checkFrame(f, def) == can::FrameCheck::Ok, "the encoder made a frame the decoder refuses");
     done = again.feed(f, *def, out);
   }
-  FUZZ_CHECK(done && again.complete() == 1U, "six encoded frames are not one set");
+  FUZZ_CHECK(done && again.complete() == 1U, "the encoded frames are not one set");
   return out;
 }
 
-/// A completed set's fields each come from a frame fed with its seq (decoded here on its own).
+/// A completed set's fields each come from one frame fed with its seq: for each part, some fed
+/// frame of that message decodes (alone, into an empty set) to the same signals as the set.
 void checkFromFedFrames(const can::TelemetrySet& s, const std::vector<CanFrame>& fed) {
-  bool have[6] = {};
+  bool have[can::kTelemetryFrames] = {};
   for (const CanFrame& f : fed) {
     if (f.data[0] != s.seq) {
       continue;
     }
     const can::MessageDef* def = nullptr;
     (void)can::checkFrame(f, def);
-    const int part = static_cast<int>(def->msg) - static_cast<int>(can::Msg::TelSample);
-    using namespace can;
-    switch (def->msg) {
-      case Msg::TelSample:
-        have[part] |=
-            getUnsigned(f, tel_sample::kSampleIndex) == s.sampleIndex && getUnsigned(f, tel_sample::kCount) == s.count;
-        break;
-      case Msg::TelSpeed:
-        have[part] |= getSigned(f, tel_speed::kAvgSpeed) == s.avgSpeedRpmQ16 &&
-                      getUnsigned(f, tel_speed::kPeriods) == s.periods &&
-                      getUnsigned(f, tel_speed::kWindowFill) == s.windowFill &&
-                      getUnsigned(f, tel_speed::kVersion) == s.version;
-        break;
-      case Msg::TelBand:
-        have[part] |= getUnsigned(f, tel_band::kBandLo) == s.bandLo && getUnsigned(f, tel_band::kBandHi) == s.bandHi &&
-                      getUnsigned(f, tel_band::kConsecutive) == s.consecutiveViolations;
-        break;
-      case Msg::TelStatus:
-        have[part] |= getUnsigned(f, tel_status::kStatus) == s.status &&
-                      getUnsigned(f, tel_status::kNodeFlags) == s.nodeFlags &&
-                      getUnsigned(f, tel_status::kMaxConsecutive) == s.maxConsecutiveViolations;
-        break;
-      case Msg::TelCounters:
-        have[part] |= getUnsigned(f, tel_counters::kOverrunTicks) == s.overrunTicks &&
-                      getUnsigned(f, tel_counters::kRxDropped) == s.rxDropped &&
-                      getUnsigned(f, tel_counters::kBadFrames) == s.badFrames &&
-                      getUnsigned(f, tel_counters::kWheelLost) == s.wheelFramesLost;
-        break;
-      default:
-        have[part] |= getUnsigned(f, tel_faults::kViolationsLow) == s.violationsLow &&
-                      getUnsigned(f, tel_faults::kViolationsHigh) == s.violationsHigh &&
-                      getUnsigned(f, tel_faults::kTxDropped) == s.txDropped &&
-                      getUnsigned(f, tel_faults::kWheelDisorder) == s.wheelFramesDisordered;
-        break;
+    std::size_t part = 0;
+    while (can::kTelemetryParts[part] != def->msg) {
+      ++part;
     }
+    const CanFrame want = encodedPart(s, *def);
+    bool same = true;
+    for (const can::SignalDef* sig : def->signals) {
+      same = same && can::getUnsigned(f, *sig) == can::getUnsigned(want, *sig);
+    }
+    have[part] = have[part] || same;
   }
-  for (int p = 0; p < 6; ++p) {
+  for (std::size_t p = 0; p < can::kTelemetryFrames; ++p) {
     FUZZ_CHECK(have[p], "a completed set holds fields of part " + std::to_string(p + 1) +
                             " that no frame fed with its seq carried");
   }
 }
 
 bool isTel(can::Msg m) {
-  return static_cast<int>(m) >= static_cast<int>(can::Msg::TelSample) &&
-         static_cast<int>(m) <= static_cast<int>(can::Msg::TelFaults);
+  for (can::Msg p : can::kTelemetryParts) {
+    if (p == m) {
+      return true;
+    }
+  }
+  return false;
 }
 
 }  // namespace
@@ -208,7 +196,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     }
   }
   FUZZ_CHECK(tel.complete() == sets, "complete() is not the sets returned");
-  FUZZ_CHECK(6U * tel.complete() + tel.duplicateFrames() + tel.truncated() <= telFrames,
+  FUZZ_CHECK(can::kTelemetryFrames * tel.complete() + tel.duplicateFrames() + tel.truncated() <= telFrames,
              "the reassembler counts more than the frames fed");
   FUZZ_CHECK(tel.sets().received() == sets, "set sequence accounting misses sets");
   FUZZ_CHECK(wheel.received() == wheelFrames, "wheel sequence accounting misses frames");

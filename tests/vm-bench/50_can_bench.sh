@@ -48,6 +48,7 @@ run() {  # RPM COUNTER_PERIOD_US
     "lost=$(kv fsw_$tag.txt wheel_frames_lost) rx_dropped=$(kv fsw_$tag.txt rx_dropped) disordered=$(kv fsw_$tag.txt wheel_frames_disordered)" \
     "tel_sent=$(kv fsw_$tag.txt telemetry_sets_sent) tel_on_bus=$tel violations=$(( $(kv fsw_$tag.txt violations_low) + $(kv fsw_$tag.txt violations_high) ))" \
     "tick_timing_max_us=$(kv fsw_$tag.txt max_tick_timing_us) tick_late_max_us=$(kv fsw_$tag.txt max_tick_late_us)"
+  echo "BENCH wheel rpm=$rpm counter_hz=$((1000000 / per)): $(cat wheel_$tag.err)"
   echo "BENCH latency rpm=$rpm counter_hz=$((1000000 / per)): counter frame -> TEL_SAMPLE $lat"
 }
 for spec in 6000:1000 24000:1000 6000:500 6000:100; do

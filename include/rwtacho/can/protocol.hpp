@@ -15,6 +15,7 @@
 // No heap, no exceptions, no floating point: the tables are constexpr data usable on an MCU.
 #pragma once
 
+#include <cstddef>
 #include <cstdint>
 
 namespace rwtacho::can {
@@ -65,6 +66,36 @@ struct SignalDef {
   const char* values;  ///< DBC value table "1 \"name\" 2 \"name\"", or nullptr
 };
 
+/// The three kinds of signal the protocol has, so each table row names only what varies.
+/// An unsigned field, factor 1, saturating (totals, magnitudes, enumerations with `values`).
+constexpr SignalDef field(const char* name, std::uint8_t startBit, std::uint8_t bits, const char* unit,
+                          const char* comment, const char* values = nullptr) {
+  return {name, startBit, bits, false, Overflow::Saturate, "1", unit, comment, values};
+}
+/// An unsigned field, factor 1, wrapping (rolling counters, clocks, bit words).
+constexpr SignalDef rolling(const char* name, std::uint8_t startBit, std::uint8_t bits, const char* unit,
+                            const char* comment) {
+  return {name, startBit, bits, false, Overflow::Wrap, "1", unit, comment, nullptr};
+}
+/// A scaled (and possibly signed) saturating field: physical = raw * factor.
+constexpr SignalDef scaled(const char* name, std::uint8_t startBit, std::uint8_t bits, bool isSigned,
+                           const char* factor, const char* unit, const char* comment) {
+  return {name, startBit, bits, isSigned, Overflow::Saturate, factor, unit, comment, nullptr};
+}
+
+/// A message's signals, in frame order (byte 0, the sequence number, first).
+struct SignalList {
+  const SignalDef* const* items;
+  std::uint8_t count;
+  constexpr const SignalDef* const* begin() const { return items; }
+  constexpr const SignalDef* const* end() const { return items + count; }
+};
+template <std::size_t N>
+constexpr SignalList signalsOf(const SignalDef* const (&list)[N]) {
+  static_assert(N >= 1U && N <= 64U, "a classic frame holds 1..64 signals");
+  return {list, static_cast<std::uint8_t>(N)};
+}
+
 enum class Sender : std::uint8_t { Wheel, Fsw, Ground };
 
 struct MessageDef {
@@ -74,295 +105,156 @@ struct MessageDef {
   std::uint8_t dlc;       ///< exact length; any other DLC is a bad frame
   std::uint16_t cycleMs;  ///< nominal period; 0: sent on event
   Sender sender;
-  const SignalDef* const* signals;
-  std::uint8_t signalCount;
+  SignalList signals;
   const char* comment;
 };
 
-inline constexpr SignalDef kSeq{
-    "seq", 0, 8, false, Overflow::Wrap, "1", "", "rolling sequence number of this message id, +1 per frame", nullptr};
+inline constexpr SignalDef kSeq = rolling("seq", 0, 8, "", "rolling sequence number of this message id, +1 per frame");
+inline constexpr const char* kRpmQ16 = "0.0000152587890625";  // 2^-16: RpmQ16 raw -> rpm
 
 // ---- wheel -> bus ----
 namespace wheel_counter {
-inline constexpr SignalDef kEdgeCount{
-    "edge_count",   8,   32,      false,
-    Overflow::Wrap, "1", "edges", "cumulative tacho edges since the wheel electronics started (wraps at 2^32)",
-    nullptr};
-inline constexpr SignalDef kLastEdgeUs{
-    "last_edge_time", 40,  24,   false,
-    Overflow::Wrap,   "1", "us", "wheel clock at the last counted edge, modulo 2^24 us (16.78 s)",
-    nullptr};
+inline constexpr SignalDef kEdgeCount =
+    rolling("edge_count", 8, 32, "edges", "cumulative tacho edges since the wheel electronics started (wraps at 2^32)");
+inline constexpr SignalDef kLastEdgeUs =
+    rolling("last_edge_time", 40, 24, "us", "wheel clock at the last counted edge, modulo 2^24 us (16.78 s)");
 inline constexpr const SignalDef* kSignals[] = {&kSeq, &kEdgeCount, &kLastEdgeUs};
 }  // namespace wheel_counter
 
 namespace wheel_heartbeat {
-inline constexpr SignalDef kState{"state",
-                                  8,
-                                  8,
-                                  false,
-                                  Overflow::Saturate,
-                                  "1",
-                                  "",
-                                  "wheel electronics state",
-                                  "0 \"booting\" 1 \"running\" 2 \"stopped\""};
-inline constexpr SignalDef kSpeedCmd{
-    "speed_cmd", 16, 16, true, Overflow::Saturate, "1", "rpm", "commanded wheel speed, whole rpm", nullptr};
-inline constexpr SignalDef kUptimeMs{
-    "uptime",       32,  32,   false,
-    Overflow::Wrap, "1", "ms", "time since the wheel electronics started; a decrease is a restart",
-    nullptr};
+inline constexpr SignalDef kState =
+    field("state", 8, 8, "", "wheel electronics state", "0 \"booting\" 1 \"running\" 2 \"stopped\"");
+inline constexpr SignalDef kSpeedCmd =
+    scaled("speed_cmd", 16, 16, true, "1", "rpm", "commanded wheel speed, whole rpm");
+inline constexpr SignalDef kUptimeMs =
+    rolling("uptime", 32, 32, "ms", "time since the wheel electronics started; a decrease is a restart");
 inline constexpr const SignalDef* kSignals[] = {&kSeq, &kState, &kSpeedCmd, &kUptimeMs};
 }  // namespace wheel_heartbeat
 
 // ---- flight node -> bus: per-sample telemetry, six frames sharing one seq per sample ----
 namespace tel_sample {
-inline constexpr SignalDef kSampleIndex{
-    "sample_index", 8,   32, false,
-    Overflow::Wrap, "1", "", "tick number of this sample; a jump > 1 means samples lost in the node",
-    nullptr};
-inline constexpr SignalDef kCount{
-    "count", 40, 24, false, Overflow::Saturate, "1", "pulses", "mcnt: pulses counted in this sample", nullptr};
+inline constexpr SignalDef kSampleIndex =
+    rolling("sample_index", 8, 32, "", "tick number of this sample; a jump > 1 means samples lost in the node");
+inline constexpr SignalDef kCount = field("count", 40, 24, "pulses", "mcnt: pulses counted in this sample");
 inline constexpr const SignalDef* kSignals[] = {&kSeq, &kSampleIndex, &kCount};
 }  // namespace tel_sample
 
 namespace tel_speed {
-inline constexpr SignalDef kAvgSpeed{"avg_speed",
-                                     8,
-                                     32,
-                                     true,
-                                     Overflow::Saturate,
-                                     "0.0000152587890625",
-                                     "rpm",
-                                     "moving-average speed, RpmQ16 (raw / 65536 rpm)",
-                                     nullptr};
-inline constexpr SignalDef kPeriods{"periods",
-                                    40,
-                                    8,
-                                    false,
-                                    Overflow::Saturate,
-                                    "1",
-                                    "",
-                                    "sampling periods the count spans (1 unless the task overran)",
-                                    nullptr};
-inline constexpr SignalDef kWindowFill{
-    "window_fill", 48, 8, false, Overflow::Saturate, "1", "", "entries in the moving average", nullptr};
-inline constexpr SignalDef kVersion{
-    "version", 56, 8, false, Overflow::Saturate, "1", "", "telemetry layout version (1)", nullptr};
+inline constexpr SignalDef kAvgSpeed =
+    scaled("avg_speed", 8, 32, true, kRpmQ16, "rpm", "moving-average speed, RpmQ16 (raw / 65536 rpm)");
+inline constexpr SignalDef kPeriods =
+    field("periods", 40, 8, "", "sampling periods the count spans (1 unless the task overran)");
+inline constexpr SignalDef kWindowFill = field("window_fill", 48, 8, "", "entries in the moving average");
+inline constexpr SignalDef kVersion = field("version", 56, 8, "", "telemetry layout version (1)");
 inline constexpr const SignalDef* kSignals[] = {&kSeq, &kAvgSpeed, &kPeriods, &kWindowFill, &kVersion};
 }  // namespace tel_speed
 
 namespace tel_band {
-inline constexpr SignalDef kBandLo{
-    "band_lo", 8, 24, false, Overflow::Saturate, "1", "pulses", "lowest healthy count for this sample", nullptr};
-inline constexpr SignalDef kBandHi{
-    "band_hi", 32, 24, false, Overflow::Saturate, "1", "pulses", "highest healthy count for this sample", nullptr};
-inline constexpr SignalDef kConsecutive{
-    "consecutive_violations", 56, 8, false, Overflow::Saturate, "1", "", "current run of out-of-band samples", nullptr};
+inline constexpr SignalDef kBandLo = field("band_lo", 8, 24, "pulses", "lowest healthy count for this sample");
+inline constexpr SignalDef kBandHi = field("band_hi", 32, 24, "pulses", "highest healthy count for this sample");
+inline constexpr SignalDef kConsecutive =
+    field("consecutive_violations", 56, 8, "", "current run of out-of-band samples");
 inline constexpr const SignalDef* kSignals[] = {&kSeq, &kBandLo, &kBandHi, &kConsecutive};
 }  // namespace tel_band
 
 namespace tel_status {
-inline constexpr SignalDef kStatus{
-    "status", 8, 32, false, Overflow::Wrap, "1", "", "flight core status bits (core/telemetry.hpp status::)", nullptr};
-inline constexpr SignalDef kNodeFlags{
-    "node_flags", 40, 16, false, Overflow::Wrap, "1", "", "flight node bits (NodeFlag below, docs/can-protocol.md)",
-    nullptr};
-inline constexpr SignalDef kMaxConsecutive{"max_consecutive_violations",
-                                           56,
-                                           8,
-                                           false,
-                                           Overflow::Saturate,
-                                           "1",
-                                           "",
-                                           "high-water mark of consecutive out-of-band samples",
-                                           nullptr};
+inline constexpr SignalDef kStatus =
+    rolling("status", 8, 32, "", "flight core status bits (core/telemetry.hpp status::)");
+inline constexpr SignalDef kNodeFlags =
+    rolling("node_flags", 40, 16, "", "flight node bits (NodeFlag below, docs/can-protocol.md)");
+inline constexpr SignalDef kMaxConsecutive =
+    field("max_consecutive_violations", 56, 8, "", "high-water mark of consecutive out-of-band samples");
 inline constexpr const SignalDef* kSignals[] = {&kSeq, &kStatus, &kNodeFlags, &kMaxConsecutive};
 }  // namespace tel_status
 
 namespace tel_counters {
-inline constexpr SignalDef kOverrunTicks{
-    "overrun_ticks", 8, 16, false, Overflow::Saturate, "1", "", "total sampling ticks the task missed", nullptr};
-inline constexpr SignalDef kRxDropped{"rx_dropped",
-                                      24,
-                                      16,
-                                      false,
-                                      Overflow::Saturate,
-                                      "1",
-                                      "frames",
-                                      "frames the kernel dropped at the node's socket (SO_RXQ_OVFL)",
-                                      nullptr};
-inline constexpr SignalDef kBadFrames{"bad_frames",
-                                      40,
-                                      16,
-                                      false,
-                                      Overflow::Saturate,
-                                      "1",
-                                      "frames",
-                                      "received frames rejected: unknown id, wrong DLC, RTR, extended id",
-                                      nullptr};
-inline constexpr SignalDef kWheelLost{"wheel_frames_lost",
-                                      56,
-                                      8,
-                                      false,
-                                      Overflow::Saturate,
-                                      "1",
-                                      "frames",
-                                      "wheel counter frames missing by their sequence numbers",
-                                      nullptr};
+inline constexpr SignalDef kOverrunTicks = field("overrun_ticks", 8, 16, "", "total sampling ticks the task missed");
+inline constexpr SignalDef kRxDropped =
+    field("rx_dropped", 24, 16, "frames", "frames the kernel dropped at the node's socket (SO_RXQ_OVFL)");
+inline constexpr SignalDef kBadFrames =
+    field("bad_frames", 40, 16, "frames", "received frames rejected: unknown id, wrong DLC, RTR, extended id");
+inline constexpr SignalDef kWheelLost =
+    field("wheel_frames_lost", 56, 8, "frames", "wheel counter frames missing by their sequence numbers");
 inline constexpr const SignalDef* kSignals[] = {&kSeq, &kOverrunTicks, &kRxDropped, &kBadFrames, &kWheelLost};
 }  // namespace tel_counters
 
 namespace tel_faults {
-inline constexpr SignalDef kViolationsLow{
-    "violations_low", 8, 16, false, Overflow::Saturate, "1", "", "total counts below the band", nullptr};
-inline constexpr SignalDef kViolationsHigh{
-    "violations_high", 24, 16, false, Overflow::Saturate, "1", "", "total counts above the band", nullptr};
-inline constexpr SignalDef kTxDropped{"tx_dropped",
-                                      40,
-                                      16,
-                                      false,
-                                      Overflow::Saturate,
-                                      "1",
-                                      "frames",
-                                      "frames the node could not send (full transmit queue: ENOBUFS/EAGAIN)",
-                                      nullptr};
-inline constexpr SignalDef kWheelDisorder{"wheel_frames_disordered",
-                                          56,
-                                          8,
-                                          false,
-                                          Overflow::Saturate,
-                                          "1",
-                                          "frames",
-                                          "wheel counter frames duplicated or out of order",
-                                          nullptr};
+inline constexpr SignalDef kViolationsLow = field("violations_low", 8, 16, "", "total counts below the band");
+inline constexpr SignalDef kViolationsHigh = field("violations_high", 24, 16, "", "total counts above the band");
+inline constexpr SignalDef kTxDropped =
+    field("tx_dropped", 40, 16, "frames", "frames the node could not send (full transmit queue: ENOBUFS/EAGAIN)");
+inline constexpr SignalDef kWheelDisorder =
+    field("wheel_frames_disordered", 56, 8, "frames", "wheel counter frames duplicated or out of order");
 inline constexpr const SignalDef* kSignals[] = {&kSeq, &kViolationsLow, &kViolationsHigh, &kTxDropped, &kWheelDisorder};
 }  // namespace tel_faults
 
 namespace fsw_event {
-inline constexpr SignalDef kCode{"code",
-                                 8,
-                                 8,
-                                 false,
-                                 Overflow::Saturate,
-                                 "1",
-                                 "",
-                                 "what happened",
-                                 "1 \"band_low\" 2 \"band_high\" 3 \"fault_latched\" 4 \"fault_cleared\" "
-                                 "5 \"wheel_silent\" 6 \"wheel_restarted\" 7 \"bus_error\" 8 \"rx_overflow\" "
-                                 "9 \"config_refused\" 10 \"config_applied\" 11 \"wheel_back\""};
-inline constexpr SignalDef kSampleIndex{
-    "sample_index", 16, 32, false, Overflow::Wrap, "1", "", "sample at which it happened", nullptr};
-inline constexpr SignalDef kDetail{"detail",
-                                   48,
-                                   16,
-                                   false,
-                                   Overflow::Saturate,
-                                   "1",
-                                   "",
-                                   "code-specific: the count, the error class, the refusal reason",
-                                   nullptr};
+inline constexpr SignalDef kCode = field("code", 8, 8, "", "what happened",
+                                         "1 \"band_low\" 2 \"band_high\" 3 \"fault_latched\" 4 \"fault_cleared\" "
+                                         "5 \"wheel_silent\" 6 \"wheel_restarted\" 7 \"bus_error\" 8 \"rx_overflow\" "
+                                         "9 \"config_refused\" 10 \"config_applied\" 11 \"wheel_back\"");
+inline constexpr SignalDef kSampleIndex = rolling("sample_index", 16, 32, "", "sample at which it happened");
+inline constexpr SignalDef kDetail =
+    field("detail", 48, 16, "", "code-specific: the count, the error class, the refusal reason");
 inline constexpr const SignalDef* kSignals[] = {&kSeq, &kCode, &kSampleIndex, &kDetail};
 }  // namespace fsw_event
 
 namespace fsw_heartbeat {
-inline constexpr SignalDef kState{"state",
-                                  8,
-                                  8,
-                                  false,
-                                  Overflow::Saturate,
-                                  "1",
-                                  "",
-                                  "flight node state",
-                                  "0 \"not_configured\" 1 \"running\" 2 \"fault_latched\" 3 \"wheel_silent\""};
-inline constexpr SignalDef kTickTimingUs{
-    "tick_timing", 16, 16, false, Overflow::Saturate, "1", "us", "tick-timing bound in the monitor's band", nullptr};
-inline constexpr SignalDef kMaxTickLateUs{"max_tick_late",
-                                          32,
-                                          16,
-                                          false,
-                                          Overflow::Saturate,
-                                          "1",
-                                          "us",
-                                          "largest measured lateness of the sampling timer's wake-up",
-                                          nullptr};
-inline constexpr SignalDef kUptimeS{"uptime", 48, 16, false, Overflow::Wrap, "1", "s", "time since the node started",
-                                    nullptr};
+inline constexpr SignalDef kState = field("state", 8, 8, "", "flight node state",
+                                          "0 \"not_configured\" 1 \"running\" 2 \"fault_latched\" 3 \"wheel_silent\"");
+inline constexpr SignalDef kTickTimingUs =
+    field("tick_timing", 16, 16, "us", "tick-timing bound in the monitor's band");
+inline constexpr SignalDef kMaxTickLateUs =
+    field("max_tick_late", 32, 16, "us", "largest measured lateness of the sampling timer's wake-up");
+inline constexpr SignalDef kUptimeS = rolling("uptime", 48, 16, "s", "time since the node started");
 inline constexpr const SignalDef* kSignals[] = {&kSeq, &kState, &kTickTimingUs, &kMaxTickLateUs, &kUptimeS};
 }  // namespace fsw_heartbeat
 
 /// The configuration fields, shared by FswConfig (report) and CmdFswConfigure (request).
 namespace config_fields {
-inline constexpr SignalDef kPulsesPerRev{"pulses_per_rev", 8, 16, false, Overflow::Saturate, "1", "", "P", nullptr};
-inline constexpr SignalDef kSamplePeriodUs{"sample_period", 24, 24, false, Overflow::Saturate, "1", "us", "Ts",
-                                           nullptr};
-inline constexpr SignalDef kWindow{"window", 48, 8, false, Overflow::Saturate, "1", "", "Navg", nullptr};
-inline constexpr SignalDef kThetaE{
-    "theta_e", 56, 8, false, Overflow::Saturate, "0.1", "deg", "misplacement bound theta_e (0: ideal tacho model)",
-    nullptr};
+inline constexpr SignalDef kPulsesPerRev = field("pulses_per_rev", 8, 16, "", "P");
+inline constexpr SignalDef kSamplePeriodUs = field("sample_period", 24, 24, "us", "Ts");
+inline constexpr SignalDef kWindow = field("window", 48, 8, "", "Navg");
+inline constexpr SignalDef kThetaE =
+    scaled("theta_e", 56, 8, false, "0.1", "deg", "misplacement bound theta_e (0: ideal tacho model)");
 inline constexpr const SignalDef* kSignals[] = {&kSeq, &kPulsesPerRev, &kSamplePeriodUs, &kWindow, &kThetaE};
 }  // namespace config_fields
 
 // ---- commands ----
 namespace cmd_wheel_speed {
-inline constexpr SignalDef kRpm{
-    "speed", 8, 32, true, Overflow::Saturate, "0.0000152587890625", "rpm", "target wheel speed, RpmQ16", nullptr};
-inline constexpr SignalDef kRamp{
-    "ramp", 40, 16, false, Overflow::Saturate, "1", "rpm/s", "how fast to get there (0: at once)", nullptr};
+inline constexpr SignalDef kRpm = scaled("speed", 8, 32, true, kRpmQ16, "rpm", "target wheel speed, RpmQ16");
+inline constexpr SignalDef kRamp = field("ramp", 40, 16, "rpm/s", "how fast to get there (0: at once)");
 inline constexpr const SignalDef* kSignals[] = {&kSeq, &kRpm, &kRamp};
 }  // namespace cmd_wheel_speed
 
 namespace cmd_wheel_effect {
-inline constexpr SignalDef kEffect{"effect",
-                                   8,
-                                   8,
-                                   false,
-                                   Overflow::Saturate,
-                                   "1",
-                                   "",
-                                   "effect to inject",
-                                   "0 \"none\" 1 \"missed_pulses\" 2 \"spurious_pulses\" 3 \"dead_pulse\" "
-                                   "4 \"stuck_counter\" 5 \"theta_e\" 6 \"silent\" 7 \"restart\""};
-inline constexpr SignalDef kParam{"param",
-                                  16,
-                                  16,
-                                  false,
-                                  Overflow::Saturate,
-                                  "1",
-                                  "",
-                                  "missed/spurious: one every `param` edges; dead_pulse: pulse index; "
-                                  "theta_e: millidegrees; others: unused",
-                                  nullptr};
-inline constexpr SignalDef kDurationMs{
-    "duration", 32, 16, false, Overflow::Saturate, "1", "ms", "how long it lasts (0: until cleared with effect none)",
-    nullptr};
+inline constexpr SignalDef kEffect = field("effect", 8, 8, "", "effect to inject",
+                                           "0 \"none\" 1 \"missed_pulses\" 2 \"spurious_pulses\" 3 \"dead_pulse\" "
+                                           "4 \"stuck_counter\" 5 \"theta_e\" 6 \"silent\" 7 \"restart\"");
+inline constexpr SignalDef kParam = field("param", 16, 16, "",
+                                          "missed/spurious: one every `param` edges; dead_pulse: pulse index; "
+                                          "theta_e: millidegrees; others: unused");
+inline constexpr SignalDef kDurationMs =
+    field("duration", 32, 16, "ms", "how long it lasts (0: until cleared with effect none)");
 inline constexpr const SignalDef* kSignals[] = {&kSeq, &kEffect, &kParam, &kDurationMs};
 }  // namespace cmd_wheel_effect
 
 namespace cmd_fsw_clear {
-inline constexpr SignalDef kKey{
-    "key", 8, 8, false, Overflow::Saturate, "1", "", "must be 0xC1 (a stray frame does not clear a fault)", nullptr};
+inline constexpr SignalDef kKey = field("key", 8, 8, "", "must be 0xC1 (a stray frame does not clear a fault)");
 inline constexpr std::uint8_t kClearKey = 0xC1U;
 inline constexpr const SignalDef* kSignals[] = {&kSeq, &kKey};
 }  // namespace cmd_fsw_clear
 
 namespace cmd_ack {
-inline constexpr SignalDef kCommand{
-    "command", 8, 8, false, Overflow::Saturate, "1", "", "message code of the command answered", nullptr};
-inline constexpr SignalDef kResult{"result",
-                                   16,
-                                   8,
-                                   false,
-                                   Overflow::Saturate,
-                                   "1",
-                                   "",
-                                   "0 accepted; 1 malformed; 2 not allowed now; 16 + n: configuration refused "
-                                   "with core ConfigError n",
-                                   "0 \"accepted\" 1 \"malformed\" 2 \"not_allowed\" 17 \"pulses_per_rev\" "
-                                   "18 \"sample_period\" 19 \"window\" 20 \"counter_width\" 21 \"counter_too_narrow\" "
-                                   "22 \"theta_e\" 23 \"max_rpm\" 24 \"accel\" 25 \"persistence\" 26 \"tick_timing\" "
-                                   "27 \"count_speed\" 28 \"tacho_model\" 29 \"reference_source\""};
-inline constexpr SignalDef kCmdSeq{
-    "command_seq", 24, 8, false, Overflow::Wrap, "1", "", "sequence number of the command answered", nullptr};
+inline constexpr SignalDef kCommand = field("command", 8, 8, "", "message code of the command answered");
+inline constexpr SignalDef kResult =
+    field("result", 16, 8, "",
+          "0 accepted; 1 malformed; 2 not allowed now; 16 + n: configuration refused with core ConfigError n",
+          "0 \"accepted\" 1 \"malformed\" 2 \"not_allowed\" 17 \"pulses_per_rev\" "
+          "18 \"sample_period\" 19 \"window\" 20 \"counter_width\" 21 \"counter_too_narrow\" "
+          "22 \"theta_e\" 23 \"max_rpm\" 24 \"accel\" 25 \"persistence\" 26 \"tick_timing\" "
+          "27 \"count_speed\" 28 \"tacho_model\" 29 \"reference_source\"");
+inline constexpr SignalDef kCmdSeq = rolling("command_seq", 24, 8, "", "sequence number of the command answered");
 inline constexpr const SignalDef* kSignals[] = {&kSeq, &kCommand, &kResult, &kCmdSeq};
 inline constexpr std::uint8_t kAccepted = 0U;
 inline constexpr std::uint8_t kMalformed = 1U;
@@ -370,46 +262,43 @@ inline constexpr std::uint8_t kNotAllowed = 2U;
 inline constexpr std::uint8_t kConfigRefusedBase = 16U;
 }  // namespace cmd_ack
 
-#define RWTACHO_CAN_SIGNALS(ns) ns::kSignals, static_cast<std::uint8_t>(sizeof(ns::kSignals) / sizeof(ns::kSignals[0]))
-
 /// Every message of the protocol (the DBC lists them in this order).
 inline constexpr MessageDef kMessages[] = {
-    {Msg::FswEvent, kFswNode, "FSW_EVENT", 8, 0, Sender::Fsw, RWTACHO_CAN_SIGNALS(fsw_event),
+    {Msg::FswEvent, kFswNode, "FSW_EVENT", 8, 0, Sender::Fsw, signalsOf(fsw_event::kSignals),
      "the monitor flagged, latched or cleared a fault, or the node saw a bus problem"},
-    {Msg::WheelCounter, kWheelNode, "WHEEL_COUNTER", 8, 1, Sender::Wheel, RWTACHO_CAN_SIGNALS(wheel_counter),
+    {Msg::WheelCounter, kWheelNode, "WHEEL_COUNTER", 8, 1, Sender::Wheel, signalsOf(wheel_counter::kSignals),
      "the tacho counter board: cumulative edges and the time of the last one (a lost frame loses nothing)"},
-    {Msg::WheelHeartbeat, kWheelNode, "WHEEL_HEARTBEAT", 8, 1000, Sender::Wheel, RWTACHO_CAN_SIGNALS(wheel_heartbeat),
+    {Msg::WheelHeartbeat, kWheelNode, "WHEEL_HEARTBEAT", 8, 1000, Sender::Wheel, signalsOf(wheel_heartbeat::kSignals),
      "wheel electronics alive"},
-    {Msg::CmdWheelSpeed, kWheelNode, "CMD_WHEEL_SPEED", 8, 0, Sender::Ground, RWTACHO_CAN_SIGNALS(cmd_wheel_speed),
+    {Msg::CmdWheelSpeed, kWheelNode, "CMD_WHEEL_SPEED", 8, 0, Sender::Ground, signalsOf(cmd_wheel_speed::kSignals),
      "set the (simulated) wheel's speed"},
-    {Msg::CmdWheelEffect, kWheelNode, "CMD_WHEEL_EFFECT", 8, 0, Sender::Ground, RWTACHO_CAN_SIGNALS(cmd_wheel_effect),
+    {Msg::CmdWheelEffect, kWheelNode, "CMD_WHEEL_EFFECT", 8, 0, Sender::Ground, signalsOf(cmd_wheel_effect::kSignals),
      "inject an effect into the simulated wheel"},
-    {Msg::TelSample, kFswNode, "TEL_SAMPLE", 8, 100, Sender::Fsw, RWTACHO_CAN_SIGNALS(tel_sample),
+    {Msg::TelSample, kFswNode, "TEL_SAMPLE", 8, 100, Sender::Fsw, signalsOf(tel_sample::kSignals),
      "telemetry 1/6: the sample and its count (sent every Ts; 100 ms by default)"},
-    {Msg::TelSpeed, kFswNode, "TEL_SPEED", 8, 100, Sender::Fsw, RWTACHO_CAN_SIGNALS(tel_speed),
+    {Msg::TelSpeed, kFswNode, "TEL_SPEED", 8, 100, Sender::Fsw, signalsOf(tel_speed::kSignals),
      "telemetry 2/6: the averaged speed"},
-    {Msg::TelBand, kFswNode, "TEL_BAND", 8, 100, Sender::Fsw, RWTACHO_CAN_SIGNALS(tel_band),
+    {Msg::TelBand, kFswNode, "TEL_BAND", 8, 100, Sender::Fsw, signalsOf(tel_band::kSignals),
      "telemetry 3/6: the monitor's band"},
-    {Msg::TelStatus, kFswNode, "TEL_STATUS", 8, 100, Sender::Fsw, RWTACHO_CAN_SIGNALS(tel_status),
+    {Msg::TelStatus, kFswNode, "TEL_STATUS", 8, 100, Sender::Fsw, signalsOf(tel_status::kSignals),
      "telemetry 4/6: status bits"},
-    {Msg::TelCounters, kFswNode, "TEL_COUNTERS", 8, 100, Sender::Fsw, RWTACHO_CAN_SIGNALS(tel_counters),
+    {Msg::TelCounters, kFswNode, "TEL_COUNTERS", 8, 100, Sender::Fsw, signalsOf(tel_counters::kSignals),
      "telemetry 5/6: node fault counters"},
-    {Msg::TelFaults, kFswNode, "TEL_FAULTS", 8, 100, Sender::Fsw, RWTACHO_CAN_SIGNALS(tel_faults),
+    {Msg::TelFaults, kFswNode, "TEL_FAULTS", 8, 100, Sender::Fsw, signalsOf(tel_faults::kSignals),
      "telemetry 6/6: monitor violation totals and transmit drops"},
-    {Msg::FswHeartbeat, kFswNode, "FSW_HEARTBEAT", 8, 1000, Sender::Fsw, RWTACHO_CAN_SIGNALS(fsw_heartbeat),
+    {Msg::FswHeartbeat, kFswNode, "FSW_HEARTBEAT", 8, 1000, Sender::Fsw, signalsOf(fsw_heartbeat::kSignals),
      "flight node alive"},
-    {Msg::FswConfig, kFswNode, "FSW_CONFIG", 8, 1000, Sender::Fsw, RWTACHO_CAN_SIGNALS(config_fields),
+    {Msg::FswConfig, kFswNode, "FSW_CONFIG", 8, 1000, Sender::Fsw, signalsOf(config_fields::kSignals),
      "the configuration in force (makes a recorded log self-describing)"},
-    {Msg::CmdFswClearFault, kFswNode, "CMD_FSW_CLEAR_FAULT", 2, 0, Sender::Ground, RWTACHO_CAN_SIGNALS(cmd_fsw_clear),
+    {Msg::CmdFswClearFault, kFswNode, "CMD_FSW_CLEAR_FAULT", 2, 0, Sender::Ground, signalsOf(cmd_fsw_clear::kSignals),
      "clear a latched fault"},
-    {Msg::CmdFswConfigure, kFswNode, "CMD_FSW_CONFIGURE", 8, 0, Sender::Ground, RWTACHO_CAN_SIGNALS(config_fields),
+    {Msg::CmdFswConfigure, kFswNode, "CMD_FSW_CONFIGURE", 8, 0, Sender::Ground, signalsOf(config_fields::kSignals),
      "reconfigure the flight core; answered by CMD_ACK"},
-    {Msg::CmdAck, kFswNode, "FSW_CMD_ACK", 4, 0, Sender::Fsw, RWTACHO_CAN_SIGNALS(cmd_ack),
+    {Msg::CmdAck, kFswNode, "FSW_CMD_ACK", 4, 0, Sender::Fsw, signalsOf(cmd_ack::kSignals),
      "the flight node's answer to a command"},
-    {Msg::CmdAck, kWheelNode, "WHEEL_CMD_ACK", 4, 0, Sender::Wheel, RWTACHO_CAN_SIGNALS(cmd_ack),
+    {Msg::CmdAck, kWheelNode, "WHEEL_CMD_ACK", 4, 0, Sender::Wheel, signalsOf(cmd_ack::kSignals),
      "the wheel's answer to a command"},
 };
-#undef RWTACHO_CAN_SIGNALS
 
 inline constexpr std::uint32_t kMessageCount = sizeof(kMessages) / sizeof(kMessages[0]);
 

@@ -25,30 +25,28 @@ struct NodeCounters {
   std::uint16_t nodeFlags;  ///< node_flag:: bits
 };
 
-/// One decoded telemetry set, in the protocol's raw units.
+/// One telemetry set as the bus carries it: the core's telemetry and the node's counters, each
+/// field the protocol carries decoded in place (saturated to its signal's width; the core fields
+/// the bus does not carry are 0). The encoder reads the same members the decoder writes: one
+/// binding per signal (telemetry_frames.cpp), so the two cannot disagree.
 struct TelemetrySet {
   std::uint8_t seq;
-  std::uint32_t sampleIndex;
-  std::uint32_t count;
-  std::int32_t avgSpeedRpmQ16;
-  std::uint8_t periods;
-  std::uint8_t windowFill;
-  std::uint8_t version;
-  std::uint32_t bandLo;
-  std::uint32_t bandHi;
-  std::uint8_t consecutiveViolations;
-  std::uint32_t status;
-  std::uint16_t nodeFlags;
-  std::uint8_t maxConsecutiveViolations;
-  std::uint32_t overrunTicks;
-  std::uint32_t rxDropped;
-  std::uint32_t badFrames;
-  std::uint32_t wheelFramesLost;
-  std::uint32_t violationsLow;
-  std::uint32_t violationsHigh;
-  std::uint32_t txDropped;
-  std::uint32_t wheelFramesDisordered;
+  std::uint8_t version;  ///< TEL_SPEED.version
+  core::TachoTelemetry tel;
+  NodeCounters node;
 };
+
+/// Where each telemetry signal's value lives in a TelemetrySet (a test checks that every signal
+/// of every TEL_* message has exactly one).
+struct TelemetryBinding {
+  const SignalDef* signal;
+  void (*encode)(hal::CanFrame&, const SignalDef&, const TelemetrySet&);
+  void (*decode)(const hal::CanFrame&, const SignalDef&, TelemetrySet&);
+};
+/// The binding of `s`, or nullptr (not a telemetry signal, or the sequence number).
+const TelemetryBinding* telemetryBinding(const SignalDef& s);
+/// The TEL_* messages of one set, in sending order.
+extern const Msg kTelemetryParts[kTelemetryFrames];
 
 void encodeTelemetry(const core::TachoTelemetry& t, const NodeCounters& n, std::uint8_t seq,
                      std::array<hal::CanFrame, kTelemetryFrames>& out);
