@@ -21,7 +21,7 @@ std::string countLogFromCandump(const std::string& text, const std::string& name
   bool haveConfig = false, haveSample = false;
   std::uint32_t lastIndex = 0;
   std::uint32_t lastRxDropped = 0, lastBad = 0, lastWheelLost = 0;
-  std::vector<double> avgRpm, status, bandLo, bandHi, nodeFlags;
+  std::vector<double> avgRpm, status, bandLo, bandHi, nodeFlags, estRpm, estUnc, missing, spurious, faultIndex;
   std::size_t start = 0;
   std::uint64_t lineNo = 0;
   while (start < text.size()) {
@@ -119,12 +119,18 @@ std::string countLogFromCandump(const std::string& text, const std::string& name
     bandLo.push_back(static_cast<double>(s.tel.bandLo));
     bandHi.push_back(static_cast<double>(s.tel.bandHi));
     nodeFlags.push_back(static_cast<double>(s.node.nodeFlags));
+    // the estimator and pulse health (version-2 sets; 0 in a version-1 log)
+    estRpm.push_back(static_cast<double>(s.tel.estSpeedRpmQ16) / 65536.0);
+    estUnc.push_back(static_cast<double>(s.tel.estUncertaintyQ16) / 65536.0);
+    missing.push_back(static_cast<double>(s.tel.missingPulses));
+    spurious.push_back(static_cast<double>(s.tel.spuriousEdges));
+    faultIndex.push_back(s.tel.pulseFaultKind == 0U ? -1.0 : static_cast<double>(s.tel.pulseFaultIndex));
   }
   if (lines == 0U) {
     return name + ": empty candump log";
   }
   if (out.t.empty()) {
-    return name + ": no complete flight-node telemetry set (TEL_SAMPLE..TEL_FAULTS, ids 0x202..0x252) in " +
+    return name + ": no complete flight-node telemetry set (TEL_SAMPLE..TEL_PULSE, ids 0x202..0x272) in " +
            std::to_string(lines) + " frames";
   }
   if (haveConfig) {
@@ -140,8 +146,9 @@ std::string countLogFromCandump(const std::string& text, const std::string& name
   } else {
     return name + ": no FSW_CONFIG frame (id 0x292): the log does not say P and Ts";
   }
-  out.extraColumns = {"avg_rpm", "status", "band_lo", "band_hi", "node_flags"};
-  out.extra = {avgRpm, status, bandLo, bandHi, nodeFlags};
+  out.extraColumns = {"avg_rpm", "status",          "band_lo",        "band_hi",        "node_flags",
+                      "est_rpm", "est_uncertainty", "missing_pulses", "spurious_edges", "pulse_fault_index"};
+  out.extra = {avgRpm, status, bandLo, bandHi, nodeFlags, estRpm, estUnc, missing, spurious, faultIndex};
   auto meta = [&](const char* k, std::uint64_t v) { out.metadata[k] = std::to_string(v); };
   out.metadata["source"] = "candump";
   meta("can_frames", lines);

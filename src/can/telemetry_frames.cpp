@@ -75,6 +75,14 @@ const TelemetryBinding kBindings[] = {
     bind<Tel<&TachoTelemetry::violationsHigh>>(tel_faults::kViolationsHigh),
     bind<Node<&NodeCounters::txDropped>>(tel_faults::kTxDropped),
     bind<Node<&NodeCounters::wheelFramesDisordered>>(tel_faults::kWheelDisorder),
+    bind<Tel<&TachoTelemetry::estSpeedRpmQ16>>(tel_estimate::kEstSpeed),
+    bind<Tel<&TachoTelemetry::estUncertaintyQ16>>(tel_estimate::kEstUncertainty),
+    bind<Tel<&TachoTelemetry::missingPulses>>(tel_pulse::kMissingPulses),
+    bind<Tel<&TachoTelemetry::spuriousEdges>>(tel_pulse::kSpuriousEdges),
+    bind<Tel<&TachoTelemetry::droppedEdges>>(tel_pulse::kDroppedEdges),
+    bind<Tel<&TachoTelemetry::pulseFaultIndex>>(tel_pulse::kFaultIndex),
+    bind<Tel<&TachoTelemetry::pulseFaultKind>>(tel_pulse::kFaultKind),
+    bind<Tel<&TachoTelemetry::estimatorKind>>(tel_pulse::kEstimator),
 };
 
 int partOf(Msg m) {
@@ -88,8 +96,8 @@ int partOf(Msg m) {
 
 }  // namespace
 
-const Msg kTelemetryParts[kTelemetryFrames] = {Msg::TelSample, Msg::TelSpeed,    Msg::TelBand,
-                                               Msg::TelStatus, Msg::TelCounters, Msg::TelFaults};
+const Msg kTelemetryParts[kTelemetryFrames] = {Msg::TelSample,   Msg::TelSpeed,  Msg::TelBand,     Msg::TelStatus,
+                                               Msg::TelCounters, Msg::TelFaults, Msg::TelEstimate, Msg::TelPulse};
 
 const TelemetryBinding* telemetryBinding(const SignalDef& s) {
   for (const TelemetryBinding& b : kBindings) {
@@ -144,7 +152,12 @@ bool TelemetryAssembler::feed(const hal::CanFrame& f, const MessageDef& def, Tel
       b->decode(f, *sig, cur_);
     }
   }
-  if (parts_ != 0x3FU) {
+  constexpr std::uint32_t kV1Parts = (1U << kTelemetryFramesV1) - 1U;
+  constexpr std::uint32_t kAllParts = (1U << kTelemetryFrames) - 1U;
+  // a set is whole when every part its version has arrived (TEL_SPEED, part 2, says which)
+  const bool versionKnown = (parts_ & 2U) != 0U;
+  const std::uint32_t need = versionKnown && cur_.version <= 1U ? kV1Parts : kAllParts;
+  if ((parts_ & need) != need) {
     return false;
   }
   open_ = false;

@@ -78,13 +78,21 @@ int main(int argc, char** argv) {
     t.violationsHigh = 3U;
     t.consecutiveViolations = 2U;
     t.maxConsecutiveViolations = 200U;
+    t.estSpeedRpmQ16 = k == 2 ? -(33 << 16) - 21845 : (5999 << 16) + 1;
+    t.estUncertaintyQ16 = 98304U + static_cast<std::uint64_t>(k);
+    t.missingPulses = 65535U - static_cast<std::uint32_t>(k);
+    t.spuriousEdges = 12U;
+    t.droppedEdges = 255U;
+    t.pulseFaultIndex = static_cast<std::uint16_t>(1023 - k);
+    t.pulseFaultKind = static_cast<std::uint8_t>(k + 1);
+    t.estimatorKind = static_cast<std::uint8_t>(k);
     const can::NodeCounters n{1234U, 56U, 78U, 9U, 10U, 0x03FFU};
     std::array<hal::CanFrame, can::kTelemetryFrames> fr{};
     can::encodeTelemetry(t, n, static_cast<std::uint8_t>(250 + k), fr);
     const unsigned seq = 250U + static_cast<unsigned>(k);
     std::fprintf(exp, "%" PRIu32 " seq=%u sample_index=%" PRIu32 " count=%" PRIu32 "\n", fr[0].id, seq, t.sampleIndex,
                  t.count);
-    std::fprintf(exp, "%" PRIu32 " seq=%u avg_speed=%.17g periods=%u window_fill=%u version=1\n", fr[1].id, seq,
+    std::fprintf(exp, "%" PRIu32 " seq=%u avg_speed=%.17g periods=%u window_fill=%u version=2\n", fr[1].id, seq,
                  t.avgSpeedRpmQ16 / 65536.0, t.periods, t.windowFill);
     std::fprintf(exp, "%" PRIu32 " seq=%u band_lo=%" PRIu32 " band_hi=%" PRIu32 " consecutive_violations=%u\n",
                  fr[2].id, seq, t.bandLo, t.bandHi, t.consecutiveViolations);
@@ -98,6 +106,13 @@ int main(int argc, char** argv) {
                  "%" PRIu32 " seq=%u violations_low=%" PRIu32 " violations_high=%" PRIu32 " tx_dropped=%" PRIu32
                  " wheel_frames_disordered=%" PRIu32 "\n",
                  fr[5].id, seq, t.violationsLow, t.violationsHigh, n.txDropped, n.wheelFramesDisordered);
+    std::fprintf(exp, "%" PRIu32 " seq=%u est_speed=%.17g est_uncertainty=%.17g\n", fr[6].id, seq,
+                 t.estSpeedRpmQ16 / 65536.0, static_cast<double>(t.estUncertaintyQ16) / 65536.0);
+    std::fprintf(exp,
+                 "%" PRIu32 " seq=%u missing_pulses=%" PRIu32 " spurious_edges=%" PRIu32 " dropped_edges=%" PRIu32
+                 " pulse_fault_index=%u pulse_fault_kind=%u estimator=%u\n",
+                 fr[7].id, seq, t.missingPulses, t.spuriousEdges, t.droppedEdges, t.pulseFaultIndex, t.pulseFaultKind,
+                 t.estimatorKind);
     for (const hal::CanFrame& f : fr) {
       std::fprintf(log, "%s\n", can::formatCandumpLine(f, ts += 1000U, "vcan0").c_str());
     }

@@ -19,7 +19,8 @@ std::string configLine(std::uint32_t p, std::uint32_t tsUs, std::uint64_t ts) {
   return formatCandumpLine(f, ts, "vcan0") + "\n";
 }
 
-std::string setLines(std::uint32_t index, std::uint32_t count, std::uint64_t ts, int parts = 6) {
+std::string setLines(std::uint32_t index, std::uint32_t count, std::uint64_t ts,
+                     int parts = static_cast<int>(kTelemetryFrames)) {
   core::TachoTelemetry t{};
   t.sampleIndex = index;
   t.count = count;
@@ -53,6 +54,40 @@ TEST(CandumpCountLog, TelemetryBecomesTheCountLog) {
   EXPECT_EQ(log.metadata["source"], "candump");
 }
 
+TEST(CandumpCountLog, TheEstimatorAndPulseHealthBecomeColumns) {
+  core::TachoTelemetry t{};
+  t.sampleIndex = 3;
+  t.count = 9;
+  t.periods = 1;
+  t.status = core::status::kCountValid | core::status::kCaptureEstimate | core::status::kPulseMissing;
+  t.estSpeedRpmQ16 = (30 << 16) + 32768;  // 30.5 rpm
+  t.estUncertaintyQ16 = 16384;            // 0.25 pulses
+  t.missingPulses = 4;
+  t.spuriousEdges = 1;
+  t.pulseFaultIndex = 11;
+  t.pulseFaultKind = 1;
+  std::array<hal::CanFrame, kTelemetryFrames> fr{};
+  encodeTelemetry(t, NodeCounters{}, 3, fr);
+  std::string text = configLine(18, 100000, 0);
+  for (const auto& f : fr)
+    text += formatCandumpLine(f, 10, "vcan0") + "\n";
+  io::CountLog log;
+  ASSERT_EQ(countLogFromCandump(text, "bus.log", log), "");
+  ASSERT_EQ(log.size(), 1U);
+  auto column = [&](const std::string& name) {
+    for (std::size_t i = 0; i < log.extraColumns.size(); ++i)
+      if (log.extraColumns[i] == name)
+        return log.extra[i][0];
+    ADD_FAILURE() << "no column " << name;
+    return -99.0;
+  };
+  EXPECT_DOUBLE_EQ(column("est_rpm"), 30.5);
+  EXPECT_DOUBLE_EQ(column("est_uncertainty"), 0.25);
+  EXPECT_DOUBLE_EQ(column("missing_pulses"), 4.0);
+  EXPECT_DOUBLE_EQ(column("spurious_edges"), 1.0);
+  EXPECT_DOUBLE_EQ(column("pulse_fault_index"), 11.0);
+}
+
 TEST(CandumpCountLog, WithoutConfigTheLogCannotSayPAndTs) {
   io::CountLog log;
   const std::string err = countLogFromCandump(setLines(1, 5, 0), "bus.log", log);
@@ -63,7 +98,7 @@ TEST(CandumpCountLog, AConfigurationChangeIsNamedWithItsLine) {
   io::CountLog log;
   const std::string text = configLine(18, 100000, 0) + setLines(1, 5, 10) + configLine(36, 100000, 20);
   const std::string err = countLogFromCandump(text, "bus.log", log);
-  EXPECT_NE(err.find("bus.log:8:"), std::string::npos) << err;
+  EXPECT_NE(err.find("bus.log:10:"), std::string::npos) << err;
   EXPECT_NE(err.find("P 18 -> 36"), std::string::npos) << err;
 }
 

@@ -23,6 +23,14 @@ core::TachoTelemetry sample(std::uint32_t index, std::uint32_t count) {
   t.overrunTicks = 3;
   t.consecutiveViolations = 5;
   t.maxConsecutiveViolations = 300;  // saturates at 255
+  t.estSpeedRpmQ16 = -(49 << 16) - 3;
+  t.estUncertaintyQ16 = 40000;
+  t.missingPulses = 2;
+  t.spuriousEdges = 3;
+  t.droppedEdges = 4;
+  t.pulseFaultIndex = 17;
+  t.pulseFaultKind = 1;
+  t.estimatorKind = 1;
   return t;
 }
 
@@ -69,13 +77,48 @@ TEST(TelemetryFrames, RoundTripEveryField) {
   EXPECT_EQ(s.node.wheelFramesLost, 13U);
   EXPECT_EQ(s.node.wheelFramesDisordered, 14U);
   EXPECT_EQ(s.node.txDropped, 15U);
+  EXPECT_EQ(s.tel.estSpeedRpmQ16, -(49 << 16) - 3);
+  EXPECT_EQ(s.tel.estUncertaintyQ16, 40000U);
+  EXPECT_EQ(s.tel.missingPulses, 2U);
+  EXPECT_EQ(s.tel.spuriousEdges, 3U);
+  EXPECT_EQ(s.tel.droppedEdges, 4U);
+  EXPECT_EQ(s.tel.pulseFaultIndex, 17U);
+  EXPECT_EQ(s.tel.pulseFaultKind, 1U);
+  EXPECT_EQ(s.tel.estimatorKind, 1U);
+}
+
+TEST(TelemetryFrames, AVersion1SetOfSixPartsStillDecodes) {
+  std::array<hal::CanFrame, kTelemetryFrames> fr{};
+  encodeTelemetry(sample(8, 321), NodeCounters{}, 4, fr);
+  putUnsigned(fr[1], tel_speed::kVersion, 1U);  // as a version-1 node sent it, without parts 7 and 8
+  Bus b;
+  for (std::size_t i = 0; i < kTelemetryFramesV1; ++i)
+    b.feed(fr[i]);
+  ASSERT_EQ(b.sets, 1);
+  EXPECT_EQ(b.last.version, 1U);
+  EXPECT_EQ(b.last.tel.count, 321U);
+  EXPECT_EQ(b.last.tel.missingPulses, 0U) << "a version-1 set carries no pulse health";
+}
+
+TEST(TelemetryFrames, AVersion2SetWithoutItsPulseHealthIsTruncated) {
+  std::array<hal::CanFrame, kTelemetryFrames> a{}, c{};
+  encodeTelemetry(sample(1, 10), NodeCounters{}, 1, a);
+  encodeTelemetry(sample(2, 11), NodeCounters{}, 2, c);
+  Bus b;
+  for (std::size_t i = 0; i < kTelemetryFramesV1; ++i)
+    b.feed(a[i]);  // TEL_ESTIMATE and TEL_PULSE of set 1 lost
+  EXPECT_EQ(b.sets, 0) << "a version-2 set is not whole without its last two parts";
+  for (const auto& f : c)
+    b.feed(f);
+  EXPECT_EQ(b.sets, 1);
+  EXPECT_EQ(b.a.truncated(), 1U);
 }
 
 TEST(TelemetryFrames, OrderOfPartsDoesNotMatter) {
   std::array<hal::CanFrame, kTelemetryFrames> fr{};
   encodeTelemetry(sample(5, 100), NodeCounters{}, 1, fr);
   Bus b;
-  for (int i = 5; i >= 0; --i)
+  for (int i = static_cast<int>(kTelemetryFrames) - 1; i >= 0; --i)
     b.feed(fr[static_cast<std::size_t>(i)]);
   EXPECT_EQ(b.sets, 1);
   EXPECT_EQ(b.last.tel.count, 100U);

@@ -143,7 +143,8 @@ void checkFromFedFrames(const can::TelemetrySet& s, const std::vector<CanFrame>&
     }
     have[part] = have[part] || same;
   }
-  for (std::size_t p = 0; p < can::kTelemetryFrames; ++p) {
+  const std::size_t parts = s.version <= 1U ? can::kTelemetryFramesV1 : can::kTelemetryFrames;
+  for (std::size_t p = 0; p < parts; ++p) {
     FUZZ_CHECK(have[p], "a completed set holds fields of part " + std::to_string(p + 1) +
                             " that no frame fed with its seq carried");
   }
@@ -196,7 +197,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     }
   }
   FUZZ_CHECK(tel.complete() == sets, "complete() is not the sets returned");
-  FUZZ_CHECK(can::kTelemetryFrames * tel.complete() + tel.duplicateFrames() + tel.truncated() <= telFrames,
+  FUZZ_CHECK(can::kTelemetryFramesV1 * tel.complete() + tel.duplicateFrames() + tel.truncated() <= telFrames,
              "the reassembler counts more than the frames fed");
   FUZZ_CHECK(tel.sets().received() == sets, "set sequence accounting misses sets");
   FUZZ_CHECK(wheel.received() == wheelFrames, "wheel sequence accounting misses frames");

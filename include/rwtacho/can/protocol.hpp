@@ -20,7 +20,9 @@
 
 namespace rwtacho::can {
 
-inline constexpr std::uint8_t kProtocolVersion = 1U;
+/// 2: the telemetry set grew from six frames to eight (TEL_ESTIMATE, TEL_PULSE appended; the
+/// first six unchanged but for TEL_SPEED.version). A receiver decodes version-1 sets too.
+inline constexpr std::uint8_t kProtocolVersion = 2U;
 inline constexpr std::uint8_t kWheelNode = 1U;
 inline constexpr std::uint8_t kFswNode = 2U;
 
@@ -35,6 +37,8 @@ enum class Msg : std::uint8_t {
   TelStatus = 0x23,
   TelCounters = 0x24,
   TelFaults = 0x25,
+  TelEstimate = 0x26,
+  TelPulse = 0x27,
   FswHeartbeat = 0x28,
   FswConfig = 0x29,
   CmdWheelSpeed = 0x18,
@@ -131,7 +135,7 @@ inline constexpr SignalDef kUptimeMs =
 inline constexpr const SignalDef* kSignals[] = {&kSeq, &kState, &kSpeedCmd, &kUptimeMs};
 }  // namespace wheel_heartbeat
 
-// ---- flight node -> bus: per-sample telemetry, six frames sharing one seq per sample ----
+// ---- flight node -> bus: per-sample telemetry, eight frames sharing one seq per sample ----
 namespace tel_sample {
 inline constexpr SignalDef kSampleIndex =
     rolling("sample_index", 8, 32, "", "tick number of this sample; a jump > 1 means samples lost in the node");
@@ -145,7 +149,8 @@ inline constexpr SignalDef kAvgSpeed =
 inline constexpr SignalDef kPeriods =
     field("periods", 40, 8, "", "sampling periods the count spans (1 unless the task overran)");
 inline constexpr SignalDef kWindowFill = field("window_fill", 48, 8, "", "entries in the moving average");
-inline constexpr SignalDef kVersion = field("version", 56, 8, "", "telemetry layout version (1)");
+inline constexpr SignalDef kVersion =
+    field("version", 56, 8, "", "telemetry layout version (2: eight parts; 1: the first six only)");
 inline constexpr const SignalDef* kSignals[] = {&kSeq, &kAvgSpeed, &kPeriods, &kWindowFill, &kVersion};
 }  // namespace tel_speed
 
@@ -187,6 +192,32 @@ inline constexpr SignalDef kWheelDisorder =
     field("wheel_frames_disordered", 56, 8, "frames", "wheel counter frames duplicated or out of order");
 inline constexpr const SignalDef* kSignals[] = {&kSeq, &kViolationsLow, &kViolationsHigh, &kTxDropped, &kWheelDisorder};
 }  // namespace tel_faults
+
+namespace tel_estimate {
+inline constexpr SignalDef kEstSpeed = scaled("est_speed", 8, 32, true, kRpmQ16, "rpm",
+                                              "the configured estimator's speed, RpmQ16 (status bit 22: a capture "
+                                              "estimator's, else the moving average's)");
+inline constexpr SignalDef kEstUncertainty = scaled("est_uncertainty", 40, 24, false, "0.0000152587890625", "pulses",
+                                                    "the bound the estimator claims on its count per period, Q16");
+inline constexpr const SignalDef* kSignals[] = {&kSeq, &kEstSpeed, &kEstUncertainty};
+}  // namespace tel_estimate
+
+namespace tel_pulse {
+inline constexpr SignalDef kMissingPulses =
+    field("missing_pulses", 8, 16, "pulses", "total pulses pulse health flagged dead (status bit 23 this sample)");
+inline constexpr SignalDef kSpuriousEdges =
+    field("spurious_edges", 24, 16, "edges", "total edges pulse health flagged spurious (status bit 24)");
+inline constexpr SignalDef kDroppedEdges =
+    field("dropped_edges", 40, 8, "edges", "total edge timestamps the capture ring dropped (status bit 26)");
+inline constexpr SignalDef kFaultIndex =
+    field("pulse_fault_index", 48, 10, "", "pulse index 0..P-1 of the last pulse fault");
+inline constexpr SignalDef kFaultKind = field("pulse_fault_kind", 58, 2, "", "kind of the last pulse fault",
+                                              "0 \"none\" 1 \"missing\" 2 \"spurious\" 3 \"moved\"");
+inline constexpr SignalDef kEstimator = field("estimator", 60, 4, "", "the estimator in force",
+                                              "0 \"moving_average\" 1 \"calibrated\" 2 \"t_method\" 3 \"mt_method\"");
+inline constexpr const SignalDef* kSignals[] = {&kSeq,        &kMissingPulses, &kSpuriousEdges, &kDroppedEdges,
+                                                &kFaultIndex, &kFaultKind,     &kEstimator};
+}  // namespace tel_pulse
 
 namespace fsw_event {
 inline constexpr SignalDef kCode = field("code", 8, 8, "", "what happened",
@@ -275,17 +306,21 @@ inline constexpr MessageDef kMessages[] = {
     {Msg::CmdWheelEffect, kWheelNode, "CMD_WHEEL_EFFECT", 8, 0, Sender::Ground, signalsOf(cmd_wheel_effect::kSignals),
      "inject an effect into the simulated wheel"},
     {Msg::TelSample, kFswNode, "TEL_SAMPLE", 8, 100, Sender::Fsw, signalsOf(tel_sample::kSignals),
-     "telemetry 1/6: the sample and its count (sent every Ts; 100 ms by default)"},
+     "telemetry 1/8: the sample and its count (sent every Ts; 100 ms by default)"},
     {Msg::TelSpeed, kFswNode, "TEL_SPEED", 8, 100, Sender::Fsw, signalsOf(tel_speed::kSignals),
-     "telemetry 2/6: the averaged speed"},
+     "telemetry 2/8: the averaged speed"},
     {Msg::TelBand, kFswNode, "TEL_BAND", 8, 100, Sender::Fsw, signalsOf(tel_band::kSignals),
-     "telemetry 3/6: the monitor's band"},
+     "telemetry 3/8: the monitor's band"},
     {Msg::TelStatus, kFswNode, "TEL_STATUS", 8, 100, Sender::Fsw, signalsOf(tel_status::kSignals),
-     "telemetry 4/6: status bits"},
+     "telemetry 4/8: status bits"},
     {Msg::TelCounters, kFswNode, "TEL_COUNTERS", 8, 100, Sender::Fsw, signalsOf(tel_counters::kSignals),
-     "telemetry 5/6: node fault counters"},
+     "telemetry 5/8: node fault counters"},
     {Msg::TelFaults, kFswNode, "TEL_FAULTS", 8, 100, Sender::Fsw, signalsOf(tel_faults::kSignals),
-     "telemetry 6/6: monitor violation totals and transmit drops"},
+     "telemetry 6/8: monitor violation totals and transmit drops"},
+    {Msg::TelEstimate, kFswNode, "TEL_ESTIMATE", 8, 100, Sender::Fsw, signalsOf(tel_estimate::kSignals),
+     "telemetry 7/8: the configured estimator's speed and the bound it claims (issue 11)"},
+    {Msg::TelPulse, kFswNode, "TEL_PULSE", 8, 100, Sender::Fsw, signalsOf(tel_pulse::kSignals),
+     "telemetry 8/8: pulse health (issue 11)"},
     {Msg::FswHeartbeat, kFswNode, "FSW_HEARTBEAT", 8, 1000, Sender::Fsw, signalsOf(fsw_heartbeat::kSignals),
      "flight node alive"},
     {Msg::FswConfig, kFswNode, "FSW_CONFIG", 8, 1000, Sender::Fsw, signalsOf(config_fields::kSignals),

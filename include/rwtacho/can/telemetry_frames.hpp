@@ -1,4 +1,4 @@
-// The flight node's per-sample telemetry on the bus: six frames (TEL_SAMPLE .. TEL_FAULTS) that
+// The flight node's per-sample telemetry on the bus: eight frames (TEL_SAMPLE .. TEL_PULSE) that
 // share one sequence number; the encoder from core::TachoTelemetry and the receiver's
 // reassembler, which counts incomplete (truncated) sets, lost sets, duplicates and reordering.
 #pragma once
@@ -13,7 +13,9 @@
 
 namespace rwtacho::can {
 
-inline constexpr std::uint32_t kTelemetryFrames = 6U;
+inline constexpr std::uint32_t kTelemetryFrames = 8U;
+/// A version-1 set (recorded before TEL_ESTIMATE and TEL_PULSE) has only the first six parts.
+inline constexpr std::uint32_t kTelemetryFramesV1 = 6U;
 
 /// What the flight node adds to the core's telemetry (totals since start).
 struct NodeCounters {
