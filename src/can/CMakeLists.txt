@@ -8,7 +8,7 @@ target_include_directories(rwtacho_can_proto PUBLIC ${PROJECT_SOURCE_DIR}/includ
 target_link_libraries(rwtacho_can_proto PUBLIC rwtacho_hal rwtacho_core)
 rwtacho_host_target(rwtacho_can_proto)
 
-add_library(rwtacho_can STATIC dbc_writer.cpp doc_writer.cpp candump_log.cpp candump_count_log.cpp)
+add_library(rwtacho_can STATIC dbc_writer.cpp doc_writer.cpp candump_log.cpp candump_count_log.cpp wheel_count_log.cpp)
 target_link_libraries(rwtacho_can PUBLIC rwtacho_can_proto rwtacho_io)
 rwtacho_host_target(rwtacho_can)
 

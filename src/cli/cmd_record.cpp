@@ -18,22 +18,31 @@
 #include "commands.hpp"
 #include "rwtacho/can/candump_count_log.hpp"
 #include "rwtacho/can/candump_log.hpp"
+#include "rwtacho/can/wheel_count_log.hpp"
 
 namespace rwtacho::cli {
 
 int cmdRecord(int argc, char** argv) {
   std::optional<std::string> iface, out, decode;
-  std::optional<double> duration;
-  ArgParser ap("record", "--out LOG [--can IFACE] [--duration S] | --decode LOG --out CSV",
+  std::optional<double> duration, wheelTs;
+  std::optional<std::int64_t> pulses;
+  bool wheel = false;
+  ArgParser ap("record",
+               "--out LOG [--can IFACE] [--duration S] | --decode LOG --out CSV [--wheel --ts S [--pulses-per-rev P]]",
                "Records every frame on IFACE in the candump -L format:\n"
                "  (1700000000.123456) vcan0 123#DEADBEEF\n"
                "(kernel receive time, CLOCK_REALTIME). With --decode, decodes such a log (the flight\n"
-               "node's telemetry) into the count-log CSV that rwtacho analyze reads.\n"
+               "node's telemetry) into the count-log CSV that rwtacho analyze reads; with --wheel, the\n"
+               "wheel's own counter frames (count and time of the last edge, in the wheel's clock)\n"
+               "sampled every --ts seconds of the wheel's clock instead (no flight-node tick timing).\n"
                "Exit status: 0 done, 1 the bus or the file failed, 2 a bad option.");
   ap.text("--can", "IFACE", "CAN interface (default vcan0)", iface);
   ap.text("--out", "FILE", "log to write (record) or count-log CSV (decode)", out);
   ap.real("--duration", "S", "stop after S seconds (default: at SIGINT/SIGTERM)", duration);
   ap.text("--decode", "LOG", "decode a recorded candump -L log instead of recording", decode);
+  ap.flag("--wheel", "with --decode: count log from the WHEEL_COUNTER frames, not the telemetry", wheel);
+  ap.real("--ts", "S", "with --wheel: sampling period of the count log, seconds of the wheel's clock", wheelTs);
+  ap.integer("--pulses-per-rev", "P", "with --wheel: P (default: the log's FSW_CONFIG)", pulses);
   switch (ap.parse(argc, argv, 2)) {
     case ArgParser::Result::Help: std::fputs(ap.message().c_str(), stdout); return 0;
     case ArgParser::Result::Error: return usageError("record", ap.message());
@@ -42,9 +51,42 @@ int cmdRecord(int argc, char** argv) {
   if (!out || out->empty()) {
     return usageError("record", "--out is required");
   }
+  if ((wheel || wheelTs || pulses) && !decode) {
+    return usageError("record", "--wheel, --ts and --pulses-per-rev go with --decode");
+  }
+  if (wheel && !(wheelTs && *wheelTs > 0.0)) {
+    return usageError("record", "--wheel needs --ts S > 0");
+  }
+  if ((wheelTs || pulses) && !wheel) {
+    return usageError("record", "--ts and --pulses-per-rev go with --wheel");
+  }
+  if (pulses && (*pulses < 1 || *pulses > 1024)) {
+    return usageError("record", "--pulses-per-rev must be 1..1024");
+  }
   if (decode) {
     io::CountLog log;
-    const std::string err = can::readCountLogAnyFormat(*decode, log);
+    std::string err;
+    if (wheel) {
+      std::FILE* in = std::fopen(decode->c_str(), "rb");
+      if (in == nullptr) {
+        std::fprintf(stderr, "rwtacho record: error: cannot read %s: %s\n", decode->c_str(), std::strerror(errno));
+        return 1;
+      }
+      std::string text;
+      char buf[65536];
+      for (std::size_t n; (n = std::fread(buf, 1, sizeof buf, in)) > 0;) {
+        text.append(buf, n);
+      }
+      std::fclose(in);
+      can::WheelLogOptions o;
+      o.tsSec = *wheelTs;
+      if (pulses) {
+        o.pulsesPerRev = static_cast<int>(*pulses);
+      }
+      err = can::countLogFromWheelFrames(text, *decode, o, log);
+    } else {
+      err = can::readCountLogAnyFormat(*decode, log);
+    }
     if (!err.empty()) {
       std::fprintf(stderr, "rwtacho record: error: %s\n", err.c_str());
       return 1;

@@ -129,9 +129,12 @@ int cmdWheel(int argc, char** argv) {
   std::uint32_t edgeCount = 0, lastEdgeUs = 0;
   std::uint8_t seq = 0, hbSeq = 0, ackSeq = 0;
   std::uint64_t bootUs = startUs, nextHbUs = startUs, edgesPlayed = 0, sent = 0;
-  // timer expirations, and those that passed while the process was not running (one frame is
-  // sent per wake-up, carrying the total: a frame a starved sender could not send is not queued)
-  std::uint64_t expirations = 0, expirationsMissed = 0;
+  // Timer periods, and those that passed while the process was not running. The periodic timer
+  // keeps the periods on their absolute grid (no drift from a sleep per frame); a late wake-up
+  // sends one frame with the total at that instant, as a board whose frame slot passed would.
+  // Frames for the periods slept through are not sent late: their totals would be older than
+  // their receive time, and the flight node times its sample boundaries by the receive time.
+  std::uint64_t expirations = 0, expirationsLate = 0;
   Injection inj;
   const std::uint64_t endUs = startUs + static_cast<std::uint64_t>(horizon * 1e6);
   auto ack = [&](std::uint8_t cmd, std::uint8_t cmdSeq, std::uint8_t result) {
@@ -197,7 +200,7 @@ int cmdWheel(int argc, char** argv) {
       continue;
     }
     expirations += fired;
-    expirationsMissed += fired - 1U;
+    expirationsLate += fired - 1U;
     const std::uint64_t now = can_node::monotonicUs();
     if (now >= endUs) {
       break;
@@ -220,7 +223,7 @@ int cmdWheel(int argc, char** argv) {
       lastEdgeUs = static_cast<std::uint32_t>(static_cast<std::uint64_t>(e.tSec * 1e6) + (w.originUs - bootUs));
     });
     if (inj.effect == kSilent) {
-      continue;
+      continue;  // a silent wheel sends nothing
     }
     hal::CanFrame c = can::makeFrame(counterDef, seq++);
     can::putUnsigned(c, can::wheel_counter::kEdgeCount, edgeCount);
@@ -244,7 +247,7 @@ int cmdWheel(int argc, char** argv) {
                "%u send errors; %llu timer periods, %llu of them passed while the wheel was not running\n",
                static_cast<unsigned long long>(edgesPlayed), edgeCount, static_cast<unsigned long long>(sent),
                st.txDropped, st.txErrors, static_cast<unsigned long long>(expirations),
-               static_cast<unsigned long long>(expirationsMissed));
+               static_cast<unsigned long long>(expirationsLate));
   return 0;
 }
 

@@ -9,6 +9,7 @@ add_executable(can_tests
   test_sequence.cpp
   test_telemetry_frames.cpp
   test_telemetry_wire.cpp
+  test_wheel_count_log.cpp
   test_candump_log.cpp
   test_candump_count_log.cpp
   test_dbc.cpp
