@@ -47,8 +47,11 @@ std::string countLogFromWheelFrames(const std::string& text, const std::string& 
   if (!(opt.tsSec > 0.0)) {
     return name + ": the sampling period must be > 0 s";
   }
-  std::vector<EdgeMark> marks;
-  SequenceTracker seq;
+  std::vector<EdgeMark> marks, edgeMarks;  // from WHEEL_COUNTER, from WHEEL_EDGES
+  SequenceTracker seq, edgeSeq;
+  std::uint16_t lastEdgeLow = 0U;
+  std::uint32_t lastEdgeTime = 0U;
+  std::uint64_t edgeFrames = 0U, edgesMissing = 0U;
   std::uint32_t lastCount = 0U, lastTime = 0U;
   std::uint64_t frames = 0U, wrongDlc = 0U, cutLastLine = 0U, timeWithoutEdge = 0U;
   std::optional<int> configP;
@@ -94,6 +97,35 @@ std::string countLogFromWheelFrames(const std::string& text, const std::string& 
       configP = static_cast<int>(getUnsigned(r.frame, config_fields::kPulsesPerRev));
       continue;
     }
+    if (def->msg == Msg::WheelEdges) {
+      ++edgeFrames;
+      if (edgeSeq.accept(r.frame.data[0]) == SeqVerdict::Duplicate) {
+        continue;
+      }
+      const auto first = static_cast<std::uint16_t>(getUnsigned(r.frame, wheel_edges::kFirstEdge));
+      const auto time = static_cast<std::uint32_t>(getUnsigned(r.frame, wheel_edges::kEdgeTime));
+      const auto next = static_cast<std::uint32_t>(getUnsigned(r.frame, wheel_edges::kNextDelta));
+      if (edgeMarks.empty()) {
+        edgeMarks.push_back({0U, static_cast<double>(time)});
+      } else {
+        const auto step = static_cast<std::int16_t>(static_cast<std::uint16_t>(first - lastEdgeLow));
+        if (step <= 0) {
+          return name + ":" + std::to_string(lineNo) +
+                 ": the wheel's edge numbers go back here (the wheel restarted): split the log at this line";
+        }
+        edgesMissing += static_cast<std::uint64_t>(step - 1);  // edges of lost frames
+        edgeMarks.push_back({edgeMarks.back().edges + static_cast<std::uint64_t>(step),
+                             edgeMarks.back().timeUs + static_cast<double>((time - lastEdgeTime) & 0xFFFFFFU)});
+      }
+      lastEdgeLow = first;
+      lastEdgeTime = time;
+      if (next != 0U) {
+        edgeMarks.push_back({edgeMarks.back().edges + 1U, edgeMarks.back().timeUs + static_cast<double>(next - 1U)});
+        lastEdgeLow = static_cast<std::uint16_t>(first + 1U);
+        lastEdgeTime = (time + next - 1U) & 0xFFFFFFU;
+      }
+      continue;
+    }
     if (def->msg != Msg::WheelCounter) {
       continue;
     }
@@ -130,9 +162,14 @@ std::string countLogFromWheelFrames(const std::string& text, const std::string& 
   if (!p || *p < 1 || *p > 1024) {
     return name + ": pulses per revolution unknown (no FSW_CONFIG frame in the log): give it (1..1024)";
   }
+  // the edge events time every edge; the counter frames only the last of each frame's
+  const bool fromEdges = edgeMarks.size() >= 2U;
+  if (fromEdges) {
+    marks.swap(edgeMarks);
+  }
   if (marks.size() < 2U) {
     return name + ": fewer than two WHEEL_COUNTER frames with new edges (id 0x101) in " + std::to_string(frames) +
-           " wheel frames";
+           " counter frames, and fewer than two WHEEL_EDGES edges (id 0x121)";
   }
   const double tsUs = opt.tsSec * 1e6;
   const double t0 = marks.front().timeUs;
@@ -158,7 +195,9 @@ std::string countLogFromWheelFrames(const std::string& text, const std::string& 
   std::snprintf(buf, sizeof buf, "%.6f", opt.tsSec);
   out.metadata["ts"] = buf;
   auto meta = [&](const char* k, std::uint64_t v) { out.metadata[k] = std::to_string(v); };
-  out.metadata["source"] = "candump-wheel-counter";
+  out.metadata["source"] = fromEdges ? "candump-wheel-edges" : "candump-wheel-counter";
+  meta("wheel_edge_frames", edgeFrames);
+  meta("wheel_edges_of_lost_frames", edgesMissing);
   meta("wheel_frames", frames);
   meta("wheel_frames_lost", seq.lost());
   meta("wheel_frames_disordered", seq.duplicates() + seq.reordered());

@@ -9,6 +9,7 @@
 #include <memory>
 #include <poll.h>
 #include <unistd.h>
+#include <vector>
 
 #include "args.hpp"
 #include "can_node.hpp"
@@ -64,6 +65,7 @@ int cmdWheel(int argc, char** argv) {
   std::optional<std::string> iface;
   std::optional<std::int64_t> pulses, seed, periodUs;
   std::optional<double> rpm, thetaE, duration, phase;
+  bool edgeEvents = false;
   ArgParser ap("wheel", "--rpm RPM [--can IFACE] [--pulses-per-rev P] [--theta-e DEG] [--effect ...]...",
                "The simulated reaction wheel on a CAN bus: its tacho edges, played in real time, are\n"
                "counted and sent as WHEEL_COUNTER frames (docs/can-protocol.md). Command frames set the\n"
@@ -78,6 +80,7 @@ int cmdWheel(int argc, char** argv) {
   ap.repeated("--effect", "NAME[:key=value,...]", "a physical effect of the library (rwtacho simulate --help)",
               o.effects);
   ap.integer("--counter-period-us", "US", "WHEEL_COUNTER period, microseconds (default 1000: 1 kHz)", periodUs);
+  ap.flag("--edge-events", "also send every counted edge's time as WHEEL_EDGES frames", edgeEvents);
   ap.real("--duration", "S", "stop after S seconds (default: at SIGINT/SIGTERM, at most 1 day)", duration);
   switch (ap.parse(argc, argv, 2)) {
     case ArgParser::Result::Help: std::fputs(ap.message().c_str(), stdout); return 0;
@@ -125,6 +128,15 @@ int cmdWheel(int argc, char** argv) {
 
   const can::MessageDef& counterDef = can::messageDef(can::Msg::WheelCounter, can::kWheelNode);
   const can::MessageDef& hbDef = can::messageDef(can::Msg::WheelHeartbeat, can::kWheelNode);
+  const can::MessageDef& edgesDef = can::messageDef(can::Msg::WheelEdges, can::kWheelNode);
+  // edge events since the last wake-up: the edge's number (the cumulative count) and time
+  struct EdgeEvent {
+    std::uint32_t number;
+    std::uint32_t timeUs;
+  };
+  std::vector<EdgeEvent> pendingEdges;
+  std::uint8_t edgesSeq = 0;
+  std::uint64_t edgeFrames = 0;
   const can::MessageDef& ackDef = can::messageDef(can::Msg::CmdAck, can::kWheelNode);
   std::uint32_t edgeCount = 0, lastEdgeUs = 0;
   std::uint8_t seq = 0, hbSeq = 0, ackSeq = 0;
@@ -219,10 +231,15 @@ int cmdWheel(int argc, char** argv) {
           (inj.effect == kMissed && inj.edgesSeen % inj.param == 0U)) {
         return;  // not counted
       }
-      edgeCount += (inj.effect == kSpurious && inj.edgesSeen % inj.param == 0U) ? 2U : 1U;
+      const std::uint32_t added = (inj.effect == kSpurious && inj.edgesSeen % inj.param == 0U) ? 2U : 1U;
       lastEdgeUs = static_cast<std::uint32_t>(static_cast<std::uint64_t>(e.tSec * 1e6) + (w.originUs - bootUs));
+      for (std::uint32_t k = 0; k < added && edgeEvents; ++k) {
+        pendingEdges.push_back({edgeCount + 1U + k, lastEdgeUs});
+      }
+      edgeCount += added;
     });
     if (inj.effect == kSilent) {
+      pendingEdges.clear();
       continue;  // a silent wheel sends nothing
     }
     hal::CanFrame c = can::makeFrame(counterDef, seq++);
@@ -231,6 +248,22 @@ int cmdWheel(int argc, char** argv) {
     if (port.send(c, 0U) == hal::HalStatus::Ok) {
       ++sent;
     }
+    // the edge events, two a frame where the second follows within the 16-bit delta
+    for (std::size_t k = 0; k < pendingEdges.size();) {
+      hal::CanFrame ev = can::makeFrame(edgesDef, edgesSeq++);
+      can::putUnsigned(ev, can::wheel_edges::kFirstEdge, pendingEdges[k].number);
+      can::putUnsigned(ev, can::wheel_edges::kEdgeTime, pendingEdges[k].timeUs);
+      const bool pair = k + 1U < pendingEdges.size() &&
+                        pendingEdges[k + 1U].timeUs - pendingEdges[k].timeUs < 0xFFFFU;  // wheel us, no wrap here
+      if (pair) {
+        can::putUnsigned(ev, can::wheel_edges::kNextDelta, pendingEdges[k + 1U].timeUs - pendingEdges[k].timeUs + 1U);
+      }
+      k += pair ? 2U : 1U;
+      if (port.send(ev, 0U) == hal::HalStatus::Ok) {
+        ++edgeFrames;
+      }
+    }
+    pendingEdges.clear();
     if (now >= nextHbUs) {
       nextHbUs += 1000000U;
       hal::CanFrame h = can::makeFrame(hbDef, hbSeq++);
@@ -244,10 +277,11 @@ int cmdWheel(int argc, char** argv) {
   const auto& st = port.stats();
   std::fprintf(stderr,
                "rwtacho wheel: %llu edges played, %u counted, %llu counter frames sent, %u not sent (queue full), "
-               "%u send errors; %llu timer periods, %llu of them passed while the wheel was not running\n",
+               "%u send errors; %llu timer periods, %llu of them passed while the wheel was not running; %llu edge "
+               "event frames\n",
                static_cast<unsigned long long>(edgesPlayed), edgeCount, static_cast<unsigned long long>(sent),
                st.txDropped, st.txErrors, static_cast<unsigned long long>(expirations),
-               static_cast<unsigned long long>(expirationsLate));
+               static_cast<unsigned long long>(expirationsLate), static_cast<unsigned long long>(edgeFrames));
   return 0;
 }
 

@@ -141,3 +141,62 @@ TEST(WheelCountLog, MissingPulsesPerRevAndNoFramesAreClearErrors) {
   o.tsSec = 0.0;
   EXPECT_NE(countLogFromWheelFrames("", "bus.log", o, log).find("sampling period"), std::string::npos);
 }
+
+namespace {
+// Edge events as rwtacho wheel --edge-events sends them: one or two edges a frame.
+std::string edgeFrames(const std::vector<std::uint64_t>& edgeUs, std::size_t dropEvery = 0) {
+  std::string s;
+  std::uint8_t seq = 0;
+  std::size_t n = 0;
+  for (std::size_t i = 0; i < edgeUs.size();) {
+    hal::CanFrame f = makeFrame(messageDef(Msg::WheelEdges, kWheelNode), seq++);
+    putUnsigned(f, wheel_edges::kFirstEdge, i + 1U);
+    putUnsigned(f, wheel_edges::kEdgeTime, edgeUs[i] & 0xFFFFFFU);
+    const bool pair = i + 1U < edgeUs.size() && i % 3U != 0U;  // some frames carry one edge
+    if (pair)
+      putUnsigned(f, wheel_edges::kNextDelta, edgeUs[i + 1U] - edgeUs[i] + 1U);
+    i += pair ? 2U : 1U;
+    if (dropEvery == 0 || ++n % dropEvery != 0)
+      s += formatCandumpLine(f, 1700000000000000ULL + edgeUs[i - 1], "vcan0") + "\n";
+  }
+  return s;
+}
+}  // namespace
+
+TEST(WheelCountLog, EdgeEventsTimeEveryEdgeEvenWhenFramesCarrySeveral) {
+  // edges 300 us apart: the counter frames could time one in three; the edge events time all
+  std::vector<std::uint64_t> edges;
+  for (std::uint64_t i = 1; i <= 3000; ++i)
+    edges.push_back(16700000 + 300 * i + (i % 5 == 0 ? 40 : 0));
+  WheelLogOptions o;
+  o.tsSec = 0.0105;
+  o.pulsesPerRev = 5;
+  io::CountLog log;
+  ASSERT_EQ(countLogFromWheelFrames(board(edges, 1000, edges.back() + 1000) + edgeFrames(edges), "bus.log", o, log),
+            "");
+  EXPECT_EQ(log.metadata["source"], "candump-wheel-edges");
+  EXPECT_EQ(log.metadata["wheel_samples_interpolated"], "0");
+  const std::uint64_t t0 = edges[0];
+  for (std::size_t k = 1; k <= log.size(); ++k) {
+    std::int64_t want = 0;
+    for (std::uint64_t e : edges)
+      want += (e > t0 + (k - 1) * 10500 && e <= t0 + k * 10500) ? 1 : 0;
+    ASSERT_EQ(log.count[k - 1], want) << "sample " << k;
+  }
+}
+
+TEST(WheelCountLog, LostEdgeFramesAreCountedAndTheirEdgesSpread) {
+  const auto edges = wheelEdges(3700, 2000);
+  WheelLogOptions o;
+  o.tsSec = 0.01;
+  o.pulsesPerRev = 6;
+  io::CountLog log;
+  ASSERT_EQ(countLogFromWheelFrames(edgeFrames(edges, 10), "bus.log", o, log), "");
+  EXPECT_GT(std::stoul(log.metadata["wheel_edges_of_lost_frames"]), 100U);
+  EXPECT_GT(std::stoul(log.metadata["wheel_samples_interpolated"]), 0U);
+  std::int64_t total = 0;
+  for (auto c : log.count)
+    total += c;
+  EXPECT_LE(total, 2000);
+  EXPECT_GE(total, 1990);  // every edge up to the last sample boundary, the lost ones included
+}

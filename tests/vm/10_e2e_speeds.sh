@@ -53,10 +53,11 @@ for rpm in 60 600 3000; do
       # one count of resolution (eq 16) plus theta_e at both window ends plus the tick timing
       res = 60 / (p * navg * ts)
       bound = res * (1 + 2 * th * p / 360) + rpm * 2 * tt * 1e-6 / (navg * ts)
-      checked = 0
+      checked = 0; paper = res * (1 + 2 * th * p / 360)  # the paper'"'"'s bound alone (eqs 16, 31)
       for (i = navg + 2; i <= n; i++) { d = avg[i] - rpm; if (d < 0) d = -d; worst = d > worst ? d : worst
+        if (d <= paper) inpaper++
         if (d > bound) { print "avg " avg[i] " vs " rpm " (bound " bound ")"; badavg++ } checked++ }
-      printf "%d samples: %d in band, %d out, %d with the tick timing exceeded (not checked); %d averages within %.3f rpm of the truth (largest error %.3f rpm)\n", n, inband, bad, skipped, checked, bound, worst
+      printf "%d samples: %d in band, %d out, %d with the tick timing exceeded (not checked); %d averages within %.3f rpm of the truth (largest error %.3f rpm); %d of them within the paper'"'"'s bound alone, %.3f rpm\n", n, inband, bad, skipped, checked, bound, worst, inpaper, paper
       if (bad + badavg != 0 || checked < 5 || 2 * skipped > n) exit 1 }' log_$rpm.csv || fail "$rpm rpm: band or speed"
 done
 # the 600 rpm log without the wheel's frames (ids 0x1xx), to the host for rwtacho analyze

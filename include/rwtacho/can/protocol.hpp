@@ -31,6 +31,7 @@ enum class Msg : std::uint8_t {
   FswEvent = 0x08,
   WheelCounter = 0x10,
   WheelHeartbeat = 0x11,
+  WheelEdges = 0x12,
   TelSample = 0x20,
   TelSpeed = 0x21,
   TelBand = 0x22,
@@ -124,6 +125,19 @@ inline constexpr SignalDef kLastEdgeUs =
     rolling("last_edge_time", 40, 24, "us", "wheel clock at the last counted edge, modulo 2^24 us (16.78 s)");
 inline constexpr const SignalDef* kSignals[] = {&kSeq, &kEdgeCount, &kLastEdgeUs};
 }  // namespace wheel_counter
+
+/// Edge events (optional, rwtacho wheel --edge-events): every counted edge's time in the wheel's
+/// clock, one or two edges a frame. Late frames lose nothing: each edge carries its own time.
+namespace wheel_edges {
+inline constexpr SignalDef kFirstEdge =
+    rolling("first_edge", 8, 16, "edges", "number of the frame's first edge: the low 16 bits of its cumulative count");
+inline constexpr SignalDef kEdgeTime =
+    rolling("edge_time", 24, 24, "us", "wheel clock at that edge, modulo 2^24 us (16.78 s)");
+inline constexpr SignalDef kNextDelta = field("next_delta", 48, 16, "us",
+                                              "1 + the time from that edge to the next one (edge first_edge + 1, in "
+                                              "this frame); 0: the frame holds one edge");
+inline constexpr const SignalDef* kSignals[] = {&kSeq, &kFirstEdge, &kEdgeTime, &kNextDelta};
+}  // namespace wheel_edges
 
 namespace wheel_heartbeat {
 inline constexpr SignalDef kState =
@@ -299,6 +313,8 @@ inline constexpr MessageDef kMessages[] = {
      "the monitor flagged, latched or cleared a fault, or the node saw a bus problem"},
     {Msg::WheelCounter, kWheelNode, "WHEEL_COUNTER", 8, 1, Sender::Wheel, signalsOf(wheel_counter::kSignals),
      "the tacho counter board: cumulative edges and the time of the last one (a lost frame loses nothing)"},
+    {Msg::WheelEdges, kWheelNode, "WHEEL_EDGES", 8, 0, Sender::Wheel, signalsOf(wheel_edges::kSignals),
+     "edge events: the wheel-clock time of every counted edge, one or two a frame (optional)"},
     {Msg::WheelHeartbeat, kWheelNode, "WHEEL_HEARTBEAT", 8, 1000, Sender::Wheel, signalsOf(wheel_heartbeat::kSignals),
      "wheel electronics alive"},
     {Msg::CmdWheelSpeed, kWheelNode, "CMD_WHEEL_SPEED", 8, 0, Sender::Ground, signalsOf(cmd_wheel_speed::kSignals),

@@ -4,7 +4,9 @@
 // the counts carry none of the node's tick timing (docs/can-bench.md): what the analysis sees is
 // the tacho itself, as a counter board with a capture register measures it.
 //
-// Each frame whose count moved tells the exact time of its last edge. When it moved by more than
+// With edge events in the log (WHEEL_EDGES, rwtacho wheel --edge-events) every edge's time is
+// known and those are used. Else each counter frame whose count moved tells the exact time of its
+// last edge. When it moved by more than
 // one (edges closer than the counter period, or frames lost), the edges before the last are known
 // only to lie between the two edge times; a sample boundary that falls in such a gap gets them
 // spread evenly over it, and the log's metadata counts those samples (wheel_samples_interpolated).
