@@ -119,7 +119,8 @@ TEST(CandumpCountLog, PulsesPerRevBeyondTheCountLogIsRefusedWithItsLine) {
   std::string err = countLogFromCandump(configLine(35328, 100000, 0) + setLines(1, 5, 10), "bus.log", log);
   EXPECT_NE(err.find("bus.log:1: FSW_CONFIG with pulses_per_rev 35328"), std::string::npos) << err;
   err = countLogFromCandump(setLines(1, 5, 10) + configLine(1025, 100000, 20) + setLines(2, 5, 30), "bus.log", log);
-  EXPECT_NE(err.find("bus.log:7: FSW_CONFIG with pulses_per_rev 1025"), std::string::npos) << err;
+  // line 9: after the eight frames of a protocol-version-2 telemetry set
+  EXPECT_NE(err.find("bus.log:9: FSW_CONFIG with pulses_per_rev 1025"), std::string::npos) << err;
   ASSERT_EQ(countLogFromCandump(configLine(1024, 100000, 0) + setLines(1, 5, 10) + setLines(2, 6, 20), "bus.log", log),
             "");
   EXPECT_EQ(log.pulsesPerRev, 1024);
