@@ -20,6 +20,7 @@ std::string countLogFromCandump(const std::string& text, const std::string& name
   std::uint32_t p = 0, tsUs = 0;
   bool haveConfig = false, haveSample = false;
   std::uint32_t lastIndex = 0;
+  std::uint64_t sampleNo = 0;  // sample_index unwrapped (it wraps at 2^32): times keep increasing
   std::uint32_t lastRxDropped = 0, lastBad = 0, lastWheelLost = 0;
   std::vector<double> avgRpm, status, bandLo, bandHi, nodeFlags, estRpm, estUnc, missing, spurious, faultIndex;
   std::size_t start = 0;
@@ -110,9 +111,10 @@ std::string countLogFromCandump(const std::string& text, const std::string& name
       ++stale;  // a repeated or older sample (duplicate or reordered set)
       continue;
     }
+    sampleNo = haveSample ? sampleNo + static_cast<std::uint32_t>(s.tel.sampleIndex - lastIndex) : s.tel.sampleIndex;
     haveSample = true;
     lastIndex = s.tel.sampleIndex;
-    out.t.push_back(static_cast<double>(s.tel.sampleIndex));  // scaled by Ts below
+    out.t.push_back(static_cast<double>(sampleNo));  // scaled by Ts below
     out.count.push_back(static_cast<std::int64_t>(s.tel.count));
     avgRpm.push_back(static_cast<double>(s.tel.avgSpeedRpmQ16) / 65536.0);
     status.push_back(static_cast<double>(s.tel.status));

@@ -140,6 +140,19 @@ TEST(CandumpCountLog, PulsesPerRevBeyondTheCountLogIsRefusedWithItsLine) {
   EXPECT_EQ(back.count, log.count);
 }
 
+// fuzz_candump (session 17): sample_index wraps at 2^32 (its signal says so); a set whose index
+// wrapped forward is the next sample, and its time must keep increasing, not fall back to 0.
+TEST(CandumpCountLog, ASampleIndexThatWrapsKeepsTimeIncreasing) {
+  io::CountLog log;
+  const std::string text =
+      configLine(18, 100000, 0) + setLines(0xFFFFFFFFU, 5, 10) + setLines(0U, 6, 20) + setLines(1U, 7, 30);
+  ASSERT_EQ(countLogFromCandump(text, "bus.log", log), "");
+  ASSERT_EQ(log.size(), 3U);
+  EXPECT_LT(log.t[0], log.t[1]);
+  EXPECT_LT(log.t[1], log.t[2]);
+  EXPECT_NEAR(log.t[1] - log.t[0], 0.1, 1e-6);  // t is about 4.3e8 s here: a double holds it to 6e-8 s
+}
+
 TEST(CandumpCountLog, NoTelemetryIsAClearError) {
   io::CountLog log;
   const std::string err = countLogFromCandump("(1.000000) vcan0 123#00\n", "bus.log", log);
