@@ -5,3 +5,5 @@ rwtacho_python_tests(cli ${CMAKE_CURRENT_SOURCE_DIR}/test_cli.py LABELS cli TIME
 rwtacho_python_tests(cli.analyze ${CMAKE_CURRENT_SOURCE_DIR}/test_cli_analyze.py LABELS cli TIMEOUT 600 DEPENDS ${_main})
 rwtacho_python_tests(cli.analyze_env ${CMAKE_CURRENT_SOURCE_DIR}/test_cli_analyze_env.py LABELS cli TIMEOUT 600
                      DEPENDS ${_main})
+rwtacho_python_tests(cli.can_decode ${CMAKE_CURRENT_SOURCE_DIR}/test_cli_can_decode.py LABELS cli can TIMEOUT 300
+                     DEPENDS ${_main})
