@@ -97,14 +97,15 @@ std::uint64_t EdgeTrack::accelMarginQ16(std::uint64_t gapTicks) const {
 }
 
 bool EdgeTrack::limitsFor(std::uint16_t lastPulse, std::uint64_t accelMargin, RatioLimits& structural,
-                          RatioLimits& learned) const {
+                          RatioLimits* learned) const {
   const std::uint32_t p = cfg_.pulsesPerRev;
   const std::uint32_t l = lastPulse;
   const std::uint32_t lm = (l + p - 1U) % p;
   const std::uint32_t lp = (l + 1U) % p;
-  structural = structuralLimits(fx::kOne, cfg_.eQ16, cfg_.healthMarginQ16 + accelMargin);
+  // the e-centred limits only where the gaps are not learned (they are replaced otherwise)
   if (positions_ == nullptr || p < 3U || !positions_->converged(l) || !positions_->converged(lm) ||
       !positions_->converged(lp)) {
+    structural = structuralLimits(fx::kOne, cfg_.eQ16, cfg_.healthMarginQ16 + accelMargin);
     return false;
   }
   const std::int64_t one = fx::kOne;
@@ -113,6 +114,7 @@ bool EdgeTrack::limitsFor(std::uint16_t lastPulse, std::uint64_t accelMargin, Ra
   const std::int64_t prev = dir_ == Rotation::Forward ? below : above;
   const std::int64_t cur = dir_ == Rotation::Forward ? above : below;
   if (prev <= 0 || cur <= 0) {
+    structural = structuralLimits(fx::kOne, cfg_.eQ16, cfg_.healthMarginQ16 + accelMargin);
     return false;
   }
   std::uint64_t err = positions_->positionErrQ16(l);
@@ -130,7 +132,9 @@ bool EdgeTrack::limitsFor(std::uint16_t lastPulse, std::uint64_t accelMargin, Ra
   const std::uint64_t halfLo = wide::mulDivFloor(ratio, fx::kOne, 2U * (fx::kOne + accelMargin));
   structural.hiQ16 = halfway.hiQ16 < structural.hiQ16 ? halfway.hiQ16 : structural.hiQ16;
   structural.loQ16 = halfLo > structural.loQ16 ? halfLo : structural.loQ16;
-  learned = learnedLimits(ratio, cfg_.learnedMarginQ16 + accelMargin + 4U * err);
+  if (learned != nullptr) {
+    *learned = learnedLimits(ratio, cfg_.learnedMarginQ16 + accelMargin + 4U * err);
+  }
   return true;
 }
 
@@ -175,13 +179,12 @@ void EdgeTrack::onEdge(const CapturedEdge& e) {
     if (prevGapTicks_ != 0U) {
       RatioLimits structural{0U, 0U};
       RatioLimits learned{0U, 0U};
-      const bool isLearned = limitsFor(last.pulse, accelMarginQ16(prevGapTicks_), structural, learned);
+      const bool isLearned = limitsFor(last.pulse, accelMarginQ16(prevGapTicks_), structural, &learned);
       const IntervalVerdict v = classifyInterval(dt, prevGapTicks_, structural, isLearned ? &learned : nullptr);
       // Long enough to be a dead pulse at constant speed, though the acceleration allows it:
       // judged again against the next interval too (and meanwhile nothing is relearned).
       RatioLimits still{0U, 0U};
-      RatioLimits unused{0U, 0U};
-      static_cast<void>(limitsFor(last.pulse, 0U, still, unused));
+      static_cast<void>(limitsFor(last.pulse, 0U, still, nullptr));
       candidate = (v.fault == PulseFault::None || v.fault == PulseFault::Moved) &&
                   classifyInterval(dt, prevGapTicks_, still, nullptr).fault == PulseFault::Missing;
       if (v.fault == PulseFault::Moved && !candidate) {

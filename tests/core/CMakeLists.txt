@@ -48,6 +48,7 @@ add_executable(core_tests
   test_pulse_health.cpp
   test_t_mt_method.cpp
   test_wide_math.cpp
+  test_wide_fast_path.cpp
   test_narrow_div.cpp
   test_speed_task_capture.cpp
 )

@@ -122,9 +122,9 @@ class EdgeTrack {
   const EdgeRecord& history(std::uint32_t age) const {
     return history_[(serial_ - 1U - age) & (calcfg::kEdgeHistory - 1U)];
   }
-  /// Structural limits, and the learned ones in `learned` (returns false when not learned).
+  /// Structural limits, and the learned ones in `*learned` when not null (false: not learned).
   bool limitsFor(std::uint16_t lastPulse, std::uint64_t accelMarginQ16, RatioLimits& structural,
-                 RatioLimits& learned) const;
+                 RatioLimits* learned) const;
   std::uint64_t accelMarginQ16(std::uint64_t gapTicks) const;
   /// Bounds of the gap from `from` to its neighbour in the current direction, Q16 spacings.
   void gapBounds(std::uint16_t from, std::uint64_t& lo, std::uint64_t& hi) const;
