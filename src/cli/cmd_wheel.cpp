@@ -242,13 +242,8 @@ int cmdWheel(int argc, char** argv) {
       pendingEdges.clear();
       continue;  // a silent wheel sends nothing
     }
-    hal::CanFrame c = can::makeFrame(counterDef, seq++);
-    can::putUnsigned(c, can::wheel_counter::kEdgeCount, edgeCount);
-    can::putUnsigned(c, can::wheel_counter::kLastEdgeUs, lastEdgeUs);
-    if (port.send(c, 0U) == hal::HalStatus::Ok) {
-      ++sent;
-    }
-    // the edge events, two a frame where the second follows within the 16-bit delta
+    // the edge events first, two a frame where the second follows within the 16-bit delta: a
+    // receiver that has the counter frame's total then has the times of every edge it counts
     for (std::size_t k = 0; k < pendingEdges.size();) {
       hal::CanFrame ev = can::makeFrame(edgesDef, edgesSeq++);
       can::putUnsigned(ev, can::wheel_edges::kFirstEdge, pendingEdges[k].number);
@@ -262,6 +257,12 @@ int cmdWheel(int argc, char** argv) {
       if (port.send(ev, 0U) == hal::HalStatus::Ok) {
         ++edgeFrames;
       }
+    }
+    hal::CanFrame c = can::makeFrame(counterDef, seq++);
+    can::putUnsigned(c, can::wheel_counter::kEdgeCount, edgeCount);
+    can::putUnsigned(c, can::wheel_counter::kLastEdgeUs, lastEdgeUs);
+    if (port.send(c, 0U) == hal::HalStatus::Ok) {
+      ++sent;
     }
     pendingEdges.clear();
     if (now >= nextHbUs) {
