@@ -19,6 +19,8 @@ for arg in "$@"; do
     --tests) packages+=(gcc-arm-none-eabi libnewlib-arm-none-eabi libstdc++-arm-none-eabi-newlib
                         g++-arm-linux-gnueabihf g++-aarch64-linux-gnu g++-riscv64-linux-gnu
                         qemu-system-arm qemu-user dpkg-dev)
+             # the capture-step gate counts from a marker through QEMU's gdb stub (docs/targets.md)
+             packages+=(gdb-multiarch)
              # the CAN tests: QEMU boots Debian's kernel with vcan (scripts/vm/), can-utils in it,
              # python-can and canmatrix as the independent decoders of the logs and the DBC
              packages+=(qemu-system-x86 busybox-static can-utils cpio python3-can python3-canmatrix)

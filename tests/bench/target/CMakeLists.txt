@@ -48,3 +48,44 @@ set_tests_properties(bench_step_budget_bites PROPERTIES PASS_REGULAR_EXPRESSION 
 set_tests_properties(bench_step_growth_bites PROPERTIES PASS_REGULAR_EXPRESSION "GROWS WITH THE WINDOW")
 set_tests_properties(bench_step_budget_bites bench_step_growth_bites PROPERTIES LABELS "bench;target" TIMEOUT 600
                                                                                 SKIP_RETURN_CODE 77)
+
+# The capture step's instructions per edge on the Cortex-M4F (docs/targets.md, "The step with a
+# capture estimator"): capture_cost.cpp at P 18 and 30, 60 and 3 000 rpm, window 18 (the pattern
+# learned first: 3 x 128 samples and 12 revolutions, as count_step.sh --capture), counted from the
+# marker (gdb-multiarch drives QEMU there). Budgets per edge of the sample: 3 600 at 3 000 rpm,
+# where the edges are the cost (measured 3 369-3 410; 5 232-5 302 before issue 11's fast paths);
+# 6 200 at 60 rpm, where the sample's fixed part (its two interval speeds) is spread over 1.8-3
+# edges (measured 5 841-5 886; 7 518-7 909 before). Only on the M4F, the goal's target (CI time).
+string(FIND "${CMAKE_CXX_FLAGS}" "-mcpu=cortex-m4" _rwtacho_m4)
+if(_rwtacho_m4 GREATER_EQUAL 0)
+  set(_capture_args "")
+  # KIND P MILLIRPM BUDGET_PER_EDGE
+  foreach(case "1;18;60000;6200" "1;30;60000;6200" "1;18;3000000;3600" "1;30;3000000;3600" "2;30;3000000;3600"
+               "3;30;3000000;3600")
+    list(GET case 0 kind)
+    list(GET case 1 pulses)
+    list(GET case 2 millirpm)
+    list(GET case 3 budget)
+    math(EXPR samples "3 * 128 + 7200000 / ${millirpm} + 20")
+    set(name capture_cost_k${kind}_p${pulses}_${millirpm})
+    add_executable(${name} capture_cost.cpp)
+    target_compile_definitions(
+      ${name} PRIVATE CAPTURE_WINDOW=18 CAPTURE_KIND=${kind} CAPTURE_PULSES=${pulses} CAPTURE_MILLIRPM=${millirpm}
+                      CAPTURE_SAMPLES=${samples} RWTACHO_MODEL_INTEGER_ONLY=1)
+    target_compile_options(${name} PRIVATE ${RWTACHO_FLIGHT_LANGUAGE_FLAGS} ${RWTACHO_HOST_WARNINGS})
+    target_link_libraries(${name} PRIVATE rwtacho_core rwtacho_model rwtacho_cortex_m_runtime
+                                          rwtacho_cortex_m_semihosting)
+    target_link_options(${name} PRIVATE --specs=nano.specs --specs=nosys.specs)
+    list(APPEND _capture_args ${pulses} ${millirpm} ${budget} $<TARGET_FILE:${name}>)
+  endforeach()
+  add_test(NAME bench_capture_step_instructions
+           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/check_capture_cost.sh "${RWTACHO_QEMU_MACHINE}" "${RWTACHO_QEMU_OPTIONS}"
+                   ${_capture_args})
+  # the gate bites: a budget below the cheapest image's cost per edge must fail, naming the reason
+  add_test(NAME bench_capture_budget_bites
+           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/check_capture_cost.sh "${RWTACHO_QEMU_MACHINE}" "${RWTACHO_QEMU_OPTIONS}"
+                   18 3000000 100 $<TARGET_FILE:capture_cost_k1_p18_3000000>)
+  set_tests_properties(bench_capture_budget_bites PROPERTIES PASS_REGULAR_EXPRESSION "OVER BUDGET by")
+  set_tests_properties(bench_capture_step_instructions bench_capture_budget_bites
+                       PROPERTIES LABELS "bench;target" TIMEOUT 600 SKIP_RETURN_CODE 77)
+endif()
