@@ -104,3 +104,27 @@ TEST(WideFastPath, LongDivisionFromTheQuotientsFirstBit) {
     CHECK_EQUAL(n.hi, qd.hi + (lo < qd.lo ? 1U : 0U));
   }
 }
+
+// bitLength against its definition: x < 2^n and (n == 0 or x >= 2^(n - 1)), for 0, every power
+// of two and its neighbours, and random widths.
+TEST(WideFastPath, BitLength) {
+  CHECK_EQUAL(0U, wide::bitLength(0U));
+  CHECK_EQUAL(64U, wide::bitLength(UINT64_MAX));
+  rwtacho::testing::Rng rng(0xB17ULL);
+  for (std::uint32_t i = 0U; i < 4'000U; ++i) {
+    const std::uint32_t k = i % 64U;
+    const std::uint64_t pick = i / 64U;
+    std::uint64_t x = rng.next() >> rng.uniform(0U, 63U);
+    if (pick == 0U) {
+      x = std::uint64_t{1} << k;
+    } else if (pick == 1U) {
+      x = (std::uint64_t{1} << k) - 1U;
+    } else if (pick == 2U) {
+      x = (std::uint64_t{1} << k) + 1U;
+    }
+    const std::uint32_t n = wide::bitLength(x);
+    CHECK_TRUE(n <= 64U);
+    CHECK_TRUE(n == 64U || x < (std::uint64_t{1} << n));
+    CHECK_TRUE(n == 0U || x >= (std::uint64_t{1} << (n - 1U)));
+  }
+}

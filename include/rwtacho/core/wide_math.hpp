@@ -38,6 +38,37 @@ constexpr U128 mul(std::uint64_t a, std::uint64_t b) {
   return U128{hi, lo};
 }
 
+/// The number of significant bits of x (0 for 0): six halving steps, no loop and no libgcc
+/// call (__builtin_clzll is one on ARMv6-M, a callee the flight stack check cannot see).
+constexpr std::uint32_t bitLength(std::uint64_t x) {
+  std::uint32_t n = 0U;
+  if ((x >> 32U) != 0U) {
+    n += 32U;
+    x >>= 32U;
+  }
+  if ((x >> 16U) != 0U) {
+    n += 16U;
+    x >>= 16U;
+  }
+  if ((x >> 8U) != 0U) {
+    n += 8U;
+    x >>= 8U;
+  }
+  if ((x >> 4U) != 0U) {
+    n += 4U;
+    x >>= 4U;
+  }
+  if ((x >> 2U) != 0U) {
+    n += 2U;
+    x >>= 2U;
+  }
+  if ((x >> 1U) != 0U) {
+    n += 1U;
+    x >>= 1U;
+  }
+  return n + static_cast<std::uint32_t>(x);  // x is 0 or 1 here
+}
+
 /// Quotient and remainder of n / d (d > 0). The quotient saturates at UINT64_MAX when it does
 /// not fit in 64 bits (n.hi >= d); the remainder is then meaningless.
 struct DivResult {
@@ -56,8 +87,8 @@ constexpr DivResult div(U128 n, std::uint64_t d) {
   std::uint64_t q = 0U;
   // While r has fewer bits than d it stays below d: the quotient's leading bits are 0 and the
   // loop would only shift n.lo's bits into r. Shift them in at once (0 <= skip <= 62).
-  const auto bitsD = static_cast<std::uint32_t>(kWordBits - static_cast<std::uint32_t>(__builtin_clzll(d)));
-  const auto bitsR = static_cast<std::uint32_t>(kWordBits - static_cast<std::uint32_t>(__builtin_clzll(r)));
+  const std::uint32_t bitsD = bitLength(d);
+  const std::uint32_t bitsR = bitLength(r);
   const std::uint32_t skip = bitsD > bitsR + 1U ? bitsD - bitsR - 1U : 0U;
   if (skip != 0U) {
     r = (r << skip) | (n.lo >> (kWordBits - skip));
