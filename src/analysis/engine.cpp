@@ -244,8 +244,12 @@ void rebuildSlots(const std::vector<std::unique_ptr<effects::ModelTerm>>& terms,
 }  // namespace
 
 int Engine::degreesOfFreedom() const {
-  rebuildSlots(terms_, const_cast<Engine*>(this)->impl_->slots, obs_.hasRef());
-  const effects::ModelSlots& s = impl_->slots;
+  // into a local: the diagnosis asks one shared engine for its degrees of freedom from every
+  // candidate thread at once, so a const method must not write the engine's own slots (the
+  // ThreadSanitizer run of Analyze.ResultDoesNotDependOnTheNumberOfThreads found that race);
+  // fit and evaluate rebuild impl_->slots themselves
+  effects::ModelSlots s;
+  rebuildSlots(terms_, s, obs_.hasRef());
   int dof = s.basesSpanAffine ? 0 : (obs_.hasRef() ? 1 : 2);
   for (const auto& t : terms_) {
     dof += t->degreesOfFreedom(obs_.pulsesPerRev);

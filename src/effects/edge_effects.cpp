@@ -3,6 +3,7 @@
 // edge_jitter (10) -> spurious_pulses (20) -> missed_pulses (30) -> debounce (40).
 #include <algorithm>
 #include <cmath>
+#include <math.h>  // lgamma_r
 #include <queue>
 #include <sstream>
 
@@ -197,9 +198,17 @@ class Debounce final : public Effect {
 
 // ================================================================ analysis side
 
+// ln Gamma(x) for x > 0. Not lgamma: it writes the global signgam, a data race when the
+// diagnosis fits candidates on several threads (found by ThreadSanitizer in
+// Analyze.ResultDoesNotDependOnTheNumberOfThreads); lgamma_r returns the sign instead.
+double logGamma(double x) {
+  int sign = 0;
+  return ::lgamma_r(x, &sign);
+}
+
 double logBinomial(std::int64_t n, std::int64_t k, double p) {
-  return std::lgamma(static_cast<double>(n) + 1.0) - std::lgamma(static_cast<double>(k) + 1.0) -
-         std::lgamma(static_cast<double>(n - k) + 1.0) + static_cast<double>(k) * std::log(p) +
+  return logGamma(static_cast<double>(n) + 1.0) - logGamma(static_cast<double>(k) + 1.0) -
+         logGamma(static_cast<double>(n - k) + 1.0) + static_cast<double>(k) * std::log(p) +
          static_cast<double>(n - k) * std::log1p(-p);
 }
 
@@ -276,7 +285,7 @@ class SpuriousChannel final : public SlipChannel {
       return;
     }
     for (int k = 0; k <= h; ++k) {
-      pmf[h - k] = std::exp(-mu + k * std::log(mu) - std::lgamma(k + 1.0));
+      pmf[h - k] = std::exp(-mu + k * std::log(mu) - logGamma(k + 1.0));
     }
   }
   double deltaSpread(std::int64_t, double ts) const override { return rate * ts + std::sqrt(rate * ts); }

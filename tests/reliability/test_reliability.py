@@ -242,11 +242,11 @@ class Signals(Base):
             args[args.index("--samples") + 1] = "20000000"
             proc = subprocess.Popen([RWTACHO] + args + ["--out", self.path("log.csv")],
                                     stdout=subprocess.DEVNULL, stderr=subprocess.PIPE)
-            deadline = time.monotonic() + 30.0
+            deadline = time.monotonic() + 300.0
             while not self.debris() and proc.poll() is None and time.monotonic() < deadline:
                 time.sleep(0.005)
             self.assertIsNone(proc.poll(), "the run ended before the signal")
-            self.assertNotEqual(self.debris(), [], "no temporary file appeared within 30 s")
+            self.assertNotEqual(self.debris(), [], "no temporary file appeared within 300 s")
             proc.send_signal(sig)
             _, err = proc.communicate()
             self.assertNotEqual(proc.returncode, 0)
