@@ -40,6 +40,9 @@ if(RWTACHO_SANITIZER_FLAGS)
   add_compile_options(${RWTACHO_SANITIZER_FLAGS})
   add_link_options(${RWTACHO_SANITIZER_FLAGS})
   message(STATUS "rwtacho: sanitizers: ${RWTACHO_SANITIZER_FLAGS}")
+  # the test presets write every report here (log_path), so one in a child process whose exit
+  # status a test tolerates still fails scripts/ci/sanitize.sh
+  file(MAKE_DIRECTORY ${CMAKE_BINARY_DIR}/sanitizer-reports)
 endif()
 
 if(RWTACHO_FUZZ)

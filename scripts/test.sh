@@ -11,3 +11,4 @@ ctest --preset host-release -j "$jobs"
 scripts/ci/cross.sh   # the core's CppUTest suite on Cortex-M4F/M3/M0 (qemu-system-arm) and armhf/aarch64/riscv64 (qemu-user)
 scripts/ci/can-vm.sh build/host-release
 scripts/ci/fuzz.sh       # libFuzzer corpus replay + bounded fuzzing (tests/fuzz/README.md)
+scripts/ci/sanitize.sh   # ASan+UBSan over the host suite (heavy analysis left out or reduced, printed) and TSan over the threaded tests
