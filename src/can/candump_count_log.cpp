@@ -20,8 +20,9 @@ std::string countLogFromCandump(const std::string& text, const std::string& name
   std::uint32_t p = 0, tsUs = 0;
   bool haveConfig = false, haveSample = false;
   std::uint32_t lastIndex = 0;
+  std::uint64_t sampleNo = 0;  // sample_index unwrapped (it wraps at 2^32): times keep increasing
   std::uint32_t lastRxDropped = 0, lastBad = 0, lastWheelLost = 0;
-  std::vector<double> avgRpm, status, bandLo, bandHi, nodeFlags;
+  std::vector<double> avgRpm, status, bandLo, bandHi, nodeFlags, estRpm, estUnc, missing, spurious, faultIndex;
   std::size_t start = 0;
   std::uint64_t lineNo = 0;
   while (start < text.size()) {
@@ -95,36 +96,43 @@ std::string countLogFromCandump(const std::string& text, const std::string& name
     if (!tel.feed(r.frame, *def, s)) {
       continue;
     }
-    lastRxDropped = s.rxDropped;
-    lastBad = s.badFrames;
-    lastWheelLost = s.wheelFramesLost;
-    if ((s.status & core::status::kCountValid) == 0U) {
+    lastRxDropped = s.node.rxDropped;
+    lastBad = s.node.badFrames;
+    lastWheelLost = s.node.wheelFramesLost;
+    if ((s.tel.status & core::status::kCountValid) == 0U) {
       ++notValid;
       continue;
     }
-    if (s.periods != 1U) {
+    if (s.tel.periods != 1U) {
       ++multiPeriod;  // spans several periods (task overrun): not a count per Ts
       continue;
     }
-    if (haveSample && static_cast<std::int32_t>(s.sampleIndex - lastIndex) <= 0) {
+    if (haveSample && static_cast<std::int32_t>(s.tel.sampleIndex - lastIndex) <= 0) {
       ++stale;  // a repeated or older sample (duplicate or reordered set)
       continue;
     }
+    sampleNo = haveSample ? sampleNo + static_cast<std::uint32_t>(s.tel.sampleIndex - lastIndex) : s.tel.sampleIndex;
     haveSample = true;
-    lastIndex = s.sampleIndex;
-    out.t.push_back(static_cast<double>(s.sampleIndex));  // scaled by Ts below
-    out.count.push_back(static_cast<std::int64_t>(s.count));
-    avgRpm.push_back(static_cast<double>(s.avgSpeedRpmQ16) / 65536.0);
-    status.push_back(static_cast<double>(s.status));
-    bandLo.push_back(static_cast<double>(s.bandLo));
-    bandHi.push_back(static_cast<double>(s.bandHi));
-    nodeFlags.push_back(static_cast<double>(s.nodeFlags));
+    lastIndex = s.tel.sampleIndex;
+    out.t.push_back(static_cast<double>(sampleNo));  // scaled by Ts below
+    out.count.push_back(static_cast<std::int64_t>(s.tel.count));
+    avgRpm.push_back(static_cast<double>(s.tel.avgSpeedRpmQ16) / 65536.0);
+    status.push_back(static_cast<double>(s.tel.status));
+    bandLo.push_back(static_cast<double>(s.tel.bandLo));
+    bandHi.push_back(static_cast<double>(s.tel.bandHi));
+    nodeFlags.push_back(static_cast<double>(s.node.nodeFlags));
+    // the estimator and pulse health (version-2 sets; 0 in a version-1 log)
+    estRpm.push_back(static_cast<double>(s.tel.estSpeedRpmQ16) / 65536.0);
+    estUnc.push_back(static_cast<double>(s.tel.estUncertaintyQ16) / 65536.0);
+    missing.push_back(static_cast<double>(s.tel.missingPulses));
+    spurious.push_back(static_cast<double>(s.tel.spuriousEdges));
+    faultIndex.push_back(s.tel.pulseFaultKind == 0U ? -1.0 : static_cast<double>(s.tel.pulseFaultIndex));
   }
   if (lines == 0U) {
     return name + ": empty candump log";
   }
   if (out.t.empty()) {
-    return name + ": no complete flight-node telemetry set (TEL_SAMPLE..TEL_FAULTS, ids 0x202..0x252) in " +
+    return name + ": no complete flight-node telemetry set (TEL_SAMPLE..TEL_PULSE, ids 0x202..0x272) in " +
            std::to_string(lines) + " frames";
   }
   if (haveConfig) {
@@ -140,8 +148,9 @@ std::string countLogFromCandump(const std::string& text, const std::string& name
   } else {
     return name + ": no FSW_CONFIG frame (id 0x292): the log does not say P and Ts";
   }
-  out.extraColumns = {"avg_rpm", "status", "band_lo", "band_hi", "node_flags"};
-  out.extra = {avgRpm, status, bandLo, bandHi, nodeFlags};
+  out.extraColumns = {"avg_rpm", "status",          "band_lo",        "band_hi",        "node_flags",
+                      "est_rpm", "est_uncertainty", "missing_pulses", "spurious_edges", "pulse_fault_index"};
+  out.extra = {avgRpm, status, bandLo, bandHi, nodeFlags, estRpm, estUnc, missing, spurious, faultIndex};
   auto meta = [&](const char* k, std::uint64_t v) { out.metadata[k] = std::to_string(v); };
   out.metadata["source"] = "candump";
   meta("can_frames", lines);

@@ -22,7 +22,8 @@ std::string configLine(std::uint32_t p, std::uint32_t tsUs, std::uint64_t ts) {
   return formatCandumpLine(f, ts, "vcan0") + "\n";
 }
 
-std::string setLines(std::uint32_t index, std::uint32_t count, std::uint64_t ts, int parts = 6) {
+std::string setLines(std::uint32_t index, std::uint32_t count, std::uint64_t ts,
+                     int parts = static_cast<int>(kTelemetryFrames)) {
   core::TachoTelemetry t{};
   t.sampleIndex = index;
   t.count = count;
@@ -56,6 +57,40 @@ TEST(CandumpCountLog, TelemetryBecomesTheCountLog) {
   EXPECT_EQ(log.metadata["source"], "candump");
 }
 
+TEST(CandumpCountLog, TheEstimatorAndPulseHealthBecomeColumns) {
+  core::TachoTelemetry t{};
+  t.sampleIndex = 3;
+  t.count = 9;
+  t.periods = 1;
+  t.status = core::status::kCountValid | core::status::kCaptureEstimate | core::status::kPulseMissing;
+  t.estSpeedRpmQ16 = (30 << 16) + 32768;  // 30.5 rpm
+  t.estUncertaintyQ16 = 16384;            // 0.25 pulses
+  t.missingPulses = 4;
+  t.spuriousEdges = 1;
+  t.pulseFaultIndex = 11;
+  t.pulseFaultKind = 1;
+  std::array<hal::CanFrame, kTelemetryFrames> fr{};
+  encodeTelemetry(t, NodeCounters{}, 3, fr);
+  std::string text = configLine(18, 100000, 0);
+  for (const auto& f : fr)
+    text += formatCandumpLine(f, 10, "vcan0") + "\n";
+  io::CountLog log;
+  ASSERT_EQ(countLogFromCandump(text, "bus.log", log), "");
+  ASSERT_EQ(log.size(), 1U);
+  auto column = [&](const std::string& name) {
+    for (std::size_t i = 0; i < log.extraColumns.size(); ++i)
+      if (log.extraColumns[i] == name)
+        return log.extra[i][0];
+    ADD_FAILURE() << "no column " << name;
+    return -99.0;
+  };
+  EXPECT_DOUBLE_EQ(column("est_rpm"), 30.5);
+  EXPECT_DOUBLE_EQ(column("est_uncertainty"), 0.25);
+  EXPECT_DOUBLE_EQ(column("missing_pulses"), 4.0);
+  EXPECT_DOUBLE_EQ(column("spurious_edges"), 1.0);
+  EXPECT_DOUBLE_EQ(column("pulse_fault_index"), 11.0);
+}
+
 TEST(CandumpCountLog, WithoutConfigTheLogCannotSayPAndTs) {
   io::CountLog log;
   const std::string err = countLogFromCandump(setLines(1, 5, 0), "bus.log", log);
@@ -66,7 +101,7 @@ TEST(CandumpCountLog, AConfigurationChangeIsNamedWithItsLine) {
   io::CountLog log;
   const std::string text = configLine(18, 100000, 0) + setLines(1, 5, 10) + configLine(36, 100000, 20);
   const std::string err = countLogFromCandump(text, "bus.log", log);
-  EXPECT_NE(err.find("bus.log:8:"), std::string::npos) << err;
+  EXPECT_NE(err.find("bus.log:10:"), std::string::npos) << err;
   EXPECT_NE(err.find("P 18 -> 36"), std::string::npos) << err;
 }
 
@@ -84,7 +119,8 @@ TEST(CandumpCountLog, PulsesPerRevBeyondTheCountLogIsRefusedWithItsLine) {
   std::string err = countLogFromCandump(configLine(35328, 100000, 0) + setLines(1, 5, 10), "bus.log", log);
   EXPECT_NE(err.find("bus.log:1: FSW_CONFIG with pulses_per_rev 35328"), std::string::npos) << err;
   err = countLogFromCandump(setLines(1, 5, 10) + configLine(1025, 100000, 20) + setLines(2, 5, 30), "bus.log", log);
-  EXPECT_NE(err.find("bus.log:7: FSW_CONFIG with pulses_per_rev 1025"), std::string::npos) << err;
+  // line 9: after the eight frames of a protocol-version-2 telemetry set
+  EXPECT_NE(err.find("bus.log:9: FSW_CONFIG with pulses_per_rev 1025"), std::string::npos) << err;
   ASSERT_EQ(countLogFromCandump(configLine(1024, 100000, 0) + setLines(1, 5, 10) + setLines(2, 6, 20), "bus.log", log),
             "");
   EXPECT_EQ(log.pulsesPerRev, 1024);
@@ -102,6 +138,19 @@ TEST(CandumpCountLog, PulsesPerRevBeyondTheCountLogIsRefusedWithItsLine) {
   ASSERT_EQ(io::parseCountLog(text, "bus.csv", back), "");
   EXPECT_EQ(back.pulsesPerRev, 1024);
   EXPECT_EQ(back.count, log.count);
+}
+
+// fuzz_candump (session 17): sample_index wraps at 2^32 (its signal says so); a set whose index
+// wrapped forward is the next sample, and its time must keep increasing, not fall back to 0.
+TEST(CandumpCountLog, ASampleIndexThatWrapsKeepsTimeIncreasing) {
+  io::CountLog log;
+  const std::string text =
+      configLine(18, 100000, 0) + setLines(0xFFFFFFFFU, 5, 10) + setLines(0U, 6, 20) + setLines(1U, 7, 30);
+  ASSERT_EQ(countLogFromCandump(text, "bus.log", log), "");
+  ASSERT_EQ(log.size(), 3U);
+  EXPECT_LT(log.t[0], log.t[1]);
+  EXPECT_LT(log.t[1], log.t[2]);
+  EXPECT_NEAR(log.t[1] - log.t[0], 0.1, 1e-6);  // t is about 4.3e8 s here: a double holds it to 6e-8 s
 }
 
 TEST(CandumpCountLog, NoTelemetryIsAClearError) {
