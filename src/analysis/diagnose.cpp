@@ -21,35 +21,6 @@ namespace rwtacho::analysis {
 
 namespace {
 
-constexpr double kOutsideNll = 6.907755278982137;  // log(1000): probability below 1e-3
-
-std::vector<Bin> binBy(const std::vector<double>& key, const std::vector<double>& nll, double lo, double hi, int nBins) {
-  std::vector<Bin> bins(static_cast<std::size_t>(nBins));
-  const double w = (hi - lo) / nBins;
-  for (int i = 0; i < nBins; ++i) {
-    bins[static_cast<std::size_t>(i)].lo = lo + w * i;
-    bins[static_cast<std::size_t>(i)].hi = lo + w * (i + 1);
-  }
-  if (!(w > 0.0)) {
-    return bins;
-  }
-  for (std::size_t n = 0; n < key.size(); ++n) {
-    int i = static_cast<int>(std::floor((key[n] - lo) / w));
-    i = std::clamp(i, 0, nBins - 1);
-    Bin& b = bins[static_cast<std::size_t>(i)];
-    b.meanError += nll[n];
-    b.outside += nll[n] > kOutsideNll ? 1.0 : 0.0;
-    ++b.samples;
-  }
-  for (Bin& b : bins) {
-    if (b.samples > 0) {
-      b.meanError /= static_cast<double>(b.samples);
-      b.outside /= static_cast<double>(b.samples);
-    }
-  }
-  return bins;
-}
-
 std::string names(const std::vector<std::string>& v) {
   if (v.empty()) {
     return "paper";
@@ -79,6 +50,10 @@ std::size_t registryIndex(const std::string& name) {
   return all.size();
 }
 
+/// A jitter whose angle sigma exceeds this fraction of a pulse spacing is not read as timing
+/// noise (a tacho pickup or an OBC timer is good to far better; the tutorial's stand-in is 0.3).
+constexpr double kImplausibleJitterSpacings = 0.2;
+
 double bic(const Evaluation& ev, int dof, std::size_t n) {
   return 2.0 * ev.meanNll * static_cast<double>(n) + dof * std::log(static_cast<double>(std::max<std::size_t>(n, 2)));
 }
@@ -87,192 +62,6 @@ double bic(const Evaluation& ev, int dof, std::size_t n) {
 double excess(const Evaluation& ev) { return std::max(0.0, ev.meanNll - std::max(ev.noiseFloor, 0.0)); }
 
 }  // namespace
-
-Location locate(const Observations& obs, const Evaluation& ev) {
-  Location loc;
-  const std::size_t n = obs.size();
-  if (n == 0) {
-    return loc;
-  }
-  loc.byTime = binBy(obs.t, ev.nll, obs.t.front() - obs.tsSec, obs.t.back(), 20);
-  double wLo = *std::min_element(ev.speedRpm.begin(), ev.speedRpm.end());
-  double wHi = *std::max_element(ev.speedRpm.begin(), ev.speedRpm.end());
-  if (obs.hasRef()) {
-    std::vector<double> a(obs.refRpm.size());
-    std::transform(obs.refRpm.begin(), obs.refRpm.end(), a.begin(), [](double v) { return std::fabs(v); });
-    wLo = *std::min_element(a.begin(), a.end());
-    wHi = *std::max_element(a.begin(), a.end());
-    loc.bySpeed = binBy(a, ev.nll, wLo, wHi + 1e-9, 10);
-  } else {
-    loc.bySpeed = binBy(ev.speedRpm, ev.nll, wLo, wHi + 1e-9, 10);
-  }
-  std::vector<double> pulse(n);
-  for (std::size_t i = 0; i < n; ++i) {
-    pulse[i] = static_cast<double>(ev.pulseIndex[i]);
-  }
-  loc.byPulse = binBy(pulse, ev.nll, -0.5, obs.pulsesPerRev - 0.5, obs.pulsesPerRev);
-  const double spacing = 360.0 / obs.pulsesPerRev;
-  std::vector<double> phi(n);
-  for (std::size_t i = 0; i < n; ++i) {
-    phi[i] = ev.phiRemFrac[i] * spacing;
-  }
-  loc.byPhiRem = binBy(phi, ev.nll, 0.0, spacing, 10);
-
-  // spectrum of the count residual, in cycles per revolution
-  std::vector<double> r(n);
-  for (std::size_t i = 0; i < n; ++i) {
-    r[i] = static_cast<double>(obs.counts[i]) - ev.predicted[i];
-  }
-  std::size_t m = 0;
-  const std::vector<double> p = numeric::powerSpectrum(r, m);
-  double meanRpm = 0.0;
-  for (double w : ev.speedRpm) {
-    meanRpm += std::fabs(w);
-  }
-  meanRpm /= static_cast<double>(n);
-  const double revPerSample = meanRpm / 60.0 * obs.tsSec;
-  double meanPower = 0.0;
-  for (std::size_t k = 1; k < p.size(); ++k) {
-    meanPower += p[k];
-  }
-  meanPower /= static_cast<double>(std::max<std::size_t>(p.size() - 1, 1));
-  const std::size_t step = std::max<std::size_t>(1, p.size() / 512);
-  for (std::size_t k = 1; k < p.size(); k += step) {
-    double mx = 0.0;
-    for (std::size_t j = k; j < std::min(p.size(), k + step); ++j) {
-      mx = std::max(mx, p[j]);
-    }
-    const double f = static_cast<double>(k) / static_cast<double>(m);
-    loc.spectrumCyclesPerRev.push_back(revPerSample > 0.0 ? f / revPerSample : 0.0);
-    loc.spectrumPower.push_back(meanPower > 0.0 ? mx / meanPower : 0.0);
-  }
-  std::vector<std::size_t> idx;
-  for (std::size_t k = 2; k + 1 < p.size(); ++k) {
-    if (p[k] > p[k - 1] && p[k] >= p[k + 1] && meanPower > 0.0 && p[k] > 20.0 * meanPower) {
-      idx.push_back(k);
-    }
-  }
-  std::sort(idx.begin(), idx.end(), [&](std::size_t a, std::size_t b) { return p[a] > p[b]; });
-  for (std::size_t i = 0; i < idx.size() && i < 5; ++i) {
-    const double f = static_cast<double>(idx[i]) / static_cast<double>(m);
-    loc.lines.push_back(SpectralLine{f, f / obs.tsSec, revPerSample > 0.0 ? f / revPerSample : 0.0, p[idx[i]] / meanPower});
-  }
-
-  // spectrum of the wheel angle error: the cumulative count residual, its linear trend removed
-  // (a speed oscillation in time moves the angle at its own frequency; the count residual shows
-  // it only through the counts' quantisation pattern)
-  {
-    std::vector<double> c(n);
-    double acc = 0.0;
-    for (std::size_t i = 0; i < n; ++i) {
-      acc += r[i];
-      c[i] = acc;
-    }
-    double st = 0.0, sc = 0.0, stt = 0.0, stc = 0.0;
-    for (std::size_t i = 0; i < n; ++i) {
-      const double ti = static_cast<double>(i);
-      st += ti;
-      sc += c[i];
-      stt += ti * ti;
-      stc += ti * c[i];
-    }
-    const double dn = static_cast<double>(n);
-    const double den = dn * stt - st * st;
-    const double slope = den > 0.0 ? (dn * stc - st * sc) / den : 0.0;
-    const double icpt = (sc - slope * st) / dn;
-    for (std::size_t i = 0; i < n; ++i) {
-      c[i] -= icpt + slope * static_cast<double>(i);
-    }
-    std::size_t ma = 0;
-    const std::vector<double> pa = numeric::powerSpectrum(c, ma);
-    double meanA = 0.0;
-    for (std::size_t k = 1; k < pa.size(); ++k) {
-      meanA += pa[k];
-    }
-    meanA /= static_cast<double>(std::max<std::size_t>(pa.size() - 1, 1));
-    std::vector<std::size_t> ia;
-    for (std::size_t k = 2; k + 1 < pa.size(); ++k) {
-      if (pa[k] > pa[k - 1] && pa[k] >= pa[k + 1] && meanA > 0.0 && pa[k] > 20.0 * meanA) {
-        ia.push_back(k);
-      }
-    }
-    std::sort(ia.begin(), ia.end(), [&](std::size_t a, std::size_t b) { return pa[a] > pa[b]; });
-    for (std::size_t i = 0; i < ia.size() && i < 3; ++i) {
-      const double f = static_cast<double>(ia[i]) / static_cast<double>(ma);
-      loc.angleLines.push_back(
-          SpectralLine{f, f / obs.tsSec, revPerSample > 0.0 ? f / revPerSample : 0.0, pa[ia[i]] / meanA});
-    }
-  }
-
-  // words
-  std::ostringstream o;
-  o.precision(3);
-  const double total = std::accumulate(ev.nll.begin(), ev.nll.end(), 0.0) / static_cast<double>(n);
-  if (ev.outsideFraction <= 0.0 && total < 1e-3) {
-    o << "the model predicts every count";
-    loc.summary = o.str();
-    return loc;
-  }
-  // phi_rem: edges (first and last bin) vs middle
-  const Bin& first = loc.byPhiRem.front();
-  const Bin& last = loc.byPhiRem.back();
-  double middle = 0.0;
-  std::size_t midN = 0;
-  for (std::size_t i = 2; i + 2 < loc.byPhiRem.size(); ++i) {
-    middle += loc.byPhiRem[i].meanError * static_cast<double>(loc.byPhiRem[i].samples);
-    midN += loc.byPhiRem[i].samples;
-  }
-  middle = midN > 0 ? middle / static_cast<double>(midN) : 0.0;
-  std::vector<std::string> parts;
-  if ((first.meanError + last.meanError) > 4.0 * middle + 1e-3 && (first.samples + last.samples) > 0) {
-    parts.push_back("errors concentrate where phi_rem is near 0 or 360/P (the paper's Fig. 8: counts N-1 and N+2)");
-  }
-  // phase: max pulse bin vs mean
-  double maxPulse = 0.0;
-  std::size_t worst = 0;
-  for (std::size_t i = 0; i < loc.byPulse.size(); ++i) {
-    if (loc.byPulse[i].meanError > maxPulse) {
-      maxPulse = loc.byPulse[i].meanError;
-      worst = i;
-    }
-  }
-  if (maxPulse > 3.0 * total + 1e-3) {
-    o.str("");
-    o << "errors are tied to the wheel phase: worst at pulse " << worst << " (" << maxPulse << " vs " << total
-      << " nats on average)";
-    parts.push_back(o.str());
-  }
-  // time: trend
-  const auto& bt = loc.byTime;
-  if (bt.size() >= 4) {
-    const double edges = (bt.front().meanError + bt.back().meanError) / 2.0;
-    const double centre = (bt[bt.size() / 2].meanError + bt[bt.size() / 2 - 1].meanError) / 2.0;
-    if (edges > 3.0 * centre + 1e-3) {
-      parts.push_back("errors grow toward both ends of the log (a constant speed fits only the middle)");
-    }
-  }
-  for (const SpectralLine& l : loc.lines) {
-    const double k = std::round(l.perRevolution);
-    if (k >= 1.0 && std::fabs(l.perRevolution - k) < 0.02 * std::max(1.0, k)) {
-      o.str("");
-      o << "the count residual has a line at " << l.perRevolution << " cycles per revolution";
-      parts.push_back(o.str());
-      break;
-    }
-  }
-  if (parts.empty()) {
-    o.str("");
-    o << "errors are spread over time, speed and phase (" << ev.outsideFraction * 100.0
-      << " % of samples outside the predicted set)";
-    parts.push_back(o.str());
-  }
-  std::string s;
-  for (const auto& x : parts) {
-    s += (s.empty() ? "" : "; ") + x;
-  }
-  loc.summary = s;
-  return loc;
-}
 
 namespace {
 
@@ -353,6 +142,154 @@ double thetaEOf(const Engine& e) {
     }
   }
   return 0.0;
+}
+
+/// What kind of claim a term's evidence makes, from what it contributes to the model (no name
+/// checks): a slip channel claims its slips are random (not tied to the wheel phase, at a rate
+/// constant in time); a jitter claims its noise is random (not tied to the wheel phase).
+struct ClaimKind {
+  bool slips = false;
+  bool jitter = false;
+};
+ClaimKind claimKind(const effects::ModelTerm& t) {
+  auto c = t.clone();
+  effects::ModelSlots s;
+  c->contribute(s);
+  ClaimKind k;
+  k.slips = !s.slips.empty();
+  k.jitter = s.coherentJitterSec > 0.0 || s.edgeJitterSec > 0.0;
+  return k;
+}
+
+std::string figure(const StructureTest& t) {
+  std::ostringstream o;
+  o.precision(3);
+  o << "chi-square " << t.chi2 << " on " << t.dof << " dof, p = " << t.pValue;
+  return o.str();
+}
+
+/// Tests a fitted candidate's claims against the log (its own evaluation ev: the slips on its
+/// most likely path, the error it leaves). Fills c.claimCheck and c.contradicted.
+void checkClaims(Engine& eng, Evaluation& ev, Candidate& c) {
+  const ClaimKind kind = claimKind(*eng.terms().back());
+  if (!kind.slips && !kind.jitter) {
+    return;
+  }
+  const Observations& obs = eng.observations();
+  const std::size_t n = obs.size();
+  const int P = obs.pulsesPerRev;
+  std::ostringstream o;
+  o.precision(3);
+  std::vector<std::string> failed;
+  std::vector<int> phaseBin(n);
+  std::vector<int> timeBin(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    phaseBin[i] = static_cast<int>(std::clamp<std::int64_t>(ev.pulseIndex[i], 0, P - 1));
+    timeBin[i] = static_cast<int>(std::min<std::size_t>(19, i * 20 / std::max<std::size_t>(n, 1)));
+  }
+  if (kind.slips && ev.slip.size() == n) {
+    std::vector<double> seen(n);
+    double total = 0.0;
+    for (std::size_t i = 0; i < n; ++i) {
+      seen[i] = static_cast<double>(std::llabs(ev.slip[i]));
+      total += seen[i];
+    }
+    o << "checked against the log: the " << total << " slips on the most likely path";
+    if (total < 5.0) {
+      o << " are too few to test where they fall";
+    } else {
+      const StructureTest ph = countsByBinTest("wheel phase", seen, ev.expectedSlip, phaseBin, P);
+      const StructureTest tm = countsByBinTest("time", seen, ev.expectedSlip, timeBin, 20);
+      const PulseTieTest tie = pulseTieTest(seen, ev.expectedSlip, ev.truePulses, ev.pathStart, P);
+      o << " by wheel phase (pulse at the sample's end): " << (ph.tested ? figure(ph) : std::string("not tested"));
+      o << "; by time (20 bins): " << (tm.tested ? figure(tm) : std::string("not tested"));
+      if (tie.tested) {
+        o << "; against the passes of each pulse: strongest pulse " << tie.pulse << ", z = " << tie.z
+          << ", p = " << tie.pValue << " (x" << P << " pulses tested), " << tie.rateRatio
+          << " times as many slips per sample where pulse " << tie.pulse << " passes " << tie.passesHigh
+          << " times or more as elsewhere";
+      }
+      if (ph.structured) {
+        failed.push_back("the slips are tied to the wheel phase (" + figure(ph) + ")");
+      }
+      if (tie.tied) {
+        std::ostringstream t;
+        t.precision(3);
+        t << "the slips follow pulse " << tie.pulse << " (z = " << tie.z << ", p = " << tie.pValue << ")";
+        failed.push_back(t.str());
+      }
+      if (tm.structured) {
+        failed.push_back("their rate is not constant in time (" + figure(tm) + ")");
+      }
+    }
+  }
+  {
+    // what a random effect leaves must be random too: the count residual neither follows one
+    // pulse nor the wheel phase, and its spectra have no line (a deterministic pattern would)
+    std::vector<double> r(n);
+    for (std::size_t i = 0; i < n; ++i) {
+      r[i] = static_cast<double>(obs.counts[i]) - ev.predicted[i];
+    }
+    const StructureTest ph = meanByBinTest("wheel phase", r, phaseBin, P);
+    const PulseTieTest tie = pulseTieTest(r, {}, ev.truePulses, ev.pathStart, P);
+    o << (o.str().empty() ? "checked against the log: " : "; ")
+      << "the count residual left by wheel phase: " << (ph.tested ? figure(ph) : std::string("not tested"));
+    if (tie.tested) {
+      o << "; against the passes of each pulse: strongest pulse " << tie.pulse << ", z = " << tie.z << ", p = "
+        << tie.pValue << " (mean residual " << tie.meanHigh << " where it passes " << tie.passesHigh
+        << " times or more, " << tie.meanLow << " elsewhere)";
+    }
+    if (ph.structured) {
+      failed.push_back("the count residual left is tied to the wheel phase (" + figure(ph) + ")");
+    }
+    if (tie.tied) {
+      std::ostringstream t;
+      t.precision(3);
+      t << "the count residual left follows pulse " << tie.pulse << " (z = " << tie.z << ", p = " << tie.pValue << ")";
+      failed.push_back(t.str());
+    }
+    const Location left = locate(obs, ev);
+    std::vector<SpectralLine> lines = left.lines;
+    lines.insert(lines.end(), left.angleLines.begin(), left.angleLines.end());
+    if (lines.empty()) {
+      o << "; no spectral line in what is left";
+    } else {
+      const bool angle = left.lines.empty();
+      failed.push_back(std::string("what is left has a spectral line (") + (angle ? "wheel angle error" : "count residual") +
+                       ", " + describeLine(lines.front(), angle) + "), which noise does not make");
+    }
+  }
+  if (kind.jitter) {
+    if (ev.entropy.size() != n) {
+      ev = eng.evaluate(true);
+    }
+    std::vector<double> x = ev.nll;
+    for (std::size_t i = 0; i < n; ++i) {
+      x[i] -= ev.entropy[i];
+    }
+    const StructureTest ph = meanByBinTest("wheel phase", x, phaseBin, P);
+    const StructureTest tm = meanByBinTest("time", x, timeBin, 20);
+    o << (o.str().empty() ? "checked against the log: " : "; ")
+      << "the error left (less the model's own) by wheel phase: " << (ph.tested ? figure(ph) : std::string("not tested"))
+      << "; by time: " << (tm.tested ? figure(tm) : std::string("not tested"));
+    if (ph.structured && ph.structuredNats > kMaterialStructureNats) {
+      failed.push_back("the error left is tied to the wheel phase (" + figure(ph) + ")");
+    }
+    if (tm.structured && tm.structuredNats > kMaterialStructureNats) {
+      failed.push_back("the error left changes over time (" + figure(tm) + ")");
+    }
+  }
+  if (!failed.empty()) {
+    c.contradicted = true;
+    o << ". CONTRADICTED: the claim \"at random\" does not hold: ";
+    for (std::size_t i = 0; i < failed.size(); ++i) {
+      o << (i == 0 ? "" : "; ") << failed[i];
+    }
+    o << "; so " << c.effect << " is not accepted";
+  } else {
+    o << ": consistent with the claim";
+  }
+  c.claimCheck = o.str();
 }
 
 struct Tried {
@@ -441,8 +378,22 @@ std::string analyze(const Observations& obs, const AnalyzeOptions& opt, Analysis
   Observations countsOnly = obs;
   countsOnly.refRpm.clear();
   AnalysisResult alt;
+  RefRerun rr;
+  rr.ran = true;
+  {
+    std::ostringstream o;
+    o << "with ref_rpm the diagnosis "
+      << (out.explained ? "needed " + std::to_string(accepted) + " effects"
+                        : std::string(accepted == 0 ? "accepted no effect" : "left the failure unexplained"))
+      << ", which a reference that does not describe the wheel would also cause; the whole diagnosis ran a second "
+         "time from the counts alone to compare";
+    rr.reason = o.str();
+  }
   err = analyzeOnce(countsOnly, opt, alt);
   if (!err.empty()) {
+    rr.otherRef = "without ref_rpm";
+    rr.otherVerdict = "the second run failed: " + err;
+    out.rerun = rr;
     return "";
   }
   const double n = static_cast<double>(std::max<std::size_t>(obs.size(), 2));
@@ -463,7 +414,24 @@ std::string analyze(const Observations& obs, const AnalyzeOptions& opt, Analysis
     alt.refNote = o.str();
     alt.refInLog = true;
     alt.verdict = alt.verdict + " (ref_rpm not used: see the note)";
+    rr.adopted = true;
+    rr.otherRef = "with ref_rpm";
+    rr.otherModel = out.finalModel;
+    rr.otherError = out.final.meanNll;
+    rr.otherVerdict = out.verdict;
+    alt.rerun = rr;
     out = std::move(alt);
+  } else {
+    std::ostringstream o;
+    o.precision(4);
+    rr.otherRef = "without ref_rpm";
+    rr.otherModel = alt.finalModel;
+    rr.otherError = alt.final.meanNll;
+    rr.otherVerdict = alt.verdict;
+    o << (alt.failure ? "" : "the counts alone fit the bare paper model, so ref_rpm is what shows the effect; ")
+      << "BIC with ref_rpm " << bicRef << ", without " << bicAlt << ": the result with ref_rpm stands";
+    rr.reason += "; " + o.str();
+    out.rerun = rr;
   }
   return "";
 }
@@ -657,16 +625,44 @@ std::string analyzeOnce(const Observations& obs, const AnalyzeOptions& opt, Anal
       if (tried.empty()) {
         break;
       }
-      for (Tried& t : tried) {
-        step.candidates.push_back(t.c);
-      }
       if (stepNo == 0) {
         out.errorAfter = tried.front().c.error;
       }
-      Tried& best = tried.front();
-      const bool accept = best.c.deltaBic > opt.acceptDeltaBic && best.engine->observations().size() == n &&
-                          (out.failure || stepNo > 0);
-      if (tried.size() > 1) {
+      // The best candidate whose claims hold is accepted: a slip channel or a jitter that calls the
+      // failure random is tested against where the log's slips and errors fall (checkClaims).
+      std::size_t chosen = 0;
+      bool accept = false;
+      for (std::size_t i = 0; i < tried.size(); ++i) {
+        Tried& t = tried[i];
+        if (!(t.c.deltaBic > opt.acceptDeltaBic) || !t.engine) {
+          break;
+        }
+        checkClaims(*t.engine, t.eval, t.c);
+        if (!t.c.claimCheck.empty()) {
+          t.c.evidence += " [" + t.c.claimCheck + "]";
+        }
+        if (t.c.contradicted) {
+          continue;
+        }
+        chosen = i;
+        accept = t.engine->observations().size() == n && (out.failure || stepNo > 0);
+        break;
+      }
+      for (std::size_t i = 0; i < tried.size(); ++i) {
+        if (!tried[i].c.contradicted) {
+          continue;
+        }
+        std::ostringstream o;
+        o.precision(4);
+        o << (step.note.empty() ? "" : "; ") << tried[i].c.effect << " gains delta BIC " << tried[i].c.deltaBic
+          << " but is not accepted: its claim that the failure is random is contradicted by the log (see its evidence)";
+        step.note += o.str();
+      }
+      for (Tried& t : tried) {
+        step.candidates.push_back(t.c);
+      }
+      Tried& best = tried[chosen];
+      if (tried.size() > 1 && chosen == 0) {
         const Candidate& second = tried[1].c;
         if (second.deltaBic > opt.acceptDeltaBic && best.c.deltaBic - second.deltaBic < opt.acceptDeltaBic) {
           std::ostringstream o;
@@ -697,7 +693,7 @@ std::string analyzeOnce(const Observations& obs, const AnalyzeOptions& opt, Anal
         out.steps.push_back(step);
         break;
       }
-      step.candidates.front().accepted = true;
+      step.candidates[chosen].accepted = true;
       step.added = best.c.effect;
       current = std::move(best.engine);
       ev = best.eval.noiseFloor >= 0.0 ? best.eval : current->evaluate(true);
@@ -758,10 +754,26 @@ std::string analyzeOnce(const Observations& obs, const AnalyzeOptions& opt, Anal
     v << "the model (" << names(out.model) << ") does not explain the log: error " << out.initial.meanNll
       << " nats/sample against a noise floor of " << out.initial.noiseFloor << "; run with --diagnose";
   } else if (out.missingEffect.empty()) {
-    v << "no candidate effect explains the failure (best: "
-      << (out.steps.empty() || out.steps.front().candidates.empty() ? std::string("none")
-                                                                    : out.steps.front().candidates.front().effect)
-      << ", delta BIC below " << opt.acceptDeltaBic << "); the missing effect is not in the library";
+    std::string rejected;
+    for (const Step& st : out.steps) {
+      for (const Candidate& c : st.candidates) {
+        if (c.contradicted) {
+          rejected += (rejected.empty() ? "" : ", ") + c.effect;
+        }
+      }
+    }
+    if (!rejected.empty()) {
+      v << "no library effect explains the failure: " << rejected
+        << " would lower the error but call it random, and the log contradicts that (see the evidence); the "
+           "missing effect is not in the library. Where the residual lives: "
+        << out.whereFinal.summary;
+    } else {
+      v << "no candidate effect explains the failure (best: "
+        << (out.steps.empty() || out.steps.front().candidates.empty() ? std::string("none")
+                                                                      : out.steps.front().candidates.front().effect)
+        << ", delta BIC below " << opt.acceptDeltaBic << "); the missing effect is not in the library. Where the "
+        << "residual lives: " << out.whereFinal.summary;
+    }
     out.explained = false;
   } else {
     out.explained = finalExcess <= std::max(0.1 * initialExcess, 0.01);
@@ -773,8 +785,43 @@ std::string analyzeOnce(const Observations& obs, const AnalyzeOptions& opt, Anal
     }
     v << "; error " << out.initial.meanNll << " -> " << out.final.meanNll << " nats/sample (noise floor "
       << out.final.noiseFloor << ")";
-    if (!out.explained) {
+    // LOCATE on what is left: structure there means the model is not the whole story
+    std::string left;
+    for (const StructureTest& t : out.whereFinal.tests) {
+      if (t.structured && t.structuredNats > kMaterialStructureNats) {
+        std::ostringstream o;
+        o.precision(3);
+        o << "by " << t.breakdown << " (" << figure(t) << ", " << t.structuredNats << " nats/sample above the mean)";
+        left += (left.empty() ? "" : ", ") + o.str();
+      }
+    }
+    // a jitter whose sigma is a large part of a pulse spacing is no timing noise: it stands in
+    // for a deterministic pattern the library does not have
+    std::string standIn;
+    const double spacingDeg = 360.0 / obs.pulsesPerRev;
+    for (const auto& [name, ps] : out.finalParams) {
+      for (const auto& p : ps) {
+        if (p.key == "sigma_angle" && p.value > kImplausibleJitterSpacings * spacingDeg) {
+          std::ostringstream o;
+          o.precision(3);
+          o << name << "'s sigma of " << p.value << " deg is " << p.value / spacingDeg
+            << " of a pulse spacing, implausible as timing noise: it stands in for a pattern the library does not "
+               "have, it is not the physics";
+          standIn += (standIn.empty() ? "" : "; ") + o.str();
+        }
+      }
+    }
+    if (!left.empty()) {
+      out.explained = false;
+      v << "; NOT explained: structure remains in what is left, " << left << " (LOCATE again, below)";
+    } else if (!standIn.empty()) {
+      out.explained = false;
+      v << "; NOT explained: " << standIn;
+    } else if (!out.explained) {
       v << "; part of the failure remains unexplained";
+    }
+    if (!left.empty() && !standIn.empty()) {
+      v << "; " << standIn;
     }
   }
   out.verdict = v.str();

@@ -539,6 +539,22 @@ static double expectedDelta(Engine::Impl& m, std::int64_t c, double slipFloor) {
   return m.pmfMean[static_cast<std::size_t>(std::max<std::int64_t>(c, 0))];
 }
 
+/// The slip channels' own expected |delta| for a sample with c true pulses (no floor): the
+/// exposure against which the report tests where the slips on the most likely path fall.
+static double expectedAbsSlip(const Engine::Impl& m, std::int64_t c) {
+  const int h = m.deltaHalf;
+  std::vector<double> pmf(static_cast<std::size_t>(2 * h + 1));
+  double mean = 0.0;
+  for (const auto* ch : m.slots.slips) {
+    std::fill(pmf.begin(), pmf.end(), 0.0);
+    ch->deltaPmf(c, m.ts, h, pmf.data());
+    for (int i = -h; i <= h; ++i) {
+      mean += std::abs(i) * pmf[static_cast<std::size_t>(i + h)];
+    }
+  }
+  return mean;
+}
+
 /// The transition probabilities of one sample with logged count c: trans[delta + H] =
 /// P(delta | c + delta true pulses) for delta = -H..H (0 where c + delta < 0). Filled once per
 /// sample, so the forward and Viterbi inner loops read a table instead of the slip cache.
@@ -1776,8 +1792,17 @@ Evaluation Engine::evaluate(bool withNoiseFloor) {
       s += x;
     }
     ev.noiseFloor = s / n;
+    ev.entropy = std::move(ent);
   }
   ev.predicted.resize(m.nSamples);
+  ev.truePulses.resize(m.nSamples);
+  ev.slip.resize(m.nSamples);
+  ev.expectedSlip.assign(m.nSamples, 0.0);
+  std::vector<double> slipCache;  // expected |delta| by true pulses
+  if (m.nSamples > 0) {
+    ev.pathStart = m.path[m.sampleEnd[0] - 1];
+    ev.startAngle = u_[m.sampleEnd[0] - 1];
+  }
   ev.pulseIndex.resize(m.nSamples);
   ev.phiRemFrac.resize(m.nSamples);
   ev.speedRpm.resize(m.nSamples);
@@ -1797,6 +1822,18 @@ Evaluation Engine::evaluate(bool withNoiseFloor) {
     ev.phiRemFrac[i] = du - std::floor(du);
     ev.speedRpm[i] = speed_[e] * 60.0 / m.P;
     ev.revolutions[i] = u_[e] / m.P;
+    ev.truePulses[i] = m.path[e] - m.path[e - 1];
+    ev.slip[i] = ev.truePulses[i] - m.countsEff[i];
+    if (!m.slots.slips.empty()) {
+      const auto c = static_cast<std::size_t>(std::max<std::int64_t>(ev.truePulses[i], 0));
+      if (c >= slipCache.size()) {
+        slipCache.resize(c + 1, -1.0);
+      }
+      if (slipCache[c] < 0.0) {
+        slipCache[c] = expectedAbsSlip(m, static_cast<std::int64_t>(c));
+      }
+      ev.expectedSlip[i] = slipCache[c];
+    }
   }
   return ev;
 }

@@ -74,6 +74,73 @@ void binTable(std::ostringstream& o, const char* title, const char* unit, const 
   }
 }
 
+void worstText(std::ostringstream& o, const Location& l) {
+  if (!l.concentrated) {
+    return;
+  }
+  o << "  worst samples (time, logged count, predicted count, error):\n";
+  for (const WorstSample& w : l.worst) {
+    o << "    t = " << fmt(w.t, 7) << " s: logged " << w.count << ", predicted " << fmt(w.predicted, 4) << ", "
+      << fmt(w.error, 3) << " nats\n";
+  }
+}
+
+void locateText(std::ostringstream& o, const Location& l, bool failure, int pulsesPerRev) {
+  o << "  " << l.summary << "\n";
+  if (!failure) {
+    return;
+  }
+  o << "  tests against \"no structure\" (the error less the model's own expected error, by bin; structure at p < "
+    << fmt(kStructurePValue) << "):\n";
+  for (const StructureTest& t : l.tests) {
+    o << "    " << t.breakdown << ": ";
+    if (!t.tested) {
+      o << "one value only, not tested\n";
+    } else {
+      o << "chi-square " << fmt(t.chi2, 4) << " on " << t.dof << " dof, p = " << fmt(t.pValue, 2)
+        << (t.structured ? ": structure" : ": no structure") << "\n";
+    }
+  }
+  worstText(o, l);
+  binTable(o, "by time", "s", l.byTime);
+  binTable(o, "by speed", "rpm", l.bySpeed, 10);
+  o << "  by wheel phase: pulse k = the k-th pulse after the fitted phase at the log's start, modulo P (there is no "
+       "index pulse: the numbering is this log's own); its angle is the nominal angle the wheel turns from the "
+       "first sample's start boundary until pulse k passes\n";
+  o << "  by wheel phase (pulse index at the sample's end) (mean error, nats/sample; % outside):\n";
+  for (std::size_t k = 0; k < l.byPulse.size(); ++k) {
+    const Bin& b = l.byPulse[k];
+    if (b.samples == 0) {
+      continue;
+    }
+    o << "    pulse " << k;
+    if (k < l.pulseAngleDeg.size()) {
+      o << " (at " << fmt(l.pulseAngleDeg[k], 4) << " deg)";
+    }
+    o << ": " << fmt(b.meanError, 3) << "  (" << fmt(b.outside * 100.0, 3) << " %, " << b.samples << " samples)\n";
+  }
+  (void)pulsesPerRev;
+  binTable(o, "by phi_rem", "deg", l.byPhiRem, 10);
+  o << "  residual spectrum, lines above its background (false alarm < 0.01 over the spectrum):";
+  if (l.lines.empty()) {
+    o << " none\n";
+  } else {
+    o << "\n";
+    for (const auto& x : l.lines) {
+      o << "    " << describeLine(x, false) << "\n";
+    }
+  }
+  o << "  wheel angle error (cumulative count residual) spectrum, lines above its background:";
+  if (l.angleLines.empty()) {
+    o << " none (a smooth spectrum, e.g. the red noise of a random walk, has no line)\n";
+  } else {
+    o << "\n";
+    for (const auto& x : l.angleLines) {
+      o << "    " << describeLine(x, true) << "\n";
+    }
+  }
+}
+
 std::string jsonString(const std::string& s) {
   std::string o = "\"";
   for (char c : s) {
@@ -142,26 +209,51 @@ std::string jsonBins(const std::vector<Bin>& bins) {
   return s + "]";
 }
 
-std::string jsonLocation(const Location& l) {
+std::string jsonLines(const std::vector<SpectralLine>& v) {
   std::string lines = "[";
-  for (std::size_t i = 0; i < l.lines.size(); ++i) {
-    const SpectralLine& x = l.lines[i];
+  for (std::size_t i = 0; i < v.size(); ++i) {
+    const SpectralLine& x = v[i];
     lines += std::string(i == 0 ? "" : ",") + "{\"cycles_per_sample\":" + jsonNumber(x.cyclesPerSample) +
              ",\"hz\":" + jsonNumber(x.hz) + ",\"per_revolution\":" + jsonNumber(x.perRevolution) +
-             ",\"relative_power\":" + jsonNumber(x.power) + "}";
+             ",\"relative_power\":" + jsonNumber(x.power) + ",\"above_background\":" + jsonNumber(x.aboveBackground) +
+             ",\"false_alarm\":" + jsonNumber(x.falseAlarm) + ",\"harmonic\":" + std::to_string(x.harmonic) +
+             ",\"aliased\":" + (x.aliased ? "true" : "false") + "}";
   }
-  lines += "]";
-  std::string angle = "[";
-  for (std::size_t i = 0; i < l.angleLines.size(); ++i) {
-    const SpectralLine& x = l.angleLines[i];
-    angle += std::string(i == 0 ? "" : ",") + "{\"cycles_per_sample\":" + jsonNumber(x.cyclesPerSample) +
-             ",\"hz\":" + jsonNumber(x.hz) + ",\"per_revolution\":" + jsonNumber(x.perRevolution) +
-             ",\"relative_power\":" + jsonNumber(x.power) + "}";
+  return lines + "]";
+}
+
+std::string jsonLocation(const Location& l) {
+  std::string tests = "[";
+  for (std::size_t i = 0; i < l.tests.size(); ++i) {
+    const StructureTest& t = l.tests[i];
+    tests += std::string(i == 0 ? "" : ",") + "{\"breakdown\":" + jsonString(t.breakdown) +
+             ",\"tested\":" + (t.tested ? "true" : "false") + ",\"chi2\":" + jsonNumber(t.chi2) +
+             ",\"dof\":" + std::to_string(t.dof) + ",\"p_value\":" + jsonNumber(t.pValue) +
+             ",\"structured\":" + (t.structured ? "true" : "false") +
+             ",\"structured_nats\":" + jsonNumber(t.structuredNats) + ",\"worst_bin\":" + std::to_string(t.worstBin) + "}";
   }
-  angle += "]";
+  tests += "]";
+  std::string worst = "[";
+  for (std::size_t i = 0; i < l.worst.size(); ++i) {
+    const WorstSample& w = l.worst[i];
+    worst += std::string(i == 0 ? "" : ",") + "{\"index\":" + std::to_string(w.index) + ",\"t\":" + jsonNumber(w.t) +
+             ",\"count\":" + std::to_string(w.count) + ",\"predicted\":" + jsonNumber(w.predicted) +
+             ",\"error\":" + jsonNumber(w.error) + "}";
+  }
+  worst += "]";
+  std::string angles = "[";
+  for (std::size_t i = 0; i < l.pulseAngleDeg.size(); ++i) {
+    angles += std::string(i == 0 ? "" : ",") + jsonNumber(l.pulseAngleDeg[i]);
+  }
+  angles += "]";
   return "{\"summary\":" + jsonString(l.summary) + ",\"by_time_s\":" + jsonBins(l.byTime) +
          ",\"by_speed_rpm\":" + jsonBins(l.bySpeed) + ",\"by_pulse\":" + jsonBins(l.byPulse) +
-         ",\"by_phi_rem_deg\":" + jsonBins(l.byPhiRem) + ",\"spectral_lines\":" + lines + ",\"angle_error_lines\":" + angle + "}";
+         ",\"by_phi_rem_deg\":" + jsonBins(l.byPhiRem) + ",\"spectral_lines\":" + jsonLines(l.lines) +
+         ",\"angle_error_lines\":" + jsonLines(l.angleLines) + ",\"tests\":" + tests + ",\"worst_samples\":" + worst +
+         ",\"worst_share\":" + jsonNumber(l.worstShare) + ",\"concentrated\":" + (l.concentrated ? "true" : "false") +
+         ",\"pulse_angle_deg\":" + angles + ",\"pulse_tie\":{\"tested\":" + (l.pulseTie.tested ? "true" : "false") +
+         ",\"pulse\":" + std::to_string(l.pulseTie.pulse) + ",\"z\":" + jsonNumber(l.pulseTie.z) +
+         ",\"p_value\":" + jsonNumber(l.pulseTie.pValue) + ",\"tied\":" + (l.pulseTie.tied ? "true" : "false") + "}}";
 }
 
 /// Runs gnuplot on `script` (a file name) inside `dir`, without a shell: no character of either
@@ -239,6 +331,12 @@ std::string textReport(const AnalysisResult& r, const std::string& logName) {
   if (!r.refNote.empty()) {
     o << "  note: " << r.refNote << "\n";
   }
+  if (r.rerun.ran) {
+    o << "  note: a second diagnosis ran without ref_rpm: " << r.rerun.reason << ".\n";
+    o << "    shown below: the run " << (r.rerun.adopted ? "without" : "with") << " ref_rpm; the other run ("
+      << r.rerun.otherRef << ") gave model " << modelName(r.rerun.otherModel) << ", error " << fmt(r.rerun.otherError)
+      << " nats/sample: " << r.rerun.otherVerdict << "\n";
+  }
   o << "\n";
 
   o << "COMPARE  model: " << modelName(r.model) << "\n";
@@ -257,26 +355,11 @@ std::string textReport(const AnalysisResult& r, const std::string& logName) {
     << " %\n\n";
 
   o << "LOCATE  where the model fails\n";
-  o << "  " << r.where.summary << "\n";
-  if (r.failure) {
-    binTable(o, "by time", "s", r.where.byTime);
-    binTable(o, "by speed", "rpm", r.where.bySpeed, 10);
-    binTable(o, "by wheel phase (pulse index at the sample's end)", "", r.where.byPulse, 64);
-    binTable(o, "by phi_rem", "deg", r.where.byPhiRem, 10);
-    if (!r.where.lines.empty()) {
-      o << "  residual spectrum, strongest lines:\n";
-      for (const auto& l : r.where.lines) {
-        o << "    " << fmt(l.perRevolution) << " cycles/rev (" << fmt(l.hz) << " Hz), power x" << fmt(l.power, 3)
-          << " the mean\n";
-      }
-    }
-    if (!r.where.angleLines.empty()) {
-      o << "  wheel angle error (cumulative count residual) spectrum, strongest lines:\n";
-      for (const auto& l : r.where.angleLines) {
-        o << "    " << fmt(l.hz) << " Hz (" << fmt(l.perRevolution) << " cycles/rev), power x" << fmt(l.power, 3)
-          << " the mean\n";
-      }
-    }
+  locateText(o, r.where, r.failure, r.pulsesPerRev);
+  if (!r.whereFinal.summary.empty() && !r.steps.empty() && !r.finalModel.empty() && r.finalModel != r.model) {
+    o << "LOCATE again on what is left (model " << modelName(r.finalModel) << ")\n";
+    o << "  " << r.whereFinal.summary << "\n";
+    worstText(o, r.whereFinal);
   }
   o << "\n";
 
@@ -288,7 +371,7 @@ std::string textReport(const AnalysisResult& r, const std::string& logName) {
       for (const Candidate& c : st.candidates) {
         o << "    " << (c.accepted ? "* " : "  ") << c.effect << ": error " << fmt(c.error) << ", delta BIC "
           << fmt(c.deltaBic, 5) << " (+" << c.extraDof << " params)";
-        if (c.accepted || &c == &st.candidates.front()) {
+        if (c.accepted || c.contradicted || &c == &st.candidates.front()) {
           o << "\n        " << paramsText(c.params);
           o << "\n        evidence: " << c.evidence;
         }
@@ -302,7 +385,12 @@ std::string textReport(const AnalysisResult& r, const std::string& logName) {
           << " nats/sample (noise floor " << fmt(st.noiseFloorAfter) << "), outside "
           << fmt(st.outsideBefore * 100.0, 3) << " % -> " << fmt(st.outsideAfter * 100.0, 3) << " %\n";
       } else {
-        o << "    no candidate is needed (delta BIC <= 10)\n";
+        bool rejected = false;
+        for (const Candidate& c : st.candidates) {
+          rejected = rejected || c.contradicted;
+        }
+        o << (rejected ? "    no candidate accepted: those with delta BIC > 10 make a claim the log contradicts\n"
+                       : "    no candidate is needed (delta BIC <= 10)\n");
       }
     }
     o << "\n  error at each step:";
@@ -346,6 +434,11 @@ std::string writeJson(const AnalysisResult& r, const std::string& logName, const
   j << "  \"has_ref\": " << (r.refInLog ? "true" : "false") << ",\n";
   j << "  \"ref_used\": " << (r.hasRef ? "true" : "false") << ",\n";
   j << "  \"ref_note\": " << jsonString(r.refNote) << ",\n";
+  j << "  \"ref_rerun\": {\"ran\": " << (r.rerun.ran ? "true" : "false") << ", \"adopted\": "
+    << (r.rerun.adopted ? "true" : "false") << ", \"reason\": " << jsonString(r.rerun.reason)
+    << ", \"other_run\": " << jsonString(r.rerun.otherRef) << ", \"other_model\": " << jsonNames(r.rerun.otherModel)
+    << ", \"other_error\": " << jsonNumber(r.rerun.otherError) << ", \"other_verdict\": " << jsonString(r.rerun.otherVerdict)
+    << "},\n";
   j << "  \"error_metric\": \"mean negative log-likelihood of the counts, nats per sample\",\n";
   j << "  \"model\": " << jsonNames(r.model) << ",\n";
   j << "  \"error_before\": " << jsonNumber(r.initial.meanNll) << ",\n";
@@ -364,7 +457,8 @@ std::string writeJson(const AnalysisResult& r, const std::string& logName, const
       j << (i == 0 ? "\n" : ",\n") << "    {\"effect\": " << jsonString(c.effect) << ", \"error\": " << jsonNumber(c.error)
         << ", \"delta_bic\": " << jsonNumber(c.deltaBic) << ", \"extra_params\": " << c.extraDof
         << ", \"accepted\": " << (c.accepted ? "true" : "false") << ", " << jsonParams(c.params)
-        << ", \"evidence\": " << jsonString(c.evidence) << "}";
+        << ", \"evidence\": " << jsonString(c.evidence) << ", \"claim_check\": " << jsonString(c.claimCheck)
+        << ", \"contradicted\": " << (c.contradicted ? "true" : "false") << "}";
     }
     j << "\n  ";
   }
@@ -424,6 +518,7 @@ std::string writePlots(const AnalysisResult& r, const std::string& dir, std::vec
     return staged.error();
   }
   auto open = [&](const std::string& name) { return io::StagedDirectory::File(staged, name); };
+  int stepRows = 1;
   // data
   {
     auto f = open("counts.dat");
@@ -432,32 +527,53 @@ std::string writePlots(const AnalysisResult& r, const std::string& dir, std::vec
       f << r.t[i] << " " << r.counts[i] << " " << r.predictedInitial[i] << " " << r.predictedFinal[i] << "\n";
     }
   }
+  // a bin without samples has no error to draw: NaN, which gnuplot leaves out (not a zero)
+  auto binError = [](const std::vector<Bin>& bins, std::size_t i) {
+    return i < bins.size() && bins[i].samples > 0 ? fmt(bins[i].meanError, 8) : std::string("NaN");
+  };
   {
     auto f = open("error_time.dat");
     for (std::size_t i = 0; i < r.where.byTime.size(); ++i) {
       const Bin& a = r.where.byTime[i];
-      const Bin& b = r.whereFinal.byTime[i];
-      f << 0.5 * (a.lo + a.hi) << " " << a.meanError << " " << b.meanError << "\n";
+      f << 0.5 * (a.lo + a.hi) << " " << binError(r.where.byTime, i) << " " << binError(r.whereFinal.byTime, i) << "\n";
     }
   }
   {
     auto f = open("error_phase.dat");
     for (std::size_t i = 0; i < r.where.byPulse.size(); ++i) {
-      f << i << " " << r.where.byPulse[i].meanError << " " << r.whereFinal.byPulse[i].meanError << "\n";
+      f << i << " " << binError(r.where.byPulse, i) << " " << binError(r.whereFinal.byPulse, i) << "\n";
     }
   }
   {
     auto f = open("error_phirem.dat");
     for (std::size_t i = 0; i < r.where.byPhiRem.size(); ++i) {
       const Bin& a = r.where.byPhiRem[i];
-      f << 0.5 * (a.lo + a.hi) << " " << a.meanError << " " << r.whereFinal.byPhiRem[i].meanError << "\n";
+      f << 0.5 * (a.lo + a.hi) << " " << binError(r.where.byPhiRem, i) << " " << binError(r.whereFinal.byPhiRem, i)
+        << "\n";
+    }
+  }
+  const bool haveFinal = !r.whereFinal.spectrumPower.empty();
+  {
+    // power over the background, the same normalisation the text's lines are judged by
+    auto f = open("spectrum.dat");
+    for (std::size_t i = 0; i < r.where.spectrumPower.size(); ++i) {
+      f << r.where.spectrumCyclesPerRev[i] << " " << r.where.spectrumPower[i];
+      if (haveFinal) {
+        f << " " << (i < r.whereFinal.spectrumPower.size() ? fmt(r.whereFinal.spectrumPower[i], 8) : std::string("NaN"));
+      }
+      f << "\n";
     }
   }
   {
-    auto f = open("spectrum.dat");
-    for (std::size_t i = 0; i < r.where.spectrumPower.size(); ++i) {
-      const double fin = i < r.whereFinal.spectrumPower.size() ? r.whereFinal.spectrumPower[i] : 0.0;
-      f << r.where.spectrumCyclesPerRev[i] << " " << r.where.spectrumPower[i] << " " << fin << "\n";
+    // the lines the text reports, labelled as in the text (before, and after when there is an after)
+    auto f = open("spectrum_lines.dat");
+    for (const SpectralLine& l : r.where.lines) {
+      f << l.perRevolution << " " << l.aboveBackground << " \"" << fmt(l.perRevolution, 4)
+        << (l.harmonic > 0 ? (l.aliased ? " (alias of " : " (") + std::to_string(l.harmonic) + "x rev)" : std::string(""))
+        << "\"\n";
+    }
+    if (r.where.lines.empty()) {
+      f << "NaN NaN \"\"\n";
     }
   }
   {
@@ -465,9 +581,11 @@ std::string writePlots(const AnalysisResult& r, const std::string& dir, std::vec
     f << "0 \"paper" << (r.model.empty() ? "" : "+user") << "\" " << r.initial.meanNll << " " << std::max(0.0, r.initial.noiseFloor)
       << "\n";
     int k = 1;
+    stepRows = 1;
     for (const Step& s : r.steps) {
       if (!s.added.empty()) {
         f << k++ << " \"+" << s.added << "\" " << s.errorAfter << " " << std::max(0.0, s.noiseFloorAfter) << "\n";
+        ++stepRows;
       }
     }
   }
@@ -496,6 +614,9 @@ std::string writePlots(const AnalysisResult& r, const std::string& dir, std::vec
          "set xlabel 't (s)'\nset ylabel 'count'\n"
          "plot 'counts.dat' u 1:2 w p pt 7 ps 0.6 t 'logged', '' u 1:3 w steps lw 1 t 'model before', "
          "'' u 1:4 w steps lw 1 dt 2 t 'model after'\n";
+    // errors are >= 0: the y axis starts at 0 (one populated bin, e.g. phi_rem at one speed, would
+    // otherwise be an empty y range)
+    g << "set yrange [0:*]\n";
     g << "set output 'error_time.png'\nset title 'Error by time'\nset xlabel 't (s)'\n"
          "set ylabel 'mean -log p per sample (nats)'\nset style fill solid 0.5\n"
          "plot 'error_time.dat' u 1:2 w lp t 'before', '' u 1:3 w lp t 'after'\n";
@@ -504,12 +625,20 @@ std::string writePlots(const AnalysisResult& r, const std::string& dir, std::vec
     g << "set output 'error_phirem.png'\nset title 'Error by phi_{rem} (Fig. 8: anomalies near 0 and 360/P)'\n"
          "set xlabel 'phi_{rem} (deg)'\nset boxwidth 0.8 relative\n"
          "plot 'error_phirem.dat' u 1:2 w lp t 'before', '' u 1:3 w lp t 'after'\n";
-    g << "set output 'spectrum.png'\nset title 'Spectrum of the count residual'\nset xlabel 'cycles per revolution'\n"
-         "set ylabel 'power / mean power'\nset logscale y\n"
-         "plot 'spectrum.dat' u 1:($2+1e-6) w l t 'before', '' u 1:($3+1e-6) w l t 'after'\nunset logscale y\n";
+    const double threshold = std::log(std::max(1.0, 0.5 * static_cast<double>(r.samples)) / 0.01);
+    g << "set autoscale y\n";
+    g << "set output 'spectrum.png'\nset title 'Spectrum of the count residual over its background (lines: as in the text)'\n"
+         "set xlabel 'cycles per revolution'\nset ylabel 'power / background'\nset logscale y\n"
+         "plot 'spectrum.dat' u 1:($2+1e-6) w l t 'before'"
+      << (haveFinal ? ", '' u 1:($3+1e-6) w l t 'after'" : "") << ", " << threshold
+      << " w l dt 2 lc rgb 'gray40' t 'line threshold (false alarm 0.01)', "
+         "'spectrum_lines.dat' u 1:2 w p pt 6 ps 1.5 lc rgb 'red' t 'lines in the text', "
+         "'' u 1:2:3 w labels left offset 1,0.5 noenhanced t ''\nunset logscale y\n";
     g << "set output 'error_steps.png'\nset title 'The analysis loop: error at each step'\nset xlabel ''\n"
          "set ylabel 'error (nats/sample)'\nset style fill solid 0.6\nset boxwidth 0.5\n"
-         "plot 'steps.dat' u 1:3:xtic(2) w boxes t 'error', '' u 1:4 w lp pt 7 t 'noise floor'\n";
+         "set xrange [-0.5:" << stepRows - 0.5 << "]\nset xtics noenhanced\n"
+         "plot 'steps.dat' u 1:3:xtic(2) w boxes t 'error', '' u 1:4 w lp pt 7 t 'noise floor'\n"
+         "set xtics enhanced\nset autoscale x\n";
     g << "set output 'speed_error.png'\nset title 'Speed from each count minus the model speed, with the paper bounds'\n"
          "set xlabel 't (s)'\nset ylabel 'rpm'\nunset xtics\nset xtics\n"
          "plot 'speed.dat' u 1:2 w p pt 7 ps 0.3 t 'w_M - w', '' u 1:3 w l t 'eq 12 +w_{M,1CNT}', '' u 1:(-$3) w l lc 2 t '', "

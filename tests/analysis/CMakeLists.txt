@@ -8,3 +8,26 @@ gtest_discover_tests(analysis_tests DISCOVERY_MODE PRE_TEST PROPERTIES LABELS an
 if(RWTACHO_BUILD_BENCHMARKS)
   add_subdirectory(bench)
 endif()
+# The report's words against its own numbers (issue 15): black-box tests of `rwtacho analyze` on
+# logs from an independent generator (mark_logs.py); the analyses run once as a fixture.
+find_package(Python3 COMPONENTS Interpreter)
+if(Python3_Interpreter_FOUND)
+  set(_words ${CMAKE_CURRENT_SOURCE_DIR}/test_report_words.py)
+  set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${_words} ${CMAKE_CURRENT_SOURCE_DIR}/mark_logs.py)
+  execute_process(COMMAND ${Python3_EXECUTABLE} ${_words} --list OUTPUT_VARIABLE _wtests
+                  OUTPUT_STRIP_TRAILING_WHITESPACE RESULT_VARIABLE _rc)
+  if(NOT _rc EQUAL 0)
+    message(FATAL_ERROR "tests/analysis/test_report_words.py --list failed")
+  endif()
+  string(REPLACE "\n" ";" _wtests "${_wtests}")
+  set(_wdir ${CMAKE_CURRENT_BINARY_DIR}/words)
+  add_test(NAME analysis_words.runs COMMAND ${Python3_EXECUTABLE} ${_words} $<TARGET_FILE:rwtacho> --make ${_wdir})
+  set_tests_properties(analysis_words.runs PROPERTIES LABELS "analysis;analysis_words" TIMEOUT 1200
+                                                      FIXTURES_SETUP analysis_words)
+  foreach(t IN LISTS _wtests)
+    add_test(NAME analysis_words.${t} COMMAND ${Python3_EXECUTABLE} ${_words} $<TARGET_FILE:rwtacho> ${t})
+    set_tests_properties(analysis_words.${t} PROPERTIES LABELS "analysis;analysis_words" TIMEOUT 300
+                                                        FIXTURES_REQUIRED analysis_words
+                                                        ENVIRONMENT "RWTACHO_WORDS_DIR=${_wdir}")
+  endforeach()
+endif()

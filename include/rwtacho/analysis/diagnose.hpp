@@ -9,6 +9,8 @@
 #include <vector>
 
 #include "rwtacho/analysis/engine.hpp"
+#include "rwtacho/analysis/spectral_lines.hpp"
+#include "rwtacho/analysis/structure_test.hpp"
 #include "rwtacho/effects/params.hpp"
 
 namespace rwtacho::analysis {
@@ -21,11 +23,13 @@ struct Bin {
   double outside = 0.0;     ///< fraction of the bin's samples outside the predicted set
   std::size_t samples = 0;
 };
-struct SpectralLine {
-  double cyclesPerSample = 0.0;
-  double hz = 0.0;
-  double perRevolution = 0.0;  ///< frequency / rotation frequency
-  double power = 0.0;          ///< relative to the mean power of the residual spectrum
+/// One of the samples with the highest error (LOCATE lists them when the error sits in a few).
+struct WorstSample {
+  std::size_t index = 0;
+  double t = 0.0;
+  std::int64_t count = 0;     ///< logged
+  double predicted = 0.0;     ///< the model's expected count
+  double error = 0.0;         ///< -log p(count), nats
 };
 struct Location {
   std::vector<Bin> byTime;        ///< seconds
@@ -37,7 +41,17 @@ struct Location {
   /// removed): a speed oscillation in time shows here at its own frequency
   std::vector<SpectralLine> angleLines;
   std::vector<double> spectrumCyclesPerRev;  ///< for the plot
-  std::vector<double> spectrumPower;
+  std::vector<double> spectrumPower;         ///< for the plot: power / the background (spectral_lines.hpp)
+  /// the test of each breakdown against "no structure" (time, speed, wheel phase, phi_rem)
+  std::vector<StructureTest> tests;
+  /// does the count residual follow one pulse (it is larger where that pulse passes more often)?
+  PulseTieTest pulseTie;
+  std::vector<WorstSample> worst;  ///< the highest-error samples, worst first
+  double worstShare = 0.0;         ///< their share of the whole log's error
+  bool concentrated = false;       ///< the error sits in these few samples (worstShare >= 1/2)
+  /// pulse k's nominal angle ahead of the wheel's position at the first sample's start boundary,
+  /// deg (pulses are numbered from the fitted phase at the log's start: there is no index pulse)
+  std::vector<double> pulseAngleDeg;
   std::string summary;            ///< in words
 };
 
@@ -65,6 +79,10 @@ struct Candidate {
   bool identifiable = true; ///< false: this log cannot show the effect; it was not fitted
   std::vector<effects::FittedParam> params;
   std::string evidence;
+  /// the candidate's own claims (random, constant rate, not tied to the wheel phase) tested
+  /// against the log, with the figures; "" when the candidate makes none or was not checked
+  std::string claimCheck;
+  bool contradicted = false;  ///< a claim failed its test: the candidate is not accepted
 };
 
 struct Step {
@@ -106,10 +124,22 @@ struct AnalyzeOptions {
   std::function<void(const Progress&)> progress;
 };
 
+/// The second diagnosis without ref_rpm (analyze()): when it ran, why, and the other result.
+struct RefRerun {
+  bool ran = false;
+  bool adopted = false;      ///< the result is the one without ref_rpm
+  std::string reason;        ///< why the second run was made
+  std::vector<std::string> otherModel;  ///< the final model of the run whose result is not shown
+  double otherError = 0.0;
+  std::string otherVerdict;
+  std::string otherRef;      ///< "with ref_rpm" or "without ref_rpm": which run that was
+};
+
 struct AnalysisResult {
   std::size_t samples = 0;
   bool refInLog = false;               ///< the log has ref_rpm
   std::string refNote;                 ///< why ref_rpm was not used, if it was not
+  RefRerun rerun;                      ///< the second diagnosis without ref_rpm, if it ran
   int initialDof = 0;
   int finalDof = 0;
   int pulsesPerRev = 0;
@@ -147,7 +177,11 @@ struct AnalysisResult {
 /// aliased samples of a fast ripple) and the result without it is returned, with refNote.
 std::string analyze(const Observations& obs, const AnalyzeOptions& opt, AnalysisResult& out);
 
-/// Where a model fails, from its evaluation.
+/// Where a model fails, from its evaluation (src/analysis/locate.cpp).
 Location locate(const Observations& obs, const Evaluation& ev);
+
+/// A spectral line in words: its frequency, its height above the background, and the revolution
+/// harmonic it is (or the alias of), if any. inHz: the frequency in Hz first, else in cycles/rev.
+std::string describeLine(const SpectralLine& l, bool inHz);
 
 }  // namespace rwtacho::analysis

@@ -58,6 +58,12 @@ struct Evaluation {
   std::vector<double> phiRemFrac;    ///< fractional part of the sample's angle, u_n - u_(n-1)
   std::vector<double> speedRpm;      ///< model speed at the sample's end
   std::vector<double> revolutions;   ///< wheel revolutions at the sample's end (u_n / P)
+  std::vector<double> entropy;       ///< each sample's own expected nll (with the noise floor), or empty
+  std::vector<std::int64_t> truePulses;  ///< A_n - A_(n-1) on the MAP path: pulses the wheel passed
+  std::vector<std::int64_t> slip;    ///< (A_n - A_(n-1)) - count on the MAP path: > 0 lost, < 0 extra
+  std::vector<double> expectedSlip;  ///< the slip channels' expected |delta| per sample (0 without one)
+  std::int64_t pathStart = 0;        ///< A at the first sample's start boundary (MAP path)
+  double startAngle = 0.0;           ///< u at the first sample's start boundary, pulse spacings
 };
 
 struct Design;  // the column layout of the linear trajectory (src/analysis/engine.cpp)
