@@ -248,15 +248,28 @@ void checkClaims(Engine& eng, Evaluation& ev, Candidate& c) {
       t << "the count residual left follows pulse " << tie.pulse << " (z = " << tie.z << ", p = " << tie.pValue << ")";
       failed.push_back(t.str());
     }
+    // a line at a multiple of P cycles/rev is the pulse grid (the counts' quantisation pattern,
+    // which a slightly wrong predictive mean leaves), not a pattern of the wheel: not counted
     const Location left = locate(obs, ev);
-    std::vector<SpectralLine> lines = left.lines;
-    lines.insert(lines.end(), left.angleLines.begin(), left.angleLines.end());
+    std::vector<SpectralLine> lines;
+    // and only a line noise makes with probability below kStructurePValue contradicts
+    for (const SpectralLine& l : left.lines) {
+      if ((l.harmonic == 0 || l.harmonic % P != 0) && l.falseAlarm < kStructurePValue) {
+        lines.push_back(l);
+      }
+    }
+    const bool angle = lines.empty();
+    for (const SpectralLine& l : left.angleLines) {
+      if (l.falseAlarm < kStructurePValue) {
+        lines.push_back(l);
+      }
+    }
     if (lines.empty()) {
-      o << "; no spectral line in what is left";
+      o << "; no spectral line in what is left (false alarm below " << kStructurePValue
+        << "; lines at multiples of P cycles/rev, the pulse grid, are not counted)";
     } else {
-      const bool angle = left.lines.empty();
       failed.push_back(std::string("what is left has a spectral line (") + (angle ? "wheel angle error" : "count residual") +
-                       ", " + describeLine(lines.front(), angle) + "), which noise does not make");
+                       ", " + describeLine(lines.front(), angle, P) + "), which noise does not make");
     }
   }
   if (kind.jitter) {

@@ -87,7 +87,7 @@ void spectrum(const std::vector<double>& x, double tsSec, double revPerSample, i
 
 }  // namespace
 
-std::string describeLine(const SpectralLine& l, bool inHz) {
+std::string describeLine(const SpectralLine& l, bool inHz, int pulsesPerRev) {
   std::ostringstream o;
   o.precision(4);
   if (inHz) {
@@ -103,6 +103,9 @@ std::string describeLine(const SpectralLine& l, bool inHz) {
         << " cycles/rev, folded by the sampling at Ts)";
     } else {
       o << ": " << l.harmonic << " x the revolution frequency";
+    }
+    if (pulsesPerRev > 0 && l.harmonic % pulsesPerRev == 0) {
+      o << ", a multiple of the pulse frequency: the counts' quantisation pattern";
     }
   }
   return o.str();
@@ -290,7 +293,7 @@ Location locate(const Observations& obs, const Evaluation& ev) {
   }
   for (const SpectralLine& l : loc.lines) {
     if (l.harmonic > 0) {
-      parts.push_back("the count residual has a line at " + describeLine(l, false));
+      parts.push_back("the count residual has a line at " + describeLine(l, false, P));
       break;
     }
   }

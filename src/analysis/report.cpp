@@ -119,7 +119,6 @@ void locateText(std::ostringstream& o, const Location& l, bool failure, int puls
     }
     o << ": " << fmt(b.meanError, 3) << "  (" << fmt(b.outside * 100.0, 3) << " %, " << b.samples << " samples)\n";
   }
-  (void)pulsesPerRev;
   binTable(o, "by phi_rem", "deg", l.byPhiRem, 10);
   o << "  residual spectrum, lines above its background (false alarm < 0.01 over the spectrum):";
   if (l.lines.empty()) {
@@ -127,7 +126,7 @@ void locateText(std::ostringstream& o, const Location& l, bool failure, int puls
   } else {
     o << "\n";
     for (const auto& x : l.lines) {
-      o << "    " << describeLine(x, false) << "\n";
+      o << "    " << describeLine(x, false, pulsesPerRev) << "\n";
     }
   }
   o << "  wheel angle error (cumulative count residual) spectrum, lines above its background:";
@@ -136,7 +135,7 @@ void locateText(std::ostringstream& o, const Location& l, bool failure, int puls
   } else {
     o << "\n";
     for (const auto& x : l.angleLines) {
-      o << "    " << describeLine(x, true) << "\n";
+      o << "    " << describeLine(x, true, pulsesPerRev) << "\n";
     }
   }
 }
@@ -572,9 +571,7 @@ std::string writePlots(const AnalysisResult& r, const std::string& dir, std::vec
         << (l.harmonic > 0 ? (l.aliased ? " (alias of " : " (") + std::to_string(l.harmonic) + "x rev)" : std::string(""))
         << "\"\n";
     }
-    if (r.where.lines.empty()) {
-      f << "NaN NaN \"\"\n";
-    }
+
   }
   {
     auto f = open("steps.dat");
@@ -631,9 +628,11 @@ std::string writePlots(const AnalysisResult& r, const std::string& dir, std::vec
          "set xlabel 'cycles per revolution'\nset ylabel 'power / background'\nset logscale y\n"
          "plot 'spectrum.dat' u 1:($2+1e-6) w l t 'before'"
       << (haveFinal ? ", '' u 1:($3+1e-6) w l t 'after'" : "") << ", " << threshold
-      << " w l dt 2 lc rgb 'gray40' t 'line threshold (false alarm 0.01)', "
-         "'spectrum_lines.dat' u 1:2 w p pt 6 ps 1.5 lc rgb 'red' t 'lines in the text', "
-         "'' u 1:2:3 w labels left offset 1,0.5 noenhanced t ''\nunset logscale y\n";
+      << " w l dt 2 lc rgb 'gray40' t 'line threshold (false alarm 0.01)'"
+      << (r.where.lines.empty() ? std::string("")
+                                : ", 'spectrum_lines.dat' u 1:2 w p pt 6 ps 1.5 lc rgb 'red' t 'lines in the text', "
+                                  "'' u 1:2:3 w labels left offset 1,0.5 noenhanced t ''")
+      << "\nunset logscale y\n";
     g << "set output 'error_steps.png'\nset title 'The analysis loop: error at each step'\nset xlabel ''\n"
          "set ylabel 'error (nats/sample)'\nset style fill solid 0.6\nset boxwidth 0.5\n"
          "set xrange [-0.5:" << stepRows - 0.5 << "]\nset xtics noenhanced\n"

@@ -79,8 +79,13 @@ std::vector<SpectralLine> findSpectralLines(const std::vector<double>& p, std::s
   // zero padding interpolates: the independent ordinates are the samples/2 Fourier frequencies
   const double independent = std::max(1.0, 0.5 * static_cast<double>(samples));
   const double threshold = std::log(independent / maxFalseAlarm);
+  // a line needs at least kMinCycles cycles over the log: slower than that, a "line" is a trend
+  // or a random walk's wander, and the background cannot be told from it
+  constexpr double kMinCycles = 4.0;
+  const auto kMin = std::max<std::size_t>(
+      2, static_cast<std::size_t>(std::ceil(kMinCycles * static_cast<double>(paddedLength) / static_cast<double>(std::max<std::size_t>(samples, 1)))));
   std::vector<std::size_t> idx;
-  for (std::size_t k = 2; k + 1 < p.size(); ++k) {
+  for (std::size_t k = kMin; k + 1 < p.size(); ++k) {
     if (p[k] > p[k - 1] && p[k] >= p[k + 1] && background[k] > 0.0 && p[k] / background[k] > threshold) {
       idx.push_back(k);
     }

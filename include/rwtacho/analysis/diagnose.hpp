@@ -182,6 +182,7 @@ Location locate(const Observations& obs, const Evaluation& ev);
 
 /// A spectral line in words: its frequency, its height above the background, and the revolution
 /// harmonic it is (or the alias of), if any. inHz: the frequency in Hz first, else in cycles/rev.
-std::string describeLine(const SpectralLine& l, bool inHz);
+/// pulsesPerRev > 0 names a multiple of the pulse frequency as the counts' quantisation pattern.
+std::string describeLine(const SpectralLine& l, bool inHz, int pulsesPerRev = 0);
 
 }  // namespace rwtacho::analysis
