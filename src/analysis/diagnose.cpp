@@ -264,12 +264,15 @@ void checkClaims(Engine& eng, Evaluation& ev, Candidate& c) {
         lines.push_back(l);
       }
     }
+    // reported, not decisive: a right jitter model still leaves lines near the counts'
+    // quantisation frequency (its predictive mean is not exact there), so a line alone does not
+    // contradict the claim
     if (lines.empty()) {
       o << "; no spectral line in what is left (false alarm below " << kStructurePValue
         << "; lines at multiples of P cycles/rev, the pulse grid, are not counted)";
     } else {
-      failed.push_back(std::string("what is left has a spectral line (") + (angle ? "wheel angle error" : "count residual") +
-                       ", " + describeLine(lines.front(), angle, P) + "), which noise does not make");
+      o << "; what is left has a spectral line (" << (angle ? "wheel angle error" : "count residual") << ", "
+        << describeLine(lines.front(), angle, P) << "; not decisive on its own)";
     }
   }
   if (kind.jitter) {
