@@ -15,7 +15,7 @@ namespace {
 
 constexpr double kOutsideNll = 6.907755278982137;  // log(1000): probability below 1e-3
 constexpr std::size_t kWorstSamples = 10;
-constexpr double kLineFalseAlarm = 0.01;   // per spectrum
+constexpr double kLineFalseAlarm = 0.01;  // per spectrum
 constexpr std::size_t kMaxLines = 5;
 
 std::vector<int> binIndex(const std::vector<double>& key, double lo, double hi, int nBins) {
@@ -197,7 +197,8 @@ Location locate(const Observations& obs, const Evaluation& ev) {
   }
   meanRpm /= static_cast<double>(n);
   const double revPerSample = meanRpm / 60.0 * obs.tsSec;
-  spectrum(r, obs.tsSec, revPerSample, 2 * P, true, kMaxLines, loc.lines, &loc.spectrumCyclesPerRev, &loc.spectrumPower);
+  spectrum(r, obs.tsSec, revPerSample, 2 * P, true, kMaxLines, loc.lines, &loc.spectrumCyclesPerRev,
+           &loc.spectrumPower);
   if (ev.truePulses.size() == n) {
     loc.pulseTie = pulseTieTest(r, {}, ev.truePulses, ev.pathStart, P);
   }
@@ -286,9 +287,10 @@ Location locate(const Observations& obs, const Evaluation& ev) {
     const PulseTieTest& t = loc.pulseTie;
     o.str("");
     o << "the count residual follows pulse " << t.pulse << " (score test against the passes of each pulse: z = " << t.z
-      << ", p = " << t.pValue << " over " << P << " pulses): mean residual " << t.meanHigh << " in samples where it passes "
-      << t.passesHigh << " times or more, " << t.meanLow << " elsewhere; pulse " << t.pulse << " sits "
-      << loc.pulseAngleDeg[static_cast<std::size_t>(t.pulse)] << " deg ahead of the wheel at the first sample boundary";
+      << ", p = " << t.pValue << " over " << P << " pulses): mean residual " << t.meanHigh
+      << " in samples where it passes " << t.passesHigh << " times or more, " << t.meanLow << " elsewhere; pulse "
+      << t.pulse << " sits " << loc.pulseAngleDeg[static_cast<std::size_t>(t.pulse)]
+      << " deg ahead of the wheel at the first sample boundary";
     parts.push_back(o.str());
   }
   for (const SpectralLine& l : loc.lines) {

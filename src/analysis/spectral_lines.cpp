@@ -63,10 +63,9 @@ int revolutionHarmonic(double f, double revPerSample, double tol, int maxHarmoni
   return 0;
 }
 
-std::vector<SpectralLine> findSpectralLines(const std::vector<double>& p, std::size_t paddedLength,
-                                            std::size_t samples, double tsSec, double revPerSample,
-                                            const std::vector<double>& background, std::size_t maxLines,
-                                            double maxFalseAlarm, int maxHarmonic) {
+std::vector<SpectralLine> findSpectralLines(const std::vector<double>& p, std::size_t paddedLength, std::size_t samples,
+                                            double tsSec, double revPerSample, const std::vector<double>& background,
+                                            std::size_t maxLines, double maxFalseAlarm, int maxHarmonic) {
   std::vector<SpectralLine> out;
   if (p.size() < 4 || paddedLength == 0 || background.size() != p.size()) {
     return out;
@@ -83,14 +82,16 @@ std::vector<SpectralLine> findSpectralLines(const std::vector<double>& p, std::s
   // or a random walk's wander, and the background cannot be told from it
   constexpr double kMinCycles = 4.0;
   const auto kMin = std::max<std::size_t>(
-      2, static_cast<std::size_t>(std::ceil(kMinCycles * static_cast<double>(paddedLength) / static_cast<double>(std::max<std::size_t>(samples, 1)))));
+      2, static_cast<std::size_t>(std::ceil(kMinCycles * static_cast<double>(paddedLength) /
+                                            static_cast<double>(std::max<std::size_t>(samples, 1)))));
   std::vector<std::size_t> idx;
   for (std::size_t k = kMin; k + 1 < p.size(); ++k) {
     if (p[k] > p[k - 1] && p[k] >= p[k + 1] && background[k] > 0.0 && p[k] / background[k] > threshold) {
       idx.push_back(k);
     }
   }
-  std::sort(idx.begin(), idx.end(), [&](std::size_t a, std::size_t b) { return p[a] / background[a] > p[b] / background[b]; });
+  std::sort(idx.begin(), idx.end(),
+            [&](std::size_t a, std::size_t b) { return p[a] / background[a] > p[b] / background[b]; });
   const double tol = 2.0 / static_cast<double>(std::max<std::size_t>(samples, 1));
   for (std::size_t i = 0; i < idx.size() && out.size() < maxLines; ++i) {
     const std::size_t k = idx[i];

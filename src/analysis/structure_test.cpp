@@ -147,7 +147,7 @@ StructureTest countsByBinTest(const std::string& breakdown, const std::vector<do
     ++populated;
     const double eb = e[b] * so / se;
     chi2 += (o[b] - eb) * (o[b] - eb) / eb;
-    const double ratio = o[b] / eb;  // observed / expected: 1 without structure
+    const double ratio = o[b] / eb;                     // observed / expected: 1 without structure
     t.structuredNats += std::max(0.0, o[b] - eb) / so;  // here: the fraction of events in excess
     if (ratio > t.worstMean) {
       t.worstMean = ratio;

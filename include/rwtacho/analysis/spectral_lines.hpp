@@ -11,12 +11,12 @@ namespace rwtacho::analysis {
 struct SpectralLine {
   double cyclesPerSample = 0.0;
   double hz = 0.0;
-  double perRevolution = 0.0;  ///< frequency / rotation frequency
-  double power = 0.0;          ///< relative to the mean power of the residual spectrum
-  double aboveBackground = 0.0;///< power / the background's power at this frequency
-  double falseAlarm = 1.0;     ///< chance that noise alone gives a peak this high anywhere in the spectrum
-  int harmonic = 0;            ///< h > 0: the line is h x the revolution frequency (0: none found)
-  bool aliased = false;        ///< that harmonic lies above the Nyquist frequency: sampling folded it here
+  double perRevolution = 0.0;    ///< frequency / rotation frequency
+  double power = 0.0;            ///< relative to the mean power of the residual spectrum
+  double aboveBackground = 0.0;  ///< power / the background's power at this frequency
+  double falseAlarm = 1.0;       ///< chance that noise alone gives a peak this high anywhere in the spectrum
+  int harmonic = 0;              ///< h > 0: the line is h x the revolution frequency (0: none found)
+  bool aliased = false;          ///< that harmonic lies above the Nyquist frequency: sampling folded it here
 };
 
 /// The background of a periodogram p[0..M/2]: the running median over a window whose width grows
@@ -31,10 +31,9 @@ std::vector<double> spectrumBackground(const std::vector<double>& p);
 /// first, at most maxLines. revPerSample names the revolution harmonic each line is (directly or
 /// folded by the sampling) when it lies within two bins of one (harmonics 1 .. maxHarmonic).
 /// meanPower normalises SpectralLine::power.
-std::vector<SpectralLine> findSpectralLines(const std::vector<double>& p, std::size_t paddedLength,
-                                            std::size_t samples, double tsSec, double revPerSample,
-                                            const std::vector<double>& background, std::size_t maxLines,
-                                            double maxFalseAlarm, int maxHarmonic);
+std::vector<SpectralLine> findSpectralLines(const std::vector<double>& p, std::size_t paddedLength, std::size_t samples,
+                                            double tsSec, double revPerSample, const std::vector<double>& background,
+                                            std::size_t maxLines, double maxFalseAlarm, int maxHarmonic);
 
 /// The harmonic h (1 .. maxHarmonic) of revPerSample whose folded frequency lies within tol
 /// cycles/sample of f, or 0; aliased tells whether h x revPerSample lies above 0.5 cycles/sample.

@@ -11,16 +11,16 @@ namespace rwtacho::analysis {
 
 /// A breakdown's test result. Significance threshold: kStructurePValue.
 struct StructureTest {
-  std::string breakdown;      ///< "time", "speed", "wheel phase", "phi_rem", ...
-  bool tested = false;        ///< false: fewer than two populated bins (nothing to compare)
+  std::string breakdown;  ///< "time", "speed", "wheel phase", "phi_rem", ...
+  bool tested = false;    ///< false: fewer than two populated bins (nothing to compare)
   double chi2 = 0.0;
   int dof = 0;
-  double pValue = 1.0;        ///< P(chi2 this large | no structure)
-  bool structured = false;    ///< pValue below kStructurePValue
+  double pValue = 1.0;      ///< P(chi2 this large | no structure)
+  bool structured = false;  ///< pValue below kStructurePValue
   /// nats per sample of the error that sits above the breakdown's mean (sum over bins of
   /// samples x max(0, bin mean - mean) / N): how much of the error the structure carries
   double structuredNats = 0.0;
-  std::size_t worstBin = 0;   ///< the bin with the highest mean
+  std::size_t worstBin = 0;  ///< the bin with the highest mean
   double worstMean = 0.0;
   double mean = 0.0;
 };
@@ -57,12 +57,12 @@ struct PulseTieTest {
   bool tested = false;
   int pulse = -1;
   double z = 0.0;
-  double pValue = 1.0;        ///< Bonferroni-corrected
-  bool tied = false;          ///< pValue below kStructurePValue
-  double rateRatio = 0.0;     ///< events per sample where the pulse passes more often / elsewhere
-  int passesHigh = 0;         ///< "more often" means at least this many passes in a sample
-  double meanHigh = 0.0;      ///< observed per sample where the pulse passes passesHigh times or more
-  double meanLow = 0.0;       ///< and elsewhere
+  double pValue = 1.0;     ///< Bonferroni-corrected
+  bool tied = false;       ///< pValue below kStructurePValue
+  double rateRatio = 0.0;  ///< events per sample where the pulse passes more often / elsewhere
+  int passesHigh = 0;      ///< "more often" means at least this many passes in a sample
+  double meanHigh = 0.0;   ///< observed per sample where the pulse passes passesHigh times or more
+  double meanLow = 0.0;    ///< and elsewhere
 };
 PulseTieTest pulseTieTest(const std::vector<double>& observed, const std::vector<double>& expected,
                           const std::vector<std::int64_t>& truePulses, std::int64_t pathStart, int pulsesPerRev);
