@@ -2,14 +2,14 @@
 
 #include <algorithm>
 #include <atomic>
-#include <thread>
-#include <cmath>
-#include <numeric>
-#include <sstream>
 #include <chrono>
-#include <mutex>
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <mutex>
+#include <numeric>
+#include <sstream>
+#include <thread>
 
 #include "rwtacho/effects/effect.hpp"
 #include "rwtacho/effects/model_term.hpp"
@@ -100,7 +100,9 @@ SpeedCheck speedCheck(const Observations& obs, const Evaluation& ev, double thet
     s2 += e * e;
     sc.maxAbsErrorRpm = std::max(sc.maxAbsErrorRpm, std::fabs(e));
     const double tol = 1e-9 * sc.oneCountRpm;
-    in12 += model::speedBoundsIdeal(wM, obs.pulsesPerRev, obs.tsSec).contains(w) || std::fabs(e) <= sc.oneCountRpm + tol ? 1U : 0U;
+    in12 += model::speedBoundsIdeal(wM, obs.pulsesPerRev, obs.tsSec).contains(w) || std::fabs(e) <= sc.oneCountRpm + tol
+                ? 1U
+                : 0U;
     in21 += std::fabs(e) <= 3.0 * sc.oneCountRpm + tol ? 1U : 0U;
     in30 += std::fabs(e) <= sc.oneCountRpm + sc.misplacementRpm + tol ? 1U : 0U;
   }
@@ -219,7 +221,8 @@ void checkClaims(Engine& eng, Evaluation& ev, Candidate& c) {
       seen[i] = kept[i] ? static_cast<double>(std::llabs(ev.slip[i])) : 0.0;
       total += seen[i];
     }
-    o << "checked against the log (the " << kClaimCheckLeftOut << " worst samples left out): the " << total << " slips on the most likely path";
+    o << "checked against the log (the " << kClaimCheckLeftOut << " worst samples left out): the " << total
+      << " slips on the most likely path";
     if (total < 5.0) {
       o << " are too few to test where they fall";
     } else {
@@ -260,12 +263,12 @@ void checkClaims(Engine& eng, Evaluation& ev, Candidate& c) {
       r[i] = kept[i] ? static_cast<double>(obs.counts[i]) - ev.predicted[i] : 0.0;
     }
     const StructureTest ph = meanByBinTest("wheel phase", r, phaseBin, P);
-    const PulseTieTest tie = pulseTieTest(r, {}, ev.truePulses, ev.pathStart, P);
+    const PulseTieTest tie = pulseTieTest(r, {}, ev.predictedPulses, ev.predictedStart, P);
     o << (o.str().empty() ? "checked against the log: " : "; ")
       << "the count residual left by wheel phase: " << (ph.tested ? figure(ph) : std::string("not tested"));
     if (tie.tested) {
-      o << "; against the passes of each pulse: strongest pulse " << tie.pulse << ", z = " << tie.z << ", p = "
-        << tie.pValue << " (mean residual " << tie.meanHigh << " where it passes " << tie.passesHigh
+      o << "; against the passes of each pulse: strongest pulse " << tie.pulse << ", z = " << tie.z
+        << ", p = " << tie.pValue << " (mean residual " << tie.meanHigh << " where it passes " << tie.passesHigh
         << " times or more, " << tie.meanLow << " elsewhere)";
     }
     if (ph.structured) {
@@ -315,7 +318,8 @@ void checkClaims(Engine& eng, Evaluation& ev, Candidate& c) {
     const StructureTest ph = meanByBinTest("wheel phase", x, phaseBin, P);
     const StructureTest tm = meanByBinTest("time", x, timeBin, 20);
     o << (o.str().empty() ? "checked against the log: " : "; ")
-      << "the error left (less the model's own) by wheel phase: " << (ph.tested ? figure(ph) : std::string("not tested"))
+      << "the error left (less the model's own) by wheel phase: "
+      << (ph.tested ? figure(ph) : std::string("not tested"))
       << "; by time: " << (tm.tested ? figure(tm) : std::string("not tested"));
     if (ph.structured && ph.structuredNats > kMaterialStructureNats) {
       failed.push_back("the error left is tied to the wheel phase (" + figure(ph) + ")");
@@ -353,8 +357,9 @@ Tried tryCandidate(const Engine& current, const Evaluation& currentEval, const e
     out.c.extraDof = 1;
     out.c.deltaBic = -std::log(static_cast<double>(std::max<std::size_t>(current.observations().size(), 2)));
     out.c.identifiable = false;
-    out.c.evidence = "not identifiable in this log (e.g. a clock error needs ref_rpm: without it, it is the same as "
-                     "a slightly different speed)";
+    out.c.evidence =
+        "not identifiable in this log (e.g. a clock error needs ref_rpm: without it, it is the same as "
+        "a slightly different speed)";
     return out;
   }
   auto terms = current.cloneTerms();
@@ -370,7 +375,8 @@ Tried tryCandidate(const Engine& current, const Evaluation& currentEval, const e
     std::int64_t lost = 0;
     std::int64_t extra = 0;
     current.slipCounts(lost, extra);
-    const bool manySlips = static_cast<double>(lost + extra) > 0.005 * static_cast<double>(current.observations().size());
+    const bool manySlips =
+        static_cast<double>(lost + extra) > 0.005 * static_cast<double>(current.observations().size());
     const bool broken = currentEval.outsideFraction > 0.2;  // most counts are not even nearly predicted
     if (manySlips || broken) {
       auto fresh = std::make_unique<Engine>(current.observations());
@@ -446,14 +452,16 @@ std::string analyze(const Observations& obs, const AnalyzeOptions& opt, Analysis
   const double bicAlt = 2.0 * n * alt.final.meanNll + alt.finalDof * std::log(n);
   // Only when the counts alone need an effect too: if they fit the bare paper model while the
   // reference disagrees, the reference is what shows the effect (a clock error, a counter wrap)
-  // and dropping it would hide it.
-  if (alt.failure && bicAlt + opt.acceptDeltaBic < bicRef) {
+  // and dropping it would hide it. And only for a run that explains the log: a reference is data,
+  // and a run without it that leaves the failure unexplained as well has not shown it wrong (it
+  // gains by BIC because the fitted speed absorbs part of the failure, e.g. the mean rate of a
+  // chattering mark's extra pulses).
+  if (alt.failure && alt.explained && bicAlt + opt.acceptDeltaBic < bicRef) {
     std::ostringstream o;
     o.precision(4);
-    o << "ref_rpm was not used: with it the best model is " << names(out.finalModel) << " (error "
-      << out.final.meanNll << ", " << out.finalDof << " parameters), from the counts alone it is "
-      << names(alt.finalModel) << " (error " << alt.final.meanNll << ", " << alt.finalDof
-      << " parameters), better by BIC " << (bicRef - bicAlt)
+    o << "ref_rpm was not used: with it the best model is " << names(out.finalModel) << " (error " << out.final.meanNll
+      << ", " << out.finalDof << " parameters), from the counts alone it is " << names(alt.finalModel) << " (error "
+      << alt.final.meanNll << ", " << alt.finalDof << " parameters), better by BIC " << (bicRef - bicAlt)
       << ". A reference sampled at the sample instants cannot follow a speed that varies within a "
          "sample (a fast ripple aliases into it), or it is not the true speed";
     alt.refNote = o.str();
@@ -473,7 +481,9 @@ std::string analyze(const Observations& obs, const AnalyzeOptions& opt, Analysis
     rr.otherModel = alt.finalModel;
     rr.otherError = alt.final.meanNll;
     rr.otherVerdict = alt.verdict;
-    o << (alt.failure ? "" : "the counts alone fit the bare paper model, so ref_rpm is what shows the effect; ")
+    o << (!alt.failure     ? "the counts alone fit the bare paper model, so ref_rpm is what shows the effect; "
+          : !alt.explained ? "the counts alone do not explain the log either, so the reference is kept; "
+                           : "")
       << "BIC with ref_rpm " << bicRef << ", without " << bicAlt << ": the result with ref_rpm stands";
     rr.reason += "; " + o.str();
     out.rerun = rr;
@@ -490,9 +500,7 @@ struct PhaseTimer {
   std::chrono::steady_clock::time_point start = std::chrono::steady_clock::now();
   std::chrono::steady_clock::time_point t0 = start;
   std::mutex lock;
-  double elapsed() const {
-    return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  }
+  double elapsed() const { return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(); }
   void mark(const char* what) {
     if (opt.timing) {
       const auto t = std::chrono::steady_clock::now();
@@ -501,8 +509,8 @@ struct PhaseTimer {
     }
   }
   /// A phase begins (or a candidate of it ended): one progress report.
-  void report(const std::string& phase, const std::string& candidate = "", std::size_t done = 0,
-              std::size_t total = 0, double phaseStartSec = 0.0) {
+  void report(const std::string& phase, const std::string& candidate = "", std::size_t done = 0, std::size_t total = 0,
+              double phaseStartSec = 0.0) {
     if (!opt.progress) {
       return;
     }
@@ -530,7 +538,8 @@ unsigned candidateThreads(const AnalyzeOptions& opt) {
 /// A screened candidate's delta BIC on the whole log's scale: its gain in log-likelihood per
 /// sample on the block, times the whole log's length, less the whole log's BIC penalty.
 double scaleScreenedDeltaBic(double deltaBicScreen, int extraDof, std::size_t screenSamples, std::size_t n) {
-  const double gainScreen = deltaBicScreen + extraDof * std::log(static_cast<double>(std::max<std::size_t>(screenSamples, 2)));
+  const double gainScreen =
+      deltaBicScreen + extraDof * std::log(static_cast<double>(std::max<std::size_t>(screenSamples, 2)));
   return gainScreen * static_cast<double>(n) / static_cast<double>(screenSamples) -
          extraDof * std::log(static_cast<double>(std::max<std::size_t>(n, 2)));
 }
@@ -676,7 +685,8 @@ std::string analyzeOnce(const Observations& obs, const AnalyzeOptions& opt, Anal
       }
       std::vector<Tried> tried(todo.size());
       tryAll(base, baseEval, todo, tried, stepName + ": candidates" + (screen ? " (screen block)" : ""));
-      std::stable_sort(tried.begin(), tried.end(), [](const Tried& a, const Tried& b) { return a.c.deltaBic > b.c.deltaBic; });
+      std::stable_sort(tried.begin(), tried.end(),
+                       [](const Tried& a, const Tried& b) { return a.c.deltaBic > b.c.deltaBic; });
       // candidates within one unit of delta BIC are tied (no evidence either way): keep the
       // library's order between them, so a tie always reads the same
       for (std::size_t i = 1; i < tried.size(); ++i) {
@@ -698,10 +708,12 @@ std::string analyzeOnce(const Observations& obs, const AnalyzeOptions& opt, Anal
         for (Tried& t : pruned) {
           tried.push_back(std::move(t));  // already on the whole log's scale
         }
-        std::stable_sort(tried.begin(), tried.end(), [](const Tried& a, const Tried& b) { return a.c.deltaBic > b.c.deltaBic; });
+        std::stable_sort(tried.begin(), tried.end(),
+                         [](const Tried& a, const Tried& b) { return a.c.deltaBic > b.c.deltaBic; });
         std::size_t refit = 0;
         for (std::size_t i = 0; i < tried.size() && i < 2; ++i) {
-          if (tried[i].c.deltaBic <= 0.0 || (i == 1 && tried[0].c.deltaBic - tried[1].c.deltaBic > 2.0 * opt.acceptDeltaBic * scaleUp)) {
+          if (tried[i].c.deltaBic <= 0.0 ||
+              (i == 1 && tried[0].c.deltaBic - tried[1].c.deltaBic > 2.0 * opt.acceptDeltaBic * scaleUp)) {
             break;
           }
           timer.report("step " + std::to_string(stepNo + 1) + ": refit " + tried[i].c.effect + " on the whole log");
@@ -710,7 +722,8 @@ std::string analyzeOnce(const Observations& obs, const AnalyzeOptions& opt, Anal
           ++refit;
           timer.mark("refit on the whole log");
         }
-        std::stable_sort(tried.begin(), tried.begin() + static_cast<std::ptrdiff_t>(std::min<std::size_t>(refit, tried.size())),
+        std::stable_sort(tried.begin(),
+                         tried.begin() + static_cast<std::ptrdiff_t>(std::min<std::size_t>(refit, tried.size())),
                          [](const Tried& a, const Tried& b) { return a.c.deltaBic > b.c.deltaBic; });
       }
       if (tried.empty()) {
@@ -769,8 +782,8 @@ std::string analyzeOnce(const Observations& obs, const AnalyzeOptions& opt, Anal
               best.c.error > 1e-3) {
             std::ostringstream o;
             o << (step.note.empty() ? "" : "; ") << c.effect << " predicts the counts better (error " << c.error
-              << " vs " << best.c.error << ") but needs " << c.extraDof << " parameters against "
-              << best.c.extraDof << ": BIC prefers " << best.c.effect
+              << " vs " << best.c.error << ") but needs " << c.extraDof << " parameters against " << best.c.extraDof
+              << ": BIC prefers " << best.c.effect
               << " on this log; a longer log decides (each parameter costs ln(samples)/2 nats)";
             step.note += o.str();
             break;

@@ -1869,9 +1869,11 @@ Evaluation Engine::evaluate(bool withNoiseFloor) {
   std::vector<double> slipCache;  // expected |delta| by true pulses
   if (m.nSamples > 0) {
     ev.pathStart = m.path[m.sampleEnd[0] - 1];
+    ev.predictedStart = em.predicted(m.sampleEnd[0] - 1);
     ev.startAngle = u_[m.sampleEnd[0] - 1];
   }
   ev.pulseIndex.resize(m.nSamples);
+  ev.predictedPulses.resize(m.nSamples);
   ev.phiRemFrac.resize(m.nSamples);
   ev.speedRpm.resize(m.nSamples);
   ev.revolutions.resize(m.nSamples);
@@ -1885,7 +1887,8 @@ Evaluation Engine::evaluate(bool withNoiseFloor) {
       pred = std::fmod(pred, mod);
     }
     ev.predicted[i] = pred;
-    ev.pulseIndex[i] = ((m.path[e] % m.P) + m.P) % m.P;
+    ev.pulseIndex[i] = ((em.predicted(e) % m.P) + m.P) % m.P;
+    ev.predictedPulses[i] = mTrue;
     const double du = u_[e] - u_[e - 1];
     ev.phiRemFrac[i] = du - std::floor(du);
     ev.speedRpm[i] = speed_[e] * 60.0 / m.P;

@@ -199,8 +199,10 @@ Location locate(const Observations& obs, const Evaluation& ev) {
   const double revPerSample = meanRpm / 60.0 * obs.tsSec;
   spectrum(r, obs.tsSec, revPerSample, 2 * P, true, kMaxLines, loc.lines, &loc.spectrumCyclesPerRev,
            &loc.spectrumPower);
-  if (ev.truePulses.size() == n) {
-    loc.pulseTie = pulseTieTest(r, {}, ev.truePulses, ev.pathStart, P);
+  if (ev.predictedPulses.size() == n) {
+    // the residual against the model's prediction, so the model's passes (a jitter moves the
+    // path's passes exactly where a count flips)
+    loc.pulseTie = pulseTieTest(r, {}, ev.predictedPulses, ev.predictedStart, P);
   }
   {
     // the cumulative count residual, its linear trend removed (a speed oscillation in time moves

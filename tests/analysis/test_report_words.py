@@ -143,12 +143,57 @@ def test_spectrum_line_is_named_as_an_alias(o):
     check("the alias of 1 x the revolution frequency" in txt, "the text does not name the alias")
 
 
+def red_noise_share(csv_path, lowest=20):
+    """The lowest frequencies' largest periodogram value of the cumulative count residual (with its
+    trend removed) over the mean of the whole periodogram: what a white-noise background would call
+    a line. Computed here from the log alone (the mean count per sample as the prediction)."""
+    counts = []
+    with open(csv_path) as f:
+        for row in f:
+            if row[0].isdigit():
+                counts.append(float(row.split(",")[1]))
+    n = len(counts)
+    mean = sum(counts) / n
+    cum, acc = [], 0.0
+    for c in counts:
+        acc += c - mean
+        cum.append(acc)
+    # remove the straight line through the ends' trend (least squares)
+    tm = (n - 1) / 2.0
+    ym = sum(cum) / n
+    slope = sum((i - tm) * (y - ym) for i, y in enumerate(cum)) / sum((i - tm) ** 2 for i in range(n))
+    x = [y - ym - slope * (i - tm) for i, y in enumerate(cum)]
+
+    def power(k):
+        re_ = sum(v * math.cos(2 * math.pi * k * i / n) for i, v in enumerate(x))
+        im_ = sum(v * math.sin(2 * math.pi * k * i / n) for i, v in enumerate(x))
+        return re_ * re_ + im_ * im_
+
+    total = sum(v * v for v in x) * n  # Parseval: the sum of all n periodogram values
+    return max(power(k) for k in range(1, lowest + 1)) / (total / n)
+
+
 def test_angle_spectrum_reports_no_line_in_red_noise(o):
-    # the extras make the cumulative count residual a random walk: a smooth 1/f^2 spectrum
+    # random extra pulses (the random log) make the cumulative count residual a random walk: a
+    # smooth 1/f^2 spectrum whose lowest bins stand far above its mean, which a white-noise
+    # background would report as lines (the issue's 0.0015, 0.0027, 0.0006 Hz)
+    share = red_noise_share(os.path.join(o.d, "random.csv"))
+    check(share > math.log(3000 / 2 / 0.01), "the random log's spectrum is not red enough to test: %.3g" % share)
+    j = o.json("random_diagnose")
+    for key in ("locate", "locate_final"):
+        check(j[key]["angle_error_lines"] == [], (key, j[key]["angle_error_lines"]))
+        check(j[key]["spectral_lines"] == [], (key, j[key]["spectral_lines"]))
+    check("lines above its background: none (a smooth spectrum" in o.text("random_diagnose"),
+          "the text does not say 'none'")
+    # the chattering mark's extras repeat once per revolution: the cumulative sum keeps that line
+    # (a linear filter scales a line and its background alike), and it is the only kind of line
+    # there: the alias of a revolution harmonic, named as such; nothing in the red noise below it
     for name in ("mark_compare", "mark_diagnose"):
-        j = o.json(name)
-        check(j["locate"]["angle_error_lines"] == [], (name, j["locate"]["angle_error_lines"]))
-    check("lines above its background: none" in o.text("mark_compare"), "the text does not say 'none'")
+        lines = o.json(name)["locate"]["angle_error_lines"]
+        for line in lines:
+            check(line["harmonic"] >= 1 and line["aliased"], (name, line))
+            check(line["hz"] > 0.1, (name, "a line in the red noise", line))
+        check(any(line["harmonic"] == 1 for line in lines), (name, "the once-per-revolution alias is missing", lines))
 
 
 def test_spectrum_plot_marks_the_lines_of_the_text(o):

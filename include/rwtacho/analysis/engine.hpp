@@ -51,22 +51,28 @@ struct EngineOptions {
 
 /// Per-sample results of evaluating the current model.
 struct Evaluation {
-  double logLikelihood = 0.0;            ///< nats, whole log
-  double meanNll = 0.0;                  ///< the error metric: -logLikelihood / N, nats per sample
-  double outsideFraction = 0.0;          ///< samples whose count the model gave probability < 1e-3
-  double noiseFloor = -1.0;              ///< expected meanNll if the model were true (entropy rate), or -1
-  std::vector<double> nll;               ///< -log p(c_n | c_1..c_(n-1))
-  std::vector<double> predicted;         ///< expected logged count per sample
-  std::vector<std::int64_t> pulseIndex;  ///< A_n mod P at the sample's end boundary (MAP path)
-  std::vector<double> phiRemFrac;        ///< fractional part of the sample's angle, u_n - u_(n-1)
-  std::vector<double> speedRpm;          ///< model speed at the sample's end
-  std::vector<double> revolutions;       ///< wheel revolutions at the sample's end (u_n / P)
-  std::vector<double> entropy;           ///< each sample's own expected nll (with the noise floor), or empty
-  std::vector<std::int64_t> truePulses;  ///< A_n - A_(n-1) on the MAP path: pulses the wheel passed
-  std::vector<std::int64_t> slip;        ///< (A_n - A_(n-1)) - count on the MAP path: > 0 lost, < 0 extra
-  std::vector<double> expectedSlip;      ///< the slip channels' expected |delta| per sample (0 without one)
-  std::int64_t pathStart = 0;            ///< A at the first sample's start boundary (MAP path)
-  double startAngle = 0.0;               ///< u at the first sample's start boundary, pulse spacings
+  double logLikelihood = 0.0;     ///< nats, whole log
+  double meanNll = 0.0;           ///< the error metric: -logLikelihood / N, nats per sample
+  double outsideFraction = 0.0;   ///< samples whose count the model gave probability < 1e-3
+  double noiseFloor = -1.0;       ///< expected meanNll if the model were true (entropy rate), or -1
+  std::vector<double> nll;        ///< -log p(c_n | c_1..c_(n-1))
+  std::vector<double> predicted;  ///< expected logged count per sample
+  /// The model's pulse index at the sample's end boundary (its noise-free prediction of A_n, mod P):
+  /// the bin a sample's wheel phase is tested in. Not the MAP path's A_n, which a jitter moves across
+  /// a pulse exactly in the samples whose counts flip (binning by it would sort those samples into
+  /// bins of their own and make random flips look tied to the wheel phase).
+  std::vector<std::int64_t> pulseIndex;
+  std::vector<double> phiRemFrac;             ///< fractional part of the sample's angle, u_n - u_(n-1)
+  std::vector<double> speedRpm;               ///< model speed at the sample's end
+  std::vector<double> revolutions;            ///< wheel revolutions at the sample's end (u_n / P)
+  std::vector<double> entropy;                ///< each sample's own expected nll (with the noise floor), or empty
+  std::vector<std::int64_t> truePulses;       ///< A_n - A_(n-1) on the MAP path: pulses the wheel passed
+  std::vector<std::int64_t> slip;             ///< (A_n - A_(n-1)) - count on the MAP path: > 0 lost, < 0 extra
+  std::vector<double> expectedSlip;           ///< the slip channels' expected |delta| per sample (0 without one)
+  std::int64_t pathStart = 0;                 ///< A at the first sample's start boundary (MAP path)
+  std::vector<std::int64_t> predictedPulses;  ///< the model's noise-free pulses per sample (before slips)
+  std::int64_t predictedStart = 0;            ///< the model's noise-free A at the first sample's start
+  double startAngle = 0.0;                    ///< u at the first sample's start boundary, pulse spacings
 };
 
 struct Design;  // the column layout of the linear trajectory (src/analysis/engine.cpp)
