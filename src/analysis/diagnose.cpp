@@ -58,8 +58,10 @@ std::size_t registryIndex(const std::string& name) {
   return all.size();
 }
 
-/// A jitter whose angle sigma exceeds this fraction of a pulse spacing is not read as timing
-/// noise (a tacho pickup or an OBC timer is good to far better; the tutorial's stand-in is 0.3).
+/// A jitter whose angle sigma exceeds this fraction of a pulse spacing gets a caution in the verdict
+/// (a tacho pickup or an OBC timer is usually far better; the tutorial's stand-in is 0.3). A caution
+/// only: a true jitter can be this large (2 ms of edge jitter at 613 rpm, P 24, is 0.49), and the
+/// sigma alone cannot tell a true one from a stand-in.
 constexpr double kImplausibleJitterSpacings = 0.2;
 /// The claim checks leave out this many worst samples (glitches are not a pattern).
 constexpr std::size_t kClaimCheckLeftOut = 10;
@@ -899,8 +901,8 @@ std::string analyzeOnce(const Observations& obs, const AnalyzeOptions& opt, Anal
         left += (left.empty() ? "" : ", ") + o.str();
       }
     }
-    // a jitter whose sigma is a large part of a pulse spacing is no timing noise: it stands in
-    // for a deterministic pattern the library does not have
+    // a jitter whose sigma is a large part of a pulse spacing may stand in for a deterministic
+    // pattern the library does not have: said, but it does not decide (kImplausibleJitterSpacings)
     std::string standIn;
     const double spacingDeg = 360.0 / obs.pulsesPerRev;
     for (const auto& [name, ps] : out.finalParams) {
@@ -909,8 +911,8 @@ std::string analyzeOnce(const Observations& obs, const AnalyzeOptions& opt, Anal
           std::ostringstream o;
           o.precision(3);
           o << name << "'s sigma of " << p.value << " deg is " << p.value / spacingDeg
-            << " of a pulse spacing, implausible as timing noise: it stands in for a pattern the library does not "
-               "have, it is not the physics";
+            << " of a pulse spacing, more than the timing noise of a tacho pickup or an OBC timer usually is: "
+               "if the hardware cannot be this noisy, the jitter stands in for a pattern the library does not have";
           standIn += (standIn.empty() ? "" : "; ") + o.str();
         }
       }
@@ -918,14 +920,11 @@ std::string analyzeOnce(const Observations& obs, const AnalyzeOptions& opt, Anal
     if (!left.empty()) {
       out.explained = false;
       v << "; NOT explained: structure remains in what is left, " << left << " (LOCATE again, below)";
-    } else if (!standIn.empty()) {
-      out.explained = false;
-      v << "; NOT explained: " << standIn;
     } else if (!out.explained) {
       v << "; part of the failure remains unexplained";
     }
-    if (!left.empty() && !standIn.empty()) {
-      v << "; " << standIn;
+    if (!standIn.empty()) {
+      v << "; caution: " << standIn;
     }
   }
   out.verdict = v.str();
