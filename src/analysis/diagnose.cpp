@@ -2,14 +2,14 @@
 
 #include <algorithm>
 #include <atomic>
-#include <thread>
-#include <cmath>
-#include <numeric>
-#include <sstream>
 #include <chrono>
-#include <mutex>
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <mutex>
+#include <numeric>
+#include <sstream>
+#include <thread>
 
 #include "rwtacho/effects/effect.hpp"
 #include "rwtacho/effects/model_term.hpp"
@@ -21,7 +21,6 @@ namespace rwtacho::analysis {
 
 namespace {
 
-constexpr double kOutsideNll = 6.907755278982137;  // log(1000): probability below 1e-3
 // Prescreen of long logs (analyzeOnce): above this many samples every candidate is first tried on
 // a central block of kPrescreenSamples; the kPrescreenKeep best by log-likelihood gain (and any
 // within kPrescreenGainFraction of the best gain) go on to the screen block.
@@ -29,33 +28,6 @@ constexpr std::size_t kPrescreenAboveSamples = 12'000;
 constexpr std::size_t kPrescreenSamples = 1'000;
 constexpr std::size_t kPrescreenKeep = 3;
 constexpr double kPrescreenGainFraction = 0.25;
-
-std::vector<Bin> binBy(const std::vector<double>& key, const std::vector<double>& nll, double lo, double hi, int nBins) {
-  std::vector<Bin> bins(static_cast<std::size_t>(nBins));
-  const double w = (hi - lo) / nBins;
-  for (int i = 0; i < nBins; ++i) {
-    bins[static_cast<std::size_t>(i)].lo = lo + w * i;
-    bins[static_cast<std::size_t>(i)].hi = lo + w * (i + 1);
-  }
-  if (!(w > 0.0)) {
-    return bins;
-  }
-  for (std::size_t n = 0; n < key.size(); ++n) {
-    int i = static_cast<int>(std::floor((key[n] - lo) / w));
-    i = std::clamp(i, 0, nBins - 1);
-    Bin& b = bins[static_cast<std::size_t>(i)];
-    b.meanError += nll[n];
-    b.outside += nll[n] > kOutsideNll ? 1.0 : 0.0;
-    ++b.samples;
-  }
-  for (Bin& b : bins) {
-    if (b.samples > 0) {
-      b.meanError /= static_cast<double>(b.samples);
-      b.outside /= static_cast<double>(b.samples);
-    }
-  }
-  return bins;
-}
 
 std::string names(const std::vector<std::string>& v) {
   if (v.empty()) {
@@ -86,6 +58,14 @@ std::size_t registryIndex(const std::string& name) {
   return all.size();
 }
 
+/// A jitter whose angle sigma exceeds this fraction of a pulse spacing gets a caution in the verdict
+/// (a tacho pickup or an OBC timer is usually far better; the tutorial's stand-in is 0.3). A caution
+/// only: a true jitter can be this large (2 ms of edge jitter at 613 rpm, P 24, is 0.49), and the
+/// sigma alone cannot tell a true one from a stand-in.
+constexpr double kImplausibleJitterSpacings = 0.2;
+/// The claim checks leave out this many worst samples (glitches are not a pattern).
+constexpr std::size_t kClaimCheckLeftOut = 10;
+
 double bic(const Evaluation& ev, int dof, std::size_t n) {
   return 2.0 * ev.meanNll * static_cast<double>(n) + dof * std::log(static_cast<double>(std::max<std::size_t>(n, 2)));
 }
@@ -94,192 +74,6 @@ double bic(const Evaluation& ev, int dof, std::size_t n) {
 double excess(const Evaluation& ev) { return std::max(0.0, ev.meanNll - std::max(ev.noiseFloor, 0.0)); }
 
 }  // namespace
-
-Location locate(const Observations& obs, const Evaluation& ev) {
-  Location loc;
-  const std::size_t n = obs.size();
-  if (n == 0) {
-    return loc;
-  }
-  loc.byTime = binBy(obs.t, ev.nll, obs.t.front() - obs.tsSec, obs.t.back(), 20);
-  double wLo = *std::min_element(ev.speedRpm.begin(), ev.speedRpm.end());
-  double wHi = *std::max_element(ev.speedRpm.begin(), ev.speedRpm.end());
-  if (obs.hasRef()) {
-    std::vector<double> a(obs.refRpm.size());
-    std::transform(obs.refRpm.begin(), obs.refRpm.end(), a.begin(), [](double v) { return std::fabs(v); });
-    wLo = *std::min_element(a.begin(), a.end());
-    wHi = *std::max_element(a.begin(), a.end());
-    loc.bySpeed = binBy(a, ev.nll, wLo, wHi + 1e-9, 10);
-  } else {
-    loc.bySpeed = binBy(ev.speedRpm, ev.nll, wLo, wHi + 1e-9, 10);
-  }
-  std::vector<double> pulse(n);
-  for (std::size_t i = 0; i < n; ++i) {
-    pulse[i] = static_cast<double>(ev.pulseIndex[i]);
-  }
-  loc.byPulse = binBy(pulse, ev.nll, -0.5, obs.pulsesPerRev - 0.5, obs.pulsesPerRev);
-  const double spacing = 360.0 / obs.pulsesPerRev;
-  std::vector<double> phi(n);
-  for (std::size_t i = 0; i < n; ++i) {
-    phi[i] = ev.phiRemFrac[i] * spacing;
-  }
-  loc.byPhiRem = binBy(phi, ev.nll, 0.0, spacing, 10);
-
-  // spectrum of the count residual, in cycles per revolution
-  std::vector<double> r(n);
-  for (std::size_t i = 0; i < n; ++i) {
-    r[i] = static_cast<double>(obs.counts[i]) - ev.predicted[i];
-  }
-  std::size_t m = 0;
-  const std::vector<double> p = numeric::powerSpectrum(r, m);
-  double meanRpm = 0.0;
-  for (double w : ev.speedRpm) {
-    meanRpm += std::fabs(w);
-  }
-  meanRpm /= static_cast<double>(n);
-  const double revPerSample = meanRpm / 60.0 * obs.tsSec;
-  double meanPower = 0.0;
-  for (std::size_t k = 1; k < p.size(); ++k) {
-    meanPower += p[k];
-  }
-  meanPower /= static_cast<double>(std::max<std::size_t>(p.size() - 1, 1));
-  const std::size_t step = std::max<std::size_t>(1, p.size() / 512);
-  for (std::size_t k = 1; k < p.size(); k += step) {
-    double mx = 0.0;
-    for (std::size_t j = k; j < std::min(p.size(), k + step); ++j) {
-      mx = std::max(mx, p[j]);
-    }
-    const double f = static_cast<double>(k) / static_cast<double>(m);
-    loc.spectrumCyclesPerRev.push_back(revPerSample > 0.0 ? f / revPerSample : 0.0);
-    loc.spectrumPower.push_back(meanPower > 0.0 ? mx / meanPower : 0.0);
-  }
-  std::vector<std::size_t> idx;
-  for (std::size_t k = 2; k + 1 < p.size(); ++k) {
-    if (p[k] > p[k - 1] && p[k] >= p[k + 1] && meanPower > 0.0 && p[k] > 20.0 * meanPower) {
-      idx.push_back(k);
-    }
-  }
-  std::sort(idx.begin(), idx.end(), [&](std::size_t a, std::size_t b) { return p[a] > p[b]; });
-  for (std::size_t i = 0; i < idx.size() && i < 5; ++i) {
-    const double f = static_cast<double>(idx[i]) / static_cast<double>(m);
-    loc.lines.push_back(SpectralLine{f, f / obs.tsSec, revPerSample > 0.0 ? f / revPerSample : 0.0, p[idx[i]] / meanPower});
-  }
-
-  // spectrum of the wheel angle error: the cumulative count residual, its linear trend removed
-  // (a speed oscillation in time moves the angle at its own frequency; the count residual shows
-  // it only through the counts' quantisation pattern)
-  {
-    std::vector<double> c(n);
-    double acc = 0.0;
-    for (std::size_t i = 0; i < n; ++i) {
-      acc += r[i];
-      c[i] = acc;
-    }
-    double st = 0.0, sc = 0.0, stt = 0.0, stc = 0.0;
-    for (std::size_t i = 0; i < n; ++i) {
-      const double ti = static_cast<double>(i);
-      st += ti;
-      sc += c[i];
-      stt += ti * ti;
-      stc += ti * c[i];
-    }
-    const double dn = static_cast<double>(n);
-    const double den = dn * stt - st * st;
-    const double slope = den > 0.0 ? (dn * stc - st * sc) / den : 0.0;
-    const double icpt = (sc - slope * st) / dn;
-    for (std::size_t i = 0; i < n; ++i) {
-      c[i] -= icpt + slope * static_cast<double>(i);
-    }
-    std::size_t ma = 0;
-    const std::vector<double> pa = numeric::powerSpectrum(c, ma);
-    double meanA = 0.0;
-    for (std::size_t k = 1; k < pa.size(); ++k) {
-      meanA += pa[k];
-    }
-    meanA /= static_cast<double>(std::max<std::size_t>(pa.size() - 1, 1));
-    std::vector<std::size_t> ia;
-    for (std::size_t k = 2; k + 1 < pa.size(); ++k) {
-      if (pa[k] > pa[k - 1] && pa[k] >= pa[k + 1] && meanA > 0.0 && pa[k] > 20.0 * meanA) {
-        ia.push_back(k);
-      }
-    }
-    std::sort(ia.begin(), ia.end(), [&](std::size_t a, std::size_t b) { return pa[a] > pa[b]; });
-    for (std::size_t i = 0; i < ia.size() && i < 3; ++i) {
-      const double f = static_cast<double>(ia[i]) / static_cast<double>(ma);
-      loc.angleLines.push_back(
-          SpectralLine{f, f / obs.tsSec, revPerSample > 0.0 ? f / revPerSample : 0.0, pa[ia[i]] / meanA});
-    }
-  }
-
-  // words
-  std::ostringstream o;
-  o.precision(3);
-  const double total = std::accumulate(ev.nll.begin(), ev.nll.end(), 0.0) / static_cast<double>(n);
-  if (ev.outsideFraction <= 0.0 && total < 1e-3) {
-    o << "the model predicts every count";
-    loc.summary = o.str();
-    return loc;
-  }
-  // phi_rem: edges (first and last bin) vs middle
-  const Bin& first = loc.byPhiRem.front();
-  const Bin& last = loc.byPhiRem.back();
-  double middle = 0.0;
-  std::size_t midN = 0;
-  for (std::size_t i = 2; i + 2 < loc.byPhiRem.size(); ++i) {
-    middle += loc.byPhiRem[i].meanError * static_cast<double>(loc.byPhiRem[i].samples);
-    midN += loc.byPhiRem[i].samples;
-  }
-  middle = midN > 0 ? middle / static_cast<double>(midN) : 0.0;
-  std::vector<std::string> parts;
-  if ((first.meanError + last.meanError) > 4.0 * middle + 1e-3 && (first.samples + last.samples) > 0) {
-    parts.push_back("errors concentrate where phi_rem is near 0 or 360/P (the paper's Fig. 8: counts N-1 and N+2)");
-  }
-  // phase: max pulse bin vs mean
-  double maxPulse = 0.0;
-  std::size_t worst = 0;
-  for (std::size_t i = 0; i < loc.byPulse.size(); ++i) {
-    if (loc.byPulse[i].meanError > maxPulse) {
-      maxPulse = loc.byPulse[i].meanError;
-      worst = i;
-    }
-  }
-  if (maxPulse > 3.0 * total + 1e-3) {
-    o.str("");
-    o << "errors are tied to the wheel phase: worst at pulse " << worst << " (" << maxPulse << " vs " << total
-      << " nats on average)";
-    parts.push_back(o.str());
-  }
-  // time: trend
-  const auto& bt = loc.byTime;
-  if (bt.size() >= 4) {
-    const double edges = (bt.front().meanError + bt.back().meanError) / 2.0;
-    const double centre = (bt[bt.size() / 2].meanError + bt[bt.size() / 2 - 1].meanError) / 2.0;
-    if (edges > 3.0 * centre + 1e-3) {
-      parts.push_back("errors grow toward both ends of the log (a constant speed fits only the middle)");
-    }
-  }
-  for (const SpectralLine& l : loc.lines) {
-    const double k = std::round(l.perRevolution);
-    if (k >= 1.0 && std::fabs(l.perRevolution - k) < 0.02 * std::max(1.0, k)) {
-      o.str("");
-      o << "the count residual has a line at " << l.perRevolution << " cycles per revolution";
-      parts.push_back(o.str());
-      break;
-    }
-  }
-  if (parts.empty()) {
-    o.str("");
-    o << "errors are spread over time, speed and phase (" << ev.outsideFraction * 100.0
-      << " % of samples outside the predicted set)";
-    parts.push_back(o.str());
-  }
-  std::string s;
-  for (const auto& x : parts) {
-    s += (s.empty() ? "" : "; ") + x;
-  }
-  loc.summary = s;
-  return loc;
-}
 
 namespace {
 
@@ -308,7 +102,9 @@ SpeedCheck speedCheck(const Observations& obs, const Evaluation& ev, double thet
     s2 += e * e;
     sc.maxAbsErrorRpm = std::max(sc.maxAbsErrorRpm, std::fabs(e));
     const double tol = 1e-9 * sc.oneCountRpm;
-    in12 += model::speedBoundsIdeal(wM, obs.pulsesPerRev, obs.tsSec).contains(w) || std::fabs(e) <= sc.oneCountRpm + tol ? 1U : 0U;
+    in12 += model::speedBoundsIdeal(wM, obs.pulsesPerRev, obs.tsSec).contains(w) || std::fabs(e) <= sc.oneCountRpm + tol
+                ? 1U
+                : 0U;
     in21 += std::fabs(e) <= 3.0 * sc.oneCountRpm + tol ? 1U : 0U;
     in30 += std::fabs(e) <= sc.oneCountRpm + sc.misplacementRpm + tol ? 1U : 0U;
   }
@@ -362,6 +158,191 @@ double thetaEOf(const Engine& e) {
   return 0.0;
 }
 
+/// What kind of claim a term's evidence makes, from what it contributes to the model (no name
+/// checks): a slip channel claims its slips are random (not tied to the wheel phase, at a rate
+/// constant in time); a jitter claims its noise is random (not tied to the wheel phase).
+struct ClaimKind {
+  bool slips = false;
+  bool jitter = false;
+};
+ClaimKind claimKind(const effects::ModelTerm& t) {
+  auto c = t.clone();
+  effects::ModelSlots s;
+  c->contribute(s);
+  ClaimKind k;
+  k.slips = !s.slips.empty();
+  k.jitter = s.coherentJitterSec > 0.0 || s.edgeJitterSec > 0.0;
+  return k;
+}
+
+std::string figure(const StructureTest& t) {
+  std::ostringstream o;
+  o.precision(3);
+  o << "chi-square " << t.chi2 << " on " << t.dof << " dof, p = " << t.pValue;
+  return o.str();
+}
+
+/// Tests a fitted candidate's claims against the log (its own evaluation ev: the slips on its
+/// most likely path, the error it leaves). Fills c.claimCheck and c.contradicted.
+void checkClaims(Engine& eng, Evaluation& ev, Candidate& c) {
+  const ClaimKind kind = claimKind(*eng.terms().back());
+  if (!kind.slips && !kind.jitter) {
+    return;
+  }
+  const Observations& obs = eng.observations();
+  const std::size_t n = obs.size();
+  const int P = obs.pulsesPerRev;
+  std::ostringstream o;
+  o.precision(3);
+  std::vector<std::string> failed;
+  std::vector<int> phaseBin(n);
+  std::vector<int> timeBin(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    phaseBin[i] = static_cast<int>(std::clamp<std::int64_t>(ev.pulseIndex[i], 0, P - 1));
+    timeBin[i] = static_cast<int>(std::min<std::size_t>(19, i * 20 / std::max<std::size_t>(n, 1)));
+  }
+  // a pattern is not a handful of glitches: the worst samples (by error) are left out of every
+  // test, so a few unexplained counts that happen to share a bin do not contradict the claim
+  std::vector<char> kept(n, 1);
+  {
+    std::vector<std::size_t> order(n);
+    std::iota(order.begin(), order.end(), std::size_t{0});
+    const std::size_t k = std::min<std::size_t>(kClaimCheckLeftOut, n);
+    std::partial_sort(order.begin(), order.begin() + static_cast<std::ptrdiff_t>(k), order.end(),
+                      [&](std::size_t a, std::size_t b) { return ev.nll[a] > ev.nll[b]; });
+    for (std::size_t i = 0; i < k; ++i) {
+      kept[order[i]] = 0;
+      phaseBin[order[i]] = -1;
+      timeBin[order[i]] = -1;
+    }
+  }
+  if (kind.slips && ev.slip.size() == n) {
+    std::vector<double> seen(n);
+    double total = 0.0;
+    for (std::size_t i = 0; i < n; ++i) {
+      seen[i] = kept[i] ? static_cast<double>(std::llabs(ev.slip[i])) : 0.0;
+      total += seen[i];
+    }
+    o << "checked against the log (the " << kClaimCheckLeftOut << " worst samples left out): the " << total
+      << " slips on the most likely path";
+    if (total < 5.0) {
+      o << " are too few to test where they fall";
+    } else {
+      const StructureTest ph = countsByBinTest("wheel phase", seen, ev.expectedSlip, phaseBin, P);
+      const StructureTest tm = countsByBinTest("time", seen, ev.expectedSlip, timeBin, 20);
+      std::vector<double> expected = ev.expectedSlip;
+      for (std::size_t i = 0; i < n; ++i) {
+        expected[i] = kept[i] ? expected[i] : 0.0;
+      }
+      const PulseTieTest tie = pulseTieTest(seen, expected, ev.truePulses, ev.pathStart, P);
+      o << " by wheel phase (pulse at the sample's end): " << (ph.tested ? figure(ph) : std::string("not tested"));
+      o << "; by time (20 bins): " << (tm.tested ? figure(tm) : std::string("not tested"));
+      if (tie.tested) {
+        o << "; against the passes of each pulse: strongest pulse " << tie.pulse << ", z = " << tie.z
+          << ", p = " << tie.pValue << " (x" << P << " pulses tested), " << tie.rateRatio
+          << " times as many slips per sample where pulse " << tie.pulse << " passes " << tie.passesHigh
+          << " times or more as elsewhere";
+      }
+      if (ph.structured) {
+        failed.push_back("the slips are tied to the wheel phase (" + figure(ph) + ")");
+      }
+      if (tie.tied) {
+        std::ostringstream t;
+        t.precision(3);
+        t << "the slips follow pulse " << tie.pulse << " (z = " << tie.z << ", p = " << tie.pValue << ")";
+        failed.push_back(t.str());
+      }
+      if (tm.structured) {
+        failed.push_back("their rate is not constant in time (" + figure(tm) + ")");
+      }
+    }
+  }
+  {
+    // what a random effect leaves must be random too: the count residual neither follows one
+    // pulse nor the wheel phase, and its spectra have no line (a deterministic pattern would)
+    std::vector<double> r(n);
+    for (std::size_t i = 0; i < n; ++i) {
+      r[i] = kept[i] ? static_cast<double>(obs.counts[i]) - ev.predicted[i] : 0.0;
+    }
+    const StructureTest ph = meanByBinTest("wheel phase", r, phaseBin, P);
+    const PulseTieTest tie = pulseTieTest(r, {}, ev.predictedPulses, ev.predictedStart, P);
+    o << (o.str().empty() ? "checked against the log: " : "; ")
+      << "the count residual left by wheel phase: " << (ph.tested ? figure(ph) : std::string("not tested"));
+    if (tie.tested) {
+      o << "; against the passes of each pulse: strongest pulse " << tie.pulse << ", z = " << tie.z
+        << ", p = " << tie.pValue << " (mean residual " << tie.meanHigh << " where it passes " << tie.passesHigh
+        << " times or more, " << tie.meanLow << " elsewhere)";
+    }
+    if (ph.structured) {
+      failed.push_back("the count residual left is tied to the wheel phase (" + figure(ph) + ")");
+    }
+    if (tie.tied) {
+      std::ostringstream t;
+      t.precision(3);
+      t << "the count residual left follows pulse " << tie.pulse << " (z = " << tie.z << ", p = " << tie.pValue << ")";
+      failed.push_back(t.str());
+    }
+    // a line at a multiple of P cycles/rev is the pulse grid (the counts' quantisation pattern,
+    // which a slightly wrong predictive mean leaves), not a pattern of the wheel: not counted
+    const Location left = locate(obs, ev);
+    std::vector<SpectralLine> lines;
+    // and only a line noise makes with probability below kStructurePValue contradicts
+    for (const SpectralLine& l : left.lines) {
+      if ((l.harmonic == 0 || l.harmonic % P != 0) && l.falseAlarm < kStructurePValue) {
+        lines.push_back(l);
+      }
+    }
+    const bool angle = lines.empty();
+    for (const SpectralLine& l : left.angleLines) {
+      if (l.falseAlarm < kStructurePValue) {
+        lines.push_back(l);
+      }
+    }
+    // reported, not decisive: a right jitter model still leaves lines near the counts'
+    // quantisation frequency (its predictive mean is not exact there), so a line alone does not
+    // contradict the claim
+    if (lines.empty()) {
+      o << "; no spectral line in what is left (false alarm below " << kStructurePValue
+        << "; lines at multiples of P cycles/rev, the pulse grid, are not counted)";
+    } else {
+      o << "; what is left has a spectral line (" << (angle ? "wheel angle error" : "count residual") << ", "
+        << describeLine(lines.front(), angle, P) << "; not decisive on its own)";
+    }
+  }
+  if (kind.jitter) {
+    if (ev.entropy.size() != n) {
+      ev = eng.evaluate(true);
+    }
+    std::vector<double> x = ev.nll;
+    for (std::size_t i = 0; i < n; ++i) {
+      x[i] -= ev.entropy[i];
+    }
+    const StructureTest ph = meanByBinTest("wheel phase", x, phaseBin, P);
+    const StructureTest tm = meanByBinTest("time", x, timeBin, 20);
+    o << (o.str().empty() ? "checked against the log: " : "; ")
+      << "the error left (less the model's own) by wheel phase: "
+      << (ph.tested ? figure(ph) : std::string("not tested"))
+      << "; by time: " << (tm.tested ? figure(tm) : std::string("not tested"));
+    if (ph.structured && ph.structuredNats > kMaterialStructureNats) {
+      failed.push_back("the error left is tied to the wheel phase (" + figure(ph) + ")");
+    }
+    if (tm.structured && tm.structuredNats > kMaterialStructureNats) {
+      failed.push_back("the error left changes over time (" + figure(tm) + ")");
+    }
+  }
+  if (!failed.empty()) {
+    c.contradicted = true;
+    o << ". CONTRADICTED: the claim \"at random\" does not hold: ";
+    for (std::size_t i = 0; i < failed.size(); ++i) {
+      o << (i == 0 ? "" : "; ") << failed[i];
+    }
+    o << "; so " << c.effect << " is not accepted";
+  } else {
+    o << ": consistent with the claim";
+  }
+  c.claimCheck = o.str();
+}
+
 struct Tried {
   Candidate c;
   std::unique_ptr<Engine> engine;
@@ -378,8 +359,9 @@ Tried tryCandidate(const Engine& current, const Evaluation& currentEval, const e
     out.c.extraDof = 1;
     out.c.deltaBic = -std::log(static_cast<double>(std::max<std::size_t>(current.observations().size(), 2)));
     out.c.identifiable = false;
-    out.c.evidence = "not identifiable in this log (e.g. a clock error needs ref_rpm: without it, it is the same as "
-                     "a slightly different speed)";
+    out.c.evidence =
+        "not identifiable in this log (e.g. a clock error needs ref_rpm: without it, it is the same as "
+        "a slightly different speed)";
     return out;
   }
   auto terms = current.cloneTerms();
@@ -395,7 +377,8 @@ Tried tryCandidate(const Engine& current, const Evaluation& currentEval, const e
     std::int64_t lost = 0;
     std::int64_t extra = 0;
     current.slipCounts(lost, extra);
-    const bool manySlips = static_cast<double>(lost + extra) > 0.005 * static_cast<double>(current.observations().size());
+    const bool manySlips =
+        static_cast<double>(lost + extra) > 0.005 * static_cast<double>(current.observations().size());
     const bool broken = currentEval.outsideFraction > 0.2;  // most counts are not even nearly predicted
     if (manySlips || broken) {
       auto fresh = std::make_unique<Engine>(current.observations());
@@ -448,8 +431,22 @@ std::string analyze(const Observations& obs, const AnalyzeOptions& opt, Analysis
   Observations countsOnly = obs;
   countsOnly.refRpm.clear();
   AnalysisResult alt;
+  RefRerun rr;
+  rr.ran = true;
+  {
+    std::ostringstream o;
+    o << "with ref_rpm the diagnosis "
+      << (out.explained ? "needed " + std::to_string(accepted) + " effects"
+                        : std::string(accepted == 0 ? "accepted no effect" : "left the failure unexplained"))
+      << ", which a reference that does not describe the wheel would also cause; the whole diagnosis ran a second "
+         "time from the counts alone to compare";
+    rr.reason = o.str();
+  }
   err = analyzeOnce(countsOnly, opt, alt);
   if (!err.empty()) {
+    rr.otherRef = "without ref_rpm";
+    rr.otherVerdict = "the second run failed: " + err;
+    out.rerun = rr;
     return "";
   }
   const double n = static_cast<double>(std::max<std::size_t>(obs.size(), 2));
@@ -457,20 +454,41 @@ std::string analyze(const Observations& obs, const AnalyzeOptions& opt, Analysis
   const double bicAlt = 2.0 * n * alt.final.meanNll + alt.finalDof * std::log(n);
   // Only when the counts alone need an effect too: if they fit the bare paper model while the
   // reference disagrees, the reference is what shows the effect (a clock error, a counter wrap)
-  // and dropping it would hide it.
-  if (alt.failure && bicAlt + opt.acceptDeltaBic < bicRef) {
+  // and dropping it would hide it. And only for a run that explains the log: a reference is data,
+  // and a run without it that leaves the failure unexplained as well has not shown it wrong (it
+  // gains by BIC because the fitted speed absorbs part of the failure, e.g. the mean rate of a
+  // chattering mark's extra pulses).
+  if (alt.failure && alt.explained && bicAlt + opt.acceptDeltaBic < bicRef) {
     std::ostringstream o;
     o.precision(4);
-    o << "ref_rpm was not used: with it the best model is " << names(out.finalModel) << " (error "
-      << out.final.meanNll << ", " << out.finalDof << " parameters), from the counts alone it is "
-      << names(alt.finalModel) << " (error " << alt.final.meanNll << ", " << alt.finalDof
-      << " parameters), better by BIC " << (bicRef - bicAlt)
+    o << "ref_rpm was not used: with it the best model is " << names(out.finalModel) << " (error " << out.final.meanNll
+      << ", " << out.finalDof << " parameters), from the counts alone it is " << names(alt.finalModel) << " (error "
+      << alt.final.meanNll << ", " << alt.finalDof << " parameters), better by BIC " << (bicRef - bicAlt)
       << ". A reference sampled at the sample instants cannot follow a speed that varies within a "
          "sample (a fast ripple aliases into it), or it is not the true speed";
     alt.refNote = o.str();
     alt.refInLog = true;
     alt.verdict = alt.verdict + " (ref_rpm not used: see the note)";
+    rr.adopted = true;
+    rr.otherRef = "with ref_rpm";
+    rr.otherModel = out.finalModel;
+    rr.otherError = out.final.meanNll;
+    rr.otherVerdict = out.verdict;
+    alt.rerun = rr;
     out = std::move(alt);
+  } else {
+    std::ostringstream o;
+    o.precision(4);
+    rr.otherRef = "without ref_rpm";
+    rr.otherModel = alt.finalModel;
+    rr.otherError = alt.final.meanNll;
+    rr.otherVerdict = alt.verdict;
+    o << (!alt.failure     ? "the counts alone fit the bare paper model, so ref_rpm is what shows the effect; "
+          : !alt.explained ? "the counts alone do not explain the log either, so the reference is kept; "
+                           : "")
+      << "BIC with ref_rpm " << bicRef << ", without " << bicAlt << ": the result with ref_rpm stands";
+    rr.reason += "; " + o.str();
+    out.rerun = rr;
   }
   return "";
 }
@@ -484,9 +502,7 @@ struct PhaseTimer {
   std::chrono::steady_clock::time_point start = std::chrono::steady_clock::now();
   std::chrono::steady_clock::time_point t0 = start;
   std::mutex lock;
-  double elapsed() const {
-    return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  }
+  double elapsed() const { return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(); }
   void mark(const char* what) {
     if (opt.timing) {
       const auto t = std::chrono::steady_clock::now();
@@ -495,8 +511,8 @@ struct PhaseTimer {
     }
   }
   /// A phase begins (or a candidate of it ended): one progress report.
-  void report(const std::string& phase, const std::string& candidate = "", std::size_t done = 0,
-              std::size_t total = 0, double phaseStartSec = 0.0) {
+  void report(const std::string& phase, const std::string& candidate = "", std::size_t done = 0, std::size_t total = 0,
+              double phaseStartSec = 0.0) {
     if (!opt.progress) {
       return;
     }
@@ -524,7 +540,8 @@ unsigned candidateThreads(const AnalyzeOptions& opt) {
 /// A screened candidate's delta BIC on the whole log's scale: its gain in log-likelihood per
 /// sample on the block, times the whole log's length, less the whole log's BIC penalty.
 double scaleScreenedDeltaBic(double deltaBicScreen, int extraDof, std::size_t screenSamples, std::size_t n) {
-  const double gainScreen = deltaBicScreen + extraDof * std::log(static_cast<double>(std::max<std::size_t>(screenSamples, 2)));
+  const double gainScreen =
+      deltaBicScreen + extraDof * std::log(static_cast<double>(std::max<std::size_t>(screenSamples, 2)));
   return gainScreen * static_cast<double>(n) / static_cast<double>(screenSamples) -
          extraDof * std::log(static_cast<double>(std::max<std::size_t>(n, 2)));
 }
@@ -670,7 +687,8 @@ std::string analyzeOnce(const Observations& obs, const AnalyzeOptions& opt, Anal
       }
       std::vector<Tried> tried(todo.size());
       tryAll(base, baseEval, todo, tried, stepName + ": candidates" + (screen ? " (screen block)" : ""));
-      std::stable_sort(tried.begin(), tried.end(), [](const Tried& a, const Tried& b) { return a.c.deltaBic > b.c.deltaBic; });
+      std::stable_sort(tried.begin(), tried.end(),
+                       [](const Tried& a, const Tried& b) { return a.c.deltaBic > b.c.deltaBic; });
       // candidates within one unit of delta BIC are tied (no evidence either way): keep the
       // library's order between them, so a tie always reads the same
       for (std::size_t i = 1; i < tried.size(); ++i) {
@@ -692,10 +710,12 @@ std::string analyzeOnce(const Observations& obs, const AnalyzeOptions& opt, Anal
         for (Tried& t : pruned) {
           tried.push_back(std::move(t));  // already on the whole log's scale
         }
-        std::stable_sort(tried.begin(), tried.end(), [](const Tried& a, const Tried& b) { return a.c.deltaBic > b.c.deltaBic; });
+        std::stable_sort(tried.begin(), tried.end(),
+                         [](const Tried& a, const Tried& b) { return a.c.deltaBic > b.c.deltaBic; });
         std::size_t refit = 0;
         for (std::size_t i = 0; i < tried.size() && i < 2; ++i) {
-          if (tried[i].c.deltaBic <= 0.0 || (i == 1 && tried[0].c.deltaBic - tried[1].c.deltaBic > 2.0 * opt.acceptDeltaBic * scaleUp)) {
+          if (tried[i].c.deltaBic <= 0.0 ||
+              (i == 1 && tried[0].c.deltaBic - tried[1].c.deltaBic > 2.0 * opt.acceptDeltaBic * scaleUp)) {
             break;
           }
           timer.report("step " + std::to_string(stepNo + 1) + ": refit " + tried[i].c.effect + " on the whole log");
@@ -704,22 +724,51 @@ std::string analyzeOnce(const Observations& obs, const AnalyzeOptions& opt, Anal
           ++refit;
           timer.mark("refit on the whole log");
         }
-        std::stable_sort(tried.begin(), tried.begin() + static_cast<std::ptrdiff_t>(std::min<std::size_t>(refit, tried.size())),
+        std::stable_sort(tried.begin(),
+                         tried.begin() + static_cast<std::ptrdiff_t>(std::min<std::size_t>(refit, tried.size())),
                          [](const Tried& a, const Tried& b) { return a.c.deltaBic > b.c.deltaBic; });
       }
       if (tried.empty()) {
         break;
       }
-      for (Tried& t : tried) {
-        step.candidates.push_back(t.c);
-      }
       if (stepNo == 0) {
         out.errorAfter = tried.front().c.error;
       }
-      Tried& best = tried.front();
-      const bool accept = best.c.deltaBic > opt.acceptDeltaBic && best.engine->observations().size() == n &&
-                          (out.failure || stepNo > 0);
-      if (tried.size() > 1) {
+      // The best candidate whose claims hold is accepted: a slip channel or a jitter that calls the
+      // failure random is tested against where the log's slips and errors fall (checkClaims).
+      std::size_t chosen = 0;
+      bool accept = false;
+      for (std::size_t i = 0; i < tried.size(); ++i) {
+        Tried& t = tried[i];
+        if (!(t.c.deltaBic > opt.acceptDeltaBic) || !t.engine) {
+          break;
+        }
+        checkClaims(*t.engine, t.eval, t.c);
+        if (!t.c.claimCheck.empty()) {
+          t.c.evidence += " [" + t.c.claimCheck + "]";
+        }
+        if (t.c.contradicted) {
+          continue;
+        }
+        chosen = i;
+        accept = t.engine->observations().size() == n && (out.failure || stepNo > 0);
+        break;
+      }
+      for (std::size_t i = 0; i < tried.size(); ++i) {
+        if (!tried[i].c.contradicted) {
+          continue;
+        }
+        std::ostringstream o;
+        o.precision(4);
+        o << (step.note.empty() ? "" : "; ") << tried[i].c.effect << " gains delta BIC " << tried[i].c.deltaBic
+          << " but is not accepted: its claim that the failure is random is contradicted by the log (see its evidence)";
+        step.note += o.str();
+      }
+      for (Tried& t : tried) {
+        step.candidates.push_back(t.c);
+      }
+      Tried& best = tried[chosen];
+      if (tried.size() > 1 && chosen == 0) {
         const Candidate& second = tried[1].c;
         if (second.deltaBic > opt.acceptDeltaBic && best.c.deltaBic - second.deltaBic < opt.acceptDeltaBic) {
           std::ostringstream o;
@@ -735,8 +784,8 @@ std::string analyzeOnce(const Observations& obs, const AnalyzeOptions& opt, Anal
               best.c.error > 1e-3) {
             std::ostringstream o;
             o << (step.note.empty() ? "" : "; ") << c.effect << " predicts the counts better (error " << c.error
-              << " vs " << best.c.error << ") but needs " << c.extraDof << " parameters against "
-              << best.c.extraDof << ": BIC prefers " << best.c.effect
+              << " vs " << best.c.error << ") but needs " << c.extraDof << " parameters against " << best.c.extraDof
+              << ": BIC prefers " << best.c.effect
               << " on this log; a longer log decides (each parameter costs ln(samples)/2 nats)";
             step.note += o.str();
             break;
@@ -750,7 +799,7 @@ std::string analyzeOnce(const Observations& obs, const AnalyzeOptions& opt, Anal
         out.steps.push_back(step);
         break;
       }
-      step.candidates.front().accepted = true;
+      step.candidates[chosen].accepted = true;
       step.added = best.c.effect;
       current = std::move(best.engine);
       ev = best.eval.noiseFloor >= 0.0 ? best.eval : current->evaluate(true);
@@ -811,10 +860,26 @@ std::string analyzeOnce(const Observations& obs, const AnalyzeOptions& opt, Anal
     v << "the model (" << names(out.model) << ") does not explain the log: error " << out.initial.meanNll
       << " nats/sample against a noise floor of " << out.initial.noiseFloor << "; run with --diagnose";
   } else if (out.missingEffect.empty()) {
-    v << "no candidate effect explains the failure (best: "
-      << (out.steps.empty() || out.steps.front().candidates.empty() ? std::string("none")
-                                                                    : out.steps.front().candidates.front().effect)
-      << ", delta BIC below " << opt.acceptDeltaBic << "); the missing effect is not in the library";
+    std::string rejected;
+    for (const Step& st : out.steps) {
+      for (const Candidate& c : st.candidates) {
+        if (c.contradicted) {
+          rejected += (rejected.empty() ? "" : ", ") + c.effect;
+        }
+      }
+    }
+    if (!rejected.empty()) {
+      v << "no library effect explains the failure: " << rejected
+        << " would lower the error but call it random, and the log contradicts that (see the evidence); the "
+           "missing effect is not in the library. Where the residual lives: "
+        << out.whereFinal.summary;
+    } else {
+      v << "no candidate effect explains the failure (best: "
+        << (out.steps.empty() || out.steps.front().candidates.empty() ? std::string("none")
+                                                                      : out.steps.front().candidates.front().effect)
+        << ", delta BIC below " << opt.acceptDeltaBic << "); the missing effect is not in the library. Where the "
+        << "residual lives: " << out.whereFinal.summary;
+    }
     out.explained = false;
   } else {
     out.explained = finalExcess <= std::max(0.1 * initialExcess, 0.01);
@@ -826,8 +891,40 @@ std::string analyzeOnce(const Observations& obs, const AnalyzeOptions& opt, Anal
     }
     v << "; error " << out.initial.meanNll << " -> " << out.final.meanNll << " nats/sample (noise floor "
       << out.final.noiseFloor << ")";
-    if (!out.explained) {
+    // LOCATE on what is left: structure there means the model is not the whole story
+    std::string left;
+    for (const StructureTest& t : out.whereFinal.tests) {
+      if (t.structured && t.structuredNats > kMaterialStructureNats) {
+        std::ostringstream o;
+        o.precision(3);
+        o << "by " << t.breakdown << " (" << figure(t) << ", " << t.structuredNats << " nats/sample above the mean)";
+        left += (left.empty() ? "" : ", ") + o.str();
+      }
+    }
+    // a jitter whose sigma is a large part of a pulse spacing may stand in for a deterministic
+    // pattern the library does not have: said, but it does not decide (kImplausibleJitterSpacings)
+    std::string standIn;
+    const double spacingDeg = 360.0 / obs.pulsesPerRev;
+    for (const auto& [name, ps] : out.finalParams) {
+      for (const auto& p : ps) {
+        if (p.key == "sigma_angle" && p.value > kImplausibleJitterSpacings * spacingDeg) {
+          std::ostringstream o;
+          o.precision(3);
+          o << name << "'s sigma of " << p.value << " deg is " << p.value / spacingDeg
+            << " of a pulse spacing, more than the timing noise of a tacho pickup or an OBC timer usually is: "
+               "if the hardware cannot be this noisy, the jitter stands in for a pattern the library does not have";
+          standIn += (standIn.empty() ? "" : "; ") + o.str();
+        }
+      }
+    }
+    if (!left.empty()) {
+      out.explained = false;
+      v << "; NOT explained: structure remains in what is left, " << left << " (LOCATE again, below)";
+    } else if (!out.explained) {
       v << "; part of the failure remains unexplained";
+    }
+    if (!standIn.empty()) {
+      v << "; caution: " << standIn;
     }
   }
   out.verdict = v.str();

@@ -588,6 +588,22 @@ static double expectedDelta(Engine::Impl& m, std::int64_t c, double slipFloor) {
   return m.pmfMean[static_cast<std::size_t>(std::max<std::int64_t>(c, 0))];
 }
 
+/// The slip channels' own expected |delta| for a sample with c true pulses (no floor): the
+/// exposure against which the report tests where the slips on the most likely path fall.
+static double expectedAbsSlip(const Engine::Impl& m, std::int64_t c) {
+  const int h = m.deltaHalf;
+  std::vector<double> pmf(static_cast<std::size_t>(2 * h + 1));
+  double mean = 0.0;
+  for (const auto* ch : m.slots.slips) {
+    std::fill(pmf.begin(), pmf.end(), 0.0);
+    ch->deltaPmf(c, m.ts, h, pmf.data());
+    for (int i = -h; i <= h; ++i) {
+      mean += std::abs(i) * pmf[static_cast<std::size_t>(i + h)];
+    }
+  }
+  return mean;
+}
+
 /// The transition probabilities of one sample with logged count c: trans[delta + H] =
 /// P(delta | c + delta true pulses) for delta = -H..H (0 where c + delta < 0). Cached by count
 /// (they depend on nothing else), so the forward and Viterbi inner loops read a table.
@@ -1848,9 +1864,20 @@ Evaluation Engine::evaluate(bool withNoiseFloor) {
       s += x;
     }
     ev.noiseFloor = s / n;
+    ev.entropy = std::move(ent);
   }
   ev.predicted.resize(m.nSamples);
+  ev.truePulses.resize(m.nSamples);
+  ev.slip.resize(m.nSamples);
+  ev.expectedSlip.assign(m.nSamples, 0.0);
+  std::vector<double> slipCache;  // expected |delta| by true pulses
+  if (m.nSamples > 0) {
+    ev.pathStart = m.path[m.sampleEnd[0] - 1];
+    ev.predictedStart = em.predicted(m.sampleEnd[0] - 1);
+    ev.startAngle = u_[m.sampleEnd[0] - 1];
+  }
   ev.pulseIndex.resize(m.nSamples);
+  ev.predictedPulses.resize(m.nSamples);
   ev.phiRemFrac.resize(m.nSamples);
   ev.speedRpm.resize(m.nSamples);
   ev.revolutions.resize(m.nSamples);
@@ -1864,11 +1891,24 @@ Evaluation Engine::evaluate(bool withNoiseFloor) {
       pred = std::fmod(pred, mod);
     }
     ev.predicted[i] = pred;
-    ev.pulseIndex[i] = ((m.path[e] % m.P) + m.P) % m.P;
+    ev.pulseIndex[i] = ((em.predicted(e) % m.P) + m.P) % m.P;
+    ev.predictedPulses[i] = mTrue;
     const double du = u_[e] - u_[e - 1];
     ev.phiRemFrac[i] = du - std::floor(du);
     ev.speedRpm[i] = speed_[e] * 60.0 / m.P;
     ev.revolutions[i] = u_[e] / m.P;
+    ev.truePulses[i] = m.path[e] - m.path[e - 1];
+    ev.slip[i] = ev.truePulses[i] - m.countsEff[i];
+    if (!m.slots.slips.empty()) {
+      const auto c = static_cast<std::size_t>(std::max<std::int64_t>(ev.truePulses[i], 0));
+      if (c >= slipCache.size()) {
+        slipCache.resize(c + 1, -1.0);
+      }
+      if (slipCache[c] < 0.0) {
+        slipCache[c] = expectedAbsSlip(m, static_cast<std::int64_t>(c));
+      }
+      ev.expectedSlip[i] = slipCache[c];
+    }
   }
   return ev;
 }
