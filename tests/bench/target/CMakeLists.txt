@@ -53,7 +53,7 @@ set_tests_properties(bench_step_budget_bites bench_step_growth_bites PROPERTIES 
 # capture estimator"): capture_cost.cpp at P 18 and 30, 60 and 3 000 rpm, window 18 (the pattern
 # learned first: 3 x 128 samples and 12 revolutions, as count_step.sh --capture), counted from the
 # marker (gdb-multiarch drives QEMU there). Budgets per edge of the sample: 3 600 at 3 000 rpm,
-# where the edges are the cost (measured 3 369-3 410; 5 232-5 302 before issue 11's fast paths);
+# where the edges are the cost (measured 3 374-3 418; 5 232-5 302 before issue 11's fast paths);
 # 6 200 at 60 rpm, where the sample's fixed part (its two interval speeds) is spread over 1.8-3
 # edges (measured 5 841-5 886; 7 518-7 909 before). Only on the M4F, the goal's target (CI time).
 string(FIND "${CMAKE_CXX_FLAGS}" "-mcpu=cortex-m4" _rwtacho_m4)
