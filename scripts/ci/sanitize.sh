@@ -27,6 +27,8 @@ asan_left_out=(
   'builds the repository again with the release preset: no sanitized code runs in it'
   'cli\.analyze\.(Contract|Demo|HandMade)\..*|cli\.analyze\.NothingRecordedIsLost\.test_the_log_itself_is_never_modified|cli\.analyze_env\.Environment\.test_(result_does_not_depend_on_the_thread_count|timing_on_request_and_silent_otherwise|progress_line_on_a_terminal)|reliability\.KilledWriters\.test_analyze_killed_anywhere_.*'
   "full-size 'analyze --diagnose' runs (25-300 s each under ASan here, over 30 min in all); the same diagnosis code runs under ASan in sanitize_reduced.Alone/*, Engine.*, Analyze.*, and analyze's input, output and error paths in the other cli.analyze and reliability tests; the thread pool runs under TSan"
+  'analysis_words\..*'
+  "the report's words on 3 000-5 000-sample logs by an independent generator (its fixture runs analyze --diagnose for 280 s CPU in release, over 15 min under ASan); the same locate, structure-test, spectral-line and claim-check code runs under ASan in sanitize_reduced.Alone/* and the report tests"
   'sanitize_reduced\.WithNonuniformity/.*'
   'the 7 reduced pairs with nonuniformity (about 35 s each under ASan); every effect alone, nonuniformity among them, runs as sanitize_reduced.Alone/*'
 )

@@ -458,7 +458,9 @@ std::string analyze(const Observations& obs, const AnalyzeOptions& opt, Analysis
   // and a run without it that leaves the failure unexplained as well has not shown it wrong (it
   // gains by BIC because the fitted speed absorbs part of the failure, e.g. the mean rate of a
   // chattering mark's extra pulses).
-  if (alt.failure && alt.explained && bicAlt + opt.acceptDeltaBic < bicRef) {
+  // Nor for a run that explains the log only through a jitter of implausible size: that jitter may
+  // stand in for what the reference shows (a chattering mark's extra pulses), so the data stays.
+  if (alt.failure && alt.explained && alt.jitterCaution.empty() && bicAlt + opt.acceptDeltaBic < bicRef) {
     std::ostringstream o;
     o.precision(4);
     o << "ref_rpm was not used: with it the best model is " << names(out.finalModel) << " (error " << out.final.meanNll
@@ -485,7 +487,10 @@ std::string analyze(const Observations& obs, const AnalyzeOptions& opt, Analysis
     rr.otherVerdict = alt.verdict;
     o << (!alt.failure     ? "the counts alone fit the bare paper model, so ref_rpm is what shows the effect; "
           : !alt.explained ? "the counts alone do not explain the log either, so the reference is kept; "
-                           : "")
+          : !alt.jitterCaution.empty()
+              ? "the counts alone explain the log only with a jitter of implausible size, which may stand in for "
+                "what the reference shows, so the reference is kept; "
+              : "")
       << "BIC with ref_rpm " << bicRef << ", without " << bicAlt << ": the result with ref_rpm stands";
     rr.reason += "; " + o.str();
     out.rerun = rr;
@@ -926,6 +931,7 @@ std::string analyzeOnce(const Observations& obs, const AnalyzeOptions& opt, Anal
     if (!standIn.empty()) {
       v << "; caution: " << standIn;
     }
+    out.jitterCaution = standIn;
   }
   out.verdict = v.str();
   return "";

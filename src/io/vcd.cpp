@@ -1,6 +1,8 @@
 #include "rwtacho/io/vcd.hpp"
 
+#include <algorithm>
 #include <cctype>
+#include <cstdint>
 #include <map>
 #include <sstream>
 
@@ -163,6 +165,15 @@ std::string parseVcd(const std::string& text, const std::string& name, const std
       if (!range.empty() && v.width > 1) {
         if (!parseRange(range, v.msb, v.lsb)) {
           return at(line) + "malformed bit range '" + forMessage(range) + "' of $var " + forMessage(v.ref);
+        }
+        // the range must span exactly the declared width (a bit of a wider range would index past
+        // the value); the difference is taken in uint64, exact for any hi >= lo
+        const auto span =
+            static_cast<std::uint64_t>(std::max(v.msb, v.lsb)) - static_cast<std::uint64_t>(std::min(v.msb, v.lsb));
+        if (span != static_cast<std::uint64_t>(v.width - 1)) {
+          return at(line) + "bit range '" + forMessage(range) + "' of $var " + forMessage(v.ref) + " spans " +
+                 (span == UINT64_MAX ? std::string("2^64") : std::to_string(span + 1)) + " bits, but its width is " +
+                 std::to_string(v.width);
         }
         v.hasRange = true;
       }

@@ -243,6 +243,23 @@ TEST(Vcd, AVariableWithoutANameIsRefused) {
   EXPECT_NE(err.find("a.vcd:2: $var ! has no name"), std::string::npos) << err;
 }
 
+TEST(Vcd, ABitRangeThatDoesNotSpanTheWidthIsRefused) {
+  // fuzz_vcd: an 8-bit $var declared [5555555555555557:0] made a bit of it index its value far out
+  // of range (a crash); a range must span exactly the declared width
+  const std::string head = "$timescale 1 us $end\n$var wire 1 ! t $end\n";
+  const std::string tail = " $end\n$enddefinitions $end\n#0\n0! b0 &\n#5\nb10000001 &\n#9\n";
+  for (const char* range : {"[5555555555555557:0]", "[7:1]", "[0:8]", "[-9223372036854775807:0]"}) {
+    LogicTrace tr;
+    const std::string err = parseVcd(head + "$var wire 8 & bus " + std::string(range) + tail, "a.vcd", "bus[0]", tr);
+    EXPECT_NE(err.find("a.vcd:3: bit range '" + std::string(range) + "' of $var bus spans"), std::string::npos)
+        << range << ": " << err;
+    EXPECT_NE(err.find("its width is 8"), std::string::npos) << err;
+  }
+  LogicTrace tr;
+  ASSERT_EQ(parseVcd(head + "$var wire 8 & bus [0:7]" + tail, "a.vcd", "bus[0]", tr), "");
+  EXPECT_EQ(tr.rising, (std::vector<std::int64_t>{5}));
+}
+
 TEST(Vcd, ScalarChangesXAndRepeatedValues) {
   // 0 -> x -> 1 is one rising edge, at the 1; a repeated 1 is no edge
   const std::string text =

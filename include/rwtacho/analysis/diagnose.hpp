@@ -159,6 +159,9 @@ struct AnalysisResult {
   bool explained = false;
   std::string missingEffect;           ///< first accepted effect, "" if none
   std::string verdict;
+  /// Set when a fitted jitter's sigma is an implausibly large part of a pulse spacing: the jitter
+  /// may stand in for a pattern the library does not have (said in the verdict as a caution).
+  std::string jitterCaution;
   double errorAfter = 0.0;             ///< error with the first step's best candidate
   std::vector<double> offsetsDeg;      ///< final fitted pulse offsets (deg), if any
   std::vector<double> offsetErrDeg;
