@@ -8,6 +8,7 @@
 #include <limits>
 #include <memory>
 
+#include "pulse_slips.hpp"
 #include "rwtacho/effects/effect.hpp"
 #include "rwtacho/effects/registry.hpp"
 #include "rwtacho/numeric/fft.hpp"
@@ -129,6 +130,7 @@ struct Engine::Impl {
   std::vector<double> pmfFlat;
   std::vector<char> pmfFilled;
   std::vector<double> pmfMean;
+  PulseSlips pulseSlips;  // the tables of channels that depend on which pulses pass (pulse_slips.hpp)
 
   // Viterbi storage
   std::vector<std::int64_t> winLo;
@@ -233,9 +235,10 @@ std::vector<std::unique_ptr<effects::ModelTerm>> Engine::cloneTerms() const {
 namespace {
 
 void rebuildSlots(const std::vector<std::unique_ptr<effects::ModelTerm>>& terms, effects::ModelSlots& slots,
-                  bool hasRef) {
+                  bool hasRef, int pulsesPerRev) {
   slots = effects::ModelSlots{};
   slots.hasReference = hasRef;
+  slots.pulsesPerRev = pulsesPerRev;
   for (const auto& t : terms) {
     t->contribute(slots);
   }
@@ -249,7 +252,7 @@ int Engine::degreesOfFreedom() const {
   // ThreadSanitizer run of Analyze.ResultDoesNotDependOnTheNumberOfThreads found that race);
   // fit and evaluate rebuild impl_->slots themselves
   effects::ModelSlots s;
-  rebuildSlots(terms_, s, obs_.hasRef());
+  rebuildSlots(terms_, s, obs_.hasRef(), obs_.pulsesPerRev);
   int dof = s.basesSpanAffine ? 0 : (obs_.hasRef() ? 1 : 2);
   for (const auto& t : terms_) {
     dof += t->degreesOfFreedom(obs_.pulsesPerRev);
@@ -551,6 +554,7 @@ static void prepareSlips(Engine::Impl& m) {
     spread += ch->deltaSpread(maxCount + 2, m.ts);
   }
   m.deltaHalf = kBaseHalfWidth + static_cast<int>(std::ceil(kSlipWindowSpread * spread));
+  m.pulseSlips.prepare(m.slots.slips, m.deltaHalf, kBaseHalfWidth, m.P, m.ts);
   m.pmfFilled.clear();
   m.pmfFlat.clear();
   m.pmfMean.clear();
@@ -702,8 +706,14 @@ static void runForward(Engine::Impl& m, const Emission& em, double slipFloor, Fo
       }
     }
     const double* trans = transitions(m, c, uniform, t0, slipFloor, scratch);
+    const bool byPulse = m.pulseSlips.active();
+    const SlipStepSample here{sample, m.tB[b], m.countsEff.data()};
     double sum = 0.0;
-    for (int i = 0; i < win; ++i) {
+    if (byPulse) {
+      sum = m.pulseSlips.forwardStep(here, prev.data(), active.data(), nActive, prevLo, shift, c, win, e.data(),
+                                     cur.data(), slipFloor);
+    }
+    for (int i = 0; i < win && !byPulse; ++i) {
       double acc = 0.0;
       for (int q = 0; q < nActive; ++q) {
         const int j = active[static_cast<std::size_t>(q)];
@@ -741,7 +751,9 @@ static void runForward(Engine::Impl& m, const Emission& em, double slipFloor, Fo
             if (mTrue < 0 || k < 0 || k >= 3 * tw) {
               continue;
             }
-            const double* t = uniform ? t0 : slipPmf(m, mTrue, slipFloor);
+            const double* t = byPulse   ? m.pulseSlips.pmf(here, prevLo + j + 1, mTrue, slipFloor)
+                              : uniform ? t0
+                                        : slipPmf(m, mTrue, slipFloor);
             pcc += pj * t[dd + H] * ec[static_cast<std::size_t>(k)];
           }
         }
@@ -832,7 +844,13 @@ static void runViterbi(Engine::Impl& m, const Emission& em, double slipFloor) {
       }
     }
     double mx = 0.0;
-    for (int i = 0; i < win; ++i) {
+    const bool byPulse = m.pulseSlips.active();
+    if (byPulse) {
+      mx = m.pulseSlips.viterbiStep(SlipStepSample{sample, m.tB[b], m.countsEff.data()}, prev.data(), active.data(),
+                                    nActive, prevLo, shift, c, win, e.data(), cur.data(),
+                                    m.back.data() + b * static_cast<std::size_t>(win), best, slipFloor);
+    }
+    for (int i = 0; i < win && !byPulse; ++i) {
       double bestV = 0.0;
       int bestJ = best;
       for (int q = 0; q < nActive; ++q) {
@@ -1076,7 +1094,7 @@ double Engine::refitStructureQuick(int iterations) {
 
 double Engine::refitStructure() {
   Impl& m = *impl_;
-  rebuildSlots(terms_, m.slots, m.hasRef);
+  rebuildSlots(terms_, m.slots, m.hasRef, m.P);
   const Design d = layout(m);
   if (!m.haveTheta || static_cast<int>(m.theta.size()) != d.nCols || m.nAffine != d.nAffine) {
     // A new layout (a term added or removed). If the phase/speed columns are the same, keep
@@ -1518,7 +1536,7 @@ void Engine::referenceStart() {
   // the reference fixes the trajectory but for its phase: take the best of 32 phases (the raw
   // cumulative count would drift with every missed or spurious pulse)
   Impl& m = *impl_;
-  rebuildSlots(terms_, m.slots, m.hasRef);
+  rebuildSlots(terms_, m.slots, m.hasRef, m.P);
   Geometry g{&offsets_, m.P};
   prepareSlips(m);
   // the reference plus the terms' current (or fixed) contributions, without the phase: a term
@@ -1585,7 +1603,7 @@ void Engine::referenceStart() {
 
 double Engine::scoreTrajectory(double u0, double nuPerSec) {
   Impl& m = *impl_;
-  rebuildSlots(terms_, m.slots, m.hasRef);
+  rebuildSlots(terms_, m.slots, m.hasRef, m.P);
   for (std::size_t b = 0; b < m.nBoundaries; ++b) {
     u_[b] = u0 + nuPerSec * (m.tB[b] - m.tB[0]);
   }
@@ -1600,7 +1618,7 @@ double Engine::scoreTrajectory(double u0, double nuPerSec) {
 
 void Engine::seedTrajectory(double u0, double nuPerSec) {
   Impl& m = *impl_;
-  rebuildSlots(terms_, m.slots, m.hasRef);
+  rebuildSlots(terms_, m.slots, m.hasRef, m.P);
   for (std::size_t b = 0; b < m.nBoundaries; ++b) {
     u_[b] = u0 + nuPerSec * (m.tB[b] - m.tB[0]);
   }
@@ -1765,7 +1783,7 @@ void Engine::progressiveStart() {
 
 bool Engine::refreshFitted() {
   Impl& m = *impl_;
-  rebuildSlots(terms_, m.slots, m.hasRef);
+  rebuildSlots(terms_, m.slots, m.hasRef, m.P);
   const Design d = layout(m);
   if (!m.haveTheta || static_cast<int>(m.theta.size()) != d.nCols) {
     return false;

@@ -9,11 +9,13 @@
 //            clock drift, any new effect);
 //   A_n      the true number of pulses passed by boundary n; its distribution given u_n is the
 //            emission (deterministic, or spread by boundary jitter);
-//   c_n      the logged count = A_n - A_(n-1) minus missed plus spurious pulses (slip channels),
+//   c_n      the logged count = A_n - A_(n-1) minus missed plus spurious pulses (slip channels,
+//            which may depend on which pulses A_(n-1)+1..A_n pass and on the counts before n),
 //            through the counter (counter width).
 // The likelihood of the whole log is computed exactly by a forward pass over the slip state.
 #pragma once
 
+#include <cstddef>
 #include <cstdint>
 #include <memory>
 #include <string>
@@ -51,6 +53,27 @@ class TrajectoryBasis {
   virtual int eval(const BasisContext& ctx, std::size_t n, int* index, double* value) const = 0;
 };
 
+/// Which pulses pass in one sample and what came before it: what a slip channel may depend on
+/// beyond the number of pulses (SlipChannel::deltaPmfAt).
+struct SlipSample {
+  std::size_t sample = 0;                ///< n: the sample's index in the log
+  double tSec = 0.0;                     ///< the sample's nominal end time, s
+  std::int64_t firstPulse = 0;           ///< index j of the first pulse that passes in it; pulse j is pulse
+                                         ///< j mod P of the wheel, the index LOCATE reports
+  std::int64_t truePulses = 0;           ///< how many pass: pulses firstPulse .. firstPulse + truePulses - 1
+  int pulsesPerRev = 0;                  ///< P
+  double tsSec = 0.0;                    ///< Ts
+  const std::int64_t* counts = nullptr;  ///< the logged counts of samples 0..n-1 (the sample's history;
+                                         ///< after the counter model); counts[n] and later are not visible
+};
+
+/// What a slip channel's distribution depends on, so the engine knows what it may cache.
+enum class SlipScope {
+  Count,  ///< only the number of pulses that pass (deltaPmf): missed_pulses, spurious_pulses
+  Pulse,  ///< also which pulses pass, through firstPulse mod P (a magnet that double-counts)
+  Sample  ///< anything in SlipSample: the sample's time, index or history (a latch that freezes)
+};
+
 /// A count-noise channel: what happens between the pulses passing and the count being logged.
 /// deltaPmf gives the distribution of delta = (true pulses) - (logged count) for a sample in
 /// which `truePulses` pulses passed: delta >= 0 for lost pulses, < 0 for extra ones. Several
@@ -59,14 +82,25 @@ class SlipChannel {
  public:
   virtual ~SlipChannel() = default;
   /// Writes pmf[delta + halfWidth] for delta = -halfWidth..halfWidth (mass beyond is dropped).
+  /// For a channel of scope Pulse or Sample: the distribution averaged over where the pulses
+  /// fall (the engine sizes and centres its window of states with it; the report's exposure).
   virtual void deltaPmf(std::int64_t truePulses, double tsSec, int halfWidth, double* pmf) const = 0;
   /// A bound on the spread of delta for `truePulses` pulses, so the engine sizes its window.
+  /// For scope Pulse or Sample it must bound every sample's spread, not only the average's.
   virtual double deltaSpread(std::int64_t truePulses, double tsSec) const = 0;
+  /// What the distribution depends on (the trait the engine reads; Count unless overridden).
+  virtual SlipScope scope() const { return SlipScope::Count; }
+  /// The distribution of delta in one sample, for scope Pulse or Sample (the engine calls it
+  /// with the pulses of each path it weighs); same layout as deltaPmf, which it defaults to.
+  virtual void deltaPmfAt(const SlipSample& s, int halfWidth, double* pmf) const {
+    deltaPmf(s.truePulses, s.tsSec, halfWidth, pmf);
+  }
 };
 
 /// Everything terms contribute to the prediction. Rebuilt by the engine before each evaluation.
 struct ModelSlots {
   bool hasReference = false;  ///< input: the log has ref_rpm (set by the engine)
+  int pulsesPerRev = 0;       ///< input: the log's P (set by the engine)
   std::vector<const TrajectoryBasis*> bases;
   std::vector<std::vector<double>*> coefficients;     ///< one vector per basis, owned by the term
   std::vector<char> basisFixed;                       ///< per basis: coefficients given by the user, not fitted

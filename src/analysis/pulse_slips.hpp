@@ -1,0 +1,77 @@
+// The engine's slip tables for channels that depend on which pulses pass in a sample (SlipScope
+// Pulse or Sample, include/rwtacho/effects/model_term.hpp): the transition probabilities of one
+// sample differ by the previous state A_(n-1) (the pulses A_(n-1)+1.. pass), so the forward and
+// Viterbi steps weigh each previous state with its own table. Channels of scope Count take the
+// engine's count-only tables (engine.cpp); a model with any other channel takes these, which
+// convolve every channel and apply the same floor.
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+#include <unordered_map>
+#include <vector>
+
+#include "rwtacho/effects/model_term.hpp"
+
+namespace rwtacho::analysis {
+
+/// The sample a step is for, as the engine knows it.
+struct SlipStepSample {
+  std::size_t sample = 0;
+  double tSec = 0.0;
+  const std::int64_t* counts = nullptr;  ///< the log's counts (after the counter model), samples 0..n-1 visible
+};
+
+class PulseSlips {
+ public:
+  /// For these channels and slip tables of delta = -halfWidth..halfWidth; the floor spreads an
+  /// unexplained slip over 1..floorSlips pulses either way (engine.cpp's kBaseHalfWidth).
+  /// active() is false when every channel has scope Count (the engine's own tables then serve).
+  void prepare(const std::vector<const effects::SlipChannel*>& slips, int halfWidth, int floorSlips, int pulsesPerRev,
+               double tsSec);
+  bool active() const { return active_; }
+
+  /// pmf[delta + H], delta = -H..H, floored, for `truePulses` pulses from `firstPulse` on. Valid
+  /// until the next call.
+  const double* pmf(const SlipStepSample& s, std::int64_t firstPulse, std::int64_t truePulses, double slipFloor);
+
+  /// One forward step: cur[i] = e[i] * sum over the active previous states j of prev[j] *
+  /// P(delta = shift + i - j | c + delta pulses from pulse prevLo + j + 1 on). Returns sum_i cur[i].
+  double forwardStep(const SlipStepSample& s, const double* prev, const int* active, int nActive, std::int64_t prevLo,
+                     std::int64_t shift, std::int64_t c, int win, const double* e, double* cur, double slipFloor);
+
+  /// One Viterbi step: the same with the maximum instead of the sum; back[i] gets the best j
+  /// (`fallback` when no state reaches i). Returns max_i cur[i].
+  double viterbiStep(const SlipStepSample& s, const double* prev, const int* active, int nActive, std::int64_t prevLo,
+                     std::int64_t shift, std::int64_t c, int win, const double* e, double* cur, std::uint16_t* back,
+                     int fallback, double slipFloor);
+
+ private:
+  /// trans[delta + H] = P(delta | c + delta pulses from firstPulse on), 0 where c + delta < 0;
+  /// uncached tables go to buffer `slot` (one per active state of a step).
+  const double* transitions(const SlipStepSample& s, std::int64_t firstPulse, std::int64_t c, double slipFloor,
+                            int slot);
+  /// The steps' common part: rows_[q] = the table of active state q.
+  void rowsFor(const SlipStepSample& s, const int* active, int nActive, std::int64_t prevLo, std::int64_t c,
+               double slipFloor);
+  void compute(const SlipStepSample& s, std::int64_t firstPulse, std::int64_t truePulses, double slipFloor,
+               double* out);
+  std::uint64_t key(std::int64_t a, std::int64_t firstPulse) const;
+  void checkFloor(double slipFloor);
+
+  std::vector<const effects::SlipChannel*> slips_;
+  bool active_ = false;
+  bool cacheable_ = false;  ///< every channel of scope Count or Pulse: tables depend on (count, pulse mod P)
+  int h_ = 0;
+  int floorSlips_ = 0;
+  int p_ = 1;
+  double ts_ = 0.0;
+  double floor_ = -1.0;  ///< the floor the caches hold
+  std::unordered_map<std::uint64_t, std::vector<double>> pmfCache_;
+  std::unordered_map<std::uint64_t, std::vector<double>> transCache_;
+  std::vector<double> pmfOut_, one_, conv_;
+  std::vector<std::vector<double>> transOut_;  ///< per active state, when nothing is cached
+  std::vector<const double*> rows_;
+};
+
+}  // namespace rwtacho::analysis
