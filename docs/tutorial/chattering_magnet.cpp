@@ -31,9 +31,7 @@ std::int64_t passesOf(std::int64_t k, std::int64_t first, std::int64_t m, int p)
 /// pmf[h - x] += w * P(x extra counts | `passes` passes, each doubled with probability q).
 void addExtra(std::int64_t passes, double q, double w, int h, double* pmf) {
   for (std::int64_t x = 0; x <= passes && x <= h; ++x) {
-    const double lb = std::lgamma(passes + 1.0) - std::lgamma(x + 1.0) - std::lgamma(passes - x + 1.0);
-    pmf[h - x] +=
-        w * std::exp(lb + static_cast<double>(x) * std::log(q) + static_cast<double>(passes - x) * std::log1p(-q));
+    pmf[h - x] += w * std::exp(logBinomial(passes, x, q));  // term_common.hpp (lgamma_r: thread-safe)
   }
 }
 

@@ -23,7 +23,7 @@ asan_left_out=(
   "its figure is peak RSS, which ASan's shadow memory changes; the binary-file and 1 MB-line cases run"
   'checks_.*'
   'source and object-code scans and cross compiles: no code of this build runs in them'
-  'docs\.tutorial_analysis_loop'
+  'docs\.tutorials'
   'builds the repository again with the release preset: no sanitized code runs in it'
   'cli\.analyze\.(Contract|Demo|HandMade)\..*|cli\.analyze\.NothingRecordedIsLost\.test_the_log_itself_is_never_modified|cli\.analyze_env\.Environment\.test_(result_does_not_depend_on_the_thread_count|timing_on_request_and_silent_otherwise|progress_line_on_a_terminal)|reliability\.KilledWriters\.test_analyze_killed_anywhere_.*'
   "full-size 'analyze --diagnose' runs (25-300 s each under ASan here, over 30 min in all); the same diagnosis code runs under ASan in sanitize_reduced.Alone/*, Engine.*, Analyze.*, and analyze's input, output and error paths in the other cli.analyze and reliability tests; the thread pool runs under TSan"

@@ -145,22 +145,28 @@ std::vector<std::unique_ptr<effects::ModelTerm>> userTerms(const AnalyzeOptions&
   return terms;
 }
 
+/// The largest pulse misplacement the model's terms imply (ModelTerm::misplacementDeg), deg.
 double thetaEOf(const Engine& e) {
+  double theta = 0.0;
   for (const auto& t : e.terms()) {
-    if (t->effect().name() == "nonuniformity") {
-      for (const auto& p : t->fitted(e)) {
-        if (p.key == "theta_e") {
-          return p.value;
-        }
-      }
-    }
+    theta = std::max(theta, t->misplacementDeg(e));
   }
-  return 0.0;
+  return theta;
+}
+
+/// True for a term that places the pulses (ModelSlots fitOffsets or fixedOffsets).
+bool placesPulses(const effects::ModelTerm& t) {
+  auto c = t.clone();
+  effects::ModelSlots s;
+  c->contribute(s);
+  return s.fitOffsets || s.fixedOffsets != nullptr;
 }
 
 /// What kind of claim a term's evidence makes, from what it contributes to the model (no name
-/// checks): a slip channel claims its slips are random (not tied to the wheel phase, at a rate
-/// constant in time); a jitter claims its noise is random (not tied to the wheel phase).
+/// checks): a slip channel of scope Count claims its slips are random (not tied to the wheel
+/// phase, at a rate constant in time); a jitter claims its noise is random (not tied to the wheel
+/// phase). A channel that depends on which pulses pass (scope Pulse or Sample) makes no such claim:
+/// its slips are meant to follow a pulse or the log's history.
 struct ClaimKind {
   bool slips = false;
   bool jitter = false;
@@ -170,7 +176,9 @@ ClaimKind claimKind(const effects::ModelTerm& t) {
   effects::ModelSlots s;
   c->contribute(s);
   ClaimKind k;
-  k.slips = !s.slips.empty();
+  for (const auto* ch : s.slips) {
+    k.slips = k.slips || ch->scope() == effects::SlipScope::Count;
+  }
   k.jitter = s.coherentJitterSec > 0.0 || s.edgeJitterSec > 0.0;
   return k;
 }
@@ -837,7 +845,7 @@ std::string analyzeOnce(const Observations& obs, const AnalyzeOptions& opt, Anal
   out.speed = speedCheck(obs, ev, thetaEOf(*current));
   bool hasOffsets = false;
   for (const auto& t : current->terms()) {
-    hasOffsets = hasOffsets || t->effect().name() == "nonuniformity";
+    hasOffsets = hasOffsets || placesPulses(*t);
   }
   if (hasOffsets) {
     const double spacing = 360.0 / obs.pulsesPerRev;

@@ -1,18 +1,17 @@
 #include "rwtacho/analysis/report.hpp"
 
-#include <sys/stat.h>
-#include <sys/wait.h>
-#include <unistd.h>
-
 #include <cerrno>
-
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
 #include <sstream>
+#include <sys/stat.h>
+#include <sys/wait.h>
+#include <unistd.h>
 
 #include "rwtacho/io/atomic_file.hpp"
+#include "rwtacho/io/json_writer.hpp"
 #include "rwtacho/io/staged_dir.hpp"
 
 namespace rwtacho::analysis {
@@ -140,119 +139,135 @@ void locateText(std::ostringstream& o, const Location& l, bool failure, int puls
   }
 }
 
-std::string jsonString(const std::string& s) {
-  std::string o = "\"";
-  for (char c : s) {
-    switch (c) {
-      case '"':
-        o += "\\\"";
-        break;
-      case '\\':
-        o += "\\\\";
-        break;
-      case '\n':
-        o += "\\n";
-        break;
-      default:
-        if (static_cast<unsigned char>(c) < 0x20) {
-          char buf[8];
-          std::snprintf(buf, sizeof buf, "\\u%04x", c);
-          o += buf;
-        } else {
-          o += c;
-        }
+using io::JsonWriter;
+using Layout = JsonWriter::Layout;
+
+void writeNames(JsonWriter& w, const std::vector<std::string>& v) {
+  w.beginArray(Layout::Compact);
+  w.string("paper");
+  for (const auto& x : v) {
+    w.string(x);
+  }
+  w.endArray();
+}
+
+/// The members "params", "uncertainty" and "units" of the current object, each a compact object.
+void writeParams(JsonWriter& w, const std::vector<effects::FittedParam>& ps) {
+  w.key("params");
+  w.beginObject(Layout::Compact);
+  for (const auto& p : ps) {
+    w.memberNumber(p.key, p.value);
+  }
+  w.endObject();
+  w.key("uncertainty");
+  w.beginObject(Layout::Compact);
+  for (const auto& p : ps) {
+    w.key(p.key);
+    if (p.uncertainty >= 0.0) {
+      w.number(p.uncertainty);
+    } else {
+      w.null();
     }
   }
-  return o + "\"";
+  w.endObject();
+  w.key("units");
+  w.beginObject(Layout::Compact);
+  for (const auto& p : ps) {
+    w.member(p.key, p.unit);
+  }
+  w.endObject();
 }
 
-std::string jsonNumber(double v) {
-  if (!std::isfinite(v)) {
-    return "null";
+void writeBins(JsonWriter& w, const std::vector<Bin>& bins) {
+  w.beginArray(Layout::Compact);
+  for (const Bin& b : bins) {
+    w.beginObject(Layout::Compact);
+    w.memberNumber("lo", b.lo);
+    w.memberNumber("hi", b.hi);
+    w.memberNumber("error", b.meanError);
+    w.memberNumber("outside", b.outside);
+    w.memberInteger("samples", static_cast<std::int64_t>(b.samples));
+    w.endObject();
   }
-  char buf[40];
-  std::snprintf(buf, sizeof buf, "%.10g", v);
-  return buf;
+  w.endArray();
 }
 
-std::string jsonNames(const std::vector<std::string>& v) {
-  std::string s = "[\"paper\"";
-  for (const auto& x : v) {
-    s += "," + jsonString(x);
+void writeLines(JsonWriter& w, const std::vector<SpectralLine>& v) {
+  w.beginArray(Layout::Compact);
+  for (const SpectralLine& x : v) {
+    w.beginObject(Layout::Compact);
+    w.memberNumber("cycles_per_sample", x.cyclesPerSample);
+    w.memberNumber("hz", x.hz);
+    w.memberNumber("per_revolution", x.perRevolution);
+    w.memberNumber("relative_power", x.power);
+    w.memberNumber("above_background", x.aboveBackground);
+    w.memberNumber("false_alarm", x.falseAlarm);
+    w.memberInteger("harmonic", x.harmonic);
+    w.memberBool("aliased", x.aliased);
+    w.endObject();
   }
-  return s + "]";
+  w.endArray();
 }
 
-std::string jsonParams(const std::vector<effects::FittedParam>& ps) {
-  std::string v = "{";
-  std::string u = "{";
-  std::string n = "{";
-  for (std::size_t i = 0; i < ps.size(); ++i) {
-    const auto& p = ps[i];
-    const std::string sep = i == 0 ? "" : ",";
-    v += sep + jsonString(p.key) + ":" + jsonNumber(p.value);
-    u += sep + jsonString(p.key) + ":" + (p.uncertainty >= 0.0 ? jsonNumber(p.uncertainty) : "null");
-    n += sep + jsonString(p.key) + ":" + jsonString(p.unit);
+void writeLocation(JsonWriter& w, const Location& l) {
+  w.beginObject(Layout::Compact);
+  w.member("summary", l.summary);
+  w.key("by_time_s");
+  writeBins(w, l.byTime);
+  w.key("by_speed_rpm");
+  writeBins(w, l.bySpeed);
+  w.key("by_pulse");
+  writeBins(w, l.byPulse);
+  w.key("by_phi_rem_deg");
+  writeBins(w, l.byPhiRem);
+  w.key("spectral_lines");
+  writeLines(w, l.lines);
+  w.key("angle_error_lines");
+  writeLines(w, l.angleLines);
+  w.key("tests");
+  w.beginArray(Layout::Compact);
+  for (const StructureTest& t : l.tests) {
+    w.beginObject(Layout::Compact);
+    w.member("breakdown", t.breakdown);
+    w.memberBool("tested", t.tested);
+    w.memberNumber("chi2", t.chi2);
+    w.memberInteger("dof", t.dof);
+    w.memberNumber("p_value", t.pValue);
+    w.memberBool("structured", t.structured);
+    w.memberNumber("structured_nats", t.structuredNats);
+    w.memberInteger("worst_bin", t.worstBin);
+    w.endObject();
   }
-  return "\"params\":" + v + "},\"uncertainty\":" + u + "},\"units\":" + n + "}";
-}
-
-std::string jsonBins(const std::vector<Bin>& bins) {
-  std::string s = "[";
-  for (std::size_t i = 0; i < bins.size(); ++i) {
-    const Bin& b = bins[i];
-    s += std::string(i == 0 ? "" : ",") + "{\"lo\":" + jsonNumber(b.lo) + ",\"hi\":" + jsonNumber(b.hi) +
-         ",\"error\":" + jsonNumber(b.meanError) + ",\"outside\":" + jsonNumber(b.outside) +
-         ",\"samples\":" + std::to_string(b.samples) + "}";
+  w.endArray();
+  w.key("worst_samples");
+  w.beginArray(Layout::Compact);
+  for (const WorstSample& s : l.worst) {
+    w.beginObject(Layout::Compact);
+    w.memberInteger("index", static_cast<std::int64_t>(s.index));
+    w.memberNumber("t", s.t);
+    w.memberInteger("count", s.count);
+    w.memberNumber("predicted", s.predicted);
+    w.memberNumber("error", s.error);
+    w.endObject();
   }
-  return s + "]";
-}
-
-std::string jsonLines(const std::vector<SpectralLine>& v) {
-  std::string lines = "[";
-  for (std::size_t i = 0; i < v.size(); ++i) {
-    const SpectralLine& x = v[i];
-    lines += std::string(i == 0 ? "" : ",") + "{\"cycles_per_sample\":" + jsonNumber(x.cyclesPerSample) +
-             ",\"hz\":" + jsonNumber(x.hz) + ",\"per_revolution\":" + jsonNumber(x.perRevolution) +
-             ",\"relative_power\":" + jsonNumber(x.power) + ",\"above_background\":" + jsonNumber(x.aboveBackground) +
-             ",\"false_alarm\":" + jsonNumber(x.falseAlarm) + ",\"harmonic\":" + std::to_string(x.harmonic) +
-             ",\"aliased\":" + (x.aliased ? "true" : "false") + "}";
+  w.endArray();
+  w.memberNumber("worst_share", l.worstShare);
+  w.memberBool("concentrated", l.concentrated);
+  w.key("pulse_angle_deg");
+  w.beginArray(Layout::Compact);
+  for (double a : l.pulseAngleDeg) {
+    w.number(a);
   }
-  return lines + "]";
-}
-
-std::string jsonLocation(const Location& l) {
-  std::string tests = "[";
-  for (std::size_t i = 0; i < l.tests.size(); ++i) {
-    const StructureTest& t = l.tests[i];
-    tests += std::string(i == 0 ? "" : ",") + "{\"breakdown\":" + jsonString(t.breakdown) +
-             ",\"tested\":" + (t.tested ? "true" : "false") + ",\"chi2\":" + jsonNumber(t.chi2) +
-             ",\"dof\":" + std::to_string(t.dof) + ",\"p_value\":" + jsonNumber(t.pValue) +
-             ",\"structured\":" + (t.structured ? "true" : "false") +
-             ",\"structured_nats\":" + jsonNumber(t.structuredNats) + ",\"worst_bin\":" + std::to_string(t.worstBin) + "}";
-  }
-  tests += "]";
-  std::string worst = "[";
-  for (std::size_t i = 0; i < l.worst.size(); ++i) {
-    const WorstSample& w = l.worst[i];
-    worst += std::string(i == 0 ? "" : ",") + "{\"index\":" + std::to_string(w.index) + ",\"t\":" + jsonNumber(w.t) +
-             ",\"count\":" + std::to_string(w.count) + ",\"predicted\":" + jsonNumber(w.predicted) +
-             ",\"error\":" + jsonNumber(w.error) + "}";
-  }
-  worst += "]";
-  std::string angles = "[";
-  for (std::size_t i = 0; i < l.pulseAngleDeg.size(); ++i) {
-    angles += std::string(i == 0 ? "" : ",") + jsonNumber(l.pulseAngleDeg[i]);
-  }
-  angles += "]";
-  return "{\"summary\":" + jsonString(l.summary) + ",\"by_time_s\":" + jsonBins(l.byTime) +
-         ",\"by_speed_rpm\":" + jsonBins(l.bySpeed) + ",\"by_pulse\":" + jsonBins(l.byPulse) +
-         ",\"by_phi_rem_deg\":" + jsonBins(l.byPhiRem) + ",\"spectral_lines\":" + jsonLines(l.lines) +
-         ",\"angle_error_lines\":" + jsonLines(l.angleLines) + ",\"tests\":" + tests + ",\"worst_samples\":" + worst +
-         ",\"worst_share\":" + jsonNumber(l.worstShare) + ",\"concentrated\":" + (l.concentrated ? "true" : "false") +
-         ",\"pulse_angle_deg\":" + angles + ",\"pulse_tie\":{\"tested\":" + (l.pulseTie.tested ? "true" : "false") +
-         ",\"pulse\":" + std::to_string(l.pulseTie.pulse) + ",\"z\":" + jsonNumber(l.pulseTie.z) +
-         ",\"p_value\":" + jsonNumber(l.pulseTie.pValue) + ",\"tied\":" + (l.pulseTie.tied ? "true" : "false") + "}}";
+  w.endArray();
+  w.key("pulse_tie");
+  w.beginObject(Layout::Compact);
+  w.memberBool("tested", l.pulseTie.tested);
+  w.memberInteger("pulse", l.pulseTie.pulse);
+  w.memberNumber("z", l.pulseTie.z);
+  w.memberNumber("p_value", l.pulseTie.pValue);
+  w.memberBool("tied", l.pulseTie.tied);
+  w.endObject();
+  w.endObject();
 }
 
 /// Runs gnuplot on `script` (a file name) inside `dir`, without a shell: no character of either
@@ -345,13 +360,13 @@ std::string textReport(const AnalysisResult& r, const std::string& logName) {
     o << "  fitted: " << paramsText(r.initialParams) << "\n";
   }
   const SpeedCheck& s = r.speed;
-  o << "  speed from each count (w_M) against " << (s.againstReference ? "ref_rpm" : "the fitted speed")
-    << ": mean " << fmt(s.meanErrorRpm) << " rpm, rms " << fmt(s.rmsErrorRpm) << " rpm, max |err| "
-    << fmt(s.maxAbsErrorRpm) << " rpm\n";
+  o << "  speed from each count (w_M) against " << (s.againstReference ? "ref_rpm" : "the fitted speed") << ": mean "
+    << fmt(s.meanErrorRpm) << " rpm, rms " << fmt(s.rmsErrorRpm) << " rpm, max |err| " << fmt(s.maxAbsErrorRpm)
+    << " rpm\n";
   o << "    within eq 12 (+-w_M,1CNT = " << fmt(s.oneCountRpm) << " rpm): " << fmt(s.withinEq12 * 100.0, 5)
-    << " %;  eq 21 (+-3 w_M,1CNT): " << fmt(s.withinEq21 * 100.0, 5) << " %;  eq 30 (+-(w_M,1CNT + w_e), w_e = "
-    << fmt(s.misplacementRpm) << " rpm for theta_e = " << fmt(s.thetaEDeg, 3) << " deg): " << fmt(s.withinEq30 * 100.0, 5)
-    << " %\n\n";
+    << " %;  eq 21 (+-3 w_M,1CNT): " << fmt(s.withinEq21 * 100.0, 5)
+    << " %;  eq 30 (+-(w_M,1CNT + w_e), w_e = " << fmt(s.misplacementRpm)
+    << " rpm for theta_e = " << fmt(s.thetaEDeg, 3) << " deg): " << fmt(s.withinEq30 * 100.0, 5) << " %\n\n";
 
   o << "LOCATE  where the model fails\n";
   locateText(o, r.where, r.failure, r.pulsesPerRev);
@@ -423,81 +438,129 @@ std::string textReport(const AnalysisResult& r, const std::string& logName) {
 }
 
 std::string writeJson(const AnalysisResult& r, const std::string& logName, const std::string& path) {
-  std::ostringstream j;
-  j << "{\n";
-  j << "  \"tool\": \"rwtacho analyze\",\n";
-  j << "  \"log\": " << jsonString(logName) << ",\n";
-  j << "  \"samples\": " << r.samples << ",\n";
-  j << "  \"pulses_per_rev\": " << r.pulsesPerRev << ",\n";
-  j << "  \"ts\": " << jsonNumber(r.tsSec) << ",\n";
-  j << "  \"has_ref\": " << (r.refInLog ? "true" : "false") << ",\n";
-  j << "  \"ref_used\": " << (r.hasRef ? "true" : "false") << ",\n";
-  j << "  \"ref_note\": " << jsonString(r.refNote) << ",\n";
-  j << "  \"ref_rerun\": {\"ran\": " << (r.rerun.ran ? "true" : "false") << ", \"adopted\": "
-    << (r.rerun.adopted ? "true" : "false") << ", \"reason\": " << jsonString(r.rerun.reason)
-    << ", \"other_run\": " << jsonString(r.rerun.otherRef) << ", \"other_model\": " << jsonNames(r.rerun.otherModel)
-    << ", \"other_error\": " << jsonNumber(r.rerun.otherError) << ", \"other_verdict\": " << jsonString(r.rerun.otherVerdict)
-    << "},\n";
-  j << "  \"error_metric\": \"mean negative log-likelihood of the counts, nats per sample\",\n";
-  j << "  \"model\": " << jsonNames(r.model) << ",\n";
-  j << "  \"error_before\": " << jsonNumber(r.initial.meanNll) << ",\n";
-  j << "  \"noise_floor_before\": " << jsonNumber(r.initial.noiseFloor) << ",\n";
-  j << "  \"outside_fraction_before\": " << jsonNumber(r.initial.outsideFraction) << ",\n";
-  j << "  \"error_after\": " << jsonNumber(r.steps.empty() ? r.initial.meanNll : r.errorAfter) << ",\n";
-  j << "  \"failure\": " << (r.failure ? "true" : "false") << ",\n";
-  j << "  \"explained\": " << (r.explained ? "true" : "false") << ",\n";
-  j << "  \"missing_effect\": " << (r.missingEffect.empty() ? std::string("null") : jsonString(r.missingEffect)) << ",\n";
-  j << "  \"verdict\": " << jsonString(r.verdict) << ",\n";
-  j << "  \"diagnosis\": [";
+  JsonWriter w;
+  w.beginObject(Layout::Lines);
+  w.member("tool", "rwtacho analyze");
+  w.member("log", logName);
+  w.memberInteger("samples", static_cast<std::int64_t>(r.samples));
+  w.memberInteger("pulses_per_rev", r.pulsesPerRev);
+  w.memberNumber("ts", r.tsSec);
+  w.memberBool("has_ref", r.refInLog);
+  w.memberBool("ref_used", r.hasRef);
+  w.member("ref_note", r.refNote);
+  w.key("ref_rerun");
+  w.beginObject(Layout::Inline);
+  w.memberBool("ran", r.rerun.ran);
+  w.memberBool("adopted", r.rerun.adopted);
+  w.member("reason", r.rerun.reason);
+  w.member("other_run", r.rerun.otherRef);
+  w.key("other_model");
+  writeNames(w, r.rerun.otherModel);
+  w.memberNumber("other_error", r.rerun.otherError);
+  w.member("other_verdict", r.rerun.otherVerdict);
+  w.endObject();
+  w.member("error_metric", "mean negative log-likelihood of the counts, nats per sample");
+  w.key("model");
+  writeNames(w, r.model);
+  w.memberNumber("error_before", r.initial.meanNll);
+  w.memberNumber("noise_floor_before", r.initial.noiseFloor);
+  w.memberNumber("outside_fraction_before", r.initial.outsideFraction);
+  w.memberNumber("error_after", r.steps.empty() ? r.initial.meanNll : r.errorAfter);
+  w.memberBool("failure", r.failure);
+  w.memberBool("explained", r.explained);
+  w.key("missing_effect");
+  if (r.missingEffect.empty()) {
+    w.null();
+  } else {
+    w.string(r.missingEffect);
+  }
+  w.member("verdict", r.verdict);
+  w.key("diagnosis");
+  w.beginArray(Layout::Lines);
   if (!r.steps.empty()) {
-    const auto& cs = r.steps.front().candidates;
-    for (std::size_t i = 0; i < cs.size(); ++i) {
-      const Candidate& c = cs[i];
-      j << (i == 0 ? "\n" : ",\n") << "    {\"effect\": " << jsonString(c.effect) << ", \"error\": " << jsonNumber(c.error)
-        << ", \"delta_bic\": " << jsonNumber(c.deltaBic) << ", \"extra_params\": " << c.extraDof
-        << ", \"accepted\": " << (c.accepted ? "true" : "false") << ", " << jsonParams(c.params)
-        << ", \"evidence\": " << jsonString(c.evidence) << ", \"claim_check\": " << jsonString(c.claimCheck)
-        << ", \"contradicted\": " << (c.contradicted ? "true" : "false") << "}";
+    for (const Candidate& c : r.steps.front().candidates) {
+      w.beginObject(Layout::Inline);
+      w.member("effect", c.effect);
+      w.memberNumber("error", c.error);
+      w.memberNumber("delta_bic", c.deltaBic);
+      w.memberInteger("extra_params", c.extraDof);
+      w.memberBool("accepted", c.accepted);
+      w.beginSplice(Layout::Compact);
+      writeParams(w, c.params);
+      w.endSplice();
+      w.member("evidence", c.evidence);
+      w.member("claim_check", c.claimCheck);
+      w.memberBool("contradicted", c.contradicted);
+      w.endObject();
     }
-    j << "\n  ";
   }
-  j << "],\n";
-  j << "  \"steps\": [";
-  for (std::size_t i = 0; i < r.steps.size(); ++i) {
-    const Step& st = r.steps[i];
-    j << (i == 0 ? "\n" : ",\n") << "    {\"model\": " << jsonNames(st.model) << ", \"error_before\": "
-      << jsonNumber(st.errorBefore) << ", \"added\": " << (st.added.empty() ? std::string("null") : jsonString(st.added))
-      << ", \"best_candidate\": " << (st.candidates.empty() ? std::string("null") : jsonString(st.candidates.front().effect))
-      << ", \"error_after\": " << jsonNumber(st.errorAfter) << ", \"noise_floor_after\": " << jsonNumber(st.noiseFloorAfter)
-      << ", \"outside_before\": " << jsonNumber(st.outsideBefore) << ", \"outside_after\": " << jsonNumber(st.outsideAfter)
-      << ", \"note\": " << jsonString(st.note) << "}";
+  w.endArray();
+  w.key("steps");
+  w.beginArray(Layout::Lines);
+  for (const Step& st : r.steps) {
+    w.beginObject(Layout::Inline);
+    w.key("model");
+    writeNames(w, st.model);
+    w.memberNumber("error_before", st.errorBefore);
+    w.key("added");
+    if (st.added.empty()) {
+      w.null();
+    } else {
+      w.string(st.added);
+    }
+    w.key("best_candidate");
+    if (st.candidates.empty()) {
+      w.null();
+    } else {
+      w.string(st.candidates.front().effect);
+    }
+    w.memberNumber("error_after", st.errorAfter);
+    w.memberNumber("noise_floor_after", st.noiseFloorAfter);
+    w.memberNumber("outside_before", st.outsideBefore);
+    w.memberNumber("outside_after", st.outsideAfter);
+    w.member("note", st.note);
+    w.endObject();
   }
-  j << (r.steps.empty() ? "" : "\n  ") << "],\n";
-  j << "  \"final_model\": " << jsonNames(r.finalModel) << ",\n";
-  j << "  \"final_error\": " << jsonNumber(r.final.meanNll) << ",\n";
-  j << "  \"final_noise_floor\": " << jsonNumber(r.final.noiseFloor) << ",\n";
-  j << "  \"final_outside_fraction\": " << jsonNumber(r.final.outsideFraction) << ",\n";
-  j << "  \"final_params\": {";
-  for (std::size_t i = 0; i < r.finalParams.size(); ++i) {
-    j << (i == 0 ? "" : ", ") << jsonString(r.finalParams[i].first) << ": {" << jsonParams(r.finalParams[i].second) << "}";
+  w.endArray();
+  w.key("final_model");
+  writeNames(w, r.finalModel);
+  w.memberNumber("final_error", r.final.meanNll);
+  w.memberNumber("final_noise_floor", r.final.noiseFloor);
+  w.memberNumber("final_outside_fraction", r.final.outsideFraction);
+  w.key("final_params");
+  w.beginObject(Layout::Inline);
+  for (const auto& [name, params] : r.finalParams) {
+    w.key(name);
+    w.beginObject(Layout::Compact);
+    writeParams(w, params);
+    w.endObject();
   }
-  j << "},\n";
+  w.endObject();
   const SpeedCheck& s = r.speed;
-  j << "  \"speed_error\": {\"against\": " << (s.againstReference ? "\"ref_rpm\"" : "\"fitted_speed\"")
-    << ", \"mean_rpm\": " << jsonNumber(s.meanErrorRpm) << ", \"rms_rpm\": " << jsonNumber(s.rmsErrorRpm)
-    << ", \"max_abs_rpm\": " << jsonNumber(s.maxAbsErrorRpm) << ", \"one_count_rpm\": " << jsonNumber(s.oneCountRpm)
-    << ", \"w_e_rpm\": " << jsonNumber(s.misplacementRpm) << ", \"theta_e_deg\": " << jsonNumber(s.thetaEDeg)
-    << ", \"within_eq12\": " << jsonNumber(s.withinEq12) << ", \"within_eq21\": " << jsonNumber(s.withinEq21)
-    << ", \"within_eq30\": " << jsonNumber(s.withinEq30) << "},\n";
-  j << "  \"locate\": " << jsonLocation(r.where) << ",\n";
-  j << "  \"locate_final\": " << jsonLocation(r.whereFinal) << "\n";
-  j << "}\n";
+  w.key("speed_error");
+  w.beginObject(Layout::Inline);
+  w.member("against", s.againstReference ? "ref_rpm" : "fitted_speed");
+  w.memberNumber("mean_rpm", s.meanErrorRpm);
+  w.memberNumber("rms_rpm", s.rmsErrorRpm);
+  w.memberNumber("max_abs_rpm", s.maxAbsErrorRpm);
+  w.memberNumber("one_count_rpm", s.oneCountRpm);
+  w.memberNumber("w_e_rpm", s.misplacementRpm);
+  w.memberNumber("theta_e_deg", s.thetaEDeg);
+  w.memberNumber("within_eq12", s.withinEq12);
+  w.memberNumber("within_eq21", s.withinEq21);
+  w.memberNumber("within_eq30", s.withinEq30);
+  w.endObject();
+  w.key("locate");
+  writeLocation(w, r.where);
+  w.key("locate_final");
+  writeLocation(w, r.whereFinal);
+  w.endObject();
   // complete or not at all, and never a fixed temporary name two runs could share (io/atomic_file.hpp)
   io::AtomicFileWriter f(path);
   if (!f.error().empty()) {
     return f.error();
   }
-  const std::string text = j.str();
+  const std::string text = w.text() + "\n";
   if (std::fwrite(text.data(), 1, text.size(), f.file()) != text.size()) {
     f.discard();
     return path + ": write failed (disk full?); the existing file is unchanged";
@@ -558,7 +621,8 @@ std::string writePlots(const AnalysisResult& r, const std::string& dir, std::vec
     for (std::size_t i = 0; i < r.where.spectrumPower.size(); ++i) {
       f << r.where.spectrumCyclesPerRev[i] << " " << r.where.spectrumPower[i];
       if (haveFinal) {
-        f << " " << (i < r.whereFinal.spectrumPower.size() ? fmt(r.whereFinal.spectrumPower[i], 8) : std::string("NaN"));
+        f << " "
+          << (i < r.whereFinal.spectrumPower.size() ? fmt(r.whereFinal.spectrumPower[i], 8) : std::string("NaN"));
       }
       f << "\n";
     }
@@ -568,15 +632,15 @@ std::string writePlots(const AnalysisResult& r, const std::string& dir, std::vec
     auto f = open("spectrum_lines.dat");
     for (const SpectralLine& l : r.where.lines) {
       f << l.perRevolution << " " << l.aboveBackground << " \"" << fmt(l.perRevolution, 4)
-        << (l.harmonic > 0 ? (l.aliased ? " (alias of " : " (") + std::to_string(l.harmonic) + "x rev)" : std::string(""))
+        << (l.harmonic > 0 ? (l.aliased ? " (alias of " : " (") + std::to_string(l.harmonic) + "x rev)"
+                           : std::string(""))
         << "\"\n";
     }
-
   }
   {
     auto f = open("steps.dat");
-    f << "0 \"paper" << (r.model.empty() ? "" : "+user") << "\" " << r.initial.meanNll << " " << std::max(0.0, r.initial.noiseFloor)
-      << "\n";
+    f << "0 \"paper" << (r.model.empty() ? "" : "+user") << "\" " << r.initial.meanNll << " "
+      << std::max(0.0, r.initial.noiseFloor) << "\n";
     int k = 1;
     stepRows = 1;
     for (const Step& s : r.steps) {
@@ -618,13 +682,15 @@ std::string writePlots(const AnalysisResult& r, const std::string& dir, std::vec
          "set ylabel 'mean -log p per sample (nats)'\nset style fill solid 0.5\n"
          "plot 'error_time.dat' u 1:2 w lp t 'before', '' u 1:3 w lp t 'after'\n";
     g << "set output 'error_phase.png'\nset title 'Error by wheel phase (pulse index)'\nset xlabel 'pulse index'\n"
-         "set boxwidth 0.4\nplot 'error_phase.dat' u ($1-0.2):2 w boxes t 'before', '' u ($1+0.2):3 w boxes t 'after'\n";
+         "set boxwidth 0.4\nplot 'error_phase.dat' u ($1-0.2):2 w boxes t 'before', '' u ($1+0.2):3 w boxes t "
+         "'after'\n";
     g << "set output 'error_phirem.png'\nset title 'Error by phi_{rem} (Fig. 8: anomalies near 0 and 360/P)'\n"
          "set xlabel 'phi_{rem} (deg)'\nset boxwidth 0.8 relative\n"
          "plot 'error_phirem.dat' u 1:2 w lp t 'before', '' u 1:3 w lp t 'after'\n";
     const double threshold = std::log(std::max(1.0, 0.5 * static_cast<double>(r.samples)) / 0.01);
     g << "set autoscale y\n";
-    g << "set output 'spectrum.png'\nset title 'Spectrum of the count residual over its background (lines: as in the text)'\n"
+    g << "set output 'spectrum.png'\nset title 'Spectrum of the count residual over its background (lines: as in the "
+         "text)'\n"
          "set xlabel 'cycles per revolution'\nset ylabel 'power / background'\nset logscale y\n"
          "plot 'spectrum.dat' u 1:($2+1e-6) w l t 'before'"
       << (haveFinal ? ", '' u 1:($3+1e-6) w l t 'after'" : "") << ", " << threshold
@@ -635,12 +701,16 @@ std::string writePlots(const AnalysisResult& r, const std::string& dir, std::vec
       << "\nunset logscale y\n";
     g << "set output 'error_steps.png'\nset title 'The analysis loop: error at each step'\nset xlabel ''\n"
          "set ylabel 'error (nats/sample)'\nset style fill solid 0.6\nset boxwidth 0.5\n"
-         "set xrange [-0.5:" << stepRows - 0.5 << "]\nset xtics noenhanced\n"
+         "set xrange [-0.5:"
+      << stepRows - 0.5
+      << "]\nset xtics noenhanced\n"
          "plot 'steps.dat' u 1:3:xtic(2) w boxes t 'error', '' u 1:4 w lp pt 7 t 'noise floor'\n"
          "set xtics enhanced\nset autoscale x\n";
-    g << "set output 'speed_error.png'\nset title 'Speed from each count minus the model speed, with the paper bounds'\n"
+    g << "set output 'speed_error.png'\nset title 'Speed from each count minus the model speed, with the paper "
+         "bounds'\n"
          "set xlabel 't (s)'\nset ylabel 'rpm'\nunset xtics\nset xtics\n"
-         "plot 'speed.dat' u 1:2 w p pt 7 ps 0.3 t 'w_M - w', '' u 1:3 w l t 'eq 12 +w_{M,1CNT}', '' u 1:(-$3) w l lc 2 t '', "
+         "plot 'speed.dat' u 1:2 w p pt 7 ps 0.3 t 'w_M - w', '' u 1:3 w l t 'eq 12 +w_{M,1CNT}', '' u 1:(-$3) w l lc "
+         "2 t '', "
          "'' u 1:4 w l dt 2 t 'eq 30 +(w_{M,1CNT}+w_e)', '' u 1:(-$4) w l dt 2 lc 3 t ''\n";
     if (!r.offsetsDeg.empty()) {
       g << "set output 'offsets.png'\nset title 'Fitted pulse offsets (nonuniformity)'\nset xlabel 'pulse index'\n"

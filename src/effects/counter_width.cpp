@@ -36,6 +36,7 @@ class CounterWidth final : public Effect {
     }
   }
   unsigned counterBits(const Params& p) const override { return static_cast<unsigned>(p.integer("bits", 32)); }
+  bool singleInstance() const override { return true; }
   std::unique_ptr<ModelTerm> makeTerm() const override;
 };
 

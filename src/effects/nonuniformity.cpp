@@ -13,6 +13,7 @@ namespace {
 class Nonuniformity final : public Effect {
  public:
   std::string name() const override { return "nonuniformity"; }
+  bool singleInstance() const override { return true; }
   std::string summary() const override {
     return "tacho pulses misplaced by fixed offsets d_k, |d_k| <= theta_e (machining errors; Son 2021 section 2.2)";
   }
@@ -142,6 +143,7 @@ class NonuniformityTerm final : public TermBase<NonuniformityTerm> {
     out.insert(out.begin(), FittedParam{"theta_e", thetaE, err, "deg"});
     return out;
   }
+  double misplacementDeg(const FitContext& ctx) const override { return fitted(ctx).front().value; }
   std::string evidence(const FitContext& ctx) const override {
     const auto f = fitted(ctx);
     std::ostringstream o;

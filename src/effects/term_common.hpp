@@ -3,7 +3,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <functional>
+#include <math.h>  // lgamma_r
 #include <memory>
 #include <string>
 #include <vector>
@@ -13,6 +15,21 @@
 #include "rwtacho/numeric/optimize.hpp"
 
 namespace rwtacho::effects {
+
+/// ln Gamma(x) for x > 0. Not lgamma: it writes the global signgam, a data race when the
+/// diagnosis fits candidates on several threads (found by ThreadSanitizer in
+/// Analyze.ResultDoesNotDependOnTheNumberOfThreads); lgamma_r returns the sign instead.
+inline double logGamma(double x) {
+  int sign = 0;
+  return ::lgamma_r(x, &sign);
+}
+
+/// ln of the Binomial(n, p) probability of k.
+inline double logBinomial(std::int64_t n, std::int64_t k, double p) {
+  return logGamma(static_cast<double>(n) + 1.0) - logGamma(static_cast<double>(k) + 1.0) -
+         logGamma(static_cast<double>(n - k) + 1.0) + static_cast<double>(k) * std::log(p) +
+         static_cast<double>(n - k) * std::log1p(-p);
+}
 
 /// CRTP helper: effect() and clone() for a term type Derived of effect E.
 template <typename Derived>

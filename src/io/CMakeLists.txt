@@ -4,7 +4,7 @@
 find_package(ZLIB REQUIRED)
 add_library(rwtacho_io STATIC numbers.cpp csv.cpp count_log.cpp atomic_file.cpp message_text.cpp line_reader.cpp
             staged_dir.cpp interrupt_cleanup.cpp
-            zip_archive.cpp logic_trace.cpp sigrok_session.cpp vcd.cpp edge_counter.cpp column_map.cpp)
+            zip_archive.cpp logic_trace.cpp sigrok_session.cpp vcd.cpp edge_counter.cpp column_map.cpp json_writer.cpp)
 add_library(rwtacho::io ALIAS rwtacho_io)
 target_include_directories(rwtacho_io PUBLIC ${PROJECT_SOURCE_DIR}/include)
 target_link_libraries(rwtacho_io PRIVATE ZLIB::ZLIB)

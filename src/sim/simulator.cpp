@@ -47,12 +47,13 @@ std::string plan(const SimRequest& req, RunPlan& out) {
   }
   if (!(s.durationSec() <= kMaxDurationSec)) {
     return "the run is too long: " + std::to_string(s.samples) + " samples x " + effects::formatReal(s.tsSec) +
-           " s = " + effects::formatReal(s.durationSec()) + " s (at most " + effects::formatReal(kMaxDurationSec) + " s)";
+           " s = " + effects::formatReal(s.durationSec()) + " s (at most " + effects::formatReal(kMaxDurationSec) +
+           " s)";
   }
   std::set<std::string> seen;
   for (const EffectInstance& e : req.effects) {
     const std::string n = e.effect->name();
-    if ((n == "nonuniformity" || n == "counter_width") && seen.count(n) != 0) {
+    if (e.effect->singleInstance() && seen.count(n) != 0) {
       return n + " given twice: combine its parameters into one --effect";
     }
     seen.insert(n);
@@ -104,12 +105,13 @@ std::string plan(const SimRequest& req, RunPlan& out) {
   }
   // Exact angles are int64 nanodegrees: refuse a run that would leave their range (signed
   // overflow) instead of producing garbage. The angle is monotone, so its ends bound it.
-  const double reachDeg =
-      std::max(std::fabs(out.trajectory->angleDeg(std::min(0.0, out.sampleTimes.front()) - s.tsSec - kAngleCheckMarginSec)),
-               std::fabs(out.trajectory->angleDeg(out.sampleTimes.back() + s.tsSec + kAngleCheckMarginSec)));
+  const double reachDeg = std::max(
+      std::fabs(out.trajectory->angleDeg(std::min(0.0, out.sampleTimes.front()) - s.tsSec - kAngleCheckMarginSec)),
+      std::fabs(out.trajectory->angleDeg(out.sampleTimes.back() + s.tsSec + kAngleCheckMarginSec)));
   if (!(reachDeg <= kMaxAbsAngleDeg)) {
-    return "the run turns the wheel through " + effects::formatReal(reachDeg) + " deg, beyond the exact angle range of +-" +
-           effects::formatReal(kMaxAbsAngleDeg) + " deg (int64 nanodegrees, 2.5e7 revolutions): use fewer samples or a lower speed";
+    return "the run turns the wheel through " + effects::formatReal(reachDeg) +
+           " deg, beyond the exact angle range of +-" + effects::formatReal(kMaxAbsAngleDeg) +
+           " deg (int64 nanodegrees, 2.5e7 revolutions): use fewer samples or a lower speed";
   }
   out.degPerSec = s.rpm * kDegPerSecPerRpm;
   out.startNdeg = model::toNdeg(s.phaseDeg);
@@ -136,7 +138,8 @@ class EdgeStream::Terminal final : public effects::EdgeSink {
   std::deque<effects::Edge> buf;
 };
 
-EdgeStream::EdgeStream(const SimRequest& req, const RunPlan& plan) : plan_(plan), terminal_(std::make_unique<Terminal>()) {
+EdgeStream::EdgeStream(const SimRequest& req, const RunPlan& plan)
+    : plan_(plan), terminal_(std::make_unique<Terminal>()) {
   std::vector<const EffectInstance*> edgeFx;
   for (const EffectInstance& e : req.effects) {
     if (e.effect->actsOnEdges()) {
@@ -166,7 +169,8 @@ EdgeStream::EdgeStream(const SimRequest& req, const RunPlan& plan) : plan_(plan)
   std::vector<std::pair<model::AngleNdeg, std::int32_t>> pos(p);
   for (std::size_t k = 0; k < p; ++k) {
     const double d = k < plan_.offsetsDeg.size() ? plan_.offsetsDeg[k] : 0.0;
-    pos[k] = {model::floorMod(ideal.sortedPosition(k) + model::toNdeg(d), model::kNdegPerRev), static_cast<std::int32_t>(k)};
+    pos[k] = {model::floorMod(ideal.sortedPosition(k) + model::toNdeg(d), model::kNdegPerRev),
+              static_cast<std::int32_t>(k)};
   }
   std::sort(pos.begin(), pos.end());
   pulseOfSorted_.resize(p);

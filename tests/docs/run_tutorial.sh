@@ -1,29 +1,60 @@
 #!/usr/bin/env bash
 # Runs every ```sh block of a markdown tutorial, in order, as one bash script (set -euo pipefail)
 # in a fresh copy of the repository, so that the tutorial runs as written and cannot go stale.
-# usage: run_tutorial.sh REPO_ROOT DOC.md
+# usage: run_tutorial.sh REPO_ROOT DOC.md [DOC.md ...]
+# Several tutorials share one copy and its build directory (a fresh build of the tool costs
+# minutes of CI, an incremental one seconds): before each tutorial after the first, the sources
+# are reset to the repository's (files the last tutorial changed are copied back, files it added
+# are removed; build/ stays), so each tutorial runs as it would on its own.
 set -euo pipefail
 repo=$(cd "$1" && pwd)
-doc="$repo/$2"
-[ -f "$doc" ] || { echo "run_tutorial.sh: no such tutorial: $doc" >&2; exit 2; }
+shift
+[ $# -ge 1 ] || { echo "usage: run_tutorial.sh REPO_ROOT DOC.md [DOC.md ...]" >&2; exit 2; }
+for d in "$@"; do
+  [ -f "$repo/$d" ] || { echo "run_tutorial.sh: no such tutorial: $repo/$d" >&2; exit 2; }
+done
 work=$(mktemp -d "${TMPDIR:-/tmp}/rwtacho-tutorial.XXXXXX")
-trap 'rm -rf "$work"' EXIT
-# a copy of the sources as a new user would have them (tracked files when this is a git
-# checkout, else everything but build outputs)
+list="$work.files"
+trap 'rm -rf "$work" "$list"' EXIT
+# the sources as a new user would have them (tracked files when this is a git checkout, else
+# everything but build outputs)
 if git -C "$repo" rev-parse --is-inside-work-tree > /dev/null 2>&1; then
-  (cd "$repo" && git ls-files -z --cached --others --exclude-standard) |
-    (cd "$repo" && xargs -0 cp --parents -t "$work")
+  (cd "$repo" && git ls-files -z --cached --others --exclude-standard) > "$list"
 else
-  (cd "$repo" && tar --exclude=./build --exclude=./out -cf - .) | (cd "$work" && tar -xf -)
+  (cd "$repo" && find . \( -path ./build -o -path ./out \) -prune -o -type f -print0) > "$list"
 fi
-script="$work/.tutorial.sh"
-{
-  echo "set -euo pipefail"
-  awk '/^```sh[[:space:]]*$/ {inblock=1; next} /^```/ {if (inblock) {inblock=0; print ""}; next} inblock {print}' "$doc"
-} > "$script"
-if [ "$(grep -cv '^\s*$' "$script")" -le 1 ]; then
-  echo "run_tutorial.sh: $2 has no sh blocks" >&2
-  exit 2
-fi
-cd "$work"
-bash "$script"
+(cd "$repo" && xargs -0 cp --parents -t "$work" < "$list")
+
+reset_sources() {
+  # remove what the last tutorial added (outside build/), copy back what it changed; unchanged
+  # files keep their time stamps, so the next build is incremental
+  local keep="$work.keep"
+  tr '\0' '\n' < "$list" | sed 's|^\./||' | sort > "$keep"
+  (cd "$work" && find . -path ./build -prune -o -type f -print | sed 's|^\./||' | sort) |
+    comm -23 - "$keep" | (cd "$work" && xargs -r -d '\n' rm -f)
+  rm -f "$keep"
+  while IFS= read -r -d '' f; do
+    if ! cmp -s "$repo/$f" "$work/$f"; then
+      cp --parents -t "$work" "$f"
+    fi
+  done < "$list"
+}
+
+first=1
+for doc in "$@"; do
+  if [ "$first" -eq 0 ]; then
+    (cd "$repo" && reset_sources)
+  fi
+  first=0
+  script="$work/.tutorial.sh"
+  {
+    echo "set -euo pipefail"
+    awk '/^```sh[[:space:]]*$/ {inblock=1; next} /^```/ {if (inblock) {inblock=0; print ""}; next} inblock {print}' "$repo/$doc"
+  } > "$script"
+  if [ "$(grep -cv '^\s*$' "$script")" -le 1 ]; then
+    echo "run_tutorial.sh: $doc has no sh blocks" >&2
+    exit 2
+  fi
+  echo "== $doc"
+  (cd "$work" && bash "$script")
+done

@@ -11,6 +11,7 @@ add_executable(io_tests
   test_column_map.cpp
   test_message_text.cpp
   test_line_reader.cpp
+  test_json_writer.cpp
 )
 find_package(ZLIB REQUIRED)
 target_link_libraries(io_tests PRIVATE rwtacho_io ZLIB::ZLIB GTest::gtest GTest::gtest_main)

@@ -93,6 +93,10 @@ class Effect {
   virtual void simCounts(const Params&, const SimSetup&, std::vector<std::int64_t>& /*counts*/) const {}
   /// Width of the counter the OBC reads, bits (32 unless this effect narrows it).
   virtual unsigned counterBits(const Params&) const { return 32U; }
+  /// True when a run takes at most one instance of this effect: its parameters describe the
+  /// whole wheel or counter (the pulse geometry, the counter's width), so a second instance would
+  /// contradict the first. The simulator refuses a second instance.
+  virtual bool singleInstance() const { return false; }
 
   /// The analysis side of this effect (nullptr: the analysis does not know how to fit it).
   virtual std::unique_ptr<ModelTerm> makeTerm() const;

@@ -200,6 +200,9 @@ class ModelTerm {
   virtual std::vector<FittedParam> fitted(const FitContext& ctx) const = 0;
   /// Evidence in words a wheel engineer understands, from the fitted values.
   virtual std::string evidence(const FitContext& ctx) const = 0;
+  /// The largest pulse misplacement (the paper's theta_e, deg) the fitted term implies, for the
+  /// report's speed check (eq 30); 0 for a term that does not move the pulses.
+  virtual double misplacementDeg(const FitContext& /*ctx*/) const { return 0.0; }
 
  protected:
   bool fixed_ = false;
