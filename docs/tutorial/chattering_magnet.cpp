@@ -76,7 +76,12 @@ class ChatteringMagnetTerm final : public TermBase<ChatteringMagnetTerm> {
     return "";
   }
   void contribute(ModelSlots& s) override {
-    ch_.pulsesPerRev = std::max(s.pulsesPerRev, 1);
+    // written only when it changes: the diagnosis asks a shared engine's terms to contribute
+    // from several threads at once (Engine::degreesOfFreedom), where a write would be a data race
+    const int p = std::max(s.pulsesPerRev, 1);
+    if (ch_.pulsesPerRev != p) {
+      ch_.pulsesPerRev = p;
+    }
     s.slips.push_back(&ch_);
   }
   void fit(FitContext& ctx) override {
