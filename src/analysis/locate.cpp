@@ -17,6 +17,16 @@ constexpr double kOutsideNll = 6.907755278982137;  // log(1000): probability bel
 constexpr std::size_t kWorstSamples = 10;
 constexpr double kLineFalseAlarm = 0.01;  // per spectrum
 constexpr std::size_t kMaxLines = 5;
+constexpr int kTimeBins = 20;                   // bins of the log's time span
+constexpr int kSpeedBins = 10;                  // bins of the speed range
+constexpr double kSpeedRangePadRpm = 1e-9;      // the top speed inside the last bin
+constexpr int kPhiRemBins = 10;                 // bins of phi_rem over one pulse spacing
+constexpr double kConcentratedShare = 0.5;      // the worst samples carry at least this share of the error
+constexpr double kConcentratedTotalNats = 1.0;  // ... of a total error above this (nats, whole log)
+constexpr double kPredictsEveryNll = 1e-3;      // mean error below this, none outside: every count predicted
+constexpr double kEdgeGrowthFactor = 3.0;       // the time bins at both ends this many times the middle's ...
+constexpr double kEdgeGrowthNats = 1e-3;        // ... plus this: errors grow toward both ends of the log
+constexpr double kPhiRemEdgeShare = 0.9;        // an end bin of phi_rem this close to the worst: "near 0 or 360/P"
 
 std::vector<int> binIndex(const std::vector<double>& key, double lo, double hi, int nBins) {
   std::vector<int> idx(key.size(), 0);
@@ -129,9 +139,9 @@ Location locate(const Observations& obs, const Evaluation& ev) {
   {
     const double lo = obs.t.front() - obs.tsSec;
     const double hi = obs.t.back();
-    const auto idx = binIndex(obs.t, lo, hi, 20);
-    loc.byTime = binBy(idx, ev.nll, lo, hi, 20);
-    loc.tests.push_back(meanByBinTest("time", x, idx, 20));
+    const auto idx = binIndex(obs.t, lo, hi, kTimeBins);
+    loc.byTime = binBy(idx, ev.nll, lo, hi, kTimeBins);
+    loc.tests.push_back(meanByBinTest("time", x, idx, kTimeBins));
   }
   {
     std::vector<double> a = ev.speedRpm;
@@ -140,10 +150,10 @@ Location locate(const Observations& obs, const Evaluation& ev) {
     }
     std::transform(a.begin(), a.end(), a.begin(), [](double v) { return std::fabs(v); });
     const double wLo = *std::min_element(a.begin(), a.end());
-    const double wHi = *std::max_element(a.begin(), a.end()) + 1e-9;
-    const auto idx = binIndex(a, wLo, wHi, 10);
-    loc.bySpeed = binBy(idx, ev.nll, wLo, wHi, 10);
-    loc.tests.push_back(meanByBinTest("speed", x, idx, 10));
+    const double wHi = *std::max_element(a.begin(), a.end()) + kSpeedRangePadRpm;
+    const auto idx = binIndex(a, wLo, wHi, kSpeedBins);
+    loc.bySpeed = binBy(idx, ev.nll, wLo, wHi, kSpeedBins);
+    loc.tests.push_back(meanByBinTest("speed", x, idx, kSpeedBins));
   }
   {
     std::vector<int> idx(n);
@@ -159,9 +169,9 @@ Location locate(const Observations& obs, const Evaluation& ev) {
     for (std::size_t i = 0; i < n; ++i) {
       phi[i] = ev.phiRemFrac[i] * spacing;
     }
-    const auto idx = binIndex(phi, 0.0, spacing, 10);
-    loc.byPhiRem = binBy(idx, ev.nll, 0.0, spacing, 10);
-    loc.tests.push_back(meanByBinTest("phi_rem", x, idx, 10));
+    const auto idx = binIndex(phi, 0.0, spacing, kPhiRemBins);
+    loc.byPhiRem = binBy(idx, ev.nll, 0.0, spacing, kPhiRemBins);
+    loc.tests.push_back(meanByBinTest("phi_rem", x, idx, kPhiRemBins));
   }
   // pulse k's nominal angle ahead of the wheel's position at the first sample's start boundary
   for (int k = 0; k < P; ++k) {
@@ -183,7 +193,7 @@ Location locate(const Observations& obs, const Evaluation& ev) {
     }
     const double total = std::accumulate(ev.nll.begin(), ev.nll.end(), 0.0);
     loc.worstShare = total > 0.0 ? worstSum / total : 0.0;
-    loc.concentrated = total > 1.0 && loc.worstShare >= 0.5 && n > 2 * kWorstSamples;
+    loc.concentrated = total > kConcentratedTotalNats && loc.worstShare >= kConcentratedShare && n > 2 * kWorstSamples;
   }
 
   // spectra: the count residual in cycles per revolution, the wheel angle error in Hz
@@ -236,7 +246,7 @@ Location locate(const Observations& obs, const Evaluation& ev) {
   std::ostringstream o;
   o.precision(3);
   const double total = std::accumulate(ev.nll.begin(), ev.nll.end(), 0.0) / static_cast<double>(n);
-  if (ev.outsideFraction <= 0.0 && total < 1e-3) {
+  if (ev.outsideFraction <= 0.0 && total < kPredictsEveryNll) {
     loc.summary = "the model predicts every count";
     return loc;
   }
@@ -265,7 +275,7 @@ Location locate(const Observations& obs, const Evaluation& ev) {
       const auto& bt = loc.byTime;
       const double edges = (bt.front().meanError + bt.back().meanError) / 2.0;
       const double centre = (bt[bt.size() / 2].meanError + bt[bt.size() / 2 - 1].meanError) / 2.0;
-      if (edges > 3.0 * centre + 1e-3) {
+      if (edges > kEdgeGrowthFactor * centre + kEdgeGrowthNats) {
         o << "; they grow toward both ends of the log (a constant speed fits only the middle)";
       }
     } else if (t.breakdown == "speed") {
@@ -279,7 +289,8 @@ Location locate(const Observations& obs, const Evaluation& ev) {
       const Bin& first = loc.byPhiRem.front();
       const Bin& last = loc.byPhiRem.back();
       if (t.worstBin == 0 || t.worstBin + 1 == loc.byPhiRem.size() ||
-          (first.samples + last.samples > 0 && std::max(first.meanError, last.meanError) >= 0.9 * b.meanError)) {
+          (first.samples + last.samples > 0 &&
+           std::max(first.meanError, last.meanError) >= kPhiRemEdgeShare * b.meanError)) {
         o << ", near 0 or 360/P (the paper's Fig. 8: counts N-1 and N+2)";
       }
     }
