@@ -51,6 +51,7 @@ add_executable(core_tests
   test_wide_fast_path.cpp
   test_narrow_div.cpp
   test_speed_task_capture.cpp
+  test_dead_pulse_decidability.cpp
 )
 target_link_libraries(core_tests PRIVATE rwtacho_core rwtacho_model rwtacho_test_fakes rwtacho_cpputest)
 target_compile_options(core_tests PRIVATE $<$<COMPILE_LANGUAGE:CXX>:${RWTACHO_HOST_WARNINGS}>)
