@@ -91,14 +91,15 @@ std::uint64_t EdgeTrack::accelMarginQ16(std::uint64_t gapTicks) const {
   // consecutive gaps' mean speeds differ by at most a dt, i.e. by a dt^2 / g relative (g >= 0.8
   // spacing for any theta_e the health check is meant for): 5/4 a dt^2, a in counts per period^2
   // (Q16), dt in periods (Q16)
-  const std::uint64_t sq = (periodsQ16 * periodsQ16 + kOne - 1U) >> fx::kFracBits;  // Q16, <= 2^24
-  const std::uint64_t m = wide::mulDivCeil(5U * cfg_.accelQ16, sq, 4U * kOne);
+  const std::uint64_t sq = (periodsQ16 * periodsQ16 + kOne - 1U) >> fx::kFracBits;       // Q16, <= 2^24
+  const std::uint64_t m = wide::mulShrCeil(5U * cfg_.accelQ16, sq, fx::kFracBits + 2U);  // / (4 kOne)
   return m > 4U * kOne ? 4U * kOne : m;
 }
 
 bool EdgeTrack::limitsFor(std::uint16_t lastPulse, std::uint64_t accelMargin, RatioLimits& structural,
-                          RatioLimits* learned) const {
+                          RatioLimits* learned, std::uint64_t& expectedQ16) const {
   const std::uint32_t p = cfg_.pulsesPerRev;
+  expectedQ16 = fx::kOne;
   const std::uint32_t l = lastPulse;
   const std::uint32_t lm = (l + p - 1U) % p;
   const std::uint32_t lp = (l + 1U) % p;
@@ -124,6 +125,7 @@ bool EdgeTrack::limitsFor(std::uint16_t lastPulse, std::uint64_t accelMargin, Ra
   err = ep > err ? ep : err;
   const std::uint64_t ratio =
       wide::mulDivFloor(static_cast<std::uint64_t>(cur), fx::kOne, static_cast<std::uint64_t>(prev));
+  expectedQ16 = ratio;
   structural = structuralLimits(ratio, cfg_.eQ16, cfg_.healthMarginQ16 + accelMargin);
   // With the gaps known, a missing pulse adds a whole gap and a spurious edge removes at least
   // part of one: halfway (x1.5, x0.5 of the expected ratio, widened by the acceleration) tells
@@ -136,6 +138,17 @@ bool EdgeTrack::limitsFor(std::uint16_t lastPulse, std::uint64_t accelMargin, Ra
     *learned = learnedLimits(ratio, cfg_.learnedMarginQ16 + accelMargin + 4U * err);
   }
   return true;
+}
+
+std::uint64_t EdgeTrack::stillHiFloor(std::uint64_t expectedQ16) const {
+  // limitsFor(.., 0, ..) gives hi = min(ceil(r (1+e)(1+m)/(1-e)) with r and e clamped as
+  // structuralLimits clamps them, and, learned, ceil(1.5 r)); (1+x)/(1-x) >= 1 + 2x, so
+  // hi >= r' + min(r'/2, floor(2 r' e'))
+  constexpr std::uint64_t kOne = fx::kOne;
+  const std::uint64_t r = expectedQ16 > 4U * kOne ? 4U * kOne : expectedQ16;
+  const std::uint64_t e = cfg_.eQ16 >= kOne ? kOne - 1U : cfg_.eQ16;
+  const std::uint64_t rise = (2U * r * e) >> fx::kFracBits;  // r < 2^19, e < 2^16
+  return r + (rise < r / 2U ? rise : r / 2U);
 }
 
 void EdgeTrack::onEdge(const CapturedEdge& e) {
@@ -179,14 +192,18 @@ void EdgeTrack::onEdge(const CapturedEdge& e) {
     if (prevGapTicks_ != 0U) {
       RatioLimits structural{0U, 0U};
       RatioLimits learned{0U, 0U};
-      const bool isLearned = limitsFor(last.pulse, accelMarginQ16(prevGapTicks_), structural, &learned);
-      const IntervalVerdict v = classifyInterval(dt, prevGapTicks_, structural, isLearned ? &learned : nullptr);
+      std::uint64_t expected = 0U;
+      const bool isLearned = limitsFor(last.pulse, accelMarginQ16(prevGapTicks_), structural, &learned, expected);
+      const IntervalRatio ratio = intervalRatio(dt, prevGapTicks_);
+      const IntervalVerdict v = classifyRatio(ratio, structural, isLearned ? &learned : nullptr);
       // Long enough to be a dead pulse at constant speed, though the acceleration allows it:
-      // judged again against the next interval too (and meanwhile nothing is relearned).
-      RatioLimits still{0U, 0U};
-      static_cast<void>(limitsFor(last.pulse, 0U, still, nullptr));
-      candidate = (v.fault == PulseFault::None || v.fault == PulseFault::Moved) &&
-                  classifyInterval(dt, prevGapTicks_, still, nullptr).fault == PulseFault::Missing;
+      // judged again against the next interval too (and meanwhile nothing is relearned). The
+      // acceleration-free limits only when the ratio may lie above them.
+      if ((v.fault == PulseFault::None || v.fault == PulseFault::Moved) && ratio.lo > stillHiFloor(expected)) {
+        RatioLimits still{0U, 0U};
+        static_cast<void>(limitsFor(last.pulse, 0U, still, nullptr, expected));
+        candidate = classifyRatio(ratio, still, nullptr).fault == PulseFault::Missing;
+      }
       if (v.fault == PulseFault::Moved && !candidate) {
         // within theta_e but not where it was learned: relearn both ends of the gap
         ++health_.movedPulses;

@@ -128,3 +128,22 @@ TEST(WideFastPath, BitLength) {
     CHECK_TRUE(n == 0U || x >= (std::uint64_t{1} << (n - 1U)));
   }
 }
+
+// mulShrCeil is mulDivCeil by a power of two, bit for bit: the product's low bits decide the
+// rounding where it fits in 64 bits, the 128-bit path where it does not (every shift 0..63).
+TEST(WideFastPath, ShiftForAPowerOfTwoDivisor) {
+  rwtacho::testing::Rng rng(0x5B1FULL);
+  for (std::uint32_t i = 0U; i < 20'000U; ++i) {
+    const std::uint64_t a = rng.next() >> rng.uniform(0U, 63U);
+    const std::uint64_t b = rng.next() >> rng.uniform(0U, 63U);
+    const auto s = static_cast<std::uint32_t>(rng.uniform(0U, 63U));
+    const std::uint64_t want = wide::mulDivCeil(a, b, std::uint64_t{1} << s);
+    const std::uint64_t got = wide::mulShrCeil(a, b, s);
+    if (got != want) {
+      FAIL("mulShrCeil differs from mulDivCeil");
+    }
+  }
+  UNSIGNED_LONGS_EQUAL(2U, wide::mulShrCeil(3U, 1U << 16U, 17U));  // 1.5 -> 2
+  UNSIGNED_LONGS_EQUAL(1U, wide::mulShrCeil(1U, 1U << 16U, 16U));  // exactly 1
+  CHECK_TRUE(wide::mulShrCeil(UINT64_MAX, UINT64_MAX, 0U) == UINT64_MAX);
+}

@@ -123,8 +123,12 @@ class EdgeTrack {
     return history_[(serial_ - 1U - age) & (calcfg::kEdgeHistory - 1U)];
   }
   /// Structural limits, and the learned ones in `*learned` when not null (false: not learned).
-  bool limitsFor(std::uint16_t lastPulse, std::uint64_t accelMarginQ16, RatioLimits& structural,
-                 RatioLimits* learned) const;
+  /// `expectedQ16`: the ratio the limits are centred on (1.0 where not learned).
+  bool limitsFor(std::uint16_t lastPulse, std::uint64_t accelMarginQ16, RatioLimits& structural, RatioLimits* learned,
+                 std::uint64_t& expectedQ16) const;
+  /// A lower bound of the acceleration-free limits' upper end (limitsFor with margin 0), without
+  /// a division: an interval ratio at or below it cannot be Missing against them.
+  std::uint64_t stillHiFloor(std::uint64_t expectedQ16) const;
   std::uint64_t accelMarginQ16(std::uint64_t gapTicks) const;
   /// Bounds of the gap from `from` to its neighbour in the current direction, Q16 spacings.
   void gapBounds(std::uint16_t from, std::uint64_t& lo, std::uint64_t& hi) const;

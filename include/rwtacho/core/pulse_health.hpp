@@ -41,11 +41,25 @@ RatioLimits learnedLimits(std::uint64_t expectedRatioQ16, std::uint64_t marginQ1
 /// r (1-e)/((1+e)(1+m)) .. r (1+e)(1+m)/(1-e). e, m in Q16 (e < 1).
 RatioLimits structuralLimits(std::uint64_t expectedRatioQ16, std::uint64_t eQ16, std::uint64_t marginQ16);
 
-/// Task context, O(1). `dtTicks` this interval, `prevTicks` the last healthy one (> 0).
-/// Both intervals are taken as uncertain by one timer tick (a capture is floored to the tick):
-/// a verdict needs every ratio they allow outside the limits. Outside `structural`: Missing or
-/// Spurious. Inside it but outside `learned` (when given):
-/// Moved. Otherwise None.
+/// The ratio of an interval to the last healthy one, Q16, and the range of ratios the timer
+/// tick allows (each capture is floored to the tick: both intervals are uncertain by one tick).
+struct IntervalRatio {
+  bool known;               ///< false without a previous interval (prevTicks == 0)
+  std::uint64_t dtTicks;    ///< the interval
+  std::uint64_t prevTicks;  ///< the last healthy one
+  std::uint64_t lo;         ///< floor((dt - 1) / (prev + 1)), Q16; 0 for dt <= 1
+  std::uint64_t hi;         ///< ceil((dt + 1) / (prev - 1)), Q16; prev - 1 taken as 1 for prev <= 1
+};
+
+/// Task context, O(1). `dtTicks` this interval, `prevTicks` the last healthy one (0: none).
+IntervalRatio intervalRatio(std::uint64_t dtTicks, std::uint64_t prevTicks);
+
+/// Task context, O(1), no division: a verdict needs every ratio `r` allows outside the limits.
+/// Outside `structural`: Missing or Spurious. Inside it but outside `learned` (when given):
+/// Moved. Otherwise None (also when the ratio is not known).
+IntervalVerdict classifyRatio(const IntervalRatio& r, RatioLimits structural, const RatioLimits* learned);
+
+/// classifyRatio(intervalRatio(dtTicks, prevTicks), structural, learned).
 IntervalVerdict classifyInterval(std::uint64_t dtTicks, std::uint64_t prevTicks, RatioLimits structural,
                                  const RatioLimits* learned);
 

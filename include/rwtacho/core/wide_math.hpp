@@ -156,4 +156,14 @@ constexpr std::uint64_t mulDivCeil(std::uint64_t a, std::uint64_t b, std::uint64
   return (r.r != 0U && r.q != UINT64_MAX) ? r.q + 1U : r.q;
 }
 
+/// ceil(a b / 2^s) (s < 64), saturated at UINT64_MAX: mulDivCeil(a, b, 2^s) bit for bit, with a
+/// shift for the division where the product fits in 64 bits (a Q16 or Q18 scale per edge).
+constexpr std::uint64_t mulShrCeil(std::uint64_t a, std::uint64_t b, std::uint32_t s) {
+  std::uint64_t p = 0U;
+  if (mul64(a, b, p)) {
+    const std::uint64_t q = p >> s;
+    return (p & ((std::uint64_t{1} << s) - 1U)) != 0U ? q + 1U : q;  // q < 2^(64-s): no overflow
+  }
+  return mulDivCeil(a, b, std::uint64_t{1} << s);
+}
 }  // namespace rwtacho::core::wide
