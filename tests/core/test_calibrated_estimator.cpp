@@ -102,7 +102,23 @@ struct Harness {
   }
   std::uint32_t cfgPeriodUs = 0U;
   std::uint32_t cfgHz = 0U;
+  void run(std::uint32_t samples) {
+    for (std::uint32_t n = 0U; n < samples; ++n) {
+      step();
+    }
+  }
 };
+
+/// The rig most tests start from: a wheel with c's P pulses misplaced up to 1 deg (drawn from
+/// `rng` into `offsets`), at `startNdeg`, turning at `milliRpm`, stepped `samples` times.
+Harness& turningRig(Rng& rng, const CalibratedConfig& c, std::int64_t* offsets, std::int64_t startNdeg,
+                    std::uint64_t milliRpm, std::uint32_t samples) {
+  randomOffsets(rng, c.pulsesPerRev, 1'000U, offsets);
+  Harness& h = rwtacho::testing::freshRig<Harness>(c, offsets, startNdeg);
+  h.wheel.setRate(rateOf(milliRpm, c.samplePeriodUs));
+  h.run(samples);
+  return h;
+}
 
 }  // namespace
 
@@ -219,9 +235,7 @@ TEST(CalibratedEstimator, ConvergesWithinEightRevolutionsAndThenBeatsTheIdealBou
 TEST(CalibratedEstimator, FlaggedCountsNeverTrainIt) {
   std::int64_t offsets[18];
   Rng rng(0xF1A6ULL);
-  randomOffsets(rng, 18U, 1'000U, offsets);
-  Harness& h = rwtacho::testing::freshRig<Harness>(config(18U, 100'000U, 8U, 1'000U), offsets, 12'345'678);
-  h.wheel.setRate(rateOf(130'000U, 100'000U));
+  Harness& h = turningRig(rng, config(18U, 100'000U, 8U, 1'000U), offsets, 12'345'678, 130'000U, 0U);
   h.train = false;  // every sample flagged by the monitor
   for (std::uint32_t n = 0U; n < 200U; ++n) {
     h.step();
@@ -231,9 +245,7 @@ TEST(CalibratedEstimator, FlaggedCountsNeverTrainIt) {
   CHECK_EQUAL(0U, h.est.positions().convergedPulses());
   CHECK_EQUAL(h.est.track().eQ16(), h.est.remainingMisplacementQ16());
   h.train = true;
-  for (std::uint32_t n = 0U; n < 200U; ++n) {
-    h.step();
-  }
+  h.run(200U);
   CHECK_TRUE(h.est.positions().allConverged());
 }
 
@@ -243,16 +255,11 @@ TEST(CalibratedEstimator, FlaggedCountsNeverTrainIt) {
 TEST(CalibratedEstimator, SpeedRampsKeepTheClaimAndStepsRecoverInOneWindow) {
   std::int64_t offsets[24];
   Rng rng(0x5EEDULL);
-  randomOffsets(rng, 24U, 1'000U, offsets);
   CalibratedConfig c = config(24U, 125'000U, 6U, 1'000U);
   // 200 rpm/s: x changes by 200 * 24 * 0.125^2 / 60 = 1.25 counts/period per period
-  const std::int64_t dRate = rateOf(25'000U, 125'000U);  // 25 rpm per period = 200 rpm/s
-  c.accelQ16 = 2U * 81'920U;                             // 1.25 counts/period^2 in Q16, doubled
-  Harness& h = rwtacho::testing::freshRig<Harness>(c, offsets, 0);
-  h.wheel.setRate(rateOf(500'000U, 125'000U));
-  for (std::uint32_t n = 0U; n < 150U; ++n) {
-    h.step();  // learn at constant speed
-  }
+  const std::int64_t dRate = rateOf(25'000U, 125'000U);         // 25 rpm per period = 200 rpm/s
+  c.accelQ16 = 2U * 81'920U;                                    // 1.25 counts/period^2 in Q16, doubled
+  Harness& h = turningRig(rng, c, offsets, 0, 500'000U, 150U);  // learn at constant speed
   CHECK_TRUE(h.est.positions().allConverged());
   h.wheel.setAccel(dRate);
   for (std::uint32_t n = 0U; n < 80U; ++n) {  // ramp up to 2500 rpm
@@ -275,14 +282,9 @@ TEST(CalibratedEstimator, SpeedRampsKeepTheClaimAndStepsRecoverInOneWindow) {
 TEST(CalibratedEstimator, FastSpeedStepKeepsTheClaimAndTheNumbering) {
   std::int64_t offsets[24];
   Rng rng(0x57E9ULL);
-  randomOffsets(rng, 24U, 1'000U, offsets);
   CalibratedConfig c = config(24U, 125'000U, 6U, 1'000U);
   c.accelQ16 = 2U * 3'276'800U;  // 8000 rpm/s = 50 counts/period^2 at P 24, Ts 0.125 s; doubled
-  Harness& h = rwtacho::testing::freshRig<Harness>(c, offsets, 0);
-  h.wheel.setRate(rateOf(500'000U, 125'000U));
-  for (std::uint32_t n = 0U; n < 150U; ++n) {
-    h.step();
-  }
+  Harness& h = turningRig(rng, c, offsets, 0, 500'000U, 150U);
   CHECK_TRUE(h.est.positions().allConverged());
   for (std::uint32_t n = 1U; n <= 40U; ++n) {
     h.wheel.setAccel(n == 5U ? rateOf(1'000'000U, 125'000U) : (n == 25U ? -rateOf(1'000'000U, 125'000U) : 0));
@@ -302,12 +304,7 @@ TEST(CalibratedEstimator, FastSpeedStepKeepsTheClaimAndTheNumbering) {
 TEST(CalibratedEstimator, DirectionReversalKeepsThePatternAligned) {
   std::int64_t offsets[18];
   Rng rng(0x2E7E25EULL);
-  randomOffsets(rng, 18U, 1'000U, offsets);
-  Harness& h = rwtacho::testing::freshRig<Harness>(config(18U, 100'000U, 4U, 1'000U), offsets, 77'000'000'000);
-  h.wheel.setRate(rateOf(120'000U, 100'000U));
-  for (std::uint32_t n = 0U; n < 120U; ++n) {
-    h.step();
-  }
+  Harness& h = turningRig(rng, config(18U, 100'000U, 4U, 1'000U), offsets, 77'000'000'000, 120'000U, 120U);
   CHECK_TRUE(h.est.positions().allConverged());
   h.wheel.setRate(-rateOf(90'000U, 100'000U));
   h.dir = Rotation::Reverse;
@@ -329,12 +326,7 @@ TEST(CalibratedEstimator, DirectionReversalKeepsThePatternAligned) {
 TEST(CalibratedEstimator, ResyncKeepsThePulseIndex) {
   std::int64_t offsets[30];
   Rng rng(0x2E5ECULL);
-  randomOffsets(rng, 30U, 1'000U, offsets);
-  Harness& h = rwtacho::testing::freshRig<Harness>(config(30U, 100'000U, 4U, 1'000U), offsets, 5'000'000'000);
-  h.wheel.setRate(rateOf(300'000U, 100'000U));
-  for (std::uint32_t n = 0U; n < 100U; ++n) {
-    h.step();
-  }
+  Harness& h = turningRig(rng, config(30U, 100'000U, 4U, 1'000U), offsets, 5'000'000'000, 300'000U, 100U);
   CHECK_TRUE(h.est.positions().allConverged());
   // 37 periods pass unseen: their edges were counted (sequence numbers) but not captured
   for (std::uint32_t n = 0U; n < 37U; ++n) {
@@ -362,18 +354,12 @@ TEST(CalibratedEstimator, ResyncKeepsThePulseIndex) {
 TEST(CalibratedEstimator, ReplacedWheelIsRelearned) {
   std::int64_t offsets[18];
   Rng rng(0x0EE1ULL);
-  randomOffsets(rng, 18U, 1'000U, offsets);
-  Harness& h = rwtacho::testing::freshRig<Harness>(config(18U, 100'000U, 4U, 1'000U), offsets, 0);
-  h.wheel.setRate(rateOf(200'000U, 100'000U));  // 6 samples per revolution
-  for (std::uint32_t n = 0U; n < 60U; ++n) {
-    h.step();
-  }
+  // 6 samples per revolution
+  Harness& h = turningRig(rng, config(18U, 100'000U, 4U, 1'000U), offsets, 0, 200'000U, 60U);
   CHECK_TRUE(h.est.positions().allConverged());
   randomOffsets(rng, 18U, 1'000U, offsets);
   h.wheel.setOffsets(offsets);
-  for (std::uint32_t n = 0U; n < 6U * 10U; ++n) {
-    h.step();
-  }
+  h.run(6U * 10U);
   CHECK_TRUE(h.est.positions().restarts() > 0U);
   CHECK_TRUE(h.est.positions().allConverged());
   for (std::uint32_t n = 0U; n < 60U; ++n) {
@@ -387,12 +373,10 @@ TEST(CalibratedEstimator, ReplacedWheelIsRelearned) {
 TEST(CalibratedEstimator, SixteenBitTimerWrapsHarmlessly) {
   std::int64_t offsets[18];
   Rng rng(0x16B17ULL);
-  randomOffsets(rng, 18U, 1'000U, offsets);
   CalibratedConfig c = config(18U, 100'000U, 4U, 1'000U);
   c.timerBits = 16U;
   c.timerHz = 500'000U;
-  Harness& h = rwtacho::testing::freshRig<Harness>(c, offsets, 0);
-  h.wheel.setRate(rateOf(1'000'000U, 100'000U));
+  Harness& h = turningRig(rng, c, offsets, 0, 1'000'000U, 0U);
   for (std::uint32_t n = 0U; n < 200U; ++n) {
     h.step();
     CHECK_TRUE(h.holds(h.est.estimate()));
@@ -431,15 +415,10 @@ TEST(CalibratedEstimator, DeadDoubledAndChatteringPulsesAreFlaggedWithTheirIndex
   for (std::uint32_t kind = 0U; kind < 3U; ++kind) {
     for (const std::uint64_t mrpm : speeds) {
       std::int64_t offsets[18];
-      randomOffsets(rng, 18U, 1'000U, offsets);
       const std::int64_t start = 1'000'000'000;  // 1 deg: the first edge is pulse 1
-      Harness& h = rwtacho::testing::freshRig<Harness>(config(18U, 100'000U, 4U, 1'000U), offsets, start);
-      const std::int64_t rate = rateOf(mrpm, 100'000U);
-      h.wheel.setRate(rate);
-      const std::uint32_t perRev = static_cast<std::uint32_t>(kRev / rate) + 1U;
-      for (std::uint32_t n = 0U; n < 10U * perRev && n < 400U; ++n) {
-        h.step();
-      }
+      const std::uint32_t perRev = static_cast<std::uint32_t>(kRev / rateOf(mrpm, 100'000U)) + 1U;
+      Harness& h = turningRig(rng, config(18U, 100'000U, 4U, 1'000U), offsets, start, mrpm,
+                              10U * perRev < 400U ? 10U * perRev : 400U);
       CHECK_TRUE(h.est.positions().allConverged());
       CHECK_EQUAL(0U, h.est.health().missingPulses + h.est.health().spuriousEdges);
       const std::uint32_t bad = 7U;

@@ -49,19 +49,37 @@ set_tests_properties(bench_step_growth_bites PROPERTIES PASS_REGULAR_EXPRESSION 
 set_tests_properties(bench_step_budget_bites bench_step_growth_bites PROPERTIES LABELS "bench;target" TIMEOUT 600
                                                                                 SKIP_RETURN_CODE 77)
 
-# The capture step's instructions per edge on the Cortex-M4F (docs/targets.md, "The step with a
-# capture estimator"): capture_cost.cpp at P 18 and 30, 60 and 3 000 rpm, window 18 (the pattern
-# learned first: 3 x 128 samples and 12 revolutions, as count_step.sh --capture), counted from the
-# marker (gdb-multiarch drives QEMU there). Budgets per edge of the sample: 3 600 at 3 000 rpm,
-# where the edges are the cost (measured 3 374-3 418; 5 232-5 302 before issue 11's fast paths);
-# 6 200 at 60 rpm, where the sample's fixed part (its two interval speeds) is spread over 1.8-3
-# edges (measured 5 841-5 886; 7 518-7 909 before). Only on the M4F, the goal's target (CI time).
+# The capture step's instructions per edge (docs/targets.md, "The step with a capture
+# estimator"): capture_cost.cpp at P 18 and 30, 60 and 3 000 rpm, window 18 (the pattern learned
+# first: 3 x 128 samples and 12 revolutions, as count_step.sh --capture), counted from the marker
+# (gdb-multiarch drives QEMU there). Budgets per edge of the sample, per target, ~5 % above what
+# issue 11's second cost cut measured (docs/targets.md has the figures before and after):
+#   Cortex-M4F  2 450 at 3 000 rpm, where the edges are the cost (measured 2 272-2 316; 3 374-3 418
+#               before the cut, 5 232-5 302 before the first one); 4 700 at 60 rpm, where the
+#               sample's fixed part (its two interval speeds) is spread over 1.8-3 edges (measured
+#               4 265-4 466; 5 841-5 886 before). Every kind (1 calibrated, 2 T, 3 M/T) at P 30.
+#   Cortex-M3   the M4F's budgets (the core has no float: the same code; measured 2 276-2 320 and
+#               4 275-4 478). The calibrated images only, at P 18 and, at 60 rpm, P 30 (CI time).
+#   Cortex-M0   a no-regression ceiling (no goal; no hardware divide, no 32 x 32 -> 64 multiply):
+#               8 400 at 3 000 rpm (measured 7 916-7 977; 12 991-13 087 before), 16 550 at 60 rpm
+#               (14 905-15 749; 22 220-22 520 before); the same images as the M3.
 string(FIND "${CMAKE_CXX_FLAGS}" "-mcpu=cortex-m4" _rwtacho_m4)
+string(FIND "${CMAKE_CXX_FLAGS}" "-mcpu=cortex-m3" _rwtacho_m3)
+# KIND|P|MILLIRPM|BUDGET_PER_EDGE
 if(_rwtacho_m4 GREATER_EQUAL 0)
+  set(_capture_cases "1|18|60000|4700" "1|30|60000|4700" "1|18|3000000|2450" "1|30|3000000|2450" "2|30|3000000|2450"
+                     "3|30|3000000|2450")
+elseif(_rwtacho_m3 GREATER_EQUAL 0)
+  set(_capture_cases "1|18|60000|4700" "1|30|60000|4700" "1|18|3000000|2450")
+elseif(_rwtacho_m0 GREATER_EQUAL 0)
+  set(_capture_cases "1|18|60000|16550" "1|30|60000|16550" "1|18|3000000|8400")
+else()
+  set(_capture_cases "")
+endif()
+if(_capture_cases)
   set(_capture_args "")
-  # KIND P MILLIRPM BUDGET_PER_EDGE
-  foreach(case "1;18;60000;6200" "1;30;60000;6200" "1;18;3000000;3600" "1;30;3000000;3600" "2;30;3000000;3600"
-               "3;30;3000000;3600")
+  foreach(case ${_capture_cases})
+    string(REPLACE "|" ";" case "${case}")
     list(GET case 0 kind)
     list(GET case 1 pulses)
     list(GET case 2 millirpm)
@@ -84,7 +102,7 @@ if(_rwtacho_m4 GREATER_EQUAL 0)
   # the gate bites: a budget below the cheapest image's cost per edge must fail, naming the reason
   add_test(NAME bench_capture_budget_bites
            COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/check_capture_cost.sh "${RWTACHO_QEMU_MACHINE}" "${RWTACHO_QEMU_OPTIONS}"
-                   18 3000000 100 $<TARGET_FILE:capture_cost_k1_p18_3000000>)
+                   18 60000 100 $<TARGET_FILE:capture_cost_k1_p18_60000>)
   set_tests_properties(bench_capture_budget_bites PROPERTIES PASS_REGULAR_EXPRESSION "OVER BUDGET by")
   set_tests_properties(bench_capture_step_instructions bench_capture_budget_bites
                        PROPERTIES LABELS "bench;target" TIMEOUT 600 SKIP_RETURN_CODE 77)
