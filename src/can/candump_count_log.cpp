@@ -1,6 +1,7 @@
 // candump -L log -> count log (can/candump_count_log.hpp).
 #include "rwtacho/can/candump_count_log.hpp"
 
+#include <cmath>
 #include <cstdio>
 #include <fstream>
 #include <sstream>
@@ -23,6 +24,11 @@ std::string countLogFromCandump(const std::string& text, const std::string& name
   std::uint64_t sampleNo = 0;  // sample_index unwrapped (it wraps at 2^32): times keep increasing
   std::uint32_t lastRxDropped = 0, lastBad = 0, lastWheelLost = 0;
   std::vector<double> avgRpm, status, bandLo, bandHi, nodeFlags, estRpm, estUnc, missing, spurious, faultIndex;
+  std::vector<double> offsetUs, offsetBefore, wheelFrames, nominal;  // TEL_TIMING (version 3); NaN: not known
+  std::uint64_t timed = 0, offPeriod = 0;
+  bool haveSet = false;
+  std::uint32_t lastSetIndex = 0;
+  double lastSetOffset = 0.0;
   std::size_t start = 0;
   std::uint64_t lineNo = 0;
   while (start < text.size()) {
@@ -99,6 +105,14 @@ std::string countLogFromCandump(const std::string& text, const std::string& name
     lastRxDropped = s.node.rxDropped;
     lastBad = s.node.badFrames;
     lastWheelLost = s.node.wheelFramesLost;
+    // the boundary as it happened (version-3 sets that say it is known), and the one before
+    // this sample's count (the previous set's, whether or not that set became a sample)
+    const bool isTimed = s.version >= 3U && (s.node.nodeFlags & node_flag::kBoundaryTimed) != 0U;
+    const double offset = isTimed ? static_cast<double>(s.node.boundaryOffsetUs) : std::nan("");
+    const double before = haveSet && s.tel.sampleIndex - lastSetIndex == 1U ? lastSetOffset : std::nan("");
+    haveSet = true;
+    lastSetIndex = s.tel.sampleIndex;
+    lastSetOffset = offset;
     if ((s.tel.status & core::status::kCountValid) == 0U) {
       ++notValid;
       continue;
@@ -127,19 +141,61 @@ std::string countLogFromCandump(const std::string& text, const std::string& name
     missing.push_back(static_cast<double>(s.tel.missingPulses));
     spurious.push_back(static_cast<double>(s.tel.spuriousEdges));
     faultIndex.push_back(s.tel.pulseFaultKind == 0U ? -1.0 : static_cast<double>(s.tel.pulseFaultIndex));
+    timed += isTimed ? 1U : 0U;
+    offsetUs.push_back(offset);
+    offsetBefore.push_back(before);
+    wheelFrames.push_back(s.version >= 3U ? static_cast<double>(s.node.wheelFrames) : std::nan(""));
   }
   if (lines == 0U) {
     return name + ": empty candump log";
   }
   if (out.t.empty()) {
-    return name + ": no complete flight-node telemetry set (TEL_SAMPLE..TEL_PULSE, ids 0x202..0x272) in " +
+    return name + ": no complete flight-node telemetry set (TEL_SAMPLE..TEL_TIMING, ids 0x202..0x2A2) in " +
            std::to_string(lines) + " frames";
   }
   if (haveConfig) {
     out.pulsesPerRev = static_cast<int>(p);
     out.tsSec = static_cast<double>(tsUs) * 1e-6;
-    for (double& t : out.t) {
-      t *= *out.tsSec;
+    // t: the sample boundary as it happened where the telemetry says it (the tick's nominal
+    // instant plus TEL_TIMING's offset: where the latched total was read), else the nominal one;
+    // t_nominal keeps the tick's. A count whose two boundaries are less than Ts/2 or more than
+    // 3 Ts/2 apart (a stall moved one of them that far) is not a count per Ts, as a count that
+    // spans several periods is not: it is left out and counted.
+    const double ts = *out.tsSec;
+    std::vector<char> keep(out.t.size(), 1);
+    double lastT = -1e300;
+    for (std::size_t i = 0; i < out.t.size(); ++i) {
+      const double tick = out.t[i] * ts;
+      const double at = std::isnan(offsetUs[i]) ? tick : tick + offsetUs[i] * 1e-6;
+      const double span =
+          std::isnan(offsetUs[i]) || std::isnan(offsetBefore[i]) ? ts : ts + (offsetUs[i] - offsetBefore[i]) * 1e-6;
+      if (span < 0.5 * ts || span > 1.5 * ts || at <= lastT) {
+        keep[i] = 0;
+        ++offPeriod;
+        continue;
+      }
+      lastT = at;
+      out.t[i] = at;
+      nominal.push_back(tick);
+    }
+    auto prune = [&](auto& v) {
+      std::size_t k = 0;
+      for (std::size_t i = 0; i < v.size(); ++i) {
+        if (keep[i] != 0) {
+          v[k++] = v[i];
+        }
+      }
+      v.resize(k);
+    };
+    prune(out.t);
+    prune(out.count);
+    for (auto* v : {&avgRpm, &status, &bandLo, &bandHi, &nodeFlags, &estRpm, &estUnc, &missing, &spurious, &faultIndex,
+                    &offsetUs, &wheelFrames}) {
+      prune(*v);
+    }
+    if (out.t.empty()) {
+      return name + ": no telemetry set whose sample spans one period (" + std::to_string(offPeriod) +
+             " with boundaries too far from their ticks)";
     }
     out.metadata["pulses_per_rev"] = std::to_string(p);
     char buf[32];
@@ -148,9 +204,12 @@ std::string countLogFromCandump(const std::string& text, const std::string& name
   } else {
     return name + ": no FSW_CONFIG frame (id 0x292): the log does not say P and Ts";
   }
-  out.extraColumns = {"avg_rpm", "status",          "band_lo",        "band_hi",        "node_flags",
-                      "est_rpm", "est_uncertainty", "missing_pulses", "spurious_edges", "pulse_fault_index"};
-  out.extra = {avgRpm, status, bandLo, bandHi, nodeFlags, estRpm, estUnc, missing, spurious, faultIndex};
+  out.extraColumns = {
+      "avg_rpm",         "status",         "band_lo",        "band_hi",           "node_flags", "est_rpm",
+      "est_uncertainty", "missing_pulses", "spurious_edges", "pulse_fault_index", "t_nominal",  "boundary_offset_us",
+      "wheel_frames"};
+  out.extra = {avgRpm,  status,   bandLo,     bandHi,  nodeFlags, estRpm,     estUnc,
+               missing, spurious, faultIndex, nominal, offsetUs,  wheelFrames};
   auto meta = [&](const char* k, std::uint64_t v) { out.metadata[k] = std::to_string(v); };
   out.metadata["source"] = "candump";
   meta("can_frames", lines);
@@ -168,6 +227,8 @@ std::string countLogFromCandump(const std::string& text, const std::string& name
   meta("can_other_frames", foreign);
   meta("can_config_frames", configFrames);
   meta("can_cut_last_line", cutLastLine);
+  meta("can_boundaries_timed", timed);
+  meta("can_samples_off_period", offPeriod);
   meta("fsw_rx_dropped", lastRxDropped);
   meta("fsw_bad_frames", lastBad);
   meta("fsw_wheel_frames_lost", lastWheelLost);

@@ -83,6 +83,9 @@ const TelemetryBinding kBindings[] = {
     bind<Tel<&TachoTelemetry::pulseFaultIndex>>(tel_pulse::kFaultIndex),
     bind<Tel<&TachoTelemetry::pulseFaultKind>>(tel_pulse::kFaultKind),
     bind<Tel<&TachoTelemetry::estimatorKind>>(tel_pulse::kEstimator),
+    bind<Node<&NodeCounters::boundaryOffsetUs>>(tel_timing::kBoundaryOffset),
+    bind<Node<&NodeCounters::boundaryEdgeUs>>(tel_timing::kBoundaryEdgeTime),
+    bind<Node<&NodeCounters::wheelFrames>>(tel_timing::kWheelFrames),
 };
 
 int partOf(Msg m) {
@@ -96,8 +99,9 @@ int partOf(Msg m) {
 
 }  // namespace
 
-const Msg kTelemetryParts[kTelemetryFrames] = {Msg::TelSample,   Msg::TelSpeed,  Msg::TelBand,     Msg::TelStatus,
-                                               Msg::TelCounters, Msg::TelFaults, Msg::TelEstimate, Msg::TelPulse};
+const Msg kTelemetryParts[kTelemetryFrames] = {Msg::TelSample,   Msg::TelSpeed,    Msg::TelBand,
+                                               Msg::TelStatus,   Msg::TelCounters, Msg::TelFaults,
+                                               Msg::TelEstimate, Msg::TelPulse,    Msg::TelTiming};
 
 const TelemetryBinding* telemetryBinding(const SignalDef& s) {
   for (const TelemetryBinding& b : kBindings) {
@@ -141,22 +145,20 @@ bool TelemetryAssembler::feed(const hal::CanFrame& f, const MessageDef& def, Tel
     parts_ = 0U;
     open_ = true;
   }
-  const std::uint8_t bit = static_cast<std::uint8_t>(1U << static_cast<unsigned>(part));
+  const auto bit = static_cast<std::uint16_t>(1U << static_cast<unsigned>(part));
   if ((parts_ & bit) != 0U) {
     ++duplicateFrames_;
     return false;
   }
-  parts_ = static_cast<std::uint8_t>(parts_ | bit);
+  parts_ = static_cast<std::uint16_t>(parts_ | bit);
   for (const SignalDef* sig : def.signals) {
     if (const TelemetryBinding* b = telemetryBinding(*sig)) {
       b->decode(f, *sig, cur_);
     }
   }
-  constexpr std::uint32_t kV1Parts = (1U << kTelemetryFramesV1) - 1U;
-  constexpr std::uint32_t kAllParts = (1U << kTelemetryFrames) - 1U;
   // a set is whole when every part its version has arrived (TEL_SPEED, part 2, says which)
   const bool versionKnown = (parts_ & 2U) != 0U;
-  const std::uint32_t need = versionKnown && cur_.version <= 1U ? kV1Parts : kAllParts;
+  const std::uint32_t need = (1U << (versionKnown ? telemetryPartsOf(cur_.version) : kTelemetryFrames)) - 1U;
   if ((parts_ & need) != need) {
     return false;
   }

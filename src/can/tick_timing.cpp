@@ -8,6 +8,16 @@ std::uint64_t boundaryTimingUs(std::uint64_t nominalUs, std::uint64_t frameUs, s
   return off + counterPeriodUs;
 }
 
+std::int32_t boundaryOffsetUs(std::uint64_t nominalUs, std::uint64_t frameUs) {
+  constexpr std::uint64_t kMax = (1U << 23U) - 1U;
+  if (frameUs >= nominalUs) {
+    const std::uint64_t d = frameUs - nominalUs;
+    return static_cast<std::int32_t>(d > kMax ? kMax : d);
+  }
+  const std::uint64_t d = nominalUs - frameUs;
+  return -static_cast<std::int32_t>(d > kMax + 1U ? kMax + 1U : d);
+}
+
 void TickTimingStats::record(std::uint64_t us) {
   const std::uint64_t bin = us / 1000U;
   ++bins_[bin < bins_.size() ? bin : bins_.size() - 1U];

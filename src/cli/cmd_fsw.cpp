@@ -2,7 +2,7 @@
 // (core::TickLatch + core::SpeedTask, the hardware-counter path: the tick latches a counter
 // register), fed from the wheel's WHEEL_COUNTER frames; a periodic sampling task on a POSIX
 // timer (timerfd, CLOCK_MONOTONIC; SCHED_FIFO with --realtime when permitted); the monitor;
-// telemetry out (six TEL_* frames per sample, events, heartbeat, the configuration).
+// telemetry out (nine TEL_* frames per sample, events, heartbeat, the configuration).
 //
 // Everything the bus does wrong is counted and flagged, never a crash: wrong DLC, unknown ids,
 // remote or extended frames (bad_frames), lost, duplicated or reordered wheel frames (by their
@@ -43,6 +43,11 @@ struct FswNode {
   bool uptimePrimed = false;
   can::SequenceTracker wheelSeq;
   std::uint64_t lastWheelFrameUs = 0U;
+  // the instant the register's total refers to: the receive time of the frame that carried it,
+  // and that frame's wheel-clock time of its last edge (TEL_TIMING)
+  std::uint64_t totalFrameUs = 0U;
+  std::uint32_t totalEdgeUs = 0U;
+  std::uint32_t wheelFramesThisSample = 0U;
   bool wheelSilent = false;
   std::uint64_t silentAfterUs = 50000U;
   // node counters and flags since the last sample
@@ -122,6 +127,11 @@ struct FswNode {
     }
     counters.wheelFramesLost = wheelSeq.lost();
     const auto count = static_cast<std::uint32_t>(can::getUnsigned(f, can::wheel_counter::kEdgeCount));
+    // the register holds this frame's total from now on (a restart keeps it: counting resumes
+    // from the new total), so its instant is this frame's
+    totalFrameUs = nowUs;
+    totalEdgeUs = static_cast<std::uint32_t>(can::getUnsigned(f, can::wheel_counter::kLastEdgeUs));
+    ++wheelFramesThisSample;
     if (!wheelPrimed) {
       wheelPrimed = true;
       lastWheelCount = count;
@@ -249,8 +259,9 @@ struct FswNode {
   void onTick(std::uint64_t expirations, std::uint64_t nowUs, std::uint64_t expectedUs) {
     const std::uint64_t late = nowUs > expectedUs ? nowUs - expectedUs : 0U;
     maxTickLateUs = late > 0xFFFFU ? 0xFFFFU : static_cast<std::uint32_t>(late > maxTickLateUs ? late : maxTickLateUs);
-    // the latched counter's instant is the last wheel frame's; the tick's nominal one `expectedUs`
-    const std::uint64_t timing = can::boundaryTimingUs(expectedUs, lastWheelFrameUs, counterPeriodUs);
+    // the latched counter's instant is that of the frame that carried its total; the tick's
+    // nominal one `expectedUs`
+    const std::uint64_t timing = can::boundaryTimingUs(expectedUs, totalFrameUs, counterPeriodUs);
     if (wheelPrimed) {
       maxTimingUs = timing > maxTimingUs ? timing : maxTimingUs;
       timingStats.record(timing);
@@ -289,7 +300,13 @@ struct FswNode {
       event(7U, t.sampleIndex, 1U);
     }
     counters.txDropped = port.stats().txDropped + port.stats().txErrors;
-    counters.nodeFlags = static_cast<std::uint16_t>(pendingFlags | (realtime ? can::node_flag::kRealtime : 0U));
+    // the boundary as it happened: where the latched total was read, against the nominal tick
+    counters.boundaryOffsetUs = wheelPrimed ? can::boundaryOffsetUs(expectedUs, totalFrameUs) : 0;
+    counters.boundaryEdgeUs = totalEdgeUs;
+    counters.wheelFrames = wheelFramesThisSample;
+    wheelFramesThisSample = 0U;
+    counters.nodeFlags = static_cast<std::uint16_t>(pendingFlags | (realtime ? can::node_flag::kRealtime : 0U) |
+                                                    (wheelPrimed ? can::node_flag::kBoundaryTimed : 0U));
     std::array<hal::CanFrame, can::kTelemetryFrames> fr{};
     can::encodeTelemetry(t, counters, telSeq++, fr);
     for (const auto& f : fr) {

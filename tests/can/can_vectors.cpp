@@ -86,13 +86,15 @@ int main(int argc, char** argv) {
     t.pulseFaultIndex = static_cast<std::uint16_t>(1023 - k);
     t.pulseFaultKind = static_cast<std::uint8_t>(k + 1);
     t.estimatorKind = static_cast<std::uint8_t>(k);
-    const can::NodeCounters n{1234U, 56U, 78U, 9U, 10U, 0x03FFU};
+    const can::NodeCounters n{
+        1234U, 56U, 78U, 9U, 10U, 0x03FFU, k == 1 ? -8388608 : 123456 - k, 0xFFFFFFU - static_cast<std::uint32_t>(k),
+        17U};
     std::array<hal::CanFrame, can::kTelemetryFrames> fr{};
     can::encodeTelemetry(t, n, static_cast<std::uint8_t>(250 + k), fr);
     const unsigned seq = 250U + static_cast<unsigned>(k);
     std::fprintf(exp, "%" PRIu32 " seq=%u sample_index=%" PRIu32 " count=%" PRIu32 "\n", fr[0].id, seq, t.sampleIndex,
                  t.count);
-    std::fprintf(exp, "%" PRIu32 " seq=%u avg_speed=%.17g periods=%u window_fill=%u version=2\n", fr[1].id, seq,
+    std::fprintf(exp, "%" PRIu32 " seq=%u avg_speed=%.17g periods=%u window_fill=%u version=3\n", fr[1].id, seq,
                  t.avgSpeedRpmQ16 / 65536.0, t.periods, t.windowFill);
     std::fprintf(exp, "%" PRIu32 " seq=%u band_lo=%" PRIu32 " band_hi=%" PRIu32 " consecutive_violations=%u\n",
                  fr[2].id, seq, t.bandLo, t.bandHi, t.consecutiveViolations);
@@ -113,6 +115,9 @@ int main(int argc, char** argv) {
                  " pulse_fault_index=%u pulse_fault_kind=%u estimator=%u\n",
                  fr[7].id, seq, t.missingPulses, t.spuriousEdges, t.droppedEdges, t.pulseFaultIndex, t.pulseFaultKind,
                  t.estimatorKind);
+    std::fprintf(
+        exp, "%" PRIu32 " seq=%u boundary_offset=%" PRId32 " boundary_edge_time=%" PRIu32 " wheel_frames=%" PRIu32 "\n",
+        fr[8].id, seq, n.boundaryOffsetUs, n.boundaryEdgeUs, n.wheelFrames);
     for (const hal::CanFrame& f : fr) {
       std::fprintf(log, "%s\n", can::formatCandumpLine(f, ts += 1000U, "vcan0").c_str());
     }

@@ -1,4 +1,5 @@
 // A recorded bus log decoded into the count-log contract; losses counted, bad input named.
+#include <cmath>
 #include <cstdio>
 #include <gtest/gtest.h>
 #include <string>
@@ -23,14 +24,16 @@ std::string configLine(std::uint32_t p, std::uint32_t tsUs, std::uint64_t ts) {
 }
 
 std::string setLines(std::uint32_t index, std::uint32_t count, std::uint64_t ts,
-                     int parts = static_cast<int>(kTelemetryFrames)) {
+                     int parts = static_cast<int>(kTelemetryFrames), const NodeCounters& node = NodeCounters{},
+                     std::uint8_t version = kProtocolVersion) {
   core::TachoTelemetry t{};
   t.sampleIndex = index;
   t.count = count;
   t.periods = 1;
   t.status = core::status::kCountValid;
   std::array<hal::CanFrame, kTelemetryFrames> fr{};
-  encodeTelemetry(t, NodeCounters{}, static_cast<std::uint8_t>(index), fr);
+  encodeTelemetry(t, node, static_cast<std::uint8_t>(index), fr);
+  putUnsigned(fr[1], tel_speed::kVersion, version);
   std::string s;
   for (int i = 0; i < parts; ++i)
     s += formatCandumpLine(fr[static_cast<std::size_t>(i)], ts + i, "vcan0") + "\n";
@@ -91,6 +94,61 @@ TEST(CandumpCountLog, TheEstimatorAndPulseHealthBecomeColumns) {
   EXPECT_DOUBLE_EQ(column("pulse_fault_index"), 11.0);
 }
 
+// Protocol version 3: TEL_TIMING says where the latched total was read against the tick's nominal
+// instant; that is the sample boundary the counts refer to, so it is t (t_nominal keeps the tick).
+// A set that does not know it (flag clear) and a version-2 set keep the nominal instant.
+TEST(CandumpCountLog, TheBoundaryAsItHappenedIsTheSampleTime) {
+  NodeCounters early{}, late{}, unknown{};
+  early.nodeFlags = node_flag::kBoundaryTimed;
+  early.boundaryOffsetUs = -1500;
+  late.nodeFlags = node_flag::kBoundaryTimed;
+  late.boundaryOffsetUs = 2000;
+  unknown.boundaryOffsetUs = 3000;  // not flagged as known: ignored
+  const int all = static_cast<int>(kTelemetryFrames);
+  const std::string text = configLine(18, 100000, 0) + setLines(1, 5, 10, all, early) + setLines(2, 6, 20, all, late) +
+                           setLines(3, 5, 30, all, unknown) +
+                           setLines(4, 6, 40, static_cast<int>(kTelemetryFramesV2), late, 2U);
+  io::CountLog log;
+  ASSERT_EQ(countLogFromCandump(text, "bus.log", log), "");
+  ASSERT_EQ(log.size(), 4U);
+  EXPECT_DOUBLE_EQ(log.t[0], 0.1 - 0.0015);
+  EXPECT_DOUBLE_EQ(log.t[1], 0.2 + 0.002);
+  EXPECT_DOUBLE_EQ(log.t[2], 0.3);
+  EXPECT_DOUBLE_EQ(log.t[3], 0.4) << "a version-2 set has no TEL_TIMING";
+  std::size_t nominal = 0, offset = 0;
+  for (std::size_t i = 0; i < log.extraColumns.size(); ++i) {
+    nominal = log.extraColumns[i] == "t_nominal" ? i : nominal;
+    offset = log.extraColumns[i] == "boundary_offset_us" ? i : offset;
+  }
+  ASSERT_NE(nominal, 0U);
+  EXPECT_DOUBLE_EQ(log.extra[nominal][1], 0.2);
+  EXPECT_DOUBLE_EQ(log.extra[offset][1], 2000.0);
+  EXPECT_TRUE(std::isnan(log.extra[offset][2]));
+  EXPECT_EQ(log.metadata["can_boundaries_timed"], "2");
+}
+
+// A count whose boundaries a stall moved to less than Ts/2 or more than 3 Ts/2 apart is not a count
+// per Ts (as a count spanning several periods is not): left out and counted, never mis-timed.
+TEST(CandumpCountLog, ACountThatDoesNotSpanAboutOnePeriodIsLeftOut) {
+  NodeCounters on{}, late{}, early{};
+  on.nodeFlags = late.nodeFlags = early.nodeFlags = node_flag::kBoundaryTimed;
+  late.boundaryOffsetUs = 60000;
+  early.boundaryOffsetUs = -50000;
+  const int all = static_cast<int>(kTelemetryFrames);
+  io::CountLog log;
+  // spans: sample 2 0.16 s (too long), sample 3 -0.01 s (too short), sample 4 0.15 s (kept: the bound)
+  ASSERT_EQ(countLogFromCandump(configLine(18, 100000, 0) + setLines(1, 5, 10, all, on) +
+                                    setLines(2, 6, 20, all, late) + setLines(3, 6, 30, all, early) +
+                                    setLines(4, 6, 40, all, on) + setLines(5, 6, 50, all, on),
+                                "bus.log", log),
+            "");
+  ASSERT_EQ(log.size(), 3U);
+  EXPECT_DOUBLE_EQ(log.t[0], 0.1);
+  EXPECT_DOUBLE_EQ(log.t[1], 0.4);
+  EXPECT_DOUBLE_EQ(log.t[2], 0.5);
+  EXPECT_EQ(log.metadata["can_samples_off_period"], "2");
+}
+
 TEST(CandumpCountLog, WithoutConfigTheLogCannotSayPAndTs) {
   io::CountLog log;
   const std::string err = countLogFromCandump(setLines(1, 5, 0), "bus.log", log);
@@ -101,7 +159,7 @@ TEST(CandumpCountLog, AConfigurationChangeIsNamedWithItsLine) {
   io::CountLog log;
   const std::string text = configLine(18, 100000, 0) + setLines(1, 5, 10) + configLine(36, 100000, 20);
   const std::string err = countLogFromCandump(text, "bus.log", log);
-  EXPECT_NE(err.find("bus.log:10:"), std::string::npos) << err;
+  EXPECT_NE(err.find("bus.log:11:"), std::string::npos) << err;
   EXPECT_NE(err.find("P 18 -> 36"), std::string::npos) << err;
 }
 
@@ -119,8 +177,8 @@ TEST(CandumpCountLog, PulsesPerRevBeyondTheCountLogIsRefusedWithItsLine) {
   std::string err = countLogFromCandump(configLine(35328, 100000, 0) + setLines(1, 5, 10), "bus.log", log);
   EXPECT_NE(err.find("bus.log:1: FSW_CONFIG with pulses_per_rev 35328"), std::string::npos) << err;
   err = countLogFromCandump(setLines(1, 5, 10) + configLine(1025, 100000, 20) + setLines(2, 5, 30), "bus.log", log);
-  // line 9: after the eight frames of a protocol-version-2 telemetry set
-  EXPECT_NE(err.find("bus.log:9: FSW_CONFIG with pulses_per_rev 1025"), std::string::npos) << err;
+  // line 10: after the nine frames of a protocol-version-3 telemetry set
+  EXPECT_NE(err.find("bus.log:10: FSW_CONFIG with pulses_per_rev 1025"), std::string::npos) << err;
   ASSERT_EQ(countLogFromCandump(configLine(1024, 100000, 0) + setLines(1, 5, 10) + setLines(2, 6, 20), "bus.log", log),
             "");
   EXPECT_EQ(log.pulsesPerRev, 1024);

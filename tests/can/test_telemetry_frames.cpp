@@ -50,7 +50,7 @@ struct Bus {
 
 TEST(TelemetryFrames, RoundTripEveryField) {
   std::array<hal::CanFrame, kTelemetryFrames> fr{};
-  encodeTelemetry(sample(77, 1234), NodeCounters{11, 12, 13, 14, 15, 0x0209}, 9, fr);
+  encodeTelemetry(sample(77, 1234), NodeCounters{11, 12, 13, 14, 15, 0x0209, -4321, 0xABCDEF, 3}, 9, fr);
   Bus b;
   for (const auto& f : fr)
     b.feed(f);
@@ -85,33 +85,47 @@ TEST(TelemetryFrames, RoundTripEveryField) {
   EXPECT_EQ(s.tel.pulseFaultIndex, 17U);
   EXPECT_EQ(s.tel.pulseFaultKind, 1U);
   EXPECT_EQ(s.tel.estimatorKind, 1U);
+  EXPECT_EQ(s.node.boundaryOffsetUs, -4321);
+  EXPECT_EQ(s.node.boundaryEdgeUs, 0xABCDEFU);
+  EXPECT_EQ(s.node.wheelFrames, 3U);
 }
 
-TEST(TelemetryFrames, AVersion1SetOfSixPartsStillDecodes) {
-  std::array<hal::CanFrame, kTelemetryFrames> fr{};
-  encodeTelemetry(sample(8, 321), NodeCounters{}, 4, fr);
-  putUnsigned(fr[1], tel_speed::kVersion, 1U);  // as a version-1 node sent it, without parts 7 and 8
-  Bus b;
-  for (std::size_t i = 0; i < kTelemetryFramesV1; ++i)
-    b.feed(fr[i]);
-  ASSERT_EQ(b.sets, 1);
-  EXPECT_EQ(b.last.version, 1U);
-  EXPECT_EQ(b.last.tel.count, 321U);
-  EXPECT_EQ(b.last.tel.missingPulses, 0U) << "a version-1 set carries no pulse health";
-}
-
-TEST(TelemetryFrames, AVersion2SetWithoutItsPulseHealthIsTruncated) {
-  std::array<hal::CanFrame, kTelemetryFrames> a{}, c{};
-  encodeTelemetry(sample(1, 10), NodeCounters{}, 1, a);
-  encodeTelemetry(sample(2, 11), NodeCounters{}, 2, c);
-  Bus b;
-  for (std::size_t i = 0; i < kTelemetryFramesV1; ++i)
-    b.feed(a[i]);  // TEL_ESTIMATE and TEL_PULSE of set 1 lost
-  EXPECT_EQ(b.sets, 0) << "a version-2 set is not whole without its last two parts";
-  for (const auto& f : c)
-    b.feed(f);
-  EXPECT_EQ(b.sets, 1);
-  EXPECT_EQ(b.a.truncated(), 1U);
+// Every layout version a log may hold: a set is whole with exactly the parts its TEL_SPEED.version
+// has (older logs still decode), and one short of them is truncated when the next set starts.
+TEST(TelemetryFrames, EachVersionIsWholeWithItsOwnPartsOnly) {
+  struct Case {
+    std::uint8_t version;
+    std::size_t partsSent;
+    bool whole;
+  };
+  const Case cases[] = {
+      {1U, kTelemetryFramesV1, true},
+      {2U, kTelemetryFramesV1, false},
+      {2U, kTelemetryFramesV2, true},
+      {kProtocolVersion, kTelemetryFramesV2, false},
+      {kProtocolVersion, kTelemetryFrames, true},
+  };
+  for (const Case& c : cases) {
+    SCOPED_TRACE("version " + std::to_string(c.version) + ", " + std::to_string(c.partsSent) + " parts");
+    std::array<hal::CanFrame, kTelemetryFrames> a{}, next{};
+    encodeTelemetry(sample(8, 321), NodeCounters{1, 2, 3, 4, 5, 6, -7, 8, 9}, 4, a);
+    putUnsigned(a[1], tel_speed::kVersion, c.version);  // as a node of that version sent it
+    encodeTelemetry(sample(9, 322), NodeCounters{}, 5, next);
+    Bus b;
+    for (std::size_t i = 0; i < c.partsSent; ++i)
+      b.feed(a[i]);
+    ASSERT_EQ(b.sets, c.whole ? 1 : 0);
+    if (c.whole) {
+      EXPECT_EQ(b.last.version, c.version);
+      EXPECT_EQ(b.last.tel.count, 321U);
+      EXPECT_EQ(b.last.tel.missingPulses, c.version >= 2U ? 2U : 0U) << "pulse health is version 2's";
+      EXPECT_EQ(b.last.node.boundaryOffsetUs, c.version >= 3U ? -7 : 0) << "the boundary is version 3's";
+    }
+    for (const auto& f : next)
+      b.feed(f);
+    EXPECT_EQ(b.a.truncated(), c.whole ? 0U : 1U);
+    EXPECT_EQ(b.last.tel.count, 322U);
+  }
 }
 
 TEST(TelemetryFrames, OrderOfPartsDoesNotMatter) {

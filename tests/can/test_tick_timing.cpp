@@ -43,5 +43,14 @@ TEST(TickTiming, TimingsBeyondTheLastBinReportTheLargest) {
   EXPECT_EQ(s.maxUs(), 386'682U);
 }
 
+// TEL_TIMING's offset: signed, the latched total's receive time minus the nominal tick,
+// saturated to the signal's 24 bits.
+TEST(TickTiming, TheBoundaryOffsetIsSignedAndSaturates) {
+  EXPECT_EQ(boundaryOffsetUs(5'000U, 3'500U), -1'500);
+  EXPECT_EQ(boundaryOffsetUs(5'000U, 7'000U), 2'000);
+  EXPECT_EQ(boundaryOffsetUs(20'000'000U, 1'000U), -(1 << 23));
+  EXPECT_EQ(boundaryOffsetUs(1'000U, 20'000'000U), (1 << 23) - 1);
+}
+
 }  // namespace
 }  // namespace rwtacho::can

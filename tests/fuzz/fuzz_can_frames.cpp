@@ -143,7 +143,7 @@ void checkFromFedFrames(const can::TelemetrySet& s, const std::vector<CanFrame>&
     }
     have[part] = have[part] || same;
   }
-  const std::size_t parts = s.version <= 1U ? can::kTelemetryFramesV1 : can::kTelemetryFrames;
+  const std::size_t parts = can::telemetryPartsOf(s.version);
   for (std::size_t p = 0; p < parts; ++p) {
     FUZZ_CHECK(have[p], "a completed set holds fields of part " + std::to_string(p + 1) +
                             " that no frame fed with its seq carried");

@@ -2,12 +2,15 @@
 # pulses, a dead pulse and a stuck counter; the flight node's monitor flags and latches each in
 # telemetry and clears after CMD_FSW_CLEAR_FAULT. Then a restarting and a silent wheel.
 # The flight node runs with the tick-timing bound d that 08_tick_timing.sh measured in this boot.
-# The band then widens by r d (1 + 1/window) counts, r the pulse rate at the window's boundaries
-# (the core bounds it by the reference plus the 6000 rpm plausibility limit times d), so only a
-# fault that changes a sample's count by more than that is flagged: at 3000 rpm, P = 18,
-# Ts = 0.2 s and d = 10-25 ms (QEMU on a loaded machine) that is 8-17 % of the count. The faults
-# are one edge in 3 missed or doubled (33 %), the dead pulse on a P = 4 tacho (25 %; one dead
-# pulse in 18 is 5.6 %, inside the band at such a d) and a stuck counter.
+# The band then widens by about r d (1 + 1/window) counts, r the pulse rate (the core bounds it by
+# the reference plus the 6000 rpm plausibility limit times d), which is d (1 + 1/window) / Ts of
+# the count: only a fault that changes a sample's count by more than that can be flagged. So Ts is
+# chosen from d and the fault's size f (one edge in 3 missed or doubled: 33 %; the dead pulse of a
+# P = 4 tacho: 25 %; a stuck counter: 100 %) so that the widening is at most f/2 (fault_ts below):
+# at d = 6 ms that is the 0.2 s floor, at d = 60 ms (QEMU on a loaded machine) 0.5 s for the 33 %
+# faults. The assertion is on the node's own band: the count the fault leaves is compared with
+# the healthy band the node published before the fault, and a fault left inside it fails the test
+# by name (the test's design, not the monitor, would then be wrong).
 set -e
 . "$(dirname "$0")/lib.inc"
 NAVG=8
@@ -16,9 +19,14 @@ D=$(tick_timing_us)
 effect() { cansend vcan0 "191#01$1$2$3"0000; }
 clear_fault() { cansend vcan0 302#01C1; }
 le16() { printf '%02X%02X' $(($1 % 256)) $(($1 / 256)); }
+# fault_ts D F MIN: the shortest Ts (whole tenths, at least MIN and 2 D, at most the core's 2 s)
+# whose band widening d (1 + 1/window) / Ts is at most half the fault's relative size F
+fault_ts() { awk -v d="$1" -v f="$2" -v min="$3" -v n=$NAVG 'BEGIN { f = f < 0 ? -f : f
+  t = 2 * (d / 1e6) * (1 + 1 / n) / (f / 2); if (t < 2 * d / 1e6) t = 2 * d / 1e6
+  t = int(t * 10 + 0.999) / 10; if (t < min) t = min; if (t > 2) t = 2; printf "%.1f\n", t }'; }
 run_fault_once() {  # NAME EFFECT PARAM_LE16 low|high RPM P CHANGE (the fault's relative count change) [MIN_TS]
   name=$1; RPM=$5; P=$6
-  TS=$(ts_for "$D" "${8:-0.2}")
+  TS=$(fault_ts "$D" "$7" "${8:-0.2}")
   hold=$(awk -v t="$TS" 'BEGIN { print int(8 * t * 1000) }')
   echo "$(cut -d" " -f1 /proc/uptime) $name: P $P, $RPM rpm, Ts $TS s, window $NAVG, tick-timing bound $D us, fault for $hold ms"
   candump -L vcan0 >bus_$name.log 2>/dev/null &
@@ -52,14 +60,18 @@ run_fault_once() {  # NAME EFFECT PARAM_LE16 low|high RPM P CHANGE (the fault's 
   low=$(awk -F, '/^[0-9]/ { if (int($4 / 8) % 2) n++ } END { print n + 0 }' log_$name.csv)
   high=$(awk -F, '/^[0-9]/ { if (int($4 / 16) % 2) n++ } END { print n + 0 }' log_$name.csv)
   echo "$name: violations low=$low high=$high latched-events=$latched cleared-events=$cleared clear-acks=$acked; $(grep -E 'tick_timing|samples' fsw_$name.txt | tr '\n' ' ')"
+  # the healthy band the node published just before the fault against the count the fault
+  # leaves: the fault must be outside it (else this test, not the monitor, is wrong)
+  verdict=$(awk -F, -v f="$7" -v n=$NAVG '/^[0-9]/ { k++; if (k == n + 2) { lo = $5; hi = $6; c = $2 } }
+    END { x = c * (1 + f); printf "healthy band %d..%d before the fault, count %d; the fault gives about %d counts: %s\n", lo, hi, c, x,
+      (x >= lo && x <= hi) ? "INSIDE" : "outside" }' log_$name.csv)
+  echo "$name: $verdict"
+  case $verdict in
+    *INSIDE) fail "$name: the fault leaves the count inside the node's own band (Ts $TS s too short for the tick-timing bound $D us)" ;;
+  esac
   if [ "$latched" -lt 1 ]; then
     awk -F, '/^[0-9]/ { print "  t " $1 " count " $2 " band " $5 ".." $6 " status " $4 }' log_$name.csv
-    # tell a monitor that missed a fault from a machine whose tick timing hides it: the healthy
-    # band the node published just before the fault against the count the fault leaves
-    awk -F, -v f="$7" -v n=$NAVG '/^[0-9]/ { k++; if (k == n + 2) { lo = $5; hi = $6; c = $2 } }
-      END { x = c * (1 + f); printf "  healthy band %d..%d before the fault; the fault gives about %d counts: %s\n", lo, hi, x,
-        (x >= lo && x <= hi) ? "INSIDE the band: the tick timing of this machine is too poor to test this fault" : "outside the band: the monitor should have flagged it" }' log_$name.csv
-    fail "$name: the monitor never latched (tick-timing bound $D us)"
+    fail "$name: the monitor never latched a fault outside its own band (tick-timing bound $D us)"
   fi
   [ "$acked" -ge 1 ] || fail "$name: the clear command was not acknowledged"
   [ "$(kv fsw_$name.txt fault_latched)" -eq 0 ] || fail "$name: still latched after the clear"

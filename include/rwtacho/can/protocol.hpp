@@ -1,4 +1,4 @@
-// The rwtacho CAN protocol, version 1: the one source table of every message and signal.
+// The rwtacho CAN protocol (version kProtocolVersion): the one source table of every message and signal.
 // docs/can-protocol.md explains it; the DBC (docs/rwtacho.dbc) and the encoders/decoders
 // (can/signal_codec.hpp) are both generated from this table, and a test checks that the
 // committed DBC equals the generated one, so they cannot drift apart.
@@ -21,8 +21,9 @@
 namespace rwtacho::can {
 
 /// 2: the telemetry set grew from six frames to eight (TEL_ESTIMATE, TEL_PULSE appended; the
-/// first six unchanged but for TEL_SPEED.version). A receiver decodes version-1 sets too.
-inline constexpr std::uint8_t kProtocolVersion = 2U;
+/// first six unchanged but for TEL_SPEED.version). 3: a ninth, TEL_TIMING (the instant the
+/// latched total refers to). A receiver decodes version-1 and version-2 sets too.
+inline constexpr std::uint8_t kProtocolVersion = 3U;
 inline constexpr std::uint8_t kWheelNode = 1U;
 inline constexpr std::uint8_t kFswNode = 2U;
 
@@ -40,6 +41,7 @@ enum class Msg : std::uint8_t {
   TelFaults = 0x25,
   TelEstimate = 0x26,
   TelPulse = 0x27,
+  TelTiming = 0x2A,
   FswHeartbeat = 0x28,
   FswConfig = 0x29,
   CmdWheelSpeed = 0x18,
@@ -164,7 +166,7 @@ inline constexpr SignalDef kPeriods =
     field("periods", 40, 8, "", "sampling periods the count spans (1 unless the task overran)");
 inline constexpr SignalDef kWindowFill = field("window_fill", 48, 8, "", "entries in the moving average");
 inline constexpr SignalDef kVersion =
-    field("version", 56, 8, "", "telemetry layout version (2: eight parts; 1: the first six only)");
+    field("version", 56, 8, "", "telemetry layout version (3: nine parts; 2: the first eight; 1: the first six)");
 inline constexpr const SignalDef* kSignals[] = {&kSeq, &kAvgSpeed, &kPeriods, &kWindowFill, &kVersion};
 }  // namespace tel_speed
 
@@ -232,6 +234,20 @@ inline constexpr SignalDef kEstimator = field("estimator", 60, 4, "", "the estim
 inline constexpr const SignalDef* kSignals[] = {&kSeq,        &kMissingPulses, &kSpuriousEdges, &kDroppedEdges,
                                                 &kFaultIndex, &kFaultKind,     &kEstimator};
 }  // namespace tel_pulse
+
+/// The sample boundary as it happened: the latched total is the one a wheel counter frame carried,
+/// read by the wheel at (about) that frame's kernel receive time, not at the tick's nominal instant.
+namespace tel_timing {
+inline constexpr SignalDef kBoundaryOffset =
+    scaled("boundary_offset", 8, 24, true, "1", "us",
+           "kernel receive time of the wheel frame whose total this sample latched, minus the tick's nominal "
+           "instant (node clock; node_flags bit 11 says it is known)");
+inline constexpr SignalDef kBoundaryEdgeTime =
+    rolling("boundary_edge_time", 32, 24, "us", "that frame's last_edge_time: wheel clock at the last edge counted");
+inline constexpr SignalDef kWheelFrames =
+    field("wheel_frames", 56, 8, "frames", "wheel counter frames received during this sample");
+inline constexpr const SignalDef* kSignals[] = {&kSeq, &kBoundaryOffset, &kBoundaryEdgeTime, &kWheelFrames};
+}  // namespace tel_timing
 
 namespace fsw_event {
 inline constexpr SignalDef kCode = field("code", 8, 8, "", "what happened",
@@ -322,21 +338,23 @@ inline constexpr MessageDef kMessages[] = {
     {Msg::CmdWheelEffect, kWheelNode, "CMD_WHEEL_EFFECT", 8, 0, Sender::Ground, signalsOf(cmd_wheel_effect::kSignals),
      "inject an effect into the simulated wheel"},
     {Msg::TelSample, kFswNode, "TEL_SAMPLE", 8, 100, Sender::Fsw, signalsOf(tel_sample::kSignals),
-     "telemetry 1/8: the sample and its count (sent every Ts; 100 ms by default)"},
+     "telemetry 1/9: the sample and its count (sent every Ts; 100 ms by default)"},
     {Msg::TelSpeed, kFswNode, "TEL_SPEED", 8, 100, Sender::Fsw, signalsOf(tel_speed::kSignals),
-     "telemetry 2/8: the averaged speed"},
+     "telemetry 2/9: the averaged speed"},
     {Msg::TelBand, kFswNode, "TEL_BAND", 8, 100, Sender::Fsw, signalsOf(tel_band::kSignals),
-     "telemetry 3/8: the monitor's band"},
+     "telemetry 3/9: the monitor's band"},
     {Msg::TelStatus, kFswNode, "TEL_STATUS", 8, 100, Sender::Fsw, signalsOf(tel_status::kSignals),
-     "telemetry 4/8: status bits"},
+     "telemetry 4/9: status bits"},
     {Msg::TelCounters, kFswNode, "TEL_COUNTERS", 8, 100, Sender::Fsw, signalsOf(tel_counters::kSignals),
-     "telemetry 5/8: node fault counters"},
+     "telemetry 5/9: node fault counters"},
     {Msg::TelFaults, kFswNode, "TEL_FAULTS", 8, 100, Sender::Fsw, signalsOf(tel_faults::kSignals),
-     "telemetry 6/8: monitor violation totals and transmit drops"},
+     "telemetry 6/9: monitor violation totals and transmit drops"},
     {Msg::TelEstimate, kFswNode, "TEL_ESTIMATE", 8, 100, Sender::Fsw, signalsOf(tel_estimate::kSignals),
-     "telemetry 7/8: the configured estimator's speed and the bound it claims (issue 11)"},
+     "telemetry 7/9: the configured estimator's speed and the bound it claims (issue 11)"},
     {Msg::TelPulse, kFswNode, "TEL_PULSE", 8, 100, Sender::Fsw, signalsOf(tel_pulse::kSignals),
-     "telemetry 8/8: pulse health (issue 11)"},
+     "telemetry 8/9: pulse health (issue 11)"},
+    {Msg::TelTiming, kFswNode, "TEL_TIMING", 8, 100, Sender::Fsw, signalsOf(tel_timing::kSignals),
+     "telemetry 9/9: the instant the latched total refers to (the sample boundary as it happened)"},
     {Msg::FswHeartbeat, kFswNode, "FSW_HEARTBEAT", 8, 1000, Sender::Fsw, signalsOf(fsw_heartbeat::kSignals),
      "flight node alive"},
     {Msg::FswConfig, kFswNode, "FSW_CONFIG", 8, 1000, Sender::Fsw, signalsOf(config_fields::kSignals),
@@ -369,6 +387,9 @@ inline constexpr std::uint16_t kInterfaceDown = 1U << 9;    ///< the interface w
 /// arrived too long before the tick, or the timer woke late): the sample boundary is off by more
 /// than the band allows for, so a band verdict on this sample or the next is not the tacho's.
 inline constexpr std::uint16_t kTickTimingExceeded = 1U << 10;
+/// TEL_TIMING of this sample holds the latched total's receive time and wheel-clock edge time
+/// (clear before the first wheel frame, and after a wheel restart until its next frame).
+inline constexpr std::uint16_t kBoundaryTimed = 1U << 11;
 }  // namespace node_flag
 
 /// The message definition for a received id, or nullptr (an unknown id).

@@ -1,4 +1,4 @@
-// The flight node's per-sample telemetry on the bus: eight frames (TEL_SAMPLE .. TEL_PULSE) that
+// The flight node's per-sample telemetry on the bus: nine frames (TEL_SAMPLE .. TEL_TIMING) that
 // share one sequence number; the encoder from core::TachoTelemetry and the receiver's
 // reassembler, which counts incomplete (truncated) sets, lost sets, duplicates and reordering.
 #pragma once
@@ -13,9 +13,15 @@
 
 namespace rwtacho::can {
 
-inline constexpr std::uint32_t kTelemetryFrames = 8U;
+inline constexpr std::uint32_t kTelemetryFrames = 9U;
 /// A version-1 set (recorded before TEL_ESTIMATE and TEL_PULSE) has only the first six parts.
 inline constexpr std::uint32_t kTelemetryFramesV1 = 6U;
+/// A version-2 set (recorded before TEL_TIMING) has the first eight.
+inline constexpr std::uint32_t kTelemetryFramesV2 = 8U;
+/// The parts a set of layout `version` has (0 and unknown future versions: all this one knows).
+constexpr std::uint32_t telemetryPartsOf(std::uint8_t version) {
+  return version == 1U ? kTelemetryFramesV1 : version == 2U ? kTelemetryFramesV2 : kTelemetryFrames;
+}
 
 /// What the flight node adds to the core's telemetry (totals since start).
 struct NodeCounters {
@@ -25,6 +31,10 @@ struct NodeCounters {
   std::uint32_t wheelFramesDisordered;
   std::uint32_t txDropped;
   std::uint16_t nodeFlags;  ///< node_flag:: bits
+  /// TEL_TIMING: receive time of the latched total's frame minus the tick's nominal instant, us
+  std::int32_t boundaryOffsetUs;
+  std::uint32_t boundaryEdgeUs;  ///< that frame's last_edge_time (wheel clock, mod 2^24 us)
+  std::uint32_t wheelFrames;     ///< wheel counter frames received during the sample
 };
 
 /// One telemetry set as the bus carries it: the core's telemetry and the node's counters, each
@@ -67,7 +77,7 @@ class TelemetryAssembler {
 
  private:
   TelemetrySet cur_{};
-  std::uint8_t parts_ = 0U;  // bit i: TEL part i received for cur_.seq
+  std::uint16_t parts_ = 0U;  // bit i: TEL part i received for cur_.seq
   bool open_ = false;
   bool haveLast_ = false;
   std::uint8_t lastComplete_ = 0U;

@@ -15,6 +15,10 @@ namespace rwtacho::can {
 /// they are then the latched ones, and `frameUs` says so.
 std::uint64_t boundaryTimingUs(std::uint64_t nominalUs, std::uint64_t frameUs, std::uint32_t counterPeriodUs);
 
+/// The boundary's signed offset, us: `frameUs - nominalUs` (negative: the latched total was read
+/// before the nominal instant), saturated to TEL_TIMING.boundary_offset's +-2^23 us.
+std::int32_t boundaryOffsetUs(std::uint64_t nominalUs, std::uint64_t frameUs);
+
 /// The timings of a run in 1 ms bins (the last: 255 ms and more) and the largest.
 class TickTimingStats {
  public:

@@ -1,20 +1,22 @@
 #!/usr/bin/env bash
 # Host check after the VM: rwtacho analyze reads the real candump -L log the guest recorded in
-# tests/vm/10_e2e_speeds.sh (600 rpm, theta_e = 1 deg, telemetry frames only) and gives a verdict.
-# What it names is printed, not asserted: the VM's sampling ticks are off by milliseconds
-# (tests/vm/08_tick_timing.sh), which at 600 rpm is several degrees of wheel angle against 1 deg of
-# misplacement, and a few dozen samples are far fewer than nonuniformity's 17 parameters need
-# (docs/analysis.md), so the analysis rightly names sampling jitter there.
+# tests/vm/10_e2e_speeds.sh (600 rpm, theta_e = 1 deg, Ts = 0.1 s, telemetry frames only). Each
+# sample is placed at the boundary it had (TEL_TIMING, protocol version 3): the node's tick timing
+# (about 1 ms, 4 deg of wheel angle at 600 rpm) is then accounted for, and the analysis must not
+# name sampling jitter. The same counts at their ticks' nominal instants are analysed too, and
+# what that names (sampling_jitter: the node's boundaries did move) is printed. Nonuniformity
+# cannot be named here: 600 rpm at P = 18 and Ts = 0.1 s is exactly one revolution per sample,
+# every pulse in every count (14_analyze_telemetry.sh tests it, at 611 rpm).
 # Usage: 10_analyze.sh FILES_DIR BUILD_DIR
 set -euo pipefail
-files=${1:?FILES_DIR}; build=${2:?BUILD_DIR}
-log="$files/tel_600.log"
-[[ -s $log ]] || { echo "10_analyze: the guest printed no tel_600.log" >&2; exit 1; }
-out=$(mktemp -d)
-trap 'rm -rf "$out"' EXIT
-"$build/src/cli/rwtacho" analyze "$log" --diagnose --quiet --json "$out/a.json" ||
-  { echo "10_analyze: rwtacho analyze failed on the recorded log" >&2; exit 1; }
-n=$(sed -n 's/.*"samples": *\([0-9]*\).*/\1/p' "$out/a.json" | head -n1)
-verdict=$(sed -n 's/.*"verdict": *"\([^"]*\)".*/\1/p' "$out/a.json" | head -n1)
-echo "10_analyze: $n samples from the recorded candump -L log; verdict: $verdict"
-[[ ${n:-0} -ge 15 ]] || { echo "10_analyze: only ${n:-0} samples decoded" >&2; exit 1; }
+. "$(dirname "$0")/lib.inc"
+check_init 10_analyze "$@"
+need tel_600.log
+"$build/src/cli/rwtacho" record --decode "$files/tel_600.log" --out "$out/b.csv" || die "decoding the recorded log"
+# the same counts at the ticks' nominal instants (column t_nominal as t)
+awk -F, 'BEGIN { OFS = "," } /^#/ { print; next }
+  /^t,/ { for (i = 1; i <= NF; i++) if ($i == "t_nominal") c = i; print; next } { $1 = $c; print }' "$out/b.csv" >"$out/n.csv"
+analyze "$out/n.csv" nominal
+analyze "$out/b.csv" boundaries
+[[ ${samples:-0} -ge 15 ]] || die "only ${samples:-0} samples decoded"
+[[ $verdict != *sampling_jitter* ]] || die "with each sample at its boundary the analysis still names sampling jitter"

@@ -4,14 +4,8 @@
 # clock) must name nonuniformity first.
 # Usage: 12_analyze_wheel.sh FILES_DIR BUILD_DIR
 set -euo pipefail
-files=${1:?FILES_DIR}; build=${2:?BUILD_DIR}
-log="$files/wheel_clock.csv"
-[[ -s $log ]] || { echo "12_analyze_wheel: the guest printed no wheel_clock.csv" >&2; exit 1; }
-out=$(mktemp -d)
-trap 'rm -rf "$out"' EXIT
-"$build/src/cli/rwtacho" analyze "$log" --diagnose --quiet --json "$out/a.json" ||
-  { echo "12_analyze_wheel: rwtacho analyze failed on the decoded wheel log" >&2; exit 1; }
-verdict=$(sed -n 's/.*"verdict": *"\([^"]*\)".*/\1/p' "$out/a.json" | head -n1)
-echo "12_analyze_wheel: $(sed -n 's/.*"samples": *\([0-9]*\).*/\1/p' "$out/a.json" | head -n1) samples; verdict: $verdict"
-[[ $verdict == "missing effect: nonuniformity"* ]] ||
-  { echo "12_analyze_wheel: the analysis does not name nonuniformity first" >&2; exit 1; }
+. "$(dirname "$0")/lib.inc"
+check_init 12_analyze_wheel "$@"
+need wheel_clock.csv
+analyze "$files/wheel_clock.csv" wheel_clock
+[[ $verdict == "missing effect: nonuniformity"* ]] || die "the analysis does not name nonuniformity first"
