@@ -4,8 +4,9 @@
 # usage: run_tutorial.sh REPO_ROOT DOC.md [DOC.md ...]
 # Several tutorials share one copy and its build directory (a fresh build of the tool costs
 # minutes of CI, an incremental one seconds): before each tutorial after the first, the sources
-# are reset to the repository's (files the last tutorial changed are copied back, files it added
-# are removed; build/ stays), so each tutorial runs as it would on its own.
+# are reset to a snapshot taken at the start (files the last tutorial changed are copied back,
+# files it added are removed; build/ stays), so each tutorial runs as it would on its own, and
+# a change to the repository during the run does not leak in. Each tutorial's time is printed.
 set -euo pipefail
 repo=$(cd "$1" && pwd)
 shift
@@ -15,7 +16,8 @@ for d in "$@"; do
 done
 work=$(mktemp -d "${TMPDIR:-/tmp}/rwtacho-tutorial.XXXXXX")
 list="$work.files"
-trap 'rm -rf "$work" "$list"' EXIT
+pristine="$work.snapshot"
+trap 'rm -rf "$work" "$list" "$pristine"' EXIT
 # the sources as a new user would have them (tracked files when this is a git checkout, else
 # everything but build outputs)
 if git -C "$repo" rev-parse --is-inside-work-tree > /dev/null 2>&1; then
@@ -23,7 +25,9 @@ if git -C "$repo" rev-parse --is-inside-work-tree > /dev/null 2>&1; then
 else
   (cd "$repo" && find . \( -path ./build -o -path ./out \) -prune -o -type f -print0) > "$list"
 fi
-(cd "$repo" && xargs -0 cp --parents -t "$work" < "$list")
+mkdir -p "$pristine"
+(cd "$repo" && xargs -0 cp --parents -t "$pristine" < "$list")
+(cd "$pristine" && xargs -0 cp --parents -t "$work" < "$list")
 
 reset_sources() {
   # remove what the last tutorial added (outside build/), copy back what it changed; unchanged
@@ -34,7 +38,7 @@ reset_sources() {
     comm -23 - "$keep" | (cd "$work" && xargs -r -d '\n' rm -f)
   rm -f "$keep"
   while IFS= read -r -d '' f; do
-    if ! cmp -s "$repo/$f" "$work/$f"; then
+    if ! cmp -s "$pristine/$f" "$work/$f"; then
       cp --parents -t "$work" "$f"
     fi
   done < "$list"
@@ -43,7 +47,7 @@ reset_sources() {
 first=1
 for doc in "$@"; do
   if [ "$first" -eq 0 ]; then
-    (cd "$repo" && reset_sources)
+    (cd "$pristine" && reset_sources)
   fi
   first=0
   script="$work/.tutorial.sh"
@@ -56,5 +60,6 @@ for doc in "$@"; do
     exit 2
   fi
   echo "== $doc"
-  (cd "$work" && bash "$script")
+  start=$SECONDS
+  (cd "$work" && bash "$script" && echo "== $doc: passed in $((SECONDS - start)) s wall, CPU (user, sys) $(times | tail -n 1)")
 done
