@@ -17,7 +17,7 @@ done
 work=$(mktemp -d "${TMPDIR:-/tmp}/rwtacho-tutorial.XXXXXX")
 list="$work.files"
 pristine="$work.snapshot"
-trap 'rm -rf "$work" "$list" "$pristine"' EXIT
+trap 'rm -rf "$work" "$list" "$list.times" "$pristine"' EXIT
 # the sources as a new user would have them (tracked files when this is a git checkout, else
 # everything but build outputs)
 if git -C "$repo" rev-parse --is-inside-work-tree > /dev/null 2>&1; then
@@ -61,5 +61,10 @@ for doc in "$@"; do
   fi
   echo "== $doc"
   start=$SECONDS
-  (cd "$work" && bash "$script" && echo "== $doc: passed in $((SECONDS - start)) s wall, CPU (user, sys) $(times | tail -n 1)")
+  (
+    cd "$work"
+    bash "$script"
+    times > "$list.times"  # the children's CPU time is its second line (no subshell may run times)
+    echo "== $doc: passed in $((SECONDS - start)) s wall, CPU (user, sys) $(tail -n 1 "$list.times")"
+  )
 done
