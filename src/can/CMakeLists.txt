@@ -1,9 +1,10 @@
 # The CAN protocol (include/rwtacho/can/): one table -> encoders/decoders and the DBC.
 #   rwtacho_can_proto  heap-free, float-free: table, signal codec, sequence accounting, telemetry frames,
-#                      the node's tick-timing measurement
+#                      the node's tick-timing measurement, edge events as edge-ring entries
 #   rwtacho_can        host: the DBC writer, candump -L logs and their decoding into count logs
 #   rwtacho_dbcgen     prints the DBC (docs/rwtacho.dbc)
-add_library(rwtacho_can_proto STATIC protocol.cpp signal_codec.cpp sequence.cpp telemetry_frames.cpp tick_timing.cpp)
+add_library(rwtacho_can_proto STATIC protocol.cpp signal_codec.cpp sequence.cpp telemetry_frames.cpp tick_timing.cpp
+                                     edge_events.cpp)
 target_include_directories(rwtacho_can_proto PUBLIC ${PROJECT_SOURCE_DIR}/include)
 target_link_libraries(rwtacho_can_proto PUBLIC rwtacho_hal rwtacho_core)
 rwtacho_host_target(rwtacho_can_proto)

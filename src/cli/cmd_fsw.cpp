@@ -1,6 +1,8 @@
 // rwtacho fsw: the flight node on a CAN bus. The same flight core as the OBC build
 // (core::TickLatch + core::SpeedTask, the hardware-counter path: the tick latches a counter
-// register), fed from the wheel's WHEEL_COUNTER frames; a periodic sampling task on a POSIX
+// register), fed from the wheel's WHEEL_COUNTER frames, and with --estimator a capture estimator
+// through the capture path (core::EdgeRing + core::CapturePath: the WHEEL_EDGES edge events with
+// their wheel-clock times, the wheel's clock as the capture timer); a periodic sampling task on a POSIX
 // timer (timerfd, CLOCK_MONOTONIC; SCHED_FIFO with --realtime when permitted); the monitor;
 // telemetry out (nine TEL_* frames per sample, events, heartbeat, the configuration).
 //
@@ -18,10 +20,13 @@
 #include "args.hpp"
 #include "can_node.hpp"
 #include "commands.hpp"
+#include "rwtacho/can/edge_events.hpp"
 #include "rwtacho/can/sequence.hpp"
 #include "rwtacho/can/signal_codec.hpp"
 #include "rwtacho/can/telemetry_frames.hpp"
 #include "rwtacho/can/tick_timing.hpp"
+#include "rwtacho/core/capture_path.hpp"
+#include "rwtacho/core/edge_ring.hpp"
 #include "rwtacho/core/pulse_counter.hpp"
 #include "rwtacho/core/speed_task.hpp"
 #include "rwtacho/io/atomic_file.hpp"
@@ -29,10 +34,21 @@
 namespace rwtacho::cli {
 namespace {
 
+/// The wheel's clock as the capture timer: WHEEL_EDGES and WHEEL_COUNTER times are microseconds
+/// modulo 2^24.
+constexpr core::CaptureTimer kWheelClock{1'000'000U, 24U};
+
 struct FswNode {
   platform::linux_can::SocketCanPort port;
   core::TickLatch<> latch;
   core::SpeedTask<> task;
+  // the capture path (--estimator calibrated|t_method|mt_method): the edges of the wheel's
+  // WHEEL_EDGES frames in the ring, the latched total's wheel-clock time as the tick's timer value
+  core::EdgeRing<> ring;
+  core::CapturePath capture{ring, kWheelClock};
+  core::TickLatch<> timerLatch;
+  bool useCapture = false;
+  std::uint64_t edgesQueued = 0U, edgeFrames = 0U;
   core::TachoConfig cfg{};
   std::uint32_t counterPeriodUs = 1000U;
   // the counter register rebuilt from the wheel's frames
@@ -146,6 +162,19 @@ struct FswNode {
     reg += delta;
   }
 
+  void onWheelEdges(const hal::CanFrame& f) {
+    ++edgeFrames;
+    if (!useCapture || !wheelPrimed) {
+      return;  // numbered against the register only once a counter frame said its total
+    }
+    can::EdgeEvent e[2];
+    const std::uint32_t n = can::edgesToCount(f, reg, lastWheelCount, e);
+    for (std::uint32_t k = 0U; k < n; ++k) {
+      ring.ISR_push(e[k].seq, e[k].timeUs);  // the capture "ISR": the edge and its time
+      ++edgesQueued;
+    }
+  }
+
   void onWheelRestart(std::uint64_t) {
     ++wheelRestarts;
     pendingFlags |= can::node_flag::kWheelRestarted;
@@ -242,6 +271,7 @@ struct FswNode {
       switch (def->msg) {
         case can::Msg::WheelCounter: onWheelCounter(f, now); break;
         case can::Msg::WheelHeartbeat: onWheelHeartbeat(f, now); break;
+        case can::Msg::WheelEdges: onWheelEdges(f); break;
         case can::Msg::CmdFswClearFault:
         case can::Msg::CmdFswConfigure: onCommand(*def, f); break;
         default: break;  // other nodes' traffic (another flight node's telemetry, acks)
@@ -271,10 +301,14 @@ struct FswNode {
       pendingFlags |= can::node_flag::kTickTimingExceeded;
     }
     // The tick "ISR": one latch per expiration, so missed ticks show as a gap in the sequence.
+    // With a capture estimator the timer latch takes the wheel-clock time of the latched total's
+    // last edge: the edges numbered up to the register's value are exactly those at or before it.
     for (std::uint64_t i = 0U; i < expirations && i < 64U; ++i) {
       latch.ISR_onTick(reg);
+      timerLatch.ISR_onTick(totalEdgeUs);
     }
-    const core::TachoTelemetry& t = task.step(latch.read());
+    const core::TachoTelemetry& t =
+        useCapture ? task.sampleWithCapture(latch.read(), timerLatch.read()) : task.step(latch.read());
     const bool silent = wheelPrimed && nowUs - lastWheelFrameUs > silentAfterUs;
     if (silent != wheelSilent) {
       wheelSilent = silent;
@@ -329,7 +363,10 @@ int cmdFsw(int argc, char** argv) {
   std::optional<std::int64_t> pulses, window, counterPeriod, maxRpm, silentMs;
   std::optional<double> ts, thetaE, duration;
   bool wantRealtime = false;
-  ArgParser ap("fsw", "[--can IFACE] [--pulses-per-rev P] [--ts S] [--window N] [--theta-e DEG] [--realtime]",
+  std::optional<std::string> estimator;
+  ArgParser ap("fsw",
+               "[--can IFACE] [--pulses-per-rev P] [--ts S] [--window N] [--theta-e DEG] [--estimator NAME] "
+               "[--realtime]",
                "The flight node: the flight core counting the wheel's WHEEL_COUNTER frames, sampled by a\n"
                "POSIX timer, with the monitor; telemetry, events and heartbeat on the bus\n"
                "(docs/can-protocol.md). Runs until SIGINT/SIGTERM or --duration.\n"
@@ -346,6 +383,10 @@ int cmdFsw(int argc, char** argv) {
              "tick-timing bound: latched counter age + timer lateness allowed (default: counter period + 2000)",
              tickTiming);
   ap.integer("--wheel-silent-ms", "MS", "no wheel frame for this long: the wheel is silent (default 50)", silentMs);
+  ap.text("--estimator", "NAME",
+          "moving_average (default: counts only), or a capture estimator fed from the wheel's WHEEL_EDGES "
+          "(rwtacho wheel --edge-events): calibrated, t_method, mt_method",
+          estimator);
   ap.flag("--realtime", "run the sampling task SCHED_FIFO when permitted (a warning otherwise)", wantRealtime);
   ap.real("--duration", "S", "stop after S seconds", duration);
   ap.text("--summary", "FILE", "write the node's counters as key=value lines at exit", summary);
@@ -375,6 +416,21 @@ int cmdFsw(int argc, char** argv) {
   n.tickTimingBoundUs =
       static_cast<std::uint32_t>(tickTiming.value_or(static_cast<std::int64_t>(n.counterPeriodUs) + 2000));
   n.cfg.tickTimingUs = n.tickTimingBoundUs;  // the band covers the node's measured-and-checked tick timing
+  const std::string est = estimator.value_or("moving_average");
+  if (est == "calibrated") {
+    n.cfg.estimator = core::EstimatorKind::Calibrated;
+  } else if (est == "t_method") {
+    n.cfg.estimator = core::EstimatorKind::TMethod;
+  } else if (est == "mt_method") {
+    n.cfg.estimator = core::EstimatorKind::MtMethod;
+  } else if (est != "moving_average") {
+    return usageError("fsw",
+                      "--estimator must be moving_average, calibrated, t_method or mt_method, not '" + est + "'");
+  }
+  n.useCapture = n.cfg.estimator != core::EstimatorKind::MovingAverage;
+  if (n.useCapture) {
+    n.task.attachCapture(&n.capture);  // the wheel's clock is the capture timer
+  }
   n.silentAfterUs = static_cast<std::uint64_t>(silentMs.value_or(50)) * 1000U;
   const core::ConfigError ce = n.task.configure(n.cfg);
   if (ce != core::ConfigError::Ok) {
@@ -430,14 +486,14 @@ int cmdFsw(int argc, char** argv) {
   ::close(tfd);
   const auto& st = n.port.stats();
   const auto& t = n.task.telemetry();
-  char buf[1024];
+  char buf[1280];
   std::snprintf(buf, sizeof buf,
                 "samples=%u\ntelemetry_sets_sent=%llu\nevents_sent=%llu\nviolations_low=%u\nviolations_high=%u\n"
                 "fault_latched=%d\nmax_consecutive_violations=%u\noverrun_ticks=%u\nrx_frames=%llu\nrx_dropped=%u\n"
                 "bad_frames=%u\nwheel_frames_lost=%u\nwheel_frames_disordered=%u\nwheel_restarts=%llu\n"
                 "tx_dropped=%u\ntx_errors=%u\ndown_events=%u\nerror_frames=%u\ncommands=%llu\nmax_tick_late_us=%u\n"
                 "tick_timing_us=%u\ntick_timing_exceeded=%u\nmax_tick_timing_us=%llu\ntick_timing_p50_us=%llu\n"
-                "tick_timing_p99_us=%llu\nrealtime=%d\n",
+                "tick_timing_p99_us=%llu\nrealtime=%d\nestimator=%s\nedge_frames=%llu\nedges_queued=%llu\n",
                 t.sampleIndex, static_cast<unsigned long long>(n.setsSent),
                 static_cast<unsigned long long>(n.eventsSent), t.violationsLow, t.violationsHigh, n.latched ? 1 : 0,
                 t.maxConsecutiveViolations, t.overrunTicks, static_cast<unsigned long long>(st.rxFrames), st.rxDropped,
@@ -446,7 +502,8 @@ int cmdFsw(int argc, char** argv) {
                 st.errorFrames, static_cast<unsigned long long>(n.commands), n.maxTickLateUs, n.tickTimingUs(),
                 n.timingExceeded, static_cast<unsigned long long>(n.maxTimingUs),
                 static_cast<unsigned long long>(n.timingStats.percentileUs(500U)),
-                static_cast<unsigned long long>(n.timingStats.percentileUs(990U)), n.realtime ? 1 : 0);
+                static_cast<unsigned long long>(n.timingStats.percentileUs(990U)), n.realtime ? 1 : 0, est.c_str(),
+                static_cast<unsigned long long>(n.edgeFrames), static_cast<unsigned long long>(n.edgesQueued));
   std::fputs(buf, stderr);
   if (summary) {
     // complete or absent: a node killed or out of disk never leaves a half summary
