@@ -4,16 +4,18 @@
 #include <cmath>
 #include <cstdio>
 #include <fstream>
-#include <sstream>
 
 #include "rwtacho/can/candump_log.hpp"
 #include "rwtacho/can/signal_codec.hpp"
 #include "rwtacho/can/telemetry_frames.hpp"
 #include "rwtacho/core/telemetry.hpp"
+#include "rwtacho/io/line_reader.hpp"
 
 namespace rwtacho::can {
 
-std::string countLogFromCandump(const std::string& text, const std::string& name, io::CountLog& out) {
+namespace {
+
+std::string decodeCandump(io::LineReader& in, const std::string& name, io::CountLog& out) {
   out = io::CountLog{};
   TelemetryAssembler tel;
   std::uint64_t lines = 0, fdFrames = 0, foreign = 0, badDlc = 0, errorFrames = 0, configFrames = 0;
@@ -29,20 +31,11 @@ std::string countLogFromCandump(const std::string& text, const std::string& name
   bool haveSet = false;
   std::uint32_t lastSetIndex = 0;
   double lastSetOffset = 0.0;
-  std::size_t start = 0;
   std::uint64_t lineNo = 0;
-  while (start < text.size()) {
-    std::size_t end = text.find('\n', start);
-    const bool unterminated = end == std::string::npos;
-    if (unterminated) {
-      end = text.size();
-    }
-    std::string line = text.substr(start, end - start);
-    start = end + 1;
-    ++lineNo;
-    if (!line.empty() && line.back() == '\r') {
-      line.pop_back();
-    }
+  std::string line;
+  std::string readErr;
+  while (nextRecordingLine(in, name, line, lineNo, readErr)) {
+    const bool unterminated = !in.lineEnded();
     if (line.empty()) {
       continue;
     }
@@ -146,6 +139,9 @@ std::string countLogFromCandump(const std::string& text, const std::string& name
     offsetBefore.push_back(before);
     wheelFrames.push_back(s.version >= 3U ? static_cast<double>(s.node.wheelFrames) : std::nan(""));
   }
+  if (!readErr.empty()) {
+    return readErr;  // a line beyond the reader's bound, a read error
+  }
   if (lines == 0U) {
     return name + ": empty candump log";
   }
@@ -235,6 +231,13 @@ std::string countLogFromCandump(const std::string& text, const std::string& name
   return "";
 }
 
+}  // namespace
+
+std::string countLogFromCandump(const std::string& text, const std::string& name, io::CountLog& out) {
+  io::LineReader in(text);
+  return decodeCandump(in, name, out);
+}
+
 std::string readCountLogAnyFormat(const std::string& path, io::CountLog& out) {
   std::ifstream in(path, std::ios::binary);
   if (!in) {
@@ -246,11 +249,16 @@ std::string readCountLogAnyFormat(const std::string& path, io::CountLog& out) {
   if (!looksLikeCandump(first.substr(0, first.find('\n') == std::string::npos ? first.size() : first.find('\n')))) {
     return io::readCountLog(path, out);
   }
-  in.clear();
-  in.seekg(0);
-  std::ostringstream all;
-  all << in.rdbuf();
-  return countLogFromCandump(all.str(), path, out);
+  in.close();
+  // streamed: the decoder holds its samples, not the recording
+  std::FILE* f = std::fopen(path.c_str(), "rb");
+  if (f == nullptr) {
+    return io::readCountLog(path, out);
+  }
+  io::LineReader lines(f);
+  const std::string err = decodeCandump(lines, path, out);
+  std::fclose(f);
+  return err;
 }
 
 }  // namespace rwtacho::can

@@ -200,4 +200,23 @@ bool looksLikeCandump(const std::string& text) {
   return false;
 }
 
+bool nextRecordingLine(io::LineReader& in, const std::string& name, std::string& line, std::uint64_t& lineNo,
+                       std::string& err) {
+  const io::LineReader::Status st = in.next(line);
+  if (st == io::LineReader::Status::End) {
+    return false;
+  }
+  ++lineNo;
+  if (st == io::LineReader::Status::TooLong) {
+    err = name + ":" + std::to_string(lineNo) + ": line longer than " + std::to_string(io::LineReader::kMaxLineBytes) +
+          " bytes: not a candump -L recording";
+    return false;
+  }
+  if (st == io::LineReader::Status::ReadError) {
+    err = name + ": read error";
+    return false;
+  }
+  return true;
+}
+
 }  // namespace rwtacho::can

@@ -41,7 +41,7 @@ double edgesUpTo(const std::vector<EdgeMark>& m, std::size_t& j, double b, bool&
 
 }  // namespace
 
-std::string countLogFromWheelFrames(const std::string& text, const std::string& name, const WheelLogOptions& opt,
+std::string countLogFromWheelFrames(io::LineReader& in, const std::string& name, const WheelLogOptions& opt,
                                     io::CountLog& out) {
   out = io::CountLog{};
   if (!(opt.tsSec > 0.0)) {
@@ -55,20 +55,10 @@ std::string countLogFromWheelFrames(const std::string& text, const std::string& 
   std::uint32_t lastCount = 0U, lastTime = 0U;
   std::uint64_t frames = 0U, wrongDlc = 0U, cutLastLine = 0U, timeWithoutEdge = 0U;
   std::optional<int> configP;
-  std::size_t start = 0;
   std::uint64_t lineNo = 0;
-  while (start < text.size()) {
-    std::size_t end = text.find('\n', start);
-    const bool unterminated = end == std::string::npos;
-    if (unterminated) {
-      end = text.size();
-    }
-    std::string line = text.substr(start, end - start);
-    start = end + 1;
-    ++lineNo;
-    if (!line.empty() && line.back() == '\r') {
-      line.pop_back();
-    }
+  std::string line, readErr;
+  while (nextRecordingLine(in, name, line, lineNo, readErr)) {
+    const bool unterminated = !in.lineEnded();
     if (line.empty()) {
       continue;
     }
@@ -158,6 +148,9 @@ std::string countLogFromWheelFrames(const std::string& text, const std::string& 
     lastCount = count;
     lastTime = time;
   }
+  if (!readErr.empty()) {
+    return readErr;  // a line beyond the reader's bound, a read error
+  }
   const std::optional<int> p = opt.pulsesPerRev ? opt.pulsesPerRev : configP;
   if (!p || *p < 1 || *p > 1024) {
     return name + ": pulses per revolution unknown (no FSW_CONFIG frame in the log): give it (1..1024)";
@@ -207,6 +200,12 @@ std::string countLogFromWheelFrames(const std::string& text, const std::string& 
   meta("wheel_counts_without_edge_time", timeWithoutEdge);
   meta("can_cut_last_line", cutLastLine);
   return "";
+}
+
+std::string countLogFromWheelFrames(const std::string& text, const std::string& name, const WheelLogOptions& opt,
+                                    io::CountLog& out) {
+  io::LineReader in(text);
+  return countLogFromWheelFrames(in, name, opt, out);
 }
 
 }  // namespace rwtacho::can

@@ -72,18 +72,14 @@ int cmdRecord(int argc, char** argv) {
         std::fprintf(stderr, "rwtacho record: error: cannot read %s: %s\n", decode->c_str(), std::strerror(errno));
         return 1;
       }
-      std::string text;
-      char buf[65536];
-      for (std::size_t n; (n = std::fread(buf, 1, sizeof buf, in)) > 0;) {
-        text.append(buf, n);
-      }
-      std::fclose(in);
       can::WheelLogOptions o;
       o.tsSec = *wheelTs;
       if (pulses) {
         o.pulsesPerRev = static_cast<int>(*pulses);
       }
-      err = can::countLogFromWheelFrames(text, *decode, o, log);
+      io::LineReader lines(in);  // streamed: the decoder holds its samples, not the recording
+      err = can::countLogFromWheelFrames(lines, *decode, o, log);
+      std::fclose(in);
     } else {
       err = can::readCountLogAnyFormat(*decode, log);
     }

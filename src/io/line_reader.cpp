@@ -46,6 +46,7 @@ LineReader::Status LineReader::next(std::string& line) {
     line.push_back(static_cast<char>(c));
     c = get();
   }
+  ended_ = c != EOF;
   if (c == '\r') {
     const int d = get();
     if (d != '\n' && d != EOF) {

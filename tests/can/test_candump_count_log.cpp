@@ -8,6 +8,7 @@
 #include "rwtacho/can/candump_log.hpp"
 #include "rwtacho/can/signal_codec.hpp"
 #include "rwtacho/can/telemetry_frames.hpp"
+#include "rwtacho/can/wheel_count_log.hpp"
 #include "rwtacho/io/count_log.hpp"
 
 using namespace rwtacho;
@@ -147,6 +148,17 @@ TEST(CandumpCountLog, ACountThatDoesNotSpanAboutOnePeriodIsLeftOut) {
   EXPECT_DOUBLE_EQ(log.t[1], 0.4);
   EXPECT_DOUBLE_EQ(log.t[2], 0.5);
   EXPECT_EQ(log.metadata["can_samples_off_period"], "2");
+}
+
+// The recordings are read through io::LineReader: a line beyond its 1 MiB bound (a binary file,
+// not a recording) is named with its line, not slurped.
+TEST(CandumpCountLog, ALineBeyondTheReadersBoundIsNamed) {
+  io::CountLog log;
+  const std::string text = configLine(18, 100000, 0) + "(1.000000) vcan0 202#" + std::string(1U << 20, 'A') + "\n";
+  const std::string err = countLogFromCandump(text, "bus.log", log);
+  EXPECT_NE(err.find("bus.log:2: line longer than 1048576 bytes"), std::string::npos) << err.substr(0, 200);
+  const std::string werr = countLogFromWheelFrames(text, "bus.log", WheelLogOptions{0.005, 18}, log);
+  EXPECT_NE(werr.find("bus.log:2: line longer than 1048576 bytes"), std::string::npos) << werr.substr(0, 200);
 }
 
 TEST(CandumpCountLog, WithoutConfigTheLogCannotSayPAndTs) {

@@ -69,5 +69,19 @@ TEST(LineReader, ALineLongerThanTheBoundStopsTheReader) {
   EXPECT_EQ(l.size(), LineReader::kMaxLineBytes);
 }
 
+// A recording cut while its last line was written: the reader says which line had no end.
+TEST(LineReader, SaysWhetherALineHadItsEnd) {
+  const std::string text = "a\nb\r\nc";
+  LineReader r(text);
+  std::string l;
+  ASSERT_EQ(r.next(l), LineReader::Status::Line);
+  EXPECT_TRUE(r.lineEnded());
+  ASSERT_EQ(r.next(l), LineReader::Status::Line);
+  EXPECT_TRUE(r.lineEnded());
+  ASSERT_EQ(r.next(l), LineReader::Status::Line);
+  EXPECT_EQ(l, "c");
+  EXPECT_FALSE(r.lineEnded());
+}
+
 }  // namespace
 }  // namespace rwtacho::io

@@ -10,6 +10,7 @@
 #include <string>
 
 #include "rwtacho/hal/can_port.hpp"
+#include "rwtacho/io/line_reader.hpp"
 
 namespace rwtacho::can {
 
@@ -32,5 +33,12 @@ std::string parseCandumpLine(const std::string& line, CandumpRecord& out);
 
 /// True when the text looks like a candump -L log (its first non-empty line parses as one).
 bool looksLikeCandump(const std::string& text);
+
+/// The next line of a recording, streamed through `in` (io::LineReader: LF, CRLF or CR ends a
+/// line, lines bounded to 1 MiB); `lineNo` counts it. False at the end, or with `err` set
+/// ("NAME:LINE: line longer than ..." or "NAME: read error"). After true, in.lineEnded() says
+/// whether the line had its end (false: the recording stopped inside it).
+bool nextRecordingLine(io::LineReader& in, const std::string& name, std::string& line, std::uint64_t& lineNo,
+                       std::string& err);
 
 }  // namespace rwtacho::can

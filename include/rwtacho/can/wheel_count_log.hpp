@@ -16,6 +16,7 @@
 #include <string>
 
 #include "rwtacho/io/count_log.hpp"
+#include "rwtacho/io/line_reader.hpp"
 
 namespace rwtacho::can {
 
@@ -26,6 +27,9 @@ struct WheelLogOptions {
 
 /// Decodes candump text (`name` for messages). Returns "" or "NAME[:LINE]: problem".
 std::string countLogFromWheelFrames(const std::string& text, const std::string& name, const WheelLogOptions& opt,
+                                    io::CountLog& out);
+/// The same, streamed from `in` (a recording file: lines bounded as io::LineReader bounds them).
+std::string countLogFromWheelFrames(io::LineReader& in, const std::string& name, const WheelLogOptions& opt,
                                     io::CountLog& out);
 
 }  // namespace rwtacho::can

@@ -22,6 +22,9 @@ class LineReader {
   enum class Status { Line, End, TooLong, ReadError };
   /// The next line without its end. TooLong: the line has more than kMaxLineBytes bytes.
   Status next(std::string& line);
+  /// After next() returned Line: whether that line had its line end (false: the text stopped
+  /// inside it, e.g. a recording cut while writing its last line).
+  bool lineEnded() const { return ended_; }
 
  private:
   int get();
@@ -32,6 +35,7 @@ class LineReader {
   int pending_[4] = {0, 0, 0, 0};
   int npending_ = 0;
   bool started_ = false;
+  bool ended_ = false;
 };
 
 }  // namespace rwtacho::io
