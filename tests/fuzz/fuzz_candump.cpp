@@ -12,6 +12,7 @@
 #include <string>
 
 #include "fuzz_check.hpp"
+#include "fuzz_count_log_roundtrip.hpp"
 #include "fuzz_error_text.hpp"
 #include "rwtacho/can/candump_count_log.hpp"
 #include "rwtacho/can/candump_log.hpp"
@@ -36,10 +37,7 @@ void checkLine(const std::string& line) {
   CandumpRecord r;
   const std::string err = rwtacho::can::parseCandumpLine(line, r);
   if (!err.empty()) {
-    FUZZ_CHECK(err.size() > 5 && err.size() < 200, "line error: " + err);
-    for (const char c : err) {
-      FUZZ_CHECK(c >= 0x20 && c <= 0x7E, "line error quotes raw input: " + err);
-    }
+    fuzz::checkPrintable(err, 199, "line error");
     return;
   }
   // the seconds the line wrote are the seconds read (digits between '(' and '.')
@@ -84,19 +82,7 @@ void checkLog(const std::string& text) {
     FUZZ_CHECK(c >= 0 && c <= 0xFFFFFFFFLL, "count outside the 32-bit signal");
   }
   // what the decoder produced is a count log the contract's writer and reader carry unchanged
-  char* buf = nullptr;
-  std::size_t len = 0;
-  std::FILE* f = ::open_memstream(&buf, &len);
-  FUZZ_CHECK(f != nullptr, "open_memstream");
-  const std::string werr = rwtacho::io::writeCountLog(f, log, "fuzz-out");
-  std::fclose(f);
-  const std::string csv(buf, len);
-  std::free(buf);
-  FUZZ_CHECK(werr.empty(), "the decoded log cannot be written: " + werr);
-  rwtacho::io::CountLog back;
-  const std::string rerr = rwtacho::io::parseCountLog(csv, "fuzz-out", back);
-  FUZZ_CHECK(rerr.empty(), "the decoded log, written, does not read back: " + rerr);
-  FUZZ_CHECK(back.count == log.count && back.size() == log.size(), "counts changed through the CSV");
+  fuzz::checkCountLogRoundTrip(log, "the decoded log");
 }
 
 }  // namespace

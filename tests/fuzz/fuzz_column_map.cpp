@@ -11,6 +11,7 @@
 #include <string>
 
 #include "fuzz_check.hpp"
+#include "fuzz_count_log_roundtrip.hpp"
 #include "fuzz_error_text.hpp"
 #include "rwtacho/io/column_map.hpp"
 #include "rwtacho/io/count_log.hpp"
@@ -26,10 +27,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   rwtacho::io::ColumnMapping map;
   const std::string merr = rwtacho::io::parseColumnMapping(spec, map);
   if (!merr.empty()) {
-    FUZZ_CHECK(merr.size() > 5 && merr.size() <= 600, "mapping error of " + std::to_string(merr.size()) + " bytes");
-    for (const char c : merr) {
-      FUZZ_CHECK(c >= 0x20 && c <= 0x7E, "mapping error holds an unprintable byte: " + merr);
-    }
+    fuzz::checkPrintable(merr, 600, "mapping error");
     return 0;
   }
   rwtacho::io::CountLog log;
@@ -46,18 +44,6 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   for (const auto c : log.count) {
     FUZZ_CHECK(c >= 0, "a negative count");
   }
-  char* buf = nullptr;
-  std::size_t len = 0;
-  std::FILE* f = ::open_memstream(&buf, &len);
-  FUZZ_CHECK(f != nullptr, "open_memstream");
-  const std::string werr = rwtacho::io::writeCountLog(f, log, "fuzz-out");
-  std::fclose(f);
-  const std::string csv(buf, len);
-  std::free(buf);
-  FUZZ_CHECK(werr.empty(), "the mapped log cannot be written: " + werr);
-  rwtacho::io::CountLog back;
-  const std::string rerr = rwtacho::io::parseCountLog(csv, "fuzz-out", back);
-  FUZZ_CHECK(rerr.empty(), "the mapped log, written, does not read back: " + rerr);
-  FUZZ_CHECK(back.count == log.count && back.size() == log.size(), "counts changed through the CSV");
+  fuzz::checkCountLogRoundTrip(log, "the mapped log");
   return 0;
 }

@@ -10,13 +10,22 @@
 
 namespace fuzz {
 
-/// Lines of `text` as an editor numbers them ('\n' ends a line; a last line without one counts).
+/// Lines of `text` as io::LineReader numbers them (LF, CRLF and a lone CR end a line; a last line
+/// without one counts).
 inline std::size_t lineCount(const std::string& text) {
   std::size_t n = 1;
-  for (const char c : text) {
-    n += c == '\n' ? 1U : 0U;
+  for (std::size_t i = 0; i < text.size(); ++i) {
+    n += text[i] == '\n' || (text[i] == '\r' && (i + 1 == text.size() || text[i + 1] != '\n')) ? 1U : 0U;
   }
   return n;
+}
+
+/// `err` is one printable line of at most `maxBytes` (and says something): never raw input bytes.
+inline void checkPrintable(const std::string& err, std::size_t maxBytes, const std::string& what) {
+  FUZZ_CHECK(err.size() > 5 && err.size() <= maxBytes, what + " of " + std::to_string(err.size()) + " bytes");
+  for (const char c : err) {
+    FUZZ_CHECK(c >= 0x20 && c <= 0x7E, what + " holds an unprintable byte: " + err);
+  }
 }
 
 /// `err` names `name` and, unless it is about the whole input, a line of `text`.
