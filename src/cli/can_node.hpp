@@ -21,6 +21,8 @@ std::uint64_t monotonicUs();
 /// CLOCK_REALTIME (the clock of the kernel's SO_TIMESTAMPNS receive timestamps), microseconds.
 std::uint64_t realtimeUs();
 /// Installs SIGINT/SIGTERM handlers that set the flag stopRequested() reads.
+/// CPU time this process used so far (getrusage: user + system), microseconds.
+std::uint64_t cpuTimeUs();
 void installStopHandlers();
 bool stopRequested();
 

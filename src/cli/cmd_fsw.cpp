@@ -487,23 +487,24 @@ int cmdFsw(int argc, char** argv) {
   const auto& st = n.port.stats();
   const auto& t = n.task.telemetry();
   char buf[1280];
-  std::snprintf(buf, sizeof buf,
-                "samples=%u\ntelemetry_sets_sent=%llu\nevents_sent=%llu\nviolations_low=%u\nviolations_high=%u\n"
-                "fault_latched=%d\nmax_consecutive_violations=%u\noverrun_ticks=%u\nrx_frames=%llu\nrx_dropped=%u\n"
-                "bad_frames=%u\nwheel_frames_lost=%u\nwheel_frames_disordered=%u\nwheel_restarts=%llu\n"
-                "tx_dropped=%u\ntx_errors=%u\ndown_events=%u\nerror_frames=%u\ncommands=%llu\nmax_tick_late_us=%u\n"
-                "tick_timing_us=%u\ntick_timing_exceeded=%u\nmax_tick_timing_us=%llu\ntick_timing_p50_us=%llu\n"
-                "tick_timing_p99_us=%llu\nrealtime=%d\nestimator=%s\nedge_frames=%llu\nedges_queued=%llu\n",
-                t.sampleIndex, static_cast<unsigned long long>(n.setsSent),
-                static_cast<unsigned long long>(n.eventsSent), t.violationsLow, t.violationsHigh, n.latched ? 1 : 0,
-                t.maxConsecutiveViolations, t.overrunTicks, static_cast<unsigned long long>(st.rxFrames), st.rxDropped,
-                n.counters.badFrames, n.counters.wheelFramesLost, n.counters.wheelFramesDisordered,
-                static_cast<unsigned long long>(n.wheelRestarts), st.txDropped, st.txErrors, st.downEvents,
-                st.errorFrames, static_cast<unsigned long long>(n.commands), n.maxTickLateUs, n.tickTimingUs(),
-                n.timingExceeded, static_cast<unsigned long long>(n.maxTimingUs),
-                static_cast<unsigned long long>(n.timingStats.percentileUs(500U)),
-                static_cast<unsigned long long>(n.timingStats.percentileUs(990U)), n.realtime ? 1 : 0, est.c_str(),
-                static_cast<unsigned long long>(n.edgeFrames), static_cast<unsigned long long>(n.edgesQueued));
+  std::snprintf(
+      buf, sizeof buf,
+      "samples=%u\ntelemetry_sets_sent=%llu\nevents_sent=%llu\nviolations_low=%u\nviolations_high=%u\n"
+      "fault_latched=%d\nmax_consecutive_violations=%u\noverrun_ticks=%u\nrx_frames=%llu\nrx_dropped=%u\n"
+      "bad_frames=%u\nwheel_frames_lost=%u\nwheel_frames_disordered=%u\nwheel_restarts=%llu\n"
+      "tx_dropped=%u\ntx_errors=%u\ndown_events=%u\nerror_frames=%u\ncommands=%llu\nmax_tick_late_us=%u\n"
+      "tick_timing_us=%u\ntick_timing_exceeded=%u\nmax_tick_timing_us=%llu\ntick_timing_p50_us=%llu\n"
+      "tick_timing_p99_us=%llu\nrealtime=%d\nestimator=%s\nedge_frames=%llu\nedges_queued=%llu\ncpu_us=%llu\n",
+      t.sampleIndex, static_cast<unsigned long long>(n.setsSent), static_cast<unsigned long long>(n.eventsSent),
+      t.violationsLow, t.violationsHigh, n.latched ? 1 : 0, t.maxConsecutiveViolations, t.overrunTicks,
+      static_cast<unsigned long long>(st.rxFrames), st.rxDropped, n.counters.badFrames, n.counters.wheelFramesLost,
+      n.counters.wheelFramesDisordered, static_cast<unsigned long long>(n.wheelRestarts), st.txDropped, st.txErrors,
+      st.downEvents, st.errorFrames, static_cast<unsigned long long>(n.commands), n.maxTickLateUs, n.tickTimingUs(),
+      n.timingExceeded, static_cast<unsigned long long>(n.maxTimingUs),
+      static_cast<unsigned long long>(n.timingStats.percentileUs(500U)),
+      static_cast<unsigned long long>(n.timingStats.percentileUs(990U)), n.realtime ? 1 : 0, est.c_str(),
+      static_cast<unsigned long long>(n.edgeFrames), static_cast<unsigned long long>(n.edgesQueued),
+      static_cast<unsigned long long>(can_node::cpuTimeUs()));
   std::fputs(buf, stderr);
   if (summary) {
     // complete or absent: a node killed or out of disk never leaves a half summary

@@ -279,10 +279,11 @@ int cmdWheel(int argc, char** argv) {
   std::fprintf(stderr,
                "rwtacho wheel: %llu edges played, %u counted, %llu counter frames sent, %u not sent (queue full), "
                "%u send errors; %llu timer periods, %llu of them passed while the wheel was not running; %llu edge "
-               "event frames\n",
+               "event frames; %llu us of CPU\n",
                static_cast<unsigned long long>(edgesPlayed), edgeCount, static_cast<unsigned long long>(sent),
                st.txDropped, st.txErrors, static_cast<unsigned long long>(expirations),
-               static_cast<unsigned long long>(expirationsLate), static_cast<unsigned long long>(edgeFrames));
+               static_cast<unsigned long long>(expirationsLate), static_cast<unsigned long long>(edgeFrames),
+               static_cast<unsigned long long>(can_node::cpuTimeUs()));
   return 0;
 }
 
