@@ -47,7 +47,8 @@ run() {  # RPM COUNTER_PERIOD_US
   echo "BENCH rpm=$rpm P=$P edges/s=$((rpm * P / 60)) counter_hz=$((1000000 / per)) wheel_frames_on_bus=$wsent ($((wsent / DUR))/s)" \
     "lost=$(kv fsw_$tag.txt wheel_frames_lost) rx_dropped=$(kv fsw_$tag.txt rx_dropped) disordered=$(kv fsw_$tag.txt wheel_frames_disordered)" \
     "tel_sent=$(kv fsw_$tag.txt telemetry_sets_sent) tel_on_bus=$tel violations=$(( $(kv fsw_$tag.txt violations_low) + $(kv fsw_$tag.txt violations_high) ))" \
-    "tick_timing_max_us=$(kv fsw_$tag.txt max_tick_timing_us) tick_late_max_us=$(kv fsw_$tag.txt max_tick_late_us)"
+    "tick_timing_max_us=$(kv fsw_$tag.txt max_tick_timing_us) tick_late_max_us=$(kv fsw_$tag.txt max_tick_late_us)" \
+    "fsw_rx_frames=$(kv fsw_$tag.txt rx_frames) fsw_cpu_us=$(kv fsw_$tag.txt cpu_us)"
   echo "BENCH wheel rpm=$rpm counter_hz=$((1000000 / per)): $(cat wheel_$tag.err)"
   echo "BENCH latency rpm=$rpm counter_hz=$((1000000 / per)): counter frame -> TEL_SAMPLE $lat"
 }
@@ -71,5 +72,6 @@ for gap in 1 0.2 0; do
   echo "BENCH cangen gap=${gap}ms frames=$N in $(awk -v a=$start -v b=$end -v n=$N 'BEGIN { printf "%.2f s (%d/s)", b - a, n / (b - a) }')" \
     "recorded_by_candump=$on fsw_rx_frames=$(kv fsw_gen_$gap.txt rx_frames) lost=$(kv fsw_gen_$gap.txt wheel_frames_lost)" \
     "rx_dropped=$(kv fsw_gen_$gap.txt rx_dropped) disordered=$(kv fsw_gen_$gap.txt wheel_frames_disordered)" \
-    "tel_sent=$(kv fsw_gen_$gap.txt telemetry_sets_sent) tick_timing_max_us=$(kv fsw_gen_$gap.txt max_tick_timing_us)"
+    "tel_sent=$(kv fsw_gen_$gap.txt telemetry_sets_sent) tick_timing_max_us=$(kv fsw_gen_$gap.txt max_tick_timing_us)" \
+    "fsw_cpu_us=$(kv fsw_gen_$gap.txt cpu_us)"
 done
