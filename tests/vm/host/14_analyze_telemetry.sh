@@ -20,9 +20,7 @@ need tel_611.log
 spread=$(awk -F, '/^t,/ { for (i = 1; i <= NF; i++) if ($i == "boundary_offset_us") c = i; next }
   /^[0-9]/ && $c != "nan" { n++; s += $c; ss += $c * $c } END { m = s / n; printf "%.6f\n", sqrt(ss / n - m * m) * 1e-6 }' "$out/b.csv")
 analyze "$files/tel_611.log" boundaries
-sigma=$(python3 -c 'import json, sys
-p = json.load(open(sys.argv[1])).get("final_params", {}).get("sampling_jitter", {}).get("params", {})
-print(p.get("sigma", "none"))' "$out/boundaries.json")
+sigma=$(jitter_sigma boundaries)
 echo "$name: sampling jitter left: sigma $sigma s; the node's boundary offsets spread $spread s"
 [[ ${samples:-0} -ge 1100 ]] || die "only ${samples:-0} samples decoded"
 if [[ $verdict == "missing effect:"*nonuniformity* ]]; then
@@ -31,13 +29,9 @@ if [[ $verdict == "missing effect:"*nonuniformity* ]]; then
 fi
 [[ $verdict == "missing effect: sampling_jitter"* && $sigma != none ]] ||
   die "the analysis at the boundaries names neither nonuniformity nor sampling jitter first"
-# the same counts at their ticks' nominal instants (column t_nominal as t)
-awk -F, 'BEGIN { OFS = "," } /^#/ { print; next }
-  /^t,/ { for (i = 1; i <= NF; i++) if ($i == "t_nominal") c = i; print; next } { $1 = $c; print }' "$out/b.csv" >"$out/n.csv"
+nominal_csv "$out/b.csv" "$out/n.csv"  # the same counts at their ticks' nominal instants
 analyze "$out/n.csv" nominal
-nominal=$(python3 -c 'import json, sys
-p = json.load(open(sys.argv[1])).get("final_params", {}).get("sampling_jitter", {}).get("params", {})
-print(p.get("sigma", "none"))' "$out/nominal.json")
+nominal=$(jitter_sigma nominal)
 [[ $nominal != none ]] || die "the counts at their nominal ticks show no sampling jitter to take out"
 awk -v a="$sigma" -v b="$nominal" 'BEGIN { exit !(a <= b / 2) }' ||
   die "the jitter left at the boundaries ($sigma s) is not at most half the one at the nominal ticks ($nominal s)"
