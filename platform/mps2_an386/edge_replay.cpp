@@ -6,11 +6,12 @@
 #include "rwtacho/platform/mps2_an386/isr_hooks.hpp"
 #include "rwtacho/platform/mps2_an386/nvic.hpp"
 #include "rwtacho/platform/mps2_an386/time_base.hpp"
+#include "rwtacho/platform/mps2_an386/timer_irq.hpp"
 
 namespace rwtacho::platform::mps2 {
 
 namespace {
-constexpr CmsdkTimer kTimer{kTimer1Base};
+constexpr TimerIrq kTimer{CmsdkTimer{kTimer1Base}, kTimer1Irq};
 constexpr std::uint8_t kEdgePriority = 0x20U;  // below the tick: the tick may preempt an edge
 constexpr std::uint32_t kLeadCycles = 2'500U;  // 100 us from start() to edge time 0
 Mps2EdgeReplay gReplay;
@@ -40,20 +41,12 @@ hal::HalStatus Mps2EdgeReplay::start() {
   running_ = true;
   next_ = 0U;
   origin_ = timeBase().cycles32() + kLeadCycles;
-  nvicEnable(kTimer1Irq, kEdgePriority);
+  nvicEnable(kTimer.irq, kEdgePriority);
   armNext();
   return hal::HalStatus::Ok;
 }
 
-hal::HalStatus Mps2EdgeReplay::stop() {
-  if (!running_) {
-    return hal::HalStatus::NotStarted;
-  }
-  nvicDisable(kTimer1Irq);
-  kTimer.stop();
-  running_ = false;
-  return hal::HalStatus::Ok;
-}
+hal::HalStatus Mps2EdgeReplay::stop() { return kTimer.stop(running_); }
 
 void Mps2EdgeReplay::armNext() {
   const std::uint32_t due = origin_ + edges_[next_];
@@ -62,16 +55,16 @@ void Mps2EdgeReplay::armNext() {
     late_.store(late_.load(std::memory_order_relaxed) + 1U, std::memory_order_release);
     wait = 1U;
   }
-  kTimer.armIn(wait);
+  kTimer.timer.armIn(wait);
 }
 
 void Mps2EdgeReplay::ISR_onTimer() {
-  kTimer.ISR_clear();
+  kTimer.timer.ISR_clear();
   ISR_onTachoEdge();
   fired_.store(fired_.load(std::memory_order_relaxed) + 1U, std::memory_order_release);
   next_ = next_ + 1U;
   if (next_ >= count_) {
-    kTimer.stop();  // the wheel's recording is over: no more edges
+    kTimer.timer.stop();  // the wheel's recording is over: no more edges
     return;
   }
   armNext();

@@ -7,11 +7,12 @@
 #include "rwtacho/platform/mps2_an386/isr_hooks.hpp"
 #include "rwtacho/platform/mps2_an386/nvic.hpp"
 #include "rwtacho/platform/mps2_an386/time_base.hpp"
+#include "rwtacho/platform/mps2_an386/timer_irq.hpp"
 
 namespace rwtacho::platform::mps2 {
 
 namespace {
-constexpr CmsdkTimer kTimer{kTimer0Base};
+constexpr TimerIrq kTimer{CmsdkTimer{kTimer0Base}, kTimer0Irq};
 constexpr std::uint8_t kTickPriority = 0x00U;  // highest: the sample boundary is the timer's instant
 Mps2SamplingTick gTick;
 }  // namespace
@@ -29,20 +30,12 @@ hal::HalStatus Mps2SamplingTick::start(std::uint32_t periodUs) {
   }
   running_ = true;
   startCycles_ = timeBase().cycles32();
-  kTimer.startPeriodic(periodUs * kCyclesPerUs);
-  nvicEnable(kTimer0Irq, kTickPriority);
+  kTimer.timer.startPeriodic(periodUs * kCyclesPerUs);
+  nvicEnable(kTimer.irq, kTickPriority);
   return hal::HalStatus::Ok;
 }
 
-hal::HalStatus Mps2SamplingTick::stop() {
-  if (!running_) {
-    return hal::HalStatus::NotStarted;
-  }
-  nvicDisable(kTimer0Irq);
-  kTimer.stop();
-  running_ = false;
-  return hal::HalStatus::Ok;
-}
+hal::HalStatus Mps2SamplingTick::stop() { return kTimer.stop(running_); }
 
 hal::HalStatus Mps2SamplingTick::waitForTick(std::uint32_t lastSeenSeq, std::uint32_t timeoutUs, std::uint32_t& seq) {
   if (!running_) {
@@ -68,7 +61,7 @@ hal::HalStatus Mps2SamplingTick::waitForTick(std::uint32_t lastSeenSeq, std::uin
 }
 
 void Mps2SamplingTick::ISR_onTimer() {
-  kTimer.ISR_clear();
+  kTimer.timer.ISR_clear();
   ISR_onSamplingTick();
   seq_.store(seq_.load(std::memory_order_relaxed) + 1U, std::memory_order_release);
 }

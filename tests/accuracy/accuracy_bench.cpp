@@ -27,23 +27,18 @@
 #include <utility>
 #include <vector>
 
+#include "capture_task.hpp"
 #include "capture_wheel.hpp"
-#include "rwtacho/core/capture_path.hpp"
-#include "rwtacho/core/speed_task.hpp"
 #include "rwtacho/model/equations.hpp"
 #include "test_support.hpp"
 
 namespace {
 
-using rwtacho::core::CapturePath;
 using rwtacho::core::CaptureTimer;
-using rwtacho::core::EdgeRing;
 using rwtacho::core::EstimatorKind;
 using rwtacho::core::SpeedEstimate;
-using rwtacho::core::SpeedTask;
 using rwtacho::core::TachoConfig;
 using rwtacho::core::TachoTelemetry;
-using rwtacho::core::TickSample;
 namespace status = rwtacho::core::status;
 using rwtacho::testing::CaptureWheel;
 using rwtacho::testing::EdgeSample;
@@ -96,12 +91,13 @@ struct Case {
 std::uint64_t eQ16Of(const Case& c) { return rwtacho::model::fixed::misplacementQ16(c.thetaMdeg, c.pulses); }
 
 /// One estimator as the flight core runs it: a SpeedTask with that estimator configured, a
-/// CapturePath on a 1 MHz 32-bit timer and its edge ring (filled as the edge ISR would).
+/// CapturePath on a 1 MHz 32-bit timer and its edge ring (filled as the edge ISR would:
+/// capture_task.hpp).
 class TaskRun {
  public:
   TaskRun(const Case& c, EstimatorKind kind, std::uint16_t w, const CaptureWheel& wheel,
           std::uint32_t maxAccelRpmPerSec = kMaxAccelRpmPerSec)
-      : path_(ring_, CaptureTimer{kHz, 32U}) {
+      : run_(CaptureTimer{kHz, 32U}) {
     TachoConfig cfg = rwtacho::core::defaultConfig();
     cfg.pulsesPerRev = c.pulses;
     cfg.samplePeriodUs = c.tsUs;
@@ -110,43 +106,35 @@ class TaskRun {
     cfg.maxRpm = 6'500U;
     cfg.maxAccelRpmPerSec = maxAccelRpmPerSec;
     cfg.estimator = kind;
-    task_.attachCapture(&path_);
-    if (task_.configure(cfg) != rwtacho::core::ConfigError::Ok) {
+    const rwtacho::core::ConfigError e = run_.start(cfg, wheel.edgeTotal(), wheel.tickRaw());
+    if (e != rwtacho::core::ConfigError::Ok) {
       std::fprintf(stderr, "accuracy_bench: the flight core rejects P %u Ts %u W %u: %s\n", c.pulses, c.tsUs, w,
-                   rwtacho::core::configErrorName(task_.configure(cfg)));
+                   rwtacho::core::configErrorName(e));
       std::exit(2);
     }
-    task_.sampleWithCapture(TickSample{tick_, wheel.edgeTotal(), true}, TickSample{tick_, wheel.tickRaw(), true});
   }
   const TachoTelemetry& step(const EdgeSample& s, std::uint32_t edgeTotal) {
-    for (std::uint32_t i = 0U; i < s.edges; ++i) {
-      ring_.ISR_push(s.edge[i].seq, s.edge[i].captureTicks);
-    }
-    ++tick_;
-    const TachoTelemetry& t =
-        task_.sampleWithCapture(TickSample{tick_, edgeTotal, true}, TickSample{tick_, s.tickRaw, true});
+    run_.push(s);
+    const TachoTelemetry& t = run_.sample(edgeTotal, s.tickRaw);
     flagged_ += (t.status & (status::kBandLow | status::kBandHigh)) != 0U ? 1U : 0U;
     return t;
   }
   /// The configured estimator's output with its claim (telemetry est* fields): a capture
   /// estimate, or the moving average of a full window.
   SpeedEstimate estimate() const {
-    const TachoTelemetry& t = task_.telemetry();
-    const bool capture = task_.config().estimator != EstimatorKind::MovingAverage;
+    const TachoTelemetry& t = run_.task.telemetry();
+    const bool capture = run_.task.config().estimator != EstimatorKind::MovingAverage;
     const bool valid = capture ? (t.status & status::kCaptureEstimate) != 0U : (t.status & status::kWindowFull) != 0U;
     return SpeedEstimate{valid, t.estCountQ16, t.estUncertaintyQ16, 0U, 0U, t.remainingMisplacementQ16};
   }
-  const TachoTelemetry& telemetry() const { return task_.telemetry(); }
-  bool learned() const { return path_.patternLearned(); }
-  const rwtacho::core::PulseHealthStatus& health() const { return path_.health(); }
+  const TachoTelemetry& telemetry() const { return run_.task.telemetry(); }
+  bool learned() const { return run_.path.patternLearned(); }
+  const rwtacho::core::PulseHealthStatus& health() const { return run_.path.health(); }
   /// Counts the flight monitor flagged on this healthy wheel (must stay 0).
   std::uint32_t flagged() const { return flagged_; }
 
  private:
-  EdgeRing<> ring_;
-  CapturePath path_;
-  SpeedTask<> task_;
-  std::uint32_t tick_ = 1U;
+  rwtacho::testing::CaptureTask run_;
   std::uint32_t flagged_ = 0U;
 };
 

@@ -16,19 +16,14 @@
 #include <CppUTest/TestHarness.h>
 #include <cstdint>
 
-#include "rwtacho/core/capture_path.hpp"
-#include "rwtacho/core/speed_task.hpp"
+#include "capture_task.hpp"
 #include "static_rig.hpp"
 
-using rwtacho::core::CapturePath;
 using rwtacho::core::CaptureTimer;
 using rwtacho::core::ConfigError;
-using rwtacho::core::EdgeRing;
 using rwtacho::core::EstimatorKind;
-using rwtacho::core::SpeedTask;
 using rwtacho::core::TachoConfig;
 using rwtacho::core::TachoTelemetry;
-using rwtacho::core::TickSample;
 namespace status = rwtacho::core::status;
 
 namespace {
@@ -49,34 +44,27 @@ struct DeadPulseTimeline {
   std::int64_t timeOf(std::int64_t j) const { return phaseTicks + j * gapTicks; }
 };
 
-/// A SpeedTask with a capture path on a 1 MHz 32-bit timer, fed with a timeline's edges.
-struct TimelineRig {
-  EdgeRing<> ring;
-  CapturePath path;
-  SpeedTask<> task;
+/// A SpeedTask with a capture path on a 1 MHz 32-bit timer (capture_task.hpp), fed with a
+/// timeline's edges.
+struct TimelineRig : rwtacho::testing::CaptureTask {
   DeadPulseTimeline line;
   std::int64_t periodTicks;
-  std::uint32_t tick = 1U;
   std::uint32_t seq = 0U;  // edges the counter saw
-  ConfigError configured;
 
   TimelineRig(const TachoConfig& c, const DeadPulseTimeline& l)
-      : path(ring, CaptureTimer{1'000'000U, 32U}), line(l), periodTicks(c.samplePeriodUs) {
-    task.attachCapture(&path);
-    configured = task.configure(c);
-    task.sampleWithCapture(TickSample{tick, seq, true}, TickSample{tick, 0U, true});
+      : CaptureTask(CaptureTimer{1'000'000U, 32U}), line(l), periodTicks(c.samplePeriodUs) {
+    start(c, seq, 0U);
   }
   const TachoTelemetry& step() {
     const std::int64_t now = static_cast<std::int64_t>(tick) * periodTicks;
     while (line.timeOf(line.slot) <= now) {
       if (line.live(line.slot)) {
         ++seq;
-        ring.ISR_push(seq, static_cast<std::uint32_t>(line.timeOf(line.slot)));
+        push(seq, static_cast<std::uint32_t>(line.timeOf(line.slot)));
       }
       ++line.slot;
     }
-    ++tick;
-    return task.sampleWithCapture(TickSample{tick, seq, true}, TickSample{tick, static_cast<std::uint32_t>(now), true});
+    return sample(seq, static_cast<std::uint32_t>(now));
   }
 };
 

@@ -7,6 +7,7 @@
 #include <CppUTest/TestHarness.h>
 #include <cstdint>
 
+#include "capture_task.hpp"
 #include "capture_wheel.hpp"
 #include "rwtacho/core/capture_path.hpp"
 #include "rwtacho/core/speed_task.hpp"
@@ -62,40 +63,29 @@ TachoConfig captureConfig(EstimatorKind kind, std::uint32_t pulses, std::uint32_
   return c;
 }
 
-/// A SpeedTask with a capture path, driven by an exact wheel: each step turns the wheel one
-/// period, queues its edges in the ring as the edge ISR would, and steps the task with the
-/// tick's counter and timer values.
-struct Rig {
-  EdgeRing<> ring;
-  CapturePath path;
-  SpeedTask<> task;
+/// A SpeedTask with a capture path (capture_task.hpp), driven by an exact wheel: each step turns
+/// the wheel one period, queues its edges in the ring as the edge ISR would, and steps the task
+/// with the tick's counter and timer values.
+struct Rig : rwtacho::testing::CaptureTask {
   Wheel wheel;
   EdgeSample s{};
-  std::uint32_t tick = 1U;
   std::int64_t phiAt[512] = {};
   std::int64_t periodTicks;
   std::uint32_t pulses;
-  ConfigError configured;
 
   Rig(const TachoConfig& c, const std::int64_t* offsets, std::int64_t startNdeg)
-      : path(ring, CaptureTimer{1'000'000U, 32U}),
+      : CaptureTask(CaptureTimer{1'000'000U, 32U}),
         wheel(c.pulsesPerRev, offsets, static_cast<std::int64_t>(c.samplePeriodUs), 32U, startNdeg),
         periodTicks(static_cast<std::int64_t>(c.samplePeriodUs)),
         pulses(c.pulsesPerRev) {
-    task.attachCapture(&path);
-    configured = task.configure(c);
     phiAt[0] = wheel.phi();
-    // prime on the first tick, at wheel time 0
-    task.sampleWithCapture(TickSample{tick, wheel.edgeTotal(), true}, TickSample{tick, wheel.tickRaw(), true});
+    start(c, wheel.edgeTotal(), wheel.tickRaw());  // prime on the first tick, at wheel time 0
   }
   const TachoTelemetry& step() {
     wheel.turn(s);
-    for (std::uint32_t i = 0U; i < s.edges; ++i) {
-      ring.ISR_push(s.edge[i].seq, s.edge[i].captureTicks);
-    }
-    ++tick;
-    phiAt[(tick - 1U) & 511U] = wheel.phi();
-    return task.sampleWithCapture(TickSample{tick, wheel.edgeTotal(), true}, TickSample{tick, s.tickRaw, true});
+    push(s);
+    phiAt[tick & 511U] = wheel.phi();  // the tick this sample ends
+    return sample(wheel.edgeTotal(), s.tickRaw);
   }
   /// The task misses `n` ticks (more than maxPeriodsPerSample: it resyncs on the next step) while
   /// the wheel stands still, e.g. to be replaced.
