@@ -8,7 +8,7 @@
 # boundaries at least twice as well (half the error, nats/sample) as the same counts at their ticks'
 # nominal instants. (21 samples are too few for the fitted sigma to mean anything.) Nonuniformity
 # cannot be named here: 600 rpm at P = 18 and Ts = 0.1 s is exactly one revolution per sample,
-# every pulse in every count (14_analyze_telemetry.sh tests it, at 611 rpm).
+# every pulse in every count (docs/can-bench.md: 611 rpm at Ts = 0.02 s, 1 500 samples).
 # Usage: 10_analyze.sh FILES_DIR BUILD_DIR
 set -euo pipefail
 . "$(dirname "$0")/lib.inc"
