@@ -478,6 +478,7 @@ std::string writeJson(const AnalysisResult& r, const std::string& logName, const
   w.key("diagnosis");
   w.beginArray(Layout::Lines);
   if (!r.steps.empty()) {
+    w.endOnItsOwnLine();  // the contract's layout, also when the first step had no candidate
     for (const Candidate& c : r.steps.front().candidates) {
       w.beginObject(Layout::Inline);
       w.member("effect", c.effect);

@@ -104,7 +104,7 @@ void JsonWriter::end(bool object, char close) {
   }
   const Container c = open_.back();
   open_.pop_back();
-  if (c.layout == Layout::Lines && c.members > 0) {
+  if (c.layout == Layout::Lines && (c.members > 0 || c.ownLine)) {
     out_ += "\n";
     out_.append(2 * open_.size(), ' ');
   }
@@ -115,6 +115,13 @@ void JsonWriter::beginObject(Layout layout) { begin(true, layout, '{'); }
 void JsonWriter::endObject() { end(true, '}'); }
 void JsonWriter::beginArray(Layout layout) { begin(false, layout, '['); }
 void JsonWriter::endArray() { end(false, ']'); }
+
+void JsonWriter::endOnItsOwnLine() {
+  if (open_.empty() || open_.back().layout != Layout::Lines) {
+    misuse("endOnItsOwnLine outside a Lines container");
+  }
+  open_.back().ownLine = true;
+}
 
 void JsonWriter::beginSplice(Layout layout) {
   if (open_.empty() || !open_.back().object || open_.back().spliceFirst >= 0) {

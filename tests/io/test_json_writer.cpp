@@ -50,6 +50,17 @@ TEST(JsonWriter, LinesInlineAndCompactLayouts) {
             "}");
 }
 
+TEST(JsonWriter, AnEmptyLinesContainerCanEndOnItsOwnLine) {
+  JsonWriter w;
+  w.beginObject(Layout::Lines);
+  w.key("diagnosis");
+  w.beginArray(Layout::Lines);
+  w.endOnItsOwnLine();
+  w.endArray();
+  w.endObject();
+  EXPECT_EQ(w.text(), "{\n  \"diagnosis\": [\n  ]\n}");
+}
+
 TEST(JsonWriter, ASpliceUsesItsSeparatorsAfterItsFirstMember) {
   JsonWriter w;
   w.beginObject(Layout::Inline);

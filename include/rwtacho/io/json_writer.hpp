@@ -29,6 +29,10 @@ class JsonWriter {
   void beginSplice(Layout layout);
   void endSplice();
 
+  /// The current Lines container ends on its own line even when it stays empty ("[\n  ]"): the
+  /// analyze JSON's layout of the diagnosis array of a step without candidates.
+  void endOnItsOwnLine();
+
   void key(const std::string& k);
   void string(const std::string& s);
   /// %.10g, or null when not finite.
@@ -76,6 +80,7 @@ class JsonWriter {
     int members = 0;
     int spliceFirst = -1;  ///< members count when the splice began (-1: no splice)
     bool keyDue = true;    ///< an object expects a key next
+    bool ownLine = false;  ///< endOnItsOwnLine()
   };
   void beforeValue();
   void separator(Container& c);
