@@ -6,6 +6,8 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <functional>
+#include <map>
 #include <mutex>
 #include <numeric>
 #include <sstream>
@@ -349,11 +351,65 @@ struct Tried {
   Evaluation eval;
 };
 
-Tried tryCandidate(const Engine& current, const Evaluation& currentEval, const effects::Effect* e,
-                   bool withNoiseFloor = false) {
+/// One candidate's fit in up to two independent halves that may run on different threads: warm
+/// (the candidate added to a copy of the current model) and, when the current model is a poor
+/// start, fresh (the model with the candidate fitted from scratch). finishCandidate() keeps the
+/// better, so the result does not depend on which half ran first or where.
+struct CandidateFit {
+  const Engine* current = nullptr;
+  const Evaluation* currentEval = nullptr;
+  const effects::Effect* effect = nullptr;
+  bool withNoiseFloor = false;
+  bool identifiable = true;
+  bool needFresh = false;
+  std::unique_ptr<Engine> warm, fresh;
+  Evaluation warmEval, freshEval;
+};
+
+CandidateFit planCandidate(const Engine& current, const Evaluation& currentEval, const effects::Effect* e,
+                           bool withNoiseFloor) {
+  CandidateFit f;
+  f.current = &current;
+  f.currentEval = &currentEval;
+  f.effect = e;
+  f.withNoiseFloor = withNoiseFloor;
+  f.identifiable = e->makeTerm()->identifiable(current);
+  // When the current model's path is full of unexplained slips, or the model predicts almost
+  // nothing, its fitted state is a poor start for a candidate (missed pulses, a counter wrap,
+  // a debounce): fit that candidate from scratch as well and keep the better.
+  std::int64_t lost = 0;
+  std::int64_t extra = 0;
+  current.slipCounts(lost, extra);
+  const bool manySlips = static_cast<double>(lost + extra) > 0.005 * static_cast<double>(current.observations().size());
+  const bool broken = currentEval.outsideFraction > 0.2;  // most counts are not even nearly predicted
+  f.needFresh = f.identifiable && (manySlips || broken);
+  return f;
+}
+
+void fitWarm(CandidateFit& f) {
+  auto terms = f.current->cloneTerms();
+  terms.push_back(f.effect->makeTerm());
+  f.warm = f.current->fork(std::move(terms));
+  f.warm->fitAll();
+  f.warmEval = f.warm->evaluate(f.withNoiseFloor);
+}
+
+void fitFresh(CandidateFit& f) {
+  f.fresh = std::make_unique<Engine>(f.current->observations());
+  f.fresh->setTerms(f.current->cloneTerms());
+  auto t2 = f.fresh->cloneTerms();
+  t2.push_back(f.effect->makeTerm());
+  f.fresh->setTerms(std::move(t2));
+  f.fresh->fitAll();
+  f.freshEval = f.fresh->evaluate(f.withNoiseFloor);
+}
+
+Tried finishCandidate(CandidateFit& f) {
   Tried out;
-  out.c.effect = e->name();
-  if (!e->makeTerm()->identifiable(current)) {
+  out.c.effect = f.effect->name();
+  const Engine& current = *f.current;
+  const Evaluation& currentEval = *f.currentEval;
+  if (!f.identifiable) {
     // nothing to fit: the log cannot show this effect (its delta BIC is the penalty alone)
     out.c.error = currentEval.meanNll;
     out.c.extraDof = 1;
@@ -364,36 +420,13 @@ Tried tryCandidate(const Engine& current, const Evaluation& currentEval, const e
         "a slightly different speed)";
     return out;
   }
-  auto terms = current.cloneTerms();
-  auto term = e->makeTerm();
-  terms.push_back(std::move(term));
-  auto eng = current.fork(std::move(terms));
-  eng->fitAll();
-  Evaluation ev = eng->evaluate(withNoiseFloor);
-  {
-    // When the current model's path is full of unexplained slips, or the model predicts almost
-    // nothing, its fitted state is a poor start for a candidate (missed pulses, a counter wrap,
-    // a debounce): fit that candidate from scratch as well and keep the better.
-    std::int64_t lost = 0;
-    std::int64_t extra = 0;
-    current.slipCounts(lost, extra);
-    const bool manySlips =
-        static_cast<double>(lost + extra) > 0.005 * static_cast<double>(current.observations().size());
-    const bool broken = currentEval.outsideFraction > 0.2;  // most counts are not even nearly predicted
-    if (manySlips || broken) {
-      auto fresh = std::make_unique<Engine>(current.observations());
-      fresh->setTerms(current.cloneTerms());
-      auto t2 = fresh->cloneTerms();
-      t2.push_back(e->makeTerm());
-      fresh->setTerms(std::move(t2));
-      fresh->fitAll();
-      Evaluation ev2 = fresh->evaluate(withNoiseFloor);
-      if (ev2.meanNll < ev.meanNll) {
-        eng = std::move(fresh);
-        ev = ev2;
-      }
-    }
+  std::unique_ptr<Engine> eng = std::move(f.warm);
+  Evaluation ev = std::move(f.warmEval);
+  if (f.fresh && f.freshEval.meanNll < ev.meanNll) {
+    eng = std::move(f.fresh);
+    ev = std::move(f.freshEval);
   }
+  f.fresh.reset();
   out.eval = ev;
   const std::size_t n = current.observations().size();
   const int dof0 = current.degreesOfFreedom();
@@ -407,6 +440,85 @@ Tried tryCandidate(const Engine& current, const Evaluation& currentEval, const e
   out.c.evidence = added.evidence(*eng);
   out.engine = std::move(eng);
   return out;
+}
+
+/// The halves of several candidates' fits on `threads` threads, the most expensive first (by
+/// `cost`: seconds each half took on an earlier block, per sample; unknown first, in list order).
+/// Returns each half's time on `samples` samples into `cost`. Scheduling only: every half is
+/// independent and deterministic, so the order and the threads do not change any result.
+struct HalfCost {
+  double warm = -1.0;  ///< seconds per sample, < 0 when not measured yet
+  double fresh = -1.0;
+};
+
+void runCandidateFits(std::vector<CandidateFit>& fits, unsigned threads, std::map<std::string, HalfCost>& costs,
+                      const std::function<void(std::size_t, double)>& onDone) {
+  struct Job {
+    std::size_t fit;
+    bool fresh;
+    double estimate;
+  };
+  std::vector<Job> jobs;
+  for (std::size_t i = 0; i < fits.size(); ++i) {
+    const CandidateFit& f = fits[i];
+    const double n = static_cast<double>(f.current->observations().size());
+    const HalfCost known = costs.count(f.effect->name()) != 0 ? costs[f.effect->name()] : HalfCost{};
+    if (f.identifiable) {
+      jobs.push_back({i, false, known.warm >= 0.0 ? known.warm * n : INFINITY});
+    }
+    if (f.needFresh) {
+      jobs.push_back({i, true, known.fresh >= 0.0 ? known.fresh * n : INFINITY});
+    }
+  }
+  std::stable_sort(jobs.begin(), jobs.end(), [](const Job& a, const Job& b) { return a.estimate > b.estimate; });
+  std::vector<int> left(fits.size(), 0);
+  std::vector<double> spent(fits.size(), 0.0);
+  for (const Job& j : jobs) {
+    ++left[j.fit];
+  }
+  std::mutex lock;
+  std::atomic<std::size_t> next{0};
+  auto worker = [&] {
+    for (std::size_t k = next.fetch_add(1); k < jobs.size(); k = next.fetch_add(1)) {
+      const Job& j = jobs[k];
+      CandidateFit& f = fits[j.fit];
+      const auto t0 = std::chrono::steady_clock::now();
+      if (j.fresh) {
+        fitFresh(f);
+      } else {
+        fitWarm(f);
+      }
+      const double sec = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+      bool done = false;
+      double total = 0.0;
+      {
+        const std::lock_guard<std::mutex> g(lock);
+        HalfCost& c = costs[f.effect->name()];
+        (j.fresh ? c.fresh : c.warm) =
+            sec / static_cast<double>(std::max<std::size_t>(f.current->observations().size(), 1));
+        spent[j.fit] += sec;
+        done = --left[j.fit] == 0;
+        total = spent[j.fit];
+      }
+      if (done) {
+        onDone(j.fit, total);
+      }
+    }
+  };
+  std::vector<std::thread> pool;
+  const std::size_t extra = std::min<std::size_t>(std::max(threads, 1U) - 1, jobs.empty() ? 0 : jobs.size() - 1);
+  for (std::size_t t = 0; t < extra; ++t) {
+    pool.emplace_back(worker);
+  }
+  worker();
+  for (auto& th : pool) {
+    th.join();
+  }
+  for (std::size_t i = 0; i < fits.size(); ++i) {
+    if (!fits[i].identifiable) {
+      onDone(i, 0.0);
+    }
+  }
 }
 
 }  // namespace
@@ -589,6 +701,7 @@ std::string analyzeOnce(const Observations& obs, const AnalyzeOptions& opt, Anal
   if (opt.diagnose) {
     // a long log screens the candidates on a central block, then refits the best on all of it
     const bool screen = n > opt.screenAboveSamples && n > opt.screenSamples;
+    std::map<std::string, HalfCost> costs;  // what each candidate's fits took so far (scheduling only)
     for (int stepNo = 0; stepNo < opt.maxSteps; ++stepNo) {
       Step step;
       step.model = termNames(*current);
@@ -622,29 +735,21 @@ std::string analyzeOnce(const Observations& obs, const AnalyzeOptions& opt, Anal
       // cores; the results do not depend on the order or the number of threads
       auto tryAll = [&](const Engine& on, const Evaluation& onEval, const std::vector<const effects::Effect*>& list,
                         std::vector<Tried>& tried, const std::string& phase) {
-        std::atomic<std::size_t> next{0};
         std::atomic<std::size_t> finished{0};
         const double phaseStart = timer.elapsed();
         timer.report(phase, "", 0, list.size(), phaseStart);
-        auto worker = [&] {
-          for (std::size_t i = next.fetch_add(1); i < list.size(); i = next.fetch_add(1)) {
-            const auto c0 = std::chrono::steady_clock::now();
-            tried[i] = tryCandidate(on, onEval, list[i]);
-            if (opt.timing) {
-              std::fprintf(stderr, "timing:   candidate %-18s %8.3f s\n", list[i]->name().c_str(),
-                           std::chrono::duration<double>(std::chrono::steady_clock::now() - c0).count());
-            }
-            timer.report(phase, list[i]->name(), finished.fetch_add(1) + 1, list.size(), phaseStart);
-          }
-        };
-        const unsigned hw = candidateThreads(opt);
-        std::vector<std::thread> pool;
-        for (unsigned t = 1; t < hw; ++t) {
-          pool.emplace_back(worker);
+        std::vector<CandidateFit> fits;
+        for (const effects::Effect* e : list) {
+          fits.push_back(planCandidate(on, onEval, e, false));
         }
-        worker();
-        for (auto& th : pool) {
-          th.join();
+        runCandidateFits(fits, candidateThreads(opt), costs, [&](std::size_t i, double sec) {
+          if (opt.timing) {
+            std::fprintf(stderr, "timing:   candidate %-18s %8.3f s\n", list[i]->name().c_str(), sec);
+          }
+          timer.report(phase, list[i]->name(), finished.fetch_add(1) + 1, list.size(), phaseStart);
+        });
+        for (std::size_t i = 0; i < list.size(); ++i) {
+          tried[i] = finishCandidate(fits[i]);
         }
         timer.mark("candidates");
       };
@@ -723,10 +828,21 @@ std::string analyzeOnce(const Observations& obs, const AnalyzeOptions& opt, Anal
               (i == 1 && tried[0].c.deltaBic - tried[1].c.deltaBic > 2.0 * opt.acceptDeltaBic * scaleUp)) {
             break;
           }
-          timer.report("step " + std::to_string(stepNo + 1) + ": refit " + tried[i].c.effect + " on the whole log");
-          Tried full = tryCandidate(*current, ev, effects::findEffect(tried[i].c.effect), true);
-          tried[i] = std::move(full);
           ++refit;
+        }
+        if (refit > 0) {
+          // the refits (and each one's warm and fresh halves) are independent: all on the threads
+          std::string what;
+          std::vector<CandidateFit> fits;
+          for (std::size_t i = 0; i < refit; ++i) {
+            what += (i == 0 ? "" : " and ") + tried[i].c.effect;
+            fits.push_back(planCandidate(*current, ev, effects::findEffect(tried[i].c.effect), true));
+          }
+          timer.report("step " + std::to_string(stepNo + 1) + ": refit " + what + " on the whole log");
+          runCandidateFits(fits, candidateThreads(opt), costs, [](std::size_t, double) {});
+          for (std::size_t i = 0; i < refit; ++i) {
+            tried[i] = finishCandidate(fits[i]);
+          }
           timer.mark("refit on the whole log");
         }
         std::stable_sort(tried.begin(),

@@ -57,6 +57,9 @@ constexpr double kNominalSlipFloor = 1e-6;                // prepareSlips(): the
 constexpr double kSharpBoundary = 1e-9;                   // pulse spacings: a boundary spread below this is sharp
 constexpr double kEntropyPrune = 1e-12;                   // the noise floor's predictive sum skips states below this
 constexpr double kMinSum = 1e-300;                        // a sample nothing explains: its probability, not zero
+// runForward()'s early stop of a pass that cannot win: a margin (relative to the target) far above
+// the rounding of the sums, so the bound never stops a pass that would have won
+constexpr double kAbandonMargin = 1e-9;
 // fitAll() and structureLoop(): a refit that gains less than this (nats per sample) has converged
 constexpr double kGainPerSample = 1e-6;
 constexpr int kFitAllRefits = 4;       // fitAll(): structure refits while they still gain ...
@@ -642,6 +645,10 @@ struct ForwardOut {
   double logLik = 0.0;
   std::vector<double>* nll = nullptr;      // per sample
   std::vector<double>* entropy = nullptr;  // per sample predictive entropy
+  // A scan that keeps only the best of several passes (referenceStart()) stops a pass as soon as
+  // it cannot end above this: logLik is then -inf. Exact: each sample adds at most the log of its
+  // transition row's sum (the emission is at most 1, the previous states sum to 1).
+  double abandonBelow = kNegInf;
 };
 
 int argmaxOf(const std::vector<double>& v) {
@@ -655,6 +662,40 @@ int argmaxOf(const std::vector<double>& v) {
 }
 
 }  // namespace
+
+/// An upper bound on what one sample adds to the forward pass's log-likelihood over the first B
+/// boundaries: the log of the largest transition row sum of the logged counts there (0 without
+/// slip channels, whose row sums to 1; a loss channel's rows sum to about 1 / (1 - p)).
+static double logTransitionBound(Engine::Impl& m, std::size_t B, bool uniform, const double* t0, double slipFloor,
+                                 std::vector<double>& scratch) {
+  const int tw = 2 * m.deltaHalf + 1;
+  std::vector<char> seen;
+  double maxSum = 1.0;
+  std::size_t sample = 0;
+  for (std::size_t b = 0; b < B; ++b) {
+    if (m.isReset[b] != 0) {
+      continue;
+    }
+    const std::int64_t c = m.countsEff[sample++];
+    if (c >= 0 && c < kTransitionCacheCounts) {
+      const auto k = static_cast<std::size_t>(c);
+      if (k >= seen.size()) {
+        seen.resize(k + 1, 0);
+      }
+      if (seen[k] != 0) {
+        continue;
+      }
+      seen[k] = 1;
+    }
+    const double* trans = transitions(m, c, uniform, t0, slipFloor, scratch);
+    double sum = 0.0;
+    for (int d = 0; d < tw; ++d) {
+      sum += trans[d];
+    }
+    maxSum = std::max(maxSum, sum);
+  }
+  return std::log(maxSum);
+}
 
 // The forward algorithm over A_b, windowed: the states lo..lo+2H around the most likely
 // previous state advanced by the logged count (and the channels' expected slip).
@@ -674,6 +715,8 @@ static void runForward(Engine::Impl& m, const Emission& em, double slipFloor, Fo
   std::size_t sample = 0;
   const bool uniform = m.slots.slips.empty();
   const double* t0 = uniform ? slipPmf(m, 0, slipFloor) : nullptr;
+  const bool mayAbandon = out.abandonBelow > kNegInf && out.nll == nullptr && out.entropy == nullptr;
+  const double gainBound = mayAbandon ? logTransitionBound(m, B, uniform, t0, slipFloor, scratch) : 0.0;
   for (std::size_t b = 0; b < B; ++b) {
     if (m.isReset[b] != 0) {
       const std::int64_t lo = em.predicted(b) - W;
@@ -702,18 +745,22 @@ static void runForward(Engine::Impl& m, const Emission& em, double slipFloor, Fo
       }
     }
     const double* trans = transitions(m, c, uniform, t0, slipFloor, scratch);
+    // cur[i] = e[i] * sum_j prev[j] trans[shift + i - j]: the previous states in the outer loop,
+    // each over the states its slips reach (the same sums in the same order as state by state)
+    std::fill(cur.begin(), cur.end(), 0.0);
+    for (int q = 0; q < nActive; ++q) {
+      const int j = active[static_cast<std::size_t>(q)];
+      const double pj = prev[static_cast<std::size_t>(j)];
+      const auto iLo = static_cast<int>(std::max<std::int64_t>(0, j - shift - H));
+      const auto iHi = static_cast<int>(std::min<std::int64_t>(win - 1, j - shift + H));
+      const auto off = static_cast<std::ptrdiff_t>(shift - j + H);  // trans index of state 0
+      for (int i = iLo; i <= iHi; ++i) {
+        cur[static_cast<std::size_t>(i)] += pj * trans[off + i];
+      }
+    }
     double sum = 0.0;
     for (int i = 0; i < win; ++i) {
-      double acc = 0.0;
-      for (int q = 0; q < nActive; ++q) {
-        const int j = active[static_cast<std::size_t>(q)];
-        const std::int64_t delta = shift + i - j;
-        if (delta < -H || delta > H) {
-          continue;
-        }
-        acc += prev[static_cast<std::size_t>(j)] * trans[delta + H];
-      }
-      cur[static_cast<std::size_t>(i)] = acc * e[static_cast<std::size_t>(i)];
+      cur[static_cast<std::size_t>(i)] *= e[static_cast<std::size_t>(i)];
       sum += cur[static_cast<std::size_t>(i)];
     }
     if (out.entropy != nullptr) {
@@ -762,6 +809,12 @@ static void runForward(Engine::Impl& m, const Emission& em, double slipFloor, Fo
     }
     const double lsum = std::log(sum);
     out.logLik += lsum;
+    if (mayAbandon &&
+        out.logLik + gainBound * static_cast<double>(B - b - 1) + kAbandonMargin * (1.0 + std::fabs(out.abandonBelow)) <
+            out.abandonBelow) {
+      out.logLik = kNegInf;
+      return;
+    }
     if (out.nll != nullptr) {
       (*out.nll)[sample] = -lsum;
     }
@@ -791,6 +844,7 @@ static void runViterbi(Engine::Impl& m, const Emission& em, double slipFloor) {
   std::vector<double> e(static_cast<std::size_t>(win), 0.0);
   std::vector<int> active(static_cast<std::size_t>(win), 0);
   std::vector<double> scratch(static_cast<std::size_t>(2 * H + 1), 0.0);
+  std::vector<int> bestJ(static_cast<std::size_t>(win), 0);
   std::int64_t prevLo = 0;
   std::size_t sample = 0;
   std::size_t segStart = 0;
@@ -831,26 +885,30 @@ static void runViterbi(Engine::Impl& m, const Emission& em, double slipFloor) {
         active[static_cast<std::size_t>(nActive++)] = j;
       }
     }
-    double mx = 0.0;
-    for (int i = 0; i < win; ++i) {
-      double bestV = 0.0;
-      int bestJ = best;
-      for (int q = 0; q < nActive; ++q) {
-        const int j = active[static_cast<std::size_t>(q)];
-        const double pj = prev[static_cast<std::size_t>(j)];
-        const std::int64_t delta = shift + i - j;
-        if (delta < -H || delta > H) {
-          continue;
-        }
-        const double v = pj * trans[static_cast<std::size_t>(delta + H)];
-        if (v > bestV) {
-          bestV = v;
-          bestJ = j;
+    // the best predecessor of each state, the previous states in the outer loop (the first of
+    // equal candidates wins, as state by state)
+    std::fill(cur.begin(), cur.end(), 0.0);
+    std::fill(bestJ.begin(), bestJ.end(), best);
+    for (int q = 0; q < nActive; ++q) {
+      const int j = active[static_cast<std::size_t>(q)];
+      const double pj = prev[static_cast<std::size_t>(j)];
+      const auto iLo = static_cast<int>(std::max<std::int64_t>(0, j - shift - H));
+      const auto iHi = static_cast<int>(std::min<std::int64_t>(win - 1, j - shift + H));
+      const auto off = static_cast<std::ptrdiff_t>(shift - j + H);  // trans index of state 0
+      for (int i = iLo; i <= iHi; ++i) {
+        const double v = pj * trans[off + i];
+        if (v > cur[static_cast<std::size_t>(i)]) {
+          cur[static_cast<std::size_t>(i)] = v;
+          bestJ[static_cast<std::size_t>(i)] = j;
         }
       }
-      cur[static_cast<std::size_t>(i)] = bestV * e[static_cast<std::size_t>(i)];
+    }
+    double mx = 0.0;
+    std::uint16_t* backRow = m.back.data() + b * static_cast<std::size_t>(win);
+    for (int i = 0; i < win; ++i) {
+      cur[static_cast<std::size_t>(i)] *= e[static_cast<std::size_t>(i)];
       mx = std::max(mx, cur[static_cast<std::size_t>(i)]);
-      m.back[b * static_cast<std::size_t>(win) + static_cast<std::size_t>(i)] = static_cast<std::uint16_t>(bestJ);
+      backRow[i] = static_cast<std::uint16_t>(bestJ[static_cast<std::size_t>(i)]);
     }
     m.winLo[b] = lo;
     if (mx > 0.0) {
@@ -1558,6 +1616,7 @@ void Engine::referenceStart() {
       deriveFromTrajectory(m, obs_, g, u_, speed_);
       Emission em{&m, g, &u_, &speed_, kStructureEmissionFloor};
       ForwardOut fo;
+      fo.abandonBelow = bestLl;  // only a better phase matters
       runForward(m, em, opt_.slipFloor, fo);
       if (fo.logLik > bestLl) {
         bestLl = fo.logLik;
