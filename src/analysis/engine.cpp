@@ -987,13 +987,20 @@ static void computeDebounce(Engine::Impl& m, const Geometry& g, const std::vecto
           }
           lastT = t0 + (g.pos(last) - u0) / (u1 - u0) * (t1 - t0);
         }
-        for (; g.pos(j) <= u1; ++j) {
-          const double te = t0 + (g.pos(j) - u0) / (u1 - u0) * (t1 - t0);
+        // pulse by pulse: pos(j) with j mod P kept incrementally (no division per pulse)
+        std::int64_t k = j % m.P;
+        k += k < 0 ? m.P : 0;
+        const double* offs = g.d->data();
+        for (double pj = static_cast<double>(j) + offs[k]; pj <= u1;) {
+          const double te = t0 + (pj - u0) / (u1 - u0) * (t1 - t0);
           if (te - lastT >= tau) {
             lastT = te;
             m.accepted.push_back(j);
             ++acceptedCount;
           }
+          ++j;
+          k = k + 1 == m.P ? 0 : k + 1;
+          pj = static_cast<double>(j) + offs[k];
         }
       }
     }
@@ -1306,6 +1313,10 @@ double Engine::structureLoop(const Design& d, bool anneal) {
       for (double& s : scale) {
         s = s > 0.0 ? s : 1.0;
       }
+      std::vector<double> colScaled(colVal.size());  // the design in scaled parameters
+      for (std::size_t at = 0; at < colVal.size(); ++at) {
+        colScaled[at] = colVal[at] / scale[static_cast<std::size_t>(colIdx[at])];
+      }
       std::vector<char> active(m.nBoundaries, 2);  // 2: unknown yet
       const bool first = !m.haveTheta;
       // Two phases. Coarse: a margin of kInsideMargin and Huber weights, robust to the path's
@@ -1320,11 +1331,8 @@ double Engine::structureLoop(const Design& d, bool anneal) {
         for (std::size_t b = 0; b < m.nBoundaries; ++b) {
           const double fixedPart = rowFixed[b];
           const int n = static_cast<int>(rowStart[b + 1] - rowStart[b]);
-          for (int k = 0; k < n; ++k) {
-            const std::size_t at = rowStart[b] + static_cast<std::size_t>(k);
-            idx[static_cast<std::size_t>(k)] = colIdx[at];
-            val[static_cast<std::size_t>(k)] = colVal[at] / scale[static_cast<std::size_t>(colIdx[at])];
-          }
+          const int* rowIdx = colIdx.data() + rowStart[b];
+          const double* rowVal = colScaled.data() + rowStart[b];
           const double mid = 0.5 * (lo[b] + hi[b]);
           const double y0 = m.refBase[b] + fixedPart + m.uShift;
           double target = mid;
@@ -1353,12 +1361,12 @@ double Engine::structureLoop(const Design& d, bool anneal) {
                 w = excess > kHuber ? kHuber / excess : 1.0;
               }
               if (w > 0.0) {
-                ne.addSparse(idx.data(), val.data(), n, w, target - y0);
+                ne.addSparse(rowIdx, rowVal, n, w, target - y0);
               }
             }
-            ne.addSparse(idx.data(), val.data(), n, finePhase ? kMidWeightFine : kMidWeight, mid - y0);
+            ne.addSparse(rowIdx, rowVal, n, finePhase ? kMidWeightFine : kMidWeight, mid - y0);
           } else {
-            ne.addSparse(idx.data(), val.data(), n, w, target - y0);
+            ne.addSparse(rowIdx, rowVal, n, w, target - y0);
           }
         }
         if (finePhase) {

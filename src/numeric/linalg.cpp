@@ -9,8 +9,11 @@ void NormalEquations::addSparse(const int* idx, const double* val, int nnz, doub
     const auto r = static_cast<std::size_t>(idx[i]);
     const double wv = weight * val[i];
     b_[r] += wv * y;
+    // the lower triangle only: the factorisation reads nothing else (the matrix is symmetric)
     for (int j = 0; j < nnz; ++j) {
-      a_[r * static_cast<std::size_t>(n_) + static_cast<std::size_t>(idx[j])] += wv * val[j];
+      if (idx[j] <= idx[i]) {
+        a_[r * static_cast<std::size_t>(n_) + static_cast<std::size_t>(idx[j])] += wv * val[j];
+      }
     }
   }
 }

@@ -14,6 +14,8 @@ class NormalEquations {
       : n_(n),
         a_(static_cast<std::size_t>(n) * static_cast<std::size_t>(n), 0.0),
         b_(static_cast<std::size_t>(n), 0.0) {}
+  /// Adds weight * (val . x[idx] - y)^2. A is kept in its lower triangle (and the diagonal):
+  /// the Cholesky factorisation reads nothing else.
   void addSparse(const int* idx, const double* val, int nnz, double weight, double y);
   /// Adds weight * |x - x0|^2 (a proximal term: stay near x0 where the rows leave x free).
   void addProximal(const std::vector<double>& x0, double weight);
