@@ -824,25 +824,18 @@ std::string analyzeOnce(const Observations& obs, const AnalyzeOptions& opt, Anal
                          [](const Tried& a, const Tried& b) { return a.c.deltaBic > b.c.deltaBic; });
         std::size_t refit = 0;
         for (std::size_t i = 0; i < tried.size() && i < 2; ++i) {
+          // the runner-up's test reads the best's refitted figure: one refit after the other
           if (tried[i].c.deltaBic <= 0.0 ||
               (i == 1 && tried[0].c.deltaBic - tried[1].c.deltaBic > 2.0 * opt.acceptDeltaBic * scaleUp)) {
             break;
           }
-          ++refit;
-        }
-        if (refit > 0) {
-          // the refits (and each one's warm and fresh halves) are independent: all on the threads
-          std::string what;
+          timer.report("step " + std::to_string(stepNo + 1) + ": refit " + tried[i].c.effect + " on the whole log");
+          // its warm and fresh halves are independent: on the threads
           std::vector<CandidateFit> fits;
-          for (std::size_t i = 0; i < refit; ++i) {
-            what += (i == 0 ? "" : " and ") + tried[i].c.effect;
-            fits.push_back(planCandidate(*current, ev, effects::findEffect(tried[i].c.effect), true));
-          }
-          timer.report("step " + std::to_string(stepNo + 1) + ": refit " + what + " on the whole log");
+          fits.push_back(planCandidate(*current, ev, effects::findEffect(tried[i].c.effect), true));
           runCandidateFits(fits, candidateThreads(opt), costs, [](std::size_t, double) {});
-          for (std::size_t i = 0; i < refit; ++i) {
-            tried[i] = finishCandidate(fits[i]);
-          }
+          tried[i] = finishCandidate(fits.front());
+          ++refit;
           timer.mark("refit on the whole log");
         }
         std::stable_sort(tried.begin(),
