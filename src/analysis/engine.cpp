@@ -442,6 +442,27 @@ struct Emission {
     return g.index((*u)[b]);
   }
 
+  /// An upper bound on every e[i] of row(b): the floor, or the most a single bin between two
+  /// neighbouring pulses can hold when the whole boundary is spread (a normal of sigma sig puts at
+  /// most erf(w / (2 sqrt 2 sig)) into an interval of width w: the widest bin, centred); 1
+  /// otherwise.
+  double maxProbability(std::size_t b, double widestBin) const {
+    const double sigT2 =
+        m->slots.coherentJitterSec * m->slots.coherentJitterSec + m->slots.edgeJitterSec * m->slots.edgeJitterSec;
+    if (debounced() || !(sigT2 > 0.0 || annealSigma > 0.0)) {
+      return 1.0;
+    }
+    if (m->slots.edgeJitterSec > 0.0 && m->slots.coherentJitterSec <= 0.0 && annealSigma <= 0.0) {
+      return 1.0;  // each pulse independently: no bound used
+    }
+    const double sigModel = std::sqrt(sigT2) * std::fabs((*speed)[b]);
+    const double sig = std::sqrt(sigModel * sigModel + annealSigma * annealSigma);
+    if (sig < kSharpBoundary) {
+      return 1.0;
+    }
+    return std::max(std::min(1.0, std::erf(widestBin / (2.0 * 1.4142135623730951 * sig))), floor);
+  }
+
   /// e[i] = P(A_b = lo + i), floored, for i = 0..win-1: one pass per boundary.
   void row(std::size_t b, std::int64_t lo, int win, double* e) const {
     const double sigT2 =
@@ -647,7 +668,7 @@ struct ForwardOut {
   std::vector<double>* entropy = nullptr;  // per sample predictive entropy
   // A scan that keeps only the best of several passes (referenceStart()) stops a pass as soon as
   // it cannot end above this: logLik is then -inf. Exact: each sample adds at most the log of its
-  // transition row's sum (the emission is at most 1, the previous states sum to 1).
+  // transition row's sum plus that of its largest emission (the previous states sum to 1).
   double abandonBelow = kNegInf;
 };
 
@@ -716,7 +737,24 @@ static void runForward(Engine::Impl& m, const Emission& em, double slipFloor, Fo
   const bool uniform = m.slots.slips.empty();
   const double* t0 = uniform ? slipPmf(m, 0, slipFloor) : nullptr;
   const bool mayAbandon = out.abandonBelow > kNegInf && out.nll == nullptr && out.entropy == nullptr;
-  const double gainBound = mayAbandon ? logTransitionBound(m, B, uniform, t0, slipFloor, scratch) : 0.0;
+  // what the samples after boundary b can add at most: per sample the log of the largest
+  // transition row sum plus the log of the largest emission probability (a spread boundary cannot
+  // put more than one bin's mass on one pulse index)
+  std::vector<double> rest;
+  if (mayAbandon) {
+    const double gainBound = logTransitionBound(m, B, uniform, t0, slipFloor, scratch);
+    double widest = 0.0;
+    for (int k = 0; k < m.P; ++k) {
+      widest = std::max(widest, em.g.pos(k + 1) - em.g.pos(k));
+    }
+    rest.assign(B + 1, 0.0);
+    for (std::size_t b = B; b-- > 0;) {
+      rest[b] = rest[b + 1];
+      if (m.isReset[b] == 0) {
+        rest[b] += gainBound + std::log(em.maxProbability(b, widest));
+      }
+    }
+  }
   for (std::size_t b = 0; b < B; ++b) {
     if (m.isReset[b] != 0) {
       const std::int64_t lo = em.predicted(b) - W;
@@ -810,8 +848,7 @@ static void runForward(Engine::Impl& m, const Emission& em, double slipFloor, Fo
     const double lsum = std::log(sum);
     out.logLik += lsum;
     if (mayAbandon &&
-        out.logLik + gainBound * static_cast<double>(B - b - 1) + kAbandonMargin * (1.0 + std::fabs(out.abandonBelow)) <
-            out.abandonBelow) {
+        out.logLik + rest[b + 1] + kAbandonMargin * (1.0 + std::fabs(out.abandonBelow)) < out.abandonBelow) {
       out.logLik = kNegInf;
       return;
     }
