@@ -8,6 +8,7 @@
 #include <limits>
 #include <memory>
 
+#include "pulse_slips.hpp"
 #include "rwtacho/effects/effect.hpp"
 #include "rwtacho/effects/registry.hpp"
 #include "rwtacho/numeric/fft.hpp"
@@ -132,6 +133,7 @@ struct Engine::Impl {
   std::vector<double> pmfFlat;
   std::vector<char> pmfFilled;
   std::vector<double> pmfMean;
+  PulseSlips pulseSlips;  // the tables of channels that depend on which pulses pass (pulse_slips.hpp)
 
   // Viterbi storage
   std::vector<std::int64_t> winLo;
@@ -236,9 +238,10 @@ std::vector<std::unique_ptr<effects::ModelTerm>> Engine::cloneTerms() const {
 namespace {
 
 void rebuildSlots(const std::vector<std::unique_ptr<effects::ModelTerm>>& terms, effects::ModelSlots& slots,
-                  bool hasRef) {
+                  bool hasRef, int pulsesPerRev) {
   slots = effects::ModelSlots{};
   slots.hasReference = hasRef;
+  slots.pulsesPerRev = pulsesPerRev;
   for (const auto& t : terms) {
     t->contribute(slots);
   }
@@ -252,7 +255,7 @@ int Engine::degreesOfFreedom() const {
   // ThreadSanitizer run of Analyze.ResultDoesNotDependOnTheNumberOfThreads found that race);
   // fit and evaluate rebuild impl_->slots themselves
   effects::ModelSlots s;
-  rebuildSlots(terms_, s, obs_.hasRef());
+  rebuildSlots(terms_, s, obs_.hasRef(), obs_.pulsesPerRev);
   int dof = s.basesSpanAffine ? 0 : (obs_.hasRef() ? 1 : 2);
   for (const auto& t : terms_) {
     dof += t->degreesOfFreedom(obs_.pulsesPerRev);
@@ -575,6 +578,7 @@ static void prepareSlips(Engine::Impl& m) {
     spread += ch->deltaSpread(maxCount + 2, m.ts);
   }
   m.deltaHalf = kBaseHalfWidth + static_cast<int>(std::ceil(kSlipWindowSpread * spread));
+  m.pulseSlips.prepare(m.slots.slips, m.deltaHalf, kBaseHalfWidth, m.P, m.ts);
   m.pmfFilled.clear();
   m.pmfFlat.clear();
   m.pmfMean.clear();
@@ -736,7 +740,9 @@ static void runForward(Engine::Impl& m, const Emission& em, double slipFloor, Fo
   std::size_t sample = 0;
   const bool uniform = m.slots.slips.empty();
   const double* t0 = uniform ? slipPmf(m, 0, slipFloor) : nullptr;
-  const bool mayAbandon = out.abandonBelow > kNegInf && out.nll == nullptr && out.entropy == nullptr;
+  // (not with channels that depend on which pulses pass: their rows are not the count's table)
+  const bool mayAbandon =
+      out.abandonBelow > kNegInf && out.nll == nullptr && out.entropy == nullptr && !m.pulseSlips.active();
   // what the samples after boundary b can add at most: per sample the log of the largest
   // transition row sum plus the log of the largest emission probability (a spread boundary cannot
   // put more than one bin's mass on one pulse index)
@@ -783,23 +789,30 @@ static void runForward(Engine::Impl& m, const Emission& em, double slipFloor, Fo
       }
     }
     const double* trans = transitions(m, c, uniform, t0, slipFloor, scratch);
-    // cur[i] = e[i] * sum_j prev[j] trans[shift + i - j]: the previous states in the outer loop,
-    // each over the states its slips reach (the same sums in the same order as state by state)
-    std::fill(cur.begin(), cur.end(), 0.0);
-    for (int q = 0; q < nActive; ++q) {
-      const int j = active[static_cast<std::size_t>(q)];
-      const double pj = prev[static_cast<std::size_t>(j)];
-      const auto iLo = static_cast<int>(std::max<std::int64_t>(0, j - shift - H));
-      const auto iHi = static_cast<int>(std::min<std::int64_t>(win - 1, j - shift + H));
-      const auto off = static_cast<std::ptrdiff_t>(shift - j + H);  // trans index of state 0
-      for (int i = iLo; i <= iHi; ++i) {
-        cur[static_cast<std::size_t>(i)] += pj * trans[off + i];
-      }
-    }
+    const bool byPulse = m.pulseSlips.active();
+    const SlipStepSample here{sample, m.tB[b], m.countsEff.data()};
     double sum = 0.0;
-    for (int i = 0; i < win; ++i) {
-      cur[static_cast<std::size_t>(i)] *= e[static_cast<std::size_t>(i)];
-      sum += cur[static_cast<std::size_t>(i)];
+    if (byPulse) {
+      sum = m.pulseSlips.forwardStep(here, prev.data(), active.data(), nActive, prevLo, shift, c, win, e.data(),
+                                     cur.data(), slipFloor);
+    } else {
+      // cur[i] = e[i] * sum_j prev[j] trans[shift + i - j]: the previous states in the outer loop,
+      // each over the states its slips reach (the same sums in the same order as state by state)
+      std::fill(cur.begin(), cur.end(), 0.0);
+      for (int q = 0; q < nActive; ++q) {
+        const int j = active[static_cast<std::size_t>(q)];
+        const double pj = prev[static_cast<std::size_t>(j)];
+        const auto iLo = static_cast<int>(std::max<std::int64_t>(0, j - shift - H));
+        const auto iHi = static_cast<int>(std::min<std::int64_t>(win - 1, j - shift + H));
+        const auto off = static_cast<std::ptrdiff_t>(shift - j + H);  // trans index of state 0
+        for (int i = iLo; i <= iHi; ++i) {
+          cur[static_cast<std::size_t>(i)] += pj * trans[off + i];
+        }
+      }
+      for (int i = 0; i < win; ++i) {
+        cur[static_cast<std::size_t>(i)] *= e[static_cast<std::size_t>(i)];
+        sum += cur[static_cast<std::size_t>(i)];
+      }
     }
     if (out.entropy != nullptr) {
       // the predictive distribution of the logged count, p(c') for c' near c, and its entropy
@@ -826,7 +839,9 @@ static void runForward(Engine::Impl& m, const Emission& em, double slipFloor, Fo
             if (mTrue < 0 || k < 0 || k >= 3 * tw) {
               continue;
             }
-            const double* t = uniform ? t0 : slipPmf(m, mTrue, slipFloor);
+            const double* t = byPulse   ? m.pulseSlips.pmf(here, prevLo + j + 1, mTrue, slipFloor)
+                              : uniform ? t0
+                                        : slipPmf(m, mTrue, slipFloor);
             pcc += pj * t[dd + H] * ec[static_cast<std::size_t>(k)];
           }
         }
@@ -922,30 +937,37 @@ static void runViterbi(Engine::Impl& m, const Emission& em, double slipFloor) {
         active[static_cast<std::size_t>(nActive++)] = j;
       }
     }
-    // the best predecessor of each state, the previous states in the outer loop (the first of
-    // equal candidates wins, as state by state)
-    std::fill(cur.begin(), cur.end(), 0.0);
-    std::fill(bestJ.begin(), bestJ.end(), best);
-    for (int q = 0; q < nActive; ++q) {
-      const int j = active[static_cast<std::size_t>(q)];
-      const double pj = prev[static_cast<std::size_t>(j)];
-      const auto iLo = static_cast<int>(std::max<std::int64_t>(0, j - shift - H));
-      const auto iHi = static_cast<int>(std::min<std::int64_t>(win - 1, j - shift + H));
-      const auto off = static_cast<std::ptrdiff_t>(shift - j + H);  // trans index of state 0
-      for (int i = iLo; i <= iHi; ++i) {
-        const double v = pj * trans[off + i];
-        if (v > cur[static_cast<std::size_t>(i)]) {
-          cur[static_cast<std::size_t>(i)] = v;
-          bestJ[static_cast<std::size_t>(i)] = j;
+    double mx = 0.0;
+    const bool byPulse = m.pulseSlips.active();
+    if (byPulse) {
+      mx = m.pulseSlips.viterbiStep(SlipStepSample{sample, m.tB[b], m.countsEff.data()}, prev.data(), active.data(),
+                                    nActive, prevLo, shift, c, win, e.data(), cur.data(),
+                                    m.back.data() + b * static_cast<std::size_t>(win), best, slipFloor);
+    } else {
+      // the best predecessor of each state, the previous states in the outer loop (the first of
+      // equal candidates wins, as state by state)
+      std::fill(cur.begin(), cur.end(), 0.0);
+      std::fill(bestJ.begin(), bestJ.end(), best);
+      for (int q = 0; q < nActive; ++q) {
+        const int j = active[static_cast<std::size_t>(q)];
+        const double pj = prev[static_cast<std::size_t>(j)];
+        const auto iLo = static_cast<int>(std::max<std::int64_t>(0, j - shift - H));
+        const auto iHi = static_cast<int>(std::min<std::int64_t>(win - 1, j - shift + H));
+        const auto off = static_cast<std::ptrdiff_t>(shift - j + H);  // trans index of state 0
+        for (int i = iLo; i <= iHi; ++i) {
+          const double v = pj * trans[off + i];
+          if (v > cur[static_cast<std::size_t>(i)]) {
+            cur[static_cast<std::size_t>(i)] = v;
+            bestJ[static_cast<std::size_t>(i)] = j;
+          }
         }
       }
-    }
-    double mx = 0.0;
-    std::uint16_t* backRow = m.back.data() + b * static_cast<std::size_t>(win);
-    for (int i = 0; i < win; ++i) {
-      cur[static_cast<std::size_t>(i)] *= e[static_cast<std::size_t>(i)];
-      mx = std::max(mx, cur[static_cast<std::size_t>(i)]);
-      backRow[i] = static_cast<std::uint16_t>(bestJ[static_cast<std::size_t>(i)]);
+      std::uint16_t* backRow = m.back.data() + b * static_cast<std::size_t>(win);
+      for (int i = 0; i < win; ++i) {
+        cur[static_cast<std::size_t>(i)] *= e[static_cast<std::size_t>(i)];
+        mx = std::max(mx, cur[static_cast<std::size_t>(i)]);
+        backRow[i] = static_cast<std::uint16_t>(bestJ[static_cast<std::size_t>(i)]);
+      }
     }
     m.winLo[b] = lo;
     if (mx > 0.0) {
@@ -1178,7 +1200,7 @@ double Engine::refitStructureQuick(int iterations) {
 
 double Engine::refitStructure() {
   Impl& m = *impl_;
-  rebuildSlots(terms_, m.slots, m.hasRef);
+  rebuildSlots(terms_, m.slots, m.hasRef, m.P);
   const Design d = layout(m);
   if (!m.haveTheta || static_cast<int>(m.theta.size()) != d.nCols || m.nAffine != d.nAffine) {
     // A new layout (a term added or removed). If the phase/speed columns are the same, keep
@@ -1621,7 +1643,7 @@ void Engine::referenceStart() {
   // the reference fixes the trajectory but for its phase: take the best of 32 phases (the raw
   // cumulative count would drift with every missed or spurious pulse)
   Impl& m = *impl_;
-  rebuildSlots(terms_, m.slots, m.hasRef);
+  rebuildSlots(terms_, m.slots, m.hasRef, m.P);
   Geometry g{&offsets_, m.P};
   prepareSlips(m);
   // the reference plus the terms' current (or fixed) contributions, without the phase: a term
@@ -1689,7 +1711,7 @@ void Engine::referenceStart() {
 
 double Engine::scoreTrajectory(double u0, double nuPerSec) {
   Impl& m = *impl_;
-  rebuildSlots(terms_, m.slots, m.hasRef);
+  rebuildSlots(terms_, m.slots, m.hasRef, m.P);
   for (std::size_t b = 0; b < m.nBoundaries; ++b) {
     u_[b] = u0 + nuPerSec * (m.tB[b] - m.tB[0]);
   }
@@ -1704,7 +1726,7 @@ double Engine::scoreTrajectory(double u0, double nuPerSec) {
 
 void Engine::seedTrajectory(double u0, double nuPerSec) {
   Impl& m = *impl_;
-  rebuildSlots(terms_, m.slots, m.hasRef);
+  rebuildSlots(terms_, m.slots, m.hasRef, m.P);
   for (std::size_t b = 0; b < m.nBoundaries; ++b) {
     u_[b] = u0 + nuPerSec * (m.tB[b] - m.tB[0]);
   }
@@ -1869,7 +1891,7 @@ void Engine::progressiveStart() {
 
 bool Engine::refreshFitted() {
   Impl& m = *impl_;
-  rebuildSlots(terms_, m.slots, m.hasRef);
+  rebuildSlots(terms_, m.slots, m.hasRef, m.P);
   const Design d = layout(m);
   if (!m.haveTheta || static_cast<int>(m.theta.size()) != d.nCols) {
     return false;
