@@ -58,6 +58,9 @@ constexpr double kNominalSlipFloor = 1e-6;                // prepareSlips(): the
 constexpr double kSharpBoundary = 1e-9;                   // pulse spacings: a boundary spread below this is sharp
 constexpr double kEntropyPrune = 1e-12;                   // the noise floor's predictive sum skips states below this
 constexpr double kMinSum = 1e-300;                        // a sample nothing explains: its probability, not zero
+// runForward()'s early stop of a pass that cannot win: a margin (relative to the target) far above
+// the rounding of the sums, so the bound never stops a pass that would have won
+constexpr double kAbandonMargin = 1e-9;
 // fitAll() and structureLoop(): a refit that gains less than this (nats per sample) has converged
 constexpr double kGainPerSample = 1e-6;
 constexpr int kFitAllRefits = 4;       // fitAll(): structure refits while they still gain ...
@@ -442,6 +445,27 @@ struct Emission {
     return g.index((*u)[b]);
   }
 
+  /// An upper bound on every e[i] of row(b): the floor, or the most a single bin between two
+  /// neighbouring pulses can hold when the whole boundary is spread (a normal of sigma sig puts at
+  /// most erf(w / (2 sqrt 2 sig)) into an interval of width w: the widest bin, centred); 1
+  /// otherwise.
+  double maxProbability(std::size_t b, double widestBin) const {
+    const double sigT2 =
+        m->slots.coherentJitterSec * m->slots.coherentJitterSec + m->slots.edgeJitterSec * m->slots.edgeJitterSec;
+    if (debounced() || !(sigT2 > 0.0 || annealSigma > 0.0)) {
+      return 1.0;
+    }
+    if (m->slots.edgeJitterSec > 0.0 && m->slots.coherentJitterSec <= 0.0 && annealSigma <= 0.0) {
+      return 1.0;  // each pulse independently: no bound used
+    }
+    const double sigModel = std::sqrt(sigT2) * std::fabs((*speed)[b]);
+    const double sig = std::sqrt(sigModel * sigModel + annealSigma * annealSigma);
+    if (sig < kSharpBoundary) {
+      return 1.0;
+    }
+    return std::max(std::min(1.0, std::erf(widestBin / (2.0 * 1.4142135623730951 * sig))), floor);
+  }
+
   /// e[i] = P(A_b = lo + i), floored, for i = 0..win-1: one pass per boundary.
   void row(std::size_t b, std::int64_t lo, int win, double* e) const {
     const double sigT2 =
@@ -646,6 +670,10 @@ struct ForwardOut {
   double logLik = 0.0;
   std::vector<double>* nll = nullptr;      // per sample
   std::vector<double>* entropy = nullptr;  // per sample predictive entropy
+  // A scan that keeps only the best of several passes (referenceStart()) stops a pass as soon as
+  // it cannot end above this: logLik is then -inf. Exact: each sample adds at most the log of its
+  // transition row's sum plus that of its largest emission (the previous states sum to 1).
+  double abandonBelow = kNegInf;
 };
 
 int argmaxOf(const std::vector<double>& v) {
@@ -659,6 +687,40 @@ int argmaxOf(const std::vector<double>& v) {
 }
 
 }  // namespace
+
+/// An upper bound on what one sample adds to the forward pass's log-likelihood over the first B
+/// boundaries: the log of the largest transition row sum of the logged counts there (0 without
+/// slip channels, whose row sums to 1; a loss channel's rows sum to about 1 / (1 - p)).
+static double logTransitionBound(Engine::Impl& m, std::size_t B, bool uniform, const double* t0, double slipFloor,
+                                 std::vector<double>& scratch) {
+  const int tw = 2 * m.deltaHalf + 1;
+  std::vector<char> seen;
+  double maxSum = 1.0;
+  std::size_t sample = 0;
+  for (std::size_t b = 0; b < B; ++b) {
+    if (m.isReset[b] != 0) {
+      continue;
+    }
+    const std::int64_t c = m.countsEff[sample++];
+    if (c >= 0 && c < kTransitionCacheCounts) {
+      const auto k = static_cast<std::size_t>(c);
+      if (k >= seen.size()) {
+        seen.resize(k + 1, 0);
+      }
+      if (seen[k] != 0) {
+        continue;
+      }
+      seen[k] = 1;
+    }
+    const double* trans = transitions(m, c, uniform, t0, slipFloor, scratch);
+    double sum = 0.0;
+    for (int d = 0; d < tw; ++d) {
+      sum += trans[d];
+    }
+    maxSum = std::max(maxSum, sum);
+  }
+  return std::log(maxSum);
+}
 
 // The forward algorithm over A_b, windowed: the states lo..lo+2H around the most likely
 // previous state advanced by the logged count (and the channels' expected slip).
@@ -678,6 +740,27 @@ static void runForward(Engine::Impl& m, const Emission& em, double slipFloor, Fo
   std::size_t sample = 0;
   const bool uniform = m.slots.slips.empty();
   const double* t0 = uniform ? slipPmf(m, 0, slipFloor) : nullptr;
+  // (not with channels that depend on which pulses pass: their rows are not the count's table)
+  const bool mayAbandon =
+      out.abandonBelow > kNegInf && out.nll == nullptr && out.entropy == nullptr && !m.pulseSlips.active();
+  // what the samples after boundary b can add at most: per sample the log of the largest
+  // transition row sum plus the log of the largest emission probability (a spread boundary cannot
+  // put more than one bin's mass on one pulse index)
+  std::vector<double> rest;
+  if (mayAbandon) {
+    const double gainBound = logTransitionBound(m, B, uniform, t0, slipFloor, scratch);
+    double widest = 0.0;
+    for (int k = 0; k < m.P; ++k) {
+      widest = std::max(widest, em.g.pos(k + 1) - em.g.pos(k));
+    }
+    rest.assign(B + 1, 0.0);
+    for (std::size_t b = B; b-- > 0;) {
+      rest[b] = rest[b + 1];
+      if (m.isReset[b] == 0) {
+        rest[b] += gainBound + std::log(em.maxProbability(b, widest));
+      }
+    }
+  }
   for (std::size_t b = 0; b < B; ++b) {
     if (m.isReset[b] != 0) {
       const std::int64_t lo = em.predicted(b) - W;
@@ -712,19 +795,24 @@ static void runForward(Engine::Impl& m, const Emission& em, double slipFloor, Fo
     if (byPulse) {
       sum = m.pulseSlips.forwardStep(here, prev.data(), active.data(), nActive, prevLo, shift, c, win, e.data(),
                                      cur.data(), slipFloor);
-    }
-    for (int i = 0; i < win && !byPulse; ++i) {
-      double acc = 0.0;
+    } else {
+      // cur[i] = e[i] * sum_j prev[j] trans[shift + i - j]: the previous states in the outer loop,
+      // each over the states its slips reach (the same sums in the same order as state by state)
+      std::fill(cur.begin(), cur.end(), 0.0);
       for (int q = 0; q < nActive; ++q) {
         const int j = active[static_cast<std::size_t>(q)];
-        const std::int64_t delta = shift + i - j;
-        if (delta < -H || delta > H) {
-          continue;
+        const double pj = prev[static_cast<std::size_t>(j)];
+        const auto iLo = static_cast<int>(std::max<std::int64_t>(0, j - shift - H));
+        const auto iHi = static_cast<int>(std::min<std::int64_t>(win - 1, j - shift + H));
+        const auto off = static_cast<std::ptrdiff_t>(shift - j + H);  // trans index of state 0
+        for (int i = iLo; i <= iHi; ++i) {
+          cur[static_cast<std::size_t>(i)] += pj * trans[off + i];
         }
-        acc += prev[static_cast<std::size_t>(j)] * trans[delta + H];
       }
-      cur[static_cast<std::size_t>(i)] = acc * e[static_cast<std::size_t>(i)];
-      sum += cur[static_cast<std::size_t>(i)];
+      for (int i = 0; i < win; ++i) {
+        cur[static_cast<std::size_t>(i)] *= e[static_cast<std::size_t>(i)];
+        sum += cur[static_cast<std::size_t>(i)];
+      }
     }
     if (out.entropy != nullptr) {
       // the predictive distribution of the logged count, p(c') for c' near c, and its entropy
@@ -774,6 +862,11 @@ static void runForward(Engine::Impl& m, const Emission& em, double slipFloor, Fo
     }
     const double lsum = std::log(sum);
     out.logLik += lsum;
+    if (mayAbandon &&
+        out.logLik + rest[b + 1] + kAbandonMargin * (1.0 + std::fabs(out.abandonBelow)) < out.abandonBelow) {
+      out.logLik = kNegInf;
+      return;
+    }
     if (out.nll != nullptr) {
       (*out.nll)[sample] = -lsum;
     }
@@ -803,6 +896,7 @@ static void runViterbi(Engine::Impl& m, const Emission& em, double slipFloor) {
   std::vector<double> e(static_cast<std::size_t>(win), 0.0);
   std::vector<int> active(static_cast<std::size_t>(win), 0);
   std::vector<double> scratch(static_cast<std::size_t>(2 * H + 1), 0.0);
+  std::vector<int> bestJ(static_cast<std::size_t>(win), 0);
   std::int64_t prevLo = 0;
   std::size_t sample = 0;
   std::size_t segStart = 0;
@@ -849,26 +943,31 @@ static void runViterbi(Engine::Impl& m, const Emission& em, double slipFloor) {
       mx = m.pulseSlips.viterbiStep(SlipStepSample{sample, m.tB[b], m.countsEff.data()}, prev.data(), active.data(),
                                     nActive, prevLo, shift, c, win, e.data(), cur.data(),
                                     m.back.data() + b * static_cast<std::size_t>(win), best, slipFloor);
-    }
-    for (int i = 0; i < win && !byPulse; ++i) {
-      double bestV = 0.0;
-      int bestJ = best;
+    } else {
+      // the best predecessor of each state, the previous states in the outer loop (the first of
+      // equal candidates wins, as state by state)
+      std::fill(cur.begin(), cur.end(), 0.0);
+      std::fill(bestJ.begin(), bestJ.end(), best);
       for (int q = 0; q < nActive; ++q) {
         const int j = active[static_cast<std::size_t>(q)];
         const double pj = prev[static_cast<std::size_t>(j)];
-        const std::int64_t delta = shift + i - j;
-        if (delta < -H || delta > H) {
-          continue;
-        }
-        const double v = pj * trans[static_cast<std::size_t>(delta + H)];
-        if (v > bestV) {
-          bestV = v;
-          bestJ = j;
+        const auto iLo = static_cast<int>(std::max<std::int64_t>(0, j - shift - H));
+        const auto iHi = static_cast<int>(std::min<std::int64_t>(win - 1, j - shift + H));
+        const auto off = static_cast<std::ptrdiff_t>(shift - j + H);  // trans index of state 0
+        for (int i = iLo; i <= iHi; ++i) {
+          const double v = pj * trans[off + i];
+          if (v > cur[static_cast<std::size_t>(i)]) {
+            cur[static_cast<std::size_t>(i)] = v;
+            bestJ[static_cast<std::size_t>(i)] = j;
+          }
         }
       }
-      cur[static_cast<std::size_t>(i)] = bestV * e[static_cast<std::size_t>(i)];
-      mx = std::max(mx, cur[static_cast<std::size_t>(i)]);
-      m.back[b * static_cast<std::size_t>(win) + static_cast<std::size_t>(i)] = static_cast<std::uint16_t>(bestJ);
+      std::uint16_t* backRow = m.back.data() + b * static_cast<std::size_t>(win);
+      for (int i = 0; i < win; ++i) {
+        cur[static_cast<std::size_t>(i)] *= e[static_cast<std::size_t>(i)];
+        mx = std::max(mx, cur[static_cast<std::size_t>(i)]);
+        backRow[i] = static_cast<std::uint16_t>(bestJ[static_cast<std::size_t>(i)]);
+      }
     }
     m.winLo[b] = lo;
     if (mx > 0.0) {
@@ -947,13 +1046,20 @@ static void computeDebounce(Engine::Impl& m, const Geometry& g, const std::vecto
           }
           lastT = t0 + (g.pos(last) - u0) / (u1 - u0) * (t1 - t0);
         }
-        for (; g.pos(j) <= u1; ++j) {
-          const double te = t0 + (g.pos(j) - u0) / (u1 - u0) * (t1 - t0);
+        // pulse by pulse: pos(j) with j mod P kept incrementally (no division per pulse)
+        std::int64_t k = j % m.P;
+        k += k < 0 ? m.P : 0;
+        const double* offs = g.d->data();
+        for (double pj = static_cast<double>(j) + offs[k]; pj <= u1;) {
+          const double te = t0 + (pj - u0) / (u1 - u0) * (t1 - t0);
           if (te - lastT >= tau) {
             lastT = te;
             m.accepted.push_back(j);
             ++acceptedCount;
           }
+          ++j;
+          k = k + 1 == m.P ? 0 : k + 1;
+          pj = static_cast<double>(j) + offs[k];
         }
       }
     }
@@ -1266,6 +1372,10 @@ double Engine::structureLoop(const Design& d, bool anneal) {
       for (double& s : scale) {
         s = s > 0.0 ? s : 1.0;
       }
+      std::vector<double> colScaled(colVal.size());  // the design in scaled parameters
+      for (std::size_t at = 0; at < colVal.size(); ++at) {
+        colScaled[at] = colVal[at] / scale[static_cast<std::size_t>(colIdx[at])];
+      }
       std::vector<char> active(m.nBoundaries, 2);  // 2: unknown yet
       const bool first = !m.haveTheta;
       // Two phases. Coarse: a margin of kInsideMargin and Huber weights, robust to the path's
@@ -1280,11 +1390,8 @@ double Engine::structureLoop(const Design& d, bool anneal) {
         for (std::size_t b = 0; b < m.nBoundaries; ++b) {
           const double fixedPart = rowFixed[b];
           const int n = static_cast<int>(rowStart[b + 1] - rowStart[b]);
-          for (int k = 0; k < n; ++k) {
-            const std::size_t at = rowStart[b] + static_cast<std::size_t>(k);
-            idx[static_cast<std::size_t>(k)] = colIdx[at];
-            val[static_cast<std::size_t>(k)] = colVal[at] / scale[static_cast<std::size_t>(colIdx[at])];
-          }
+          const int* rowIdx = colIdx.data() + rowStart[b];
+          const double* rowVal = colScaled.data() + rowStart[b];
           const double mid = 0.5 * (lo[b] + hi[b]);
           const double y0 = m.refBase[b] + fixedPart + m.uShift;
           double target = mid;
@@ -1313,12 +1420,12 @@ double Engine::structureLoop(const Design& d, bool anneal) {
                 w = excess > kHuber ? kHuber / excess : 1.0;
               }
               if (w > 0.0) {
-                ne.addSparse(idx.data(), val.data(), n, w, target - y0);
+                ne.addSparse(rowIdx, rowVal, n, w, target - y0);
               }
             }
-            ne.addSparse(idx.data(), val.data(), n, finePhase ? kMidWeightFine : kMidWeight, mid - y0);
+            ne.addSparse(rowIdx, rowVal, n, finePhase ? kMidWeightFine : kMidWeight, mid - y0);
           } else {
-            ne.addSparse(idx.data(), val.data(), n, w, target - y0);
+            ne.addSparse(rowIdx, rowVal, n, w, target - y0);
           }
         }
         if (finePhase) {
@@ -1576,6 +1683,7 @@ void Engine::referenceStart() {
       deriveFromTrajectory(m, obs_, g, u_, speed_);
       Emission em{&m, g, &u_, &speed_, kStructureEmissionFloor};
       ForwardOut fo;
+      fo.abandonBelow = bestLl;  // only a better phase matters
       runForward(m, em, opt_.slipFloor, fo);
       if (fo.logLik > bestLl) {
         bestLl = fo.logLik;
