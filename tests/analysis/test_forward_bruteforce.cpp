@@ -8,6 +8,7 @@
 #include <memory>
 #include <vector>
 
+#include "brute_force_likelihood.hpp"
 #include "rwtacho/analysis/engine.hpp"
 #include "rwtacho/effects/registry.hpp"
 
@@ -16,8 +17,9 @@ namespace fx = rwtacho::effects;
 
 namespace {
 
-constexpr double kFloor = 1e-6;  // EngineOptions' emission and slip floors (docs/analysis.md)
-constexpr int kFloorSlips = 3;   // an unexplained slip of one to three pulses either way
+using an::test::kFloor;
+using an::test::kFloorSlips;
+using an::test::logBinomialPmf;
 
 std::unique_ptr<fx::ModelTerm> fixedTerm(const std::string& text) {
   std::string err;
@@ -45,11 +47,6 @@ an::Observations tinyLog() {
     o.refRpm.push_back(47.0);
   }
   return o;
-}
-
-double logBinomialPmf(std::int64_t m, std::int64_t k, double p) {
-  return std::lgamma(m + 1.0) - std::lgamma(k + 1.0) - std::lgamma(m - k + 1.0) + k * std::log(p) +
-         (m - k) * std::log1p(-p);
 }
 
 /// P(delta | m true pulses) of missed_pulses with probability p, with the engine's slip floors.
@@ -85,39 +82,8 @@ TEST(ForwardPass, EqualsBruteForceEnumerationOnATinyLog) {
   for (std::size_t i = 0; i < b; ++i) {
     pred[i] = static_cast<std::int64_t>(std::floor(u[i]));
   }
-  constexpr int kReach = 5;  // every A_n within 5 pulses of its prediction
-  auto emission = [&](std::size_t i, std::int64_t a) { return a == pred[i] ? 1.0 : kFloor; };
-  // P(A_0): the engine normalises the first boundary's emission over its window of 2H+1 states;
-  // enumerated here over the same reach, the normalisation differs by O(floor), inside the bound
-  double z0 = 0.0;
-  for (int k = -kReach; k <= kReach; ++k) {
-    z0 += emission(0, pred[0] + k);
-  }
-  double total = 0.0;
-  std::vector<std::int64_t> a(b);
-  std::function<void(std::size_t, double)> walk = [&](std::size_t i, double w) {
-    if (i == b) {
-      total += w;
-      return;
-    }
-    for (int k = -kReach; k <= kReach; ++k) {
-      a[i] = pred[i] + k;
-      double wi = w * emission(i, a[i]);
-      if (i == 0) {
-        wi /= z0;
-      } else {
-        const std::int64_t m = a[i] - a[i - 1];
-        if (m < 0) {
-          continue;
-        }
-        wi *= slip(m, m - obs.counts[i - 1], p);
-      }
-      if (wi > 0.0) {
-        walk(i + 1, wi);
-      }
-    }
-  };
-  walk(0, 1.0);
+  const double total = an::test::enumeratedLikelihood(
+      pred, obs.counts, [p](std::int64_t, std::int64_t m, std::int64_t delta) { return slip(m, delta, p); });
   ASSERT_GT(total, 0.0);
   EXPECT_NEAR(engineLl, std::log(total), 1e-4) << "engine " << engineLl << ", enumeration " << std::log(total);
   // and the dropped pulse is what costs: the likelihood is far below that of the ideal counts

@@ -13,6 +13,7 @@
 #include <random>
 #include <vector>
 
+#include "brute_force_likelihood.hpp"
 #include "rwtacho/analysis/engine.hpp"
 #include "rwtacho/effects/effect.hpp"
 #include "rwtacho/effects/registry.hpp"
@@ -26,8 +27,9 @@ namespace fx = rwtacho::effects;
 
 namespace {
 
-constexpr double kFloor = 1e-6;  // EngineOptions' emission and slip floors (docs/analysis.md)
-constexpr int kFloorSlips = 3;   // an unexplained slip of one to three pulses either way
+using an::test::kFloor;
+using an::test::kFloorSlips;
+using an::test::logBinomialPmf;
 
 std::unique_ptr<fx::ModelTerm> magnet(const std::map<std::string, std::string>& values) {
   auto t = fx::chatteringMagnetEffect().makeTerm();
@@ -62,11 +64,6 @@ an::Observations markLog(int p, double rpm, std::size_t n, int mark, double q, d
     prev = j;
   }
   return o;
-}
-
-double logBinomialPmf(std::int64_t m, std::int64_t k, double p) {
-  return std::lgamma(m + 1.0) - std::lgamma(k + 1.0) - std::lgamma(m - k + 1.0) + k * std::log(p) +
-         (m - k) * std::log1p(-p);
 }
 
 }  // namespace
@@ -106,37 +103,7 @@ TEST(PulseSlips, ForwardPassWithAPulseTiedChannelEqualsBruteForceEnumeration) {
     const double keep = 1.0 - kFloor * 2.0 * kFloorSlips;
     return keep * pm + ((delta != 0 && std::abs(delta) <= kFloorSlips) ? kFloor : 0.0);
   };
-  constexpr int kReach = 5;
-  auto emission = [&](std::size_t i, std::int64_t a) { return a == pred[i] ? 1.0 : kFloor; };
-  double z0 = 0.0;
-  for (int k = -kReach; k <= kReach; ++k) {
-    z0 += emission(0, pred[0] + k);
-  }
-  double total = 0.0;
-  std::vector<std::int64_t> a(u.size());
-  std::function<void(std::size_t, double)> walk = [&](std::size_t i, double w) {
-    if (i == u.size()) {
-      total += w;
-      return;
-    }
-    for (int k = -kReach; k <= kReach; ++k) {
-      a[i] = pred[i] + k;
-      double wi = w * emission(i, a[i]);
-      if (i == 0) {
-        wi /= z0;
-      } else {
-        const std::int64_t m = a[i] - a[i - 1];
-        if (m < 0) {
-          continue;
-        }
-        wi *= slip(a[i - 1], m, m - obs.counts[i - 1]);
-      }
-      if (wi > 0.0) {
-        walk(i + 1, wi);
-      }
-    }
-  };
-  walk(0, 1.0);
+  const double total = an::test::enumeratedLikelihood(pred, obs.counts, slip);
   ASSERT_GT(total, 0.0);
   EXPECT_NEAR(engineLl, std::log(total), 1e-4) << "engine " << engineLl << ", enumeration " << std::log(total);
   // the double count is explained by pulse 4 at the cost of q, not by the floor: another pulse
