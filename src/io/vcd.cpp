@@ -251,6 +251,12 @@ std::string parseVcd(const std::string& text, const std::string& name, const std
     if (level < 0) {
       return;
     }
+    if (!haveTime) {
+      // before the first #T every value holds at the first timestamp: the last one is the start level
+      out.initialLevel = level;
+      lastKnown = level;
+      return;
+    }
     if (lastKnown < 0 && now == out.startTick) {
       out.initialLevel = level;
     }

@@ -274,6 +274,21 @@ TEST(Vcd, ScalarChangesXAndRepeatedValues) {
   EXPECT_EQ(tr.initialLevel, 0);
 }
 
+TEST(Vcd, ChangesBeforeTheFirstTimestampAreTheStartLevelNotEdges) {
+  // values given before any #T (a $dumpvars without a time, or changes after it) hold at the
+  // first timestamp: the last of them is the start level, and none is an edge before the capture
+  const std::string text =
+      "$timescale 1 us $end $var wire 1 ! t $end $enddefinitions $end\n"
+      "$dumpvars 0! $end\n1!\n0!\n1!\n#100\n0!\n#200\n";
+  LogicTrace tr;
+  ASSERT_EQ(parseVcd(text, "a.vcd", "t", tr), "");
+  EXPECT_EQ(tr.startTick, 100);
+  EXPECT_EQ(tr.initialLevel, 1);
+  EXPECT_TRUE(tr.rising.empty());
+  EXPECT_EQ(tr.falling, (std::vector<std::int64_t>{100}));
+  EXPECT_EQ(tr.endTick, 200);
+}
+
 TEST(Vcd, ErrorsNameTheLine) {
   LogicTrace tr;
   const std::string head = "$timescale 1 ns $end $var wire 1 ! t $end $enddefinitions $end\n";
