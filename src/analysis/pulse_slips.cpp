@@ -81,7 +81,7 @@ void PulseSlips::compute(const SlipStepSample& s, std::int64_t firstPulse, std::
     }
     std::copy(conv_.begin(), conv_.end(), out);
   }
-  // the floor of the count-only tables (engine.cpp, slipPmf): an unexplained slip of up to
+  // the floor of the count-only tables (slip_tables.cpp, slipPmf): an unexplained slip of up to
   // floorSlips pulses either way
   const double keep = 1.0 - slipFloor * 2.0 * floorSlips_;
   for (int i = -h; i <= h; ++i) {

@@ -2,7 +2,7 @@
 // Pulse or Sample, include/rwtacho/effects/model_term.hpp): the transition probabilities of one
 // sample differ by the previous state A_(n-1) (the pulses A_(n-1)+1.. pass), so the forward and
 // Viterbi steps weigh each previous state with its own table. Channels of scope Count take the
-// engine's count-only tables (engine.cpp); a model with any other channel takes these, which
+// engine's count-only tables (slip_tables.cpp); a model with any other channel takes these, which
 // convolve every channel and apply the same floor.
 #pragma once
 
@@ -25,7 +25,7 @@ struct SlipStepSample {
 class PulseSlips {
  public:
   /// For these channels and slip tables of delta = -halfWidth..halfWidth; the floor spreads an
-  /// unexplained slip over 1..floorSlips pulses either way (engine.cpp's kBaseHalfWidth).
+  /// unexplained slip over 1..floorSlips pulses either way (engine_impl.hpp's kBaseHalfWidth).
   /// active() is false when every channel has scope Count (the engine's own tables then serve).
   void prepare(const std::vector<const effects::SlipChannel*>& slips, int halfWidth, int floorSlips, int pulsesPerRev,
                double tsSec);

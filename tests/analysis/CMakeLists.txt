@@ -8,9 +8,17 @@ add_executable(pulse_slip_tests test_pulse_slips.cpp ${PROJECT_SOURCE_DIR}/docs/
 target_include_directories(pulse_slip_tests PRIVATE ${PROJECT_SOURCE_DIR}/src/effects)
 target_link_libraries(pulse_slip_tests PRIVATE rwtacho_analysis GTest::gtest GTest::gtest_main)
 rwtacho_host_target(pulse_slip_tests)
+# the engine's parts one by one (src/analysis/engine_impl.hpp): small inputs, seconds
+add_executable(engine_parts_tests engine/test_trajectory.cpp engine/test_emission.cpp engine/test_slip_tables.cpp
+               engine/test_debounce_filter.cpp engine/test_counter_unwrap.cpp engine/test_initial_fits.cpp
+               engine/test_structure_fit.cpp)
+target_include_directories(engine_parts_tests PRIVATE ${PROJECT_SOURCE_DIR}/src/analysis)
+target_link_libraries(engine_parts_tests PRIVATE rwtacho_analysis GTest::gtest GTest::gtest_main)
+rwtacho_host_target(engine_parts_tests)
 include(GoogleTest)
 gtest_discover_tests(analysis_tests DISCOVERY_MODE PRE_TEST PROPERTIES LABELS analysis TIMEOUT 600)
 gtest_discover_tests(pulse_slip_tests DISCOVERY_MODE PRE_TEST PROPERTIES LABELS analysis TIMEOUT 600)
+gtest_discover_tests(engine_parts_tests DISCOVERY_MODE PRE_TEST PROPERTIES LABELS "analysis;analysis_parts" TIMEOUT 300)
 if(RWTACHO_BUILD_BENCHMARKS)
   add_subdirectory(bench)
 endif()

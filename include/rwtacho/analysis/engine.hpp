@@ -75,7 +75,7 @@ struct Evaluation {
   double startAngle = 0.0;                    ///< u at the first sample's start boundary, pulse spacings
 };
 
-struct Design;  // the column layout of the linear trajectory (src/analysis/engine.cpp)
+struct Design;  // the column layout of the linear trajectory (src/analysis/engine_impl.hpp)
 
 class Engine final : public effects::FitContext {
  public:
@@ -121,7 +121,7 @@ class Engine final : public effects::FitContext {
   void slipCounts(std::int64_t& lost, std::int64_t& extra) const override;
   double truePulses() const override;
 
-  struct Impl;  // opaque: the engine's internal state (src/analysis/engine.cpp)
+  struct Impl;  // opaque: the engine's internal state (src/analysis/engine_impl.hpp)
 
  private:
   struct StructureState {

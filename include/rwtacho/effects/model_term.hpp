@@ -1,6 +1,6 @@
 // The analysis side of an effect: a ModelTerm holds the effect's parameters as fitted to a count
 // log, tells the analysis engine how the effect changes the prediction (ModelSlots), and fits
-// itself (FitContext). The engine (src/analysis/engine.cpp) knows nothing about individual
+// itself (FitContext). The engine (src/analysis/engine.cpp and its parts) knows nothing about individual
 // effects: everything an effect does to the model goes through these slots.
 //
 // How the engine predicts a count log (docs/analysis.md has the derivation):

@@ -1,0 +1,105 @@
+// The emission of the engine's HMM: the distribution of the true pulse index A_b at one boundary
+// (sharp, each pulse jittered on its own, or the whole boundary spread), floored.
+#pragma once
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <vector>
+
+#include "engine_impl.hpp"
+
+namespace rwtacho::analysis {
+
+inline double normalCdf(double z) { return 0.5 * std::erfc(-z * 0.70710678118654752); }
+
+struct Emission {
+  const Engine::Impl* m;
+  Geometry g;
+  const std::vector<double>* u;
+  const std::vector<double>* speed;
+  double floor;
+  double annealSigma = 0.0;  // extra boundary spread (pulse spacings) used only while fitting
+
+  bool debounced() const { return m->slots.debounceSec > 0.0 && !m->acceptedBefore.empty(); }
+
+  std::int64_t predicted(std::size_t b) const {
+    if (debounced()) {
+      return m->acceptedBefore[b];
+    }
+    return g.index((*u)[b]);
+  }
+
+  /// An upper bound on every e[i] of row(b): the floor, or the most a single bin between two
+  /// neighbouring pulses can hold when the whole boundary is spread (a normal of sigma sig puts at
+  /// most erf(w / (2 sqrt 2 sig)) into an interval of width w: the widest bin, centred); 1
+  /// otherwise.
+  double maxProbability(std::size_t b, double widestBin) const {
+    const double sigT2 =
+        m->slots.coherentJitterSec * m->slots.coherentJitterSec + m->slots.edgeJitterSec * m->slots.edgeJitterSec;
+    if (debounced() || !(sigT2 > 0.0 || annealSigma > 0.0)) {
+      return 1.0;
+    }
+    if (m->slots.edgeJitterSec > 0.0 && m->slots.coherentJitterSec <= 0.0 && annealSigma <= 0.0) {
+      return 1.0;  // each pulse independently: no bound used
+    }
+    const double sigModel = std::sqrt(sigT2) * std::fabs((*speed)[b]);
+    const double sig = std::sqrt(sigModel * sigModel + annealSigma * annealSigma);
+    if (sig < kSharpBoundary) {
+      return 1.0;
+    }
+    return std::max(std::min(1.0, std::erf(widestBin / (2.0 * 1.4142135623730951 * sig))), floor);
+  }
+
+  /// e[i] = P(A_b = lo + i), floored, for i = 0..win-1: one pass per boundary.
+  void row(std::size_t b, std::int64_t lo, int win, double* e) const {
+    const double sigT2 =
+        m->slots.coherentJitterSec * m->slots.coherentJitterSec + m->slots.edgeJitterSec * m->slots.edgeJitterSec;
+    const double ub = (*u)[b];
+    double sig = 0.0;
+    if (!debounced() && (sigT2 > 0.0 || annealSigma > 0.0)) {
+      const double sigModel = std::sqrt(sigT2) * std::fabs((*speed)[b]);
+      sig = std::sqrt(sigModel * sigModel + annealSigma * annealSigma);
+    }
+    if (sig < kSharpBoundary) {
+      const std::int64_t at = predicted(b);
+      for (int i = 0; i < win; ++i) {
+        e[i] = (lo + i == at) ? 1.0 : floor;
+      }
+      return;
+    }
+    if (m->slots.edgeJitterSec > 0.0 && m->slots.coherentJitterSec <= 0.0 && annealSigma <= 0.0) {
+      // each pulse independently: A = (first - 1) + (#pulses among first..last whose jittered
+      // position is <= u), a Poisson-binomial computed once for the boundary
+      const auto span = static_cast<std::int64_t>(std::ceil(7.0 * sig)) + 2;
+      const std::int64_t c = g.index(ub);
+      const std::int64_t first = c - span;
+      const auto n = static_cast<std::size_t>(2 * span + 1);
+      thread_local std::vector<double> dp;
+      dp.assign(n + 1, 0.0);
+      dp[0] = 1.0;
+      for (std::size_t i = 0; i < n; ++i) {
+        const double q = normalCdf((ub - g.pos(first + static_cast<std::int64_t>(i))) / sig);
+        for (std::size_t k = i + 1; k-- > 0;) {
+          dp[k + 1] += dp[k] * q;
+          dp[k] *= (1.0 - q);
+        }
+      }
+      for (int i = 0; i < win; ++i) {
+        const std::int64_t k = lo + i - (first - 1);
+        const double p = (k >= 0 && static_cast<std::size_t>(k) <= n) ? dp[static_cast<std::size_t>(k)] : 0.0;
+        e[i] = std::max(p, floor);
+      }
+      return;
+    }
+    // the whole boundary moves: P(pos(a) <= u + noise < pos(a + 1))
+    double prev = normalCdf((ub - g.pos(lo)) / sig);
+    for (int i = 0; i < win; ++i) {
+      const double next = normalCdf((ub - g.pos(lo + i + 1)) / sig);
+      e[i] = std::max(prev - next, floor);
+      prev = next;
+    }
+  }
+};
+
+}  // namespace rwtacho::analysis

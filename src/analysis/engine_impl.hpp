@@ -1,0 +1,172 @@
+// The engine's internal state and the functions its parts share (private to src/analysis).
+#pragma once
+
+#include <array>
+#include <cmath>
+#include <cstddef>
+#include <cstdint>
+#include <limits>
+#include <memory>
+#include <vector>
+
+#include "pulse_slips.hpp"
+#include "rwtacho/analysis/engine.hpp"
+#include "rwtacho/effects/model_term.hpp"
+
+namespace rwtacho::analysis {
+
+constexpr double kNegInf = -std::numeric_limits<double>::infinity();
+constexpr int kBaseHalfWidth = 3;                         // states either side of the predicted pulse index
+constexpr double kStructureEmissionFloor = 1e-3;          // see refitStructure()
+constexpr std::size_t kProgressiveBlock = 256;            // samples of the first block of progressiveStart()
+constexpr std::int64_t kTransitionCacheCounts = 1 << 16;  // logged counts with a cached transition row
+constexpr double kSharpBoundary = 1e-9;                   // pulse spacings: a boundary spread below this is sharp
+// fitAll() and structureLoop(): a refit that gains less than this (nats per sample) has converged
+constexpr double kGainPerSample = 1e-6;
+
+struct Engine::Impl {
+  // ---- data layout ----
+  std::size_t nSamples = 0;
+  std::size_t nBoundaries = 0;
+  std::vector<std::size_t> sampleEnd;   // boundary index at the end of sample n
+  std::vector<char> isReset;            // boundary starts a segment (no count leads into it)
+  std::vector<double> tB;               // nominal time of each boundary
+  std::vector<double> refBase;          // integrated |ref_rpm| in pulse spacings (0 without ref)
+  std::vector<double> nominalSpeed;     // |ref_rpm| in spacings/s, or the mean count rate
+  std::vector<std::int64_t> countsEff;  // counts after the counter model (unwrapped)
+  int P = 0;
+  double ts = 0.0;
+  bool hasRef = false;
+
+  // ---- model ----
+  effects::ModelSlots slots;
+  std::vector<double> theta;  // linear trajectory parameters
+  int nAffine = 0;            // 0, 1 (phase) or 2 (phase, speed)
+  double tCentre = 0.0;
+  double tScale = 1.0;
+  double uShift = 0.0;             // fixes the gauge between pulse offsets and phase
+  std::vector<std::int64_t> path;  // most likely A_b
+  bool havePath = false;
+  bool haveTheta = false;
+  bool startEvaluable = false;  // referenceStart() left theta describing its trajectory
+
+  // ---- debounce (accepted pulses) ----
+  std::vector<std::int64_t> accepted;        // pulse indices j of accepted edges, increasing
+  std::vector<std::int64_t> acceptedBefore;  // per boundary: number of accepted edges <= u_b, minus 1
+  std::int64_t acceptedBase = 0;             // j index of the first candidate pulse
+
+  // ---- slip pmf cache: one row of 2H+1 values per true count (a single row without channels) ----
+  int deltaHalf = kBaseHalfWidth;  // H: the slip tables cover delta = -H..H
+  int stateHalf = kBaseHalfWidth;  // W <= H: the forward/Viterbi window holds 2W+1 states
+  std::vector<double> transFlat;   // per logged count c: the 2H+1 transition probabilities
+  std::vector<char> transFilled;
+  bool fullSlipWindow = false;  // EngineOptions::fullSlipWindow
+  std::vector<double> pmfFlat;
+  std::vector<char> pmfFilled;
+  std::vector<double> pmfMean;
+  PulseSlips pulseSlips;  // the tables of channels that depend on which pulses pass (pulse_slips.hpp)
+
+  // Viterbi storage
+  std::vector<std::int64_t> winLo;
+  std::vector<std::uint16_t> back;  // per boundary * maxWin
+  int maxWin = 0;
+};
+
+/// The terms' contributions into the model's slots.
+void rebuildSlots(const std::vector<std::unique_ptr<effects::ModelTerm>>& terms, effects::ModelSlots& slots,
+                  bool hasRef, int pulsesPerRev);
+
+struct Geometry {
+  const std::vector<double>* d;
+  int P;
+  double pos(std::int64_t j) const {
+    std::int64_t k = j % P;
+    k += k < 0 ? P : 0;
+    return static_cast<double>(j) + (*d)[static_cast<std::size_t>(k)];
+  }
+  /// A(u): the last pulse index with pos(j) <= u.
+  std::int64_t index(double u) const {
+    auto j = static_cast<std::int64_t>(std::floor(u)) + 2;
+    for (int i = 0; i < 6 && pos(j) > u; ++i) {
+      --j;
+    }
+    return j;
+  }
+};
+
+// Column layout of the linear trajectory: [phase][speed] then every basis.
+struct Design {
+  int nAffine = 0;
+  std::vector<int> basisOffset;
+  int nCols = 0;
+  int maxNnz = 0;
+};
+
+// ---- the trajectory (trajectory.cpp)
+Design layout(const Engine::Impl& m);
+/// Evaluates the sparse design row of boundary b.
+int designRow(const Engine::Impl& m, const Design& d, const effects::BasisContext& ctx, std::size_t b, int* idx,
+              double* val, double* fixedPart = nullptr);
+void computeSpeed(const Engine::Impl& m, const std::vector<double>& u, std::vector<double>& speed);
+/// The terms hold their own trajectory coefficients; theta holds the free ones side by side.
+/// Pull: the terms' current values into theta (missing ones 0).
+void pullCoefficients(Engine::Impl& m, const Design& d);
+/// Push: theta's values back to their terms.
+void pushCoefficients(Engine::Impl& m, const Design& d);
+/// Builds u from theta (and the reference). The basis context sees the previous u as its base.
+void computeTrajectory(Engine::Impl& m, const Design& d, std::vector<double>& u, std::vector<double>& speed);
+/// Everything that follows from a trajectory u: its speed, the pulses a debounce accepts, the
+/// counts unwrapped against it.
+void deriveFromTrajectory(Engine::Impl& m, const Observations& obs, const Geometry& g, const std::vector<double>& u,
+                          std::vector<double>& speed);
+
+// ---- debounce (debounce_filter.cpp): which pulses the input filter accepts along the trajectory
+void computeDebounce(Engine::Impl& m, const Geometry& g, const std::vector<double>& u);
+
+// ---- the counter (counter_unwrap.cpp): the logged counts unwrapped against the trajectory
+void unwrapCounts(Engine::Impl& m, const Observations& obs, const Geometry& g, const std::vector<double>& u,
+                  bool haveTrajectory);
+
+// ---- the slip tables (slip_tables.cpp)
+/// The slip pmf of `truePulses` pulses, pmf[delta + H] for delta = -H..H, cached by count.
+const double* slipPmf(Engine::Impl& m, std::int64_t truePulses, double slipFloor);
+/// Sizes the slip tables and the window of states for the current channels; clears the caches.
+void prepareSlips(Engine::Impl& m);
+/// The mean slip of a sample with c true pulses (the floored table's).
+double expectedDelta(Engine::Impl& m, std::int64_t c, double slipFloor);
+/// The slip channels' own expected |delta| for a sample with c true pulses (no floor): the
+/// exposure against which the report tests where the slips on the most likely path fall.
+double expectedAbsSlip(const Engine::Impl& m, std::int64_t c);
+/// The transition probabilities of one sample with logged count c: trans[delta + H] =
+/// P(delta | c + delta true pulses) for delta = -H..H (0 where c + delta < 0). Cached by count
+/// (they depend on nothing else), so the forward and Viterbi inner loops read a table.
+const double* transitions(Engine::Impl& m, std::int64_t c, bool uniform, const double* t0, double slipFloor,
+                          std::vector<double>& scratch);
+
+// ---- the forward pass and Viterbi (forward_pass.cpp)
+struct Emission;
+struct ForwardOut {
+  double logLik = 0.0;
+  std::vector<double>* nll = nullptr;      // per sample
+  std::vector<double>* entropy = nullptr;  // per sample predictive entropy
+  // A scan that keeps only the best of several passes (referenceStart()) stops a pass as soon as
+  // it cannot end above this: logLik is then -inf. Exact: each sample adds at most the log of its
+  // transition row's sum plus that of its largest emission (the previous states sum to 1).
+  double abandonBelow = kNegInf;
+};
+
+/// The forward algorithm over A_b, windowed: the states lo..lo+2H around the most likely
+/// previous state advanced by the logged count (and the channels' expected slip).
+void runForward(Engine::Impl& m, const Emission& em, double slipFloor, ForwardOut& out);
+/// Viterbi (max-product in the linear domain, renormalised by the maximum at each boundary),
+/// with the back pointers kept per boundary and a backtrack per segment: sets m.path.
+void runViterbi(Engine::Impl& m, const Emission& em, double slipFloor);
+
+// ---- the initial fits (initial_fits.cpp)
+/// The cumulative observed counts as the path, each segment's start at its expected pulse index.
+void initialPath(Engine::Impl& m);
+/// Candidate counts per sample of a constant-speed wheel from the spectrum of the first n counts
+/// (progressiveStart()'s speeds; each is scored by the likelihood).
+std::vector<double> spectralCandidates(const std::vector<std::int64_t>& counts, std::size_t n);
+
+}  // namespace rwtacho::analysis

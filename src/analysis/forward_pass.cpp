@@ -1,0 +1,337 @@
+// The likelihood: the forward algorithm and Viterbi over the true pulse index A_b.
+#include <algorithm>
+#include <cmath>
+
+#include "emission.hpp"
+#include "engine_impl.hpp"
+
+namespace rwtacho::analysis {
+
+namespace {
+// States below this (relative to the window's total or maximum) carry no weight worth the work:
+// below the floors' products (1e-6 squared), far below any reported digit.
+constexpr double kPrune = 1e-13;         // forward pass (probabilities, normalised to sum 1)
+constexpr double kPruneViterbi = 1e-24;  // Viterbi (relative to the best state): paths this far
+                                         // behind do not come back within a window of states
+constexpr double kEntropyPrune = 1e-12;  // the noise floor's predictive sum skips states below this
+constexpr double kMinSum = 1e-300;       // a sample nothing explains: its probability, not zero
+// runForward()'s early stop of a pass that cannot win: a margin (relative to the target) far above
+// the rounding of the sums, so the bound never stops a pass that would have won
+constexpr double kAbandonMargin = 1e-9;
+}  // namespace
+
+namespace {
+
+int argmaxOf(const std::vector<double>& v) {
+  int best = 0;
+  for (int i = 1; i < static_cast<int>(v.size()); ++i) {
+    if (v[static_cast<std::size_t>(i)] > v[static_cast<std::size_t>(best)]) {
+      best = i;
+    }
+  }
+  return best;
+}
+
+}  // namespace
+
+/// An upper bound on what one sample adds to the forward pass's log-likelihood over the first B
+/// boundaries: the log of the largest transition row sum of the logged counts there (0 without
+/// slip channels, whose row sums to 1; a loss channel's rows sum to about 1 / (1 - p)).
+double logTransitionBound(Engine::Impl& m, std::size_t B, bool uniform, const double* t0, double slipFloor,
+                          std::vector<double>& scratch) {
+  const int tw = 2 * m.deltaHalf + 1;
+  std::vector<char> seen;
+  double maxSum = 1.0;
+  std::size_t sample = 0;
+  for (std::size_t b = 0; b < B; ++b) {
+    if (m.isReset[b] != 0) {
+      continue;
+    }
+    const std::int64_t c = m.countsEff[sample++];
+    if (c >= 0 && c < kTransitionCacheCounts) {
+      const auto k = static_cast<std::size_t>(c);
+      if (k >= seen.size()) {
+        seen.resize(k + 1, 0);
+      }
+      if (seen[k] != 0) {
+        continue;
+      }
+      seen[k] = 1;
+    }
+    const double* trans = transitions(m, c, uniform, t0, slipFloor, scratch);
+    double sum = 0.0;
+    for (int d = 0; d < tw; ++d) {
+      sum += trans[d];
+    }
+    maxSum = std::max(maxSum, sum);
+  }
+  return std::log(maxSum);
+}
+
+// The forward algorithm over A_b, windowed: the states lo..lo+2H around the most likely
+// previous state advanced by the logged count (and the channels' expected slip).
+void runForward(Engine::Impl& m, const Emission& em, double slipFloor, ForwardOut& out) {
+  const std::size_t B = m.nBoundaries;
+  const int H = m.deltaHalf;  // slips -H..H
+  const int W = m.stateHalf;  // states lo..lo+2W
+  const int win = 2 * W + 1;
+  const int tw = 2 * H + 1;
+  std::vector<double> prev(static_cast<std::size_t>(win), 0.0);
+  std::vector<double> cur(static_cast<std::size_t>(win), 0.0);
+  std::vector<double> e(static_cast<std::size_t>(win), 0.0);
+  std::vector<int> active(static_cast<std::size_t>(win), 0);
+  std::vector<double> scratch(static_cast<std::size_t>(tw), 0.0);
+  std::int64_t prevLo = 0;
+  out.logLik = 0.0;
+  std::size_t sample = 0;
+  const bool uniform = m.slots.slips.empty();
+  const double* t0 = uniform ? slipPmf(m, 0, slipFloor) : nullptr;
+  // (not with channels that depend on which pulses pass: their rows are not the count's table)
+  const bool mayAbandon =
+      out.abandonBelow > kNegInf && out.nll == nullptr && out.entropy == nullptr && !m.pulseSlips.active();
+  // what the samples after boundary b can add at most: per sample the log of the largest
+  // transition row sum plus the log of the largest emission probability (a spread boundary cannot
+  // put more than one bin's mass on one pulse index)
+  std::vector<double> rest;
+  if (mayAbandon) {
+    const double gainBound = logTransitionBound(m, B, uniform, t0, slipFloor, scratch);
+    double widest = 0.0;
+    for (int k = 0; k < m.P; ++k) {
+      widest = std::max(widest, em.g.pos(k + 1) - em.g.pos(k));
+    }
+    rest.assign(B + 1, 0.0);
+    for (std::size_t b = B; b-- > 0;) {
+      rest[b] = rest[b + 1];
+      if (m.isReset[b] == 0) {
+        rest[b] += gainBound + std::log(em.maxProbability(b, widest));
+      }
+    }
+  }
+  for (std::size_t b = 0; b < B; ++b) {
+    if (m.isReset[b] != 0) {
+      const std::int64_t lo = em.predicted(b) - W;
+      em.row(b, lo, win, cur.data());
+      double sum = 0.0;
+      for (double x : cur) {
+        sum += x;
+      }
+      for (double& x : cur) {
+        x /= sum;
+      }
+      prevLo = lo;
+      prev.swap(cur);
+      continue;
+    }
+    const std::int64_t c = m.countsEff[sample];
+    const double ed = expectedDelta(m, c, slipFloor);
+    const std::int64_t lo = prevLo + argmaxOf(prev) + c + static_cast<std::int64_t>(std::llround(ed)) - W;
+    em.row(b, lo, win, e.data());
+    const std::int64_t shift = lo - prevLo - c;  // delta = shift + i - j
+    // only the previous states that carry weight (the distribution is nearly one-hot)
+    int nActive = 0;
+    for (int j = 0; j < win; ++j) {
+      if (prev[static_cast<std::size_t>(j)] > kPrune) {
+        active[static_cast<std::size_t>(nActive++)] = j;
+      }
+    }
+    const double* trans = transitions(m, c, uniform, t0, slipFloor, scratch);
+    const bool byPulse = m.pulseSlips.active();
+    const SlipStepSample here{sample, m.tB[b], m.countsEff.data()};
+    double sum = 0.0;
+    if (byPulse) {
+      sum = m.pulseSlips.forwardStep(here, prev.data(), active.data(), nActive, prevLo, shift, c, win, e.data(),
+                                     cur.data(), slipFloor);
+    } else {
+      // cur[i] = e[i] * sum_j prev[j] trans[shift + i - j]: the previous states in the outer loop,
+      // each over the states its slips reach (the same sums in the same order as state by state)
+      std::fill(cur.begin(), cur.end(), 0.0);
+      for (int q = 0; q < nActive; ++q) {
+        const int j = active[static_cast<std::size_t>(q)];
+        const double pj = prev[static_cast<std::size_t>(j)];
+        const auto iLo = static_cast<int>(std::max<std::int64_t>(0, j - shift - H));
+        const auto iHi = static_cast<int>(std::min<std::int64_t>(win - 1, j - shift + H));
+        const auto off = static_cast<std::ptrdiff_t>(shift - j + H);  // trans index of state 0
+        for (int i = iLo; i <= iHi; ++i) {
+          cur[static_cast<std::size_t>(i)] += pj * trans[off + i];
+        }
+      }
+      for (int i = 0; i < win; ++i) {
+        cur[static_cast<std::size_t>(i)] *= e[static_cast<std::size_t>(i)];
+        sum += cur[static_cast<std::size_t>(i)];
+      }
+    }
+    if (out.entropy != nullptr) {
+      // the predictive distribution of the logged count, p(c') for c' near c, and its entropy
+      double total = 0.0;
+      std::vector<double> pc(static_cast<std::size_t>(tw), 0.0);
+      std::vector<double> ec(static_cast<std::size_t>(3 * tw), 0.0);
+      const std::int64_t eLo = prevLo + c - 2 * H;
+      em.row(b, eLo, 3 * tw, ec.data());
+      for (int dc = -H; dc <= H; ++dc) {
+        const std::int64_t cc = c + dc;
+        if (cc < 0) {
+          continue;
+        }
+        double pcc = 0.0;
+        for (int j = 0; j < win; ++j) {
+          const double pj = prev[static_cast<std::size_t>(j)];
+          if (pj <= kEntropyPrune) {
+            continue;
+          }
+          for (int dd = -H; dd <= H; ++dd) {
+            const std::int64_t mTrue = cc + dd;
+            const std::int64_t a = prevLo + j + mTrue;
+            const std::int64_t k = a - eLo;
+            if (mTrue < 0 || k < 0 || k >= 3 * tw) {
+              continue;
+            }
+            const double* t = byPulse   ? m.pulseSlips.pmf(here, prevLo + j + 1, mTrue, slipFloor)
+                              : uniform ? t0
+                                        : slipPmf(m, mTrue, slipFloor);
+            pcc += pj * t[dd + H] * ec[static_cast<std::size_t>(k)];
+          }
+        }
+        pc[static_cast<std::size_t>(dc + H)] = pcc;
+        total += pcc;
+      }
+      double h = 0.0;
+      for (double p : pc) {
+        if (p > 0.0 && total > 0.0) {
+          const double q = p / total;
+          h -= q * std::log(q);
+        }
+      }
+      (*out.entropy)[sample] = h;
+    }
+    if (!(sum > 0.0)) {
+      sum = kMinSum;
+    }
+    const double lsum = std::log(sum);
+    out.logLik += lsum;
+    if (mayAbandon &&
+        out.logLik + rest[b + 1] + kAbandonMargin * (1.0 + std::fabs(out.abandonBelow)) < out.abandonBelow) {
+      out.logLik = kNegInf;
+      return;
+    }
+    if (out.nll != nullptr) {
+      (*out.nll)[sample] = -lsum;
+    }
+    const double inv = 1.0 / sum;
+    for (double& x : cur) {
+      x *= inv;
+    }
+    prevLo = lo;
+    prev.swap(cur);
+    ++sample;
+  }
+}
+
+// Viterbi (max-product in the linear domain, renormalised by the maximum at each boundary),
+// with the back pointers kept per boundary and a backtrack per segment.
+void runViterbi(Engine::Impl& m, const Emission& em, double slipFloor) {
+  const std::size_t B = m.nBoundaries;
+  const int H = m.deltaHalf;  // slips -H..H
+  const int W = m.stateHalf;  // states lo..lo+2W
+  const int win = 2 * W + 1;
+  m.winLo.assign(B, 0);
+  m.maxWin = win;
+  m.back.assign(B * static_cast<std::size_t>(win), 0);
+  m.path.assign(B, 0);
+  std::vector<double> prev(static_cast<std::size_t>(win), 0.0);
+  std::vector<double> cur(static_cast<std::size_t>(win), 0.0);
+  std::vector<double> e(static_cast<std::size_t>(win), 0.0);
+  std::vector<int> active(static_cast<std::size_t>(win), 0);
+  std::vector<double> scratch(static_cast<std::size_t>(2 * H + 1), 0.0);
+  std::vector<int> bestJ(static_cast<std::size_t>(win), 0);
+  std::int64_t prevLo = 0;
+  std::size_t sample = 0;
+  std::size_t segStart = 0;
+  const bool uniform = m.slots.slips.empty();
+  const double* t0 = uniform ? slipPmf(m, 0, slipFloor) : nullptr;
+  auto finishSegment = [&](std::size_t endB) {
+    int s = argmaxOf(prev);
+    for (std::size_t b = endB + 1; b-- > segStart;) {
+      m.path[b] = m.winLo[b] + s;
+      if (b > segStart) {
+        s = m.back[b * static_cast<std::size_t>(win) + static_cast<std::size_t>(s)];
+      }
+    }
+  };
+  for (std::size_t b = 0; b < B; ++b) {
+    if (m.isReset[b] != 0) {
+      if (b > 0) {
+        finishSegment(b - 1);
+      }
+      segStart = b;
+      const std::int64_t lo = em.predicted(b) - W;
+      em.row(b, lo, win, cur.data());
+      m.winLo[b] = lo;
+      prevLo = lo;
+      prev.swap(cur);
+      continue;
+    }
+    const std::int64_t c = m.countsEff[sample];
+    const int best = argmaxOf(prev);
+    const double ed = expectedDelta(m, c, slipFloor);
+    const std::int64_t lo = prevLo + best + c + static_cast<std::int64_t>(std::llround(ed)) - W;
+    em.row(b, lo, win, e.data());
+    const std::int64_t shift = lo - prevLo - c;
+    const double* trans = transitions(m, c, uniform, t0, slipFloor, scratch);
+    int nActive = 0;
+    for (int j = 0; j < win; ++j) {
+      if (prev[static_cast<std::size_t>(j)] > kPruneViterbi) {
+        active[static_cast<std::size_t>(nActive++)] = j;
+      }
+    }
+    double mx = 0.0;
+    const bool byPulse = m.pulseSlips.active();
+    if (byPulse) {
+      mx = m.pulseSlips.viterbiStep(SlipStepSample{sample, m.tB[b], m.countsEff.data()}, prev.data(), active.data(),
+                                    nActive, prevLo, shift, c, win, e.data(), cur.data(),
+                                    m.back.data() + b * static_cast<std::size_t>(win), best, slipFloor);
+    } else {
+      // the best predecessor of each state, the previous states in the outer loop (the first of
+      // equal candidates wins, as state by state)
+      std::fill(cur.begin(), cur.end(), 0.0);
+      std::fill(bestJ.begin(), bestJ.end(), best);
+      for (int q = 0; q < nActive; ++q) {
+        const int j = active[static_cast<std::size_t>(q)];
+        const double pj = prev[static_cast<std::size_t>(j)];
+        const auto iLo = static_cast<int>(std::max<std::int64_t>(0, j - shift - H));
+        const auto iHi = static_cast<int>(std::min<std::int64_t>(win - 1, j - shift + H));
+        const auto off = static_cast<std::ptrdiff_t>(shift - j + H);  // trans index of state 0
+        for (int i = iLo; i <= iHi; ++i) {
+          const double v = pj * trans[off + i];
+          if (v > cur[static_cast<std::size_t>(i)]) {
+            cur[static_cast<std::size_t>(i)] = v;
+            bestJ[static_cast<std::size_t>(i)] = j;
+          }
+        }
+      }
+      std::uint16_t* backRow = m.back.data() + b * static_cast<std::size_t>(win);
+      for (int i = 0; i < win; ++i) {
+        cur[static_cast<std::size_t>(i)] *= e[static_cast<std::size_t>(i)];
+        mx = std::max(mx, cur[static_cast<std::size_t>(i)]);
+        backRow[i] = static_cast<std::uint16_t>(bestJ[static_cast<std::size_t>(i)]);
+      }
+    }
+    m.winLo[b] = lo;
+    if (mx > 0.0) {
+      const double inv = 1.0 / mx;
+      for (double& v : cur) {
+        v *= inv;
+      }
+    } else {
+      std::fill(cur.begin(), cur.end(), 1.0);  // nothing reachable: restart uniformly
+    }
+    prevLo = lo;
+    prev.swap(cur);
+    ++sample;
+  }
+  if (B > 0) {
+    finishSegment(B - 1);
+  }
+  m.havePath = true;
+}
+
+}  // namespace rwtacho::analysis

@@ -1,0 +1,289 @@
+// The initial fits: the counts as the path, the reference phase scan, the progressive spectral start.
+#include <algorithm>
+#include <cmath>
+#include <vector>
+
+#include "emission.hpp"
+#include "engine_impl.hpp"
+#include "rwtacho/numeric/fft.hpp"
+
+namespace rwtacho::analysis {
+
+namespace {
+// referenceStart()'s phase scan runs on at most this many boundaries: the reference and the terms fix
+// the rest of the trajectory, and a longer scan costs 64 forward passes per cold start (issue 13)
+constexpr std::size_t kReferenceScanBoundaries = 8192;
+}  // namespace
+
+void initialPath(Engine::Impl& m) {
+  // cumulative observed counts, with each segment's start at its expected pulse index
+  m.path.assign(m.nBoundaries, 0);
+  std::int64_t a = 0;
+  std::size_t sample = 0;
+  double rate = 0.0;  // pulses per second, for gaps
+  {
+    std::int64_t sum = 0;
+    for (auto c : m.countsEff) {
+      sum += c;
+    }
+    rate = static_cast<double>(sum) / (static_cast<double>(std::max<std::size_t>(m.nSamples, 1)) * m.ts);
+  }
+  for (std::size_t b = 0; b < m.nBoundaries; ++b) {
+    if (m.isReset[b] != 0) {
+      if (b > 0) {
+        a += static_cast<std::int64_t>(std::llround(rate * (m.tB[b] - m.tB[b - 1])));
+      }
+    } else {
+      a += m.countsEff[sample++];
+    }
+    m.path[b] = a;
+  }
+}
+
+void Engine::referenceStart() {
+  // the reference fixes the trajectory but for its phase: take the best of 32 phases (the raw
+  // cumulative count would drift with every missed or spurious pulse)
+  Impl& m = *impl_;
+  rebuildSlots(terms_, m.slots, m.hasRef, m.P);
+  Geometry g{&offsets_, m.P};
+  prepareSlips(m);
+  // the reference plus the terms' current (or fixed) contributions, without the phase: a term
+  // whose trajectory shift is being scanned (a clock drift, a speed offset) is then started
+  // where its value puts it, not where the bare reference does
+  std::vector<double> base = u_.size() == m.nBoundaries ? u_ : m.refBase;
+  {
+    const Design d = layout(m);
+    if (static_cast<int>(m.theta.size()) == d.nCols) {
+      const double phase = d.nAffine >= 1 ? m.theta[0] : 0.0;
+      if (d.nAffine >= 1) {
+        m.theta[0] = 0.0;
+      }
+      const double shift = m.uShift;
+      m.uShift = 0.0;
+      computeTrajectory(m, d, base, speed_);
+      m.uShift = shift;
+      if (d.nAffine >= 1) {
+        m.theta[0] = phase;
+      }
+    } else {
+      base = m.refBase;
+    }
+  }
+  double bestLl = kNegInf;
+  double bestPhase = 0.0;
+  // the phase is scanned on the first kReferenceScanBoundaries boundaries (the reference and the
+  // terms fix the rest of the trajectory; the structure fit then refines it on the whole log)
+  const std::size_t allBoundaries = m.nBoundaries;
+  m.nBoundaries = std::min(allBoundaries, kReferenceScanBoundaries);
+  for (int pass = 0; pass < 2; ++pass) {
+    for (int i = 0; i < 32; ++i) {
+      const double ph = pass == 0 ? i / 32.0 : bestPhase + (i - 16) / 512.0;
+      for (std::size_t b = 0; b < m.nBoundaries; ++b) {
+        u_[b] = base[b] + ph;
+      }
+      deriveFromTrajectory(m, obs_, g, u_, speed_);
+      Emission em{&m, g, &u_, &speed_, kStructureEmissionFloor};
+      ForwardOut fo;
+      fo.abandonBelow = bestLl;  // only a better phase matters
+      runForward(m, em, opt_.slipFloor, fo);
+      if (fo.logLik > bestLl) {
+        bestLl = fo.logLik;
+        bestPhase = ph;
+      }
+    }
+  }
+  m.nBoundaries = allBoundaries;
+  for (std::size_t b = 0; b < m.nBoundaries; ++b) {
+    u_[b] = base[b] + bestPhase;
+  }
+  {
+    const Design d = layout(m);
+    if (d.nAffine >= 1 && static_cast<int>(m.theta.size()) == d.nCols) {
+      m.theta[0] = bestPhase - m.uShift;  // computeTrajectory() then gives u_ back
+      m.startEvaluable = true;
+    }
+  }
+  deriveFromTrajectory(m, obs_, g, u_, speed_);
+  Emission em{&m, g, &u_, &speed_, kStructureEmissionFloor};
+  runViterbi(m, em, opt_.slipFloor);
+  m.havePath = true;
+  m.haveTheta = false;
+}
+
+double Engine::scoreTrajectory(double u0, double nuPerSec) {
+  Impl& m = *impl_;
+  rebuildSlots(terms_, m.slots, m.hasRef, m.P);
+  for (std::size_t b = 0; b < m.nBoundaries; ++b) {
+    u_[b] = u0 + nuPerSec * (m.tB[b] - m.tB[0]);
+  }
+  Geometry g{&offsets_, m.P};
+  deriveFromTrajectory(m, obs_, g, u_, speed_);
+  prepareSlips(m);
+  Emission em{&m, g, &u_, &speed_, kStructureEmissionFloor};
+  ForwardOut fo;
+  runForward(m, em, opt_.slipFloor, fo);
+  return fo.logLik;
+}
+
+void Engine::seedTrajectory(double u0, double nuPerSec) {
+  Impl& m = *impl_;
+  rebuildSlots(terms_, m.slots, m.hasRef, m.P);
+  for (std::size_t b = 0; b < m.nBoundaries; ++b) {
+    u_[b] = u0 + nuPerSec * (m.tB[b] - m.tB[0]);
+  }
+  Geometry g{&offsets_, m.P};
+  deriveFromTrajectory(m, obs_, g, u_, speed_);
+  prepareSlips(m);
+  Emission em{&m, g, &u_, &speed_, kStructureEmissionFloor};
+  runViterbi(m, em, opt_.slipFloor);
+  m.havePath = true;
+  m.haveTheta = false;
+}
+
+/// Candidate counts per sample of a constant-speed wheel from the count sequence's spectrum.
+/// The ideal counts floor(u0 + x n) - floor(u0 + x (n-1)) carry a sawtooth at f = frac(x)
+/// cycles per sample and its harmonics k f (folded into 0..1/2), all of similar strength when f
+/// is small; missed or spurious pulses do not move them, they only bias the mean count. So every
+/// strong line is a candidate harmonic of f, and every candidate x = n + f or n + 1 - f within
+/// reach of the mean count is returned, for the likelihood to choose.
+std::vector<double> spectralCandidates(const std::vector<std::int64_t>& counts, std::size_t n) {
+  n = std::min<std::size_t>(n, 1U << 14);
+  double mean = 0.0;
+  for (std::size_t i = 0; i < n; ++i) {
+    mean += static_cast<double>(counts[i]);
+  }
+  mean /= static_cast<double>(std::max<std::size_t>(n, 1));
+  std::vector<double> out{mean};
+  if (n < 64) {
+    return out;
+  }
+  std::vector<double> x(n * 4, 0.0);
+  for (std::size_t i = 0; i < n; ++i) {
+    x[i] = static_cast<double>(counts[i]) - mean;
+  }
+  std::size_t m = 0;
+  const std::vector<double> p = numeric::powerSpectrum(x, m);
+  std::vector<std::pair<double, std::size_t>> peaks;
+  for (std::size_t k = 2; k + 1 < p.size(); ++k) {
+    if (p[k] > p[k - 1] && p[k] >= p[k + 1]) {
+      peaks.emplace_back(p[k], k);
+    }
+  }
+  std::sort(peaks.rbegin(), peaks.rend());
+  const double reach = 0.35 * std::max(mean, 1.0) + 0.05;
+  for (std::size_t i = 0; i < peaks.size() && i < 6; ++i) {
+    const std::size_t k = peaks[i].second;
+    // parabolic refinement of the peak position
+    const double a = p[k - 1];
+    const double b = p[k];
+    const double c = p[k + 1];
+    const double den = a - 2.0 * b + c;
+    const double fp = (static_cast<double>(k) + (den < 0.0 ? 0.5 * (a - c) / den : 0.0)) / static_cast<double>(m);
+    for (int h = 1; h <= 8; ++h) {
+      for (int j = 0; j < h; ++j) {
+        for (double sign : {1.0, -1.0}) {
+          double f = (sign * fp + j) / h;
+          f -= std::floor(f);
+          for (int base = static_cast<int>(std::floor(mean - reach)) - 1;
+               base <= static_cast<int>(std::ceil(mean + reach)); ++base) {
+            const double cand = base + f;
+            if (cand >= 0.0 && std::fabs(cand - mean) <= reach) {
+              out.push_back(cand);
+            }
+          }
+        }
+      }
+    }
+  }
+  std::sort(out.begin(), out.end());
+  out.erase(std::unique(out.begin(), out.end(), [](double u, double v) { return std::fabs(u - v) < 1e-4; }), out.end());
+  return out;
+}
+
+void Engine::progressiveStart() {
+  Impl& m = *impl_;
+  std::size_t len = kProgressiveBlock;
+  // the sub-fits carry the model's terms (a missed-pulse channel matters for the path)
+  auto makeSub = [&](std::size_t n) {
+    auto e = std::make_unique<Engine>(obs_.slice(0, n), opt_);
+    e->setTerms(cloneTerms());
+    return e;
+  };
+  auto sub = makeSub(len);
+  {
+    // two starts for the first block: the raw cumulative count, and the spectral speed with the
+    // best of 32 phases; keep the better
+    auto alt = makeSub(len);
+    std::size_t first = m.nSamples;
+    for (std::size_t i = 1; i < m.nBoundaries; ++i) {
+      if (m.isReset[i] != 0) {
+        first = std::min(first, i - 1);
+        break;
+      }
+    }
+    // every spectral candidate speed at 16 phases on the first block; the best by likelihood.
+    // Fast wheels have thousands of candidates (every harmonic reading at every whole count
+    // within reach): they are first ranked at 4 phases on the first 64 samples, and only the
+    // best kept for the full scoring.
+    std::vector<double> cands = spectralCandidates(m.countsEff, first);
+    constexpr std::size_t kKeep = 48;
+    constexpr std::size_t kShort = 64;
+    if (cands.size() > kKeep && len > 2 * kShort) {
+      auto shortSub = makeSub(kShort);
+      std::vector<std::pair<double, double>> ranked;  // (score, candidate)
+      ranked.reserve(cands.size());
+      for (double cand : cands) {
+        double best = kNegInf;
+        for (int i = 0; i < 4; ++i) {
+          best = std::max(best, shortSub->scoreTrajectory(i / 4.0 + 0.125, cand / m.ts));
+        }
+        ranked.emplace_back(best, cand);
+      }
+      std::stable_sort(ranked.begin(), ranked.end(), [](const auto& a, const auto& b) { return a.first > b.first; });
+      std::vector<double> kept;
+      for (std::size_t i = 0; i < ranked.size() && kept.size() < kKeep; ++i) {
+        kept.push_back(ranked[i].second);
+      }
+      cands = kept;
+    }
+    double bestLl = kNegInf;
+    double bestPhase = 0.0;
+    double x = cands.front();
+    for (double cand : cands) {
+      for (int i = 0; i < 16; ++i) {
+        const double ph = i / 16.0;
+        const double ll = alt->scoreTrajectory(ph, cand / m.ts);
+        if (ll > bestLl) {
+          bestLl = ll;
+          bestPhase = ph;
+          x = cand;
+        }
+      }
+    }
+    alt->seedTrajectory(bestPhase, x / m.ts);
+    const double llAlt = alt->refitStructure();
+    const double llRaw = sub->refitStructure();
+    if (llAlt > llRaw) {
+      sub = std::move(alt);
+    }
+  }
+  while (len < m.nSamples) {
+    const auto& su = sub->u_;
+    const Impl& sm = *sub->impl_;
+    const double nu = (su.back() - su.front()) / (sm.tB.back() - sm.tB.front());
+    const double u0 = su.front();
+    len = std::min(m.nSamples, len * 4);
+    if (len >= m.nSamples) {
+      seedTrajectory(u0, nu);
+      return;
+    }
+    auto next = makeSub(len);
+    next->seedTrajectory(u0, nu);
+    next->refitStructure();
+    sub = std::move(next);
+  }
+  seedTrajectory(sub->u_.front(),
+                 (sub->u_.back() - sub->u_.front()) / (sub->impl_->tB.back() - sub->impl_->tB.front()));
+}
+
+}  // namespace rwtacho::analysis

@@ -1,0 +1,117 @@
+// The emission (src/analysis/emission.hpp): the distribution of the true pulse index A_b at one
+// boundary, sharp, spread as a whole (sampling jitter) or pulse by pulse (edge jitter), against
+// direct integration and enumeration.
+#include <cmath>
+#include <gtest/gtest.h>
+#include <vector>
+
+#include "emission.hpp"
+#include "engine_fixture.hpp"
+
+namespace an = rwtacho::analysis;
+
+namespace {
+
+constexpr int kP = 8;
+constexpr double kFloor = 1e-9;
+
+struct EmissionTest : ::testing::Test {
+  std::vector<double> offsets{0.1, -0.15, 0.0, 0.2, -0.05, 0.12, -0.22, 0.04};
+  an::Geometry g{&offsets, kP};
+  an::Engine::Impl m = an::test::makeImpl(kP, 0.1, 3);
+  std::vector<double> u{0.3, 40.62, 81.05, 121.5};
+  std::vector<double> speed{400.0, 400.0, 400.0, 400.0};  // spacings per second
+  an::Emission em() const { return an::Emission{&m, g, &u, &speed, kFloor}; }
+};
+
+/// P(lo <= X < hi) for X ~ N(0, sig) by Simpson's rule on the density (not the erfc the engine uses).
+double normalMass(double lo, double hi, double sig) {
+  lo = std::max(lo, -12.0 * sig);
+  hi = std::min(hi, 12.0 * sig);
+  if (!(hi > lo)) {
+    return 0.0;
+  }
+  const int n = 4000;
+  const double h = (hi - lo) / n;
+  double s = 0.0;
+  for (int i = 0; i <= n; ++i) {
+    const double x = lo + i * h;
+    const double f = std::exp(-0.5 * x * x / (sig * sig)) / (sig * std::sqrt(2.0 * M_PI));
+    s += f * ((i == 0 || i == n) ? 1.0 : (i % 2 == 1 ? 4.0 : 2.0));
+  }
+  return s * h / 3.0;
+}
+
+}  // namespace
+
+TEST_F(EmissionTest, SharpBoundaryIsThePulseIndexAtU) {
+  std::vector<double> e(7);
+  const std::int64_t at = g.index(u[2]);
+  em().row(2, at - 3, 7, e.data());
+  for (int i = 0; i < 7; ++i) {
+    EXPECT_EQ(e[static_cast<std::size_t>(i)], i == 3 ? 1.0 : kFloor);
+  }
+  EXPECT_EQ(em().predicted(2), at);
+}
+
+TEST_F(EmissionTest, SamplingJitterSpreadsTheWholeBoundary) {
+  m.slots.coherentJitterSec = 0.0008;  // 0.32 spacings at 400 spacings/s
+  const double sig = 0.0008 * 400.0;
+  const std::int64_t lo = g.index(u[1]) - 4;
+  std::vector<double> e(9);
+  em().row(1, lo, 9, e.data());
+  double widest = 0.0;
+  for (int k = 0; k < kP; ++k) {
+    widest = std::max(widest, g.pos(k + 1) - g.pos(k));
+  }
+  const double bound = em().maxProbability(1, widest);
+  for (int i = 0; i < 9; ++i) {
+    // A = a when pos(a) <= u + noise < pos(a + 1)
+    const std::int64_t a = lo + i;
+    const double want = std::max(normalMass(g.pos(a) - u[1], g.pos(a + 1) - u[1], sig), kFloor);
+    EXPECT_NEAR(e[static_cast<std::size_t>(i)], want, 1e-9) << "a " << a;
+    EXPECT_LE(e[static_cast<std::size_t>(i)], bound);
+  }
+  EXPECT_LT(bound, 1.0);
+}
+
+TEST_F(EmissionTest, EdgeJitterMovesEachPulseOnItsOwn) {
+  m.slots.edgeJitterSec = 0.001;  // 0.4 spacings
+  const double sig = 0.4;
+  const std::int64_t c = g.index(u[3]);
+  // enumerate which of the pulses c-7..c+7 fall at or before u (those further away always / never)
+  const int n = 15;
+  const std::int64_t first = c - 7;
+  std::vector<double> q(n);
+  for (int i = 0; i < n; ++i) {
+    q[static_cast<std::size_t>(i)] = normalMass(-1e9, u[3] - g.pos(first + i), sig);
+  }
+  std::vector<double> byA(n + 1, 0.0);
+  for (int mask = 0; mask < (1 << n); ++mask) {
+    double p = 1.0;
+    int k = 0;
+    for (int i = 0; i < n; ++i) {
+      const bool in = ((mask >> i) & 1) != 0;
+      p *= in ? q[static_cast<std::size_t>(i)] : 1.0 - q[static_cast<std::size_t>(i)];
+      k += in ? 1 : 0;
+    }
+    byA[static_cast<std::size_t>(k)] += p;  // A = first - 1 + k
+  }
+  std::vector<double> e(9);
+  const std::int64_t lo = c - 4;
+  em().row(3, lo, 9, e.data());
+  for (int i = 0; i < 9; ++i) {
+    const std::int64_t k = lo + i - (first - 1);
+    EXPECT_NEAR(e[static_cast<std::size_t>(i)], std::max(byA[static_cast<std::size_t>(k)], kFloor), 1e-8) << i;
+  }
+}
+
+TEST_F(EmissionTest, AnAcceptedEdgeSetOverridesTheTrajectory) {
+  m.slots.debounceSec = 0.01;
+  m.acceptedBefore = {0, 17, 30, 52};
+  std::vector<double> e(3);
+  em().row(2, 29, 3, e.data());
+  EXPECT_EQ(e[0], kFloor);
+  EXPECT_EQ(e[1], 1.0);
+  EXPECT_EQ(e[2], kFloor);
+}

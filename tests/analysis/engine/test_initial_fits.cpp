@@ -1,0 +1,73 @@
+// The initial fits (src/analysis/initial_fits.cpp): the counts as a first path, the spectral
+// candidate speeds of the progressive start, and the reference start's phase scan.
+#include <cmath>
+#include <gtest/gtest.h>
+#include <vector>
+
+#include "engine_fixture.hpp"
+#include "rwtacho/analysis/engine.hpp"
+
+namespace an = rwtacho::analysis;
+
+namespace {
+
+/// Counts of an ideal wheel (no offsets) at x pulses per sample from phase u0.
+std::vector<std::int64_t> idealCounts(double u0, double x, std::size_t n) {
+  std::vector<std::int64_t> c;
+  for (std::size_t i = 1; i <= n; ++i) {
+    c.push_back(static_cast<std::int64_t>(std::floor(u0 + x * static_cast<double>(i)) -
+                                          std::floor(u0 + x * static_cast<double>(i - 1))));
+  }
+  return c;
+}
+
+}  // namespace
+
+TEST(InitialFits, PathIsTheCumulativeCountAcrossAGapAtTheMeanRate) {
+  // two segments: samples 0..2, then (after a gap of 1 s) samples 3..4
+  an::Engine::Impl m = an::test::makeImpl(18, 0.1, 5, {3, 4, 5, 4, 4});
+  m.nBoundaries = 7;
+  m.tB = {0.0, 0.1, 0.2, 0.3, 1.2, 1.3, 1.4};
+  m.isReset = {1, 0, 0, 0, 1, 0, 0};
+  m.sampleEnd = {1, 2, 3, 5, 6};
+  an::initialPath(m);
+  // 20 pulses in 5 samples of 0.1 s: 40 per second, so 36 pulses in the 0.9 s gap
+  EXPECT_EQ(m.path, (std::vector<std::int64_t>{0, 3, 7, 12, 48, 52, 56}));
+}
+
+TEST(InitialFits, SpectralCandidatesContainTheTrueSpeed) {
+  for (double x : {3.3, 12.871, 0.43}) {
+    const auto c = idealCounts(0.21, x, 1024);
+    const auto cands = an::spectralCandidates(c, c.size());
+    double nearest = 1e9;
+    for (double v : cands) {
+      nearest = std::min(nearest, std::fabs(v - x));
+    }
+    EXPECT_LT(nearest, 2e-3) << "x " << x << ", " << cands.size() << " candidates";
+  }
+  // too short for a spectrum: the mean count only
+  const auto c = idealCounts(0.21, 3.3, 40);
+  const auto cands = an::spectralCandidates(c, c.size());
+  ASSERT_EQ(cands.size(), 1U);
+  EXPECT_NEAR(cands[0], 3.3, 0.1);
+}
+
+TEST(InitialFits, ReferenceStartFindsThePhaseOfAnIdealWheel) {
+  // 47 rpm, P = 18, 0.1 s: 1.41 pulses per sample; the reference gives the speed, the scan the phase
+  an::Observations o;
+  o.pulsesPerRev = 18;
+  o.tsSec = 0.1;
+  const double x = 47.0 * 18.0 / 60.0 * 0.1;
+  o.counts = idealCounts(0.63, x, 200);
+  for (std::size_t n = 1; n <= o.counts.size(); ++n) {
+    o.t.push_back(0.1 * static_cast<double>(n));
+    o.refRpm.push_back(47.0);
+  }
+  an::Engine e(o);
+  e.fitAll();
+  EXPECT_GT(e.logLikelihood(), -1e-5 * 200);  // only the floors (a wrong phase: several nats per sample)
+  const std::vector<double>& u = e.trajectory();
+  for (std::size_t n = 0; n < o.counts.size(); ++n) {
+    EXPECT_EQ(static_cast<std::int64_t>(std::floor(u[n + 1]) - std::floor(u[n])), o.counts[n]) << n;
+  }
+}
