@@ -954,7 +954,10 @@ std::string analyzeOnce(const Observations& obs, const AnalyzeOptions& opt, Anal
   out.speed = speedCheck(obs, ev, thetaEOf(*current));
   bool hasOffsets = false;
   for (const auto& t : current->terms()) {
-    hasOffsets = hasOffsets || placesPulses(*t);
+    if (!hasOffsets && placesPulses(*t)) {
+      hasOffsets = true;
+      out.offsetsEffect = t->effect().name();
+    }
   }
   if (hasOffsets) {
     const double spacing = 360.0 / obs.pulsesPerRev;

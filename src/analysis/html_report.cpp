@@ -76,13 +76,32 @@ ChartSeries binSeries(const std::string& name, const std::vector<Bin>& bins, con
   return s;
 }
 
-// The true offsets, mean removed, cyclically shifted to match the fitted ones best: the counts
-// do not know which pulse the simulator called number 0.
-std::vector<double> alignedTrueOffsets(const TrueEffects& truth, const std::vector<double>& fitted, int& shiftOut) {
+/// The keys of the per-pulse parameters (FittedParam::perPulse) the final model's `effect` reports.
+std::vector<std::string> perPulseKeys(const AnalysisResult& r, const std::string& effect) {
+  std::vector<std::string> keys;
+  for (const auto& [name, ps] : r.finalParams) {
+    for (const auto& p : ps) {
+      if (name == effect && p.perPulse) {
+        keys.push_back(p.key);
+      }
+    }
+  }
+  return keys;
+}
+
+// The true offsets (the truth of the effect that places the pulses, under the keys of its
+// per-pulse parameters), mean removed, cyclically shifted to match the fitted ones best: the
+// counts do not know which pulse the simulator called number 0.
+std::vector<double> alignedTrueOffsets(const TrueEffects& truth, const std::string& effect,
+                                       const std::vector<std::string>& keys, const std::vector<double>& fitted,
+                                       int& shiftOut) {
   const std::size_t p = fitted.size();
+  if (keys.size() != p) {
+    return {};
+  }
   std::vector<double> t(p, NAN);
   for (std::size_t k = 0; k < p; ++k) {
-    const double* v = findTrue(truth, "nonuniformity", "d" + std::to_string(k));
+    const double* v = findTrue(truth, effect, keys[k]);
     if (v == nullptr) {
       return {};
     }
@@ -312,7 +331,7 @@ std::string htmlReport(const AnalysisResult& r, const std::string& logName, cons
     << (truth.empty() ? "" : "<th>true</th>") << "</tr>\n";
   for (const auto& [name, ps] : r.finalParams) {
     for (const auto& p : ps) {
-      if (name == "nonuniformity" && p.key != "theta_e") {
+      if (p.perPulse) {
         continue;  // the offsets d_k: in the chart below
       }
       o << "<tr><td>" << h(name) << "</td><td>" << h(p.key) << "</td><td>" << withError(p) << "</td><td>" << h(p.unit)
@@ -340,7 +359,7 @@ std::string htmlReport(const AnalysisResult& r, const std::string& logName, cons
   }
   if (!r.offsetsDeg.empty()) {
     Chart c;
-    c.title = "Pulse offsets (nonuniformity), relative to their mean";
+    c.title = "Pulse offsets (" + r.offsetsEffect + "), relative to their mean";
     c.xLabel = "pulse index";
     c.yLabel = "offset (deg)";
     ChartSeries fit = series("fitted +- 1 s.e.", ChartSeries::Style::Points, kAfter);
@@ -351,7 +370,8 @@ std::string htmlReport(const AnalysisResult& r, const std::string& logName, cons
     }
     c.series = {fit};
     int shift = 0;
-    const std::vector<double> t = alignedTrueOffsets(truth, r.offsetsDeg, shift);
+    const std::vector<double> t =
+        alignedTrueOffsets(truth, r.offsetsEffect, perPulseKeys(r, r.offsetsEffect), r.offsetsDeg, shift);
     if (!t.empty()) {
       ChartSeries tr = series("true", ChartSeries::Style::Line, kTrue);
       tr.dashed = true;

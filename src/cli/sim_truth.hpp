@@ -1,6 +1,6 @@
-// The true parameters of a simulated run, for the HTML report's "true beside fitted": each
-// effect's numeric parameters as given, and for nonuniformity the offsets actually drawn
-// (d0 .. d(P-1), mean removed, and theta_e = their largest magnitude, as the fit defines it).
+// The true parameters of a simulated run, for the HTML report's "true beside fitted": what each
+// effect says they were (effects::Effect::trueParams: its numeric parameters as given, or what
+// the run drew, such as the pulse offsets).
 #pragma once
 
 #include "rwtacho/analysis/true_params.hpp"

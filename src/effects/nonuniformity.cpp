@@ -79,6 +79,28 @@ class Nonuniformity final : public Effect {
       }
     }
   }
+  /// The offsets the run drew, mean removed (d0 .. d(P-1)), and theta_e = their largest
+  /// magnitude: what fitted() reports, as the fit defines it.
+  std::vector<std::pair<std::string, double>> trueParams(const Params& /*p*/,
+                                                         const std::vector<double>& offsetsDeg) const override {
+    std::vector<std::pair<std::string, double>> out;
+    if (offsetsDeg.empty()) {
+      return out;
+    }
+    double mean = 0.0;
+    for (double d : offsetsDeg) {
+      mean += d / static_cast<double>(offsetsDeg.size());
+    }
+    double thetaE = 0.0;
+    for (double d : offsetsDeg) {
+      thetaE = std::max(thetaE, std::fabs(d - mean));
+    }
+    out.emplace_back("theta_e", thetaE);
+    for (std::size_t k = 0; k < offsetsDeg.size(); ++k) {
+      out.emplace_back("d" + std::to_string(k), offsetsDeg[k] - mean);
+    }
+    return out;
+  }
   std::unique_ptr<ModelTerm> makeTerm() const override;
 };
 
@@ -138,7 +160,7 @@ class NonuniformityTerm final : public TermBase<NonuniformityTerm> {
         thetaE = std::fabs(deg);
         err = e[k] >= 0.0 ? e[k] * spacing : -1.0;
       }
-      out.push_back(FittedParam{"d" + std::to_string(k), deg, e[k] >= 0.0 ? e[k] * spacing : -1.0, "deg"});
+      out.push_back(FittedParam{"d" + std::to_string(k), deg, e[k] >= 0.0 ? e[k] * spacing : -1.0, "deg", true});
     }
     out.insert(out.begin(), FittedParam{"theta_e", thetaE, err, "deg"});
     return out;

@@ -27,6 +27,17 @@ RWTACHO_EFFECTS(RWTACHO_DECLARE)
 
 std::string Effect::checkForSimulation(const Params&, const SimSetup&) const { return ""; }
 std::unique_ptr<ModelTerm> Effect::makeTerm() const { return nullptr; }
+std::vector<std::pair<std::string, double>> Effect::trueParams(const Params& p,
+                                                               const std::vector<double>& /*offsetsDeg*/) const {
+  std::vector<std::pair<std::string, double>> out;
+  for (const auto& [k, v] : p.raw()) {
+    double x = 0.0;
+    if (parseReal(v, x)) {
+      out.emplace_back(k, x);
+    }
+  }
+  return out;
+}
 
 const std::vector<const Effect*>& allEffects() {
 #define RWTACHO_ADDRESS(fn) &fn##Effect(),

@@ -164,6 +164,7 @@ struct AnalysisResult {
   std::string jitterCaution;
   double errorAfter = 0.0;             ///< error with the first step's best candidate
   std::vector<double> offsetsDeg;      ///< final fitted pulse offsets (deg), if any
+  std::string offsetsEffect;           ///< the effect that places them (its term's trait), or ""
   std::vector<double> offsetErrDeg;
   std::vector<double> counts;          ///< for plots: observed, initial and final predictions
   std::vector<double> predictedInitial;

@@ -97,6 +97,11 @@ class Effect {
   /// whole wheel or counter (the pulse geometry, the counter's width), so a second instance would
   /// contradict the first. The simulator refuses a second instance.
   virtual bool singleInstance() const { return false; }
+  /// The true parameters of a simulated run, for "true beside fitted" (rwtacho simulate
+  /// --record-truth), under the keys the analysis side's fitted() reports. `offsetsDeg` are the
+  /// pulse offsets the run drew (simGeometry). Default: the numeric parameters as given.
+  virtual std::vector<std::pair<std::string, double>> trueParams(const Params& p,
+                                                                 const std::vector<double>& offsetsDeg) const;
 
   /// The analysis side of this effect (nullptr: the analysis does not know how to fit it).
   virtual std::unique_ptr<ModelTerm> makeTerm() const;

@@ -129,6 +129,8 @@ struct FittedParam {
   double value = 0.0;
   double uncertainty = -1.0;  ///< one standard error; < 0 when not estimated
   std::string unit;
+  bool perPulse = false;  ///< one of P values, one per pulse (the offsets d_k): the HTML report shows
+                          ///< these in its per-pulse chart, not in its table of parameters
 };
 
 /// An engine's fitted structure, opaque to the terms (FitContext::saveStructure).
