@@ -353,6 +353,14 @@ void checkClaims(Engine& eng, Evaluation& ev, Candidate& c) {
   c.claimCheck = o.str();
 }
 
+/// Marks every term of the model as fitted to its log (ModelTerm::setWarm): the candidates' fits
+/// on the same log then refine these terms about their values instead of searching afresh.
+void markWarm(const Engine& e) {
+  for (const auto& t : e.terms()) {
+    t->setWarm(e.observations().size());
+  }
+}
+
 struct Tried {
   Candidate c;
   std::unique_ptr<Engine> engine;
@@ -687,6 +695,7 @@ std::string analyzeOnce(const Observations& obs, const AnalyzeOptions& opt, Anal
   auto current = std::make_unique<Engine>(obs);
   current->setTerms(std::move(terms));
   current->fitAll();
+  markWarm(*current);
   timer.mark("fit the model");
   Evaluation ev = current->evaluate(true);
   timer.mark("evaluate");
@@ -724,6 +733,7 @@ std::string analyzeOnce(const Observations& obs, const AnalyzeOptions& opt, Anal
         screenEngine->setTerms(current->cloneTerms());
         timer.report("step " + std::to_string(stepNo + 1) + ": fit the screen block");
         screenEngine->fitAll();
+        markWarm(*screenEngine);
         screenEval = screenEngine->evaluate(false);
         timer.mark("screen block: fit");
       }
@@ -772,6 +782,7 @@ std::string analyzeOnce(const Observations& obs, const AnalyzeOptions& opt, Anal
         Engine pre(obs.slice((n - nPre) / 2, nPre));
         pre.setTerms(current->cloneTerms());
         pre.fitAll();
+        markWarm(pre);
         const Evaluation preEval = pre.evaluate(false);
         std::vector<Tried> preTried(todo.size());
         tryAll(pre, preEval, todo, preTried, stepName + ": candidates (prescreen block)");
@@ -924,6 +935,7 @@ std::string analyzeOnce(const Observations& obs, const AnalyzeOptions& opt, Anal
       step.candidates[chosen].accepted = true;
       step.added = best.c.effect;
       current = std::move(best.engine);
+      markWarm(*current);
       ev = best.eval.noiseFloor >= 0.0 ? best.eval : current->evaluate(true);
       timer.mark("evaluate the new model");
       step.errorAfter = ev.meanNll;

@@ -192,7 +192,8 @@ class AccelerationTerm final : public TermBase<AccelerationTerm> {
     const int kMax = static_cast<int>(std::min<std::size_t>(64, std::max<std::size_t>(1, n / 40)));
     double bestBic = INFINITY;
     int bestK = 1;
-    for (int k = 1; k <= kMax; k *= 2) {
+    // accepted before (ModelTerm::warm): its number of segments stays, the profile is refitted
+    for (int k = warm(ctx) && !coef_.empty() ? kMax + 1 : 1; k <= kMax; k *= 2) {
       segments_ = k;
       coef_.clear();
       const double ll = ctx.refitStructure();
@@ -202,8 +203,10 @@ class AccelerationTerm final : public TermBase<AccelerationTerm> {
         bestK = k;
       }
     }
-    segments_ = bestK;
-    coef_.clear();
+    if (!(warm(ctx) && !coef_.empty())) {
+      segments_ = bestK;
+      coef_.clear();
+    }
     ctx.refitStructure();
     if (withRef_ && deviatesFromReference(ctx)) {
       // ref_rpm is the true speed: a fitted profile far from it is not the wheel accelerating

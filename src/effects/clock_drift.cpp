@@ -82,12 +82,16 @@ class ClockDriftTerm final : public TermBase<ClockDriftTerm> {
     // pulses over the reference's; a missed or spurious pulse moves it by one), in half-pulse
     // steps. The best start is then refined with the drift free; the better of the two fits is
     // kept.
-    coef_.assign(1, 0.0);
+    // Warm (accepted before, ModelTerm::warm): the structure fit refines the drift from its value.
+    const bool refine = warm(ctx) && coef_.size() == 1;
+    if (!refine) {
+      coef_.assign(1, 0.0);
+    }
     double ll = ctx.refitStructure();
     std::unique_ptr<StructureSnapshot> warm = ctx.saveStructure();
     std::vector<double> warmCoef = coef_;
     std::vector<double> starts;
-    if (ctx.hasReference() && !ctx.referenceRpm().empty()) {
+    if (!refine && ctx.hasReference() && !ctx.referenceRpm().empty()) {
       double logged = 0.0;
       double expected = 0.0;
       for (std::size_t i = 0; i < ctx.counts().size(); ++i) {

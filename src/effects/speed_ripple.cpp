@@ -145,6 +145,10 @@ class SpeedRippleTerm final : public TermBase<SpeedRippleTerm> {
     addBasis(s, basis_.get(), &coef_, false);
   }
   void fit(FitContext& ctx) override {
+    if (warm(ctx) && !coef_.empty()) {
+      ctx.refitStructure();  // accepted before (ModelTerm::warm): its order and variant stay
+      return;
+    }
     const int p = ctx.pulsesPerRev();
     std::vector<int> candidates;
     if (fixedK_) {

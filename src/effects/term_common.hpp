@@ -63,6 +63,12 @@ inline double maxSpeed(const FitContext& ctx) {
   return m;
 }
 
+/// refineScalarLog(): grid points (odd: the middle one is the start) and golden-section steps.
+inline constexpr int kRefineGrid = 5;
+inline constexpr int kRefineGolden = 10;
+/// ... and the factor either side of the start a warm term's scalar is refined over.
+inline constexpr double kRefineFactor = 3.0;
+
 /// Maximises the log-likelihood over log10(x) in [lo, hi] for a scalar parameter applied by
 /// `set`, and returns the best x. The model's linear structure is refitted once at the best x.
 /// `stderrOut` gets a standard error from where the log-likelihood falls by 0.5.
@@ -85,6 +91,34 @@ inline double fitScalarLog(FitContext& ctx, const std::function<void(double)>& s
   set(x);
   ctx.refitStructure();
   return x;
+}
+
+/// The warm refinement of a scalar fitted before (ModelTerm::warm): fitScalarLog over
+/// [x / factor, x * factor] (within [lo, hi]) on a grid that includes x itself, so the refined value
+/// is never less likely than the start under the structure it starts from (before the structure
+/// refit at the end, which keeps its start to its own tolerance). Returns false (nothing
+/// set) when x is not inside [lo, hi], or when the best value lies at an edge of the narrow range
+/// that is not an edge of [lo, hi] (the optimum moved further: the caller then searches in full).
+inline bool refineScalarLog(FitContext& ctx, const std::function<void(double)>& set, double x, double factor, double lo,
+                            double hi, double& value, double& stderrOut) {
+  if (!(x > 0.0) || x < lo || x > hi) {
+    return false;
+  }
+  const double a = std::max(lo, x / factor);
+  const double b = std::min(hi, x * factor);
+  if (!(a < b)) {
+    return false;
+  }
+  double err = -1.0;
+  const double v = fitScalarLog(ctx, set, a, b, err, kRefineGrid, kRefineGolden);
+  const double edge = std::pow(factor, 0.02);  // within 2 % of the range (in log) of an edge
+  if ((a > lo && v < a * edge) || (b < hi && v > b / edge)) {
+    set(x);
+    return false;
+  }
+  value = v;
+  stderrOut = err;
+  return true;
 }
 
 /// A jitter's sigma (seconds), fitted warm and from cold starts at probe values. A jitter
@@ -141,6 +175,11 @@ class JitterTerm : public TermBase<Derived> {
       return;
     }
     const double hi = std::min(0.25 * ctx.tsSec(), 2.0 / v);
+    if (this->warm(ctx) &&
+        refineScalarLog(
+            ctx, [this](double x) { sigma_ = x; }, sigma_, kRefineFactor, 1e-4 / v, hi, sigma_, err_)) {
+      return;
+    }
     sigma_ = fitJitterSigma(
         ctx, [this](double x) { sigma_ = x; }, 1e-4 / v, hi, v, err_);
   }

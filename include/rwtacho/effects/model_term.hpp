@@ -203,9 +203,17 @@ class ModelTerm {
   /// The largest pulse misplacement (the paper's theta_e, deg) the fitted term implies, for the
   /// report's speed check (eq 30); 0 for a term that does not move the pulses.
   virtual double misplacementDeg(const FitContext& /*ctx*/) const { return 0.0; }
+  /// Warm: the term's values are already fitted to this log (an effect the diagnosis accepted
+  /// earlier; `samples` is the log's length, so a copy fitted on the whole log is not warm on a
+  /// block of it): fit() may then refine them about their current values instead of searching its
+  /// whole range from cold starts. A refine that ends at the edge of its range falls back to the
+  /// full search. A term without a cheaper refinement ignores it. Copied by clone().
+  void setWarm(std::size_t samples) { warmSamples_ = samples; }
+  bool warm(const FitContext& ctx) const { return warmSamples_ != 0 && warmSamples_ == ctx.samples(); }
 
  protected:
   bool fixed_ = false;
+  std::size_t warmSamples_ = 0;
 };
 
 }  // namespace rwtacho::effects
