@@ -23,6 +23,11 @@ struct Emission {
 
   bool debounced() const { return m->slots.debounceSec > 0.0 && !m->acceptedBefore.empty(); }
 
+  /// True when every boundary is sharp: row() then depends on the trajectory only through predicted().
+  bool sharp() const {
+    return annealSigma <= 0.0 && (debounced() || (m->slots.coherentJitterSec <= 0.0 && m->slots.edgeJitterSec <= 0.0));
+  }
+
   std::int64_t predicted(std::size_t b) const {
     if (debounced()) {
       return m->acceptedBefore[b];

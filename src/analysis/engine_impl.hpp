@@ -6,6 +6,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <limits>
+#include <map>
 #include <memory>
 #include <vector>
 
@@ -65,6 +66,12 @@ struct Engine::Impl {
   std::vector<char> pmfFilled;
   std::vector<double> pmfMean;
   PulseSlips pulseSlips;  // the tables of channels that depend on which pulses pass (pulse_slips.hpp)
+
+  // scoreTrajectory() inside a scan (progressiveStart()): the likelihoods of the sharp-emission
+  // trajectories already scored, by what the forward pass reads of them (phaseKey()), and the
+  // early stop of a pass that cannot beat the scan's best (-inf: none)
+  std::map<std::vector<std::int64_t>, double>* scoreMemo = nullptr;
+  double scoreAbandonBelow = -std::numeric_limits<double>::infinity();
 
   // Viterbi storage
   std::vector<std::int64_t> winLo;

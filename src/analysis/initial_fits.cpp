@@ -1,6 +1,7 @@
 // The initial fits: the counts as the path, the reference phase scan, the progressive spectral start.
 #include <algorithm>
 #include <cmath>
+#include <map>
 #include <vector>
 
 #include "emission.hpp"
@@ -40,6 +41,23 @@ void initialPath(Engine::Impl& m) {
   }
 }
 
+/// What a forward pass under a sharp emission reads of the trajectory on the first m.nBoundaries
+/// boundaries: the predicted pulse index at each, and the logged counts as unwrapped against it.
+static void phaseKey(const Engine::Impl& m, const Emission& em, std::vector<std::int64_t>& key) {
+  key.clear();
+  std::size_t samples = 0;
+  // the pass is the same for indices all moved by one constant, unless a slip channel depends on
+  // which pulses pass (their index)
+  const std::int64_t origin = m.pulseSlips.active() || m.nBoundaries == 0 ? 0 : em.predicted(0);
+  for (std::size_t b = 0; b < m.nBoundaries; ++b) {
+    key.push_back(em.predicted(b) - origin);
+    samples += m.isReset[b] == 0 ? 1U : 0U;
+  }
+  if (m.slots.counterBits > 0) {
+    key.insert(key.end(), m.countsEff.begin(), m.countsEff.begin() + static_cast<std::ptrdiff_t>(samples));
+  }
+}
+
 void Engine::referenceStart() {
   // the reference fixes the trajectory but for its phase: take the best of 32 phases (the raw
   // cumulative count would drift with every missed or spurious pulse)
@@ -75,20 +93,60 @@ void Engine::referenceStart() {
   // terms fix the rest of the trajectory; the structure fit then refines it on the whole log)
   const std::size_t allBoundaries = m.nBoundaries;
   m.nBoundaries = std::min(allBoundaries, kReferenceScanBoundaries);
+  // The result is the first of the best phases in scan order (32 coarse, then 32 fine about the
+  // best coarse one). Two things make it cheaper without changing it:
+  //  * the coarse phase nearest to where the trajectory was before (a restart's previous fit) runs
+  //    first: its likelihood lets the early stop (ForwardOut::abandonBelow) end the others sooner;
+  //    a later phase of equal likelihood that comes first in scan order still wins the tie;
+  //  * with sharp boundaries the forward pass reads the trajectory only through the pulse index it
+  //    predicts at each boundary (and the counts unwrapped against it): a phase that predicts the
+  //    same as one already run has the same likelihood and is not run again.
+  int probe = 0;
+  if (!u_.empty() && u_.size() == base.size()) {
+    const double was = u_[0] - base[0];
+    probe = static_cast<int>(std::lround((was - std::floor(was)) * 32.0)) % 32;
+  }
+  struct Scanned {
+    std::vector<std::int64_t> key;
+    double ll;
+  };
+  std::vector<Scanned> scanned;
+  std::vector<std::int64_t> key;
+  int bestPos = 64;
   for (int pass = 0; pass < 2; ++pass) {
-    for (int i = 0; i < 32; ++i) {
+    for (int k = 0; k < 32; ++k) {
+      // coarse: the probe first, then the others in order; fine: in order
+      const int i = pass == 1 ? k : (k == 0 ? probe : (k <= probe ? k - 1 : k));
+      const int pos = 32 * pass + i;
       const double ph = pass == 0 ? i / 32.0 : bestPhase + (i - 16) / 512.0;
       for (std::size_t b = 0; b < m.nBoundaries; ++b) {
         u_[b] = base[b] + ph;
       }
       deriveFromTrajectory(m, obs_, g, u_, speed_);
       Emission em{&m, g, &u_, &speed_, kStructureEmissionFloor};
+      const bool sharp = em.sharp();
+      if (sharp) {
+        phaseKey(m, em, key);
+        const auto same = std::find_if(scanned.begin(), scanned.end(), [&](const Scanned& x) { return x.key == key; });
+        if (same != scanned.end()) {
+          // the same likelihood (-inf: that pass stopped early, it cannot be the best)
+          if (same->ll > kNegInf && same->ll == bestLl && pos < bestPos) {
+            bestPos = pos;
+            bestPhase = ph;
+          }
+          continue;
+        }
+      }
       ForwardOut fo;
       fo.abandonBelow = bestLl;  // only a better phase matters
       runForward(m, em, opt_.slipFloor, fo);
-      if (fo.logLik > bestLl) {
+      if (sharp) {
+        scanned.push_back({key, fo.logLik});
+      }
+      if (fo.logLik > bestLl || (fo.logLik == bestLl && fo.logLik > kNegInf && pos < bestPos)) {
         bestLl = fo.logLik;
         bestPhase = ph;
+        bestPos = pos;
       }
     }
   }
@@ -120,8 +178,23 @@ double Engine::scoreTrajectory(double u0, double nuPerSec) {
   deriveFromTrajectory(m, obs_, g, u_, speed_);
   prepareSlips(m);
   Emission em{&m, g, &u_, &speed_, kStructureEmissionFloor};
+  // in a scan, a trajectory the forward pass reads the same as one scored before has its score
+  // (exact: with sharp boundaries the pass reads only the predicted indices and the counts)
+  std::vector<std::int64_t> key;
+  const bool memo = m.scoreMemo != nullptr && em.sharp();
+  if (memo) {
+    phaseKey(m, em, key);
+    const auto it = m.scoreMemo->find(key);
+    if (it != m.scoreMemo->end()) {
+      return it->second;
+    }
+  }
   ForwardOut fo;
+  fo.abandonBelow = m.scoreAbandonBelow;
   runForward(m, em, opt_.slipFloor, fo);
+  if (memo) {
+    m.scoreMemo->emplace(std::move(key), fo.logLik);
+  }
   return fo.logLik;
 }
 
@@ -232,6 +305,8 @@ void Engine::progressiveStart() {
       auto shortSub = makeSub(kShort);
       std::vector<std::pair<double, double>> ranked;  // (score, candidate)
       ranked.reserve(cands.size());
+      std::map<std::vector<std::int64_t>, double> seen;  // every score is used: no early stop
+      shortSub->impl_->scoreMemo = &seen;
       for (double cand : cands) {
         double best = kNegInf;
         for (int i = 0; i < 4; ++i) {
@@ -239,6 +314,7 @@ void Engine::progressiveStart() {
         }
         ranked.emplace_back(best, cand);
       }
+      shortSub->impl_->scoreMemo = nullptr;
       std::stable_sort(ranked.begin(), ranked.end(), [](const auto& a, const auto& b) { return a.first > b.first; });
       std::vector<double> kept;
       for (std::size_t i = 0; i < ranked.size() && kept.size() < kKeep; ++i) {
@@ -249,9 +325,15 @@ void Engine::progressiveStart() {
     double bestLl = kNegInf;
     double bestPhase = 0.0;
     double x = cands.front();
+    // only a strictly better score replaces the best: a pass that cannot end above it stops early
+    // (-inf), and one the memo knows is not run again (its stored score is then the same, or -inf
+    // when it stopped early against a best no higher than today's)
+    std::map<std::vector<std::int64_t>, double> seen;
+    alt->impl_->scoreMemo = &seen;
     for (double cand : cands) {
       for (int i = 0; i < 16; ++i) {
         const double ph = i / 16.0;
+        alt->impl_->scoreAbandonBelow = bestLl;
         const double ll = alt->scoreTrajectory(ph, cand / m.ts);
         if (ll > bestLl) {
           bestLl = ll;
@@ -260,6 +342,8 @@ void Engine::progressiveStart() {
         }
       }
     }
+    alt->impl_->scoreMemo = nullptr;
+    alt->impl_->scoreAbandonBelow = kNegInf;
     alt->seedTrajectory(bestPhase, x / m.ts);
     const double llAlt = alt->refitStructure();
     const double llRaw = sub->refitStructure();
