@@ -14,6 +14,22 @@ namespace {
 // referenceStart()'s phase scan runs on at most this many boundaries: the reference and the terms fix
 // the rest of the trajectory, and a longer scan costs 64 forward passes per cold start (issue 13)
 constexpr std::size_t kReferenceScanBoundaries = 8192;
+
+// the straight trajectory u0 + nuPerSec (t - t0) laid on the boundaries, with what the forward
+// pass and Viterbi read derived from it: the emission both run on
+Emission layLine(Engine::Impl& m, const std::vector<std::unique_ptr<effects::ModelTerm>>& terms,
+                 const Observations& obs, const std::vector<double>& offsets, double u0, double nuPerSec,
+                 std::vector<double>& u, std::vector<double>& speed) {
+  rebuildSlots(terms, m.slots, m.hasRef, m.P);
+  for (std::size_t b = 0; b < m.nBoundaries; ++b) {
+    u[b] = u0 + nuPerSec * (m.tB[b] - m.tB[0]);
+  }
+  const Geometry g{&offsets, m.P};
+  deriveFromTrajectory(m, obs, g, u, speed);
+  prepareSlips(m);
+  return Emission{&m, g, &u, &speed, kStructureEmissionFloor};
+}
+
 }  // namespace
 
 void initialPath(Engine::Impl& m) {
@@ -170,14 +186,7 @@ void Engine::referenceStart() {
 
 double Engine::scoreTrajectory(double u0, double nuPerSec) {
   Impl& m = *impl_;
-  rebuildSlots(terms_, m.slots, m.hasRef, m.P);
-  for (std::size_t b = 0; b < m.nBoundaries; ++b) {
-    u_[b] = u0 + nuPerSec * (m.tB[b] - m.tB[0]);
-  }
-  Geometry g{&offsets_, m.P};
-  deriveFromTrajectory(m, obs_, g, u_, speed_);
-  prepareSlips(m);
-  Emission em{&m, g, &u_, &speed_, kStructureEmissionFloor};
+  const Emission em = layLine(m, terms_, obs_, offsets_, u0, nuPerSec, u_, speed_);
   // in a scan, a trajectory the forward pass reads the same as one scored before has its score
   // (exact: with sharp boundaries the pass reads only the predicted indices and the counts)
   std::vector<std::int64_t> key;
@@ -200,14 +209,7 @@ double Engine::scoreTrajectory(double u0, double nuPerSec) {
 
 void Engine::seedTrajectory(double u0, double nuPerSec) {
   Impl& m = *impl_;
-  rebuildSlots(terms_, m.slots, m.hasRef, m.P);
-  for (std::size_t b = 0; b < m.nBoundaries; ++b) {
-    u_[b] = u0 + nuPerSec * (m.tB[b] - m.tB[0]);
-  }
-  Geometry g{&offsets_, m.P};
-  deriveFromTrajectory(m, obs_, g, u_, speed_);
-  prepareSlips(m);
-  Emission em{&m, g, &u_, &speed_, kStructureEmissionFloor};
+  const Emission em = layLine(m, terms_, obs_, offsets_, u0, nuPerSec, u_, speed_);
   runViterbi(m, em, opt_.slipFloor);
   m.havePath = true;
   m.haveTheta = false;
