@@ -6,41 +6,14 @@
 #include "rwtacho/analysis/engine.hpp"
 #include "rwtacho/effects/registry.hpp"
 #include "rwtacho/sim/simulator.hpp"
+#include "simulated_log.hpp"
 
 namespace an = rwtacho::analysis;
 namespace fx = rwtacho::effects;
 namespace sim = rwtacho::sim;
+using rwtacho::analysis::testing::simulatedLog;
 
 namespace {
-
-an::Observations log(int p, double ts, double rpm, std::size_t n, const std::vector<std::string>& effects, bool ref,
-                     std::uint64_t seed = 2) {
-  sim::SimRequest req;
-  req.setup.pulsesPerRev = p;
-  req.setup.tsSec = ts;
-  req.setup.rpm = rpm;
-  req.setup.samples = n;
-  req.setup.seed = seed;
-  req.setup.phaseDeg = 5.0;
-  for (const auto& text : effects) {
-    std::string err;
-    auto spec = fx::parseEffectSpec(text, err);
-    const fx::Effect* e = nullptr;
-    EXPECT_EQ(fx::resolve(*spec, e), "");
-    req.effects.push_back(sim::EffectInstance{e, spec->params});
-  }
-  sim::SimResult r;
-  EXPECT_EQ(sim::simulate(req, r), "");
-  an::Observations o;
-  o.pulsesPerRev = p;
-  o.tsSec = ts;
-  o.t = r.tNominal;
-  o.counts = r.counts;
-  if (ref) {
-    o.refRpm = r.refRpm;
-  }
-  return o;
-}
 
 std::unique_ptr<fx::ModelTerm> term(const std::string& text) {
   std::string err;
@@ -54,7 +27,7 @@ std::unique_ptr<fx::ModelTerm> term(const std::string& text) {
 
 TEST(Engine, IdealWheelIsPredictedWithCertainty) {
   for (bool ref : {true, false}) {
-    an::Engine e(log(18, 0.1, 47.3, 2000, {}, ref));
+    an::Engine e(simulatedLog(18, 0.1, 47.3, 2000, {}, ref));
     e.fitAll();
     const an::Evaluation ev = e.evaluate(true);
     EXPECT_LT(ev.meanNll, 1e-4) << (ref ? "with" : "without") << " ref";
@@ -64,7 +37,7 @@ TEST(Engine, IdealWheelIsPredictedWithCertainty) {
 }
 
 TEST(Engine, WrongModelScoresWorseThanTheTrueOne) {
-  const an::Observations o = log(18, 0.1, 34, 2000, {"nonuniformity:theta_e=1"}, false);
+  const an::Observations o = simulatedLog(18, 0.1, 34, 2000, {"nonuniformity:theta_e=1"}, false);
   an::Engine base(o);
   base.fitAll();
   std::vector<std::unique_ptr<fx::ModelTerm>> terms;
@@ -78,7 +51,7 @@ TEST(Engine, WrongModelScoresWorseThanTheTrueOne) {
 
 TEST(Engine, ErrorOfTheTrueStochasticModelMatchesItsNoiseFloor) {
   // with the true loss probability fixed, the log-likelihood per sample is the model's entropy rate
-  const an::Observations o = log(18, 0.1, 47, 4000, {"missed_pulses:p=0.02"}, true, 8);
+  const an::Observations o = simulatedLog(18, 0.1, 47, 4000, {"missed_pulses:p=0.02"}, true, 8);
   std::vector<std::unique_ptr<fx::ModelTerm>> terms;
   terms.push_back(term("missed_pulses:p=0.02"));
   an::Engine e(o);
@@ -89,7 +62,7 @@ TEST(Engine, ErrorOfTheTrueStochasticModelMatchesItsNoiseFloor) {
 }
 
 TEST(Engine, GapsInTimeAreLostSamplesNotErrors) {
-  an::Observations o = log(18, 0.1, 47.3, 1500, {}, false);
+  an::Observations o = simulatedLog(18, 0.1, 47.3, 1500, {}, false);
   // drop 40 samples in the middle: the count across the gap is unknown
   o.t.erase(o.t.begin() + 700, o.t.begin() + 740);
   o.counts.erase(o.counts.begin() + 700, o.counts.begin() + 740);
@@ -100,7 +73,7 @@ TEST(Engine, GapsInTimeAreLostSamplesNotErrors) {
 }
 
 TEST(Engine, FittedSpeedOfAConstantWheelIsExactWithoutAReference) {
-  const an::Observations o = log(18, 0.1, 123.456, 3000, {}, false);
+  const an::Observations o = simulatedLog(18, 0.1, 123.456, 3000, {}, false);
   an::Engine e(o);
   e.fitAll();
   const an::Evaluation ev = e.evaluate();
@@ -109,7 +82,7 @@ TEST(Engine, FittedSpeedOfAConstantWheelIsExactWithoutAReference) {
 }
 
 TEST(Analyze, ResultDoesNotDependOnTheNumberOfThreads) {
-  const an::Observations o = log(24, 0.125, 200, 1500, {"nonuniformity:theta_e=1"}, true);
+  const an::Observations o = simulatedLog(24, 0.125, 200, 1500, {"nonuniformity:theta_e=1"}, true);
   an::AnalyzeOptions a;
   a.diagnose = true;
   a.threads = 1;
@@ -128,7 +101,7 @@ TEST(Analyze, ResultDoesNotDependOnTheNumberOfThreads) {
 }
 
 TEST(Analyze, UserGivenEffectIsPartOfTheComparedModel) {
-  const an::Observations o = log(18, 0.1, 34, 2000, {"nonuniformity:theta_e=1"}, true);
+  const an::Observations o = simulatedLog(18, 0.1, 34, 2000, {"nonuniformity:theta_e=1"}, true);
   an::AnalyzeOptions opt;
   std::string err;
   opt.userEffects.push_back(*fx::parseEffectSpec("nonuniformity", err));
@@ -141,7 +114,7 @@ TEST(Analyze, UserGivenEffectIsPartOfTheComparedModel) {
 }
 
 TEST(Analyze, UnknownOrInvalidUserEffectIsAnError) {
-  const an::Observations o = log(18, 0.1, 34, 200, {}, true);
+  const an::Observations o = simulatedLog(18, 0.1, 34, 200, {}, true);
   an::AnalyzeOptions opt;
   std::string err;
   opt.userEffects.push_back(*fx::parseEffectSpec("missed_pulses:p=2", err));
@@ -155,7 +128,7 @@ TEST(Analyze, UnknownOrInvalidUserEffectIsAnError) {
 // is that of the full window, but for the floor probability (1e-6) that the window's first row
 // gives each of its states: one sample per segment differs by (states left out) x 1e-6 nats.
 TEST(Engine, NarrowSlipWindowGivesTheFullWindowsLikelihood) {
-  const an::Observations o = log(30, 0.1, 3000, 400, {"missed_pulses:p=0.02"}, true, 4);
+  const an::Observations o = simulatedLog(30, 0.1, 3000, 400, {"missed_pulses:p=0.02"}, true, 4);
   an::Evaluation ev[2];
   for (int full = 0; full < 2; ++full) {
     an::EngineOptions opt;

@@ -10,36 +10,13 @@
 #include "rwtacho/analysis/engine.hpp"
 #include "rwtacho/effects/registry.hpp"
 #include "rwtacho/sim/simulator.hpp"
+#include "simulated_log.hpp"
 
 namespace an = rwtacho::analysis;
 namespace fx = rwtacho::effects;
 namespace sim = rwtacho::sim;
 
 namespace {
-
-an::Observations simulated(const std::string& effect, std::size_t n) {
-  sim::SimRequest req;
-  req.setup.pulsesPerRev = 18;
-  req.setup.tsSec = 0.1;
-  req.setup.rpm = 1234.0;
-  req.setup.samples = n;
-  req.setup.seed = 5;
-  req.setup.phaseDeg = 5.0;
-  std::string err;
-  auto spec = fx::parseEffectSpec(effect, err);
-  const fx::Effect* e = nullptr;
-  EXPECT_EQ(fx::resolve(*spec, e), "");
-  req.effects.push_back(sim::EffectInstance{e, spec->params});
-  sim::SimResult r;
-  EXPECT_EQ(sim::simulate(req, r), "");
-  an::Observations o;
-  o.pulsesPerRev = req.setup.pulsesPerRev;
-  o.tsSec = req.setup.tsSec;
-  o.t = r.tNominal;
-  o.counts = r.counts;
-  o.refRpm = r.refRpm;
-  return o;
-}
 
 /// The engine as a term sees it, counting the structure fits the term asks for.
 class CountingContext final : public fx::FitContext {
@@ -97,7 +74,7 @@ TEST(WarmTerms, RefineWithoutColdStartsAndNeverWorse) {
                                    {"speed_ripple:k=2,fraction=0.01", "speed_ripple"}};
   for (const Case& c : cases) {
     SCOPED_TRACE(c.simulated);
-    const an::Observations obs = simulated(c.simulated, 600);
+    const an::Observations obs = an::testing::simulatedLog(18, 0.1, 1234.0, 600, {c.simulated}, true, 5);
     auto fitted = [&] {
       auto e = std::make_unique<an::Engine>(obs);
       std::vector<std::unique_ptr<fx::ModelTerm>> terms;
