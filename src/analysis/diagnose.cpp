@@ -13,6 +13,7 @@
 #include <sstream>
 #include <thread>
 
+#include "fresh_start.hpp"
 #include "rwtacho/effects/effect.hpp"
 #include "rwtacho/effects/model_term.hpp"
 #include "rwtacho/effects/registry.hpp"
@@ -365,6 +366,7 @@ struct Tried {
   Candidate c;
   std::unique_ptr<Engine> engine;
   Evaluation eval;
+  bool freshWon = false;  ///< the fit from scratch was strictly better than the warm one
 };
 
 /// One candidate's fit in up to two independent halves that may run on different threads: warm
@@ -390,15 +392,10 @@ CandidateFit planCandidate(const Engine& current, const Evaluation& currentEval,
   f.effect = e;
   f.withNoiseFloor = withNoiseFloor;
   f.identifiable = e->makeTerm()->identifiable(current);
-  // When the current model's path is full of unexplained slips, or the model predicts almost
-  // nothing, its fitted state is a poor start for a candidate (missed pulses, a counter wrap,
-  // a debounce): fit that candidate from scratch as well and keep the better.
-  std::int64_t lost = 0;
-  std::int64_t extra = 0;
-  current.slipCounts(lost, extra);
-  const bool manySlips = static_cast<double>(lost + extra) > 0.005 * static_cast<double>(current.observations().size());
-  const bool broken = currentEval.outsideFraction > 0.2;  // most counts are not even nearly predicted
-  f.needFresh = f.identifiable && (manySlips || broken);
+  // When the current model's path is full of slips its own channels do not explain, or the model
+  // predicts almost nothing, its fitted state is a poor start for a candidate (missed pulses, a
+  // counter wrap, a debounce): fit that candidate from scratch as well and keep the better.
+  f.needFresh = f.identifiable && needsFreshStart(currentEval);
   return f;
 }
 
@@ -436,11 +433,13 @@ Tried finishCandidate(CandidateFit& f) {
         "a slightly different speed)";
     return out;
   }
+  out.c.fitsRun = (f.warm ? 1 : 0) + (f.fresh ? 1 : 0);
   std::unique_ptr<Engine> eng = std::move(f.warm);
   Evaluation ev = std::move(f.warmEval);
   if (f.fresh && f.freshEval.meanNll < ev.meanNll) {
     eng = std::move(f.fresh);
     ev = std::move(f.freshEval);
+    out.freshWon = true;
   }
   f.fresh.reset();
   out.eval = ev;
@@ -849,9 +848,12 @@ std::string analyzeOnce(const Observations& obs, const AnalyzeOptions& opt, Anal
             break;
           }
           timer.report("step " + std::to_string(stepNo + 1) + ": refit " + tried[i].c.effect + " on the whole log");
-          // its warm and fresh halves are independent: on the threads
+          // its warm and fresh halves are independent: on the threads. The fresh half (a cold
+          // structure fit of the whole log, the refit's largest cost on a long log) only when it
+          // was strictly better on the block: the block is a part of the same log
           std::vector<CandidateFit> fits;
           fits.push_back(planCandidate(*current, ev, effects::findEffect(tried[i].c.effect), true));
+          fits.front().needFresh = fits.front().needFresh && tried[i].freshWon;
           runCandidateFits(fits, candidateThreads(opt), costs, [](std::size_t, double) {});
           tried[i] = finishCandidate(fits.front());
           ++refit;

@@ -77,6 +77,7 @@ struct Candidate {
   bool accepted = false;
   bool screened = false;    ///< fitted on the central block only (error on the block, delta BIC scaled)
   bool identifiable = true; ///< false: this log cannot show the effect; it was not fitted
+  int fitsRun = 0;          ///< fits of the model with it: 1 (warm), 2 (also from scratch, the better kept)
   std::vector<effects::FittedParam> params;
   std::string evidence;
   /// the candidate's own claims (random, constant rate, not tied to the wheel phase) tested
