@@ -395,7 +395,14 @@ CandidateFit planCandidate(const Engine& current, const Evaluation& currentEval,
   // When the current model's path is full of slips its own channels do not explain, or the model
   // predicts almost nothing, its fitted state is a poor start for a candidate (missed pulses, a
   // counter wrap, a debounce): fit that candidate from scratch as well and keep the better.
-  f.needFresh = f.identifiable && needsFreshStart(currentEval);
+  // A candidate whose own fit starts every trial cold gains nothing from a second start when no
+  // other term is fitted beside it.
+  bool othersFree = false;
+  for (const auto& t : current.terms()) {
+    othersFree = othersFree || !(t->fixed() || t->fittedByStructure());
+  }
+  const bool startsCold = e->makeTerm()->fitStartsCold() && !othersFree;
+  f.needFresh = f.identifiable && !startsCold && needsFreshStart(currentEval);
   return f;
 }
 

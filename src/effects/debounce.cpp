@@ -106,6 +106,8 @@ class DebounceTerm final : public TermBase<DebounceTerm> {
     tau_ = fitScalarLog(
         ctx, [this](double x) { tau_ = x; }, best / 1.6, best * 1.6, err_, 6, 10);
   }
+  // every coarse dead time starts cold (a fixed one refines the lead from the fit it is given)
+  bool fitStartsCold() const override { return !fixed_ && !tauFixed_; }
   int degreesOfFreedom(int) const override { return fixed_ || tauFixed_ ? 0 : 1; }
   std::vector<FittedParam> fitted(const FitContext&) const override {
     return {{"min_spacing", tau_, err_, "s"}, {"lead", lead_, -1.0, "s"}};

@@ -62,9 +62,9 @@ TEST(FreshStart, CleanLogNeedsNone) {
 
 TEST(FreshStart, TheDiagnosisFitsFromScratchOnlyWhereItCanWin) {
   // a screened diagnosis on small blocks: the bare model's path is full of slips, so the first
-  // step's candidates are fitted warm and from scratch; the accepted missed_pulses explains the
-  // slips, so the next step fits warm only; and its refit on the whole log runs the half that won
-  // on the block (warm: the two tie there), not both again
+  // step's candidates are fitted warm and from scratch (but for one whose fit starts cold anyway); the accepted
+  // missed_pulses explains the slips, so the next step fits warm only; and its refit on the whole log runs the half
+  // that won on the block (warm: the two tie there), not both again
   an::AnalyzeOptions opt;
   opt.diagnose = true;
   opt.maxSteps = 2;
@@ -76,14 +76,20 @@ TEST(FreshStart, TheDiagnosisFitsFromScratchOnlyWhereItCanWin) {
   ASSERT_EQ(an::analyze(o, opt, r), "");
   ASSERT_GE(r.steps.size(), 2U);
   ASSERT_EQ(r.steps[0].added, "missed_pulses");
+  int coldOnes = 0;
   for (const an::Candidate& c : r.steps[0].candidates) {
     if (c.accepted) {
       EXPECT_FALSE(c.screened);  // refitted on the whole log
       EXPECT_EQ(c.fitsRun, 1) << c.effect;
     } else if (c.identifiable) {
-      EXPECT_EQ(c.fitsRun, 2) << c.effect;
+      // a candidate whose own fit starts every trial cold (debounce) is fitted once: a second
+      // start from scratch would repeat it
+      const bool cold = an::makeTerm(c.effect)->fitStartsCold();
+      coldOnes += cold ? 1 : 0;
+      EXPECT_EQ(c.fitsRun, cold ? 1 : 2) << c.effect;
     }
   }
+  EXPECT_GE(coldOnes, 1);
   for (const an::Candidate& c : r.steps[1].candidates) {
     if (c.identifiable) {
       EXPECT_EQ(c.fitsRun, 1) << c.effect;

@@ -197,6 +197,10 @@ class ModelTerm {
   /// True when everything the term has is fitted by the engine's structure fit (fit() does
   /// nothing), so no extra refit is needed for it.
   virtual bool fittedByStructure() const { return false; }
+  /// True when fit() starts every trial from a cold structure (FitContext::restartStructure) and
+  /// keeps the best trial, so the fitted state it is given does not matter: the diagnosis then
+  /// fits the candidate once, not also from scratch, when it is the model's only free term.
+  virtual bool fitStartsCold() const { return false; }
   /// Free parameters, for the BIC penalty (P: pulses per revolution of the log).
   virtual int degreesOfFreedom(int pulsesPerRev) const = 0;
   virtual std::vector<FittedParam> fitted(const FitContext& ctx) const = 0;
