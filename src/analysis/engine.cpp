@@ -16,7 +16,6 @@
 namespace rwtacho::analysis {
 
 namespace {
-constexpr double kGapFactor = 1.5;     // a time step above 1.5 Ts is a gap (lost samples)
 constexpr int kFitAllRefits = 4;       // fitAll(): structure refits while they still gain ...
 constexpr int kFitAllRoundRefits = 3;  // ... and after each round of the terms' own fits
 }  // namespace

@@ -21,6 +21,7 @@ constexpr int kBaseHalfWidth = 3;                         // states either side 
 constexpr double kStructureEmissionFloor = 1e-3;          // see refitStructure()
 constexpr std::size_t kProgressiveBlock = 256;            // samples of the first block of progressiveStart()
 constexpr std::int64_t kTransitionCacheCounts = 1 << 16;  // logged counts with a cached transition row
+constexpr double kGapFactor = 1.5;                        // a time step above 1.5 Ts is a gap (lost samples)
 constexpr double kSharpBoundary = 1e-9;                   // pulse spacings: a boundary spread below this is sharp
 // fitAll() and structureLoop(): a refit that gains less than this (nats per sample) has converged
 constexpr double kGainPerSample = 1e-6;
@@ -175,5 +176,13 @@ void initialPath(Engine::Impl& m);
 /// Candidate counts per sample of a constant-speed wheel from the spectrum of the first n counts
 /// (progressiveStart()'s speeds; each is scored by the likelihood).
 std::vector<double> spectralCandidates(const std::vector<std::int64_t>& counts, std::size_t n);
+/// The same for a log with gaps: sample i sits at `slot[i]` of the sampling grid (increasing), the
+/// slots no sample fills (lost samples) held at the mean, so the sawtooth keeps its phase across a
+/// gap. At most the first 2^14 slots are used; `slot[i] = i` is spectralCandidates(counts, n).
+std::vector<double> spectralCandidates(const std::vector<std::int64_t>& counts, const std::vector<std::size_t>& slot,
+                                       std::size_t n);
+/// The sampling-grid slot of each sample: one per sample, a gap (a step above kGapFactor Ts) as
+/// many slots as Ts periods it spans.
+std::vector<std::size_t> gridSlots(const std::vector<double>& t, double ts);
 
 }  // namespace rwtacho::analysis

@@ -222,7 +222,30 @@ void Engine::seedTrajectory(double u0, double nuPerSec) {
 /// strong line is a candidate harmonic of f, and every candidate x = n + f or n + 1 - f within
 /// reach of the mean count is returned, for the likelihood to choose.
 std::vector<double> spectralCandidates(const std::vector<std::int64_t>& counts, std::size_t n) {
-  n = std::min<std::size_t>(n, 1U << 14);
+  std::vector<std::size_t> slot(std::min(n, counts.size()));
+  for (std::size_t i = 0; i < slot.size(); ++i) {
+    slot[i] = i;
+  }
+  return spectralCandidates(counts, slot, slot.size());
+}
+
+std::vector<std::size_t> gridSlots(const std::vector<double>& t, double ts) {
+  std::vector<std::size_t> slot(t.size(), 0);
+  for (std::size_t i = 1; i < t.size(); ++i) {
+    const double dt = t[i] - t[i - 1];
+    // a step that is not a gap is one slot, whatever its jitter (the engine's own rule)
+    slot[i] = slot[i - 1] + (dt > kGapFactor * ts ? static_cast<std::size_t>(std::round(dt / ts)) : 1U);
+  }
+  return slot;
+}
+
+std::vector<double> spectralCandidates(const std::vector<std::int64_t>& counts, const std::vector<std::size_t>& slot,
+                                       std::size_t n) {
+  constexpr std::size_t kMaxSlots = 1U << 14;
+  n = std::min(n, slot.size());
+  while (n > 0 && slot[n - 1] >= kMaxSlots) {
+    --n;
+  }
   double mean = 0.0;
   for (std::size_t i = 0; i < n; ++i) {
     mean += static_cast<double>(counts[i]);
@@ -232,9 +255,10 @@ std::vector<double> spectralCandidates(const std::vector<std::int64_t>& counts, 
   if (n < 64) {
     return out;
   }
-  std::vector<double> x(n * 4, 0.0);
+  const std::size_t slots = slot[n - 1] + 1;
+  std::vector<double> x(slots * 4, 0.0);  // an empty slot: the mean (0 after its removal)
   for (std::size_t i = 0; i < n; ++i) {
-    x[i] = static_cast<double>(counts[i]) - mean;
+    x[slot[i]] = static_cast<double>(counts[i]) - mean;
   }
   std::size_t m = 0;
   const std::vector<double> p = numeric::powerSpectrum(x, m);
@@ -289,18 +313,13 @@ void Engine::progressiveStart() {
     // two starts for the first block: the raw cumulative count, and the spectral speed with the
     // best of 32 phases; keep the better
     auto alt = makeSub(len);
-    std::size_t first = m.nSamples;
-    for (std::size_t i = 1; i < m.nBoundaries; ++i) {
-      if (m.isReset[i] != 0) {
-        first = std::min(first, i - 1);
-        break;
-      }
-    }
     // every spectral candidate speed at 16 phases on the first block; the best by likelihood.
     // Fast wheels have thousands of candidates (every harmonic reading at every whole count
     // within reach): they are first ranked at 4 phases on the first 64 samples, and only the
-    // best kept for the full scoring.
-    std::vector<double> cands = spectralCandidates(m.countsEff, first);
+    // best kept for the full scoring. The spectrum runs on the sampling grid across gaps (lost
+    // samples leave their slots empty): a gap does not stop the wheel, and the samples before
+    // the first gap alone can be too few to tell the speed (a bus that loses a sample every 30).
+    std::vector<double> cands = spectralCandidates(m.countsEff, gridSlots(obs_.t, m.ts), m.nSamples);
     constexpr std::size_t kKeep = 48;
     constexpr std::size_t kShort = 64;
     if (cands.size() > kKeep && len > 2 * kShort) {
