@@ -11,6 +11,12 @@ namespace {
 constexpr double kMaxPulsesPerSampleWalk = 1e6;  // a trajectory this fast is broken: do not walk it
 constexpr double kDebounceFastMargin = 1e-9;     // computeDebounce()'s exact fast path: relative margin
 constexpr double kDebounceFastMarginSec = 1e-9;  // ... and absolute (rounding of times up to 1e6 s)
+// A gap (lost samples) of at most this many pulse spacings is walked pulse by pulse like a sample;
+// a longer one resumes as if every pulse in it passed. A bound on the walk's cost (a gap of hours
+// at 3600 pulses/s), and far beyond what the filter's state can be followed over: which pulses a
+// dead time longer than the spacing keeps (odd or even ones) flips with any trajectory error of
+// one spacing, which a fitted trajectory accumulates long before 1e5 spacings.
+constexpr double kMaxGapPulsesWalked = 1e5;
 }  // namespace
 
 void computeDebounce(Engine::Impl& m, const Geometry& g, const std::vector<double>& u) {
@@ -40,14 +46,18 @@ void computeDebounce(Engine::Impl& m, const Geometry& g, const std::vector<doubl
       const double u1 = u[b];
       const double t0 = m.tB[b - 1];
       const double t1 = m.tB[b];
-      if (!(std::fabs(u1 - u0) < kMaxPulsesPerSampleWalk)) {
-        // a trajectory this far off is a failed fit: no debounce model on it
+      // a trajectory this far off in one sample (or not finite across a gap) is a failed fit: no
+      // debounce model on it
+      const double walkLimit = m.isReset[b] != 0 ? std::numeric_limits<double>::infinity() : kMaxPulsesPerSampleWalk;
+      if (!(std::fabs(u1 - u0) < walkLimit)) {
         m.acceptedBefore.clear();
         m.accepted.clear();
         return;
       }
-      if (m.isReset[b] != 0) {
-        // a gap: unobserved; resume from this boundary as if every pulse in the gap passed
+      // A gap (lost samples) is walked like a sample: the logging lost samples, the filter kept
+      // running on the wheel's continuous trajectory, so which pulses it accepts after the gap
+      // carries across. A gap too long to walk resumes as if every pulse in it passed.
+      if (m.isReset[b] != 0 && !(u1 - u0 <= kMaxGapPulsesWalked)) {
         const std::int64_t jj = g.index(u1) + 1;
         for (; j < jj; ++j) {
           m.accepted.push_back(j);

@@ -1,6 +1,7 @@
 # Analysis suite (GoogleTest): the engine, and the loop on data with hidden effects.
 find_package(GTest REQUIRED)
-add_executable(analysis_tests test_engine.cpp test_forward_bruteforce.cpp test_hidden_effects.cpp test_warm_terms.cpp)
+add_executable(analysis_tests test_engine.cpp test_forward_bruteforce.cpp test_gaps.cpp test_hidden_effects.cpp
+                              test_warm_terms.cpp)
 target_link_libraries(analysis_tests PRIVATE rwtacho_analysis rwtacho_sim GTest::gtest GTest::gtest_main)
 rwtacho_host_target(analysis_tests)
 # an effect tied to one pulse, as a user adds it: the tutorial's file compiled in (docs/tutorial-pulse-effect.md)

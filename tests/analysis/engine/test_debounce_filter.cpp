@@ -93,3 +93,62 @@ TEST_F(Debounce, NoDeadTimeOrABrokenTrajectoryGivesNoModel) {
   EXPECT_TRUE(m.acceptedBefore.empty());
   EXPECT_TRUE(m.accepted.empty());
 }
+
+TEST(DebounceAcrossAGap, TheFilterKeepsRunningWhileSamplesAreLost) {
+  // samples at 0.1 s .. 4.0 s with 1.5 .. 1.9 s lost: the engine's layout puts a segment start at
+  // 1.9 s (the first sample after the gap, less Ts); the filter on the wheel never stopped, so the
+  // pulses it accepts are those of one walk in time over the whole log, gap included
+  std::vector<double> offsets{0.12, -0.2, 0.05, 0.31, -0.08, 0.0};
+  const an::Geometry g{&offsets, kP};
+  an::Engine::Impl m = an::test::makeImpl(kP, 0.1, 35);
+  m.tB.clear();
+  m.isReset.clear();
+  m.sampleEnd.clear();
+  m.tB.push_back(0.0);
+  m.isReset.push_back(1);
+  for (int k = 1; k <= 40; ++k) {
+    if (k >= 15 && k < 20) {
+      continue;
+    }
+    if (k == 20) {
+      m.tB.push_back(1.9);
+      m.isReset.push_back(1);
+    }
+    m.tB.push_back(0.1 * k);
+    m.isReset.push_back(0);
+    m.sampleEnd.push_back(m.tB.size() - 1);
+  }
+  m.nBoundaries = m.tB.size();
+  ASSERT_EQ(m.sampleEnd.size(), m.nSamples);
+  std::vector<double> u;
+  for (double t : m.tB) {
+    u.push_back(kU0 + kRate * t);
+  }
+  for (double tau : {0.0075, 0.025}) {
+    m.slots.debounceSec = tau;
+    an::computeDebounce(m, g, u);
+    // the direct walk: every pulse from the first after u_0, accepted when tau after the last
+    std::vector<std::int64_t> accepted;
+    std::vector<std::int64_t> before(m.nBoundaries, 0);
+    const std::int64_t first = g.index(u[0]) + 1;
+    std::int64_t n = first;
+    double last = m.tB[0];  // the last accepted edge at the log start (no lead)
+    std::size_t b = 0;
+    for (std::int64_t j = first; g.pos(j) <= u.back(); ++j) {
+      for (; b < m.nBoundaries && u[b] < g.pos(j); ++b) {
+        before[b] = n - 1;
+      }
+      const double te = (g.pos(j) - kU0) / kRate;
+      if (te - last >= tau) {
+        last = te;
+        accepted.push_back(j);
+        ++n;
+      }
+    }
+    for (; b < m.nBoundaries; ++b) {
+      before[b] = n - 1;
+    }
+    EXPECT_EQ(m.accepted, accepted) << "tau " << tau;
+    EXPECT_EQ(m.acceptedBefore, before) << "tau " << tau;
+  }
+}

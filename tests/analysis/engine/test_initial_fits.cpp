@@ -2,6 +2,7 @@
 // candidate speeds of the progressive start, and the reference start's phase scan.
 #include <cmath>
 #include <gtest/gtest.h>
+#include <random>
 #include <vector>
 
 #include "engine_fixture.hpp"
@@ -50,6 +51,44 @@ TEST(InitialFits, SpectralCandidatesContainTheTrueSpeed) {
   const auto cands = an::spectralCandidates(c, c.size());
   ASSERT_EQ(cands.size(), 1U);
   EXPECT_NEAR(cands[0], 3.3, 0.1);
+}
+
+TEST(InitialFits, GridSlotsCountTheLostSamplesOfAGap) {
+  // a jittered step is one slot (below 1.5 Ts); 0.19 s is a gap of one lost sample
+  EXPECT_EQ(an::gridSlots({0.1, 0.2, 0.31, 0.5, 0.6, 1.0}, 0.1), (std::vector<std::size_t>{0, 1, 2, 4, 5, 9}));
+}
+
+TEST(InitialFits, SpectralCandidatesContainTheTrueSpeedAcrossManyGaps) {
+  // 611 rpm, P = 18, Ts = 0.02 s (3.666 pulses per sample), one to three samples lost every 8 to
+  // 50 samples: the samples before the first gap are too few for a spectrum, the grid is not
+  const double x = 611.0 * 18.0 / 60.0 * 0.02;
+  const auto all = idealCounts(0.21, x, 1800);
+  std::vector<std::int64_t> c;
+  std::vector<double> t;
+  std::mt19937_64 rng(4);
+  std::size_t nextGap = 9;
+  for (std::size_t i = 0; i < all.size(); ++i) {
+    if (i == nextGap) {
+      i += rng() % 3;  // this sample and up to two more are lost
+      nextGap = i + 8 + rng() % 43;
+      continue;
+    }
+    c.push_back(all[i]);
+    t.push_back(0.02 * static_cast<double>(i + 1));
+  }
+  ASSERT_LT(c.size(), all.size() - 30);
+  const auto cands = an::spectralCandidates(c, an::gridSlots(t, 0.02), c.size());
+  double nearest = 1e9;
+  for (double v : cands) {
+    nearest = std::min(nearest, std::fabs(v - x));
+  }
+  EXPECT_LT(nearest, 2e-3) << cands.size() << " candidates";
+  // without gaps the grid is the sample index: the same candidates as before
+  std::vector<std::size_t> slot(all.size());
+  for (std::size_t i = 0; i < slot.size(); ++i) {
+    slot[i] = i;
+  }
+  EXPECT_EQ(an::spectralCandidates(all, slot, all.size()), an::spectralCandidates(all, all.size()));
 }
 
 TEST(InitialFits, ReferenceStartFindsThePhaseOfAnIdealWheel) {
