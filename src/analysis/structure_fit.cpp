@@ -65,7 +65,9 @@ double Engine::refitStructure() {
   unwrapCounts(m, obs_, g, u_, m.haveTheta);
   prepareSlips(m);
   if (!m.havePath) {
-    if (!m.hasRef && d.nAffine == 2 && m.nSamples > 2 * kProgressiveBlock) {
+    // (with gaps from one block on: the raw cumulative count guesses each gap's count)
+    const bool gaps = m.nBoundaries > m.nSamples + 1;
+    if (!m.hasRef && d.nAffine == 2 && m.nSamples > (gaps ? 1 : 2) * kProgressiveBlock) {
       progressiveStart();
     } else if (m.hasRef) {
       referenceStart();

@@ -5,12 +5,14 @@
 #include <cmath>
 #include <cstdint>
 #include <gtest/gtest.h>
+#include <memory>
 #include <random>
 #include <string>
 #include <vector>
 
 #include "rwtacho/analysis/diagnose.hpp"
 #include "rwtacho/analysis/engine.hpp"
+#include "rwtacho/effects/model_term.hpp"
 #include "simulated_log.hpp"
 
 namespace an = rwtacho::analysis;
@@ -59,6 +61,19 @@ TEST(Gaps, AnIdealWheelIsPredictedWithCertaintyAcrossFiftyGaps) {
   const an::Observations o = withGaps(simulatedLog(18, 0.02, 611, 1800, {}, false, 3), 50, 1);
   ASSERT_GE(gapCount(o), 40U);
   an::Engine e(o);
+  e.fitAll();
+  EXPECT_LT(e.evaluate().meanNll, 1e-3);
+}
+
+TEST(Gaps, AShortLogWithGapsFitsItsPulseOffsetsToTheFloor) {
+  // 480 samples, 20 gaps: too short for the progressive start of a log without gaps, and the raw
+  // cumulative count guesses each gap's count; the fit with the true model must still reach the floor
+  const an::Observations o = withGaps(simulatedLog(18, 0.02, 611, 480, {"nonuniformity:theta_e=1"}, false, 3), 20, 1);
+  ASSERT_GE(gapCount(o), 15U);
+  std::vector<std::unique_ptr<rwtacho::effects::ModelTerm>> terms;
+  terms.push_back(an::makeTerm("nonuniformity"));
+  an::Engine e(o);
+  e.setTerms(std::move(terms));
   e.fitAll();
   EXPECT_LT(e.evaluate().meanNll, 1e-3);
 }
