@@ -21,10 +21,12 @@
 #include "can_node.hpp"
 #include "commands.hpp"
 #include "rwtacho/can/edge_events.hpp"
+#include "rwtacho/can/edge_neighbours.hpp"
 #include "rwtacho/can/sequence.hpp"
 #include "rwtacho/can/signal_codec.hpp"
 #include "rwtacho/can/telemetry_frames.hpp"
 #include "rwtacho/can/tick_timing.hpp"
+#include "rwtacho/can/wheel_clock.hpp"
 #include "rwtacho/core/capture_path.hpp"
 #include "rwtacho/core/edge_ring.hpp"
 #include "rwtacho/core/pulse_counter.hpp"
@@ -64,6 +66,12 @@ struct FswNode {
   std::uint64_t totalFrameUs = 0U;
   std::uint32_t totalEdgeUs = 0U;
   std::uint32_t wheelFramesThisSample = 0U;
+  // TEL_EDGES: the wheel-clock times of recent edges by number, the wheel's clock against the
+  // node's, and the previous tick's instant on it with the total that tick latched
+  can::KnownEdges knownEdges;
+  can::WheelClock wheelClock;
+  bool haveRefTotal = false;
+  std::uint32_t refTotal = 0U, refEdgeUs = 0U, refInstantUs = 0U;
   bool wheelSilent = false;
   std::uint64_t silentAfterUs = 50000U;
   // node counters and flags since the last sample
@@ -151,19 +159,29 @@ struct FswNode {
     if (!wheelPrimed) {
       wheelPrimed = true;
       lastWheelCount = count;
+      knownEdges.record(count, totalEdgeUs);
       return;
     }
     const std::uint32_t delta = count - lastWheelCount;  // wrapping difference
     lastWheelCount = count;
     if (delta >= 0x80000000U) {
       onWheelRestart(nowUs);  // the counter went backwards: the wheel electronics restarted
+      knownEdges.record(count, totalEdgeUs);
       return;
+    }
+    if (delta != 0U) {
+      knownEdges.record(count, totalEdgeUs);  // the time of the edge numbered by this total
+      wheelClock.observe(totalEdgeUs, nowUs);
     }
     reg += delta;
   }
 
-  void onWheelEdges(const hal::CanFrame& f) {
+  void onWheelEdges(const hal::CanFrame& f, std::uint64_t nowUs) {
     ++edgeFrames;
+    if (wheelPrimed) {
+      knownEdges.recordEvents(f, lastWheelCount);
+      wheelClock.observe(static_cast<std::uint32_t>(can::getUnsigned(f, can::wheel_edges::kEdgeTime)), nowUs);
+    }
     if (!useCapture || !wheelPrimed) {
       return;  // numbered against the register only once a counter frame said its total
     }
@@ -177,6 +195,9 @@ struct FswNode {
 
   void onWheelRestart(std::uint64_t) {
     ++wheelRestarts;
+    knownEdges.clear();  // its edge numbers and its clock start again
+    wheelClock.reset();
+    haveRefTotal = false;
     pendingFlags |= can::node_flag::kWheelRestarted;
     event(6U, task.telemetry().sampleIndex, static_cast<std::uint32_t>(wheelRestarts));
     wheelSeq.reset();
@@ -271,7 +292,7 @@ struct FswNode {
       switch (def->msg) {
         case can::Msg::WheelCounter: onWheelCounter(f, now); break;
         case can::Msg::WheelHeartbeat: onWheelHeartbeat(f, now); break;
-        case can::Msg::WheelEdges: onWheelEdges(f); break;
+        case can::Msg::WheelEdges: onWheelEdges(f, now); break;
         case can::Msg::CmdFswClearFault:
         case can::Msg::CmdFswConfigure: onCommand(*def, f); break;
         default: break;  // other nodes' traffic (another flight node's telemetry, acks)
@@ -339,6 +360,18 @@ struct FswNode {
     counters.boundaryEdgeUs = totalEdgeUs;
     counters.wheelFrames = wheelFramesThisSample;
     wheelFramesThisSample = 0U;
+    // TEL_EDGES: the count at the previous tick's instant on the wheel's clock, from the edges
+    // known by now (those up to the newest frame), then this tick's instant and total
+    const can::TickInstant ti =
+        haveRefTotal ? knownEdges.countAt(refInstantUs, refTotal, refEdgeUs) : can::TickInstant{};
+    counters.tickInstantUs = ti.instantUs;
+    counters.tickStep = ti.step;
+    counters.edgeBeforeUs = ti.beforeUs;
+    counters.edgeAfterUs = ti.afterUs;
+    haveRefTotal = wheelPrimed && wheelClock.known();
+    refTotal = lastWheelCount;
+    refEdgeUs = totalEdgeUs;
+    refInstantUs = wheelClock.toWheel(expectedUs);
     counters.nodeFlags = static_cast<std::uint16_t>(pendingFlags | (realtime ? can::node_flag::kRealtime : 0U) |
                                                     (wheelPrimed ? can::node_flag::kBoundaryTimed : 0U));
     std::array<hal::CanFrame, can::kTelemetryFrames> fr{};

@@ -1,0 +1,168 @@
+// The grid placement of decoded telemetry samples (can/sample_boundaries.hpp): from the count at
+// each tick's instant as the node took it and the nearest edges there, every kept count is
+// exactly the pulses between two tick instants on a line of the wheel's clock, whatever the
+// node's latching delay; what cannot be made exact is left out. The edges come from this file's own generator, not the
+// simulator.
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <gtest/gtest.h>
+#include <vector>
+
+#include "rwtacho/can/sample_boundaries.hpp"
+
+using namespace rwtacho::can;
+
+namespace {
+
+/// A misplaced tacho at constant speed, on the wheel's clock (whole us, cut down as the wheel
+/// stamps them), and a node that latches at each tick the total some `staleUs(k)` before it.
+struct Bench {
+  double rpm = 611.0;
+  int p = 18;
+  std::int64_t tsUs = 20000;
+  std::int64_t clockOffsetUs = 16700000;  // wheel clock - tick: near the 2^24 us wrap
+  std::vector<std::int64_t> edges;        // wheel-clock edge times, us (edge n at edges[n - 1])
+
+  void makeEdges(std::int64_t untilUs) {
+    edges.clear();
+    const double spacingUs = 60e6 / (rpm * p);
+    const double offsets[] = {0.7,  -0.9, 0.2,  0.95, -0.4,  -0.1, 0.6,  -0.75, 0.3,
+                              -0.5, 0.85, -0.2, 0.05, -0.95, 0.45, -0.6, 0.15,  0.8};
+    for (int n = 0;; ++n) {
+      const double deg = offsets[n % 18];
+      const double t = static_cast<double>(clockOffsetUs) + 333.0 + (n + deg / (360.0 / p)) * spacingUs;
+      if (t > static_cast<double>(untilUs)) {
+        break;
+      }
+      edges.push_back(static_cast<std::int64_t>(std::floor(t)));
+    }
+  }
+  /// Edges at or before wheel-clock instant t (t a whole us plus a half: no ties).
+  std::int64_t totalAt(double t) const {
+    return std::upper_bound(edges.begin(), edges.end(), static_cast<std::int64_t>(std::floor(t))) - edges.begin();
+  }
+  static std::uint32_t wrap(std::int64_t t) { return static_cast<std::uint32_t>(t & 0xFFFFFF); }
+  static std::uint32_t dist(std::int64_t d) { return d >= 4094 ? 4095U : static_cast<std::uint32_t>(d + 1); }
+  /// The sets of `n` ticks; staleUs(k): how long before tick k's instant the latched total was
+  /// read; jitterUs(k): how far the node's instant for tick k is off the wheel clock's tick.
+  template <typename F, typename G>
+  std::vector<SetBoundary> sets(int n, F staleUs, G jitterUs) {
+    makeEdges(clockOffsetUs + (n + 2) * tsUs);
+    std::vector<SetBoundary> v;
+    std::int64_t prevTotal = 0;
+    for (int k = 1; k <= n; ++k) {
+      const std::int64_t tickUs = clockOffsetUs + k * tsUs;
+      const std::int64_t total = totalAt(static_cast<double>(tickUs - staleUs(k)) + 0.5);
+      SetBoundary s;
+      s.rawIndex = static_cast<std::uint32_t>(k);
+      s.index = static_cast<std::uint64_t>(k);
+      s.isRow = k > 1;
+      s.count = total - prevTotal;
+      s.timed = true;
+      s.offsetUs = -static_cast<double>(staleUs(k));
+      s.edgeUs = wrap(edges[static_cast<std::size_t>(total - 1)]);
+      // the node's TEL_EDGES for this tick (sent with the next set): the count at its instant
+      const std::int64_t g = tickUs + jitterUs(k);
+      const auto at = std::lower_bound(edges.begin(), edges.end(), g);  // first edge stamped >= g
+      s.hasInstant = true;
+      s.instantUs = wrap(g);
+      if (at != edges.end() && *at != g && at != edges.begin()) {
+        const std::int64_t there = at - edges.begin();  // edges stamped < g
+        s.step = static_cast<std::int32_t>(there - total);
+        s.beforeUs = dist(g - *(at - 1));
+        s.afterUs = dist(*at - g);
+      }
+      v.push_back(s);
+      prevTotal = total;
+    }
+    return v;
+  }
+};
+
+/// The pulses between two tick instants on the wheel's clock, as placed.
+std::int64_t truthBetween(const Bench& b, const PlacedSamples& r, std::uint64_t k) {
+  auto at = [&](std::uint64_t i) {
+    const std::int64_t tick = static_cast<std::int64_t>(i) * b.tsUs;
+    std::int64_t rel = std::llround(r.lineA + r.lineB * static_cast<double>(tick));
+    while (rel < b.clockOffsetUs - (1 << 23)) {  // the line is modulo 2^24 us: the bench's turn
+      rel += 1 << 24;
+    }
+    while (rel >= b.clockOffsetUs + (1 << 23)) {
+      rel -= 1 << 24;
+    }
+    return static_cast<double>(tick + rel);
+  };
+  return b.totalAt(at(k)) - b.totalAt(at(k - 1U));
+}
+
+}  // namespace
+
+TEST(SampleBoundaries, EveryKeptCountIsExactAtItsTickOnTheWheelClock) {
+  Bench b;
+  // the node's latching delay varies from 0.1 to 4.6 ms: its own counts are off by an edge often
+  auto stale = [](int k) { return static_cast<std::int64_t>(100 + (k * 7919) % 14500); };
+  // the node's estimate of the wheel clock wanders by up to 0.4 ms
+  auto jitter = [](int k) { return static_cast<std::int64_t>(-300 + (k * 104729) % 400); };
+  const std::vector<SetBoundary> sets = b.sets(1200, stale, jitter);
+  const PlacedSamples r = placeSamples(sets, 0.02, BoundaryMode::Auto);
+  ASSERT_TRUE(r.grid);
+  ASSERT_EQ(r.keep.size(), 1199U);
+  std::size_t kept = 0, nodeWrong = 0;
+  for (std::size_t i = 0; i < r.keep.size(); ++i) {
+    const std::uint64_t k = sets[i + 1U].index;
+    EXPECT_DOUBLE_EQ(r.t[i], static_cast<double>(k) * 0.02);
+    if (r.keep[i] == 0) {
+      continue;
+    }
+    ++kept;
+    EXPECT_EQ(r.count[i], truthBetween(b, r, k)) << "sample " << k;
+    nodeWrong += sets[i + 1U].count != truthBetween(b, r, k) ? 1U : 0U;
+  }
+  EXPECT_GE(kept, 1000U) << "an instant within 0.4 ms of an edge is rare at 611 rpm";
+  EXPECT_GE(nodeWrong, 300U) << "the node's own counts are off, by up to three edges";
+  EXPECT_EQ(r.countsCorrected, nodeWrong);
+  EXPECT_NEAR(r.clockOffsetUs, static_cast<double>(b.clockOffsetUs) - 100.0, 300.0);
+  EXPECT_NEAR(r.clockRatePpm, 0.0, 20.0);
+}
+
+TEST(SampleBoundaries, ABoundaryThatCannotBeMadeExactLeavesItsTwoCountsOut) {
+  Bench b;
+  auto stale = [](int) { return std::int64_t{500}; };
+  // the node's instant for tick 300 is 3 ms off: counts exact there only between its own edges
+  std::vector<SetBoundary> sets = b.sets(600, stale, [](int k) { return std::int64_t{k == 300 ? 3000 : 0}; });
+  sets[299].beforeUs = 2U;  // its nearest edges 1 us either side: the line's instant is beyond them
+  sets[299].afterUs = 2U;
+  sets[400].afterUs = 0U;  // the edge after tick 401's instant not known
+  sets[500].step = -128;   // the count at tick 501's instant not known
+  const PlacedSamples r = placeSamples(sets, 0.02, BoundaryMode::Auto);
+  ASSERT_TRUE(r.grid);
+  for (std::size_t i = 0; i < r.keep.size(); ++i) {
+    const std::uint64_t k = sets[i + 1U].index;
+    const bool bad = k == 300U || k == 301U || k == 401U || k == 402U || k == 501U || k == 502U;
+    if (bad) {
+      EXPECT_EQ(r.keep[i], 0) << "sample " << k;
+    } else {
+      EXPECT_EQ(r.keep[i], 1) << "sample " << k;
+      EXPECT_EQ(r.count[i], truthBetween(b, r, k)) << "sample " << k;
+    }
+  }
+  EXPECT_EQ(r.offGrid, 6U);
+}
+
+TEST(SampleBoundaries, WithoutKnownCountsAtTheInstantsTheBoundariesAreAsReceived) {
+  Bench b;
+  auto stale = [](int) { return std::int64_t{700}; };
+  auto exact = [](int) { return std::int64_t{0}; };
+  std::vector<SetBoundary> sets = b.sets(50, stale, exact);
+  for (SetBoundary& s : sets) {
+    s.step = -128;  // a version-4 node that never knew the count at its instants
+  }
+  const PlacedSamples r = placeSamples(sets, 0.02, BoundaryMode::Auto);
+  EXPECT_FALSE(r.grid);
+  ASSERT_EQ(r.t.size(), 49U);
+  EXPECT_NEAR(r.t[0], 2 * 0.02 - 700e-6, 1e-12);
+  EXPECT_EQ(r.count[0], sets[1].count);
+  const PlacedSamples asked = placeSamples(b.sets(50, stale, exact), 0.02, BoundaryMode::Received);
+  EXPECT_FALSE(asked.grid) << "received when asked, even with the counts at the instants";
+}
