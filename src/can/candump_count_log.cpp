@@ -98,7 +98,7 @@ std::string decodeCandump(io::LineReader& in, const std::string& name, BoundaryM
     lastBad = s.node.badFrames;
     lastWheelLost = s.node.wheelFramesLost;
     // the boundary as it happened (version-3 sets that say it is known); a version-4 set's
-    // TEL_EDGES describes the tick of the set before it
+    // TEL_EDGES describes the tick of an earlier set
     SetBoundary b;
     b.rawIndex = s.tel.sampleIndex;
     setNo = sets.empty() ? s.tel.sampleIndex
@@ -109,13 +109,21 @@ std::string decodeCandump(io::LineReader& in, const std::string& name, BoundaryM
     b.timed = s.version >= 3U && (s.node.nodeFlags & node_flag::kBoundaryTimed) != 0U;
     b.offsetUs = static_cast<double>(s.node.boundaryOffsetUs);
     b.edgeUs = s.node.boundaryEdgeUs;
-    if (s.version >= 4U && !sets.empty() && s.tel.sampleIndex - sets.back().rawIndex == 1U) {
-      SetBoundary& prev = sets.back();  // TEL_EDGES: the previous tick on the wheel's clock
-      prev.hasInstant = true;
-      prev.instantUs = s.node.tickInstantUs;
-      prev.step = s.node.tickStep;
-      prev.beforeUs = s.node.edgeBeforeUs;
-      prev.afterUs = s.node.edgeAfterUs;
+    b.seq = s.seq;
+    if (s.version >= 4U && s.node.edgesAge >= 1U) {
+      // TEL_EDGES: the tick of the set `age` sets earlier (by sequence number) on the wheel's clock
+      const auto target = static_cast<std::uint8_t>(s.seq - s.node.edgesAge);
+      for (std::size_t back = 1U; back <= tel_edges::kMaxAge && back <= sets.size(); ++back) {
+        SetBoundary& then = sets[sets.size() - back];
+        if (then.seq == target) {
+          then.hasInstant = true;
+          then.instantUs = s.node.tickInstantUs;
+          then.step = s.node.tickStep;
+          then.beforeUs = s.node.edgeBeforeUs;
+          then.afterUs = s.node.edgeAfterUs;
+          break;
+        }
+      }
     }
     sets.push_back(b);
     if ((s.tel.status & core::status::kCountValid) == 0U) {

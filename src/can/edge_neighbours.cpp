@@ -8,7 +8,7 @@ namespace rwtacho::can {
 
 namespace {
 constexpr std::uint32_t kTimeMask = 0xFFFFFFU;  // wheel clock, 24 bits
-constexpr std::uint32_t kMaxDistance = 0xFFFU;  // TEL_EDGES' 12-bit distances
+constexpr std::uint32_t kMaxDistance = 0x3FFU;  // TEL_EDGES' 10-bit distances
 
 /// The signed wrapping difference a - b of two 24-bit times.
 std::int32_t diff24(std::uint32_t a, std::uint32_t b) {

@@ -88,6 +88,7 @@ const TelemetryBinding kBindings[] = {
     bind<Node<&NodeCounters::wheelFrames>>(tel_timing::kWheelFrames),
     bind<Node<&NodeCounters::tickInstantUs>>(tel_edges::kTickInstant),
     bind<Node<&NodeCounters::tickStep>>(tel_edges::kTickStep),
+    bind<Node<&NodeCounters::edgesAge>>(tel_edges::kAge),
     bind<Node<&NodeCounters::edgeBeforeUs>>(tel_edges::kEdgeBefore),
     bind<Node<&NodeCounters::edgeAfterUs>>(tel_edges::kEdgeAfter),
 };

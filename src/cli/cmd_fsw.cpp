@@ -70,8 +70,16 @@ struct FswNode {
   // node's, and the previous tick's instant on it with the total that tick latched
   can::KnownEdges knownEdges;
   can::WheelClock wheelClock;
-  bool haveRefTotal = false;
-  std::uint32_t refTotal = 0U, refEdgeUs = 0U, refInstantUs = 0U;
+  struct PastTick {
+    bool valid;
+    std::uint32_t instantUs, total, edgeUs;  ///< the instant the node took, the total it latched
+  };
+  std::array<PastTick, can::tel_edges::kMaxAge + 1U> pastTicks{};
+  std::uint32_t edgesAge = 1U;  ///< sets between a tick and its TEL_EDGES (about 80 ms)
+  static std::uint32_t edgesAgeFor(std::uint32_t periodUs) {
+    const std::uint32_t a = (80000U + periodUs - 1U) / periodUs;
+    return a < 1U ? 1U : a > can::tel_edges::kMaxAge ? can::tel_edges::kMaxAge : a;
+  }
   bool wheelSilent = false;
   std::uint64_t silentAfterUs = 50000U;
   // node counters and flags since the last sample
@@ -197,7 +205,7 @@ struct FswNode {
     ++wheelRestarts;
     knownEdges.clear();  // its edge numbers and its clock start again
     wheelClock.reset();
-    haveRefTotal = false;
+    pastTicks = {};
     pendingFlags |= can::node_flag::kWheelRestarted;
     event(6U, task.telemetry().sampleIndex, static_cast<std::uint32_t>(wheelRestarts));
     wheelSeq.reset();
@@ -243,6 +251,8 @@ struct FswNode {
     }
     cfg = c;
     (void)task.configure(cfg);
+    edgesAge = edgesAgeFor(cfg.samplePeriodUs);
+    pastTicks = {};
     rearm = true;
     ack(code, f.data[0], can::cmd_ack::kAccepted);
     event(10U, task.telemetry().sampleIndex, 0U);
@@ -250,6 +260,8 @@ struct FswNode {
   }
   bool rearm = false;
   std::uint32_t receiveErrors = 0U;
+  std::uint64_t rtOffsetUs = 0U;  ///< CLOCK_REALTIME - CLOCK_MONOTONIC (can_node::realtimeOffsetUs)
+  bool rtOffsetKnown = false;
 
   void drainBus() {
     for (int i = 0; i < 4096; ++i) {  // bounded: a flood cannot starve the sampling tick
@@ -269,11 +281,24 @@ struct FswNode {
         }
         break;
       }
-      // the frame's kernel receive time (SO_TIMESTAMPNS, CLOCK_REALTIME) on the monotonic clock
+      // the frame's kernel receive time (SO_TIMESTAMPNS, CLOCK_REALTIME) on the monotonic clock,
+      // through the clocks' difference read with nothing between the reads (refreshed per drain)
       const std::uint64_t mono = can_node::monotonicUs();
-      const std::uint64_t offsetUs = can_node::realtimeUs() - mono;
-      const std::uint64_t now =
-          f.timestampUs > offsetUs && f.timestampUs - offsetUs <= mono ? f.timestampUs - offsetUs : mono;
+      if (i == 0 || !rtOffsetKnown) {
+        std::uint64_t o = 0U;
+        bool got = false;
+        for (int k = 0; k < 4 && !got; ++k) {
+          got = can_node::realtimeOffsetUs(o);
+        }
+        if (got) {
+          rtOffsetUs = o;
+          rtOffsetKnown = true;
+        }
+      }
+      const std::uint64_t offsetUs = rtOffsetUs;
+      const std::uint64_t now = rtOffsetKnown && f.timestampUs > offsetUs && f.timestampUs - offsetUs <= mono
+                                    ? f.timestampUs - offsetUs
+                                    : mono;
       const can::MessageDef* def = nullptr;
       const can::FrameCheck c = can::checkFrame(f, def);
       if (c == can::FrameCheck::ErrorFrame) {
@@ -360,18 +385,21 @@ struct FswNode {
     counters.boundaryEdgeUs = totalEdgeUs;
     counters.wheelFrames = wheelFramesThisSample;
     wheelFramesThisSample = 0U;
-    // TEL_EDGES: the count at the previous tick's instant on the wheel's clock, from the edges
-    // known by now (those up to the newest frame), then this tick's instant and total
-    const can::TickInstant ti =
-        haveRefTotal ? knownEdges.countAt(refInstantUs, refTotal, refEdgeUs) : can::TickInstant{};
+    // TEL_EDGES: the count at the instant on the wheel's clock of the tick `edgesAge` sets ago,
+    // from the edges known by now (a wheel frame late by up to that much still counts), then
+    // this tick's instant and total for later
+    const std::size_t slots = pastTicks.size();
+    const PastTick& then = pastTicks[(setsSent + slots - edgesAge) % slots];
+    const can::TickInstant ti = setsSent >= edgesAge && then.valid
+                                    ? knownEdges.countAt(then.instantUs, then.total, then.edgeUs)
+                                    : can::TickInstant{};
     counters.tickInstantUs = ti.instantUs;
     counters.tickStep = ti.step;
+    counters.edgesAge = edgesAge;
     counters.edgeBeforeUs = ti.beforeUs;
     counters.edgeAfterUs = ti.afterUs;
-    haveRefTotal = wheelPrimed && wheelClock.known();
-    refTotal = lastWheelCount;
-    refEdgeUs = totalEdgeUs;
-    refInstantUs = wheelClock.toWheel(expectedUs);
+    pastTicks[setsSent % slots] =
+        PastTick{wheelPrimed && wheelClock.known(), wheelClock.toWheel(expectedUs), lastWheelCount, totalEdgeUs};
     counters.nodeFlags = static_cast<std::uint16_t>(pendingFlags | (realtime ? can::node_flag::kRealtime : 0U) |
                                                     (wheelPrimed ? can::node_flag::kBoundaryTimed : 0U));
     std::array<hal::CanFrame, can::kTelemetryFrames> fr{};
@@ -436,6 +464,7 @@ int cmdFsw(int argc, char** argv) {
     return usageError("fsw", "--ts must be in (0, 2] seconds");
   }
   n.cfg.samplePeriodUs = static_cast<std::uint32_t>(std::llround(tsSec * 1e6));
+  n.edgesAge = FswNode::edgesAgeFor(n.cfg.samplePeriodUs);
   n.cfg.windowSamples = static_cast<std::uint16_t>(window.value_or(18));
   const double th = thetaE.value_or(1.0);
   if (!(th >= 0.0 && th < 360.0)) {

@@ -97,7 +97,8 @@ int main(int argc, char** argv) {
                               17U,
                               0xABCDEFU - static_cast<std::uint32_t>(k),
                               k == 2 ? -128 : 3 - k,
-                              4095U - static_cast<std::uint32_t>(k),
+                              15U - static_cast<std::uint32_t>(k),
+                              1023U - static_cast<std::uint32_t>(k),
                               1U + static_cast<std::uint32_t>(k)};
     std::array<hal::CanFrame, can::kTelemetryFrames> fr{};
     can::encodeTelemetry(t, n, static_cast<std::uint8_t>(250 + k), fr);
@@ -129,9 +130,9 @@ int main(int argc, char** argv) {
         exp, "%" PRIu32 " seq=%u boundary_offset=%" PRId32 " boundary_edge_time=%" PRIu32 " wheel_frames=%" PRIu32 "\n",
         fr[8].id, seq, n.boundaryOffsetUs, n.boundaryEdgeUs, n.wheelFrames);
     std::fprintf(exp,
-                 "%" PRIu32 " seq=%u tick_instant=%" PRIu32 " tick_step=%" PRId32 " edge_before=%" PRIu32
-                 " edge_after=%" PRIu32 "\n",
-                 fr[9].id, seq, n.tickInstantUs, n.tickStep, n.edgeBeforeUs, n.edgeAfterUs);
+                 "%" PRIu32 " seq=%u tick_instant=%" PRIu32 " tick_step=%" PRId32 " age=%" PRIu32
+                 " edge_before=%" PRIu32 " edge_after=%" PRIu32 "\n",
+                 fr[9].id, seq, n.tickInstantUs, n.tickStep, n.edgesAge, n.edgeBeforeUs, n.edgeAfterUs);
     for (const hal::CanFrame& f : fr) {
       std::fprintf(log, "%s\n", can::formatCandumpLine(f, ts += 1000U, "vcan0").c_str());
     }

@@ -21,21 +21,21 @@ KnownEdges edgesEvery(std::uint32_t first, std::uint32_t last, std::uint32_t t0,
 
 TEST(EdgeNeighbours, TheCountAtAnInstantAfterTheLatchedTotal) {
   const KnownEdges k = edgesEvery(98, 104, 1000, 5450);  // edge 100 at 11 900
-  // a latched total 100, read 12.3 ms before the instant 24 200: edges 101 (17 350) and 102
-  // (22 800) passed too, 103 (28 250) not
-  const TickInstant t = k.countAt(24200, 100, 11900);
+  // a latched total 100, read 16.3 ms before the instant 28 200: edges 101 (17 350), 102
+  // (22 800) and 103 (28 250)... 103 not: it is 50 us after the instant
+  const TickInstant t = k.countAt(28200, 100, 11900);
   EXPECT_EQ(t.step, 2);
-  EXPECT_EQ(t.beforeUs, 24200U - 22800U + 1U);
-  EXPECT_EQ(t.afterUs, 28250U - 24200U + 1U);
-  EXPECT_EQ(t.instantUs, 24200U);
+  EXPECT_EQ(t.beforeUs, 1023U) << "5.4 ms: at least 1022 us";
+  EXPECT_EQ(t.afterUs, 28250U - 28200U + 1U);
+  EXPECT_EQ(t.instantUs, 28200U);
 }
 
 TEST(EdgeNeighbours, TheCountAtAnInstantBeforeTheLatchedTotal) {
   const KnownEdges k = edgesEvery(98, 104, 1000, 5450);
-  const TickInstant t = k.countAt(10000, 101, 17350);  // read after the instant: 101 and 100 after it
+  const TickInstant t = k.countAt(11000, 101, 17350);  // read after the instant: 101 and 100 after it
   EXPECT_EQ(t.step, -2);
-  EXPECT_EQ(t.beforeUs, 10000U - 6450U + 1U);
-  EXPECT_EQ(t.afterUs, 11900U - 10000U + 1U);
+  EXPECT_EQ(t.beforeUs, 1023U);
+  EXPECT_EQ(t.afterUs, 11900U - 11000U + 1U);
 }
 
 TEST(EdgeNeighbours, NotKnownWhenAnEdgeBetweenIsMissingOrAtTheInstant) {
@@ -63,8 +63,8 @@ TEST(EdgeNeighbours, DistancesSaturateAndWrapWithTheWheelClock) {
   slow.record(5, 1000);
   slow.record(6, 60000);
   t = slow.countAt(30000, 5, 1000);
-  EXPECT_EQ(t.beforeUs, 4095U) << "29 ms: at least 4094 us";
-  EXPECT_EQ(t.afterUs, 4095U);
+  EXPECT_EQ(t.beforeUs, 1023U) << "29 ms: at least 1022 us";
+  EXPECT_EQ(t.afterUs, 1023U);
 }
 
 TEST(EdgeNeighbours, EdgeEventsAreNumberedFromTheLastTotal) {

@@ -43,7 +43,7 @@ struct Bench {
     return std::upper_bound(edges.begin(), edges.end(), static_cast<std::int64_t>(std::floor(t))) - edges.begin();
   }
   static std::uint32_t wrap(std::int64_t t) { return static_cast<std::uint32_t>(t & 0xFFFFFF); }
-  static std::uint32_t dist(std::int64_t d) { return d >= 4094 ? 4095U : static_cast<std::uint32_t>(d + 1); }
+  static std::uint32_t dist(std::int64_t d) { return d >= 1022 ? 1023U : static_cast<std::uint32_t>(d + 1); }
   /// The sets of `n` ticks; staleUs(k): how long before tick k's instant the latched total was
   /// read; jitterUs(k): how far the node's instant for tick k is off the wheel clock's tick.
   template <typename F, typename G>

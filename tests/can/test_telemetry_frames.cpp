@@ -51,7 +51,7 @@ struct Bus {
 TEST(TelemetryFrames, RoundTripEveryField) {
   std::array<hal::CanFrame, kTelemetryFrames> fr{};
   encodeTelemetry(sample(77, 1234),
-                  NodeCounters{11, 12, 13, 14, 15, 0x0209, -4321, 0xABCDEF, 3, 0x123456, -3, 400, 4000}, 9, fr);
+                  NodeCounters{11, 12, 13, 14, 15, 0x0209, -4321, 0xABCDEF, 3, 0x123456, -3, 7, 400, 1000}, 9, fr);
   Bus b;
   for (const auto& f : fr)
     b.feed(f);
@@ -91,8 +91,9 @@ TEST(TelemetryFrames, RoundTripEveryField) {
   EXPECT_EQ(s.node.wheelFrames, 3U);
   EXPECT_EQ(s.node.tickInstantUs, 0x123456U);
   EXPECT_EQ(s.node.tickStep, -3);
+  EXPECT_EQ(s.node.edgesAge, 7U);
   EXPECT_EQ(s.node.edgeBeforeUs, 400U);
-  EXPECT_EQ(s.node.edgeAfterUs, 4000U);
+  EXPECT_EQ(s.node.edgeAfterUs, 1000U);
 }
 
 // Every layout version a log may hold: a set is whole with exactly the parts its TEL_SPEED.version
@@ -115,7 +116,7 @@ TEST(TelemetryFrames, EachVersionIsWholeWithItsOwnPartsOnly) {
   for (const Case& c : cases) {
     SCOPED_TRACE("version " + std::to_string(c.version) + ", " + std::to_string(c.partsSent) + " parts");
     std::array<hal::CanFrame, kTelemetryFrames> a{}, next{};
-    encodeTelemetry(sample(8, 321), NodeCounters{1, 2, 3, 4, 5, 6, -7, 8, 9, 10, 11, 12, 13}, 4, a);
+    encodeTelemetry(sample(8, 321), NodeCounters{1, 2, 3, 4, 5, 6, -7, 8, 9, 10, 11, 1, 12, 13}, 4, a);
     putUnsigned(a[1], tel_speed::kVersion, c.version);  // as a node of that version sent it
     encodeTelemetry(sample(9, 322), NodeCounters{}, 5, next);
     Bus b;

@@ -55,7 +55,7 @@ TEST(TelemetryWire, FramesAreByteExact) {
   // saturations: max_consecutive 300 -> FF, violations_low 70000 -> FFFF, wheel_frames_lost -> FF
   encodeTelemetry(known(),
                   NodeCounters{0x0A0BU, 0x0C0DU, 0x1FFU, 0x33U, 0x0E0FU, 0x0405U, -0x12345, 0x1ABCDEFU, 300U,
-                               0x1123456U, -2, 0xABCU, 0x5000U},
+                               0x1123456U, -2, 4U, 0x2BCU, 0x5000U},
                   0x5A, fr);
   EXPECT_EQ(hex(fr[0]), "202#5AEFCDAB89563412");
   EXPECT_EQ(hex(fr[1]), "212#5ACCED47F4021204");
@@ -71,7 +71,8 @@ TEST(TelemetryWire, FramesAreByteExact) {
   // TEL_TIMING: boundary_offset -0x12345 -> 0xFEDCBB -> BB DC FE, boundary_edge_time 0x1ABCDEF
   // wraps to AB CD EF -> EF CD AB, wheel_frames 300 saturated FF
   EXPECT_EQ(hex(fr[8]), "2A2#5ABBDCFEEFCDABFF");
-  // TEL_EDGES: tick_instant 0x1123456 wraps to 56 34 12, tick_step -2 = FE, edge_before 0xABC
-  // (bits 40..51) and edge_after 0x5000 saturated 0xFFF (bits 52..63): BC FA FF
-  EXPECT_EQ(hex(fr[9]), "2B2#5A563412FEBCFAFF");
+  // TEL_EDGES: tick_instant 0x1123456 wraps to 56 34 12, tick_step -2 = FE; bits 40..63: age 4
+  // (40..43), edge_before 0x2BC (44..53), edge_after 0x5000 saturated 0x3FF (54..63):
+  // 4 | 0x2BC << 4 | 0x3FF << 14 = 0xFFEBC4 -> C4 EB FF
+  EXPECT_EQ(hex(fr[9]), "2B2#5A563412FEC4EBFF");
 }

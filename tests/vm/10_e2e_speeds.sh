@@ -3,7 +3,7 @@
 # theta_e = 1 deg: every count stays in the monitor's band, no telemetry set is lost
 # unaccounted, and the averaged speed matches the simulated wheel within the bound. The flight
 # node's tick-timing bound is the one 08_tick_timing.sh measured in this boot (and Ts the
-# shortest period whose Ts/2 holds it); the recorded logs go to the host, which runs the analysis.
+# shortest period whose Ts/2 holds it). The analysis of the node's telemetry is 14_telemetry_grid.sh's.
 set -e
 . "$(dirname "$0")/lib.inc"
 P=18; NAVG=8; THETA=1
@@ -21,7 +21,7 @@ for rpm in 60 600 3000; do
     --tick-timing-us $D --duration $dur --summary fsw_$rpm.txt 2>fsw_$rpm.err || fail "fsw at $rpm rpm: $(cat fsw_$rpm.err)"
   sleep 0.2
   stop $dump $wheel
-  rwtacho record --decode bus_$rpm.log --out log_$rpm.csv || fail "decode at $rpm rpm"
+  rwtacho record --decode bus_$rpm.log --boundaries received --out log_$rpm.csv || fail "decode at $rpm rpm"
   sent=$(kv fsw_$rpm.txt telemetry_sets_sent)
   got=$(meta log_$rpm.csv can_telemetry_sets)
   lost=$(meta log_$rpm.csv can_telemetry_sets_lost)
@@ -60,6 +60,3 @@ for rpm in 60 600 3000; do
       printf "%d samples: %d in band, %d out, %d with the tick timing exceeded (not checked); %d averages within %.3f rpm of the truth (largest error %.3f rpm); %d of them within the paper'"'"'s bound alone, %.3f rpm\n", n, inband, bad, skipped, checked, bound, worst, inpaper, paper
       if (bad + badavg != 0 || checked < 5 || 2 * skipped > n) exit 1 }' log_$rpm.csv || fail "$rpm rpm: band or speed"
 done
-# the 600 rpm log without the wheel's frames (ids 0x1xx), to the host for rwtacho analyze
-grep -v -E ' 1[0-9A-F]{2}#' bus_600.log >tel_600.log || true
-print_file tel_600.log tel_600.log

@@ -49,7 +49,7 @@ run_fault_once() {  # NAME EFFECT PARAM_LE16 low|high RPM P CHANGE (the fault's 
   kill -TERM $fsw
   wait $fsw || fail "$name: fsw failed: $(cat fsw_$name.err)"
   stop $dump $wheel
-  rwtacho record --decode bus_$name.log --out log_$name.csv || fail "$name: decode"
+  rwtacho record --decode bus_$name.log --boundaries received --out log_$name.csv || fail "$name: decode"
   # FSW_EVENT (0x082): code in byte 1 - 3 = fault_latched, 4 = fault_cleared
   latched=$(grep -c ' 082#..03' bus_$name.log || true)
   cleared=$(grep -c ' 082#..04' bus_$name.log || true)

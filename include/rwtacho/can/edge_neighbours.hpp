@@ -12,7 +12,7 @@
 
 namespace rwtacho::can {
 
-/// TEL_EDGES' fields. Distances are 1 + us (0: not known; 4095: at least 4094 us).
+/// TEL_EDGES' fields. Distances are 1 + us (0: not known; 1023: at least 1022 us).
 struct TickInstant {
   std::uint32_t instantUs = 0U;  ///< wheel clock, mod 2^24
   std::int32_t step = -128;      ///< edges at the instant minus the latched total (-128: not known)

@@ -22,8 +22,8 @@ namespace rwtacho::can {
 
 /// 2: the telemetry set grew from six frames to eight (TEL_ESTIMATE, TEL_PULSE appended; the
 /// first six unchanged but for TEL_SPEED.version). 3: a ninth, TEL_TIMING (the instant the
-/// latched total refers to). 4: a tenth, TEL_EDGES (the previous tick on the wheel's clock and
-/// the count there). A receiver decodes version-1 to version-3 sets too.
+/// latched total refers to). 4: a tenth, TEL_EDGES (an earlier tick on the wheel's clock and the
+/// count there). A receiver decodes version-1 to version-3 sets too.
 inline constexpr std::uint8_t kProtocolVersion = 4U;
 inline constexpr std::uint8_t kWheelNode = 1U;
 inline constexpr std::uint8_t kFswNode = 2U;
@@ -252,23 +252,28 @@ inline constexpr SignalDef kWheelFrames =
 inline constexpr const SignalDef* kSignals[] = {&kSeq, &kBoundaryOffset, &kBoundaryEdgeTime, &kWheelFrames};
 }  // namespace tel_timing
 
-/// The previous sample's boundary on the wheel's clock: the instant the node took for its tick
-/// (its estimate of the tick on the wheel's clock), how many edges the count there differs from
-/// the total the tick latched, and how far the nearest edges were on either side, from the edge
-/// times the node knows by this tick (WHEEL_COUNTER totals, WHEEL_EDGES). A receiver then knows
-/// the count exactly at any instant strictly between those two edges (can/sample_boundaries.hpp).
+/// An earlier sample's boundary on the wheel's clock: the instant the node took for that set's
+/// tick (its estimate of the tick on the wheel's clock), how many edges the count there differs
+/// from the total the tick latched, and how far the nearest edges were on either side, from the
+/// edge times the node knows by this tick (WHEEL_COUNTER totals, WHEEL_EDGES). `age` sets back
+/// (the node waits about 80 ms, so a wheel frame late by that much still counts). A receiver then
+/// knows the count exactly at any instant strictly between those two edges
+/// (can/sample_boundaries.hpp).
 namespace tel_edges {
 inline constexpr SignalDef kTickInstant =
-    rolling("tick_instant", 8, 24, "us", "the previous tick on the wheel's clock, as the node took it, modulo 2^24 us");
+    rolling("tick_instant", 8, 24, "us", "that set's tick on the wheel's clock, as the node took it, modulo 2^24 us");
 inline constexpr SignalDef kTickStep =
     scaled("tick_step", 32, 8, true, "1", "edges",
            "edges counted by that instant minus the total that tick latched (-128: not known)");
+inline constexpr SignalDef kAge =
+    field("age", 40, 4, "sets", "the set described: this many sets earlier (its sequence number minus this)");
 inline constexpr SignalDef kEdgeBefore =
-    field("edge_before", 40, 12, "us", "1 + time from the last edge before that instant to it (0: not known)");
+    field("edge_before", 44, 10, "us", "1 + time from the last edge before that instant to it (0: not known)");
 inline constexpr SignalDef kEdgeAfter =
-    field("edge_after", 52, 12, "us", "1 + time from that instant to the first edge after it (0: not known)");
-inline constexpr const SignalDef* kSignals[] = {&kSeq, &kTickInstant, &kTickStep, &kEdgeBefore, &kEdgeAfter};
+    field("edge_after", 54, 10, "us", "1 + time from that instant to the first edge after it (0: not known)");
+inline constexpr const SignalDef* kSignals[] = {&kSeq, &kTickInstant, &kTickStep, &kAge, &kEdgeBefore, &kEdgeAfter};
 inline constexpr std::int32_t kStepUnknown = -128;
+inline constexpr std::uint32_t kMaxAge = 15U;
 }  // namespace tel_edges
 
 namespace fsw_event {
@@ -378,7 +383,7 @@ inline constexpr MessageDef kMessages[] = {
     {Msg::TelTiming, kFswNode, "TEL_TIMING", 8, 100, Sender::Fsw, signalsOf(tel_timing::kSignals),
      "telemetry 9/10: the instant the latched total refers to (the sample boundary as it happened)"},
     {Msg::TelEdges, kFswNode, "TEL_EDGES", 8, 100, Sender::Fsw, signalsOf(tel_edges::kSignals),
-     "telemetry 10/10: the previous tick on the wheel's clock and the exact count there"},
+     "telemetry 10/10: an earlier tick on the wheel's clock and the exact count there"},
     {Msg::FswHeartbeat, kFswNode, "FSW_HEARTBEAT", 8, 1000, Sender::Fsw, signalsOf(fsw_heartbeat::kSignals),
      "flight node alive"},
     {Msg::FswConfig, kFswNode, "FSW_CONFIG", 8, 1000, Sender::Fsw, signalsOf(config_fields::kSignals),

@@ -18,6 +18,7 @@ namespace rwtacho::can {
 
 /// What one completed telemetry set says about its boundary (the end of its sample).
 struct SetBoundary {
+  std::uint8_t seq = 0U;        ///< the set's sequence number
   std::uint32_t rawIndex = 0U;  ///< TEL_SAMPLE sample_index
   std::uint64_t index = 0U;     ///< sample number (unwrapped)
   bool isRow = false;           ///< the set became a sample of the log (a valid single-period count)
@@ -25,9 +26,9 @@ struct SetBoundary {
   bool timed = false;           ///< TEL_TIMING holds the boundary (version >= 3, node_flags bit 11)
   double offsetUs = 0.0;        ///< TEL_TIMING boundary_offset
   std::uint32_t edgeUs = 0U;    ///< TEL_TIMING boundary_edge_time: the latched total's last edge
-  /// From the NEXT set's TEL_EDGES (version 4): this set's tick on the wheel's clock as the node
+  /// From a LATER set's TEL_EDGES (version 4): this set's tick on the wheel's clock as the node
   /// took it (mod 2^24 us), the count there minus this set's latched total (-128: not known),
-  /// and the nearest edges before and after it (1 + us; 0: not known; 4095: at least 4094 us).
+  /// and the nearest edges before and after it (1 + us; 0: not known; 1023: at least 1022 us).
   bool hasInstant = false;
   std::uint32_t instantUs = 0U;
   std::int32_t step = -128;

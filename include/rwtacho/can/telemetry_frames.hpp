@@ -40,11 +40,12 @@ struct NodeCounters {
   std::int32_t boundaryOffsetUs;
   std::uint32_t boundaryEdgeUs;  ///< that frame's last_edge_time (wheel clock, mod 2^24 us)
   std::uint32_t wheelFrames;     ///< wheel counter frames received during the sample
-  /// TEL_EDGES: the previous tick's instant on the wheel's clock (mod 2^24 us), the count there
-  /// minus the total that tick latched (-128: not known), and the nearest edges on either side
-  /// (1 + us, 0: not known)
+  /// TEL_EDGES: the tick of the set `edgesAge` sets earlier on the wheel's clock (mod 2^24 us), the
+  /// count there minus the total that tick latched (-128: not known), and the nearest edges on
+  /// either side (1 + us, 0: not known)
   std::uint32_t tickInstantUs;
   std::int32_t tickStep;
+  std::uint32_t edgesAge;
   std::uint32_t edgeBeforeUs;
   std::uint32_t edgeAfterUs;
 };

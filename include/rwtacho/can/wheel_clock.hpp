@@ -1,8 +1,8 @@
 // The flight node's estimate of the wheel's clock against its own: a wheel frame's edge happened
 // before the frame was read, and that before it was received, so (edge time - receive time) is a
 // lower bound of (wheel clock - node clock). The estimate follows the largest such bound, and
-// slews down by at most kSlewPpm, so a drifting wheel clock is followed and one late frame is not
-// felt. No heap, no floating point.
+// slews down by at most kSlewPpm (a crystal's worst drift), so a wheel clock slower than the
+// node's is followed, and the estimate stays within a few tens of us between tight bounds. No heap, no floating point.
 #pragma once
 
 #include <cstdint>
@@ -11,7 +11,7 @@ namespace rwtacho::can {
 
 class WheelClock {
  public:
-  static constexpr std::uint32_t kSlewPpm = 200U;
+  static constexpr std::uint32_t kSlewPpm = 50U;
   /// An edge at wheel time `edgeUs` (mod 2^24) in a frame received at node time `rxUs`.
   void observe(std::uint32_t edgeUs, std::uint64_t rxUs);
   bool known() const { return known_; }

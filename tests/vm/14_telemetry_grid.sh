@@ -1,0 +1,96 @@
+# The flight node's own telemetry as the analysis input (the last clause of issue 9's end-to-end
+# test), and the wheel's own frames as a capture of the tacho: two wheels, 611 and 1237 rpm
+# (P = 18, theta_e = 1 deg, with edge events), each on its own vcan with its own flight node
+# (Ts = 0.02 s) and the real candump -L recording the bus; both pairs at once, so two speeds cost
+# one run. The counter frames go every 5 ms: the counts are made exact from the edges' own times,
+# so a stale total costs nothing, and the VM's one CPU then has room for both pairs and their
+# SCHED_FIFO nodes (at 2 ms a wheel got to run 11 times a second at host load 10, and without
+# SCHED_FIFO a node missed 415 of 1 800 ticks). Each node's telemetry is decoded with its
+# boundaries on the wheel's clock (protocol
+# version 4, TEL_EDGES: every kept count is exactly the pulses between two tick instants, whatever
+# the node's latching delay) and handed to the host, where tests/vm/host/14_analyze_telemetry.sh
+# must find the misplacement at both speeds. 1 800 ticks: the analysis prefers 17 fitted pulse
+# offsets to one jitter sigma from about 1 300 exact counts on (docs/can-bench.md), and a loaded
+# machine leaves some counts not exact; neither speed makes a sample a whole number of revolutions.
+# At 611 rpm, also:
+#  - the wheel's frames (WHEEL_COUNTER, WHEEL_EDGES: the wheel-clock time of every counted edge)
+#    decoded with `rwtacho record --decode --wheel` into a count log sampled every 5 ms of the
+#    wheel's clock, for tests/vm/host/12_analyze_wheel.sh (611 rpm, not 600: at 600 rpm a 5 ms grid
+#    holds exactly 20 samples per revolution, and a pattern that repeats with the grid is a
+#    once-per-revolution speed ripple to any analysis);
+#  - the node runs the calibrated capture estimator (rwtacho fsw --estimator calibrated: the edge
+#    events through the capture path, the wheel's clock as the capture timer; issue 11): its
+#    telemetry must say the capture estimate is in force, the pattern learned, and the estimate
+#    within the bound it claims of the wheel's 611 rpm.
+set -e
+. "$(dirname "$0")/lib.inc"
+TICKS=1800
+TS=0.02
+dur=$(awk -v n=$TICKS -v t=$TS 'BEGIN { print n * t }')
+dumps="" wheels="" nodes=""
+for pair in vcan2:611:21 vcan3:1237:22; do
+  ifc=${pair%%:*}; rest=${pair#*:}; rpm=${rest%%:*}; seed=${rest#*:}
+  ip link add dev "$ifc" type vcan 2>/dev/null || true
+  ip link set up "$ifc"
+  # the telemetry (ids 0x2xx), and the wheel's counter and edge frames
+  candump -L "$ifc",200:700,101:7FF,121:7FF >bus_$rpm.log 2>candump_$rpm.err &
+  dumps="$dumps $!"
+  rwtacho wheel --can "$ifc" --pulses-per-rev 18 --rpm $rpm --theta-e 1 --seed $seed --edge-events \
+    --counter-period-us 5000 --duration 600 2>wheel_$rpm.err &
+  wheels="$wheels $!"
+done
+for pair in vcan2:611:calibrated vcan3:1237:moving_average; do
+  ifc=${pair%%:*}; rest=${pair#*:}; rpm=${rest%%:*}; est=${rest#*:}
+  # the band is not what this test checks: the tick-timing bound is the largest the core takes
+  rwtacho fsw --can "$ifc" --pulses-per-rev 18 --ts $TS --window 8 --theta-e 1 --max-rpm 6000 --estimator $est \
+    --counter-period-us 5000 --tick-timing-us 10000 --realtime --duration "$dur" --summary fsw_$rpm.txt \
+    2>fsw_$rpm.err &
+  nodes="$nodes $!"
+done
+for p in $nodes; do wait "$p" || fail "a flight node failed: $(cat fsw_*.err)"; done
+sleep 0.2
+stop $wheels $dumps
+for rpm in 611 1237; do
+  echo "wheel $rpm: $(cat wheel_$rpm.err)"
+  echo "fsw $rpm: $(tr '\n' ' ' <fsw_$rpm.txt)"
+  rwtacho record --decode bus_$rpm.log --out grid_$rpm.csv || fail "decoding the $rpm rpm telemetry"
+  n=$(grep -c -v -e '^#' -e '^t,' grid_$rpm.csv)
+  for k in can_boundaries can_telemetry_sets can_telemetry_sets_lost can_boundaries_exact can_samples_off_grid \
+    can_counts_corrected can_wheel_clock_offset_us can_wheel_clock_rate_ppm; do
+    printf '%s=%s ' $k "$(meta grid_$rpm.csv $k)"
+  done
+  echo "samples=$n"
+  [ "$(meta grid_$rpm.csv can_boundaries)" = grid ] || fail "$rpm rpm: the log's counts are not on the wheel's clock"
+  [ "$n" -ge 1500 ] || fail "$rpm rpm: only $n exact counts"
+  # the analysis input: the count-log contract's columns only (a smaller file for the console)
+  awk -F, '/^#/ { print; next } { print $1 "," $2 }' grid_$rpm.csv >g_$rpm.csv
+  print_file grid_$rpm.csv g_$rpm.csv
+done
+# the capture node (611 rpm): columns 3 avg_rpm, 4 status, 8 est_rpm, 9 est_uncertainty (pulses
+# per period); status bit 22 the capture estimate in force, bit 25 the pattern learned. Decoded
+# as received: every sample the node sent.
+[ "$(kv fsw_611.txt edges_queued)" -gt 0 ] || fail "the capture path got no edges"
+rwtacho record --decode bus_611.log --boundaries received --out cal.csv || fail "decoding the capture node's telemetry"
+awk -F, -v rpm=611 -v p=18 -v ts=$TS '/^[0-9]/ { n++; st = $4 + 0; row[n] = $0; est[n] = $8; unc[n] = $9
+    cap[n] = int(st / 4194304) % 2; learned[n] = int(st / 33554432) % 2 }
+  END { for (i = int(n / 2) + 1; i <= n; i++) { checked++; claim = unc[i] * 60 / (p * ts); d = est[i] - rpm; if (d < 0) d = -d
+      worst = d > worst ? d : worst; if (!cap[i] || !learned[i] || d > claim) { print "not held: " row[i]; miss++ } }
+    printf "capture node: %d samples; last %d: capture estimate, learned and within its claim: %d (largest error %.4f rpm, claim %.4f rpm)\n", n, checked, checked - miss, worst, claim
+    exit (n < 20 || miss > 0) }' cal.csv || fail "the capture estimator in the flight node"
+# the wheel's own frames: the first 12 s of the recording, on the wheel's clock
+awk 'NR == 1 { a = substr($1, 2) + 0 } substr($1, 2) + 0 - a <= 12' bus_611.log >wheel_bus.log
+rwtacho record --decode wheel_bus.log --wheel --ts 0.005 --pulses-per-rev 18 --out wheel_clock.csv ||
+  fail "decoding the wheel's frames"
+n=$(grep -c -v -e '^#' -e '^t,' wheel_clock.csv)
+for k in source wheel_frames wheel_edge_frames wheel_edges_of_lost_frames wheel_edges wheel_samples_interpolated; do
+  printf '%s=%s ' $k "$(meta wheel_clock.csv $k)"
+done
+echo "samples=$n"
+[ "$n" -ge 1800 ] || fail "only $n wheel-clock samples"
+# every edge's time is on the bus (edge events: late ones lose nothing), unless candump's socket
+# dropped frames: the samples whose boundary fell among edges of a lost frame (spread evenly) must
+# be few, or the log says little about the misplacement
+[ "$(meta wheel_clock.csv source)" = candump-wheel-edges ] || fail "the wheel log was not decoded from the edge events"
+[ "$(meta wheel_clock.csv wheel_samples_interpolated)" -le $((n / 20)) ] || fail "over 5 % of the samples interpolated"
+print_file wheel_clock.csv wheel_clock.csv
+for i in 2 3; do ip link delete dev vcan$i 2>/dev/null || true; done
