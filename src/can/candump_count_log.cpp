@@ -237,6 +237,7 @@ std::string decodeCandump(io::LineReader& in, const std::string& name, BoundaryM
   meta("can_cut_last_line", cutLastLine);
   if (placed.grid) {
     meta("can_boundaries_exact", placed.boundariesExact);
+    meta("can_boundaries_off_line", placed.boundariesMoved);
     meta("can_samples_off_grid", placed.offGrid);
     meta("can_counts_corrected", placed.countsCorrected);
     std::snprintf(buf, sizeof buf, "%.1f", placed.clockOffsetUs);

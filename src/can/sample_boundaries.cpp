@@ -102,8 +102,12 @@ void placeOnGrid(const std::vector<SetBoundary>& sets, double ts, PlacedSamples&
   r.lineB = b;
   r.clockOffsetUs = x.empty() ? 0.0 : a + b * x.front();
   r.clockRatePpm = b * 1e6;
-  // each boundary: exact when the line's instant lies strictly between the edges around the node's
+  // each boundary: on the line when the line's instant lies strictly between the edges around the
+  // node's instant; else at the node's instant itself, where the count is exact too (a boundary
+  // moved by the node's clock estimate's error, rather than a gap: an analysis cannot carry its
+  // trajectory across a gap's unknown count)
   std::vector<char> exact(sets.size(), 0);
+  std::vector<double> shiftUs(sets.size(), 0.0);
   for (std::size_t i = 0; i < sets.size(); ++i) {
     const SetBoundary& s = sets[i];
     if (!instantKnown(s)) {
@@ -111,8 +115,12 @@ void placeOnGrid(const std::vector<SetBoundary>& sets, double ts, PlacedSamples&
     }
     const std::int64_t tick = static_cast<std::int64_t>(s.index) * tsUs;
     const std::int64_t delta = std::llround(a + b * static_cast<double>(tick)) - rel[i];
-    exact[i] = withinEdges(s, delta) ? 1 : 0;
-    r.boundariesExact += exact[i] != 0 ? 1U : 0U;
+    exact[i] = 1;
+    if (!withinEdges(s, delta)) {
+      shiftUs[i] = static_cast<double>(-delta);
+      ++r.boundariesMoved;
+    }
+    ++r.boundariesExact;
   }
   double lastT = -1e300;
   for (std::size_t i = 0; i < sets.size(); ++i) {
@@ -121,10 +129,12 @@ void placeOnGrid(const std::vector<SetBoundary>& sets, double ts, PlacedSamples&
       continue;
     }
     const double tick = static_cast<double>(s.index) * ts;
-    r.t.push_back(tick);
+    const double at = tick + shiftUs[i] * 1e-6;
+    r.t.push_back(at);
     const bool before = i > 0U && s.rawIndex - sets[i - 1U].rawIndex == 1U && exact[i - 1U] != 0;
     const std::int64_t c = s.count + (before ? s.step - sets[i - 1U].step : 0);
-    if (exact[i] == 0 || !before || c < 0 || tick <= lastT) {
+    const double span = before ? ts + (shiftUs[i] - shiftUs[i - 1U]) * 1e-6 : ts;
+    if (exact[i] == 0 || !before || c < 0 || at <= lastT || span < 0.5 * ts || span > 1.5 * ts) {
       r.keep.push_back(0);
       r.count.push_back(s.count);
       ++r.offGrid;
@@ -133,7 +143,7 @@ void placeOnGrid(const std::vector<SetBoundary>& sets, double ts, PlacedSamples&
     r.keep.push_back(1);
     r.count.push_back(c);
     r.countsCorrected += c != s.count ? 1U : 0U;
-    lastT = tick;
+    lastT = at;
   }
 }
 

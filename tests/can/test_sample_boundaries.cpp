@@ -80,9 +80,12 @@ struct Bench {
   }
 };
 
-/// The pulses between two tick instants on the wheel's clock, as placed.
-std::int64_t truthBetween(const Bench& b, const PlacedSamples& r, std::uint64_t k) {
-  auto at = [&](std::uint64_t i) {
+/// The pulses between a row's two boundaries on the wheel's clock, as placed: each at its tick on
+/// the fitted line, moved by the row's t minus its tick (a boundary at the node's instant). Row i
+/// ends at set i + 1's boundary and starts at set i's (`startShiftUs`: that boundary's move).
+std::int64_t truthBetween(const Bench& b, const PlacedSamples& r, std::uint64_t k, double endShiftUs = 0.0,
+                          double startShiftUs = 0.0) {
+  auto at = [&](std::uint64_t i, double shiftUs) {
     const std::int64_t tick = static_cast<std::int64_t>(i) * b.tsUs;
     std::int64_t rel = std::llround(r.lineA + r.lineB * static_cast<double>(tick));
     while (rel < b.clockOffsetUs - (1 << 23)) {  // the line is modulo 2^24 us: the bench's turn
@@ -91,9 +94,9 @@ std::int64_t truthBetween(const Bench& b, const PlacedSamples& r, std::uint64_t 
     while (rel >= b.clockOffsetUs + (1 << 23)) {
       rel -= 1 << 24;
     }
-    return static_cast<double>(tick + rel);
+    return static_cast<double>(tick + rel) + shiftUs;
   };
-  return b.totalAt(at(k)) - b.totalAt(at(k - 1U));
+  return b.totalAt(at(k, endShiftUs)) - b.totalAt(at(k - 1U, startShiftUs));
 }
 
 }  // namespace
@@ -111,43 +114,51 @@ TEST(SampleBoundaries, EveryKeptCountIsExactAtItsTickOnTheWheelClock) {
   std::size_t kept = 0, nodeWrong = 0;
   for (std::size_t i = 0; i < r.keep.size(); ++i) {
     const std::uint64_t k = sets[i + 1U].index;
-    EXPECT_DOUBLE_EQ(r.t[i], static_cast<double>(k) * 0.02);
+    EXPECT_NEAR(r.t[i], static_cast<double>(k) * 0.02, 0.001) << "on the line, or at the node's instant";
     if (r.keep[i] == 0) {
       continue;
     }
     ++kept;
-    EXPECT_EQ(r.count[i], truthBetween(b, r, k)) << "sample " << k;
-    nodeWrong += sets[i + 1U].count != truthBetween(b, r, k) ? 1U : 0U;
+    const double endShift = (r.t[i] - static_cast<double>(k) * 0.02) * 1e6;
+    const double startShift = i > 0U ? (r.t[i - 1U] - static_cast<double>(k - 1U) * 0.02) * 1e6 : 0.0;
+    EXPECT_EQ(r.count[i], truthBetween(b, r, k, endShift, startShift)) << "sample " << k;
+    nodeWrong += sets[i + 1U].count != truthBetween(b, r, k, endShift, startShift) ? 1U : 0U;
   }
-  EXPECT_GE(kept, 1000U) << "an instant within 0.4 ms of an edge is rare at 611 rpm";
+  EXPECT_GE(kept, 1195U) << "every boundary known: off the line at the node's instant";
   EXPECT_GE(nodeWrong, 300U) << "the node's own counts are off, by up to three edges";
   EXPECT_EQ(r.countsCorrected, nodeWrong);
   EXPECT_NEAR(r.clockOffsetUs, static_cast<double>(b.clockOffsetUs) - 100.0, 300.0);
   EXPECT_NEAR(r.clockRatePpm, 0.0, 20.0);
 }
 
-TEST(SampleBoundaries, ABoundaryThatCannotBeMadeExactLeavesItsTwoCountsOut) {
+TEST(SampleBoundaries, ABoundaryOffTheLineIsAtTheNodesInstantAndAnUnknownOneLeavesItsTwoCountsOut) {
   Bench b;
   auto stale = [](int) { return std::int64_t{500}; };
-  // the node's instant for tick 300 is 3 ms off: counts exact there only between its own edges
+  // the node's instant for tick 300 is 3 ms off the line: the boundary goes there, still exact
   std::vector<SetBoundary> sets = b.sets(600, stale, [](int k) { return std::int64_t{k == 300 ? 3000 : 0}; });
-  sets[299].beforeUs = 2U;  // its nearest edges 1 us either side: the line's instant is beyond them
-  sets[299].afterUs = 2U;
   sets[400].afterUs = 0U;  // the edge after tick 401's instant not known
   sets[500].step = -128;   // the count at tick 501's instant not known
   const PlacedSamples r = placeSamples(sets, 0.02, BoundaryMode::Auto);
   ASSERT_TRUE(r.grid);
+  auto shift = [&](std::size_t row) { return (r.t[row] - static_cast<double>(sets[row + 1U].index) * 0.02) * 1e6; };
   for (std::size_t i = 0; i < r.keep.size(); ++i) {
     const std::uint64_t k = sets[i + 1U].index;
-    const bool bad = k == 300U || k == 301U || k == 401U || k == 402U || k == 501U || k == 502U;
-    if (bad) {
+    const bool unknown = k == 401U || k == 402U || k == 501U || k == 502U;
+    if (unknown) {
       EXPECT_EQ(r.keep[i], 0) << "sample " << k;
+      continue;
+    }
+    EXPECT_EQ(r.keep[i], 1) << "sample " << k;
+    const double endShift = shift(i), startShift = i > 0U ? shift(i - 1U) : 0.0;
+    EXPECT_EQ(r.count[i], truthBetween(b, r, k, endShift, startShift)) << "sample " << k;
+    if (k == 300U) {
+      EXPECT_NEAR(endShift, 3000.0, 400.0) << "at the node's instant, 3 ms after the line's";
     } else {
-      EXPECT_EQ(r.keep[i], 1) << "sample " << k;
-      EXPECT_EQ(r.count[i], truthBetween(b, r, k)) << "sample " << k;
+      EXPECT_NEAR(endShift, 0.0, 1e-6) << "sample " << k;
     }
   }
-  EXPECT_EQ(r.offGrid, 6U);
+  EXPECT_EQ(r.offGrid, 4U);
+  EXPECT_EQ(r.boundariesMoved, 1U);
 }
 
 TEST(SampleBoundaries, WithoutKnownCountsAtTheInstantsTheBoundariesAreAsReceived) {

@@ -1,11 +1,11 @@
 # The flight node's own telemetry as the analysis input (the last clause of issue 9's end-to-end
-# test), and the wheel's own frames as a capture of the tacho: two wheels, 611 and 1237 rpm
+# test), and the wheel's own frames as a capture of the tacho: two wheels, 611 and 437 rpm
 # (P = 18, theta_e = 1 deg, with edge events), each on its own vcan with its own flight node
 # (Ts = 0.02 s) and the real candump -L recording the bus; both pairs at once, so two speeds cost
-# one run. The counter frames go every 5 ms: the counts are made exact from the edges' own times,
-# so a stale total costs nothing, and the VM's one CPU then has room for both pairs and their
-# SCHED_FIFO nodes (at 2 ms a wheel got to run 11 times a second at host load 10, and without
-# SCHED_FIFO a node missed 415 of 1 800 ticks). Each node's telemetry is decoded with its
+# one run. The counter frames go every 10 ms: the counts are made exact from the edges' own
+# times, so a stale total costs nothing, and the VM's one CPU then has room for both pairs and
+# their SCHED_FIFO nodes (at 2 ms a wheel got to run 11 times a second at host load 10, and
+# without SCHED_FIFO a node missed 415 of 1 800 ticks). Each node's telemetry is decoded with its
 # boundaries on the wheel's clock (protocol
 # version 4, TEL_EDGES: every kept count is exactly the pulses between two tick instants, whatever
 # the node's latching delay) and handed to the host, where tests/vm/host/14_analyze_telemetry.sh
@@ -28,29 +28,34 @@ TICKS=1800
 TS=0.02
 dur=$(awk -v n=$TICKS -v t=$TS 'BEGIN { print n * t }')
 dumps="" wheels="" nodes=""
-for pair in vcan2:611:21 vcan3:1237:22; do
+for pair in vcan2:611:21 vcan3:437:22; do
   ifc=${pair%%:*}; rest=${pair#*:}; rpm=${rest%%:*}; seed=${rest#*:}
   ip link add dev "$ifc" type vcan 2>/dev/null || true
   ip link set up "$ifc"
-  # the telemetry (ids 0x2xx), and the wheel's counter and edge frames
-  candump -L "$ifc",200:700,101:7FF,121:7FF >bus_$rpm.log 2>candump_$rpm.err &
+  # the telemetry (ids 0x2xx), with a receive buffer for a stall of seconds (-r); at 611 rpm also
+  # the wheel's counter and edge frames for the first 13 s
+  candump -r 4194304 -L "$ifc",200:700 >bus_$rpm.log 2>candump_$rpm.err &
   dumps="$dumps $!"
+  if [ $rpm = 611 ]; then
+    timeout 13 candump -r 4194304 -L "$ifc",101:7FF,121:7FF >wheel_bus.log 2>/dev/null &
+    wheeldump=$!
+  fi
   rwtacho wheel --can "$ifc" --pulses-per-rev 18 --rpm $rpm --theta-e 1 --seed $seed --edge-events \
-    --counter-period-us 5000 --duration 600 2>wheel_$rpm.err &
+    --counter-period-us 10000 --duration 600 2>wheel_$rpm.err &
   wheels="$wheels $!"
 done
-for pair in vcan2:611:calibrated vcan3:1237:moving_average; do
+for pair in vcan2:611:calibrated vcan3:437:moving_average; do
   ifc=${pair%%:*}; rest=${pair#*:}; rpm=${rest%%:*}; est=${rest#*:}
   # the band is not what this test checks: the tick-timing bound is the largest the core takes
   rwtacho fsw --can "$ifc" --pulses-per-rev 18 --ts $TS --window 8 --theta-e 1 --max-rpm 6000 --estimator $est \
-    --counter-period-us 5000 --tick-timing-us 10000 --realtime --duration "$dur" --summary fsw_$rpm.txt \
+    --counter-period-us 10000 --tick-timing-us 10000 --realtime --duration "$dur" --summary fsw_$rpm.txt \
     2>fsw_$rpm.err &
   nodes="$nodes $!"
 done
 for p in $nodes; do wait "$p" || fail "a flight node failed: $(cat fsw_*.err)"; done
 sleep 0.2
 stop $wheels $dumps
-for rpm in 611 1237; do
+for rpm in 611 437; do
   echo "wheel $rpm: $(cat wheel_$rpm.err)"
   echo "fsw $rpm: $(tr '\n' ' ' <fsw_$rpm.txt)"
   rwtacho record --decode bus_$rpm.log --out grid_$rpm.csv || fail "decoding the $rpm rpm telemetry"
@@ -77,8 +82,8 @@ awk -F, -v rpm=611 -v p=18 -v ts=$TS '/^[0-9]/ { n++; st = $4 + 0; row[n] = $0; 
       worst = d > worst ? d : worst; if (!cap[i] || !learned[i] || d > claim) { print "not held: " row[i]; miss++ } }
     printf "capture node: %d samples; last %d: capture estimate, learned and within its claim: %d (largest error %.4f rpm, claim %.4f rpm)\n", n, checked, checked - miss, worst, claim
     exit (n < 20 || miss > 0) }' cal.csv || fail "the capture estimator in the flight node"
-# the wheel's own frames: the first 12 s of the recording, on the wheel's clock
-awk 'NR == 1 { a = substr($1, 2) + 0 } substr($1, 2) + 0 - a <= 12' bus_611.log >wheel_bus.log
+# the wheel's own frames (the first 13 s of the run), on the wheel's clock
+wait $wheeldump 2>/dev/null || true
 rwtacho record --decode wheel_bus.log --wheel --ts 0.005 --pulses-per-rev 18 --out wheel_clock.csv ||
   fail "decoding the wheel's frames"
 n=$(grep -c -v -e '^#' -e '^t,' wheel_clock.csv)

@@ -400,6 +400,29 @@ inline constexpr MessageDef kMessages[] = {
 
 inline constexpr std::uint32_t kMessageCount = sizeof(kMessages) / sizeof(kMessages[0]);
 
+/// Every message's signals follow one another from bit 0 in the order its list names them, and
+/// end within its DLC: a signal's start bit is its list position's, so the start bits written in
+/// the per-message tables above cannot drift from their lists (a compile error if they do).
+constexpr bool laidOutInOrder(const MessageDef& m) {
+  std::uint32_t next = 0U;
+  for (const SignalDef* sig : m.signals) {
+    if (sig->startBit != next) {
+      return false;
+    }
+    next += sig->bits;
+  }
+  return next <= 8U * m.dlc;
+}
+constexpr bool everyMessageLaidOutInOrder() {
+  for (const MessageDef& m : kMessages) {
+    if (!laidOutInOrder(m)) {
+      return false;
+    }
+  }
+  return true;
+}
+static_assert(everyMessageLaidOutInOrder(), "a signal's start bit is not where its list order puts it");
+
 /// Bits of tel_status node_flags.
 namespace node_flag {
 inline constexpr std::uint16_t kWheelSilent = 1U << 0;      ///< no wheel counter frame for > 10 cycles

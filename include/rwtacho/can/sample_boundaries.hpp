@@ -8,7 +8,8 @@
 //    through the instants the node took, TEL_EDGES), and each count corrected to exactly the
 //    pulses between two such instants: the node says the count at its instant against the total
 //    it latched, and how far the nearest edges were, so the count is known at any instant between
-//    them; a count whose boundary is not known that way is left out.
+//    them; where the line's instant is beyond them, the boundary is the node's instant (t moved
+//    by the difference); a count whose boundary is not known that way is left out.
 #pragma once
 
 #include <cstdint>
@@ -48,6 +49,7 @@ struct PlacedSamples {
   std::uint64_t boundariesTimed = 0U;  ///< rows placed by TEL_TIMING (received placement)
   std::uint64_t offPeriod = 0U;        ///< rows left out: boundaries too far from their ticks
   std::uint64_t boundariesExact = 0U;  ///< grid: boundaries whose count is exact at the instant
+  std::uint64_t boundariesMoved = 0U;  ///< grid: of them, at the node's instant (off the line)
   std::uint64_t offGrid = 0U;          ///< grid: rows left out (a boundary not exact)
   std::uint64_t countsCorrected = 0U;  ///< grid: rows whose count differs from the node's
   /// grid: each boundary's instant is tick + llround(lineA + lineB * tick) on the wheel's clock

@@ -1,13 +1,13 @@
 #!/usr/bin/env bash
 # Host check after the VM: rwtacho analyze on the flight nodes' own telemetry logs
-# (tests/vm/14_telemetry_grid.sh: 611 and 1237 rpm, theta_e = 1 deg, Ts = 0.02 s, each count
+# (tests/vm/14_telemetry_grid.sh: 611 and 437 rpm, theta_e = 1 deg, Ts = 0.02 s, each count
 # exact between two tick instants on the wheel's clock) must name nonuniformity first, and the
 # model with it must explain the counts: the error falls to under a tenth of the paper's model's.
 # Usage: 14_analyze_telemetry.sh FILES_DIR BUILD_DIR
 set -euo pipefail
 . "$(dirname "$0")/lib.inc"
 check_init 14_analyze_telemetry "$@"
-for rpm in 611 1237; do
+for rpm in 611 437; do
   need grid_$rpm.csv
   analyze "$files/grid_$rpm.csv" tel_$rpm
   [[ ${samples:-0} -ge 1500 ]] || die "$rpm rpm: only ${samples:-0} samples"
