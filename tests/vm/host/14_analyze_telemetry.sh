@@ -2,7 +2,8 @@
 # Host check after the VM: rwtacho analyze on the flight nodes' own telemetry logs
 # (tests/vm/14_telemetry_grid.sh: 611 and 437 rpm, theta_e = 1 deg, Ts = 0.02 s, each count
 # exact between two tick instants on the wheel's clock) must name nonuniformity first, and the
-# model with it must explain the counts: the error falls to under a tenth of the paper's model's.
+# model with the effects it names must explain the counts: the error falls to under a tenth of the
+# paper's model's.
 # Usage: 14_analyze_telemetry.sh FILES_DIR BUILD_DIR
 set -euo pipefail
 . "$(dirname "$0")/lib.inc"
@@ -12,7 +13,7 @@ for rpm in 611 437; do
   analyze "$files/grid_$rpm.csv" tel_$rpm
   [[ ${samples:-0} -ge 1500 ]] || die "$rpm rpm: only ${samples:-0} samples"
   [[ $verdict == "missing effect: nonuniformity"* ]] || die "$rpm rpm: the analysis does not name nonuniformity first"
-  eb=$(error_before tel_$rpm); ea=$(error_after tel_$rpm)
+  eb=$(error_before tel_$rpm); ea=$(final_error tel_$rpm)
   echo "$name: $rpm rpm: error $eb -> $ea nats/sample"
   awk -v a="$ea" -v b="$eb" 'BEGIN { exit !(b > 0 && a < b / 10) }' || die "$rpm rpm: the error does not fall"
 done

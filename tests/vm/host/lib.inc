@@ -4,7 +4,7 @@
 #   need FILE: FILE (in files) must exist and be non-empty
 #   analyze LOG TAG: rwtacho analyze --diagnose LOG; sets verdict and samples, prints them
 #   error_before TAG: the error (nats/sample) of the paper's model on the log of analyze TAG
-#   error_after TAG: the error (nats/sample) of the model with the effects the analysis named
+#   final_error TAG: the error (nats/sample) of the model with every effect the analysis named
 #   die MESSAGE: fails the check
 check_init() {
   name=$1; files=${2:?FILES_DIR}; build=${3:?BUILD_DIR}
@@ -22,6 +22,6 @@ analyze() {
 error_before() {
   python3 -c 'import json, sys; print(json.load(open(sys.argv[1]))["error_before"])' "$out/$1.json"
 }
-error_after() {
-  python3 -c 'import json, sys; print(json.load(open(sys.argv[1]))["error_after"])' "$out/$1.json"
+final_error() {
+  python3 -c 'import json, sys; print(json.load(open(sys.argv[1]))["final_error"])' "$out/$1.json"
 }
