@@ -98,6 +98,9 @@ hal::HalStatus SocketCanPort::close() {
   }
   ::close(fd_);
   fd_ = -1;
+  rxCount_ = 0;  // frames taken from the closed socket are not handed out
+  rxNext_ = 0;
+  rxDrained_ = false;
   state_ = hal::CanBusState::Unknown;
   return hal::HalStatus::Ok;
 }
@@ -206,73 +209,105 @@ void SocketCanPort::onErrorFrame(const hal::CanFrame& f) {
   }
 }
 
+hal::HalStatus SocketCanPort::fillBatch() {
+  for (int k = 0; k < kRxBatch; ++k) {
+    rxIov_[k] = iovec{&rx_[k].cf, sizeof rx_[k].cf};
+    rxMsg_[k] = mmsghdr{};
+    rxMsg_[k].msg_hdr.msg_iov = &rxIov_[k];
+    rxMsg_[k].msg_hdr.msg_iovlen = 1;
+    rxMsg_[k].msg_hdr.msg_control = rx_[k].control;
+    rxMsg_[k].msg_hdr.msg_controllen = sizeof rx_[k].control;
+  }
+  rxCount_ = 0;
+  rxNext_ = 0;
+  const int n = ::recvmmsg(fd_, rxMsg_, kRxBatch, MSG_DONTWAIT, nullptr);
+  if (n > 0) {
+    rxCount_ = n;
+    rxDrained_ = n < kRxBatch;
+    return hal::HalStatus::Ok;
+  }
+  const int e = n < 0 ? errno : EAGAIN;
+  if (e == EAGAIN || e == EWOULDBLOCK) {
+    return hal::HalStatus::Timeout;
+  }
+  if (e == ENETDOWN) {
+    if (state_ != hal::CanBusState::Down) {
+      ++stats_.downEvents;
+    }
+    state_ = hal::CanBusState::Down;
+    return fail(hal::HalStatus::IoError, e, "the interface went down");
+  }
+  return fail(hal::HalStatus::IoError, e, "receive failed");
+}
+
+void SocketCanPort::takeFrame(int i, hal::CanFrame& frame) {
+  const can_frame& cf = rx_[i].cf;
+  msghdr& msg = rxMsg_[i].msg_hdr;
+  frame = hal::CanFrame{};
+  frame.timestampUs = 0U;
+  for (cmsghdr* c = CMSG_FIRSTHDR(&msg); c != nullptr; c = CMSG_NXTHDR(&msg, c)) {
+    if (c->cmsg_level == SOL_SOCKET && c->cmsg_type == SO_TIMESTAMPNS) {
+      timespec ts{};
+      std::memcpy(&ts, CMSG_DATA(c), sizeof ts);
+      frame.timestampUs =
+          static_cast<std::uint64_t>(ts.tv_sec) * 1000000U + static_cast<std::uint64_t>(ts.tv_nsec) / 1000U;
+    } else if (c->cmsg_level == SOL_SOCKET && c->cmsg_type == SO_RXQ_OVFL) {
+      std::uint32_t drops = 0U;
+      std::memcpy(&drops, CMSG_DATA(c), sizeof drops);
+      stats_.rxDropped = drops;
+    }
+  }
+  frame.error = (cf.can_id & CAN_ERR_FLAG) != 0U;
+  frame.extended = (cf.can_id & CAN_EFF_FLAG) != 0U;
+  frame.rtr = (cf.can_id & CAN_RTR_FLAG) != 0U;
+  frame.id = cf.can_id & (frame.extended || frame.error ? CAN_EFF_MASK : CAN_SFF_MASK);
+  if (frame.error) {
+    frame.id = cf.can_id & CAN_ERR_MASK;
+  }
+  frame.dlc = cf.can_dlc > 8U ? 8U : cf.can_dlc;
+  std::memcpy(frame.data.data(), cf.data, frame.dlc);
+}
+
 hal::HalStatus SocketCanPort::receive(hal::CanFrame& frame, std::uint32_t timeoutUs) {
   if (fd_ < 0) {
     return hal::HalStatus::NotStarted;
   }
-  for (int attempt = 0; attempt < 2; ++attempt) {
-    can_frame cf{};
-    iovec iov{&cf, sizeof cf};
-    alignas(cmsghdr) char control[CMSG_SPACE(sizeof(timespec)) + CMSG_SPACE(sizeof(std::uint32_t))];
-    msghdr msg{};
-    msg.msg_iov = &iov;
-    msg.msg_iovlen = 1;
-    msg.msg_control = control;
-    msg.msg_controllen = sizeof control;
-    const ssize_t n = ::recvmsg(fd_, &msg, 0);
-    if (n < 0) {
-      const int e = errno;
-      if (e == EAGAIN || e == EWOULDBLOCK) {
-        if (attempt == 0 && timeoutUs > 0U) {
-          pollfd p{fd_, POLLIN, 0};
-          const int r = ::poll(&p, 1, toPollMs(timeoutUs));
-          if (r > 0) {
-            continue;
-          }
-          if (r < 0 && errno != EINTR) {
-            return fail(hal::HalStatus::IoError, errno, "poll failed");
-          }
-        }
+  // bounded: a batch of short reads (CAN FD frames, not enabled here) is skipped, then one poll
+  for (int attempt = 0; attempt < 2 * kRxBatch + 2; ++attempt) {
+    if (rxNext_ >= rxCount_) {
+      if (rxDrained_ && timeoutUs == 0U) {
+        rxDrained_ = false;  // the queue was empty at the last call: no call to learn it again
         return hal::HalStatus::Timeout;
       }
-      if (e == ENETDOWN) {
-        if (state_ != hal::CanBusState::Down) {
-          ++stats_.downEvents;
+      rxDrained_ = false;
+      const hal::HalStatus s = fillBatch();
+      if (s == hal::HalStatus::Timeout) {
+        if (timeoutUs == 0U || attempt > 0) {
+          return hal::HalStatus::Timeout;
         }
-        state_ = hal::CanBusState::Down;
-        return fail(hal::HalStatus::IoError, e, "the interface went down");
+        pollfd p{fd_, POLLIN, 0};
+        const int r = ::poll(&p, 1, toPollMs(timeoutUs));
+        if (r < 0 && errno != EINTR) {
+          return fail(hal::HalStatus::IoError, errno, "poll failed");
+        }
+        if (r <= 0) {
+          return hal::HalStatus::Timeout;
+        }
+        timeoutUs = 0U;  // woken: take what is there, wait no more
+        continue;
       }
-      return fail(hal::HalStatus::IoError, e, "receive failed");
+      if (s != hal::HalStatus::Ok) {
+        return s;
+      }
     }
-    if (n != static_cast<ssize_t>(sizeof cf)) {
+    const int i = rxNext_++;
+    if (rxMsg_[i].msg_len != sizeof rx_[i].cf) {
       continue;  // a CAN FD frame on an FD-enabled socket (not enabled here) or a short read
     }
     if (state_ == hal::CanBusState::Down) {
       state_ = hal::CanBusState::Active;  // frames flow again: the interface is back up
     }
-    frame = hal::CanFrame{};
-    frame.timestampUs = 0U;
-    for (cmsghdr* c = CMSG_FIRSTHDR(&msg); c != nullptr; c = CMSG_NXTHDR(&msg, c)) {
-      if (c->cmsg_level == SOL_SOCKET && c->cmsg_type == SO_TIMESTAMPNS) {
-        timespec ts{};
-        std::memcpy(&ts, CMSG_DATA(c), sizeof ts);
-        frame.timestampUs =
-            static_cast<std::uint64_t>(ts.tv_sec) * 1000000U + static_cast<std::uint64_t>(ts.tv_nsec) / 1000U;
-      } else if (c->cmsg_level == SOL_SOCKET && c->cmsg_type == SO_RXQ_OVFL) {
-        std::uint32_t drops = 0U;
-        std::memcpy(&drops, CMSG_DATA(c), sizeof drops);
-        stats_.rxDropped = drops;
-      }
-    }
-    frame.error = (cf.can_id & CAN_ERR_FLAG) != 0U;
-    frame.extended = (cf.can_id & CAN_EFF_FLAG) != 0U;
-    frame.rtr = (cf.can_id & CAN_RTR_FLAG) != 0U;
-    frame.id = cf.can_id & (frame.extended || frame.error ? CAN_EFF_MASK : CAN_SFF_MASK);
-    if (frame.error) {
-      frame.id = cf.can_id & CAN_ERR_MASK;
-    }
-    frame.dlc = cf.can_dlc > 8U ? 8U : cf.can_dlc;
-    std::memcpy(frame.data.data(), cf.data, frame.dlc);
+    takeFrame(i, frame);
     ++stats_.rxFrames;
     if (frame.error) {
       onErrorFrame(frame);

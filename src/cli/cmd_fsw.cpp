@@ -12,6 +12,7 @@
 // transmit queue, the interface going down and up.
 #include <array>
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
 #include <poll.h>
 #include <sched.h>
@@ -264,6 +265,7 @@ struct FswNode {
   bool rtOffsetKnown = false;
 
   void drainBus() {
+    std::uint64_t mono = 0U;
     for (int i = 0; i < 4096; ++i) {  // bounded: a flood cannot starve the sampling tick
       hal::CanFrame f{};
       const hal::HalStatus s = port.receive(f, 0U);
@@ -283,7 +285,12 @@ struct FswNode {
       }
       // the frame's kernel receive time (SO_TIMESTAMPNS, CLOCK_REALTIME) on the monotonic clock,
       // through the clocks' difference read with nothing between the reads (refreshed per drain)
-      const std::uint64_t mono = can_node::monotonicUs();
+      // "now" once per drain, again only for a frame received after it (the sanity check below)
+      if (i == 0) {
+        mono = can_node::monotonicUs();
+      } else if (rtOffsetKnown && f.timestampUs > rtOffsetUs && f.timestampUs - rtOffsetUs > mono) {
+        mono = can_node::monotonicUs();
+      }
       if (i == 0 || !rtOffsetKnown) {
         std::uint64_t o = 0U;
         bool got = false;
@@ -421,7 +428,7 @@ struct FswNode {
 
 int cmdFsw(int argc, char** argv) {
   std::optional<std::string> iface, summary;
-  std::optional<std::int64_t> pulses, window, counterPeriod, maxRpm, silentMs;
+  std::optional<std::int64_t> pulses, window, counterPeriod, maxRpm, maxAccel, silentMs;
   std::optional<double> ts, thetaE, duration;
   bool wantRealtime = false;
   std::optional<std::string> estimator;
@@ -438,6 +445,8 @@ int cmdFsw(int argc, char** argv) {
   ap.integer("--window", "N", "moving-average window (default 18)", window);
   ap.real("--theta-e", "DEG", "misplacement bound the monitor allows (default 1; 0: ideal tacho)", thetaE);
   ap.integer("--max-rpm", "RPM", "fastest the wheel can spin (default 10000)", maxRpm);
+  ap.integer("--max-accel", "RPM_PER_S",
+             "largest |dw/dt| the wheel can do: the monitor's drift allowance (default 100 rpm/s)", maxAccel);
   ap.integer("--counter-period-us", "US", "the wheel's WHEEL_COUNTER period (default 1000)", counterPeriod);
   std::optional<std::int64_t> tickTiming;
   ap.integer("--tick-timing-us", "US",
@@ -473,6 +482,12 @@ int cmdFsw(int argc, char** argv) {
   n.cfg.thetaEMilliDeg = static_cast<std::uint32_t>(std::llround(th * 1000.0));
   n.cfg.tachoModel = th > 0.0 ? core::TachoModel::Nonuniform : core::TachoModel::Ideal;
   n.cfg.maxRpm = static_cast<std::uint32_t>(maxRpm.value_or(10000));
+  if (maxAccel && (*maxAccel < 0 || *maxAccel > UINT32_MAX)) {
+    return usageError("fsw", "--max-accel must be a non-negative number of rpm/s");
+  }
+  if (maxAccel) {
+    n.cfg.maxAccelRpmPerSec = static_cast<std::uint32_t>(*maxAccel);
+  }
   n.cfg.counterWidthBits = 32U;
   n.counterPeriodUs = static_cast<std::uint32_t>(counterPeriod.value_or(1000));
   n.tickTimingBoundUs =
@@ -522,12 +537,29 @@ int cmdFsw(int argc, char** argv) {
   const std::uint64_t endUs = duration ? n.startUs + static_cast<std::uint64_t>(*duration * 1e6) : 0U;
   n.sendHeartbeat();
   n.sendConfig();
-  while (!can_node::stopRequested() && (endUs == 0U || can_node::monotonicUs() < endUs)) {
-    pollfd p[2] = {{tfd, POLLIN, 0}, {n.port.eventDescriptor(), POLLIN, 0}};
-    if (::poll(p, 2, 200) < 0) {
+  // The bus is read at every tick (the freshest counter before the tick latches it) and in
+  // between at most every kBusReadPeriodUs: the frames' times are the kernel's receive
+  // timestamps, not the time they are read, so reading five frames at once costs no accuracy and
+  // saves four wake-ups (each a poll and a receive system call: the node's main cost per frame).
+  // Commands wait at most that long; the receive queue holds far more than a period's frames.
+  constexpr std::uint64_t kBusReadPeriodUs = 5000U;
+  std::uint64_t lastDrainUs = 0U;
+  for (std::uint64_t nowUs = can_node::monotonicUs(); !can_node::stopRequested() && (endUs == 0U || nowUs < endUs);
+       nowUs = can_node::monotonicUs()) {
+    const bool busDue = nowUs - lastDrainUs >= kBusReadPeriodUs;
+    // a negative descriptor is ignored by poll: until the bus is due, only the timer wakes the node
+    pollfd p[2] = {{tfd, POLLIN, 0}, {busDue ? n.port.eventDescriptor() : -1, POLLIN, 0}};
+    const std::uint64_t waitUs = busDue ? 200000U : kBusReadPeriodUs - (nowUs - lastDrainUs);
+    const timespec wait{0, static_cast<long>(waitUs * 1000U)};
+    const int r = ::ppoll(p, 2, &wait, nullptr);
+    if (r < 0) {
       continue;
     }
+    if (r == 0 && !busDue) {
+      continue;  // the bus is due now: poll it
+    }
     n.drainBus();  // the freshest counter before the tick latches it
+    lastDrainUs = can_node::monotonicUs();
     if (n.rearm) {
       n.rearm = false;
       can_node::rearmTimer(tfd, n.cfg.samplePeriodUs);
