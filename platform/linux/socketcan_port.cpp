@@ -19,6 +19,19 @@ namespace {
 
 int toPollMs(std::uint32_t timeoutUs) { return static_cast<int>((timeoutUs + 999U) / 1000U); }
 
+/// The kernel's frame for `frame`; false for a frame that cannot be sent (error flag, DLC or id
+/// out of range).
+bool toCanFrame(const hal::CanFrame& frame, can_frame& cf) {
+  if (frame.dlc > 8U || frame.error || (!frame.extended && frame.id > CAN_SFF_MASK) || frame.id > CAN_EFF_MASK) {
+    return false;
+  }
+  cf = can_frame{};
+  cf.can_id = frame.id | (frame.extended ? CAN_EFF_FLAG : 0U) | (frame.rtr ? CAN_RTR_FLAG : 0U);
+  cf.can_dlc = frame.dlc;
+  std::memcpy(cf.data, frame.data.data(), frame.dlc);
+  return true;
+}
+
 }  // namespace
 
 SocketCanPort::~SocketCanPort() { (void)close(); }
@@ -134,13 +147,10 @@ hal::HalStatus SocketCanPort::send(const hal::CanFrame& frame, std::uint32_t tim
   if (fd_ < 0) {
     return hal::HalStatus::NotStarted;
   }
-  if (frame.dlc > 8U || frame.error || (!frame.extended && frame.id > CAN_SFF_MASK) || frame.id > CAN_EFF_MASK) {
+  can_frame cf{};
+  if (!toCanFrame(frame, cf)) {
     return hal::HalStatus::InvalidArgument;
   }
-  can_frame cf{};
-  cf.can_id = frame.id | (frame.extended ? CAN_EFF_FLAG : 0U) | (frame.rtr ? CAN_RTR_FLAG : 0U);
-  cf.can_dlc = frame.dlc;
-  std::memcpy(cf.data, frame.data.data(), frame.dlc);
   for (int attempt = 0; attempt < 2; ++attempt) {
     const ssize_t n = ::write(fd_, &cf, sizeof cf);
     if (n == static_cast<ssize_t>(sizeof cf)) {
@@ -176,6 +186,41 @@ hal::HalStatus SocketCanPort::send(const hal::CanFrame& frame, std::uint32_t tim
   ++stats_.txDropped;
   errno_ = ENOBUFS;
   return hal::HalStatus::Timeout;
+}
+
+std::uint32_t SocketCanPort::sendBatch(const hal::CanFrame* frames, std::uint32_t count, std::uint32_t timeoutUs) {
+  std::uint32_t sent = 0U;
+  std::uint32_t i = 0U;
+  while (fd_ >= 0 && i < count) {  // each pass takes at least one frame
+    can_frame cf[kTxBatch];
+    iovec iov[kTxBatch];
+    mmsghdr m[kTxBatch];
+    unsigned n = 0U;
+    while (n < static_cast<unsigned>(kTxBatch) && i + n < count && toCanFrame(frames[i + n], cf[n])) {
+      iov[n] = iovec{&cf[n], sizeof cf[n]};
+      m[n] = mmsghdr{};
+      m[n].msg_hdr.msg_iov = &iov[n];
+      m[n].msg_hdr.msg_iovlen = 1;
+      ++n;
+    }
+    const int r = n > 0U ? ::sendmmsg(fd_, m, n, MSG_DONTWAIT) : 0;
+    if (r > 0) {
+      stats_.txFrames += static_cast<std::uint64_t>(r);
+      sent += static_cast<std::uint32_t>(r);
+      i += static_cast<std::uint32_t>(r);
+      if (state_ == hal::CanBusState::Down) {
+        state_ = hal::CanBusState::Active;  // the interface is back up
+      }
+      continue;
+    }
+    // frame i was not taken (not sendable, a full queue, an error): send() waits, retries and
+    // counts it exactly as a single send would
+    if (send(frames[i], timeoutUs) == hal::HalStatus::Ok) {
+      ++sent;
+    }
+    ++i;
+  }
+  return sent;
 }
 
 void SocketCanPort::onErrorFrame(const hal::CanFrame& f) {

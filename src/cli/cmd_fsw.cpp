@@ -411,9 +411,7 @@ struct FswNode {
                                                     (wheelPrimed ? can::node_flag::kBoundaryTimed : 0U));
     std::array<hal::CanFrame, can::kTelemetryFrames> fr{};
     can::encodeTelemetry(t, counters, telSeq++, fr);
-    for (const auto& f : fr) {
-      send(f);
-    }
+    (void)port.sendBatch(fr.data(), static_cast<std::uint32_t>(fr.size()), 200U);  // one call for the set
     ++setsSent;
     pendingFlags = 0U;
     const std::uint32_t perSecond = cfg.samplePeriodUs >= 1000000U ? 1U : 1000000U / cfg.samplePeriodUs;

@@ -51,6 +51,10 @@ class SocketCanPort final : public hal::CanPort {
   hal::HalStatus close() override;
   hal::HalStatus setFilters(const hal::CanFilter* filters, std::uint32_t count) override;
   hal::HalStatus send(const hal::CanFrame& frame, std::uint32_t timeoutUs) override;
+  /// Sends frames[0..count) in order, as many per system call as the kernel takes (sendmmsg, up
+  /// to kTxBatch); a frame the kernel does not take at once goes through send() with
+  /// `timeoutUs`, counted the same way. Returns the number sent.
+  std::uint32_t sendBatch(const hal::CanFrame* frames, std::uint32_t count, std::uint32_t timeoutUs);
   /// Error frames are returned too (frame.error set) after updating busState() and the stats.
   hal::HalStatus receive(hal::CanFrame& frame, std::uint32_t timeoutUs) override;
   int lastErrno() const override { return errno_; }
@@ -74,6 +78,7 @@ class SocketCanPort final : public hal::CanPort {
 
  public:
   static constexpr int kRxBatch = 32;
+  static constexpr int kTxBatch = 16;
 
  private:
   static constexpr std::size_t kControlBytes = CMSG_SPACE(sizeof(timespec)) + CMSG_SPACE(sizeof(std::uint32_t));
