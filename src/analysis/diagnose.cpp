@@ -65,6 +65,10 @@ std::size_t registryIndex(const std::string& name) {
 /// only: a true jitter can be this large (2 ms of edge jitter at 613 rpm, P 24, is 0.49), and the
 /// sigma alone cannot tell a true one from a stand-in.
 constexpr double kImplausibleJitterSpacings = 0.2;
+/// A model fails a log when its error exceeds its noise floor by more than this (nats per sample)
+/// or more than this fraction of the counts falls outside the predicted set.
+constexpr double kFailureExcessNats = 0.01;
+constexpr double kFailureOutsideFraction = 0.001;
 /// The claim checks leave out this many worst samples (glitches are not a pattern).
 constexpr std::size_t kClaimCheckLeftOut = 10;
 
@@ -226,9 +230,11 @@ void checkClaims(Engine& eng, Evaluation& ev, Candidate& c) {
       timeBin[order[i]] = -1;
     }
   }
+  double slipTotal = -1.0;  // the slips on the path, when a slip claim is tested
   if (kind.slips && ev.slip.size() == n) {
     std::vector<double> seen(n);
-    double total = 0.0;
+    double& total = slipTotal;
+    total = 0.0;
     for (std::size_t i = 0; i < n; ++i) {
       seen[i] = kept[i] ? static_cast<double>(std::llabs(ev.slip[i])) : 0.0;
       total += seen[i];
@@ -249,9 +255,9 @@ void checkClaims(Engine& eng, Evaluation& ev, Candidate& c) {
       o << "; by time (20 bins): " << (tm.tested ? figure(tm) : std::string("not tested"));
       if (tie.tested) {
         o << "; against the passes of each pulse: strongest pulse " << tie.pulse << ", z = " << tie.z
-          << ", p = " << tie.pValue << " (x" << P << " pulses tested), " << tie.rateRatio
-          << " times as many slips per sample where pulse " << tie.pulse << " passes " << tie.passesHigh
-          << " times or more as elsewhere";
+          << ", p = " << tie.pValue << " (x" << P << " pulses tested; exact Poisson tail x" << P << ": " << tie.exactP
+          << "), " << tie.rateRatio << " times as many slips per sample where pulse " << tie.pulse << " passes "
+          << tie.passesHigh << " times or more as elsewhere";
       }
       if (ph.structured) {
         failed.push_back("the slips are tied to the wheel phase (" + figure(ph) + ")");
@@ -259,11 +265,34 @@ void checkClaims(Engine& eng, Evaluation& ev, Candidate& c) {
       if (tie.tied) {
         std::ostringstream t;
         t.precision(3);
-        t << "the slips follow pulse " << tie.pulse << " (z = " << tie.z << ", p = " << tie.pValue << ")";
+        t << "the slips follow pulse " << tie.pulse << " (z = " << tie.z << ", p = " << tie.pValue
+          << ", exact Poisson tail " << tie.exactP << ")";
         failed.push_back(t.str());
       }
       if (tm.structured) {
         failed.push_back("their rate is not constant in time (" + figure(tm) + ")");
+      }
+      // random slips scatter; slips at a steady pace (a clock error adds one pulse every so many
+      // samples) are too even for chance. Every slip counts here, the worst samples too: leaving
+      // samples out makes gaps, and glitches only make slips less even, never more
+      std::vector<double> all(n);
+      for (std::size_t i = 0; i < n; ++i) {
+        all[i] = static_cast<double>(std::llabs(ev.slip[i]));
+      }
+      const StructureTest even = tooRegularTest("time", all, ev.expectedSlip);
+      if (even.tested) {
+        o << "; how evenly they fall in time (" << even.dof + 1 << " consecutive blocks, every slip counted): "
+          << "chi-square " << even.chi2 << " on " << even.dof
+          << " dof, P(this even or more | random) = " << even.pValue;
+      }
+      if (even.structured) {
+        std::ostringstream t;
+        t.precision(3);
+        t << "the slips come at a steady pace, more evenly than random slips can (chi-square " << even.chi2 << " on "
+          << even.dof << " dof, P(this even or more) = " << even.pValue
+          << "): a deterministic process adds or drops them (e.g. a sampling clock off by a steady rate against "
+             "the reference)";
+        failed.push_back(t.str());
       }
     }
   }
@@ -283,10 +312,18 @@ void checkClaims(Engine& eng, Evaluation& ev, Candidate& c) {
         << ", p = " << tie.pValue << " (mean residual " << tie.meanHigh << " where it passes " << tie.passesHigh
         << " times or more, " << tie.meanLow << " elsewhere)";
     }
-    if (ph.structured) {
+    // a slip channel's residual is mostly its slips: with fewer than kLeastExpectedPerBin per
+    // pulse these tests' normal tails are far too thin (the slips' own tests above are exact or
+    // gated for that); reported, not decisive
+    const bool fewSlips = !kind.jitter && slipTotal >= 0.0 && slipTotal < kLeastExpectedPerBin * P;
+    if (fewSlips) {
+      o << " (not decisive: " << slipTotal << " slips are too few for the residual's tests, the slips' own "
+        << "tests above decide)";
+    }
+    if (ph.structured && !fewSlips) {
       failed.push_back("the count residual left is tied to the wheel phase (" + figure(ph) + ")");
     }
-    if (tie.tied) {
+    if (tie.tied && !fewSlips) {
       std::ostringstream t;
       t.precision(3);
       t << "the count residual left follows pulse " << tie.pulse << " (z = " << tie.z << ", p = " << tie.pValue << ")";
@@ -353,6 +390,23 @@ void checkClaims(Engine& eng, Evaluation& ev, Candidate& c) {
   c.claimCheck = o.str();
 }
 
+/// A candidate's fit gives the accepted terms more than one round of refits (Engine::fitAll: two
+/// rounds when two terms are free), so the baseline it is measured against gets as many: the
+/// model alone is refitted until a round no longer gains (at most kBaselineRounds rounds).
+constexpr int kBaselineRounds = 3;
+void refitBaseline(Engine& e) {
+  e.fitAll();
+  double ll = e.logLikelihood();
+  for (int i = 1; i < kBaselineRounds; ++i) {
+    e.fitAll();
+    const double next = e.logLikelihood();
+    if (!(next > ll + 1e-9 * std::fabs(ll))) {
+      break;
+    }
+    ll = next;
+  }
+}
+
 /// Marks every term of the model as fitted to its log (ModelTerm::setWarm): the candidates' fits
 /// on the same log then refine these terms about their values instead of searching afresh.
 void markWarm(const Engine& e) {
@@ -366,6 +420,32 @@ struct Tried {
   std::unique_ptr<Engine> engine;
   Evaluation eval;
 };
+
+/// A candidate's own gain: against the current model refitted alone (the same refinement every
+/// candidate's fit gives the accepted terms), not against its earlier fit. True (and the evidence
+/// says so, with both figures) when that gain is not above the acceptance threshold: the gain came
+/// from refitting the model, which every candidate shares (an effect fitted to nothing: a clock
+/// drift of 0 +- 0.2 ppm gaining as much as an edge jitter and a counter width do).
+bool ownGainTooSmall(const Engine& current, const Evaluation& currentEval, const Engine& refitted,
+                     const Evaluation& refittedEval, Tried& t, double acceptDeltaBic) {
+  const std::size_t n = current.observations().size();
+  const double own = bic(refittedEval, refitted.degreesOfFreedom(), n) - bic(t.eval, t.engine->degreesOfFreedom(), n);
+  const double shared =
+      bic(currentEval, current.degreesOfFreedom(), n) - bic(refittedEval, refitted.degreesOfFreedom(), n);
+  t.c.ownDeltaBic = own;
+  if (own > acceptDeltaBic) {
+    return false;
+  }
+  std::ostringstream o;
+  o.precision(4);
+  o << " [its own gain is too small: the model refitted without it gains delta BIC " << shared
+    << " by itself, and against that refit " << t.c.effect << " gains " << own << " (needed: more than "
+    << acceptDeltaBic << "); its delta BIC of " << t.c.deltaBic
+    << " is the refit's, not evidence for the effect, so it is not accepted]";
+  t.c.evidence += o.str();
+  t.c.notOwnGain = true;
+  return true;
+}
 
 /// One candidate's fit in up to two independent halves that may run on different threads: warm
 /// (the candidate added to a copy of the current model) and, when the current model is a poor
@@ -664,6 +744,41 @@ struct PhaseTimer {
   }
 };
 
+/// Where a block of `size` samples within [from, from + span) is screened: its centre, unless the
+/// model does not fail there (the failure test of the whole log, on the block) while it fails
+/// elsewhere: a rare failure (12 missed pulses in 20 000 samples at 10 rpm) can leave the centre
+/// clean, and candidates screened on a clean block all gain nothing. Then the block that holds the
+/// most error above the model's own (nll less its entropy) is screened instead.
+std::size_t screenBlockStart(const Evaluation& ev, std::size_t from, std::size_t span, std::size_t size) {
+  const std::size_t centre = from + (span - std::min(size, span)) / 2;
+  if (size >= span || ev.nll.size() < from + span) {
+    return centre;
+  }
+  const bool entropy = ev.entropy.size() == ev.nll.size();
+  std::vector<double> cum(span + 1, 0.0);
+  std::vector<std::size_t> outside(span + 1, 0);
+  for (std::size_t i = 0; i < span; ++i) {
+    const double x = ev.nll[from + i] - (entropy ? ev.entropy[from + i] : 0.0);
+    cum[i + 1] = cum[i] + x;
+    outside[i + 1] = outside[i] + (ev.nll[from + i] > std::log(1000.0) ? 1U : 0U);
+  }
+  auto fails = [&](std::size_t a) {
+    const double d = static_cast<double>(size);
+    return (cum[a + size] - cum[a]) / d > kFailureExcessNats ||
+           static_cast<double>(outside[a + size] - outside[a]) / d > kFailureOutsideFraction;
+  };
+  if (fails(centre - from)) {
+    return centre;
+  }
+  std::size_t best = centre - from;
+  for (std::size_t a = 0; a + size <= span; ++a) {
+    if (cum[a + size] - cum[a] > cum[best + size] - cum[best]) {
+      best = a;
+    }
+  }
+  return from + best;
+}
+
 /// Threads for the candidate fits: the option, or every core.
 unsigned candidateThreads(const AnalyzeOptions& opt) {
   const unsigned cores = std::max(1U, std::thread::hardware_concurrency());
@@ -712,7 +827,7 @@ std::string analyzeOnce(const Observations& obs, const AnalyzeOptions& opt, Anal
   out.counts.assign(obs.counts.begin(), obs.counts.end());
   out.predictedInitial = ev.predicted;
   out.nllInitial = ev.nll;
-  out.failure = excess(ev) > 0.01 || ev.outsideFraction > 0.001;
+  out.failure = excess(ev) > kFailureExcessNats || ev.outsideFraction > kFailureOutsideFraction;
 
   const std::size_t n = obs.size();
   if (opt.diagnose) {
@@ -728,7 +843,7 @@ std::string analyzeOnce(const Observations& obs, const AnalyzeOptions& opt, Anal
       std::unique_ptr<Engine> screenEngine;
       Evaluation screenEval;
       if (screen) {
-        const std::size_t first = (n - opt.screenSamples) / 2;
+        const std::size_t first = screenBlockStart(ev, 0, n, opt.screenSamples);
         screenEngine = std::make_unique<Engine>(obs.slice(first, opt.screenSamples));
         screenEngine->setTerms(current->cloneTerms());
         timer.report("step " + std::to_string(stepNo + 1) + ": fit the screen block");
@@ -779,7 +894,8 @@ std::string analyzeOnce(const Observations& obs, const AnalyzeOptions& opt, Anal
       std::vector<Tried> pruned;
       if (screen && n > kPrescreenAboveSamples && todo.size() > kPrescreenKeep) {
         const std::size_t nPre = std::min(kPrescreenSamples, opt.screenSamples);
-        Engine pre(obs.slice((n - nPre) / 2, nPre));
+        const std::size_t screenFirst = screenBlockStart(ev, 0, n, opt.screenSamples);
+        Engine pre(obs.slice(screenBlockStart(ev, screenFirst, opt.screenSamples, nPre), nPre));
         pre.setTerms(current->cloneTerms());
         pre.fitAll();
         markWarm(pre);
@@ -869,12 +985,51 @@ std::string analyzeOnce(const Observations& obs, const AnalyzeOptions& opt, Anal
       }
       // The best candidate whose claims hold is accepted: a slip channel or a jitter that calls the
       // failure random is tested against where the log's slips and errors fall (checkClaims).
+      // A candidate's fit refits the whole model (the accepted terms refined about their values):
+      // part of its gain can be that refit's, not its own. So the model refitted alone, the same
+      // way, is the baseline an accepted candidate must beat (ownGainNote); it is fitted once, when
+      // the first candidate that could be accepted is met, and only for a model with terms.
+      std::unique_ptr<Engine> refitted;
+      Evaluation refittedEval;
+      bool refitDone = false;
       std::size_t chosen = 0;
       bool accept = false;
       for (std::size_t i = 0; i < tried.size(); ++i) {
         Tried& t = tried[i];
         if (!(t.c.deltaBic > opt.acceptDeltaBic) || !t.engine) {
           break;
+        }
+        if (t.engine->observations().size() == n && !current->terms().empty()) {
+          if (!refitDone) {
+            refitDone = true;
+            timer.report(stepName + ": refit the model without a new effect");
+            refitted = current->fork(current->cloneTerms());
+            refitBaseline(*refitted);
+            refittedEval = refitted->evaluate(true);
+            // a candidate's fit gives a model of one free term a second round of that term's
+            // full search (Engine::fitAll: two rounds for two free terms), which may find a
+            // better structure than its refinement does; a candidate whose fit also started the
+            // model afresh (planCandidate: a poor start) kept the better of the two. So the
+            // baseline is also the model fitted afresh with its terms searched in full, in rounds
+            {
+              auto fresh = std::make_unique<Engine>(obs);
+              auto cold = current->cloneTerms();
+              for (auto& term : cold) {
+                term->setWarm(0);
+              }
+              fresh->setTerms(std::move(cold));
+              refitBaseline(*fresh);
+              Evaluation freshEval = fresh->evaluate(true);
+              if (freshEval.meanNll < refittedEval.meanNll) {
+                refitted = std::move(fresh);
+                refittedEval = std::move(freshEval);
+              }
+            }
+            timer.mark("refit without a new effect");
+          }
+          if (ownGainTooSmall(*current, ev, *refitted, refittedEval, t, opt.acceptDeltaBic)) {
+            continue;
+          }
         }
         checkClaims(*t.engine, t.eval, t.c);
         if (!t.c.claimCheck.empty()) {
@@ -888,6 +1043,14 @@ std::string analyzeOnce(const Observations& obs, const AnalyzeOptions& opt, Anal
         break;
       }
       for (std::size_t i = 0; i < tried.size(); ++i) {
+        if (tried[i].c.notOwnGain) {
+          std::ostringstream o;
+          o.precision(4);
+          o << (step.note.empty() ? "" : "; ") << tried[i].c.effect << " gains delta BIC " << tried[i].c.deltaBic
+            << " but only " << tried[i].c.ownDeltaBic
+            << " against the model refitted without it: the gain is the refit's, not the effect's (see its evidence)";
+          step.note += o.str();
+        }
         if (!tried[i].c.contradicted) {
           continue;
         }
@@ -925,12 +1088,54 @@ std::string analyzeOnce(const Observations& obs, const AnalyzeOptions& opt, Anal
           }
         }
       }
+      if (!accept && refitted && refittedEval.meanNll < ev.meanNll) {
+        // the model's own refit is better than its earlier fit: that improvement is kept (it adds
+        // no effect and no parameter)
+        std::ostringstream o;
+        o.precision(4);
+        o << (step.note.empty() ? "" : "; ") << "the model refitted without a new effect gains delta BIC "
+          << 2.0 * static_cast<double>(n) * (ev.meanNll - refittedEval.meanNll) << " (error " << ev.meanNll << " -> "
+          << refittedEval.meanNll << "): its earlier fit had not reached the optimum; the refitted model is kept";
+        step.note += o.str();
+        current = std::move(refitted);
+        markWarm(*current);
+        ev = refittedEval;
+      }
       if (!accept) {
         step.errorAfter = ev.meanNll;
         step.outsideAfter = ev.outsideFraction;
         step.noiseFloorAfter = ev.noiseFloor;
         out.steps.push_back(step);
         break;
+      }
+      // candidates the log cannot tell apart from the accepted one (their claims and own gains
+      // checked the same way): the verdict names them beside it, with the evidence between them
+      for (std::size_t i = 0; i < tried.size(); ++i) {
+        Tried& t = tried[i];
+        if (i == chosen || !t.engine || t.engine->observations().size() != n || t.c.notOwnGain ||
+            !(t.c.deltaBic > opt.acceptDeltaBic) || !(best.c.deltaBic - t.c.deltaBic < opt.acceptDeltaBic)) {
+          continue;
+        }
+        if (refitted && ownGainTooSmall(*current, ev, *refitted, refittedEval, t, opt.acceptDeltaBic)) {
+          step.candidates[i].evidence = t.c.evidence;
+          step.candidates[i].notOwnGain = true;
+          continue;
+        }
+        if (t.c.claimCheck.empty()) {
+          checkClaims(*t.engine, t.eval, t.c);
+          if (!t.c.claimCheck.empty()) {
+            t.c.evidence += " [" + t.c.claimCheck + "]";
+          }
+          step.candidates[i] = t.c;
+        }
+        if (!t.c.contradicted) {
+          std::ostringstream o;
+          o.precision(5);
+          o << t.c.effect << " (delta BIC " << t.c.deltaBic << " against " << best.c.effect << "'s " << best.c.deltaBic
+            << ")";
+          step.aliases.push_back(t.c.effect);
+          step.aliasText.push_back(o.str());
+        }
       }
       step.candidates[chosen].accepted = true;
       step.added = best.c.effect;
@@ -987,7 +1192,10 @@ std::string analyzeOnce(const Observations& obs, const AnalyzeOptions& opt, Anal
   const double finalExcess = excess(out.final);
   if (!out.failure) {
     v << "the model (" << names(out.model) << ") already explains the log: error " << out.initial.meanNll
-      << " nats/sample at its noise floor " << out.initial.noiseFloor << "; no effect is missing";
+      << " nats/sample at its noise floor " << out.initial.noiseFloor
+      << "; no effect is missing (an effect that changes no count, or too few, at this speed and length, such "
+         "as a counter that never reaches its wrap or a jitter far below a pulse spacing, is not detectable in "
+         "this log)";
     if (opt.diagnose && !out.steps.empty() && !out.steps.front().candidates.empty()) {
       v << " (best candidate " << out.steps.front().candidates.front().effect << ", delta BIC "
         << out.steps.front().candidates.front().deltaBic << ", not needed)";
@@ -1005,25 +1213,54 @@ std::string analyzeOnce(const Observations& obs, const AnalyzeOptions& opt, Anal
         }
       }
     }
-    if (!rejected.empty()) {
+    std::string refitOnly;
+    for (const Step& st : out.steps) {
+      for (const Candidate& c : st.candidates) {
+        if (c.notOwnGain) {
+          refitOnly += (refitOnly.empty() ? "" : ", ") + c.effect;
+        }
+      }
+    }
+    if (rejected.empty() && !refitOnly.empty()) {
+      v << "no candidate effect explains the failure: " << refitOnly << " gain delta BIC above " << opt.acceptDeltaBic
+        << " only by refitting the model's other terms, not by their own (see the evidence). Where the residual "
+           "lives: "
+        << out.whereFinal.summary;
+    } else if (!rejected.empty()) {
       v << "no library effect explains the failure: " << rejected
         << " would lower the error but call it random, and the log contradicts that (see the evidence); the "
-           "missing effect is not in the library. Where the residual lives: "
+           "missing effect is not in the library, or a library effect's fit did not find it (each candidate's "
+           "figures are in the diagnosis). Where the residual lives: "
         << out.whereFinal.summary;
     } else {
       v << "no candidate effect explains the failure (best: "
         << (out.steps.empty() || out.steps.front().candidates.empty() ? std::string("none")
                                                                       : out.steps.front().candidates.front().effect)
-        << ", delta BIC below " << opt.acceptDeltaBic << "); the missing effect is not in the library. Where the "
-        << "residual lives: " << out.whereFinal.summary;
+        << ", delta BIC below " << opt.acceptDeltaBic << "); the missing effect is not in the library, or it shows "
+        << "in too few samples of this log for a candidate's gain to be strong evidence ("
+        << static_cast<long long>(std::llround(out.initial.outsideFraction * static_cast<double>(n)))
+        << " samples outside the predicted set). Where the residual lives: " << out.whereFinal.summary;
     }
     out.explained = false;
   } else {
     out.explained = finalExcess <= std::max(0.1 * initialExcess, 0.01);
-    v << "missing effect: " << out.missingEffect;
-    for (std::size_t i = 1; i < out.steps.size(); ++i) {
-      if (!out.steps[i].added.empty()) {
-        v << ", then " << out.steps[i].added;
+    v << "missing effect: ";
+    bool firstAdded = true;
+    for (const Step& st : out.steps) {
+      if (st.added.empty()) {
+        continue;
+      }
+      v << (firstAdded ? "" : ", then ") << st.added;
+      firstAdded = false;
+      if (!st.aliasText.empty()) {
+        // no silent pick: an effect the log cannot tell from the accepted one is named beside it
+        v << " (or ";
+        for (std::size_t k = 0; k < st.aliasText.size(); ++k) {
+          v << (k == 0 ? "" : " or ") << st.aliasText[k];
+        }
+        v << ": this log cannot tell them apart, the evidence between them is below the " << opt.acceptDeltaBic
+          << " of delta BIC that strong evidence needs; " << st.added << " is named first only for its higher "
+          << "figure or its place in the library's order)";
       }
     }
     v << "; error " << out.initial.meanNll << " -> " << out.final.meanNll << " nats/sample (noise floor "

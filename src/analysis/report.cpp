@@ -385,7 +385,7 @@ std::string textReport(const AnalysisResult& r, const std::string& logName) {
       for (const Candidate& c : st.candidates) {
         o << "    " << (c.accepted ? "* " : "  ") << c.effect << ": error " << fmt(c.error) << ", delta BIC "
           << fmt(c.deltaBic, 5) << " (+" << c.extraDof << " params)";
-        if (c.accepted || c.contradicted || &c == &st.candidates.front()) {
+        if (c.accepted || c.contradicted || c.notOwnGain || &c == &st.candidates.front()) {
           o << "\n        " << paramsText(c.params);
           o << "\n        evidence: " << c.evidence;
         }
@@ -400,11 +400,15 @@ std::string textReport(const AnalysisResult& r, const std::string& logName) {
           << fmt(st.outsideBefore * 100.0, 3) << " % -> " << fmt(st.outsideAfter * 100.0, 3) << " %\n";
       } else {
         bool rejected = false;
+        bool refitOnly = false;
         for (const Candidate& c : st.candidates) {
           rejected = rejected || c.contradicted;
+          refitOnly = refitOnly || c.notOwnGain;
         }
-        o << (rejected ? "    no candidate accepted: those with delta BIC > 10 make a claim the log contradicts\n"
-                       : "    no candidate is needed (delta BIC <= 10)\n");
+        o << (rejected    ? "    no candidate accepted: those with delta BIC > 10 make a claim the log contradicts"
+              : refitOnly ? "    no candidate accepted: those with delta BIC > 10 gain it only by refitting the model"
+                          : "    no candidate is needed (delta BIC <= 10)")
+          << (rejected && refitOnly ? " or gain it only by refitting the model" : "") << "\n";
       }
     }
     o << "\n  error at each step:";
@@ -520,6 +524,8 @@ std::string writeJson(const AnalysisResult& r, const std::string& logName, const
     w.memberNumber("outside_before", st.outsideBefore);
     w.memberNumber("outside_after", st.outsideAfter);
     w.member("note", st.note);
+    w.key("aliased_with");
+    writeNames(w, st.aliases);
     w.endObject();
   }
   w.endArray();

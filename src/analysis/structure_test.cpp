@@ -45,6 +45,26 @@ double gammaContinuedFraction(double a, double x) {
   return std::exp(-x + a * std::log(x) - std::lgamma(a)) * h;
 }
 
+/// P(X >= k) for X Poisson with mean lambda: the regularized lower incomplete gamma P(k, lambda).
+double poissonAtLeast(double k, double lambda) {
+  if (!(k > 0.0)) {
+    return 1.0;
+  }
+  if (!(lambda > 0.0)) {
+    return 0.0;
+  }
+  return lambda < k + 1.0 ? std::min(1.0, gammaSeries(k, lambda))
+                          : std::max(0.0, 1.0 - gammaContinuedFraction(k, lambda));
+}
+
+/// P(X <= k) for X Poisson with mean lambda: Q(k + 1, lambda).
+double poissonAtMost(double k, double lambda) {
+  if (k < 0.0) {
+    return 0.0;
+  }
+  return 1.0 - poissonAtLeast(k + 1.0, lambda);
+}
+
 std::int64_t floorDiv(std::int64_t a, std::int64_t b) {
   const std::int64_t q = a / b;
   return (a % b != 0 && ((a < 0) != (b < 0))) ? q - 1 : q;
@@ -59,6 +79,64 @@ double chiSquareSurvival(double chi2, int dof) {
   const double a = 0.5 * dof;
   const double x = 0.5 * chi2;
   return x < a + 1.0 ? std::max(0.0, 1.0 - gammaSeries(a, x)) : gammaContinuedFraction(a, x);
+}
+
+double chiSquareCdf(double chi2, int dof) {
+  if (dof <= 0 || !(chi2 > 0.0)) {
+    return 0.0;
+  }
+  const double a = 0.5 * dof;
+  const double x = 0.5 * chi2;
+  return x < a + 1.0 ? std::min(1.0, gammaSeries(a, x)) : std::max(0.0, 1.0 - gammaContinuedFraction(a, x));
+}
+
+StructureTest tooRegularTest(const std::string& breakdown, const std::vector<double>& observed,
+                             const std::vector<double>& expected) {
+  StructureTest t;
+  t.breakdown = breakdown;
+  const std::size_t n = std::min(observed.size(), expected.size());
+  double so = 0.0;
+  double se = 0.0;
+  for (std::size_t i = 0; i < n; ++i) {
+    so += observed[i];
+    se += expected[i];
+  }
+  if (!(so > 0.0) || !(se > 0.0)) {
+    return t;
+  }
+  const int blocks = std::clamp(static_cast<int>(std::floor(so / kRegularityEventsPerBlock)), 2, kRegularityMaxBlocks);
+  std::vector<double> o(static_cast<std::size_t>(blocks), 0.0);
+  std::vector<double> e(o.size(), 0.0);
+  std::vector<double> v(o.size(), 0.0);
+  const double scale = so / se;
+  for (std::size_t i = 0; i < n; ++i) {
+    const auto b =
+        std::min<std::size_t>(static_cast<std::size_t>(blocks) - 1, i * static_cast<std::size_t>(blocks) / n);
+    const double m = expected[i] * scale;
+    const double f = m - std::floor(m);
+    o[b] += observed[i];
+    e[b] += m;
+    v[b] += f * (1.0 - f);
+  }
+  int populated = 0;
+  double chi2 = 0.0;
+  for (std::size_t b = 0; b < o.size(); ++b) {
+    if (!(v[b] > 0.0)) {
+      continue;  // a block whose counts could be certain says nothing about randomness
+    }
+    ++populated;
+    chi2 += (o[b] - e[b]) * (o[b] - e[b]) / v[b];
+  }
+  if (populated < 2) {
+    return t;
+  }
+  t.tested = true;
+  t.chi2 = chi2;
+  t.dof = populated - 1;
+  t.mean = so / static_cast<double>(populated);
+  t.pValue = chiSquareCdf(chi2, t.dof);
+  t.structured = t.pValue < kStructurePValue;
+  return t;
 }
 
 StructureTest meanByBinTest(const std::string& breakdown, const std::vector<double>& x, const std::vector<int>& bin,
@@ -162,7 +240,9 @@ StructureTest countsByBinTest(const std::string& breakdown, const std::vector<do
   t.chi2 = chi2;
   t.dof = populated - 1;
   t.pValue = chiSquareSurvival(chi2, t.dof);
-  t.structured = t.pValue < kStructurePValue;
+  // below kLeastExpectedPerBin events per bin the statistic's tail is heavier than the
+  // chi-square's (a cell of mean 1 has (O - E)^2 / E of variance 3, not 2): reported, not decisive
+  t.structured = t.pValue < kStructurePValue && so / populated >= kLeastExpectedPerBin;
   return t;
 }
 
@@ -269,6 +349,26 @@ PulseTieTest pulseTieTest(const std::vector<double>& observed, const std::vector
       loN += 1.0;
     }
   });
+  if (!residual) {
+    // events: the normal score's tail is far too thin for a few events (5 of 25 slips on one of
+    // 36 pulses gives z = 7 where the exact chance is 1 in 40), so a tie is decisive only when the
+    // exact Poisson tail of the events where the pulse passes agrees (times P, as the z test)
+    double so = 0.0;
+    double se = 0.0;
+    for (std::size_t i = 0; i < n; ++i) {
+      so += observed[i];
+      se += expected[i];
+    }
+    double hiE = 0.0;
+    forEachPasses(r.pulse, [&](std::size_t i, double m) {
+      if (m >= r.passesHigh) {
+        hiE += expected[i] * so / se;
+      }
+    });
+    const double tail = best > 0.0 ? poissonAtLeast(hiO, hiE) : poissonAtMost(hiO, hiE);
+    r.exactP = std::min(1.0, tail * p);
+    r.tied = r.tied && r.exactP < kStructurePValue;
+  }
   r.meanHigh = hiN > 0.0 ? hiO / hiN : 0.0;
   r.meanLow = loN > 0.0 ? loO / loN : 0.0;
   r.rateRatio = (hiN > 0.0 && loN > 0.0 && loO > 0.0) ? (hiO / hiN) / (loO / loN) : 0.0;
