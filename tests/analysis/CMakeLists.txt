@@ -22,7 +22,8 @@ target_link_libraries(true_beside_fitted_tests PRIVATE rwtacho_cli GTest::gtest 
 rwtacho_host_target(true_beside_fitted_tests)
 # no catch-all acceptance: own gains, claims, aliases (src/analysis/diagnose.cpp), on logs written here
 add_executable(acceptance_tests test_acceptance.cpp)
-target_link_libraries(acceptance_tests PRIVATE rwtacho_analysis GTest::gtest GTest::gtest_main)
+target_link_libraries(acceptance_tests PRIVATE rwtacho_analysis rwtacho_io GTest::gtest GTest::gtest_main)
+target_compile_definitions(acceptance_tests PRIVATE RWTACHO_TEST_DATA_DIR="${PROJECT_SOURCE_DIR}/tests/data")
 rwtacho_host_target(acceptance_tests)
 include(GoogleTest)
 gtest_discover_tests(analysis_tests DISCOVERY_MODE PRE_TEST PROPERTIES LABELS analysis TIMEOUT 600)

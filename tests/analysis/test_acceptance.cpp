@@ -8,11 +8,13 @@
 #include <cstdio>
 #include <gtest/gtest.h>
 #include <random>
+#include <set>
 #include <string>
 #include <vector>
 
 #include "rwtacho/analysis/diagnose.hpp"
 #include "rwtacho/analysis/structure_test.hpp"
+#include "rwtacho/io/count_log.hpp"
 
 namespace an = rwtacho::analysis;
 
@@ -40,6 +42,34 @@ an::Observations constantSpeedLog(int p, double rpm, std::size_t n, double ppm, 
     o.refRpm.push_back(rpm);
   }
   return o;
+}
+
+/// P evenly spaced pulses, the wheel at `rpm` from phaseDeg; pulse j (the j-th after angle 0) is
+/// dropped when it is in `dropped`. ref_rpm is the true speed.
+an::Observations missedLog(int p, double rpm, std::size_t n, const std::set<std::int64_t>& dropped, double phaseDeg) {
+  an::Observations o;
+  o.pulsesPerRev = p;
+  o.tsSec = 0.1;
+  const double spacing = 360.0 / p;
+  auto passed = [&](std::size_t i) {
+    return static_cast<std::int64_t>(std::floor((phaseDeg + 6.0 * rpm * 0.1 * static_cast<double>(i)) / spacing));
+  };
+  for (std::size_t i = 1; i <= n; ++i) {
+    std::int64_t c = 0;
+    for (std::int64_t j = passed(i - 1) + 1; j <= passed(i); ++j) {
+      c += dropped.count(j) == 0 ? 1 : 0;
+    }
+    o.t.push_back(0.1 * static_cast<double>(i));
+    o.counts.push_back(c);
+    o.refRpm.push_back(rpm);
+  }
+  return o;
+}
+
+/// The sample (1-based) in which pulse j passes, for missedLog's wheel.
+std::size_t sampleOfPulse(int p, double rpm, std::int64_t j, double phaseDeg) {
+  const double t = (static_cast<double>(j) * 360.0 / p - phaseDeg) / (6.0 * rpm);
+  return static_cast<std::size_t>(std::ceil(t / 0.1));
 }
 
 an::AnalysisResult diagnose(const an::Observations& obs, std::size_t screenSamples = 5'000,
@@ -136,4 +166,94 @@ TEST(Acceptance, TwoEffectsTheLogCannotTellApartAreBothNamed) {
   EXPECT_EQ(r.steps.front().aliases.front(), other) << r.verdict;
   EXPECT_NE(r.verdict.find("cannot tell them apart"), std::string::npos) << r.verdict;
   EXPECT_NE(r.verdict.find(other), std::string::npos) << r.verdict;
+}
+
+TEST(Acceptance, AGainFromRefittingTheModelIsNotTheCandidates) {
+  // sampling jitter 2 ms, P 18, 1500 rpm, 3 000 samples, from speed_logs.py (tests/data/README.md):
+  // the jitter is accepted first, but its fit stops short of its optimum, so every candidate after
+  // it (a clock drift of 0 +- 0.2 ppm, an edge jitter of 0.002 deg, a counter that never wraps)
+  // gained about 95 of delta BIC by refitting the jitter: the gain is the refit's, not theirs
+  an::Observations obs;
+  {
+    rwtacho::io::CountLog log;
+    ASSERT_EQ(rwtacho::io::readCountLog(std::string(RWTACHO_TEST_DATA_DIR) + "/jitter_P18_1500rpm_3000.csv", log), "");
+    obs.pulsesPerRev = *log.pulsesPerRev;
+    obs.tsSec = *log.tsSec;
+    obs.t = log.t;
+    obs.counts = log.count;
+    obs.refRpm = log.refRpm;
+  }
+  const an::AnalysisResult r = diagnose(obs);
+  ASSERT_FALSE(r.steps.empty());
+  EXPECT_EQ(r.steps.front().added, "sampling_jitter") << r.verdict;
+  int refitOnly = 0;
+  for (std::size_t i = 1; i < r.steps.size(); ++i) {
+    EXPECT_EQ(r.steps[i].added, "") << "step " << i + 1 << ": " << r.verdict;
+    for (const auto& c : r.steps[i].candidates) {
+      refitOnly += c.notOwnGain ? 1 : 0;
+      if (c.notOwnGain) {
+        EXPECT_LE(c.ownDeltaBic, 10.0) << c.evidence;
+        EXPECT_GT(c.deltaBic, 10.0) << c.evidence;
+      }
+    }
+  }
+  EXPECT_GE(refitOnly, 1) << r.verdict;
+  // the better refit itself is kept: no effect, no parameter, a lower error
+  EXPECT_LT(r.final.meanNll, r.steps.front().errorAfter) << r.verdict;
+}
+
+TEST(Acceptance, ARareFailureAwayFromTheCentreIsScreenedWhereItLives) {
+  // 10 rpm, P 18: 0.3 pulses per sample over 20 000 samples; 16 pulses are lost, all outside the
+  // central 6 000 samples where a long log's candidates are screened. Before, every candidate
+  // gained nothing on the clean block and the log got no diagnosis.
+  const int p = 18;
+  const double rpm = 10.0;
+  const std::size_t n = 20'000;
+  std::mt19937_64 rng(11);
+  std::uniform_int_distribution<std::int64_t> pulse(1, static_cast<std::int64_t>(n * 3 / 10) - 1);
+  std::set<std::int64_t> dropped;
+  while (dropped.size() < 16) {
+    const std::int64_t j = pulse(rng);
+    const std::size_t s = sampleOfPulse(p, rpm, j, 3.7);
+    if (s < 7'000 || s > 13'000) {
+      dropped.insert(j);
+    }
+  }
+  const an::AnalysisResult r = diagnose(missedLog(p, rpm, n, dropped, 3.7));
+  EXPECT_TRUE(r.failure) << r.verdict;
+  EXPECT_EQ(r.missingEffect, "missed_pulses") << r.verdict;
+}
+
+TEST(Acceptance, AFewSlipsSharingAPulseByChanceAreStillRandom) {
+  // 10 rpm, P 36, 20 000 samples: 25 pulses lost at random times, 5 of them the same pulse of the
+  // 36. By chance alone some pulse gets 5 of 25 about once in 40 logs (the Poisson tail of 5 at a
+  // mean of 0.69, times 36); the normal score test made it z = 7 and called the loss tied to that
+  // pulse. The exact tail does not contradict "at random".
+  const int p = 36;
+  const double rpm = 10.0;
+  const std::size_t n = 20'000;
+  std::mt19937_64 rng(5);
+  std::uniform_int_distribution<std::int64_t> pulse(1, static_cast<std::int64_t>(n * 6 / 10) - 1);
+  std::set<std::int64_t> dropped;
+  int onEight = 0;
+  while (dropped.size() < 25) {
+    const std::int64_t j = pulse(rng);
+    const bool eight = j % p == 8;
+    if (dropped.count(j) != 0 || (eight ? onEight >= 5 : dropped.size() - onEight >= 20)) {
+      continue;
+    }
+    dropped.insert(j);
+    onEight += eight ? 1 : 0;
+  }
+  while (onEight < 5) {
+    const std::int64_t j = (pulse(rng) / p) * p + 8;
+    if (j > 0 && dropped.insert(j).second) {
+      ++onEight;
+    }
+  }
+  const an::AnalysisResult r = diagnose(missedLog(p, rpm, n, dropped, 3.7));
+  EXPECT_EQ(r.missingEffect, "missed_pulses") << r.verdict;
+  const an::Candidate* mp = candidate(r, "missed_pulses");
+  ASSERT_NE(mp, nullptr);
+  EXPECT_FALSE(mp->contradicted) << mp->evidence;
 }
