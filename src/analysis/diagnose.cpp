@@ -958,10 +958,17 @@ std::string analyzeOnce(const Observations& obs, const AnalyzeOptions& opt, Anal
         std::stable_sort(tried.begin(), tried.end(),
                          [](const Tried& a, const Tried& b) { return a.c.deltaBic > b.c.deltaBic; });
         std::size_t refit = 0;
+        // the runner-up is compared with the best's screened figure, not its refitted one: a
+        // refitted figure is the whole log's, the runner-up's the block's scaled up, and where the
+        // failure is heavier on the block than elsewhere the two differ by far more than the
+        // candidates do (two jitters that fit the block equally, 2 000 apart on the whole log's
+        // scale); and with the refitted figure when that is lower (a best whose whole-log fit
+        // gains less than its block promised leaves room for the runner-up)
+        const double bestScreened = tried.empty() ? 0.0 : tried.front().c.deltaBic;
         for (std::size_t i = 0; i < tried.size() && i < 2; ++i) {
-          // the runner-up's test reads the best's refitted figure: one refit after the other
           if (tried[i].c.deltaBic <= 0.0 ||
-              (i == 1 && tried[0].c.deltaBic - tried[1].c.deltaBic > 2.0 * opt.acceptDeltaBic * scaleUp)) {
+              (i == 1 && std::min(bestScreened, tried[0].c.deltaBic) - tried[1].c.deltaBic >
+                             2.0 * opt.acceptDeltaBic * scaleUp)) {
             break;
           }
           timer.report("step " + std::to_string(stepNo + 1) + ": refit " + tried[i].c.effect + " on the whole log");
