@@ -10,6 +10,7 @@ usage: test_cli_analyze.py RWTACHO_BINARY [TestClass.test_name ...]
 import json
 import math
 import os
+import random
 import shutil
 import subprocess
 import tempfile
@@ -230,25 +231,41 @@ class HandMade(Base):
         self.assertEqual(r.returncode, 0, r.stderr)
         self.assertIn("P = 24", r.stdout)
 
-    def test_hand_made_log_with_missing_pulses_named(self):
-        # an ideal 47 rpm wheel with a reference, and 1 % of its pulses dropped at fixed samples
+    def lost_pulse_log(self, name, drop):
+        # an ideal 47 rpm wheel with a reference, and a pulse dropped in the samples drop(i) picks
         counts = ideal_counts(18, 0.1, 47.0, 3000)
-        lost = 0
-        for i in range(0, 3000, 37):
-            if counts[i] > 0:
+        for i in range(3000):
+            if drop(i) and counts[i] > 0:
                 counts[i] -= 1
-                lost += 1
         lines = ["# pulses_per_rev: 18", "# ts: 0.1", "t,count,ref_rpm"]
         lines += ["%.1f,%d,47.0" % ((i + 1) * 0.1, c) for i, c in enumerate(counts)]
-        log = self.path("lost.csv")
+        log = self.path(name + ".csv")
         write(log, "\n".join(lines) + "\n")
-        js = self.path("lost.json")
+        js = self.path(name + ".json")
         r = run(["analyze", log, "--diagnose", "--json", js])
         self.assertEqual(r.returncode, 0, r.stderr)
         with open(js) as f:
-            d = json.load(f)
+            return json.load(f)
+
+    def test_hand_made_log_with_missing_pulses_named(self):
+        # missed pulses as the effect means them: each sample loses one with probability 1/37,
+        # drawn at random (a fixed seed), 1 % of the pulses
+        rng = random.Random(20261215)
+        d = self.lost_pulse_log("lost", lambda i: rng.random() < 1.0 / 37.0)
         self.assertEqual(d["missing_effect"], "missed_pulses", d["verdict"])
         self.assertLess(d["error_after"], d["error_before"])
+
+    def test_hand_made_log_with_pulses_dropped_at_fixed_samples_is_not_called_random(self):
+        # the same rate, but a pulse dropped in every 37th sample: a deterministic process, which
+        # missed_pulses' claim "at random" does not fit (issue 13: no catch-all acceptance)
+        d = self.lost_pulse_log("fixed", lambda i: i % 37 == 0)
+        self.assertIsNone(d["missing_effect"], d["verdict"])
+        self.assertIn("contradicts", d["verdict"])
+        c = [x for x in d["diagnosis"] if x["effect"] == "missed_pulses"]
+        self.assertEqual(len(c), 1)
+        self.assertFalse(c[0]["accepted"])
+        self.assertIn("CONTRADICTED", c[0]["evidence"])
+        self.assertIn("steady pace", c[0]["evidence"])
 
 
 class NothingRecordedIsLost(Base):
