@@ -19,19 +19,6 @@ namespace {
 
 int toPollMs(std::uint32_t timeoutUs) { return static_cast<int>((timeoutUs + 999U) / 1000U); }
 
-/// The kernel's frame for `frame`; false for a frame that cannot be sent (error flag, DLC or id
-/// out of range).
-bool toCanFrame(const hal::CanFrame& frame, can_frame& cf) {
-  if (frame.dlc > 8U || frame.error || (!frame.extended && frame.id > CAN_SFF_MASK) || frame.id > CAN_EFF_MASK) {
-    return false;
-  }
-  cf = can_frame{};
-  cf.can_id = frame.id | (frame.extended ? CAN_EFF_FLAG : 0U) | (frame.rtr ? CAN_RTR_FLAG : 0U);
-  cf.can_dlc = frame.dlc;
-  std::memcpy(cf.data, frame.data.data(), frame.dlc);
-  return true;
-}
-
 }  // namespace
 
 SocketCanPort::~SocketCanPort() { (void)close(); }
@@ -111,9 +98,6 @@ hal::HalStatus SocketCanPort::close() {
   }
   ::close(fd_);
   fd_ = -1;
-  rxCount_ = 0;  // frames taken from the closed socket are not handed out
-  rxNext_ = 0;
-  rxDrained_ = false;
   state_ = hal::CanBusState::Unknown;
   return hal::HalStatus::Ok;
 }
@@ -147,10 +131,13 @@ hal::HalStatus SocketCanPort::send(const hal::CanFrame& frame, std::uint32_t tim
   if (fd_ < 0) {
     return hal::HalStatus::NotStarted;
   }
-  can_frame cf{};
-  if (!toCanFrame(frame, cf)) {
+  if (frame.dlc > 8U || frame.error || (!frame.extended && frame.id > CAN_SFF_MASK) || frame.id > CAN_EFF_MASK) {
     return hal::HalStatus::InvalidArgument;
   }
+  can_frame cf{};
+  cf.can_id = frame.id | (frame.extended ? CAN_EFF_FLAG : 0U) | (frame.rtr ? CAN_RTR_FLAG : 0U);
+  cf.can_dlc = frame.dlc;
+  std::memcpy(cf.data, frame.data.data(), frame.dlc);
   for (int attempt = 0; attempt < 2; ++attempt) {
     const ssize_t n = ::write(fd_, &cf, sizeof cf);
     if (n == static_cast<ssize_t>(sizeof cf)) {
@@ -188,41 +175,6 @@ hal::HalStatus SocketCanPort::send(const hal::CanFrame& frame, std::uint32_t tim
   return hal::HalStatus::Timeout;
 }
 
-std::uint32_t SocketCanPort::sendBatch(const hal::CanFrame* frames, std::uint32_t count, std::uint32_t timeoutUs) {
-  std::uint32_t sent = 0U;
-  std::uint32_t i = 0U;
-  while (fd_ >= 0 && i < count) {  // each pass takes at least one frame
-    can_frame cf[kTxBatch];
-    iovec iov[kTxBatch];
-    mmsghdr m[kTxBatch];
-    unsigned n = 0U;
-    while (n < static_cast<unsigned>(kTxBatch) && i + n < count && toCanFrame(frames[i + n], cf[n])) {
-      iov[n] = iovec{&cf[n], sizeof cf[n]};
-      m[n] = mmsghdr{};
-      m[n].msg_hdr.msg_iov = &iov[n];
-      m[n].msg_hdr.msg_iovlen = 1;
-      ++n;
-    }
-    const int r = n > 0U ? ::sendmmsg(fd_, m, n, MSG_DONTWAIT) : 0;
-    if (r > 0) {
-      stats_.txFrames += static_cast<std::uint64_t>(r);
-      sent += static_cast<std::uint32_t>(r);
-      i += static_cast<std::uint32_t>(r);
-      if (state_ == hal::CanBusState::Down) {
-        state_ = hal::CanBusState::Active;  // the interface is back up
-      }
-      continue;
-    }
-    // frame i was not taken (not sendable, a full queue, an error): send() waits, retries and
-    // counts it exactly as a single send would
-    if (send(frames[i], timeoutUs) == hal::HalStatus::Ok) {
-      ++sent;
-    }
-    ++i;
-  }
-  return sent;
-}
-
 void SocketCanPort::onErrorFrame(const hal::CanFrame& f) {
   ++stats_.errorFrames;
   const std::uint32_t cls = f.id;
@@ -254,105 +206,73 @@ void SocketCanPort::onErrorFrame(const hal::CanFrame& f) {
   }
 }
 
-hal::HalStatus SocketCanPort::fillBatch() {
-  for (int k = 0; k < kRxBatch; ++k) {
-    rxIov_[k] = iovec{&rx_[k].cf, sizeof rx_[k].cf};
-    rxMsg_[k] = mmsghdr{};
-    rxMsg_[k].msg_hdr.msg_iov = &rxIov_[k];
-    rxMsg_[k].msg_hdr.msg_iovlen = 1;
-    rxMsg_[k].msg_hdr.msg_control = rx_[k].control;
-    rxMsg_[k].msg_hdr.msg_controllen = sizeof rx_[k].control;
-  }
-  rxCount_ = 0;
-  rxNext_ = 0;
-  const int n = ::recvmmsg(fd_, rxMsg_, kRxBatch, MSG_DONTWAIT, nullptr);
-  if (n > 0) {
-    rxCount_ = n;
-    rxDrained_ = n < kRxBatch;
-    return hal::HalStatus::Ok;
-  }
-  const int e = n < 0 ? errno : EAGAIN;
-  if (e == EAGAIN || e == EWOULDBLOCK) {
-    return hal::HalStatus::Timeout;
-  }
-  if (e == ENETDOWN) {
-    if (state_ != hal::CanBusState::Down) {
-      ++stats_.downEvents;
-    }
-    state_ = hal::CanBusState::Down;
-    return fail(hal::HalStatus::IoError, e, "the interface went down");
-  }
-  return fail(hal::HalStatus::IoError, e, "receive failed");
-}
-
-void SocketCanPort::takeFrame(int i, hal::CanFrame& frame) {
-  const can_frame& cf = rx_[i].cf;
-  msghdr& msg = rxMsg_[i].msg_hdr;
-  frame = hal::CanFrame{};
-  frame.timestampUs = 0U;
-  for (cmsghdr* c = CMSG_FIRSTHDR(&msg); c != nullptr; c = CMSG_NXTHDR(&msg, c)) {
-    if (c->cmsg_level == SOL_SOCKET && c->cmsg_type == SO_TIMESTAMPNS) {
-      timespec ts{};
-      std::memcpy(&ts, CMSG_DATA(c), sizeof ts);
-      frame.timestampUs =
-          static_cast<std::uint64_t>(ts.tv_sec) * 1000000U + static_cast<std::uint64_t>(ts.tv_nsec) / 1000U;
-    } else if (c->cmsg_level == SOL_SOCKET && c->cmsg_type == SO_RXQ_OVFL) {
-      std::uint32_t drops = 0U;
-      std::memcpy(&drops, CMSG_DATA(c), sizeof drops);
-      stats_.rxDropped = drops;
-    }
-  }
-  frame.error = (cf.can_id & CAN_ERR_FLAG) != 0U;
-  frame.extended = (cf.can_id & CAN_EFF_FLAG) != 0U;
-  frame.rtr = (cf.can_id & CAN_RTR_FLAG) != 0U;
-  frame.id = cf.can_id & (frame.extended || frame.error ? CAN_EFF_MASK : CAN_SFF_MASK);
-  if (frame.error) {
-    frame.id = cf.can_id & CAN_ERR_MASK;
-  }
-  frame.dlc = cf.can_dlc > 8U ? 8U : cf.can_dlc;
-  std::memcpy(frame.data.data(), cf.data, frame.dlc);
-}
-
 hal::HalStatus SocketCanPort::receive(hal::CanFrame& frame, std::uint32_t timeoutUs) {
   if (fd_ < 0) {
     return hal::HalStatus::NotStarted;
   }
-  // bounded: a batch of short reads (CAN FD frames, not enabled here) is skipped, then one poll
-  for (int attempt = 0; attempt < 2 * kRxBatch + 2; ++attempt) {
-    if (rxNext_ >= rxCount_) {
-      if (rxDrained_ && timeoutUs == 0U) {
-        rxDrained_ = false;  // the queue was empty at the last call: no call to learn it again
+  for (int attempt = 0; attempt < 2; ++attempt) {
+    can_frame cf{};
+    iovec iov{&cf, sizeof cf};
+    alignas(cmsghdr) char control[CMSG_SPACE(sizeof(timespec)) + CMSG_SPACE(sizeof(std::uint32_t))];
+    msghdr msg{};
+    msg.msg_iov = &iov;
+    msg.msg_iovlen = 1;
+    msg.msg_control = control;
+    msg.msg_controllen = sizeof control;
+    const ssize_t n = ::recvmsg(fd_, &msg, 0);
+    if (n < 0) {
+      const int e = errno;
+      if (e == EAGAIN || e == EWOULDBLOCK) {
+        if (attempt == 0 && timeoutUs > 0U) {
+          pollfd p{fd_, POLLIN, 0};
+          const int r = ::poll(&p, 1, toPollMs(timeoutUs));
+          if (r > 0) {
+            continue;
+          }
+          if (r < 0 && errno != EINTR) {
+            return fail(hal::HalStatus::IoError, errno, "poll failed");
+          }
+        }
         return hal::HalStatus::Timeout;
       }
-      rxDrained_ = false;
-      const hal::HalStatus s = fillBatch();
-      if (s == hal::HalStatus::Timeout) {
-        if (timeoutUs == 0U || attempt > 0) {
-          return hal::HalStatus::Timeout;
+      if (e == ENETDOWN) {
+        if (state_ != hal::CanBusState::Down) {
+          ++stats_.downEvents;
         }
-        pollfd p{fd_, POLLIN, 0};
-        const int r = ::poll(&p, 1, toPollMs(timeoutUs));
-        if (r < 0 && errno != EINTR) {
-          return fail(hal::HalStatus::IoError, errno, "poll failed");
-        }
-        if (r <= 0) {
-          return hal::HalStatus::Timeout;
-        }
-        timeoutUs = 0U;  // woken: take what is there, wait no more
-        continue;
+        state_ = hal::CanBusState::Down;
+        return fail(hal::HalStatus::IoError, e, "the interface went down");
       }
-      if (s != hal::HalStatus::Ok) {
-        return s;
-      }
+      return fail(hal::HalStatus::IoError, e, "receive failed");
     }
-    const int i = rxNext_++;
-    if (rxMsg_[i].msg_len != sizeof rx_[i].cf) {
+    if (n != static_cast<ssize_t>(sizeof cf)) {
       continue;  // a CAN FD frame on an FD-enabled socket (not enabled here) or a short read
     }
     if (state_ == hal::CanBusState::Down) {
       state_ = hal::CanBusState::Active;  // frames flow again: the interface is back up
     }
-    takeFrame(i, frame);
+    frame = hal::CanFrame{};
+    frame.timestampUs = 0U;
+    for (cmsghdr* c = CMSG_FIRSTHDR(&msg); c != nullptr; c = CMSG_NXTHDR(&msg, c)) {
+      if (c->cmsg_level == SOL_SOCKET && c->cmsg_type == SO_TIMESTAMPNS) {
+        timespec ts{};
+        std::memcpy(&ts, CMSG_DATA(c), sizeof ts);
+        frame.timestampUs =
+            static_cast<std::uint64_t>(ts.tv_sec) * 1000000U + static_cast<std::uint64_t>(ts.tv_nsec) / 1000U;
+      } else if (c->cmsg_level == SOL_SOCKET && c->cmsg_type == SO_RXQ_OVFL) {
+        std::uint32_t drops = 0U;
+        std::memcpy(&drops, CMSG_DATA(c), sizeof drops);
+        stats_.rxDropped = drops;
+      }
+    }
+    frame.error = (cf.can_id & CAN_ERR_FLAG) != 0U;
+    frame.extended = (cf.can_id & CAN_EFF_FLAG) != 0U;
+    frame.rtr = (cf.can_id & CAN_RTR_FLAG) != 0U;
+    frame.id = cf.can_id & (frame.extended || frame.error ? CAN_EFF_MASK : CAN_SFF_MASK);
+    if (frame.error) {
+      frame.id = cf.can_id & CAN_ERR_MASK;
+    }
+    frame.dlc = cf.can_dlc > 8U ? 8U : cf.can_dlc;
+    std::memcpy(frame.data.data(), cf.data, frame.dlc);
     ++stats_.rxFrames;
     if (frame.error) {
       onErrorFrame(frame);

@@ -29,7 +29,7 @@ work="$build/can-vm"
 rm -rf "$work" && mkdir -p "$work"
 scripts/vm/make-initramfs.sh "$kdir" "$work/initramfs.cpio.gz" tests/vm "$rwtacho"
 rc=0
-scripts/vm/boot.sh "$kdir" "$work/initramfs.cpio.gz" "$work/out" "${RWTACHO_VM_TIMEOUT:-420}" || rc=1
+scripts/vm/boot.sh "$kdir" "$work/initramfs.cpio.gz" "$work/out" "${RWTACHO_VM_TIMEOUT:-300}" || rc=1
 # Host-side checks of what the guest recorded (independent decoders: python-can, canmatrix).
 for check in tests/vm/host/*.sh; do
   [[ -e $check ]] || continue

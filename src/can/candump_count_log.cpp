@@ -6,7 +6,6 @@
 #include <fstream>
 
 #include "rwtacho/can/candump_log.hpp"
-#include "rwtacho/can/sample_boundaries.hpp"
 #include "rwtacho/can/signal_codec.hpp"
 #include "rwtacho/can/telemetry_frames.hpp"
 #include "rwtacho/core/telemetry.hpp"
@@ -16,7 +15,7 @@ namespace rwtacho::can {
 
 namespace {
 
-std::string decodeCandump(io::LineReader& in, const std::string& name, BoundaryMode mode, io::CountLog& out) {
+std::string decodeCandump(io::LineReader& in, const std::string& name, io::CountLog& out) {
   out = io::CountLog{};
   TelemetryAssembler tel;
   std::uint64_t lines = 0, fdFrames = 0, foreign = 0, badDlc = 0, errorFrames = 0, configFrames = 0;
@@ -25,11 +24,13 @@ std::string decodeCandump(io::LineReader& in, const std::string& name, BoundaryM
   bool haveConfig = false, haveSample = false;
   std::uint32_t lastIndex = 0;
   std::uint64_t sampleNo = 0;  // sample_index unwrapped (it wraps at 2^32): times keep increasing
-  std::uint64_t setNo = 0;     // the same for every set (rows or not)
   std::uint32_t lastRxDropped = 0, lastBad = 0, lastWheelLost = 0;
   std::vector<double> avgRpm, status, bandLo, bandHi, nodeFlags, estRpm, estUnc, missing, spurious, faultIndex;
-  std::vector<double> offsetUs, wheelFrames, nodeCount;  // TEL_TIMING (version 3); NaN: not known
-  std::vector<SetBoundary> sets;                         // every completed set, in log order: where its boundary was
+  std::vector<double> offsetUs, offsetBefore, wheelFrames, nominal;  // TEL_TIMING (version 3); NaN: not known
+  std::uint64_t timed = 0, offPeriod = 0;
+  bool haveSet = false;
+  std::uint32_t lastSetIndex = 0;
+  double lastSetOffset = 0.0;
   std::uint64_t lineNo = 0;
   std::string line;
   std::string readErr;
@@ -97,35 +98,14 @@ std::string decodeCandump(io::LineReader& in, const std::string& name, BoundaryM
     lastRxDropped = s.node.rxDropped;
     lastBad = s.node.badFrames;
     lastWheelLost = s.node.wheelFramesLost;
-    // the boundary as it happened (version-3 sets that say it is known); a version-4 set's
-    // TEL_EDGES describes the tick of an earlier set
-    SetBoundary b;
-    b.rawIndex = s.tel.sampleIndex;
-    setNo = sets.empty() ? s.tel.sampleIndex
-                         : setNo + static_cast<std::uint64_t>(static_cast<std::int64_t>(
-                                       static_cast<std::int32_t>(s.tel.sampleIndex - sets.back().rawIndex)));
-    b.index = setNo;
-    b.count = static_cast<std::int64_t>(s.tel.count);
-    b.timed = s.version >= 3U && (s.node.nodeFlags & node_flag::kBoundaryTimed) != 0U;
-    b.offsetUs = static_cast<double>(s.node.boundaryOffsetUs);
-    b.edgeUs = s.node.boundaryEdgeUs;
-    b.seq = s.seq;
-    if (s.version >= 4U && s.node.edgesAge >= 1U) {
-      // TEL_EDGES: the tick of the set `age` sets earlier (by sequence number) on the wheel's clock
-      const auto target = static_cast<std::uint8_t>(s.seq - s.node.edgesAge);
-      for (std::size_t back = 1U; back <= tel_edges::kMaxAge && back <= sets.size(); ++back) {
-        SetBoundary& then = sets[sets.size() - back];
-        if (then.seq == target) {
-          then.hasInstant = true;
-          then.instantUs = s.node.tickInstantUs;
-          then.step = s.node.tickStep;
-          then.beforeUs = s.node.edgeBeforeUs;
-          then.afterUs = s.node.edgeAfterUs;
-          break;
-        }
-      }
-    }
-    sets.push_back(b);
+    // the boundary as it happened (version-3 sets that say it is known), and the one before
+    // this sample's count (the previous set's, whether or not that set became a sample)
+    const bool isTimed = s.version >= 3U && (s.node.nodeFlags & node_flag::kBoundaryTimed) != 0U;
+    const double offset = isTimed ? static_cast<double>(s.node.boundaryOffsetUs) : std::nan("");
+    const double before = haveSet && s.tel.sampleIndex - lastSetIndex == 1U ? lastSetOffset : std::nan("");
+    haveSet = true;
+    lastSetIndex = s.tel.sampleIndex;
+    lastSetOffset = offset;
     if ((s.tel.status & core::status::kCountValid) == 0U) {
       ++notValid;
       continue;
@@ -141,8 +121,8 @@ std::string decodeCandump(io::LineReader& in, const std::string& name, BoundaryM
     sampleNo = haveSample ? sampleNo + static_cast<std::uint32_t>(s.tel.sampleIndex - lastIndex) : s.tel.sampleIndex;
     haveSample = true;
     lastIndex = s.tel.sampleIndex;
-    sets.back().isRow = true;
-    sets.back().index = sampleNo;
+    out.t.push_back(static_cast<double>(sampleNo));  // scaled by Ts below
+    out.count.push_back(static_cast<std::int64_t>(s.tel.count));
     avgRpm.push_back(static_cast<double>(s.tel.avgSpeedRpmQ16) / 65536.0);
     status.push_back(static_cast<double>(s.tel.status));
     bandLo.push_back(static_cast<double>(s.tel.bandLo));
@@ -154,9 +134,10 @@ std::string decodeCandump(io::LineReader& in, const std::string& name, BoundaryM
     missing.push_back(static_cast<double>(s.tel.missingPulses));
     spurious.push_back(static_cast<double>(s.tel.spuriousEdges));
     faultIndex.push_back(s.tel.pulseFaultKind == 0U ? -1.0 : static_cast<double>(s.tel.pulseFaultIndex));
-    offsetUs.push_back(sets.back().timed ? sets.back().offsetUs : std::nan(""));
+    timed += isTimed ? 1U : 0U;
+    offsetUs.push_back(offset);
+    offsetBefore.push_back(before);
     wheelFrames.push_back(s.version >= 3U ? static_cast<double>(s.node.wheelFrames) : std::nan(""));
-    nodeCount.push_back(static_cast<double>(s.tel.count));
   }
   if (!readErr.empty()) {
     return readErr;  // a line beyond the reader's bound, a read error
@@ -164,62 +145,69 @@ std::string decodeCandump(io::LineReader& in, const std::string& name, BoundaryM
   if (lines == 0U) {
     return name + ": empty candump log";
   }
-  if (nodeCount.empty()) {
-    return name + ": no complete flight-node telemetry set (TEL_SAMPLE..TEL_EDGES, ids 0x202..0x2B2) in " +
+  if (out.t.empty()) {
+    return name + ": no complete flight-node telemetry set (TEL_SAMPLE..TEL_TIMING, ids 0x202..0x2A2) in " +
            std::to_string(lines) + " frames";
   }
-  if (!haveConfig) {
+  if (haveConfig) {
+    out.pulsesPerRev = static_cast<int>(p);
+    out.tsSec = static_cast<double>(tsUs) * 1e-6;
+    // t: the sample boundary as it happened where the telemetry says it (the tick's nominal
+    // instant plus TEL_TIMING's offset: where the latched total was read), else the nominal one;
+    // t_nominal keeps the tick's. A count whose two boundaries are less than Ts/2 or more than
+    // 3 Ts/2 apart (a stall moved one of them that far) is not a count per Ts, as a count that
+    // spans several periods is not: it is left out and counted.
+    const double ts = *out.tsSec;
+    std::vector<char> keep(out.t.size(), 1);
+    double lastT = -1e300;
+    for (std::size_t i = 0; i < out.t.size(); ++i) {
+      const double tick = out.t[i] * ts;
+      const double at = std::isnan(offsetUs[i]) ? tick : tick + offsetUs[i] * 1e-6;
+      const double span =
+          std::isnan(offsetUs[i]) || std::isnan(offsetBefore[i]) ? ts : ts + (offsetUs[i] - offsetBefore[i]) * 1e-6;
+      if (span < 0.5 * ts || span > 1.5 * ts || at <= lastT) {
+        keep[i] = 0;
+        ++offPeriod;
+        continue;
+      }
+      lastT = at;
+      out.t[i] = at;
+      nominal.push_back(tick);
+    }
+    auto prune = [&](auto& v) {
+      std::size_t k = 0;
+      for (std::size_t i = 0; i < v.size(); ++i) {
+        if (keep[i] != 0) {
+          v[k++] = v[i];
+        }
+      }
+      v.resize(k);
+    };
+    prune(out.t);
+    prune(out.count);
+    for (auto* v : {&avgRpm, &status, &bandLo, &bandHi, &nodeFlags, &estRpm, &estUnc, &missing, &spurious, &faultIndex,
+                    &offsetUs, &wheelFrames}) {
+      prune(*v);
+    }
+    if (out.t.empty()) {
+      return name + ": no telemetry set whose sample spans one period (" + std::to_string(offPeriod) +
+             " with boundaries too far from their ticks)";
+    }
+    out.metadata["pulses_per_rev"] = std::to_string(p);
+    char buf[32];
+    std::snprintf(buf, sizeof buf, "%.6f", *out.tsSec);
+    out.metadata["ts"] = buf;
+  } else {
     return name + ": no FSW_CONFIG frame (id 0x292): the log does not say P and Ts";
   }
-  out.pulsesPerRev = static_cast<int>(p);
-  out.tsSec = static_cast<double>(tsUs) * 1e-6;
-  // t and count: where each sample's boundaries were (can/sample_boundaries.hpp); t_nominal
-  // keeps the tick's instant, node_count the node's own count
-  const PlacedSamples placed = placeSamples(sets, *out.tsSec, mode);
-  std::vector<double> nominal;
-  for (const SetBoundary& b : sets) {
-    if (b.isRow) {
-      nominal.push_back(static_cast<double>(b.index) * *out.tsSec);
-    }
-  }
-  out.t = placed.t;
-  out.count = placed.count;
-  auto prune = [&](auto& v) {
-    std::size_t k = 0;
-    for (std::size_t i = 0; i < v.size(); ++i) {
-      if (placed.keep[i] != 0) {
-        v[k++] = v[i];
-      }
-    }
-    v.resize(k);
-  };
-  prune(out.t);
-  prune(out.count);
-  for (auto* v : {&avgRpm, &status, &bandLo, &bandHi, &nodeFlags, &estRpm, &estUnc, &missing, &spurious, &faultIndex,
-                  &nominal, &offsetUs, &wheelFrames, &nodeCount}) {
-    prune(*v);
-  }
-  if (out.t.empty()) {
-    return placed.grid ? name + ": no telemetry set whose count is exact at its tick on the wheel's clock (" +
-                             std::to_string(placed.offGrid) +
-                             " not: the edges next to the latched totals not known; decode with the boundaries "
-                             "as received instead)"
-                       : name + ": no telemetry set whose sample spans one period (" +
-                             std::to_string(placed.offPeriod) + " with boundaries too far from their ticks)";
-  }
-  out.metadata["pulses_per_rev"] = std::to_string(p);
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.6f", *out.tsSec);
-  out.metadata["ts"] = buf;
   out.extraColumns = {
       "avg_rpm",         "status",         "band_lo",        "band_hi",           "node_flags", "est_rpm",
       "est_uncertainty", "missing_pulses", "spurious_edges", "pulse_fault_index", "t_nominal",  "boundary_offset_us",
-      "wheel_frames",    "node_count"};
-  out.extra = {avgRpm,  status,   bandLo,     bandHi,  nodeFlags, estRpm,      estUnc,
-               missing, spurious, faultIndex, nominal, offsetUs,  wheelFrames, nodeCount};
+      "wheel_frames"};
+  out.extra = {avgRpm,  status,   bandLo,     bandHi,  nodeFlags, estRpm,     estUnc,
+               missing, spurious, faultIndex, nominal, offsetUs,  wheelFrames};
   auto meta = [&](const char* k, std::uint64_t v) { out.metadata[k] = std::to_string(v); };
   out.metadata["source"] = "candump";
-  out.metadata["can_boundaries"] = placed.grid ? "grid" : "received";
   meta("can_frames", lines);
   meta("can_telemetry_sets", tel.complete());
   meta("can_telemetry_sets_lost", tel.sets().lost());
@@ -235,19 +223,8 @@ std::string decodeCandump(io::LineReader& in, const std::string& name, BoundaryM
   meta("can_other_frames", foreign);
   meta("can_config_frames", configFrames);
   meta("can_cut_last_line", cutLastLine);
-  if (placed.grid) {
-    meta("can_boundaries_exact", placed.boundariesExact);
-    meta("can_boundaries_off_line", placed.boundariesMoved);
-    meta("can_samples_off_grid", placed.offGrid);
-    meta("can_counts_corrected", placed.countsCorrected);
-    std::snprintf(buf, sizeof buf, "%.1f", placed.clockOffsetUs);
-    out.metadata["can_wheel_clock_offset_us"] = buf;
-    std::snprintf(buf, sizeof buf, "%.2f", placed.clockRatePpm);
-    out.metadata["can_wheel_clock_rate_ppm"] = buf;
-  } else {
-    meta("can_boundaries_timed", placed.boundariesTimed);
-    meta("can_samples_off_period", placed.offPeriod);
-  }
+  meta("can_boundaries_timed", timed);
+  meta("can_samples_off_period", offPeriod);
   meta("fsw_rx_dropped", lastRxDropped);
   meta("fsw_bad_frames", lastBad);
   meta("fsw_wheel_frames_lost", lastWheelLost);
@@ -256,13 +233,12 @@ std::string decodeCandump(io::LineReader& in, const std::string& name, BoundaryM
 
 }  // namespace
 
-std::string countLogFromCandump(const std::string& text, const std::string& name, io::CountLog& out,
-                                BoundaryMode mode) {
+std::string countLogFromCandump(const std::string& text, const std::string& name, io::CountLog& out) {
   io::LineReader in(text);
-  return decodeCandump(in, name, mode, out);
+  return decodeCandump(in, name, out);
 }
 
-std::string readCountLogAnyFormat(const std::string& path, io::CountLog& out, BoundaryMode mode) {
+std::string readCountLogAnyFormat(const std::string& path, io::CountLog& out) {
   std::ifstream in(path, std::ios::binary);
   if (!in) {
     return io::readCountLog(path, out);  // its own "cannot open" message
@@ -280,7 +256,7 @@ std::string readCountLogAnyFormat(const std::string& path, io::CountLog& out, Bo
     return io::readCountLog(path, out);
   }
   io::LineReader lines(f);
-  const std::string err = decodeCandump(lines, path, mode, out);
+  const std::string err = decodeCandump(lines, path, out);
   std::fclose(f);
   return err;
 }

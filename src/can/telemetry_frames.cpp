@@ -86,11 +86,6 @@ const TelemetryBinding kBindings[] = {
     bind<Node<&NodeCounters::boundaryOffsetUs>>(tel_timing::kBoundaryOffset),
     bind<Node<&NodeCounters::boundaryEdgeUs>>(tel_timing::kBoundaryEdgeTime),
     bind<Node<&NodeCounters::wheelFrames>>(tel_timing::kWheelFrames),
-    bind<Node<&NodeCounters::tickInstantUs>>(tel_edges::kTickInstant),
-    bind<Node<&NodeCounters::tickStep>>(tel_edges::kTickStep),
-    bind<Node<&NodeCounters::edgesAge>>(tel_edges::kAge),
-    bind<Node<&NodeCounters::edgeBeforeUs>>(tel_edges::kEdgeBefore),
-    bind<Node<&NodeCounters::edgeAfterUs>>(tel_edges::kEdgeAfter),
 };
 
 int partOf(Msg m) {
@@ -104,9 +99,9 @@ int partOf(Msg m) {
 
 }  // namespace
 
-const Msg kTelemetryParts[kTelemetryFrames] = {Msg::TelSample,   Msg::TelSpeed,  Msg::TelBand,     Msg::TelStatus,
-                                               Msg::TelCounters, Msg::TelFaults, Msg::TelEstimate, Msg::TelPulse,
-                                               Msg::TelTiming,   Msg::TelEdges};
+const Msg kTelemetryParts[kTelemetryFrames] = {Msg::TelSample,   Msg::TelSpeed,    Msg::TelBand,
+                                               Msg::TelStatus,   Msg::TelCounters, Msg::TelFaults,
+                                               Msg::TelEstimate, Msg::TelPulse,    Msg::TelTiming};
 
 const TelemetryBinding* telemetryBinding(const SignalDef& s) {
   for (const TelemetryBinding& b : kBindings) {

@@ -50,17 +50,6 @@ std::uint64_t monotonicUs() {
   return static_cast<std::uint64_t>(ts.tv_sec) * 1000000U + static_cast<std::uint64_t>(ts.tv_nsec) / 1000U;
 }
 
-bool realtimeOffsetUs(std::uint64_t& out) {
-  const std::uint64_t before = monotonicUs();
-  const std::uint64_t real = realtimeUs();
-  const std::uint64_t after = monotonicUs();
-  if (after - before > kOffsetBracketUs || real < after) {
-    return false;
-  }
-  out = real - (before + (after - before) / 2U);
-  return true;
-}
-
 std::uint64_t realtimeUs() {
   timespec ts{};
   ::clock_gettime(CLOCK_REALTIME, &ts);

@@ -20,11 +20,6 @@ std::uint64_t readTimer(int fd);
 std::uint64_t monotonicUs();
 /// CLOCK_REALTIME (the clock of the kernel's SO_TIMESTAMPNS receive timestamps), microseconds.
 std::uint64_t realtimeUs();
-/// CLOCK_REALTIME - CLOCK_MONOTONIC, us, from a realtime read bracketed by two monotonic reads;
-/// false when the bracket took more than kOffsetBracketUs (the process was descheduled between
-/// the reads: a VM stall of 10 ms there made the difference 10 ms too large).
-inline constexpr std::uint64_t kOffsetBracketUs = 100U;
-bool realtimeOffsetUs(std::uint64_t& out);
 /// Installs SIGINT/SIGTERM handlers that set the flag stopRequested() reads.
 /// CPU time this process used so far (getrusage: user + system), microseconds.
 std::uint64_t cpuTimeUs();

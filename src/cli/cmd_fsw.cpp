@@ -12,7 +12,6 @@
 // transmit queue, the interface going down and up.
 #include <array>
 #include <cmath>
-#include <cstdint>
 #include <cstdio>
 #include <poll.h>
 #include <sched.h>
@@ -22,12 +21,10 @@
 #include "can_node.hpp"
 #include "commands.hpp"
 #include "rwtacho/can/edge_events.hpp"
-#include "rwtacho/can/edge_neighbours.hpp"
 #include "rwtacho/can/sequence.hpp"
 #include "rwtacho/can/signal_codec.hpp"
 #include "rwtacho/can/telemetry_frames.hpp"
 #include "rwtacho/can/tick_timing.hpp"
-#include "rwtacho/can/wheel_clock.hpp"
 #include "rwtacho/core/capture_path.hpp"
 #include "rwtacho/core/edge_ring.hpp"
 #include "rwtacho/core/pulse_counter.hpp"
@@ -67,20 +64,6 @@ struct FswNode {
   std::uint64_t totalFrameUs = 0U;
   std::uint32_t totalEdgeUs = 0U;
   std::uint32_t wheelFramesThisSample = 0U;
-  // TEL_EDGES: the wheel-clock times of recent edges by number, the wheel's clock against the
-  // node's, and the previous tick's instant on it with the total that tick latched
-  can::KnownEdges knownEdges;
-  can::WheelClock wheelClock;
-  struct PastTick {
-    bool valid;
-    std::uint32_t instantUs, total, edgeUs;  ///< the instant the node took, the total it latched
-  };
-  std::array<PastTick, can::tel_edges::kMaxAge + 1U> pastTicks{};
-  std::uint32_t edgesAge = 1U;  ///< sets between a tick and its TEL_EDGES (about 80 ms)
-  static std::uint32_t edgesAgeFor(std::uint32_t periodUs) {
-    const std::uint32_t a = (80000U + periodUs - 1U) / periodUs;
-    return a < 1U ? 1U : a > can::tel_edges::kMaxAge ? can::tel_edges::kMaxAge : a;
-  }
   bool wheelSilent = false;
   std::uint64_t silentAfterUs = 50000U;
   // node counters and flags since the last sample
@@ -168,29 +151,19 @@ struct FswNode {
     if (!wheelPrimed) {
       wheelPrimed = true;
       lastWheelCount = count;
-      knownEdges.record(count, totalEdgeUs);
       return;
     }
     const std::uint32_t delta = count - lastWheelCount;  // wrapping difference
     lastWheelCount = count;
     if (delta >= 0x80000000U) {
       onWheelRestart(nowUs);  // the counter went backwards: the wheel electronics restarted
-      knownEdges.record(count, totalEdgeUs);
       return;
-    }
-    if (delta != 0U) {
-      knownEdges.record(count, totalEdgeUs);  // the time of the edge numbered by this total
-      wheelClock.observe(totalEdgeUs, nowUs);
     }
     reg += delta;
   }
 
-  void onWheelEdges(const hal::CanFrame& f, std::uint64_t nowUs) {
+  void onWheelEdges(const hal::CanFrame& f) {
     ++edgeFrames;
-    if (wheelPrimed) {
-      knownEdges.recordEvents(f, lastWheelCount);
-      wheelClock.observe(static_cast<std::uint32_t>(can::getUnsigned(f, can::wheel_edges::kEdgeTime)), nowUs);
-    }
     if (!useCapture || !wheelPrimed) {
       return;  // numbered against the register only once a counter frame said its total
     }
@@ -204,9 +177,6 @@ struct FswNode {
 
   void onWheelRestart(std::uint64_t) {
     ++wheelRestarts;
-    knownEdges.clear();  // its edge numbers and its clock start again
-    wheelClock.reset();
-    pastTicks = {};
     pendingFlags |= can::node_flag::kWheelRestarted;
     event(6U, task.telemetry().sampleIndex, static_cast<std::uint32_t>(wheelRestarts));
     wheelSeq.reset();
@@ -252,8 +222,6 @@ struct FswNode {
     }
     cfg = c;
     (void)task.configure(cfg);
-    edgesAge = edgesAgeFor(cfg.samplePeriodUs);
-    pastTicks = {};
     rearm = true;
     ack(code, f.data[0], can::cmd_ack::kAccepted);
     event(10U, task.telemetry().sampleIndex, 0U);
@@ -261,11 +229,8 @@ struct FswNode {
   }
   bool rearm = false;
   std::uint32_t receiveErrors = 0U;
-  std::uint64_t rtOffsetUs = 0U;  ///< CLOCK_REALTIME - CLOCK_MONOTONIC (can_node::realtimeOffsetUs)
-  bool rtOffsetKnown = false;
 
   void drainBus() {
-    std::uint64_t mono = 0U;
     for (int i = 0; i < 4096; ++i) {  // bounded: a flood cannot starve the sampling tick
       hal::CanFrame f{};
       const hal::HalStatus s = port.receive(f, 0U);
@@ -283,29 +248,11 @@ struct FswNode {
         }
         break;
       }
-      // the frame's kernel receive time (SO_TIMESTAMPNS, CLOCK_REALTIME) on the monotonic clock,
-      // through the clocks' difference read with nothing between the reads (refreshed per drain)
-      // "now" once per drain, again only for a frame received after it (the sanity check below)
-      if (i == 0) {
-        mono = can_node::monotonicUs();
-      } else if (rtOffsetKnown && f.timestampUs > rtOffsetUs && f.timestampUs - rtOffsetUs > mono) {
-        mono = can_node::monotonicUs();
-      }
-      if (i == 0 || !rtOffsetKnown) {
-        std::uint64_t o = 0U;
-        bool got = false;
-        for (int k = 0; k < 4 && !got; ++k) {
-          got = can_node::realtimeOffsetUs(o);
-        }
-        if (got) {
-          rtOffsetUs = o;
-          rtOffsetKnown = true;
-        }
-      }
-      const std::uint64_t offsetUs = rtOffsetUs;
-      const std::uint64_t now = rtOffsetKnown && f.timestampUs > offsetUs && f.timestampUs - offsetUs <= mono
-                                    ? f.timestampUs - offsetUs
-                                    : mono;
+      // the frame's kernel receive time (SO_TIMESTAMPNS, CLOCK_REALTIME) on the monotonic clock
+      const std::uint64_t mono = can_node::monotonicUs();
+      const std::uint64_t offsetUs = can_node::realtimeUs() - mono;
+      const std::uint64_t now =
+          f.timestampUs > offsetUs && f.timestampUs - offsetUs <= mono ? f.timestampUs - offsetUs : mono;
       const can::MessageDef* def = nullptr;
       const can::FrameCheck c = can::checkFrame(f, def);
       if (c == can::FrameCheck::ErrorFrame) {
@@ -324,7 +271,7 @@ struct FswNode {
       switch (def->msg) {
         case can::Msg::WheelCounter: onWheelCounter(f, now); break;
         case can::Msg::WheelHeartbeat: onWheelHeartbeat(f, now); break;
-        case can::Msg::WheelEdges: onWheelEdges(f, now); break;
+        case can::Msg::WheelEdges: onWheelEdges(f); break;
         case can::Msg::CmdFswClearFault:
         case can::Msg::CmdFswConfigure: onCommand(*def, f); break;
         default: break;  // other nodes' traffic (another flight node's telemetry, acks)
@@ -392,26 +339,13 @@ struct FswNode {
     counters.boundaryEdgeUs = totalEdgeUs;
     counters.wheelFrames = wheelFramesThisSample;
     wheelFramesThisSample = 0U;
-    // TEL_EDGES: the count at the instant on the wheel's clock of the tick `edgesAge` sets ago,
-    // from the edges known by now (a wheel frame late by up to that much still counts), then
-    // this tick's instant and total for later
-    const std::size_t slots = pastTicks.size();
-    const PastTick& then = pastTicks[(setsSent + slots - edgesAge) % slots];
-    const can::TickInstant ti = setsSent >= edgesAge && then.valid
-                                    ? knownEdges.countAt(then.instantUs, then.total, then.edgeUs)
-                                    : can::TickInstant{};
-    counters.tickInstantUs = ti.instantUs;
-    counters.tickStep = ti.step;
-    counters.edgesAge = edgesAge;
-    counters.edgeBeforeUs = ti.beforeUs;
-    counters.edgeAfterUs = ti.afterUs;
-    pastTicks[setsSent % slots] =
-        PastTick{wheelPrimed && wheelClock.known(), wheelClock.toWheel(expectedUs), lastWheelCount, totalEdgeUs};
     counters.nodeFlags = static_cast<std::uint16_t>(pendingFlags | (realtime ? can::node_flag::kRealtime : 0U) |
                                                     (wheelPrimed ? can::node_flag::kBoundaryTimed : 0U));
     std::array<hal::CanFrame, can::kTelemetryFrames> fr{};
     can::encodeTelemetry(t, counters, telSeq++, fr);
-    (void)port.sendBatch(fr.data(), static_cast<std::uint32_t>(fr.size()), 200U);  // one call for the set
+    for (const auto& f : fr) {
+      send(f);
+    }
     ++setsSent;
     pendingFlags = 0U;
     const std::uint32_t perSecond = cfg.samplePeriodUs >= 1000000U ? 1U : 1000000U / cfg.samplePeriodUs;
@@ -426,7 +360,7 @@ struct FswNode {
 
 int cmdFsw(int argc, char** argv) {
   std::optional<std::string> iface, summary;
-  std::optional<std::int64_t> pulses, window, counterPeriod, maxRpm, maxAccel, silentMs;
+  std::optional<std::int64_t> pulses, window, counterPeriod, maxRpm, silentMs;
   std::optional<double> ts, thetaE, duration;
   bool wantRealtime = false;
   std::optional<std::string> estimator;
@@ -443,8 +377,6 @@ int cmdFsw(int argc, char** argv) {
   ap.integer("--window", "N", "moving-average window (default 18)", window);
   ap.real("--theta-e", "DEG", "misplacement bound the monitor allows (default 1; 0: ideal tacho)", thetaE);
   ap.integer("--max-rpm", "RPM", "fastest the wheel can spin (default 10000)", maxRpm);
-  ap.integer("--max-accel", "RPM_PER_S",
-             "largest |dw/dt| the wheel can do: the monitor's drift allowance (default 100 rpm/s)", maxAccel);
   ap.integer("--counter-period-us", "US", "the wheel's WHEEL_COUNTER period (default 1000)", counterPeriod);
   std::optional<std::int64_t> tickTiming;
   ap.integer("--tick-timing-us", "US",
@@ -471,7 +403,6 @@ int cmdFsw(int argc, char** argv) {
     return usageError("fsw", "--ts must be in (0, 2] seconds");
   }
   n.cfg.samplePeriodUs = static_cast<std::uint32_t>(std::llround(tsSec * 1e6));
-  n.edgesAge = FswNode::edgesAgeFor(n.cfg.samplePeriodUs);
   n.cfg.windowSamples = static_cast<std::uint16_t>(window.value_or(18));
   const double th = thetaE.value_or(1.0);
   if (!(th >= 0.0 && th < 360.0)) {
@@ -480,12 +411,6 @@ int cmdFsw(int argc, char** argv) {
   n.cfg.thetaEMilliDeg = static_cast<std::uint32_t>(std::llround(th * 1000.0));
   n.cfg.tachoModel = th > 0.0 ? core::TachoModel::Nonuniform : core::TachoModel::Ideal;
   n.cfg.maxRpm = static_cast<std::uint32_t>(maxRpm.value_or(10000));
-  if (maxAccel && (*maxAccel < 0 || *maxAccel > UINT32_MAX)) {
-    return usageError("fsw", "--max-accel must be a non-negative number of rpm/s");
-  }
-  if (maxAccel) {
-    n.cfg.maxAccelRpmPerSec = static_cast<std::uint32_t>(*maxAccel);
-  }
   n.cfg.counterWidthBits = 32U;
   n.counterPeriodUs = static_cast<std::uint32_t>(counterPeriod.value_or(1000));
   n.tickTimingBoundUs =
@@ -535,29 +460,12 @@ int cmdFsw(int argc, char** argv) {
   const std::uint64_t endUs = duration ? n.startUs + static_cast<std::uint64_t>(*duration * 1e6) : 0U;
   n.sendHeartbeat();
   n.sendConfig();
-  // The bus is read at every tick (the freshest counter before the tick latches it) and in
-  // between at most every kBusReadPeriodUs: the frames' times are the kernel's receive
-  // timestamps, not the time they are read, so reading five frames at once costs no accuracy and
-  // saves four wake-ups (each a poll and a receive system call: the node's main cost per frame).
-  // Commands wait at most that long; the receive queue holds far more than a period's frames.
-  constexpr std::uint64_t kBusReadPeriodUs = 5000U;
-  std::uint64_t lastDrainUs = 0U;
-  for (std::uint64_t nowUs = can_node::monotonicUs(); !can_node::stopRequested() && (endUs == 0U || nowUs < endUs);
-       nowUs = can_node::monotonicUs()) {
-    const bool busDue = nowUs - lastDrainUs >= kBusReadPeriodUs;
-    // a negative descriptor is ignored by poll: until the bus is due, only the timer wakes the node
-    pollfd p[2] = {{tfd, POLLIN, 0}, {busDue ? n.port.eventDescriptor() : -1, POLLIN, 0}};
-    const std::uint64_t waitUs = busDue ? 200000U : kBusReadPeriodUs - (nowUs - lastDrainUs);
-    const timespec wait{0, static_cast<long>(waitUs * 1000U)};
-    const int r = ::ppoll(p, 2, &wait, nullptr);
-    if (r < 0) {
+  while (!can_node::stopRequested() && (endUs == 0U || can_node::monotonicUs() < endUs)) {
+    pollfd p[2] = {{tfd, POLLIN, 0}, {n.port.eventDescriptor(), POLLIN, 0}};
+    if (::poll(p, 2, 200) < 0) {
       continue;
     }
-    if (r == 0 && !busDue) {
-      continue;  // the bus is due now: poll it
-    }
     n.drainBus();  // the freshest counter before the tick latches it
-    lastDrainUs = can_node::monotonicUs();
     if (n.rearm) {
       n.rearm = false;
       can_node::rearmTimer(tfd, n.cfg.samplePeriodUs);

@@ -28,8 +28,7 @@ int cmdRecord(int argc, char** argv) {
   std::optional<std::int64_t> pulses;
   bool wheel = false;
   ArgParser ap("record",
-               "--out LOG [--can IFACE] [--duration S] | --decode LOG --out CSV [--boundaries MODE | --wheel --ts S "
-               "[--pulses-per-rev P]]",
+               "--out LOG [--can IFACE] [--duration S] | --decode LOG --out CSV [--wheel --ts S [--pulses-per-rev P]]",
                "Records every frame on IFACE in the candump -L format:\n"
                "  (1700000000.123456) vcan0 123#DEADBEEF\n"
                "(kernel receive time, CLOCK_REALTIME). With --decode, decodes such a log (the flight\n"
@@ -42,12 +41,6 @@ int cmdRecord(int argc, char** argv) {
   ap.real("--duration", "S", "stop after S seconds (default: at SIGINT/SIGTERM)", duration);
   ap.text("--decode", "LOG", "decode a recorded candump -L log instead of recording", decode);
   ap.flag("--wheel", "with --decode: count log from the WHEEL_COUNTER frames, not the telemetry", wheel);
-  std::optional<std::string> boundaries;
-  ap.text("--boundaries", "MODE",
-          "with --decode: auto (default: a version-4 log's counts exact at their ticks on the wheel's clock, the "
-          "others left out; older logs as received) or received (every count the node sent, each boundary at the "
-          "receive time of the total it latched)",
-          boundaries);
   ap.real("--ts", "S", "with --wheel: sampling period of the count log, seconds of the wheel's clock", wheelTs);
   ap.integer("--pulses-per-rev", "P", "with --wheel: P (default: the log's FSW_CONFIG)", pulses);
   switch (ap.parse(argc, argv, 2)) {
@@ -63,9 +56,6 @@ int cmdRecord(int argc, char** argv) {
   }
   if (wheel && !(wheelTs && *wheelTs > 0.0)) {
     return usageError("record", "--wheel needs --ts S > 0");
-  }
-  if (boundaries && (!decode || wheel || (*boundaries != "auto" && *boundaries != "received"))) {
-    return usageError("record", "--boundaries auto|received goes with --decode of the telemetry");
   }
   if ((wheelTs || pulses) && !wheel) {
     return usageError("record", "--ts and --pulses-per-rev go with --wheel");
@@ -91,9 +81,7 @@ int cmdRecord(int argc, char** argv) {
       err = can::countLogFromWheelFrames(lines, *decode, o, log);
       std::fclose(in);
     } else {
-      err = can::readCountLogAnyFormat(
-          *decode, log,
-          boundaries.value_or("auto") == "received" ? can::BoundaryMode::Received : can::BoundaryMode::Auto);
+      err = can::readCountLogAnyFormat(*decode, log);
     }
     if (!err.empty()) {
       std::fprintf(stderr, "rwtacho record: error: %s\n", err.c_str());

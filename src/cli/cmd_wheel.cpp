@@ -162,9 +162,7 @@ int cmdWheel(int argc, char** argv) {
       continue;
     }
     hal::CanFrame in{};
-    // commands only when the socket has some: a receive that finds nothing is a system call per
-    // timer period for nothing (a quarter of the wheel's calls at 1 kHz)
-    while ((p[1].revents & (POLLIN | POLLERR)) != 0 && port.receive(in, 0U) == hal::HalStatus::Ok) {
+    while (port.receive(in, 0U) == hal::HalStatus::Ok) {
       const can::MessageDef* def = nullptr;
       if (can::checkFrame(in, def) != can::FrameCheck::Ok) {
         continue;

@@ -15,8 +15,6 @@ add_executable(can_tests
   test_dbc.cpp
   test_tick_timing.cpp
   test_edge_events.cpp
-  test_edge_neighbours.cpp
-  test_sample_boundaries.cpp
 )
 target_link_libraries(can_tests PRIVATE rwtacho_can GTest::gtest GTest::gtest_main)
 target_compile_definitions(can_tests PRIVATE RWTACHO_DBC_PATH="${PROJECT_SOURCE_DIR}/docs/rwtacho.dbc"

@@ -86,26 +86,15 @@ int main(int argc, char** argv) {
     t.pulseFaultIndex = static_cast<std::uint16_t>(1023 - k);
     t.pulseFaultKind = static_cast<std::uint8_t>(k + 1);
     t.estimatorKind = static_cast<std::uint8_t>(k);
-    const can::NodeCounters n{1234U,
-                              56U,
-                              78U,
-                              9U,
-                              10U,
-                              0x03FFU,
-                              k == 1 ? -8388608 : 123456 - k,
-                              0xFFFFFFU - static_cast<std::uint32_t>(k),
-                              17U,
-                              0xABCDEFU - static_cast<std::uint32_t>(k),
-                              k == 2 ? -128 : 3 - k,
-                              15U - static_cast<std::uint32_t>(k),
-                              1023U - static_cast<std::uint32_t>(k),
-                              1U + static_cast<std::uint32_t>(k)};
+    const can::NodeCounters n{
+        1234U, 56U, 78U, 9U, 10U, 0x03FFU, k == 1 ? -8388608 : 123456 - k, 0xFFFFFFU - static_cast<std::uint32_t>(k),
+        17U};
     std::array<hal::CanFrame, can::kTelemetryFrames> fr{};
     can::encodeTelemetry(t, n, static_cast<std::uint8_t>(250 + k), fr);
     const unsigned seq = 250U + static_cast<unsigned>(k);
     std::fprintf(exp, "%" PRIu32 " seq=%u sample_index=%" PRIu32 " count=%" PRIu32 "\n", fr[0].id, seq, t.sampleIndex,
                  t.count);
-    std::fprintf(exp, "%" PRIu32 " seq=%u avg_speed=%.17g periods=%u window_fill=%u version=4\n", fr[1].id, seq,
+    std::fprintf(exp, "%" PRIu32 " seq=%u avg_speed=%.17g periods=%u window_fill=%u version=3\n", fr[1].id, seq,
                  t.avgSpeedRpmQ16 / 65536.0, t.periods, t.windowFill);
     std::fprintf(exp, "%" PRIu32 " seq=%u band_lo=%" PRIu32 " band_hi=%" PRIu32 " consecutive_violations=%u\n",
                  fr[2].id, seq, t.bandLo, t.bandHi, t.consecutiveViolations);
@@ -129,10 +118,6 @@ int main(int argc, char** argv) {
     std::fprintf(
         exp, "%" PRIu32 " seq=%u boundary_offset=%" PRId32 " boundary_edge_time=%" PRIu32 " wheel_frames=%" PRIu32 "\n",
         fr[8].id, seq, n.boundaryOffsetUs, n.boundaryEdgeUs, n.wheelFrames);
-    std::fprintf(exp,
-                 "%" PRIu32 " seq=%u tick_instant=%" PRIu32 " tick_step=%" PRId32 " age=%" PRIu32
-                 " edge_before=%" PRIu32 " edge_after=%" PRIu32 "\n",
-                 fr[9].id, seq, n.tickInstantUs, n.tickStep, n.edgesAge, n.edgeBeforeUs, n.edgeAfterUs);
     for (const hal::CanFrame& f : fr) {
       std::fprintf(log, "%s\n", can::formatCandumpLine(f, ts += 1000U, "vcan0").c_str());
     }

@@ -171,8 +171,7 @@ TEST(CandumpCountLog, AConfigurationChangeIsNamedWithItsLine) {
   io::CountLog log;
   const std::string text = configLine(18, 100000, 0) + setLines(1, 5, 10) + configLine(36, 100000, 20);
   const std::string err = countLogFromCandump(text, "bus.log", log);
-  // the line after the config line and one telemetry set
-  EXPECT_NE(err.find("bus.log:" + std::to_string(kTelemetryFrames + 2U) + ":"), std::string::npos) << err;
+  EXPECT_NE(err.find("bus.log:11:"), std::string::npos) << err;
   EXPECT_NE(err.find("P 18 -> 36"), std::string::npos) << err;
 }
 
@@ -190,10 +189,8 @@ TEST(CandumpCountLog, PulsesPerRevBeyondTheCountLogIsRefusedWithItsLine) {
   std::string err = countLogFromCandump(configLine(35328, 100000, 0) + setLines(1, 5, 10), "bus.log", log);
   EXPECT_NE(err.find("bus.log:1: FSW_CONFIG with pulses_per_rev 35328"), std::string::npos) << err;
   err = countLogFromCandump(setLines(1, 5, 10) + configLine(1025, 100000, 20) + setLines(2, 5, 30), "bus.log", log);
-  // the line after the frames of one telemetry set
-  EXPECT_NE(err.find("bus.log:" + std::to_string(kTelemetryFrames + 1U) + ": FSW_CONFIG with pulses_per_rev 1025"),
-            std::string::npos)
-      << err;
+  // line 10: after the nine frames of a protocol-version-3 telemetry set
+  EXPECT_NE(err.find("bus.log:10: FSW_CONFIG with pulses_per_rev 1025"), std::string::npos) << err;
   ASSERT_EQ(countLogFromCandump(configLine(1024, 100000, 0) + setLines(1, 5, 10) + setLines(2, 6, 20), "bus.log", log),
             "");
   EXPECT_EQ(log.pulsesPerRev, 1024);

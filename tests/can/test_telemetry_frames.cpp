@@ -50,8 +50,7 @@ struct Bus {
 
 TEST(TelemetryFrames, RoundTripEveryField) {
   std::array<hal::CanFrame, kTelemetryFrames> fr{};
-  encodeTelemetry(sample(77, 1234),
-                  NodeCounters{11, 12, 13, 14, 15, 0x0209, -4321, 0xABCDEF, 3, 0x123456, -3, 7, 400, 1000}, 9, fr);
+  encodeTelemetry(sample(77, 1234), NodeCounters{11, 12, 13, 14, 15, 0x0209, -4321, 0xABCDEF, 3}, 9, fr);
   Bus b;
   for (const auto& f : fr)
     b.feed(f);
@@ -89,11 +88,6 @@ TEST(TelemetryFrames, RoundTripEveryField) {
   EXPECT_EQ(s.node.boundaryOffsetUs, -4321);
   EXPECT_EQ(s.node.boundaryEdgeUs, 0xABCDEFU);
   EXPECT_EQ(s.node.wheelFrames, 3U);
-  EXPECT_EQ(s.node.tickInstantUs, 0x123456U);
-  EXPECT_EQ(s.node.tickStep, -3);
-  EXPECT_EQ(s.node.edgesAge, 7U);
-  EXPECT_EQ(s.node.edgeBeforeUs, 400U);
-  EXPECT_EQ(s.node.edgeAfterUs, 1000U);
 }
 
 // Every layout version a log may hold: a set is whole with exactly the parts its TEL_SPEED.version
@@ -108,15 +102,13 @@ TEST(TelemetryFrames, EachVersionIsWholeWithItsOwnPartsOnly) {
       {1U, kTelemetryFramesV1, true},
       {2U, kTelemetryFramesV1, false},
       {2U, kTelemetryFramesV2, true},
-      {3U, kTelemetryFramesV2, false},
-      {3U, kTelemetryFramesV3, true},
-      {kProtocolVersion, kTelemetryFramesV3, false},
+      {kProtocolVersion, kTelemetryFramesV2, false},
       {kProtocolVersion, kTelemetryFrames, true},
   };
   for (const Case& c : cases) {
     SCOPED_TRACE("version " + std::to_string(c.version) + ", " + std::to_string(c.partsSent) + " parts");
     std::array<hal::CanFrame, kTelemetryFrames> a{}, next{};
-    encodeTelemetry(sample(8, 321), NodeCounters{1, 2, 3, 4, 5, 6, -7, 8, 9, 10, 11, 1, 12, 13}, 4, a);
+    encodeTelemetry(sample(8, 321), NodeCounters{1, 2, 3, 4, 5, 6, -7, 8, 9}, 4, a);
     putUnsigned(a[1], tel_speed::kVersion, c.version);  // as a node of that version sent it
     encodeTelemetry(sample(9, 322), NodeCounters{}, 5, next);
     Bus b;
@@ -128,7 +120,6 @@ TEST(TelemetryFrames, EachVersionIsWholeWithItsOwnPartsOnly) {
       EXPECT_EQ(b.last.tel.count, 321U);
       EXPECT_EQ(b.last.tel.missingPulses, c.version >= 2U ? 2U : 0U) << "pulse health is version 2's";
       EXPECT_EQ(b.last.node.boundaryOffsetUs, c.version >= 3U ? -7 : 0) << "the boundary is version 3's";
-      EXPECT_EQ(b.last.node.tickStep, c.version >= 4U ? 11 : 0) << "the tick's instant is version 4's";
     }
     for (const auto& f : next)
       b.feed(f);

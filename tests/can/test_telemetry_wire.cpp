@@ -46,19 +46,17 @@ core::TachoTelemetry known() {
 }
 }  // namespace
 
-// The first nine frames are version 3's (the first eight version 2's, the first six version 1's),
-// byte for byte, but for TEL_SPEED.version (byte 7: 04).
+// The first eight frames are version 2's (the first six version 1's), byte for byte, but for
+// TEL_SPEED.version (byte 7: 03).
 TEST(TelemetryWire, FramesAreByteExact) {
   std::array<hal::CanFrame, kTelemetryFrames> fr{};
   // worked by hand: TEL_SAMPLE = seq 5A, sample_index EF CD AB 89 (LE), count 56 34 12;
-  // TEL_SPEED avg -196 612 660 = 0xF447EDCC -> CC ED 47 F4, periods 02, fill 12, version 04;
+  // TEL_SPEED avg -196 612 660 = 0xF447EDCC -> CC ED 47 F4, periods 02, fill 12, version 03;
   // saturations: max_consecutive 300 -> FF, violations_low 70000 -> FFFF, wheel_frames_lost -> FF
-  encodeTelemetry(known(),
-                  NodeCounters{0x0A0BU, 0x0C0DU, 0x1FFU, 0x33U, 0x0E0FU, 0x0405U, -0x12345, 0x1ABCDEFU, 300U,
-                               0x1123456U, -2, 4U, 0x2BCU, 0x5000U},
+  encodeTelemetry(known(), NodeCounters{0x0A0BU, 0x0C0DU, 0x1FFU, 0x33U, 0x0E0FU, 0x0405U, -0x12345, 0x1ABCDEFU, 300U},
                   0x5A, fr);
   EXPECT_EQ(hex(fr[0]), "202#5AEFCDAB89563412");
-  EXPECT_EQ(hex(fr[1]), "212#5ACCED47F4021204");
+  EXPECT_EQ(hex(fr[1]), "212#5ACCED47F4021203");
   EXPECT_EQ(hex(fr[2]), "222#5A003412FF341207");
   EXPECT_EQ(hex(fr[3]), "232#5A214365070504FF");
   EXPECT_EQ(hex(fr[4]), "242#5AEFBE0B0A0D0CFF");
@@ -71,8 +69,4 @@ TEST(TelemetryWire, FramesAreByteExact) {
   // TEL_TIMING: boundary_offset -0x12345 -> 0xFEDCBB -> BB DC FE, boundary_edge_time 0x1ABCDEF
   // wraps to AB CD EF -> EF CD AB, wheel_frames 300 saturated FF
   EXPECT_EQ(hex(fr[8]), "2A2#5ABBDCFEEFCDABFF");
-  // TEL_EDGES: tick_instant 0x1123456 wraps to 56 34 12, tick_step -2 = FE; bits 40..63: age 4
-  // (40..43), edge_before 0x2BC (44..53), edge_after 0x5000 saturated 0x3FF (54..63):
-  // 4 | 0x2BC << 4 | 0x3FF << 14 = 0xFFEBC4 -> C4 EB FF
-  EXPECT_EQ(hex(fr[9]), "2B2#5A563412FEC4EBFF");
 }

@@ -1,11 +1,10 @@
 // libFuzzer target: the candump -L reader (can::parseCandumpLine, one line) and its decoding into
-// the count-log contract (can::countLogFromCandump, a whole log, with either boundary placement).
-// A line it accepts must round-trip: formatted again (when its interface name is one the writer
-// takes) and parsed back, it gives the same record, and the timestamp's seconds are the digits
-// written (no overflow). A log it decodes must be a well-formed count log (increasing times, one
-// value per column per sample, P and Ts set) that the count-log writer and reader carry over
-// unchanged; a log it rejects gets "NAME:LINE: ..." with a line the log has, or "NAME: ..." for
-// the whole log.
+// the count-log contract (can::countLogFromCandump, a whole log). A line it accepts must
+// round-trip: formatted again (when its interface name is one the writer takes) and parsed back,
+// it gives the same record, and the timestamp's seconds are the digits written (no overflow). A
+// log it decodes must be a well-formed count log (increasing times, one value per column per
+// sample, P and Ts set) that the count-log writer and reader carry over unchanged; a log it
+// rejects gets "NAME:LINE: ..." with a line the log has, or "NAME: ..." for the whole log.
 #include <cstddef>
 #include <cstdint>
 #include <cstdio>
@@ -63,9 +62,9 @@ void checkLine(const std::string& line) {
              "the writer is not stable");
 }
 
-void checkLog(const std::string& text, rwtacho::can::BoundaryMode mode) {
+void checkLog(const std::string& text) {
   rwtacho::io::CountLog log;
-  const std::string err = rwtacho::can::countLogFromCandump(text, "fuzz.log", log, mode);
+  const std::string err = rwtacho::can::countLogFromCandump(text, "fuzz.log", log);
   if (!err.empty()) {
     fuzz::checkNamedError(text, "fuzz.log", err);
     return;
@@ -97,7 +96,6 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     checkLine(text.substr(start, end - start));
     start = end + 1;
   }
-  checkLog(text, rwtacho::can::BoundaryMode::Auto);
-  checkLog(text, rwtacho::can::BoundaryMode::Received);
+  checkLog(text);
   return 0;
 }

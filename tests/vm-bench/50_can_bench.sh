@@ -14,14 +14,12 @@
 #    counted edge, less the under-one-counter-period from the edge to its frame.
 . "$(dirname "$0")/lib.inc"
 P=30; TS=0.1; NAVG=18; DUR=${RWTACHO_BENCH_SECONDS:-6}
-echo "BENCH machine: $(grep -m1 'model name' /proc/cpuinfo | sed 's/.*: //'), kernel $(uname -r), $(grep -c ^processor /proc/cpuinfo) vCPU in QEMU TCG, clocksource $(cat /sys/devices/system/clocksource/clocksource0/current_clocksource 2>/dev/null)"
-# per_frame CPU_US FRAMES: the node's CPU time per received frame (all its work included)
-per_frame() { awk -v c="$1" -v n="$2" 'BEGIN { if (n > 0) printf "%d us/frame", c / n; else print "-" }'; }
-run() {  # RPM COUNTER_PERIOD_US [WHEEL_FLAGS]
-  rpm=$1; per=$2; extra=${3:-}; tag=${rpm}_$per${extra:+_ev}
+echo "BENCH machine: $(grep -m1 'model name' /proc/cpuinfo | sed 's/.*: //'), kernel $(uname -r), $(grep -c ^processor /proc/cpuinfo) vCPU in QEMU TCG"
+run() {  # RPM COUNTER_PERIOD_US
+  rpm=$1; per=$2; tag=${rpm}_$per
   candump -L vcan0 >bus_$tag.log 2>/dev/null &
   dump=$!
-  rwtacho wheel --can vcan0 --pulses-per-rev $P --rpm $rpm --counter-period-us $per $extra --duration 600 2>wheel_$tag.err &
+  rwtacho wheel --can vcan0 --pulses-per-rev $P --rpm $rpm --counter-period-us $per --duration 600 2>wheel_$tag.err &
   wheel=$!
   wait_for bus_$tag.log 101
   rwtacho fsw --can vcan0 --pulses-per-rev $P --ts $TS --window $NAVG --max-rpm 30000 --counter-period-us $per \
@@ -50,16 +48,13 @@ run() {  # RPM COUNTER_PERIOD_US [WHEEL_FLAGS]
     "lost=$(kv fsw_$tag.txt wheel_frames_lost) rx_dropped=$(kv fsw_$tag.txt rx_dropped) disordered=$(kv fsw_$tag.txt wheel_frames_disordered)" \
     "tel_sent=$(kv fsw_$tag.txt telemetry_sets_sent) tel_on_bus=$tel violations=$(( $(kv fsw_$tag.txt violations_low) + $(kv fsw_$tag.txt violations_high) ))" \
     "tick_timing_max_us=$(kv fsw_$tag.txt max_tick_timing_us) tick_late_max_us=$(kv fsw_$tag.txt max_tick_late_us)" \
-    "fsw_rx_frames=$(kv fsw_$tag.txt rx_frames) fsw_cpu_us=$(kv fsw_$tag.txt cpu_us) ($(per_frame "$(kv fsw_$tag.txt cpu_us)" "$(kv fsw_$tag.txt rx_frames)"))" \
-    "edge_frames=$(kv fsw_$tag.txt edge_frames) edges_queued=$(kv fsw_$tag.txt edges_queued) ${extra:+edge events}"
-  echo "BENCH wheel rpm=$rpm counter_hz=$((1000000 / per)) $extra: $(cat wheel_$tag.err)"
+    "fsw_rx_frames=$(kv fsw_$tag.txt rx_frames) fsw_cpu_us=$(kv fsw_$tag.txt cpu_us)"
+  echo "BENCH wheel rpm=$rpm counter_hz=$((1000000 / per)): $(cat wheel_$tag.err)"
   echo "BENCH latency rpm=$rpm counter_hz=$((1000000 / per)): counter frame -> TEL_SAMPLE $lat"
 }
 for spec in 6000:1000 24000:1000 6000:500 6000:100; do
   run "${spec%%:*}" "${spec##*:}"
 done
-# edge events: 3000 edges/s (6000 rpm, P = 30), each edge's own time in WHEEL_EDGES frames
-run 6000 1000 --edge-events
 N=3000
 for gap in 1 0.2 0; do
   candump -L vcan0,101:7FF >gen_$gap.log 2>/dev/null &
@@ -78,5 +73,5 @@ for gap in 1 0.2 0; do
     "recorded_by_candump=$on fsw_rx_frames=$(kv fsw_gen_$gap.txt rx_frames) lost=$(kv fsw_gen_$gap.txt wheel_frames_lost)" \
     "rx_dropped=$(kv fsw_gen_$gap.txt rx_dropped) disordered=$(kv fsw_gen_$gap.txt wheel_frames_disordered)" \
     "tel_sent=$(kv fsw_gen_$gap.txt telemetry_sets_sent) tick_timing_max_us=$(kv fsw_gen_$gap.txt max_tick_timing_us)" \
-    "fsw_cpu_us=$(kv fsw_gen_$gap.txt cpu_us) ($(per_frame "$(kv fsw_gen_$gap.txt cpu_us)" "$(kv fsw_gen_$gap.txt rx_frames)"))"
+    "fsw_cpu_us=$(kv fsw_gen_$gap.txt cpu_us)"
 done

@@ -3,27 +3,25 @@
 # theta_e = 1 deg: every count stays in the monitor's band, no telemetry set is lost
 # unaccounted, and the averaged speed matches the simulated wheel within the bound. The flight
 # node's tick-timing bound is the one 08_tick_timing.sh measured in this boot (and Ts the
-# shortest period whose Ts/2 holds it). The analysis of the node's telemetry is 14_telemetry_grid.sh's.
+# shortest period whose Ts/2 holds it); the recorded logs go to the host, which runs the analysis.
 set -e
 . "$(dirname "$0")/lib.inc"
 P=18; NAVG=8; THETA=1
 D=$(tick_timing_us)
 TS=$(ts_for "$D" 0.1)
 echo "tick-timing bound $D us, Ts $TS s"
-run_speed_once() {  # RPM
-  rpm=$1
+for rpm in 60 600 3000; do
   candump -L vcan0 >bus_$rpm.log 2>candump_$rpm.err &
   dump=$!
   rwtacho wheel --can vcan0 --pulses-per-rev $P --rpm $rpm --theta-e $THETA --seed 7 --duration 600 2>wheel_$rpm.err &
   wheel=$!
-  echo "$dump $wheel" >pids_$rpm
   wait_for bus_$rpm.log 101
   dur=$(awk -v t=$TS -v n=$NAVG 'BEGIN { print t * (n + 14) }')
   rwtacho fsw --can vcan0 --pulses-per-rev $P --ts $TS --window $NAVG --theta-e $THETA --max-rpm 6000 --realtime \
     --tick-timing-us $D --duration $dur --summary fsw_$rpm.txt 2>fsw_$rpm.err || fail "fsw at $rpm rpm: $(cat fsw_$rpm.err)"
   sleep 0.2
   stop $dump $wheel
-  rwtacho record --decode bus_$rpm.log --boundaries received --out log_$rpm.csv || fail "decode at $rpm rpm"
+  rwtacho record --decode bus_$rpm.log --out log_$rpm.csv || fail "decode at $rpm rpm"
   sent=$(kv fsw_$rpm.txt telemetry_sets_sent)
   got=$(meta log_$rpm.csv can_telemetry_sets)
   lost=$(meta log_$rpm.csv can_telemetry_sets_lost)
@@ -61,16 +59,7 @@ run_speed_once() {  # RPM
         if (d > bound) { print "avg " avg[i] " vs " rpm " (bound " bound ")"; badavg++ } checked++ }
       printf "%d samples: %d in band, %d out, %d with the tick timing exceeded (not checked); %d averages within %.3f rpm of the truth (largest error %.3f rpm); %d of them within the paper'"'"'s bound alone, %.3f rpm\n", n, inband, bad, skipped, checked, bound, worst, inpaper, paper
       if (bad + badavg != 0 || checked < 5 || 2 * skipped > n) exit 1 }' log_$rpm.csv || fail "$rpm rpm: band or speed"
-}
-# A run in which the node flagged ticks beyond the bound 08 measured (the host's load rose since:
-# more than half the samples flagged fails the band check above) proves nothing either way; it
-# is repeated once, and says so (as 20_faults does). The repeat asserts the same.
-run_speed() {
-  if (run_speed_once "$1"); then return 0; fi
-  stop $(cat pids_$1 2>/dev/null)
-  ex=$(kv fsw_$1.txt tick_timing_exceeded)
-  [ "${ex:-0}" -gt 0 ] || fail "$1 rpm failed"
-  echo "$1 rpm: $ex tick(s) beyond the bound (max tick timing $(kv fsw_$1.txt max_tick_timing_us) us, flagged by the node): repeating the run once"
-  (run_speed_once "$1") || { stop $(cat pids_$1 2>/dev/null); fail "$1 rpm failed twice"; }
-}
-for rpm in 60 600 3000; do run_speed $rpm; done
+done
+# the 600 rpm log without the wheel's frames (ids 0x1xx), to the host for rwtacho analyze
+grep -v -E ' 1[0-9A-F]{2}#' bus_600.log >tel_600.log || true
+print_file tel_600.log tel_600.log

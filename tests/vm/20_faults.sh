@@ -2,51 +2,31 @@
 # pulses, a dead pulse and a stuck counter; the flight node's monitor flags and latches each in
 # telemetry and clears after CMD_FSW_CLEAR_FAULT. Then a restarting and a silent wheel.
 # The flight node runs with the tick-timing bound d that 08_tick_timing.sh measured in this boot.
-# Only a fault that moves a sample's count beyond the node's band can be flagged, and the band of
-# the samples that must latch the fault (persist = 3 consecutive, the core's default) is wider
-# than the healthy one by two terms the node computes (include/rwtacho/core/band_monitor.hpp):
-#  - the tick timing, J = r d (1 + 1/window) with r the pulse rate bound (up to the reference
-#    plus the plausibility limit times d/Ts): relative to the count about (d/Ts)(1 + 1/window)
-#    (1 + maxRpm/rpm d/Ts), falling with Ts;
-#  - the acceleration drift a (lag + 1)/2, a = maxAccel P Ts^2/60: a flagged sample does not
-#    enter the window, so the reference is held and ages by 2 per flagged sample (lag = window,
-#    then window + 2, window + 4): relative about maxAccel Ts/rpm (window + 2 (persist-1) + 1)/2,
-#    growing with Ts.
-# fault_ts picks the shortest Ts (0.1 s steps up to the core's 2 s) at which both together, plus
-# two counts of rounding, are at most half the fault's relative size f (one edge in 3 missed or
-# doubled: 33 %; the dead pulse of a P = 4 tacho: 25 %; a stuck counter: 100 %). The node's
-# acceleration bound is set to 10 rpm/s (--max-accel: the wheel here turns at constant speed, so
-# that is a true bound and a tighter band, not a looser one); with the default 100 rpm/s the
-# drift alone left a dead pulse inside the third sample's band whenever 08 measured 38 ms or more
-# (Ts 1.1 s). A bound d at which no Ts <= 2 s separates the fault from the band fails by name.
-# The assertion is on the node's own band: the count the fault leaves is compared with
+# The band then widens by about r d (1 + 1/window) counts, r the pulse rate (the core bounds it by
+# the reference plus the 6000 rpm plausibility limit times d), which is d (1 + 1/window) / Ts of
+# the count: only a fault that changes a sample's count by more than that can be flagged. So Ts is
+# chosen from d and the fault's size f (one edge in 3 missed or doubled: 33 %; the dead pulse of a
+# P = 4 tacho: 25 %; a stuck counter: 100 %) so that the widening is at most f/2 (fault_ts below):
+# at d = 6 ms that is the 0.2 s floor, at d = 60 ms (QEMU on a loaded machine) 0.5 s for the 33 %
+# faults. The assertion is on the node's own band: the count the fault leaves is compared with
 # the healthy band the node published before the fault, and a fault left inside it fails the test
 # by name (the test's design, not the monitor, would then be wrong).
 set -e
 . "$(dirname "$0")/lib.inc"
 NAVG=8
-ACCEL=10      # rpm/s: the monitor's drift allowance (the wheel turns at constant speed)
-MAXRPM=6000
 D=$(tick_timing_us)
 # CMD_WHEEL_EFFECT (0x191): seq, effect, param (LE16), duration ms (LE16), 0, 0
 effect() { cansend vcan0 "191#01$1$2$3"0000; }
 clear_fault() { cansend vcan0 302#01C1; }
 le16() { printf '%02X%02X' $(($1 % 256)) $(($1 / 256)); }
-# fault_ts D F MIN RPM P: the shortest Ts (whole tenths, at least MIN and 2 D, at most the
-# core's 2 s) whose band widening (above) is at most half the fault's relative size F; "none"
-# when no Ts <= 2 s has it
-fault_ts() { awk -v d="$1" -v f="$2" -v min="$3" -v rpm="$4" -v p="$5" -v n=$NAVG -v acc=$ACCEL -v maxrpm=$MAXRPM \
-  -v persist=3 'BEGIN { f = f < 0 ? -f : f; d /= 1e6
-  for (i = 1; i <= 20; i++) { t = i / 10; if (t + 1e-9 < min || t + 1e-9 < 2 * d) continue
-    x = rpm * p * t / 60; lag = n + 2 * (persist - 1)
-    drift = acc * t / rpm * (lag + 1) / 2
-    timing = d / t * (1 + 1 / n) * (1 + maxrpm / rpm * d / t + drift)
-    if (drift + timing + 2 / x <= f / 2) { printf "%.1f\n", t; exit } }
-  print "none" }'; }
+# fault_ts D F MIN: the shortest Ts (whole tenths, at least MIN and 2 D, at most the core's 2 s)
+# whose band widening d (1 + 1/window) / Ts is at most half the fault's relative size F
+fault_ts() { awk -v d="$1" -v f="$2" -v min="$3" -v n=$NAVG 'BEGIN { f = f < 0 ? -f : f
+  t = 2 * (d / 1e6) * (1 + 1 / n) / (f / 2); if (t < 2 * d / 1e6) t = 2 * d / 1e6
+  t = int(t * 10 + 0.999) / 10; if (t < min) t = min; if (t > 2) t = 2; printf "%.1f\n", t }'; }
 run_fault_once() {  # NAME EFFECT PARAM_LE16 low|high RPM P CHANGE (the fault's relative count change) [MIN_TS]
   name=$1; RPM=$5; P=$6
-  TS=$(fault_ts "$D" "$7" "${8:-0.2}" "$RPM" "$P")
-  [ "$TS" != none ] || fail "$name: a tick-timing bound of $D us widens the band by more than half this fault at any Ts <= 2 s: the machine's timing is too poor to test it"
+  TS=$(fault_ts "$D" "$7" "${8:-0.2}")
   hold=$(awk -v t="$TS" 'BEGIN { print int(8 * t * 1000) }')
   echo "$(cut -d" " -f1 /proc/uptime) $name: P $P, $RPM rpm, Ts $TS s, window $NAVG, tick-timing bound $D us, fault for $hold ms"
   candump -L vcan0 >bus_$name.log 2>/dev/null &
@@ -54,7 +34,7 @@ run_fault_once() {  # NAME EFFECT PARAM_LE16 low|high RPM P CHANGE (the fault's 
   rwtacho wheel --can vcan0 --pulses-per-rev $P --rpm $RPM --theta-e 1 --seed 3 --duration 600 2>wheel_$name.err &
   wheel=$!
   wait_for bus_$name.log 101
-  rwtacho fsw --can vcan0 --pulses-per-rev $P --ts $TS --window $NAVG --theta-e 1 --max-rpm $MAXRPM --max-accel $ACCEL --realtime --tick-timing-us $D \
+  rwtacho fsw --can vcan0 --pulses-per-rev $P --ts $TS --window $NAVG --theta-e 1 --max-rpm 6000 --realtime --tick-timing-us $D \
     --summary fsw_$name.txt 2>fsw_$name.err &
   fsw=$!
   echo "$dump $wheel $fsw" >pids_$name
@@ -69,7 +49,7 @@ run_fault_once() {  # NAME EFFECT PARAM_LE16 low|high RPM P CHANGE (the fault's 
   kill -TERM $fsw
   wait $fsw || fail "$name: fsw failed: $(cat fsw_$name.err)"
   stop $dump $wheel
-  rwtacho record --decode bus_$name.log --boundaries received --out log_$name.csv || fail "$name: decode"
+  rwtacho record --decode bus_$name.log --out log_$name.csv || fail "$name: decode"
   # FSW_EVENT (0x082): code in byte 1 - 3 = fault_latched, 4 = fault_cleared
   latched=$(grep -c ' 082#..03' bus_$name.log || true)
   cleared=$(grep -c ' 082#..04' bus_$name.log || true)
@@ -114,8 +94,8 @@ run_fault() {
 }
 run_fault missed   01 0300 low 3000 18 -0.333   # one edge in 3 missed
 run_fault spurious 02 0300 high 3000 18 0.333  # one extra edge every 3
-# (P = 4: few pulses per second, so Ts = 0.4 s gives 80 counts a sample; the band's acceleration
-# term, which grows with (P Ts)^2, is in fault_ts)
+# (P = 4: few pulses per second, so Ts = 0.4 s gives 80 counts a sample while the band's
+# acceleration term, which grows with (P Ts)^2, stays small)
 run_fault dead     03 0300 low 3000 4 -0.25 0.4  # pulse 3 of 4 never fires: a quarter of the count short
 run_fault stuck    04 0000 low 3000 18 -1      # the counter stops
 P=18; RPM=600

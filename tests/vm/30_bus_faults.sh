@@ -46,7 +46,7 @@ drops=$(kv fsw.txt rx_dropped)
 echo "flood: the kernel dropped $drops frames at the flight node's socket"
 [ "$drops" -gt 0 ] || fail "a flood without socket drops (SO_RXQ_OVFL not read?)"
 # the drop is in the telemetry too: the last TEL_COUNTERS (0x242) rx_dropped (bytes 3-4)
-rwtacho record --decode bus.log --boundaries received --out log.csv
+rwtacho record --decode bus.log --out log.csv
 [ "$(meta log.csv fsw_rx_dropped)" -gt 0 ] || fail "socket drops missing from the telemetry"
 # telemetry kept flowing through the down/up (5 s at 10 sets/s, less the half second down)
 after=$(awk '/ 202#/ { n++ } END { print n + 0 }' bus.log)

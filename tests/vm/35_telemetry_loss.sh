@@ -25,7 +25,7 @@ s9=$(grep ' 202#' tel.log | sed -n 9p | sed 's/.*#\(..\).*/\1/')
 awk -v a="$s5" -v b="$s9" '
   { split($3, f, "#"); id = f[1]; seq = substr(f[2], 1, 2) }
   id == "222" && seq == a { next }                              # set 5 loses TEL_BAND
-  id ~ /^2[0-7AB]2$/ && seq == b { next }                       # set 9 is gone (TEL_SAMPLE..TEL_EDGES)
+  id ~ /^2[0-7A]2$/ && seq == b { next }                        # set 9 is gone (TEL_SAMPLE..TEL_TIMING)
   { print }
   id == "242" && seq == a { print $1 " " $2 " 212#" a "01"      # a TEL_SPEED with DLC 2
                             print $1 " " $2 " 7AB#00" }' tel.log >damaged.log
@@ -39,7 +39,7 @@ done
 canplayer -I damaged.log || fail "canplayer failed"
 sleep 0.5
 stop $rec
-rwtacho record --decode replay.log --boundaries received --out replay.csv || fail "decoding the replayed log failed"
+rwtacho record --decode replay.log --out replay.csv || fail "decoding the replayed log failed"
 for k in can_telemetry_sets can_telemetry_sets_lost can_telemetry_sets_truncated can_wrong_dlc can_other_frames; do
   printf '%s=%s ' $k "$(meta replay.csv $k)"
 done

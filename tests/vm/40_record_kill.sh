@@ -29,7 +29,7 @@ for delay in 0.05 0.13 0.31 0.52 0.77 1.03 1.41 2.2; do
   whole k.log
   n=$(wc -l <k.log)
   # the decoder takes what there is: a log, or a whole-log problem (too short for a set), never a bad line
-  if ! rwtacho record --decode k.log --boundaries received --out k.csv 2>dec.err; then
+  if ! rwtacho record --decode k.log --out k.csv 2>dec.err; then
     grep -q "k.log:[0-9]*:" dec.err && fail "a killed recording has a bad line: $(cat dec.err)"
   fi
   kills=$((kills + 1)); lines_total=$((lines_total + n))

@@ -22,9 +22,8 @@ namespace rwtacho::can {
 
 /// 2: the telemetry set grew from six frames to eight (TEL_ESTIMATE, TEL_PULSE appended; the
 /// first six unchanged but for TEL_SPEED.version). 3: a ninth, TEL_TIMING (the instant the
-/// latched total refers to). 4: a tenth, TEL_EDGES (an earlier tick on the wheel's clock and the
-/// count there). A receiver decodes version-1 to version-3 sets too.
-inline constexpr std::uint8_t kProtocolVersion = 4U;
+/// latched total refers to). A receiver decodes version-1 and version-2 sets too.
+inline constexpr std::uint8_t kProtocolVersion = 3U;
 inline constexpr std::uint8_t kWheelNode = 1U;
 inline constexpr std::uint8_t kFswNode = 2U;
 
@@ -43,7 +42,6 @@ enum class Msg : std::uint8_t {
   TelEstimate = 0x26,
   TelPulse = 0x27,
   TelTiming = 0x2A,
-  TelEdges = 0x2B,
   FswHeartbeat = 0x28,
   FswConfig = 0x29,
   CmdWheelSpeed = 0x18,
@@ -153,7 +151,7 @@ inline constexpr SignalDef kUptimeMs =
 inline constexpr const SignalDef* kSignals[] = {&kSeq, &kState, &kSpeedCmd, &kUptimeMs};
 }  // namespace wheel_heartbeat
 
-// ---- flight node -> bus: per-sample telemetry, ten frames sharing one seq per sample ----
+// ---- flight node -> bus: per-sample telemetry, eight frames sharing one seq per sample ----
 namespace tel_sample {
 inline constexpr SignalDef kSampleIndex =
     rolling("sample_index", 8, 32, "", "tick number of this sample; a jump > 1 means samples lost in the node");
@@ -168,8 +166,7 @@ inline constexpr SignalDef kPeriods =
     field("periods", 40, 8, "", "sampling periods the count spans (1 unless the task overran)");
 inline constexpr SignalDef kWindowFill = field("window_fill", 48, 8, "", "entries in the moving average");
 inline constexpr SignalDef kVersion =
-    field("version", 56, 8, "",
-          "telemetry layout version (4: ten parts; 3: the first nine; 2: the first eight; 1: the first six)");
+    field("version", 56, 8, "", "telemetry layout version (3: nine parts; 2: the first eight; 1: the first six)");
 inline constexpr const SignalDef* kSignals[] = {&kSeq, &kAvgSpeed, &kPeriods, &kWindowFill, &kVersion};
 }  // namespace tel_speed
 
@@ -251,30 +248,6 @@ inline constexpr SignalDef kWheelFrames =
     field("wheel_frames", 56, 8, "frames", "wheel counter frames received during this sample");
 inline constexpr const SignalDef* kSignals[] = {&kSeq, &kBoundaryOffset, &kBoundaryEdgeTime, &kWheelFrames};
 }  // namespace tel_timing
-
-/// An earlier sample's boundary on the wheel's clock: the instant the node took for that set's
-/// tick (its estimate of the tick on the wheel's clock), how many edges the count there differs
-/// from the total the tick latched, and how far the nearest edges were on either side, from the
-/// edge times the node knows by this tick (WHEEL_COUNTER totals, WHEEL_EDGES). `age` sets back
-/// (the node waits about 80 ms, so a wheel frame late by that much still counts). A receiver then
-/// knows the count exactly at any instant strictly between those two edges
-/// (can/sample_boundaries.hpp).
-namespace tel_edges {
-inline constexpr SignalDef kTickInstant =
-    rolling("tick_instant", 8, 24, "us", "that set's tick on the wheel's clock, as the node took it, modulo 2^24 us");
-inline constexpr SignalDef kTickStep =
-    scaled("tick_step", 32, 8, true, "1", "edges",
-           "edges counted by that instant minus the total that tick latched (-128: not known)");
-inline constexpr SignalDef kAge =
-    field("age", 40, 4, "sets", "the set described: this many sets earlier (its sequence number minus this)");
-inline constexpr SignalDef kEdgeBefore =
-    field("edge_before", 44, 10, "us", "1 + time from the last edge before that instant to it (0: not known)");
-inline constexpr SignalDef kEdgeAfter =
-    field("edge_after", 54, 10, "us", "1 + time from that instant to the first edge after it (0: not known)");
-inline constexpr const SignalDef* kSignals[] = {&kSeq, &kTickInstant, &kTickStep, &kAge, &kEdgeBefore, &kEdgeAfter};
-inline constexpr std::int32_t kStepUnknown = -128;
-inline constexpr std::uint32_t kMaxAge = 15U;
-}  // namespace tel_edges
 
 namespace fsw_event {
 inline constexpr SignalDef kCode = field("code", 8, 8, "", "what happened",
@@ -365,25 +338,23 @@ inline constexpr MessageDef kMessages[] = {
     {Msg::CmdWheelEffect, kWheelNode, "CMD_WHEEL_EFFECT", 8, 0, Sender::Ground, signalsOf(cmd_wheel_effect::kSignals),
      "inject an effect into the simulated wheel"},
     {Msg::TelSample, kFswNode, "TEL_SAMPLE", 8, 100, Sender::Fsw, signalsOf(tel_sample::kSignals),
-     "telemetry 1/10: the sample and its count (sent every Ts; 100 ms by default)"},
+     "telemetry 1/9: the sample and its count (sent every Ts; 100 ms by default)"},
     {Msg::TelSpeed, kFswNode, "TEL_SPEED", 8, 100, Sender::Fsw, signalsOf(tel_speed::kSignals),
-     "telemetry 2/10: the averaged speed"},
+     "telemetry 2/9: the averaged speed"},
     {Msg::TelBand, kFswNode, "TEL_BAND", 8, 100, Sender::Fsw, signalsOf(tel_band::kSignals),
-     "telemetry 3/10: the monitor's band"},
+     "telemetry 3/9: the monitor's band"},
     {Msg::TelStatus, kFswNode, "TEL_STATUS", 8, 100, Sender::Fsw, signalsOf(tel_status::kSignals),
-     "telemetry 4/10: status bits"},
+     "telemetry 4/9: status bits"},
     {Msg::TelCounters, kFswNode, "TEL_COUNTERS", 8, 100, Sender::Fsw, signalsOf(tel_counters::kSignals),
-     "telemetry 5/10: node fault counters"},
+     "telemetry 5/9: node fault counters"},
     {Msg::TelFaults, kFswNode, "TEL_FAULTS", 8, 100, Sender::Fsw, signalsOf(tel_faults::kSignals),
-     "telemetry 6/10: monitor violation totals and transmit drops"},
+     "telemetry 6/9: monitor violation totals and transmit drops"},
     {Msg::TelEstimate, kFswNode, "TEL_ESTIMATE", 8, 100, Sender::Fsw, signalsOf(tel_estimate::kSignals),
-     "telemetry 7/10: the configured estimator's speed and the bound it claims (issue 11)"},
+     "telemetry 7/9: the configured estimator's speed and the bound it claims (issue 11)"},
     {Msg::TelPulse, kFswNode, "TEL_PULSE", 8, 100, Sender::Fsw, signalsOf(tel_pulse::kSignals),
-     "telemetry 8/10: pulse health (issue 11)"},
+     "telemetry 8/9: pulse health (issue 11)"},
     {Msg::TelTiming, kFswNode, "TEL_TIMING", 8, 100, Sender::Fsw, signalsOf(tel_timing::kSignals),
-     "telemetry 9/10: the instant the latched total refers to (the sample boundary as it happened)"},
-    {Msg::TelEdges, kFswNode, "TEL_EDGES", 8, 100, Sender::Fsw, signalsOf(tel_edges::kSignals),
-     "telemetry 10/10: an earlier tick on the wheel's clock and the exact count there"},
+     "telemetry 9/9: the instant the latched total refers to (the sample boundary as it happened)"},
     {Msg::FswHeartbeat, kFswNode, "FSW_HEARTBEAT", 8, 1000, Sender::Fsw, signalsOf(fsw_heartbeat::kSignals),
      "flight node alive"},
     {Msg::FswConfig, kFswNode, "FSW_CONFIG", 8, 1000, Sender::Fsw, signalsOf(config_fields::kSignals),
@@ -399,29 +370,6 @@ inline constexpr MessageDef kMessages[] = {
 };
 
 inline constexpr std::uint32_t kMessageCount = sizeof(kMessages) / sizeof(kMessages[0]);
-
-/// Every message's signals follow one another from bit 0 in the order its list names them, and
-/// end within its DLC: a signal's start bit is its list position's, so the start bits written in
-/// the per-message tables above cannot drift from their lists (a compile error if they do).
-constexpr bool laidOutInOrder(const MessageDef& m) {
-  std::uint32_t next = 0U;
-  for (const SignalDef* sig : m.signals) {
-    if (sig->startBit != next) {
-      return false;
-    }
-    next += sig->bits;
-  }
-  return next <= 8U * m.dlc;
-}
-constexpr bool everyMessageLaidOutInOrder() {
-  for (const MessageDef& m : kMessages) {
-    if (!laidOutInOrder(m)) {
-      return false;
-    }
-  }
-  return true;
-}
-static_assert(everyMessageLaidOutInOrder(), "a signal's start bit is not where its list order puts it");
 
 /// Bits of tel_status node_flags.
 namespace node_flag {

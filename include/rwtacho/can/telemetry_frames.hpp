@@ -1,4 +1,4 @@
-// The flight node's per-sample telemetry on the bus: ten frames (TEL_SAMPLE .. TEL_EDGES) that
+// The flight node's per-sample telemetry on the bus: nine frames (TEL_SAMPLE .. TEL_TIMING) that
 // share one sequence number; the encoder from core::TachoTelemetry and the receiver's
 // reassembler, which counts incomplete (truncated) sets, lost sets, duplicates and reordering.
 #pragma once
@@ -13,19 +13,14 @@
 
 namespace rwtacho::can {
 
-inline constexpr std::uint32_t kTelemetryFrames = 10U;
+inline constexpr std::uint32_t kTelemetryFrames = 9U;
 /// A version-1 set (recorded before TEL_ESTIMATE and TEL_PULSE) has only the first six parts.
 inline constexpr std::uint32_t kTelemetryFramesV1 = 6U;
 /// A version-2 set (recorded before TEL_TIMING) has the first eight.
 inline constexpr std::uint32_t kTelemetryFramesV2 = 8U;
-/// A version-3 set (recorded before TEL_EDGES) has the first nine.
-inline constexpr std::uint32_t kTelemetryFramesV3 = 9U;
 /// The parts a set of layout `version` has (0 and unknown future versions: all this one knows).
 constexpr std::uint32_t telemetryPartsOf(std::uint8_t version) {
-  return version == 1U   ? kTelemetryFramesV1
-         : version == 2U ? kTelemetryFramesV2
-         : version == 3U ? kTelemetryFramesV3
-                         : kTelemetryFrames;
+  return version == 1U ? kTelemetryFramesV1 : version == 2U ? kTelemetryFramesV2 : kTelemetryFrames;
 }
 
 /// What the flight node adds to the core's telemetry (totals since start).
@@ -40,14 +35,6 @@ struct NodeCounters {
   std::int32_t boundaryOffsetUs;
   std::uint32_t boundaryEdgeUs;  ///< that frame's last_edge_time (wheel clock, mod 2^24 us)
   std::uint32_t wheelFrames;     ///< wheel counter frames received during the sample
-  /// TEL_EDGES: the tick of the set `edgesAge` sets earlier on the wheel's clock (mod 2^24 us), the
-  /// count there minus the total that tick latched (-128: not known), and the nearest edges on
-  /// either side (1 + us, 0: not known)
-  std::uint32_t tickInstantUs;
-  std::int32_t tickStep;
-  std::uint32_t edgesAge;
-  std::uint32_t edgeBeforeUs;
-  std::uint32_t edgeAfterUs;
 };
 
 /// One telemetry set as the bus carries it: the core's telemetry and the node's counters, each

@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # Host check after the VM: rwtacho analyze on the count log the guest decoded from the wheel's own
-# frames (tests/vm/14_telemetry_grid.sh: 611 rpm, theta_e = 1 deg, 5 ms samples of the wheel's
+# counter frames (tests/vm/12_wheel_clock_log.sh: theta_e = 1 deg, 5 ms samples of the wheel's
 # clock) must name nonuniformity first.
 # Usage: 12_analyze_wheel.sh FILES_DIR BUILD_DIR
 set -euo pipefail
