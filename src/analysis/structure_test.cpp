@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <utility>
 
 namespace rwtacho::analysis {
 
@@ -70,6 +71,18 @@ std::int64_t floorDiv(std::int64_t a, std::int64_t b) {
   return (a % b != 0 && ((a < 0) != (b < 0))) ? q - 1 : q;
 }
 
+/// The sums of the first n observed and expected values (events and their expectation).
+std::pair<double, double> totals(const std::vector<double>& observed, const std::vector<double>& expected,
+                                 std::size_t n) {
+  double so = 0.0;
+  double se = 0.0;
+  for (std::size_t i = 0; i < n; ++i) {
+    so += observed[i];
+    se += expected[i];
+  }
+  return {so, se};
+}
+
 }  // namespace
 
 double chiSquareSurvival(double chi2, int dof) {
@@ -95,12 +108,7 @@ StructureTest tooRegularTest(const std::string& breakdown, const std::vector<dou
   StructureTest t;
   t.breakdown = breakdown;
   const std::size_t n = std::min(observed.size(), expected.size());
-  double so = 0.0;
-  double se = 0.0;
-  for (std::size_t i = 0; i < n; ++i) {
-    so += observed[i];
-    se += expected[i];
-  }
+  const auto [so, se] = totals(observed, expected, n);
   if (!(so > 0.0) || !(se > 0.0)) {
     return t;
   }
@@ -280,12 +288,7 @@ PulseTieTest pulseTieTest(const std::vector<double>& observed, const std::vector
       w[i] = var;
     }
   } else {
-    double so = 0.0;
-    double se = 0.0;
-    for (std::size_t i = 0; i < n; ++i) {
-      so += observed[i];
-      se += expected[i];
-    }
+    const auto [so, se] = totals(observed, expected, n);
     if (!(so > 0.0) || !(se > 0.0)) {
       return r;
     }
