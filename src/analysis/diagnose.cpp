@@ -14,6 +14,7 @@
 #include <thread>
 
 #include "fresh_start.hpp"
+#include "refit_evidence.hpp"
 #include "rwtacho/effects/effect.hpp"
 #include "rwtacho/effects/model_term.hpp"
 #include "rwtacho/effects/registry.hpp"
@@ -955,8 +956,23 @@ std::string analyzeOnce(const Observations& obs, const AnalyzeOptions& opt, Anal
         // whole log (the runner-up too when the screen cannot separate them).
         const double scaleUp = static_cast<double>(n) / static_cast<double>(opt.screenSamples);
         for (Tried& t : tried) {
+          // A gain on the block that fitting the candidate's parameters to noise gives (the
+          // likelihood-ratio test) is no evidence, however large it looks scaled by N / block:
+          // such a candidate is not refitted on the whole log (refit_evidence.hpp)
+          const double pBlock = blockGainPValue(t.c.deltaBic, t.c.extraDof, opt.screenSamples);
           t.c.deltaBic = scaleScreenedDeltaBic(t.c.deltaBic, t.c.extraDof, opt.screenSamples, n);
           t.c.screened = true;
+          t.c.blockNoise = t.c.identifiable && t.engine && !(pBlock < kRefitEvidenceP);
+          if (t.c.blockNoise && t.c.deltaBic > 0.0) {
+            std::ostringstream o;
+            o.precision(3);
+            o << (step.note.empty() ? "" : "; ") << t.c.effect << "'s delta BIC of " << t.c.deltaBic
+              << " is its gain on the " << opt.screenSamples << "-sample screen block scaled to the whole log, "
+              << "but on the block that gain is what fitting " << t.c.extraDof
+              << " parameter(s) to noise gives (likelihood-ratio test p = " << pBlock << ", evidence needs p < "
+              << kRefitEvidenceP << "): it was not refitted on the whole log";
+            step.note += o.str();
+          }
         }
         for (Tried& t : pruned) {
           tried.push_back(std::move(t));  // already on the whole log's scale
@@ -964,16 +980,23 @@ std::string analyzeOnce(const Observations& obs, const AnalyzeOptions& opt, Anal
         std::stable_sort(tried.begin(), tried.end(),
                          [](const Tried& a, const Tried& b) { return a.c.deltaBic > b.c.deltaBic; });
         std::size_t refit = 0;
+        std::vector<std::size_t> eligible;  // candidates whose gain on the block is evidence, best first
+        for (std::size_t i = 0; i < tried.size(); ++i) {
+          if (!tried[i].c.blockNoise) {
+            eligible.push_back(i);
+          }
+        }
         // the runner-up is compared with the best's screened figure, not its refitted one: a
         // refitted figure is the whole log's, the runner-up's the block's scaled up, and where the
         // failure is heavier on the block than elsewhere the two differ by far more than the
         // candidates do (two jitters that fit the block equally, 2 000 apart on the whole log's
         // scale); and with the refitted figure when that is lower (a best whose whole-log fit
         // gains less than its block promised leaves room for the runner-up)
-        const double bestScreened = tried.empty() ? 0.0 : tried.front().c.deltaBic;
-        for (std::size_t i = 0; i < tried.size() && i < 2; ++i) {
+        const double bestScreened = eligible.empty() ? 0.0 : tried[eligible.front()].c.deltaBic;
+        for (std::size_t r = 0; r < eligible.size() && r < 2; ++r) {
+          const std::size_t i = eligible[r];
           if (tried[i].c.deltaBic <= 0.0 ||
-              (i == 1 && std::min(bestScreened, tried[0].c.deltaBic) - tried[1].c.deltaBic >
+              (r == 1 && std::min(bestScreened, tried[eligible.front()].c.deltaBic) - tried[i].c.deltaBic >
                              2.0 * opt.acceptDeltaBic * scaleUp)) {
             break;
           }
@@ -989,6 +1012,8 @@ std::string analyzeOnce(const Observations& obs, const AnalyzeOptions& opt, Anal
           ++refit;
           timer.mark("refit on the whole log");
         }
+        // the refitted ones first (the whole log's figures), then the screened ones as they were
+        std::stable_partition(tried.begin(), tried.end(), [](const Tried& t) { return !t.c.screened; });
         std::stable_sort(tried.begin(),
                          tried.begin() + static_cast<std::ptrdiff_t>(std::min<std::size_t>(refit, tried.size())),
                          [](const Tried& a, const Tried& b) { return a.c.deltaBic > b.c.deltaBic; });
@@ -1014,6 +1039,9 @@ std::string analyzeOnce(const Observations& obs, const AnalyzeOptions& opt, Anal
         Tried& t = tried[i];
         if (!(t.c.deltaBic > opt.acceptDeltaBic) || !t.engine) {
           break;
+        }
+        if (t.c.blockNoise) {
+          continue;  // no evidence on the block (the step's note says so)
         }
         if (t.engine->observations().size() == n && !current->terms().empty()) {
           if (!refitDone) {
@@ -1082,7 +1110,8 @@ std::string analyzeOnce(const Observations& obs, const AnalyzeOptions& opt, Anal
       Tried& best = tried[chosen];
       if (tried.size() > 1 && chosen == 0) {
         const Candidate& second = tried[1].c;
-        if (second.deltaBic > opt.acceptDeltaBic && best.c.deltaBic - second.deltaBic < opt.acceptDeltaBic) {
+        if (!second.blockNoise && second.deltaBic > opt.acceptDeltaBic &&
+            best.c.deltaBic - second.deltaBic < opt.acceptDeltaBic) {
           std::ostringstream o;
           o << best.c.effect << " and " << second.effect << " explain the data almost equally well (delta BIC "
             << best.c.deltaBic << " vs " << second.deltaBic << ")";
@@ -1092,8 +1121,8 @@ std::string analyzeOnce(const Observations& obs, const AnalyzeOptions& opt, Anal
         // misplacement pattern against a jitter on a short log): BIC's verdict, said plainly
         for (std::size_t i = 1; i < tried.size(); ++i) {
           const Candidate& c = tried[i].c;
-          if (c.deltaBic > opt.acceptDeltaBic && c.extraDof > best.c.extraDof && c.error < 0.5 * best.c.error &&
-              best.c.error > 1e-3) {
+          if (!c.blockNoise && c.deltaBic > opt.acceptDeltaBic && c.extraDof > best.c.extraDof &&
+              c.error < 0.5 * best.c.error && best.c.error > 1e-3) {
             std::ostringstream o;
             o << (step.note.empty() ? "" : "; ") << c.effect << " predicts the counts better (error " << c.error
               << " vs " << best.c.error << ") but needs " << c.extraDof << " parameters against " << best.c.extraDof

@@ -167,7 +167,45 @@ void runForward(Engine::Impl& m, const Emission& em, double slipFloor, ForwardOu
       std::vector<double> ec(static_cast<std::size_t>(3 * tw), 0.0);
       const std::int64_t eLo = prevLo + c - 2 * H;
       em.row(b, eLo, 3 * tw, ec.data());
-      for (int dc = -H; dc <= H; ++dc) {
+      if (!byPulse) {
+        // The same sum, factored: with slips that depend on the count alone the weight of a true
+        // count mTrue, q(mTrue) = sum_j prev[j] ec[j + mTrue - c + 2H], is shared by every logged
+        // count c' = mTrue - delta, so p(c') = sum_mTrue q(mTrue) pmf_mTrue(mTrue - c') costs
+        // (4H + 1) (win + 2H + 1) products instead of (2H + 1)^2 win (the same terms; only the order
+        // of the roundings differs)
+        std::vector<double> q(static_cast<std::size_t>(4 * H + 1), 0.0);  // mTrue = c - 2H + i
+        for (int j = 0; j < win; ++j) {
+          const double pj = prev[static_cast<std::size_t>(j)];
+          if (pj <= kEntropyPrune) {
+            continue;
+          }
+          for (int i = 0; i <= 4 * H; ++i) {
+            q[static_cast<std::size_t>(i)] += pj * ec[static_cast<std::size_t>(j + i)];
+          }
+        }
+        for (int i = 0; i <= 4 * H; ++i) {
+          const std::int64_t mTrue = c - 2 * H + i;
+          const double qi = q[static_cast<std::size_t>(i)];
+          if (mTrue < 0 || qi == 0.0) {
+            continue;
+          }
+          const double* t = uniform ? t0 : slipPmf(m, mTrue, slipFloor);
+          // c' = mTrue - dd in [c - H, c + H]: dd in [mTrue - c - H, mTrue - c + H] within [-H, H]
+          const int ddLo = std::max(-H, static_cast<int>(mTrue - c) - H);
+          const int ddHi = std::min(H, static_cast<int>(mTrue - c) + H);
+          for (int dd = ddLo; dd <= ddHi; ++dd) {
+            const std::int64_t cc = mTrue - dd;
+            if (cc < 0) {
+              continue;
+            }
+            pc[static_cast<std::size_t>(cc - c + H)] += qi * t[dd + H];
+          }
+        }
+        for (double p : pc) {
+          total += p;
+        }
+      }
+      for (int dc = -H; dc <= H && byPulse; ++dc) {
         const std::int64_t cc = c + dc;
         if (cc < 0) {
           continue;

@@ -401,13 +401,17 @@ std::string textReport(const AnalysisResult& r, const std::string& logName) {
       } else {
         bool rejected = false;
         bool refitOnly = false;
+        bool blockNoise = false;
         for (const Candidate& c : st.candidates) {
           rejected = rejected || c.contradicted;
           refitOnly = refitOnly || c.notOwnGain;
+          blockNoise = blockNoise || (c.blockNoise && c.deltaBic > 10.0);
         }
-        o << (rejected    ? "    no candidate accepted: those with delta BIC > 10 make a claim the log contradicts"
-              : refitOnly ? "    no candidate accepted: those with delta BIC > 10 gain it only by refitting the model"
-                          : "    no candidate is needed (delta BIC <= 10)")
+        o << (rejected     ? "    no candidate accepted: those with delta BIC > 10 make a claim the log contradicts"
+              : refitOnly  ? "    no candidate accepted: those with delta BIC > 10 gain it only by refitting the model"
+              : blockNoise ? "    no candidate accepted: those with delta BIC > 10 have it only scaled up from the "
+                             "screen block, where their gain is no evidence (see the note)"
+                           : "    no candidate is needed (delta BIC <= 10)")
           << (rejected && refitOnly ? " or gain it only by refitting the model" : "") << "\n";
       }
     }

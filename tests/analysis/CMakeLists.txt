@@ -23,7 +23,8 @@ target_include_directories(true_beside_fitted_tests PRIVATE ${PROJECT_SOURCE_DIR
 target_link_libraries(true_beside_fitted_tests PRIVATE rwtacho_cli GTest::gtest GTest::gtest_main)
 rwtacho_host_target(true_beside_fitted_tests)
 # no catch-all acceptance: own gains, claims, aliases (src/analysis/diagnose.cpp), on logs written here
-add_executable(acceptance_tests test_acceptance.cpp)
+add_executable(acceptance_tests test_acceptance.cpp test_refit_evidence.cpp)
+target_include_directories(acceptance_tests PRIVATE ${PROJECT_SOURCE_DIR}/src/analysis)
 target_link_libraries(acceptance_tests PRIVATE rwtacho_analysis rwtacho_io GTest::gtest GTest::gtest_main)
 target_compile_definitions(acceptance_tests PRIVATE RWTACHO_TEST_DATA_DIR="${PROJECT_SOURCE_DIR}/tests/data")
 rwtacho_host_target(acceptance_tests)

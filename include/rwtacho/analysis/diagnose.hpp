@@ -77,6 +77,8 @@ struct Candidate {
   int extraDof = 0;
   bool accepted = false;
   bool screened = false;     ///< fitted on the central block only (error on the block, delta BIC scaled)
+  bool blockNoise = false;   ///< screened, and its gain on the screen block is no evidence (a likelihood-ratio
+                             ///< test, refit_evidence.hpp): not refitted on the whole log, not accepted
   bool identifiable = true;  ///< false: this log cannot show the effect; it was not fitted
   int fitsRun = 0;           ///< fits of the model with it: 1 (warm), 2 (also from scratch, the better kept)
   std::vector<effects::FittedParam> params;
