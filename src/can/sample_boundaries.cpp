@@ -10,6 +10,10 @@ namespace {
 
 constexpr std::int64_t kClock = 1 << 24;  // the wheel clock's range on the bus, us
 constexpr std::int32_t kStepUnknown = -128;
+// a count log's reader (the analysis, docs/inputs.md) takes a time step above 1.5 Ts as a gap,
+// and starts the sample after it Ts before its t
+constexpr double kGapFactor = 1.5;
+constexpr double kSameInstantUs = 0.5;  // two boundary moves this close are the same (whole us)
 
 /// The received placement (version 3 and older, or asked for).
 void placeReceived(const std::vector<SetBoundary>& sets, double ts, PlacedSamples& r) {
@@ -123,6 +127,7 @@ void placeOnGrid(const std::vector<SetBoundary>& sets, double ts, PlacedSamples&
     ++r.boundariesExact;
   }
   double lastT = -1e300;
+  std::size_t lastKept = sets.size();  // the set of the last kept row (none yet)
   for (std::size_t i = 0; i < sets.size(); ++i) {
     const SetBoundary& s = sets[i];
     if (!s.isRow) {
@@ -134,7 +139,14 @@ void placeOnGrid(const std::vector<SetBoundary>& sets, double ts, PlacedSamples&
     const bool before = i > 0U && s.rawIndex - sets[i - 1U].rawIndex == 1U && exact[i - 1U] != 0;
     const std::int64_t c = s.count + (before ? s.step - sets[i - 1U].step : 0);
     const double span = before ? ts + (shiftUs[i] - shiftUs[i - 1U]) * 1e-6 : ts;
-    if (exact[i] == 0 || !before || c < 0 || at <= lastT || span < 0.5 * ts || span > 1.5 * ts) {
+    // where a reader of the count log puts this row's start: at the previous row's t when that
+    // row is the set before (the log is contiguous there), else (the first row, or after rows
+    // left out: a gap) at t - Ts; the count must be the pulses from exactly there
+    const bool contiguous = lastKept + 1U == i;
+    const bool startAsRead = contiguous || std::fabs(span - ts) * 1e6 < kSameInstantUs;
+    const bool gapAsRead = contiguous || at - lastT > kGapFactor * ts;
+    if (exact[i] == 0 || !before || c < 0 || at <= lastT || span < 0.5 * ts || span > 1.5 * ts || !startAsRead ||
+        !gapAsRead) {
       r.keep.push_back(0);
       r.count.push_back(s.count);
       ++r.offGrid;
@@ -144,6 +156,7 @@ void placeOnGrid(const std::vector<SetBoundary>& sets, double ts, PlacedSamples&
     r.count.push_back(c);
     r.countsCorrected += c != s.count ? 1U : 0U;
     lastT = at;
+    lastKept = i;
   }
 }
 

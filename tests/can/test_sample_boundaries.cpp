@@ -161,6 +161,43 @@ TEST(SampleBoundaries, ABoundaryOffTheLineIsAtTheNodesInstantAndAnUnknownOneLeav
   EXPECT_EQ(r.boundariesMoved, 1U);
 }
 
+TEST(SampleBoundaries, EveryKeptCountStartsWhereAReaderOfTheLogPutsIt) {
+  // A count log's reader (the analysis) starts a row at the previous row's t where the log is
+  // contiguous, and Ts before its own t after a gap or at the first row. Here the instants of
+  // tick 1 (before the first row) and of tick 253 (after rows 252 and 253 are left out: tick
+  // 252's count is not known) are off the line by an edge and 0.2 ms, so the node's counts there
+  // start at a moved boundary that no reader of the log can see.
+  Bench b;
+  auto stale = [](int) { return std::int64_t{500}; };
+  auto jitter = [&b](int k) {
+    if (k != 1 && k != 253) {
+      return std::int64_t{0};
+    }
+    const std::int64_t tick = b.clockOffsetUs + k * b.tsUs;
+    return *std::upper_bound(b.edges.begin(), b.edges.end(), tick + 100) - tick + 200;
+  };
+  std::vector<SetBoundary> sets = b.sets(400, stale, jitter);
+  sets[251].step = -128;  // tick 252
+  const PlacedSamples r = placeSamples(sets, 0.02, BoundaryMode::Auto);
+  ASSERT_TRUE(r.grid);
+  ASSERT_EQ(r.keep.size(), 399U);
+  auto shift = [&](std::size_t row) { return (r.t[row] - static_cast<double>(sets[row + 1U].index) * 0.02) * 1e6; };
+  std::size_t kept = 0;
+  for (std::size_t i = 0; i < r.keep.size(); ++i) {
+    if (r.keep[i] == 0) {
+      continue;
+    }
+    ++kept;
+    const std::uint64_t k = sets[i + 1U].index;
+    const bool contiguous = i > 0U && r.keep[i - 1U] != 0 && r.t[i] - r.t[i - 1U] <= 1.5 * 0.02;
+    const double startShift = contiguous ? shift(i - 1U) : shift(i);  // else t - Ts
+    EXPECT_EQ(r.count[i], truthBetween(b, r, k, shift(i), startShift)) << "sample " << k;
+  }
+  EXPECT_EQ(r.keep[0], 0) << "the first row starts at tick 1's moved boundary";
+  EXPECT_EQ(r.keep[252], 0) << "tick 254's row starts at tick 253's moved boundary, after a gap";
+  EXPECT_GE(kept, 394U);
+}
+
 TEST(SampleBoundaries, WithoutKnownCountsAtTheInstantsTheBoundariesAreAsReceived) {
   Bench b;
   auto stale = [](int) { return std::int64_t{700}; };
