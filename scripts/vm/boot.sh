@@ -5,6 +5,7 @@
 # Usage: scripts/vm/boot.sh KERNEL_DIR INITRAMFS OUT_DIR [TIMEOUT_SEC]
 #   OUT_DIR/console.log  the whole console, escape codes and \r stripped
 #   OUT_DIR/files/NAME   files a guest test printed between RWTACHO-VM-FILE-BEGIN NAME / -END
+#                        (NAME.gz.b64: a raw recording, gzip'ed and base64'd: decoded to NAME)
 # Exit: 0 all guest tests passed, 1 a test failed or the guest gave no verdict, 2 usage.
 set -euo pipefail
 kdir=${1:?KERNEL_DIR}; initrd=${2:?INITRAMFS}; out=${3:?OUT_DIR}; limit=${4:-240}
@@ -24,6 +25,11 @@ awk -v dir="$out/files" '
   /^RWTACHO-VM-FILE-END/ { if (f != "") close(f); f = ""; next }
   f != "" { print > f; next }
   /^RWTACHO-VM-FILE-BEGIN / { f = dir "/" $2; printf "" > f; next }' "$out/console.log"
+for f in "$out"/files/*.gz.b64; do
+  [[ -e $f ]] || continue
+  if base64 -d "$f" | gunzip >"${f%.gz.b64}"; then rm -f "$f"
+  else echo "boot.sh: warning: $(basename "$f") did not decode (the console cut it?)" >&2; rm -f "${f%.gz.b64}"; fi
+done
 grep -E '^RWTACHO-VM-(BOOTED|RESULT|DONE)|^RWTACHO-VM: ' "$out/console.log" || true
 if ((qrc == 124 || qrc == 137)); then
   echo "boot.sh: FAIL: the VM did not finish within ${limit}s (console: $out/console.log)" >&2

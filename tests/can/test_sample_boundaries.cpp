@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "rwtacho/can/sample_boundaries.hpp"
+#include "rwtacho/can/wheel_clock.hpp"
 
 using namespace rwtacho::can;
 
@@ -22,6 +23,7 @@ struct Bench {
   int p = 18;
   std::int64_t tsUs = 20000;
   std::int64_t clockOffsetUs = 16700000;  // wheel clock - tick: near the 2^24 us wrap
+  double firstEdgeUs = 333.0;             // the edges' phase against the ticks
   std::vector<std::int64_t> edges;        // wheel-clock edge times, us (edge n at edges[n - 1])
 
   void makeEdges(std::int64_t untilUs) {
@@ -31,7 +33,7 @@ struct Bench {
                               -0.5, 0.85, -0.2, 0.05, -0.95, 0.45, -0.6, 0.15,  0.8};
     for (int n = 0;; ++n) {
       const double deg = offsets[n % 18];
-      const double t = static_cast<double>(clockOffsetUs) + 333.0 + (n + deg / (360.0 / p)) * spacingUs;
+      const double t = static_cast<double>(clockOffsetUs) + firstEdgeUs + (n + deg / (360.0 / p)) * spacingUs;
       if (t > static_cast<double>(untilUs)) {
         break;
       }
@@ -196,6 +198,73 @@ TEST(SampleBoundaries, EveryKeptCountStartsWhereAReaderOfTheLogPutsIt) {
   EXPECT_EQ(r.keep[0], 0) << "the first row starts at tick 1's moved boundary";
   EXPECT_EQ(r.keep[252], 0) << "tick 254's row starts at tick 253's moved boundary, after a gap";
   EXPECT_GE(kept, 394U);
+}
+
+TEST(SampleBoundaries, ANodeWhoseClockEstimateIsStillEarlyAtItsFirstTicksGivesNoImpossibleCount) {
+  // The node's instants come from can::WheelClock, the node's own estimate: the largest (last edge
+  // time - receive time) of its counter frames so far. A frame's last edge is up to a pulse spacing
+  // older than the frame, so after the first frames the estimate is milliseconds earlier than after
+  // many, and the first ticks' boundaries go to the node's instants, off the line the log fits
+  // wherever an edge lies between the two. At 611 rpm, P 18, Ts 0.02 s a sample holds 3.67 pulses:
+  // every count a reader of the log sees is 3 or 4 (CI's fresh-clone run of VM test 14 decoded a
+  // first row of 5 here). 40 runs: the edges' and the wheel's frames' phases against the ticks.
+  int impossible = 0, wrong = 0, earlyStarts = 0;
+  for (int run = 0; run < 40; ++run) {
+    Bench b;
+    b.clockOffsetUs = 1500000;  // wheel clock - node clock (the node's tick k at k Ts on its clock)
+    b.firstEdgeUs = 137.0 * run;
+    constexpr std::int64_t kFramePeriodUs = 10000, kLatencyUs = 150;
+    b.makeEdges(b.clockOffsetUs + 402 * b.tsUs);  // as b.sets() makes them
+    const std::vector<std::int64_t> edges = b.edges;
+    WheelClock clock;
+    std::int64_t nextFrameUs = b.clockOffsetUs + 3300 + 1777 * run % 10000;  // wheel clock: the wheel's frames
+    bool primed = false;
+    std::vector<std::int64_t> jitter(402, 0);
+    std::vector<char> known(402, 0);
+    for (int k = 1; k <= 401; ++k) {
+      const std::int64_t tickNodeUs = k * b.tsUs;
+      // the frames received by the tick (the first one only primes the node: fsw's onWheelCounter)
+      for (; nextFrameUs - b.clockOffsetUs + kLatencyUs <= tickNodeUs; nextFrameUs += kFramePeriodUs) {
+        const auto last = std::upper_bound(edges.begin(), edges.end(), nextFrameUs) - 1;
+        if (primed) {
+          clock.observe(Bench::wrap(*last), static_cast<std::uint64_t>(nextFrameUs - b.clockOffsetUs + kLatencyUs));
+        }
+        primed = true;
+      }
+      known[static_cast<std::size_t>(k)] = clock.known() ? 1 : 0;
+      const std::int64_t truthUs = b.clockOffsetUs + k * b.tsUs;
+      std::int64_t d =
+          (static_cast<std::int64_t>(clock.toWheel(static_cast<std::uint64_t>(tickNodeUs))) - truthUs) & 0xFFFFFF;
+      jitter[static_cast<std::size_t>(k)] = d >= 0x800000 ? d - 0x1000000 : d;
+    }
+    std::vector<SetBoundary> sets = b.sets(
+        400, [](int) { return std::int64_t{500}; }, [&](int k) { return jitter[static_cast<std::size_t>(k)]; });
+    for (int k = 1; k <= 400; ++k) {
+      sets[static_cast<std::size_t>(k - 1)].hasInstant = known[static_cast<std::size_t>(k)] != 0;
+    }
+    const PlacedSamples r = placeSamples(sets, 0.02, BoundaryMode::Auto);
+    ASSERT_TRUE(r.grid);
+    auto shift = [&](std::size_t row) { return (r.t[row] - static_cast<double>(sets[row + 1U].index) * 0.02) * 1e6; };
+    std::size_t kept = 0;
+    for (std::size_t i = 0; i < r.keep.size(); ++i) {
+      if (r.keep[i] == 0) {
+        continue;
+      }
+      ++kept;
+      const std::uint64_t k = sets[i + 1U].index;
+      const bool contiguous = i > 0U && r.keep[i - 1U] != 0 && r.t[i] - r.t[i - 1U] <= 1.5 * 0.02;
+      const std::int64_t asRead = truthBetween(b, r, k, shift(i), contiguous ? shift(i - 1U) : shift(i));
+      impossible += r.count[i] == 3 || r.count[i] == 4 ? 0 : 1;
+      wrong += r.count[i] == asRead ? 0 : 1;
+      EXPECT_EQ(r.count[i], asRead) << "run " << run << ", sample " << k << " (count " << r.count[i] << ")";
+    }
+    EXPECT_GE(kept, 390U) << "run " << run;
+    // the bench: the first tick's instant early by over a millisecond beyond the later ones'
+    earlyStarts += jitter[1] - jitter[200] < -1000 ? 1 : 0;
+  }
+  EXPECT_GE(earlyStarts, 30) << "the bench";
+  EXPECT_EQ(impossible, 0);
+  EXPECT_EQ(wrong, 0);
 }
 
 TEST(SampleBoundaries, WithoutKnownCountsAtTheInstantsTheBoundariesAreAsReceived) {

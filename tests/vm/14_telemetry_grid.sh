@@ -9,13 +9,14 @@
 # boundaries on the wheel's clock (protocol
 # version 4, TEL_EDGES: every kept count is exactly the pulses between two tick instants, whatever
 # the node's latching delay) and handed to the host, where tests/vm/host/14_analyze_telemetry.sh
-# must find the misplacement at both speeds. 1 800 ticks: the analysis prefers 17 fitted pulse
+# must find the misplacement at both speeds (the raw candump logs go to the host: it decodes them
+# itself, so a failing check can be replayed from what the bus carried). 1 800 ticks: the analysis prefers 17 fitted pulse
 # offsets to one jitter sigma from about 1 300 exact counts on (docs/can-bench.md), and a loaded
 # machine leaves some counts not exact; neither speed makes a sample a whole number of revolutions.
 # At 611 rpm, also:
 #  - the wheel's frames (WHEEL_COUNTER, WHEEL_EDGES: the wheel-clock time of every counted edge)
 #    decoded with `rwtacho record --decode --wheel` into a count log sampled every 5 ms of the
-#    wheel's clock, for tests/vm/host/12_analyze_wheel.sh (611 rpm, not 600: at 600 rpm a 5 ms grid
+#    wheel's clock (the host decodes the raw log again), for tests/vm/host/12_analyze_wheel.sh (611 rpm, not 600: at 600 rpm a 5 ms grid
 #    holds exactly 20 samples per revolution, and a pattern that repeats with the grid is a
 #    once-per-revolution speed ripple to any analysis);
 #  - the node runs the calibrated capture estimator (rwtacho fsw --estimator calibrated: the edge
@@ -58,6 +59,9 @@ stop $wheels $dumps
 for rpm in 611 437; do
   echo "wheel $rpm: $(cat wheel_$rpm.err)"
   echo "fsw $rpm: $(tr '\n' ' ' <fsw_$rpm.txt)"
+  # the analysis input as recorded, first (the host decodes it again: any failure, here or in the
+  # host check, replays there)
+  print_raw bus_$rpm.log bus_$rpm.log
   rwtacho record --decode bus_$rpm.log --out grid_$rpm.csv || fail "decoding the $rpm rpm telemetry"
   n=$(grep -c -v -e '^#' -e '^t,' grid_$rpm.csv)
   for k in can_boundaries can_telemetry_sets can_telemetry_sets_lost can_boundaries_exact can_samples_off_grid \
@@ -67,9 +71,6 @@ for rpm in 611 437; do
   echo "samples=$n"
   [ "$(meta grid_$rpm.csv can_boundaries)" = grid ] || fail "$rpm rpm: the log's counts are not on the wheel's clock"
   [ "$n" -ge 1500 ] || fail "$rpm rpm: only $n exact counts"
-  # the analysis input: the count-log contract's columns only (a smaller file for the console)
-  awk -F, '/^#/ { print; next } { print $1 "," $2 }' grid_$rpm.csv >g_$rpm.csv
-  print_file grid_$rpm.csv g_$rpm.csv
 done
 # the capture node (611 rpm): columns 3 avg_rpm, 4 status, 8 est_rpm, 9 est_uncertainty (pulses
 # per period); status bit 22 the capture estimate in force, bit 25 the pattern learned. Decoded
@@ -84,6 +85,7 @@ awk -F, -v rpm=611 -v p=18 -v ts=$TS '/^[0-9]/ { n++; st = $4 + 0; row[n] = $0; 
     exit (n < 20 || miss > 0) }' cal.csv || fail "the capture estimator in the flight node"
 # the wheel's own frames (the first 13 s of the run), on the wheel's clock
 wait $wheeldump 2>/dev/null || true
+print_raw wheel_bus.log wheel_bus.log
 rwtacho record --decode wheel_bus.log --wheel --ts 0.005 --pulses-per-rev 18 --out wheel_clock.csv ||
   fail "decoding the wheel's frames"
 n=$(grep -c -v -e '^#' -e '^t,' wheel_clock.csv)
@@ -97,5 +99,4 @@ echo "samples=$n"
 # be few, or the log says little about the misplacement
 [ "$(meta wheel_clock.csv source)" = candump-wheel-edges ] || fail "the wheel log was not decoded from the edge events"
 [ "$(meta wheel_clock.csv wheel_samples_interpolated)" -le $((n / 20)) ] || fail "over 5 % of the samples interpolated"
-print_file wheel_clock.csv wheel_clock.csv
 for i in 2 3; do ip link delete dev vcan$i 2>/dev/null || true; done
