@@ -109,9 +109,11 @@ void placeOnGrid(const std::vector<SetBoundary>& sets, double ts, PlacedSamples&
   // each boundary: on the line when the line's instant lies strictly between the edges around the
   // node's instant; else at the node's instant itself, where the count is exact too (a boundary
   // moved by the node's clock estimate's error, rather than a gap: an analysis cannot carry its
-  // trajectory across a gap's unknown count)
+  // trajectory across a gap's unknown count). Every instant strictly between those edges has the
+  // same count: the shifts from the line in [lo, hi] (whole us) are all exact.
   std::vector<char> exact(sets.size(), 0);
   std::vector<double> shiftUs(sets.size(), 0.0);
+  std::vector<std::int64_t> lo(sets.size(), 0), hi(sets.size(), 0);
   for (std::size_t i = 0; i < sets.size(); ++i) {
     const SetBoundary& s = sets[i];
     if (!instantKnown(s)) {
@@ -120,9 +122,11 @@ void placeOnGrid(const std::vector<SetBoundary>& sets, double ts, PlacedSamples&
     const std::int64_t tick = static_cast<std::int64_t>(s.index) * tsUs;
     const std::int64_t delta = std::llround(a + b * static_cast<double>(tick)) - rel[i];
     exact[i] = 1;
+    // withinEdges(s, delta + shift): -before < delta + shift < after
+    lo[i] = -(static_cast<std::int64_t>(s.beforeUs) - 1) - delta + 1;
+    hi[i] = static_cast<std::int64_t>(s.afterUs) - 1 - delta - 1;
     if (!withinEdges(s, delta)) {
       shiftUs[i] = static_cast<double>(-delta);
-      ++r.boundariesMoved;
     }
     ++r.boundariesExact;
   }
@@ -134,15 +138,24 @@ void placeOnGrid(const std::vector<SetBoundary>& sets, double ts, PlacedSamples&
       continue;
     }
     const double tick = static_cast<double>(s.index) * ts;
-    const double at = tick + shiftUs[i] * 1e-6;
-    r.t.push_back(at);
     const bool before = i > 0U && s.rawIndex - sets[i - 1U].rawIndex == 1U && exact[i - 1U] != 0;
-    const std::int64_t c = s.count + (before ? s.step - sets[i - 1U].step : 0);
-    const double span = before ? ts + (shiftUs[i] - shiftUs[i - 1U]) * 1e-6 : ts;
     // where a reader of the count log puts this row's start: at the previous row's t when that
     // row is the set before (the log is contiguous there), else (the first row, or after rows
-    // left out: a gap) at t - Ts; the count must be the pulses from exactly there
+    // left out: a gap) at t - Ts; the count must be the pulses from exactly there. After a gap
+    // the set before ends no kept row, so both boundaries may take one shift both allow: the one
+    // nearest the line (a node whose clock estimate slews keeps its rows after a gap)
     const bool contiguous = lastKept + 1U == i;
+    if (!contiguous && before && exact[i] != 0 && shiftUs[i] != shiftUs[i - 1U]) {
+      const std::int64_t from = std::max(lo[i], lo[i - 1U]), to = std::min(hi[i], hi[i - 1U]);
+      if (from <= to) {
+        const double common = static_cast<double>(from > 0 ? from : to < 0 ? to : 0);
+        shiftUs[i - 1U] = shiftUs[i] = common;
+      }
+    }
+    const double at = tick + shiftUs[i] * 1e-6;
+    r.t.push_back(at);
+    const std::int64_t c = s.count + (before ? s.step - sets[i - 1U].step : 0);
+    const double span = before ? ts + (shiftUs[i] - shiftUs[i - 1U]) * 1e-6 : ts;
     const bool startAsRead = contiguous || std::fabs(span - ts) * 1e6 < kSameInstantUs;
     const bool gapAsRead = contiguous || at - lastT > kGapFactor * ts;
     if (exact[i] == 0 || !before || c < 0 || at <= lastT || span < 0.5 * ts || span > 1.5 * ts || !startAsRead ||
@@ -157,6 +170,9 @@ void placeOnGrid(const std::vector<SetBoundary>& sets, double ts, PlacedSamples&
     r.countsCorrected += c != s.count ? 1U : 0U;
     lastT = at;
     lastKept = i;
+  }
+  for (std::size_t i = 0; i < sets.size(); ++i) {
+    r.boundariesMoved += exact[i] != 0 && shiftUs[i] != 0.0 ? 1U : 0U;
   }
 }
 

@@ -200,6 +200,33 @@ TEST(SampleBoundaries, EveryKeptCountStartsWhereAReaderOfTheLogPutsIt) {
   EXPECT_GE(kept, 394U);
 }
 
+TEST(SampleBoundaries, AfterAGapBothBoundariesOfARowMayTakeOneShiftTheirEdgesAllow) {
+  // The node's estimate of the wheel's clock starts 2.6 ms early and slews (WheelClock::kSlewPpm:
+  // 1 us a sample) until tick 30: wherever an edge lies between a tick's line and node instants,
+  // the boundary moves, by a shift 1 us unlike the one before, so no first row starts where a
+  // reader puts it. Any instant between the same two edges has the same count: the first row and
+  // the ones after it are kept with one shift for both boundaries, still exact as read.
+  Bench b;
+  auto stale = [](int) { return std::int64_t{500}; };
+  const std::vector<SetBoundary> sets = b.sets(400, stale, [](int k) { return std::int64_t{k <= 30 ? -2600 + k : 0}; });
+  const PlacedSamples r = placeSamples(sets, 0.02, BoundaryMode::Auto);
+  ASSERT_TRUE(r.grid);
+  auto shift = [&](std::size_t row) { return (r.t[row] - static_cast<double>(sets[row + 1U].index) * 0.02) * 1e6; };
+  std::size_t kept = 0;
+  for (std::size_t i = 0; i < r.keep.size(); ++i) {
+    if (r.keep[i] == 0) {
+      continue;
+    }
+    ++kept;
+    const std::uint64_t k = sets[i + 1U].index;
+    const bool contiguous = i > 0U && r.keep[i - 1U] != 0 && r.t[i] - r.t[i - 1U] <= 1.5 * 0.02;
+    EXPECT_EQ(r.count[i], truthBetween(b, r, k, shift(i), contiguous ? shift(i - 1U) : shift(i))) << "sample " << k;
+  }
+  EXPECT_GE(r.boundariesMoved, 5U) << "the bench: boundaries off the line at the start";
+  EXPECT_EQ(r.keep[0], 1) << "the first row";
+  EXPECT_EQ(kept, 399U);
+}
+
 TEST(SampleBoundaries, ANodeWhoseClockEstimateIsStillEarlyAtItsFirstTicksGivesNoImpossibleCount) {
   // The node's instants come from can::WheelClock, the node's own estimate: the largest (last edge
   // time - receive time) of its counter frames so far. A frame's last edge is up to a pulse spacing

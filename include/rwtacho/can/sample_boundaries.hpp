@@ -9,7 +9,9 @@
 //    pulses between two such instants: the node says the count at its instant against the total
 //    it latched, and how far the nearest edges were, so the count is known at any instant between
 //    them; where the line's instant is beyond them, the boundary is the node's instant (t moved
-//    by the difference); a count whose boundary is not known that way is left out.
+//    by the difference); a count whose boundary is not known that way is left out, and so is one
+//    that would start elsewhere than a reader of the log puts its start (the previous row's t,
+//    or t - Ts after a gap: there both boundaries take one shift their edges allow, if any).
 #pragma once
 
 #include <cstdint>
