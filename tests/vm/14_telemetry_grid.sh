@@ -28,50 +28,74 @@ set -e
 TICKS=1800
 TS=0.02
 dur=$(awk -v n=$TICKS -v t=$TS 'BEGIN { print n * t }')
-dumps="" wheels="" nodes=""
-for pair in vcan2:611:21 vcan3:437:22; do
-  ifc=${pair%%:*}; rest=${pair#*:}; rpm=${rest%%:*}; seed=${rest#*:}
-  ip link add dev "$ifc" type vcan 2>/dev/null || true
-  ip link set up "$ifc"
-  # the telemetry (ids 0x2xx), with a receive buffer for a stall of seconds (-r); at 611 rpm also
-  # the wheel's counter and edge frames for the first 13 s
-  candump -r 4194304 -L "$ifc",200:700 >bus_$rpm.log 2>candump_$rpm.err &
-  dumps="$dumps $!"
-  if [ $rpm = 611 ]; then
-    timeout 13 candump -r 4194304 -L "$ifc",101:7FF,121:7FF >wheel_bus.log 2>/dev/null &
-    wheeldump=$!
-  fi
-  rwtacho wheel --can "$ifc" --pulses-per-rev 18 --rpm $rpm --theta-e 1 --seed $seed --edge-events \
-    --counter-period-us 10000 --duration 600 2>wheel_$rpm.err &
-  wheels="$wheels $!"
-done
-for pair in vcan2:611:calibrated vcan3:437:moving_average; do
-  ifc=${pair%%:*}; rest=${pair#*:}; rpm=${rest%%:*}; est=${rest#*:}
-  # the band is not what this test checks: the tick-timing bound is the largest the core takes
-  rwtacho fsw --can "$ifc" --pulses-per-rev 18 --ts $TS --window 8 --theta-e 1 --max-rpm 6000 --estimator $est \
-    --counter-period-us 10000 --tick-timing-us 10000 --realtime --duration "$dur" --summary fsw_$rpm.txt \
-    2>fsw_$rpm.err &
-  nodes="$nodes $!"
-done
-for p in $nodes; do wait "$p" || fail "a flight node failed: $(cat fsw_*.err)"; done
-sleep 0.2
-stop $wheels $dumps
-for rpm in 611 437; do
-  echo "wheel $rpm: $(cat wheel_$rpm.err)"
-  echo "fsw $rpm: $(tr '\n' ' ' <fsw_$rpm.txt)"
-  # the analysis input as recorded, first (the host decodes it again: any failure, here or in the
-  # host check, replays there)
-  print_raw bus_$rpm.log bus_$rpm.log
-  rwtacho record --decode bus_$rpm.log --out grid_$rpm.csv || fail "decoding the $rpm rpm telemetry"
-  n=$(grep -c -v -e '^#' -e '^t,' grid_$rpm.csv)
-  for k in can_boundaries can_telemetry_sets can_telemetry_sets_lost can_boundaries_exact can_samples_off_grid \
-    can_counts_corrected can_wheel_clock_offset_us can_wheel_clock_rate_ppm; do
-    printf '%s=%s ' $k "$(meta grid_$rpm.csv $k)"
+# Both pairs for $TICKS ticks, recorded.
+run_pairs() {
+  dumps="" wheels="" nodes=""
+  for pair in vcan2:611:21 vcan3:437:22; do
+    ifc=${pair%%:*}; rest=${pair#*:}; prpm=${rest%%:*}; seed=${rest#*:}
+    ip link add dev "$ifc" type vcan 2>/dev/null || true
+    ip link set up "$ifc"
+    # the telemetry (ids 0x2xx), with a receive buffer for a stall of seconds (-r); at 611 rpm also
+    # the wheel's counter and edge frames for the first 13 s
+    candump -r 4194304 -L "$ifc",200:700 >bus_$prpm.log 2>candump_$prpm.err &
+    dumps="$dumps $!"
+    if [ $prpm = 611 ]; then
+      timeout 13 candump -r 4194304 -L "$ifc",101:7FF,121:7FF >wheel_bus.log 2>/dev/null &
+      wheeldump=$!
+    fi
+    rwtacho wheel --can "$ifc" --pulses-per-rev 18 --rpm $prpm --theta-e 1 --seed $seed --edge-events \
+      --counter-period-us 10000 --duration 600 2>wheel_$prpm.err &
+    wheels="$wheels $!"
   done
-  echo "samples=$n"
-  [ "$(meta grid_$rpm.csv can_boundaries)" = grid ] || fail "$rpm rpm: the log's counts are not on the wheel's clock"
-  [ "$n" -ge 1500 ] || fail "$rpm rpm: only $n exact counts"
+  for pair in vcan2:611:calibrated vcan3:437:moving_average; do
+    ifc=${pair%%:*}; rest=${pair#*:}; prpm=${rest%%:*}; est=${rest#*:}
+    # the band is not what this test checks: the tick-timing bound is the largest the core takes
+    rwtacho fsw --can "$ifc" --pulses-per-rev 18 --ts $TS --window 8 --theta-e 1 --max-rpm 6000 --estimator $est \
+      --counter-period-us 10000 --tick-timing-us 10000 --realtime --duration "$dur" --summary fsw_$prpm.txt \
+      2>fsw_$prpm.err &
+    nodes="$nodes $!"
+  done
+  for p in $nodes; do wait "$p" || fail "a flight node failed: $(cat fsw_*.err)"; done
+  sleep 0.2
+  stop $wheels $dumps
+}
+# the share (%) of the wheel's timer periods that passed while it was not running (the VM starved
+# it: QEMU's one emulated CPU on a loaded host)
+starved() { sed -n 's/.* \([0-9]*\) timer periods, \([0-9]*\) of them passed while.*/\2 \1/p' wheel_$1.err |
+  awk '{ print ($2 > 0 ? int(100 * $1 / $2) : 0) }'; }
+# Decodes both logs (each printed raw for the host first: the host decodes them again, so any
+# failure, here or in a host check, replays there); short: the speeds with under 1 500 exact counts.
+decode_all() {
+  short=""
+  for rpm in 611 437; do
+    echo "wheel $rpm: $(cat wheel_$rpm.err)"
+    echo "fsw $rpm: $(tr '\n' ' ' <fsw_$rpm.txt)"
+    print_raw bus_$rpm.log bus_$rpm.log
+    rwtacho record --decode bus_$rpm.log --out grid_$rpm.csv || fail "decoding the $rpm rpm telemetry"
+    n=$(grep -c -v -e '^#' -e '^t,' grid_$rpm.csv)
+    for k in can_boundaries can_telemetry_sets can_telemetry_sets_lost can_boundaries_exact can_samples_off_grid \
+      can_counts_corrected can_wheel_clock_offset_us can_wheel_clock_rate_ppm; do
+      printf '%s=%s ' $k "$(meta grid_$rpm.csv $k)"
+    done
+    echo "samples=$n"
+    [ "$(meta grid_$rpm.csv can_boundaries)" = grid ] || fail "$rpm rpm: the log's counts are not on the wheel's clock"
+    [ "$n" -ge 1500 ] || short="$short $rpm:$n"
+  done
+}
+run_pairs
+decode_all
+# Too few exact counts: recorded once more, and the test says so, when the VM starved a wheel
+# (over a quarter of its timer periods: its frames then come too late for the node to know the
+# count at its ticks); the repeat asserts the same.
+for s in $short; do
+  if [ "$(starved ${s%%:*})" -gt 25 ]; then
+    echo "${s%%:*} rpm: only ${s#*:} exact counts, and the VM starved the wheel ($(starved ${s%%:*}) % of its periods): recording both pairs once more"
+    run_pairs
+    decode_all
+    break
+  fi
 done
+for s in $short; do fail "${s%%:*} rpm: only ${s#*:} exact counts"; done
 # the capture node (611 rpm): columns 3 avg_rpm, 4 status, 8 est_rpm, 9 est_uncertainty (pulses
 # per period); status bit 22 the capture estimate in force, bit 25 the pattern learned. Decoded
 # as received: every sample the node sent.
