@@ -56,8 +56,15 @@ run_pairs() {
     nodes="$nodes $!"
   done
   for p in $nodes; do wait "$p" || fail "a flight node failed: $(cat fsw_*.err)"; done
-  sleep 0.2
-  stop $wheels $dumps
+  stop $wheels
+  # candump may lag seconds behind on a starved VM (its 4 MB socket buffer holds the rest): it is
+  # stopped only once its log holds every set the node sent (at most 60 s more)
+  for prpm in 611 437; do
+    sent=$(kv fsw_$prpm.txt telemetry_sets_sent) i=0
+    until [ "$(grep -c ' 202#' bus_$prpm.log)" -ge "${sent:-0}" ] || [ $i -ge 120 ]; do i=$((i + 1)); sleep 0.5; done
+    [ $i = 0 ] || echo "$prpm rpm: candump caught up after about $((i / 2)) s"
+  done
+  stop $dumps
 }
 # the share (%) of the wheel's timer periods that passed while it was not running (the VM starved
 # it: QEMU's one emulated CPU on a loaded host)
