@@ -1,5 +1,4 @@
-// The counter: the logged counts unwrapped (a narrow counter) against the trajectory.
-#include <algorithm>
+// The counter: the logged counts unwrapped against the trajectory by the model's counter.
 #include <cmath>
 
 #include "engine_impl.hpp"
@@ -9,12 +8,14 @@ namespace rwtacho::analysis {
 void unwrapCounts(Engine::Impl& m, const Observations& obs, const Geometry& g, const std::vector<double>& u,
                   bool haveTrajectory) {
   m.countsEff = obs.counts;
-  if (m.slots.counterBits <= 0 || m.slots.counterBits >= 62) {
+  const effects::CounterModel* counter = m.slots.counter;
+  if (counter == nullptr) {
     return;
   }
-  const auto mod = static_cast<double>(std::int64_t{1} << m.slots.counterBits);
   std::int64_t prev = -1;
   for (std::size_t n = 0; n < m.nSamples; ++n) {
+    // what the model expects the sample's count to be: the trajectory's pulses, the reference's,
+    // or the previous count
     const std::size_t e = m.sampleEnd[n];
     double expect = 0.0;
     if (haveTrajectory) {
@@ -24,9 +25,7 @@ void unwrapCounts(Engine::Impl& m, const Observations& obs, const Geometry& g, c
     } else {
       expect = prev < 0 ? static_cast<double>(obs.counts[n]) : static_cast<double>(prev);
     }
-    const auto c = static_cast<double>(obs.counts[n]);
-    const double w = std::round((expect - c) / mod);
-    m.countsEff[n] = static_cast<std::int64_t>(c + std::max(0.0, w) * mod);
+    m.countsEff[n] = counter->unwrap(obs.counts[n], expect);
     prev = m.countsEff[n];
   }
 }

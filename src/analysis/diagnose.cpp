@@ -161,12 +161,12 @@ double thetaEOf(const Engine& e) {
   return theta;
 }
 
-/// True for a term that places the pulses (ModelSlots fitOffsets or fixedOffsets).
+/// True for a term that places the pulses (ModelSlots placement or fixedOffsets).
 bool placesPulses(const effects::ModelTerm& t) {
   auto c = t.clone();
   effects::ModelSlots s;
   c->contribute(s);
-  return s.fitOffsets || s.fixedOffsets != nullptr;
+  return s.placement != nullptr || s.fixedOffsets != nullptr;
 }
 
 /// What kind of claim a term's evidence makes, from what it contributes to the model (no name

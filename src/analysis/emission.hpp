@@ -21,7 +21,8 @@ struct Emission {
   double floor;
   double annealSigma = 0.0;  // extra boundary spread (pulse spacings) used only while fitting
 
-  bool debounced() const { return m->slots.debounceSec > 0.0 && !m->acceptedBefore.empty(); }
+  /// An edge filter (a debounce) decides the count: A_b is the accepted edges, sharp.
+  bool debounced() const { return m->slots.edgeFilter != nullptr && !m->acceptedBefore.empty(); }
 
   /// True when every boundary is sharp: row() then depends on the trajectory only through predicted().
   bool sharp() const {

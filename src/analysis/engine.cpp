@@ -228,7 +228,7 @@ bool Engine::refreshFitted() {
   pullCoefficients(m, d);
   computeTrajectory(m, d, u_, speed_);
   Geometry g{&offsets_, m.P};
-  computeDebounce(m, g, u_);
+  acceptEdges(m, g, u_);
   unwrapCounts(m, obs_, g, u_, true);
   prepareSlips(m);
   return true;
@@ -341,9 +341,8 @@ Evaluation Engine::evaluate(bool withNoiseFloor) {
     const std::int64_t mTrue = em.predicted(e) - em.predicted(e - 1);
     const double ed = expectedDelta(m, std::max<std::int64_t>(mTrue, 0), opt_.slipFloor);
     double pred = static_cast<double>(mTrue) - ed;
-    if (m.slots.counterBits > 0 && m.slots.counterBits < 62) {
-      const auto mod = static_cast<double>(std::int64_t{1} << m.slots.counterBits);
-      pred = std::fmod(pred, mod);
+    if (m.slots.counter != nullptr) {
+      pred = m.slots.counter->wrap(pred);
     }
     ev.predicted[i] = pred;
     ev.pulseIndex[i] = ((em.predicted(e) % m.P) + m.P) % m.P;

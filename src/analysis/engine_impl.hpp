@@ -52,7 +52,7 @@ struct Engine::Impl {
   bool haveTheta = false;
   bool startEvaluable = false;  // referenceStart() left theta describing its trajectory
 
-  // ---- debounce (accepted pulses) ----
+  // ---- the edge filter's accepted pulses (acceptEdges()) ----
   std::vector<std::int64_t> accepted;        // pulse indices j of accepted edges, increasing
   std::vector<std::int64_t> acceptedBefore;  // per boundary: number of accepted edges <= u_b, minus 1
   std::int64_t acceptedBase = 0;             // j index of the first candidate pulse
@@ -84,23 +84,8 @@ struct Engine::Impl {
 void rebuildSlots(const std::vector<std::unique_ptr<effects::ModelTerm>>& terms, effects::ModelSlots& slots,
                   bool hasRef, int pulsesPerRev);
 
-struct Geometry {
-  const std::vector<double>* d;
-  int P;
-  double pos(std::int64_t j) const {
-    std::int64_t k = j % P;
-    k += k < 0 ? P : 0;
-    return static_cast<double>(j) + (*d)[static_cast<std::size_t>(k)];
-  }
-  /// A(u): the last pulse index with pos(j) <= u.
-  std::int64_t index(double u) const {
-    auto j = static_cast<std::int64_t>(std::floor(u)) + 2;
-    for (int i = 0; i < 6 && pos(j) > u; ++i) {
-      --j;
-    }
-    return j;
-  }
-};
+/// Pulse j at j + d_(j mod P): the engine's offsets (effects::PulseGeometry).
+using Geometry = effects::PulseGeometry;
 
 // Column layout of the linear trajectory: [phase][speed] then every basis.
 struct Design {
@@ -123,15 +108,17 @@ void pullCoefficients(Engine::Impl& m, const Design& d);
 void pushCoefficients(Engine::Impl& m, const Design& d);
 /// Builds u from theta (and the reference). The basis context sees the previous u as its base.
 void computeTrajectory(Engine::Impl& m, const Design& d, std::vector<double>& u, std::vector<double>& speed);
-/// Everything that follows from a trajectory u: its speed, the pulses a debounce accepts, the
+/// Everything that follows from a trajectory u: its speed, the pulses the edge filter accepts, the
 /// counts unwrapped against it.
 void deriveFromTrajectory(Engine::Impl& m, const Observations& obs, const Geometry& g, const std::vector<double>& u,
                           std::vector<double>& speed);
 
-// ---- debounce (debounce_filter.cpp): which pulses the input filter accepts along the trajectory
-void computeDebounce(Engine::Impl& m, const Geometry& g, const std::vector<double>& u);
+// ---- the edge filter (accepted_edges.cpp): which pulses the model's edge filter (ModelSlots::edgeFilter,
+// e.g. a debounce) accepts along the trajectory; none without a filter
+void acceptEdges(Engine::Impl& m, const Geometry& g, const std::vector<double>& u);
 
-// ---- the counter (counter_unwrap.cpp): the logged counts unwrapped against the trajectory
+// ---- the counter (counter_unwrap.cpp): the logged counts unwrapped against the trajectory by the
+// model's counter (ModelSlots::counter); the logged counts as they are without one
 void unwrapCounts(Engine::Impl& m, const Observations& obs, const Geometry& g, const std::vector<double>& u,
                   bool haveTrajectory);
 

@@ -69,7 +69,7 @@ static void phaseKey(const Engine::Impl& m, const Emission& em, std::vector<std:
     key.push_back(em.predicted(b) - origin);
     samples += m.isReset[b] == 0 ? 1U : 0U;
   }
-  if (m.slots.counterBits > 0) {
+  if (m.slots.counter != nullptr) {
     key.insert(key.end(), m.countsEff.begin(), m.countsEff.begin() + static_cast<std::ptrdiff_t>(samples));
   }
 }

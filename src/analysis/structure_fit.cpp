@@ -47,7 +47,7 @@ double Engine::refitStructure() {
   if (m.slots.fixedOffsets != nullptr && m.slots.fixedOffsets->size() == offsets_.size()) {
     offsets_ = *m.slots.fixedOffsets;
     std::fill(offsetErr_.begin(), offsetErr_.end(), 0.0);
-  } else if (!m.slots.fitOffsets) {
+  } else if (m.slots.placement == nullptr) {
     std::fill(offsets_.begin(), offsets_.end(), 0.0);
     std::fill(offsetErr_.begin(), offsetErr_.end(), -1.0);
   }
@@ -133,7 +133,7 @@ double Engine::structureLoop(const Design& d, bool anneal) {
     // the state we start from counts as a candidate too: a refit never ends worse than it began
     // (its trajectory from the current parameters and terms, not whatever u_ last held)
     computeTrajectory(m, d, u_, speed_);
-    computeDebounce(m, g, u_);
+    acceptEdges(m, g, u_);
     unwrapCounts(m, obs_, g, u_, true);
     Emission em0{&m, g, &u_, &speed_, opt_.emissionFloor};
     ForwardOut f0;
@@ -164,14 +164,14 @@ double Engine::structureLoop(const Design& d, bool anneal) {
       m.haveTheta = true;
     }
     // 3. the pulse offsets from the same brackets, and the gauge between them and the phase
-    if (m.slots.fitOffsets) {
-      fitPulseOffsets(m, u_, offsets_, offsetErr_);
+    if (m.slots.placement != nullptr) {
+      m.slots.placement->fitOffsets(pulseBrackets(m, u_), offsets_, offsetErr_);
       centreOffsets(offsets_, m.uShift, u_);
     }
     for (std::size_t b = 0; b < m.nBoundaries; ++b) {
       bracketResid_[b] = u_[b] - 0.5 * (g.pos(m.path[b]) + g.pos(m.path[b] + 1));
     }
-    computeDebounce(m, g, u_);
+    acceptEdges(m, g, u_);
     unwrapCounts(m, obs_, g, u_, true);
     // 4. the most likely path under the new trajectory. For the structure fit the path must follow
     // the counts, not the model: a boundary the model misplaces is made cheaper (1e-3) than an
@@ -215,7 +215,7 @@ double Engine::structureLoop(const Design& d, bool anneal) {
     m.path = best.path;
     m.uShift = best.uShift;
     lastLl = best.ll;
-    computeDebounce(m, g, u_);
+    acceptEdges(m, g, u_);
     unwrapCounts(m, obs_, g, u_, true);
   }
   pushCoefficients(m, d);  // hand the fitted coefficients back to their terms

@@ -1,9 +1,8 @@
-// The steps of the structure fit: brackets from the path, the hinge fit, the offsets, the gauge.
+// The steps of the structure fit: brackets from the path, the hinge fit, the offsets' brackets, the gauge.
 #include "structure_steps.hpp"
 
 #include <algorithm>
 #include <cmath>
-#include <limits>
 
 #include "rwtacho/numeric/linalg.hpp"
 
@@ -23,13 +22,10 @@ constexpr double kMidWeight = 1e-6;  // weight of "stay near the bracket centre"
 constexpr double kHuber = 0.05;      // pulse spacings: the hinge fit's robust threshold
 constexpr double kMaxTrajectoryError = 1e4;  // pulses between u and the path: a diverged fit
 constexpr int kHingeIterations = 60;         // active-set passes of the hinge fit (coarse and fine together)
-constexpr double kOneSidedInside = 0.01;     // an offset bounded on one side only: this far inside its bound
-constexpr double kMaxOffset = 0.49;          // pulse spacings: an offset stays inside half a spacing
-constexpr int kBisections = 60;              // the least-squares compromise of inconsistent brackets
 }  // namespace
 
 std::int64_t pulseOfCount(const Engine::Impl& m, std::int64_t which) {
-  const bool deb = m.slots.debounceSec > 0.0 && !m.acceptedBefore.empty();
+  const bool deb = m.slots.edgeFilter != nullptr && !m.acceptedBefore.empty();
   if (!deb || which < m.acceptedBase) {
     return which;
   }
@@ -179,93 +175,22 @@ bool hingeFit(Engine::Impl& m, const Design& d, const DesignRows& rows, const st
   return true;
 }
 
-OffsetEstimate offsetFromBrackets(const std::vector<double>& up, const std::vector<double>& dn) {
-  OffsetEstimate e;
-  double minUp = std::numeric_limits<double>::infinity();
-  double maxDn = -std::numeric_limits<double>::infinity();
-  for (double v : up) {
-    minUp = std::min(minUp, v);
-  }
-  for (double v : dn) {
-    maxDn = std::max(maxDn, v);
-  }
-  if (up.empty() && dn.empty()) {
-    return e;
-  }
-  e.known = true;
-  if (up.empty() || dn.empty()) {
-    // bounded on one side only: the nominal position if it is allowed, else just inside
-    const double v = up.empty() ? std::max(0.0, maxDn + kOneSidedInside) : std::min(0.0, minUp - kOneSidedInside);
-    e.value = std::clamp(v, -kMaxOffset, kMaxOffset);
-    e.error = 0.5;
-    return e;
-  }
-  if (maxDn <= minUp) {
-    e.value = 0.5 * (maxDn + minUp);
-    e.error = (minUp - maxDn) / std::sqrt(12.0);
-    return e;
-  }
-  // inconsistent brackets (noise): the least-squares compromise, by bisection on the gradient of
-  // the squared violations
-  double a = maxDn;
-  double bnd = minUp;
-  if (a > bnd) {
-    std::swap(a, bnd);
-  }
-  auto grad = [&](double x) {
-    double gsum = 0.0;
-    for (double v : up) {
-      gsum += std::max(0.0, x - v);
-    }
-    for (double v : dn) {
-      gsum -= std::max(0.0, v - x);
-    }
-    return gsum;
-  };
-  for (int i = 0; i < kBisections; ++i) {
-    const double mid = 0.5 * (a + bnd);
-    (grad(mid) > 0.0 ? bnd : a) = mid;
-  }
-  e.value = std::clamp(0.5 * (a + bnd), -kMaxOffset, kMaxOffset);
-  double viol = 0.0;
-  std::size_t nv = 0;
-  for (double v : up) {
-    if (e.value > v) {
-      viol += (e.value - v) * (e.value - v);
-      ++nv;
-    }
-  }
-  for (double v : dn) {
-    if (v > e.value) {
-      viol += (v - e.value) * (v - e.value);
-      ++nv;
-    }
-  }
-  e.error = nv > 0 ? std::sqrt(viol / static_cast<double>(nv)) : 0.0;
-  return e;
-}
-
-void fitPulseOffsets(const Engine::Impl& m, const std::vector<double>& u, std::vector<double>& offsets,
-                     std::vector<double>& errors) {
-  // d_k <= u_b - a for the pulse passed, d_k > u_b - a - 1 for the next one (one pass; an
-  // interval per pulse). With a debounce the path counts accepted edges: the accepted pulse and
-  // the next accepted one (the pulses the filter dropped between them say nothing of the boundary)
-  std::vector<std::vector<double>> up(static_cast<std::size_t>(m.P)), dn(static_cast<std::size_t>(m.P));
+effects::OffsetBrackets pulseBrackets(const Engine::Impl& m, const std::vector<double>& u) {
+  // d_k <= u_b - a for the pulse passed, d_k > u_b - a - 1 for the next one. With an edge filter
+  // the path counts accepted edges: the accepted pulse and the next accepted one (the pulses the
+  // filter dropped between them say nothing of the boundary)
+  effects::OffsetBrackets br;
+  br.up.resize(static_cast<std::size_t>(m.P));
+  br.dn.resize(static_cast<std::size_t>(m.P));
   for (std::size_t b = 0; b < m.nBoundaries; ++b) {
     const std::int64_t a = pulseOfCount(m, m.path[b]);
     const std::int64_t a1 = pulseOfCount(m, m.path[b] + 1);
     const auto k0 = static_cast<std::size_t>(((a % m.P) + m.P) % m.P);
     const auto k1 = static_cast<std::size_t>(((a1 % m.P) + m.P) % m.P);
-    up[k0].push_back(u[b] - static_cast<double>(a));
-    dn[k1].push_back(u[b] - static_cast<double>(a1));
+    br.up[k0].push_back(u[b] - static_cast<double>(a));
+    br.dn[k1].push_back(u[b] - static_cast<double>(a1));
   }
-  for (std::size_t k = 0; k < static_cast<std::size_t>(m.P); ++k) {
-    const OffsetEstimate e = offsetFromBrackets(up[k], dn[k]);
-    if (e.known) {
-      offsets[k] = e.value;
-    }
-    errors[k] = e.error;
-  }
+  return br;
 }
 
 void centreOffsets(std::vector<double>& offsets, double& uShift, std::vector<double>& u) {

@@ -1,6 +1,6 @@
 // The steps of the structure fit (Engine::structureLoop, structure_fit.cpp), one idea each: the
 // path brackets the trajectory, a squared-hinge fit of the linear parameters to the brackets, the
-// pulse offsets from the same brackets, and the gauge between offsets and phase.
+// pulse offsets' brackets (which the placement slot fits), and the gauge between offsets and phase.
 #pragma once
 
 #include <cstddef>
@@ -47,21 +47,10 @@ HingeRow hingeRow(double ub, double lo, double hi, bool finePhase);
 bool hingeFit(Engine::Impl& m, const Design& d, const DesignRows& rows, const std::vector<double>& lo,
               const std::vector<double>& hi, const std::vector<double>& start, std::vector<double>& u);
 
-/// One pulse's offset from its brackets: d <= every `up` value (u_b - a for the pulse passed) and
-/// d > every `dn` value (u_b - a - 1 for the next one). Consistent brackets: the middle of the
-/// feasible interval, its uniform standard error; one side only: the nominal 0 if allowed, else
-/// just inside; inconsistent: the least-squares compromise. `known` is false without brackets.
-struct OffsetEstimate {
-  bool known = false;
-  double value = 0.0;
-  double error = -1.0;
-};
-OffsetEstimate offsetFromBrackets(const std::vector<double>& up, const std::vector<double>& dn);
-
-/// Every pulse's offset from the path's brackets of the trajectory u (offsetFromBrackets(); a
-/// pulse without brackets keeps its offset, with error -1).
-void fitPulseOffsets(const Engine::Impl& m, const std::vector<double>& u, std::vector<double>& offsets,
-                     std::vector<double>& errors);
+/// Each pulse's brackets from the path and the trajectory u, what the model's placement
+/// (ModelSlots::placement) fits the offsets to: pulse a of count A_b (pulseOfCount()) gives
+/// d_(a mod P) <= u_b - a, the next one a' gives d_(a' mod P) > u_b - a'.
+effects::OffsetBrackets pulseBrackets(const Engine::Impl& m, const std::vector<double>& u);
 
 /// The gauge: a common shift of every offset is a shift of the wheel's phase, so the offsets'
 /// mean goes to zero and the trajectory (and uShift) moves with it; pos(j) - u is unchanged.

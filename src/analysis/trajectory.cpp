@@ -123,7 +123,7 @@ void computeTrajectory(Engine::Impl& m, const Design& d, std::vector<double>& u,
 void deriveFromTrajectory(Engine::Impl& m, const Observations& obs, const Geometry& g, const std::vector<double>& u,
                           std::vector<double>& speed) {
   computeSpeed(m, u, speed);
-  computeDebounce(m, g, u);
+  acceptEdges(m, g, u);
   unwrapCounts(m, obs, g, u, true);
 }
 

@@ -1,11 +1,26 @@
 // counter_width: the OBC reads an n-bit free-running pulse counter that wraps; the count of a
-// sample is the wrapped difference, (C_n - C_(n-1)) mod 2^bits.
+// sample is the wrapped difference, (C_n - C_(n-1)) mod 2^bits. Analysis: the same counter as the
+// engine's CounterModel (WrappingCounter, ModelSlots::counter); the width is fitted.
+#include "counter_width.hpp"
+
+#include <algorithm>
 #include <cmath>
 #include <sstream>
 
 #include "term_common.hpp"
 
 namespace rwtacho::effects {
+
+std::int64_t WrappingCounter::unwrap(std::int64_t logged, double expected) const {
+  const auto mod = static_cast<double>(std::int64_t{1} << bits_);
+  const auto c = static_cast<double>(logged);
+  const double w = std::round((expected - c) / mod);
+  return static_cast<std::int64_t>(c + std::max(0.0, w) * mod);
+}
+
+double WrappingCounter::wrap(double expected) const {
+  return std::fmod(expected, static_cast<double>(std::int64_t{1} << bits_));
+}
 
 namespace {
 
@@ -40,7 +55,7 @@ class CounterWidth final : public Effect {
   std::unique_ptr<ModelTerm> makeTerm() const override;
 };
 
-/// Analysis side: counts are unwrapped against the model's prediction (ModelSlots::counterBits);
+/// Analysis side: counts are unwrapped against the model's prediction (ModelSlots::counter);
 /// the width is chosen by likelihood among those that can hold every logged count.
 class CounterWidthTerm final : public TermBase<CounterWidthTerm> {
  public:
@@ -52,7 +67,12 @@ class CounterWidthTerm final : public TermBase<CounterWidthTerm> {
     }
     return "";
   }
-  void contribute(ModelSlots& s) override { s.counterBits = bits_ >= 32 ? 0 : bits_; }
+  void contribute(ModelSlots& s) override {
+    counter_ = WrappingCounter(bits_);
+    if (bits_ >= 1 && bits_ < 32) {
+      s.counter = &counter_;  // a 32-bit counter never wraps within a sample: no counter model
+    }
+  }
   void fit(FitContext& ctx) override {
     std::int64_t maxCount = 0;
     for (auto c : ctx.counts()) {
@@ -120,6 +140,7 @@ class CounterWidthTerm final : public TermBase<CounterWidthTerm> {
 
  private:
   int bits_ = 32;
+  WrappingCounter counter_;  // what contribute() hands the engine
 };
 
 std::unique_ptr<ModelTerm> CounterWidth::makeTerm() const { return std::make_unique<CounterWidthTerm>(*this); }

@@ -1,13 +1,105 @@
 // debounce: the tacho input's filter ignores an edge closer than min_spacing after the last
 // accepted edge. Forward model: an edge stage with that dead time (last on the line). Analysis:
-// ModelSlots::debounceSec/debounceLeadSec; the dead time and the lead are fitted.
+// the same dead time walked along the engine's trajectory (DeadTimeFilter, ModelSlots::edgeFilter);
+// the dead time and the lead are fitted.
+#include "debounce.hpp"
+
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <sstream>
 
 #include "term_common.hpp"
 
 namespace rwtacho::effects {
+
+namespace {
+constexpr double kMaxPulsesPerSampleWalk = 1e6;  // a trajectory this fast is broken: do not walk it
+constexpr double kDebounceFastMargin = 1e-9;     // DeadTimeFilter::accept()'s exact fast path: relative margin
+constexpr double kDebounceFastMarginSec = 1e-9;  // ... and absolute (rounding of times up to 1e6 s)
+// A gap (lost samples) of at most this many pulse spacings is walked pulse by pulse like a sample;
+// a longer one resumes as if every pulse in it passed. A bound on the walk's cost (a gap of hours
+// at 3600 pulses/s), and far beyond what the filter's state can be followed over: which pulses a
+// dead time longer than the spacing keeps (odd or even ones) flips with any trajectory error of
+// one spacing, which a fitted trajectory accumulates long before 1e5 spacings.
+constexpr double kMaxGapPulsesWalked = 1e5;
+}  // namespace
+
+bool DeadTimeFilter::accept(const EdgeFilterContext& c, std::vector<std::int64_t>& accepted,
+                            std::vector<std::int64_t>& before, std::int64_t& base) const {
+  const PulseGeometry& g = c.pulses;
+  const double tau = tau_;
+  before.assign(c.boundaries, 0);
+  // the shortest distance between neighbouring pulses, in spacings (for the fast path below)
+  double minGap = std::numeric_limits<double>::infinity();
+  for (int k = 0; k < g.P; ++k) {
+    minGap = std::min(minGap, g.pos(k + 1) - g.pos(k));
+  }
+  std::int64_t acceptedCount = 0;  // accepted edges so far (index of the last one = count - 1)
+  // Which pulses a dead time accepts depends on when the last one before the log was accepted
+  // (at twice the pulse rate it keeps every other pulse: odd or even ones); the term fits it.
+  double lastT = c.tSec[0] - std::max(0.0, lead_);
+  std::int64_t j = g.index(c.u[0]) + 1;  // next pulse to pass
+  // the count before the first boundary: as if every earlier pulse had been accepted
+  acceptedCount = g.index(c.u[0]) + 1;
+  base = acceptedCount;
+  for (std::size_t b = 0; b < c.boundaries; ++b) {
+    if (b > 0) {
+      const double u0 = c.u[b - 1];
+      const double u1 = c.u[b];
+      const double t0 = c.tSec[b - 1];
+      const double t1 = c.tSec[b];
+      // a trajectory this far off in one sample (or not finite across a gap) is a failed fit: no
+      // debounce model on it
+      const double walkLimit =
+          c.segmentStart[b] != 0 ? std::numeric_limits<double>::infinity() : kMaxPulsesPerSampleWalk;
+      if (!(std::fabs(u1 - u0) < walkLimit)) {
+        return false;
+      }
+      // A gap (lost samples) is walked like a sample: the logging lost samples, the filter kept
+      // running on the wheel's continuous trajectory, so which pulses it accepts after the gap
+      // carries across. A gap too long to walk resumes as if every pulse in it passed.
+      if (c.segmentStart[b] != 0 && !(u1 - u0 <= kMaxGapPulsesWalked)) {
+        const std::int64_t jj = g.index(u1) + 1;
+        for (; j < jj; ++j) {
+          accepted.push_back(j);
+          ++acceptedCount;
+        }
+      } else if (u1 > u0) {
+        // Fast path, exact: when the first pulse of the sample comes at least the dead time after
+        // the last accepted one and no two pulses in it are closer than the dead time (with a
+        // relative margin far above rounding), the filter accepts every pulse of the sample.
+        const double secPerSpacing = (t1 - t0) / (u1 - u0);
+        const double clear = tau * (1.0 + kDebounceFastMargin) + kDebounceFastMarginSec;
+        if (g.pos(j) <= u1 && minGap * secPerSpacing > clear && t0 + (g.pos(j) - u0) * secPerSpacing - lastT > clear) {
+          const std::int64_t last = g.index(u1);
+          for (; j <= last; ++j) {
+            accepted.push_back(j);
+            ++acceptedCount;
+          }
+          lastT = t0 + (g.pos(last) - u0) / (u1 - u0) * (t1 - t0);
+        }
+        // pulse by pulse: pos(j) with j mod P kept incrementally (no division per pulse)
+        std::int64_t k = j % g.P;
+        k += k < 0 ? g.P : 0;
+        const double* offs = g.d->data();
+        for (double pj = static_cast<double>(j) + offs[k]; pj <= u1;) {
+          const double te = t0 + (pj - u0) / (u1 - u0) * (t1 - t0);
+          if (te - lastT >= tau) {
+            lastT = te;
+            accepted.push_back(j);
+            ++acceptedCount;
+          }
+          ++j;
+          k = k + 1 == g.P ? 0 : k + 1;
+          pj = static_cast<double>(j) + offs[k];
+        }
+      }
+    }
+    before[b] = acceptedCount - 1;
+  }
+  return true;
+}
 
 namespace {
 
@@ -62,8 +154,10 @@ class DebounceTerm final : public TermBase<DebounceTerm> {
     return "";
   }
   void contribute(ModelSlots& s) override {
-    s.debounceSec = std::max(s.debounceSec, tau_);
-    s.debounceLeadSec = lead_;
+    filter_ = DeadTimeFilter(tau_, lead_);
+    if (tau_ > 0.0) {
+      s.edgeFilter = &filter_;  // no dead time: every edge passes, no filter
+    }
   }
   void fit(FitContext& ctx) override {
     const double v = maxSpeed(ctx);
@@ -146,6 +240,7 @@ class DebounceTerm final : public TermBase<DebounceTerm> {
   double lead_ = 0.0;
   double err_ = -1.0;
   bool tauFixed_ = false;
+  DeadTimeFilter filter_;  // what contribute() hands the engine
 };
 
 }  // namespace

@@ -1,12 +1,99 @@
 // nonuniformity: each tacho pulse misplaced by a fixed offset d_k, |d_k| <= theta_e (the paper's
-// effect, section 2.2). Forward model: pulse k sits at k*360/P + d_k.
+// effect, section 2.2). Forward model: pulse k sits at k*360/P + d_k. Analysis: each offset fitted
+// from its brackets on its own (IntervalPlacement, ModelSlots::placement), or fixed.
+#include "nonuniformity.hpp"
+
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <sstream>
 
 #include "term_common.hpp"
 
 namespace rwtacho::effects {
+
+namespace {
+constexpr double kOneSidedInside = 0.01;  // an offset bounded on one side only: this far inside its bound
+constexpr double kMaxOffset = 0.49;       // pulse spacings: an offset stays inside half a spacing
+constexpr int kBisections = 60;           // the least-squares compromise of inconsistent brackets
+}  // namespace
+
+OffsetEstimate offsetFromBrackets(const std::vector<double>& up, const std::vector<double>& dn) {
+  OffsetEstimate e;
+  double minUp = std::numeric_limits<double>::infinity();
+  double maxDn = -std::numeric_limits<double>::infinity();
+  for (double v : up) {
+    minUp = std::min(minUp, v);
+  }
+  for (double v : dn) {
+    maxDn = std::max(maxDn, v);
+  }
+  if (up.empty() && dn.empty()) {
+    return e;
+  }
+  e.known = true;
+  if (up.empty() || dn.empty()) {
+    // bounded on one side only: the nominal position if it is allowed, else just inside
+    const double v = up.empty() ? std::max(0.0, maxDn + kOneSidedInside) : std::min(0.0, minUp - kOneSidedInside);
+    e.value = std::clamp(v, -kMaxOffset, kMaxOffset);
+    e.error = 0.5;
+    return e;
+  }
+  if (maxDn <= minUp) {
+    e.value = 0.5 * (maxDn + minUp);
+    e.error = (minUp - maxDn) / std::sqrt(12.0);
+    return e;
+  }
+  // inconsistent brackets (noise): the least-squares compromise, by bisection on the gradient of
+  // the squared violations
+  double a = maxDn;
+  double bnd = minUp;
+  if (a > bnd) {
+    std::swap(a, bnd);
+  }
+  auto grad = [&](double x) {
+    double gsum = 0.0;
+    for (double v : up) {
+      gsum += std::max(0.0, x - v);
+    }
+    for (double v : dn) {
+      gsum -= std::max(0.0, v - x);
+    }
+    return gsum;
+  };
+  for (int i = 0; i < kBisections; ++i) {
+    const double mid = 0.5 * (a + bnd);
+    (grad(mid) > 0.0 ? bnd : a) = mid;
+  }
+  e.value = std::clamp(0.5 * (a + bnd), -kMaxOffset, kMaxOffset);
+  double viol = 0.0;
+  std::size_t nv = 0;
+  for (double v : up) {
+    if (e.value > v) {
+      viol += (e.value - v) * (e.value - v);
+      ++nv;
+    }
+  }
+  for (double v : dn) {
+    if (v > e.value) {
+      viol += (v - e.value) * (v - e.value);
+      ++nv;
+    }
+  }
+  e.error = nv > 0 ? std::sqrt(viol / static_cast<double>(nv)) : 0.0;
+  return e;
+}
+
+void IntervalPlacement::fitOffsets(const OffsetBrackets& b, std::vector<double>& offsets,
+                                   std::vector<double>& errors) const {
+  for (std::size_t k = 0; k < b.up.size() && k < offsets.size(); ++k) {
+    const OffsetEstimate e = offsetFromBrackets(b.up[k], b.dn[k]);
+    if (e.known) {
+      offsets[k] = e.value;
+    }
+    errors[k] = e.error;
+  }
+}
 
 namespace {
 
@@ -104,7 +191,7 @@ class Nonuniformity final : public Effect {
   std::unique_ptr<ModelTerm> makeTerm() const override;
 };
 
-/// Analysis side: the engine fits the P offsets from the sample brackets (ModelSlots::fitOffsets);
+/// Analysis side: the P offsets from the sample brackets (IntervalPlacement, ModelSlots::placement);
 /// this term reports them. Offsets are defined up to a common shift (the wheel's phase), so they
 /// are reported relative to their mean.
 class NonuniformityTerm final : public TermBase<NonuniformityTerm> {
@@ -129,7 +216,7 @@ class NonuniformityTerm final : public TermBase<NonuniformityTerm> {
       }
       s.fixedOffsets = &fixedSpacings_;
     } else {
-      s.fitOffsets = true;
+      s.placement = &placement_;
     }
   }
   void fit(FitContext&) override {}  // the offsets are part of the engine's structure fit
@@ -185,6 +272,7 @@ class NonuniformityTerm final : public TermBase<NonuniformityTerm> {
  private:
   std::vector<double> offsetsDeg_;
   std::vector<double> fixedSpacings_;
+  IntervalPlacement placement_;
 };
 
 std::unique_ptr<ModelTerm> Nonuniformity::makeTerm() const { return std::make_unique<NonuniformityTerm>(*this); }

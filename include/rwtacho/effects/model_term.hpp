@@ -12,9 +12,14 @@
 //   c_n      the logged count = A_n - A_(n-1) minus missed plus spurious pulses (slip channels,
 //            which may depend on which pulses A_(n-1)+1..A_n pass and on the counts before n),
 //            through the counter (counter width).
+// Each of these is a slot an effect fills with its own piece (ModelSlots, and the table in
+// docs/analysis.md): trajectory bases, the pulse placement or fixed offsets, the boundary jitter,
+// the slip channels, the edge filter (a debounce's dead time) and the counter model. The effect's
+// file holds the piece's code; the engine calls it and never asks which effect it is.
 // The likelihood of the whole log is computed exactly by a forward pass over the slip state.
 #pragma once
 
+#include <cmath>
 #include <cstddef>
 #include <cstdint>
 #include <memory>
@@ -97,6 +102,80 @@ class SlipChannel {
   }
 };
 
+/// Where the pulses sit on the wheel: pulse j at j + d_(j mod P) pulse spacings (d: the P offsets,
+/// ModelSlots::fixedOffsets or the placement's fit; all 0 on a uniform wheel).
+struct PulseGeometry {
+  const std::vector<double>* d;
+  int P;
+  double pos(std::int64_t j) const {
+    std::int64_t k = j % P;
+    k += k < 0 ? P : 0;
+    return static_cast<double>(j) + (*d)[static_cast<std::size_t>(k)];
+  }
+  /// A(u): the last pulse index with pos(j) <= u.
+  std::int64_t index(double u) const {
+    auto j = static_cast<std::int64_t>(std::floor(u)) + 2;
+    for (int i = 0; i < 6 && pos(j) > u; ++i) {
+      --j;
+    }
+    return j;
+  }
+};
+
+/// What an input filter sees: the current trajectory at the sample boundaries b = 0..N.
+struct EdgeFilterContext {
+  std::size_t boundaries = 0;          ///< N + 1
+  const double* tSec = nullptr;        ///< nominal time of boundary b
+  const double* u = nullptr;           ///< the wheel angle at boundary b, pulse spacings
+  const char* segmentStart = nullptr;  ///< 1 where boundary b starts a segment (the log's start, after a gap)
+  PulseGeometry pulses;
+};
+
+/// A filter between the wheel's pulses and the counter that accepts some edges and drops others
+/// (a debounce's dead time). With one in the model (ModelSlots::edgeFilter) the engine counts the
+/// accepted edges: its path, brackets and emission are in accepted edges, not pulses.
+class EdgeFilter {
+ public:
+  virtual ~EdgeFilter() = default;
+  /// Walks the pulses along ctx's trajectory. Sets `base` to the number of edges accepted before
+  /// the first boundary (every earlier pulse counted as accepted: pulse index A(u_0) + 1), appends
+  /// the accepted pulse indices (increasing) to `accepted`, and sets `before[b]` (N + 1 entries)
+  /// to the number accepted by boundary b minus one. Returns false when the trajectory cannot be
+  /// walked (a failed fit): the engine then counts the pulses as they pass.
+  virtual bool accept(const EdgeFilterContext& ctx, std::vector<std::int64_t>& accepted,
+                      std::vector<std::int64_t>& before, std::int64_t& base) const = 0;
+};
+
+/// The counter between the accepted edges and the log (a narrow counter that wraps). With one in
+/// the model (ModelSlots::counter) the engine unwraps each logged count against what it expects.
+class CounterModel {
+ public:
+  virtual ~CounterModel() = default;
+  /// The sample's count before the counter, from what was logged and what the model expects
+  /// there (the trajectory's pulses, the reference's, or the previous unwrapped count).
+  virtual std::int64_t unwrap(std::int64_t logged, double expected) const = 0;
+  /// What the counter logs of an expected count (the prediction the report shows).
+  virtual double wrap(double expected) const = 0;
+};
+
+/// Each pulse's brackets from the most likely path, for k = 0..P-1: d_k <= every value of up[k]
+/// (u_b - j for the pulse j passed by boundary b) and d_k > every value of dn[k] (u_b - j for the
+/// next pulse j).
+struct OffsetBrackets {
+  std::vector<std::vector<double>> up, dn;
+};
+
+/// Fits the pulse offsets d_k from their brackets (ModelSlots::placement): the engine builds the
+/// brackets from the path in each pass of its structure fit, asks for the offsets, and then moves
+/// their common shift into the wheel's phase (the gauge).
+class PulsePlacement {
+ public:
+  virtual ~PulsePlacement() = default;
+  /// Writes offsets[k] (pulse spacings) and errors[k] (one standard error; < 0 when the brackets
+  /// say nothing, offsets[k] then left as it was) for k = 0..P-1.
+  virtual void fitOffsets(const OffsetBrackets& b, std::vector<double>& offsets, std::vector<double>& errors) const = 0;
+};
+
 /// Everything terms contribute to the prediction. Rebuilt by the engine before each evaluation.
 struct ModelSlots {
   bool hasReference = false;  ///< input: the log has ref_rpm (set by the engine)
@@ -106,14 +185,13 @@ struct ModelSlots {
   std::vector<char> basisFixed;                       ///< per basis: coefficients given by the user, not fitted
   bool basesSpanAffine = false;                       ///< the bases contain constant and linear functions of time
                                                       ///< (a spline): the engine then fits no separate phase/speed
-  bool fitOffsets = false;                            ///< nonuniformity: the engine fits the pulse offsets
-  const std::vector<double>* fixedOffsets = nullptr;  ///< or uses these (pulse spacings, P values)
+  const PulsePlacement* placement = nullptr;          ///< fits the pulse offsets from their brackets, or
+  const std::vector<double>* fixedOffsets = nullptr;  ///< the offsets are these (pulse spacings, P values)
   double coherentJitterSec = 0.0;                     ///< sampling-instant noise (moves the whole boundary)
   double edgeJitterSec = 0.0;                         ///< per-edge timing noise
   std::vector<const SlipChannel*> slips;
-  double debounceSec = 0.0;      ///< dead time after an accepted edge
-  double debounceLeadSec = 0.0;  ///< time since the last accepted edge at the log's start
-  int counterBits = 0;           ///< 0: no wrap; else counts are taken modulo 2^bits
+  const EdgeFilter* edgeFilter = nullptr;  ///< which edges the input accepts (none: every pulse)
+  const CounterModel* counter = nullptr;   ///< the counter between the edges and the log (none: exact)
 };
 
 /// Registers a basis with its coefficient vector (helper for contribute()).

@@ -1,9 +1,11 @@
-// The counter model (src/analysis/counter_unwrap.cpp): counts logged modulo 2^bits unwrapped
-// against the trajectory, the reference speed, or the previous count.
+// The counter model (the WrappingCounter of src/effects/counter_width.cpp, through the engine's
+// counter slot, src/analysis/counter_unwrap.cpp): counts logged modulo 2^bits unwrapped against
+// the trajectory, the reference speed, or the previous count.
 #include <cmath>
 #include <gtest/gtest.h>
 #include <vector>
 
+#include "counter_width.hpp"
 #include "engine_fixture.hpp"
 
 namespace an = rwtacho::analysis;
@@ -19,6 +21,7 @@ struct Unwrap : ::testing::Test {
   std::vector<std::int64_t> truth;
   an::Observations obs;
   an::Engine::Impl m = an::test::makeImpl(kP, 0.1, kN);
+  rwtacho::effects::WrappingCounter counter;
   void SetUp() override {
     for (int k = 0; k < kP; ++k) {
       offsets[static_cast<std::size_t>(k)] = 0.03 * std::sin(1.7 * k);
@@ -40,7 +43,8 @@ struct Unwrap : ::testing::Test {
     for (auto c : truth) {
       obs.counts.push_back(c % (std::int64_t{1} << bits));
     }
-    m.slots.counterBits = bits;
+    counter = rwtacho::effects::WrappingCounter(bits);
+    m.slots.counter = &counter;
   }
 };
 
@@ -64,14 +68,25 @@ TEST_F(Unwrap, AgainstTheReferenceWithoutATrajectory) {
 TEST_F(Unwrap, WithNeitherItFollowsThePreviousCount) {
   obs.counts = {5, 6, 7, 0, 1, 7};  // 5, 6, 7, 8, 9, 7 through a 3-bit counter
   m = an::test::makeImpl(kP, 0.1, obs.counts.size());
-  m.slots.counterBits = 3;
+  counter = rwtacho::effects::WrappingCounter(3);
+  m.slots.counter = &counter;
   an::unwrapCounts(m, obs, g, u, false);
   EXPECT_EQ(m.countsEff, (std::vector<std::int64_t>{5, 6, 7, 8, 9, 7}));
 }
 
 TEST_F(Unwrap, NoCounterModelLeavesTheCounts) {
   logModulo(4);
-  m.slots.counterBits = 0;
+  m.slots.counter = nullptr;
   an::unwrapCounts(m, obs, g, u, true);
   EXPECT_EQ(m.countsEff, obs.counts);
+}
+
+TEST(WrappingCounter, WrapsAndUnwrapsByHand) {
+  const rwtacho::effects::WrappingCounter c(4);  // modulo 16
+  EXPECT_EQ(c.unwrap(3, 19.0), 19);              // 3 + 16
+  EXPECT_EQ(c.unwrap(3, 26.0), 19);              // (26 - 3) / 16 = 1.44: one wrap
+  EXPECT_EQ(c.unwrap(3, 28.0), 35);              // 1.56: two
+  EXPECT_EQ(c.unwrap(12, 2.0), 12);              // never below what was logged
+  EXPECT_DOUBLE_EQ(c.wrap(37.5), 5.5);
+  EXPECT_DOUBLE_EQ(c.wrap(15.0), 15.0);
 }

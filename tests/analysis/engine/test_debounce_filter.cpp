@@ -1,12 +1,15 @@
-// The debounce model (src/analysis/debounce_filter.cpp): which pulses an input filter with a dead
-// time accepts along a trajectory, against a direct walk over the pulse times.
+// The debounce model (the DeadTimeFilter of src/effects/debounce.cpp, through the engine's edge
+// filter slot, src/analysis/accepted_edges.cpp): which pulses an input filter with a dead time
+// accepts along a trajectory, against a direct walk over the pulse times.
 #include <cmath>
 #include <gtest/gtest.h>
 #include <vector>
 
+#include "debounce.hpp"
 #include "engine_fixture.hpp"
 
 namespace an = rwtacho::analysis;
+namespace fx = rwtacho::effects;
 
 namespace {
 
@@ -20,6 +23,7 @@ struct Debounce : ::testing::Test {
   an::Geometry g{&offsets, kP};
   std::vector<double> u;
   an::Engine::Impl m = an::test::makeImpl(kP, 0.1, kN);
+  fx::DeadTimeFilter filter;
   void SetUp() override {
     for (std::size_t b = 0; b <= kN; ++b) {
       u.push_back(kU0 + kRate * m.tB[b]);
@@ -50,9 +54,9 @@ struct Debounce : ::testing::Test {
     }
   }
   void check(double tau, double lead) {
-    m.slots.debounceSec = tau;
-    m.slots.debounceLeadSec = lead;
-    an::computeDebounce(m, g, u);
+    filter = fx::DeadTimeFilter(tau, lead);
+    m.slots.edgeFilter = &filter;
+    an::acceptEdges(m, g, u);
     std::vector<std::int64_t> accepted;
     std::vector<std::int64_t> before;
     direct(tau, lead, accepted, before);
@@ -83,13 +87,14 @@ TEST_F(Debounce, LongDeadTimeAndTheLeadBeforeTheLog) {
   EXPECT_NE(m.accepted, late);
 }
 
-TEST_F(Debounce, NoDeadTimeOrABrokenTrajectoryGivesNoModel) {
-  m.slots.debounceSec = 0.0;
-  an::computeDebounce(m, g, u);
+TEST_F(Debounce, NoFilterOrABrokenTrajectoryGivesNoModel) {
+  m.slots.edgeFilter = nullptr;
+  an::acceptEdges(m, g, u);
   EXPECT_TRUE(m.acceptedBefore.empty());
-  m.slots.debounceSec = 0.01;
+  filter = fx::DeadTimeFilter(0.01, 0.0);
+  m.slots.edgeFilter = &filter;
   u[20] = 1e8;  // a diverged fit: not walked
-  an::computeDebounce(m, g, u);
+  an::acceptEdges(m, g, u);
   EXPECT_TRUE(m.acceptedBefore.empty());
   EXPECT_TRUE(m.accepted.empty());
 }
@@ -125,8 +130,9 @@ TEST(DebounceAcrossAGap, TheFilterKeepsRunningWhileSamplesAreLost) {
     u.push_back(kU0 + kRate * t);
   }
   for (double tau : {0.0075, 0.025}) {
-    m.slots.debounceSec = tau;
-    an::computeDebounce(m, g, u);
+    const fx::DeadTimeFilter filter(tau, 0.0);
+    m.slots.edgeFilter = &filter;
+    an::acceptEdges(m, g, u);
     // the direct walk: every pulse from the first after u_0, accepted when tau after the last
     std::vector<std::int64_t> accepted;
     std::vector<std::int64_t> before(m.nBoundaries, 0);

@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 #include <vector>
 
+#include "debounce.hpp"
 #include "emission.hpp"
 #include "engine_fixture.hpp"
 
@@ -107,7 +108,8 @@ TEST_F(EmissionTest, EdgeJitterMovesEachPulseOnItsOwn) {
 }
 
 TEST_F(EmissionTest, AnAcceptedEdgeSetOverridesTheTrajectory) {
-  m.slots.debounceSec = 0.01;
+  const rwtacho::effects::DeadTimeFilter filter(0.01, 0.0);
+  m.slots.edgeFilter = &filter;
   m.acceptedBefore = {0, 17, 30, 52};
   std::vector<double> e(3);
   em().row(2, 29, 3, e.data());

@@ -1,11 +1,14 @@
-// The steps of the structure fit (src/analysis/structure_steps.cpp), each against an independent
-// calculation: brackets against pulse positions written out by hand, the hinge fit against the
-// brackets it must satisfy, the offsets against a brute-force minimum and a known wheel.
+// The steps of the structure fit (src/analysis/structure_steps.cpp) and the nonuniformity's
+// placement it calls (src/effects/nonuniformity.cpp), each against an independent calculation:
+// brackets against pulse positions written out by hand, the hinge fit against the brackets it
+// must satisfy, the offsets against a brute-force minimum and a known wheel.
 #include <cmath>
 #include <gtest/gtest.h>
 #include <vector>
 
+#include "debounce.hpp"
 #include "engine_fixture.hpp"
+#include "nonuniformity.hpp"
 #include "structure_steps.hpp"
 
 namespace an = rwtacho::analysis;
@@ -64,7 +67,8 @@ TEST(StructureSteps, WithADebounceTheBracketsAreTheAcceptedEdges) {
   const an::Geometry g{&d, kP};
   // the filter accepted pulses 5, 7, 9, 12 (counts 5..8); counts below 5 are pulses as they are,
   // counts past the last accepted edge as if every later pulse were accepted: 9 -> 13, 10 -> 14
-  m.slots.debounceSec = 1e-3;
+  const rwtacho::effects::DeadTimeFilter filter(1e-3, 0.0);
+  m.slots.edgeFilter = &filter;
   m.acceptedBase = 5;
   m.accepted = {5, 7, 9, 12};
   m.acceptedBefore.assign(5, 0);
@@ -161,20 +165,20 @@ TEST(StructureSteps, HingeFitPutsEveryBoundaryInsideItsBracket) {
 }
 
 TEST(StructureSteps, OffsetFromConsistentAndOneSidedBrackets) {
-  an::OffsetEstimate e = an::offsetFromBrackets({0.3, 0.25}, {-0.1, 0.05});
+  rwtacho::effects::OffsetEstimate e = rwtacho::effects::offsetFromBrackets({0.3, 0.25}, {-0.1, 0.05});
   EXPECT_TRUE(e.known);
   EXPECT_DOUBLE_EQ(e.value, 0.15);                   // the middle of (0.05, 0.25]
   EXPECT_DOUBLE_EQ(e.error, 0.2 / std::sqrt(12.0));  // a uniform over it
-  e = an::offsetFromBrackets({}, {0.1});
+  e = rwtacho::effects::offsetFromBrackets({}, {0.1});
   EXPECT_DOUBLE_EQ(e.value, 0.11);  // 0 is not allowed (d > 0.1): just inside
   EXPECT_DOUBLE_EQ(e.error, 0.5);
-  e = an::offsetFromBrackets({}, {-0.2});
+  e = rwtacho::effects::offsetFromBrackets({}, {-0.2});
   EXPECT_DOUBLE_EQ(e.value, 0.0);  // the nominal position is allowed
-  e = an::offsetFromBrackets({0.7}, {});
+  e = rwtacho::effects::offsetFromBrackets({0.7}, {});
   EXPECT_DOUBLE_EQ(e.value, 0.0);
-  e = an::offsetFromBrackets({-0.6}, {});
+  e = rwtacho::effects::offsetFromBrackets({-0.6}, {});
   EXPECT_DOUBLE_EQ(e.value, -0.49);  // clamped inside half a spacing
-  e = an::offsetFromBrackets({}, {});
+  e = rwtacho::effects::offsetFromBrackets({}, {});
   EXPECT_FALSE(e.known);
   EXPECT_DOUBLE_EQ(e.error, -1.0);
 }
@@ -182,7 +186,7 @@ TEST(StructureSteps, OffsetFromConsistentAndOneSidedBrackets) {
 TEST(StructureSteps, InconsistentBracketsGiveTheLeastSquaresCompromise) {
   const std::vector<double> up{0.1, 0.2, 0.12};
   const std::vector<double> dn{0.3, 0.15, -0.1};
-  const an::OffsetEstimate e = an::offsetFromBrackets(up, dn);
+  const rwtacho::effects::OffsetEstimate e = rwtacho::effects::offsetFromBrackets(up, dn);
   // brute force: the minimum of the squared violations on a grid of 1e-6
   double bestX = 0.0;
   double bestF = INFINITY;
@@ -216,7 +220,7 @@ TEST(StructureSteps, PulseOffsetsOfAKnownWheelLieInsideTheirIntervals) {
   }
   std::vector<double> d(kP, 0.0);
   std::vector<double> err(kP, 0.0);
-  an::fitPulseOffsets(m, u, d, err);
+  rwtacho::effects::IntervalPlacement().fitOffsets(an::pulseBrackets(m, u), d, err);
   for (std::size_t k = 0; k < kP; ++k) {
     ASSERT_GT(err[k], 0.0) << "pulse " << k;
     EXPECT_LE(std::fabs(d[k] - kOffsets[k]), std::sqrt(3.0) * err[k] + 1e-12) << "pulse " << k;

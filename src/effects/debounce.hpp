@@ -1,0 +1,26 @@
+// The debounce's input filter (debounce.cpp): which pulses a dead time after each accepted edge
+// keeps along a trajectory, the engine's EdgeFilter for the debounce effect.
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include "rwtacho/effects/model_term.hpp"
+
+namespace rwtacho::effects {
+
+class DeadTimeFilter final : public EdgeFilter {
+ public:
+  DeadTimeFilter() = default;
+  /// An edge closer than deadTimeSec after the last accepted one is dropped; the last edge
+  /// accepted before the log came leadSec before its first boundary.
+  DeadTimeFilter(double deadTimeSec, double leadSec) : tau_(deadTimeSec), lead_(leadSec) {}
+  bool accept(const EdgeFilterContext& ctx, std::vector<std::int64_t>& accepted, std::vector<std::int64_t>& before,
+              std::int64_t& base) const override;
+
+ private:
+  double tau_ = 0.0;
+  double lead_ = 0.0;
+};
+
+}  // namespace rwtacho::effects
