@@ -21,16 +21,16 @@ struct Emission {
   double floor;
   double annealSigma = 0.0;  // extra boundary spread (pulse spacings) used only while fitting
 
-  /// An edge filter (a debounce) decides the count: A_b is the accepted edges, sharp.
-  bool debounced() const { return m->slots.edgeFilter != nullptr && !m->acceptedBefore.empty(); }
+  /// An edge filter (e.g. a debounce) decides the count: A_b counts the accepted edges, sharp.
+  bool filtered() const { return m->slots.edgeFilter != nullptr && !m->acceptedBefore.empty(); }
 
   /// True when every boundary is sharp: row() then depends on the trajectory only through predicted().
   bool sharp() const {
-    return annealSigma <= 0.0 && (debounced() || (m->slots.coherentJitterSec <= 0.0 && m->slots.edgeJitterSec <= 0.0));
+    return annealSigma <= 0.0 && (filtered() || (m->slots.coherentJitterSec <= 0.0 && m->slots.edgeJitterSec <= 0.0));
   }
 
   std::int64_t predicted(std::size_t b) const {
-    if (debounced()) {
+    if (filtered()) {
       return m->acceptedBefore[b];
     }
     return g.index((*u)[b]);
@@ -43,7 +43,7 @@ struct Emission {
   double maxProbability(std::size_t b, double widestBin) const {
     const double sigT2 =
         m->slots.coherentJitterSec * m->slots.coherentJitterSec + m->slots.edgeJitterSec * m->slots.edgeJitterSec;
-    if (debounced() || !(sigT2 > 0.0 || annealSigma > 0.0)) {
+    if (filtered() || !(sigT2 > 0.0 || annealSigma > 0.0)) {
       return 1.0;
     }
     if (m->slots.edgeJitterSec > 0.0 && m->slots.coherentJitterSec <= 0.0 && annealSigma <= 0.0) {
@@ -63,7 +63,7 @@ struct Emission {
         m->slots.coherentJitterSec * m->slots.coherentJitterSec + m->slots.edgeJitterSec * m->slots.edgeJitterSec;
     const double ub = (*u)[b];
     double sig = 0.0;
-    if (!debounced() && (sigT2 > 0.0 || annealSigma > 0.0)) {
+    if (!filtered() && (sigT2 > 0.0 || annealSigma > 0.0)) {
       const double sigModel = std::sqrt(sigT2) * std::fabs((*speed)[b]);
       sig = std::sqrt(sigModel * sigModel + annealSigma * annealSigma);
     }
