@@ -13,8 +13,9 @@ rwtacho_host_target(pulse_slip_tests)
 # the engine's parts one by one (src/analysis/engine_impl.hpp): small inputs, seconds
 add_executable(engine_parts_tests engine/test_trajectory.cpp engine/test_emission.cpp engine/test_slip_tables.cpp
                engine/test_debounce_filter.cpp engine/test_counter_unwrap.cpp engine/test_initial_fits.cpp
-               engine/test_structure_fit.cpp)
-target_include_directories(engine_parts_tests PRIVATE ${PROJECT_SOURCE_DIR}/src/analysis)
+               engine/test_structure_fit.cpp engine/test_structure_steps.cpp
+               engine/test_new_effect_slots.cpp)
+target_include_directories(engine_parts_tests PRIVATE ${PROJECT_SOURCE_DIR}/src/analysis ${PROJECT_SOURCE_DIR}/src/effects)
 target_link_libraries(engine_parts_tests PRIVATE rwtacho_analysis GTest::gtest GTest::gtest_main)
 rwtacho_host_target(engine_parts_tests)
 # true beside fitted from the effects' traits, not their names (sim_truth.cpp, html_report.cpp)
@@ -23,7 +24,8 @@ target_include_directories(true_beside_fitted_tests PRIVATE ${PROJECT_SOURCE_DIR
 target_link_libraries(true_beside_fitted_tests PRIVATE rwtacho_cli GTest::gtest GTest::gtest_main)
 rwtacho_host_target(true_beside_fitted_tests)
 # no catch-all acceptance: own gains, claims, aliases (src/analysis/diagnose.cpp), on logs written here
-add_executable(acceptance_tests test_acceptance.cpp)
+add_executable(acceptance_tests test_acceptance.cpp test_refit_evidence.cpp)
+target_include_directories(acceptance_tests PRIVATE ${PROJECT_SOURCE_DIR}/src/analysis)
 target_link_libraries(acceptance_tests PRIVATE rwtacho_analysis rwtacho_io GTest::gtest GTest::gtest_main)
 target_compile_definitions(acceptance_tests PRIVATE RWTACHO_TEST_DATA_DIR="${PROJECT_SOURCE_DIR}/tests/data")
 rwtacho_host_target(acceptance_tests)
