@@ -84,6 +84,14 @@ void prepareSlips(Engine::Impl& m) {
   if (m.slots.slips.empty() || m.fullSlipWindow) {
     return;
   }
+  // A channel of scope Sample may move one sample by its whole spread (a latch that freezes
+  // loses every pulse of its sample): its slips are not near their mean, so every state of the
+  // tables stays in the window.
+  for (const auto* ch : m.slots.slips) {
+    if (ch->scope() == effects::SlipScope::Sample) {
+      return;
+    }
+  }
   // The window of states is centred on the expected slip (runForward), so it needs to span the
   // slip's spread about its mean, not the mean itself: at 150 pulses per sample a loss rate of a
   // few percent moves the mean by several pulses while the spread stays near its square root.

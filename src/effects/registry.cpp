@@ -17,7 +17,8 @@
   X(spuriousPulses)        \
   X(edgeJitter)            \
   X(debounce)              \
-  X(counterWidth)
+  X(counterWidth)          \
+  X(freezingLatch)
 
 namespace rwtacho::effects {
 

@@ -28,6 +28,13 @@ gtest_discover_tests(engine_parts_tests DISCOVERY_MODE PRE_TEST PROPERTIES LABEL
 if(RWTACHO_BUILD_BENCHMARKS)
   add_subdirectory(bench)
 endif()
+# a library effect that reads the sample history (freezing_latch) found from an independent log
+find_package(Python3 COMPONENTS Interpreter)
+if(Python3_Interpreter_FOUND)
+  add_test(NAME analysis_freezing_latch COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/test_freezing_latch.py
+                                                $<TARGET_FILE:rwtacho> ${CMAKE_CURRENT_BINARY_DIR}/freezing_latch)
+  set_tests_properties(analysis_freezing_latch PROPERTIES LABELS analysis TIMEOUT 600)
+endif()
 # The report's words against its own numbers (issue 15): black-box tests of `rwtacho analyze` on
 # logs from an independent generator (mark_logs.py); the analyses run once as a fixture.
 find_package(Python3 COMPONENTS Interpreter)

@@ -11,11 +11,14 @@ the true speed as ref_rpm.
 
 Clock drift: the true instants are n Ts (1 + ppm 1e-6). Edge jitter: each pulse's time gets its
 own Gaussian error (only pulses within 8 sigma of an instant can change a count, so only those are
-drawn). Counter width: the logged count is taken modulo 2^bits.
+drawn). Counter width: the logged count is taken modulo 2^bits. Freezing latch: the OBC latches
+the cumulative count at each instant, but with probability --freeze per instant the latch keeps
+its previous value (an own random stream, so the other effects' draws are unchanged); each
+sample logs the difference of two latched values.
 
 usage: speed_logs.py OUT.csv --p P --rpm RPM [--samples N] [--ts TS] [--ref] [--seed S]
                      [--theta-e DEG] [--missed P] [--spurious RATE] [--jitter SIGMA]
-                     [--edge-jitter SIGMA] [--ppm PPM] [--bits B]
+                     [--edge-jitter SIGMA] [--ppm PPM] [--bits B] [--freeze P]
        speed_logs.py OUT.csv --case NAME [--samples N]   (the issue's cases, see CASES)
        speed_logs.py DIR --grid [--samples N]            (the benchmark's grid, see GRID)
 """
@@ -75,7 +78,7 @@ def pulses_before(angle_deg, p, d):
 
 
 def write_log(out, p, rpm, samples, ts, ref, seed, theta_e=0.0, missed=0.0, spurious=0.0, jitter=0.0,
-              edge_jitter=0.0, ppm=0.0, bits=0):
+              edge_jitter=0.0, ppm=0.0, bits=0, freeze=0.0):
     rng = random.Random(seed)
     d = offsets(p, theta_e, rng)
     deg_per_s = 6.0 * rpm
@@ -124,10 +127,16 @@ def write_log(out, p, rpm, samples, ts, ref, seed, theta_e=0.0, missed=0.0, spur
                 break
             extra.append(t)
     lines = ["# pulses_per_rev: %d" % p, "# ts: %g" % ts, "t,count,ref_rpm" if ref else "t,count"]
+    # the counter the OBC reads at each instant (true pulses, minus lost, plus extra), and what its latch holds
+    counter = [acc[n] - bisect.bisect_right(lost, acc[n]) + bisect.bisect_right(extra, tau[n]) for n in range(samples + 1)]
+    latched = list(counter)
+    if freeze > 0.0:
+        frng = random.Random(seed * 7919 + 1)
+        for n in range(1, samples + 1):
+            if frng.random() < freeze:
+                latched[n] = latched[n - 1]
     for n in range(1, samples + 1):
-        c = acc[n] - acc[n - 1]
-        c -= bisect.bisect_right(lost, acc[n]) - bisect.bisect_right(lost, acc[n - 1])
-        c += bisect.bisect_right(extra, tau[n]) - bisect.bisect_right(extra, tau[n - 1])
+        c = latched[n] - latched[n - 1]
         if bits > 0:
             c %= 1 << bits
         if ref:
@@ -155,6 +164,7 @@ def main():
     ap.add_argument("--edge-jitter", type=float, default=0.0)
     ap.add_argument("--ppm", type=float, default=0.0)
     ap.add_argument("--bits", type=int, default=0)
+    ap.add_argument("--freeze", type=float, default=0.0)
     ap.add_argument("--grid", action="store_true")
     a = ap.parse_args()
     if a.grid:
@@ -166,7 +176,8 @@ def main():
                     write_log(path, p=p, rpm=rpm, samples=a.samples, ts=a.ts, ref=True, seed=a.seed, **eff)
         return
     kw = dict(p=a.p, rpm=a.rpm, ref=a.ref, theta_e=a.theta_e, missed=a.missed, spurious=a.spurious,
-              jitter=a.jitter, edge_jitter=a.edge_jitter, ppm=a.ppm, bits=a.bits)
+              jitter=a.jitter, edge_jitter=a.edge_jitter, ppm=a.ppm, bits=a.bits,
+              freeze=a.freeze)
     if a.case:
         kw = dict(p=18, rpm=1000.0, ref=False)
         kw.update(CASES[a.case])

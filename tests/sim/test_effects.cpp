@@ -467,6 +467,38 @@ TEST(SimCounterWidth, WrapsCountsModuloTwoToTheBits) {
   }
 }
 
+// ------------------------------------------------------------------------------ freezing_latch
+
+// A frozen latch reads the counter it read before: the sample logs 0 and the next one both
+// samples' pulses, so the cumulative count rejoins the wheel after every freeze; freezes come at
+// the rate p among the samples that can freeze (not the catch-ups).
+TEST(SimFreezingLatch, ZeroThenBothSamplesPulsesAtRateP) {
+  const sim::SimRequest clean = simtest::request(18, 0.1, 437.0, 4000, 7.0, 11);  // 13.1 per sample
+  const sim::SimResult base = simtest::run(clean);
+  sim::SimRequest r = clean;
+  simtest::addEffect(r, "freezing_latch", {{"p", "0.02"}});
+  const sim::SimResult res = simtest::run(r);
+  ASSERT_EQ(res.counts.size(), base.counts.size());
+  std::int64_t freezes = 0;
+  std::int64_t cum = 0;
+  std::int64_t cumBase = 0;
+  for (std::size_t n = 0; n < res.counts.size(); ++n) {
+    cum += res.counts[n];
+    cumBase += base.counts[n];
+    if (res.counts[n] == 0) {
+      ++freezes;
+      ASSERT_LT(n + 1, res.counts.size());
+      EXPECT_EQ(res.counts[n + 1], base.counts[n] + base.counts[n + 1]) << n;
+      EXPECT_EQ(cum, cumBase - base.counts[n]);  // paused for one sample
+    } else {
+      EXPECT_EQ(cum, cumBase) << n;  // and rejoined
+    }
+  }
+  // Bernoulli(0.02) over the about 4000 / 1.02 samples that may freeze: 78 +- 8.8
+  const double expected = 0.02 * 4000.0 / 1.02;
+  EXPECT_NEAR(static_cast<double>(freezes), expected, 4.0 * std::sqrt(expected));
+}
+
 // ------------------------------------------------------------------------------ combinations
 
 TEST(SimCombinedEffects, CounterWidthWrapsWhateverCameBefore) {
