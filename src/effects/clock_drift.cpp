@@ -53,9 +53,72 @@ class DriftBasis final : public TrajectoryBasis {
   }
 };
 
+/// The drift that fits the logged cumulative count best as a digital line: with the wheel at the
+/// reference speed and the sampling instants n Ts (1 + eps), boundary n lies at a + E_n + eps D_n
+/// pulses (E_n the reference's expected cumulative count, D_n = n Ts times its pulse rate: the
+/// drift basis), and a count log without noise says exactly which pulse interval each boundary
+/// falls in: C_n <= a + E_n + eps D_n < C_n + 1 (C_n the logged cumulative count). For a given eps
+/// the phases a that satisfy every sample leave a slack
+///   g(eps) = min_n (C_n + 1 - E_n - eps D_n) - max_n (C_n - E_n - eps D_n),
+/// concave in eps; its maximum (golden section over [lo, hi]) is the drift that keeps every
+/// boundary furthest inside its interval (where slips or noise make no eps feasible, the one that
+/// violates them least). Its precision is the log's own: the spacing of the boundaries' fractional
+/// phases (at most 1 / N pulse over N samples), far finer than any fixed scan step.
+double digitalLineDrift(const FitContext& ctx, double lo, double hi) {
+  const std::vector<std::int64_t>& counts = ctx.counts();
+  const std::vector<double>& ref = ctx.referenceRpm();
+  const std::size_t n = std::min(counts.size(), ref.size());
+  std::vector<double> base(n + 1, 0.0);  // C_n - E_n
+  std::vector<double> d(n + 1, 0.0);     // D_n
+  double c = 0.0;
+  double e = 0.0;
+  for (std::size_t i = 0; i < n; ++i) {
+    const double rate = std::fabs(ref[i]) * ctx.pulsesPerRev() / 60.0;  // pulses per second
+    c += static_cast<double>(counts[i]);
+    e += rate * ctx.tsSec();
+    base[i + 1] = c - e;
+    d[i + 1] = static_cast<double>(i + 1) * ctx.tsSec() * rate;
+  }
+  auto slack = [&](double eps) {
+    double upper = INFINITY;
+    double lower = -INFINITY;
+    for (std::size_t i = 0; i <= n; ++i) {
+      const double v = base[i] - eps * d[i];
+      upper = std::min(upper, v + 1.0);
+      lower = std::max(lower, v);
+    }
+    return upper - lower;
+  };
+  constexpr double kGolden = 0.6180339887498949;
+  constexpr int kSteps = 80;  // the bracket shrinks by 0.618^80: ~1e-17 of its width
+  double a = lo;
+  double b = hi;
+  double x1 = b - kGolden * (b - a);
+  double x2 = a + kGolden * (b - a);
+  double f1 = slack(x1);
+  double f2 = slack(x2);
+  for (int k = 0; k < kSteps && b - a > 0.0; ++k) {
+    if (f1 < f2) {
+      a = x1;
+      x1 = x2;
+      f1 = f2;
+      x2 = a + kGolden * (b - a);
+      f2 = slack(x2);
+    } else {
+      b = x2;
+      x2 = x1;
+      f2 = f1;
+      x1 = b - kGolden * (b - a);
+      f1 = slack(x1);
+    }
+  }
+  return 0.5 * (a + b);
+}
+
 class ClockDriftTerm final : public TermBase<ClockDriftTerm> {
  public:
   static constexpr double kMaxDrift = 0.02;  // 20000 ppm
+  static constexpr int kErrorBisections = 10;  // the half-width to 1/1024 of its bracket
   using TermBase::TermBase;
   ClockDriftTerm(const ClockDriftTerm& o) : TermBase(o), coef_(o.coef_), err_(o.err_), clamped_(o.clamped_) {}
   std::string setFixed(const Params& p) override {
@@ -103,6 +166,11 @@ class ClockDriftTerm final : public TermBase<ClockDriftTerm> {
         for (int k = -4; k <= 4; ++k) {
           starts.push_back(fromTotals + 0.5 * k / expected);
         }
+        // the half-pulse scan cannot resolve a log with little noise: there the optimum is as
+        // narrow as the boundaries' fractional phases are dense (on 1 000 samples at P 36,
+        // 300 rpm under 1 ppm, 0.01 pulse at the block's ends, against the scan's 28 ppm steps),
+        // so the digital line's drift over the same range starts a trial of its own
+        starts.push_back(digitalLineDrift(ctx, fromTotals - 2.0 / expected, fromTotals + 2.0 / expected));
       }
     }
     if (!starts.empty()) {
@@ -137,17 +205,26 @@ class ClockDriftTerm final : public TermBase<ClockDriftTerm> {
       clamped_ = true;
       ll = ctx.refitStructure();
     }
-    // standard error: the drift at which the log-likelihood has fallen by 1/2 (other parameters
-    // held), found by doubling steps then bisection on each side
+    // standard error: the drift at which the log-likelihood has fallen by 1/2, the phase and the
+    // other linear structure refitted at each trial (the drift and the phase trade off: with the
+    // phase held, a log with little noise shows a half-width several times too small, and the
+    // true drift falls outside it), found by doubling steps then bisection on each side
     const double best = coef_.empty() ? 0.0 : coef_[0];
+    const std::unique_ptr<StructureSnapshot> fittedStructure = ctx.saveStructure();
+    auto profileLl = [&](double eps) {
+      coef_[0] = eps;
+      ctx.restoreStructure(*fittedStructure);
+      return ctx.refitStructureQuick(1);
+    };
+    const bool wasClamped = clamped_;
+    clamped_ = true;  // the drift held at each trial
     double halfWidth = 0.0;
     for (int side = -1; side <= 1; side += 2) {
       double step = 1e-7;
       double inside = 0.0;
       double outside = 0.0;
       for (int i = 0; i < 40; ++i) {
-        coef_[0] = best + side * step;
-        if (ctx.logLikelihood() < ll - 0.5) {
+        if (profileLl(best + side * step) < ll - 0.5) {
           outside = step;
           break;
         }
@@ -157,13 +234,14 @@ class ClockDriftTerm final : public TermBase<ClockDriftTerm> {
       if (outside == 0.0) {
         outside = inside;
       }
-      for (int i = 0; i < 20; ++i) {
+      for (int i = 0; i < kErrorBisections; ++i) {
         const double mid = 0.5 * (inside + outside);
-        coef_[0] = best + side * mid;
-        (ctx.logLikelihood() < ll - 0.5 ? outside : inside) = mid;
+        (profileLl(best + side * mid) < ll - 0.5 ? outside : inside) = mid;
       }
       halfWidth += 0.5 * outside;
     }
+    clamped_ = wasClamped;
+    ctx.restoreStructure(*fittedStructure);
     coef_[0] = best;
     ctx.logLikelihood();
     err_ = halfWidth;
