@@ -8,6 +8,13 @@ namespace rwtacho::analysis {
 
 namespace {
 
+constexpr int kClassShift = 44;
+constexpr int kMaxCombinedClass = 1 << 18;
+constexpr int kDirectClasses = 4;  // PulseSlips::cached(): classes and rows (count + H)
+constexpr std::int64_t kDirectRows =
+    1 << 12;  // with a direct index  // classes of several Sample channels: beyond, not cached
+constexpr int kMaxHistoryClassL = effects::SlipChannel::kMaxHistoryClass;
+
 std::int64_t floorMod(std::int64_t a, int p) {
   const std::int64_t r = a % p;
   return r < 0 ? r + p : r;
@@ -32,6 +39,9 @@ void PulseSlips::prepare(const std::vector<const effects::SlipChannel*>& slips, 
   floor_ = -1.0;
   pmfCache_.clear();
   transCache_.clear();
+  pmfDirect_.clear();
+  transDirect_.clear();
+  class_ = -2;
   const auto width = static_cast<std::size_t>(2 * h_ + 1);
   pmfOut_.assign(width, 0.0);
   one_.assign(width, 0.0);
@@ -42,14 +52,70 @@ void PulseSlips::checkFloor(double slipFloor) {
   if (slipFloor != floor_) {
     pmfCache_.clear();
     transCache_.clear();
+    pmfDirect_.clear();
+    transDirect_.clear();
     floor_ = slipFloor;
   }
 }
 
-std::uint64_t PulseSlips::key(std::int64_t a, std::int64_t firstPulse) const {
-  // a >= -H (a count or a number of pulses, shifted to be non-negative) and the pulse mod P
-  return static_cast<std::uint64_t>(a + h_) * static_cast<std::uint64_t>(p_) +
-         static_cast<std::uint64_t>(floorMod(firstPulse, p_));
+std::uint64_t PulseSlips::key(std::int64_t a, std::int64_t firstPulse, int cls) const {
+  // a >= -H (a count or a number of pulses, shifted to be non-negative) and the pulse mod P in the
+  // low bits (below 2^44 for any count a log holds), the sample's class above them
+  return (static_cast<std::uint64_t>(cls) << kClassShift) |
+         (static_cast<std::uint64_t>(a + h_) * static_cast<std::uint64_t>(p_) +
+          static_cast<std::uint64_t>(floorMod(firstPulse, p_)));
+}
+
+std::vector<double>& PulseSlips::cached(std::unordered_map<std::uint64_t, std::vector<double>>& map,
+                                        std::vector<std::vector<double>>& direct, std::int64_t a,
+                                        std::int64_t firstPulse, int cls) {
+  const std::int64_t row = a + h_;
+  if (cls < kDirectClasses && row < kDirectRows) {
+    const auto i = (static_cast<std::size_t>(row) * static_cast<std::size_t>(p_) +
+                    static_cast<std::size_t>(floorMod(firstPulse, p_))) *
+                       kDirectClasses +
+                   static_cast<std::size_t>(cls);
+    if (i >= direct.size()) {
+      direct.resize(i + 1);
+    }
+    return direct[i];
+  }
+  return map[key(a, firstPulse, cls)];
+}
+
+int PulseSlips::classOf(const SlipStepSample& s) const {
+  if (cacheable_) {
+    return 0;
+  }
+  // the forward pass asks for every state and slip of a sample: the class is the sample's
+  if (class_ != -2 && classSample_ == s.sample && classCounts_ == s.counts) {
+    return class_;
+  }
+  classSample_ = s.sample;
+  classCounts_ = s.counts;
+  class_ = sampleClass(s);
+  return class_;
+}
+
+int PulseSlips::sampleClass(const SlipStepSample& s) const {
+  effects::SlipSample ss;
+  ss.sample = s.sample;
+  ss.tSec = s.tSec;
+  ss.pulsesPerRev = p_;
+  ss.tsSec = ts_;
+  ss.counts = s.counts;
+  int cls = 0;
+  for (const auto* ch : slips_) {
+    if (ch->scope() != effects::SlipScope::Sample) {
+      continue;
+    }
+    const int k = ch->historyClass(ss);
+    if (k < 0 || k >= effects::SlipChannel::kMaxHistoryClass || cls > kMaxCombinedClass / kMaxHistoryClassL) {
+      return -1;
+    }
+    cls = cls * effects::SlipChannel::kMaxHistoryClass + k;
+  }
+  return cls;
 }
 
 void PulseSlips::compute(const SlipStepSample& s, std::int64_t firstPulse, std::int64_t truePulses, double slipFloor,
@@ -92,13 +158,18 @@ void PulseSlips::compute(const SlipStepSample& s, std::int64_t firstPulse, std::
 
 const double* PulseSlips::pmf(const SlipStepSample& s, std::int64_t firstPulse, std::int64_t truePulses,
                               double slipFloor) {
+  return pmfOf(s, classOf(s), firstPulse, truePulses, slipFloor);
+}
+
+const double* PulseSlips::pmfOf(const SlipStepSample& s, int cls, std::int64_t firstPulse, std::int64_t truePulses,
+                                double slipFloor) {
   checkFloor(slipFloor);
   const std::int64_t m = std::max<std::int64_t>(truePulses, 0);
-  if (!cacheable_) {
+  if (cls < 0) {
     compute(s, firstPulse, m, slipFloor, pmfOut_.data());
     return pmfOut_.data();
   }
-  std::vector<double>& row = pmfCache_[key(m, firstPulse)];
+  std::vector<double>& row = cached(pmfCache_, pmfDirect_, m, firstPulse, cls);
   if (row.empty()) {
     row.resize(static_cast<std::size_t>(2 * h_ + 1));
     compute(s, firstPulse, m, slipFloor, row.data());
@@ -111,8 +182,9 @@ const double* PulseSlips::transitions(const SlipStepSample& s, std::int64_t firs
   checkFloor(slipFloor);
   const auto width = static_cast<std::size_t>(2 * h_ + 1);
   std::vector<double>* out = nullptr;
-  if (cacheable_) {
-    out = &transCache_[key(c, firstPulse)];
+  const int cls = classOf(s);
+  if (cls >= 0) {
+    out = &cached(transCache_, transDirect_, c, firstPulse, cls);
     if (!out->empty()) {
       return out->data();
     }
@@ -122,13 +194,25 @@ const double* PulseSlips::transitions(const SlipStepSample& s, std::int64_t firs
     }
     out = &transOut_[static_cast<std::size_t>(slot)];
   }
-  out->assign(width, 0.0);
+  // the row, then the range of its non-zero entries (first and last delta) in two more slots:
+  // a table of a few slips (a latch that freezes: no slip, or the sample's whole count) is read
+  // only where it has mass
+  out->assign(width + 2, 0.0);
+  int first = h_ + 1;
+  int last = -h_ - 1;
   for (int d = -h_; d <= h_; ++d) {
     const std::int64_t mTrue = c + d;
     if (mTrue >= 0) {
-      (*out)[static_cast<std::size_t>(d + h_)] = pmf(s, firstPulse, mTrue, slipFloor)[d + h_];
+      const double v = pmfOf(s, cls, firstPulse, mTrue, slipFloor)[d + h_];
+      (*out)[static_cast<std::size_t>(d + h_)] = v;
+      if (v != 0.0) {
+        first = std::min(first, d);
+        last = d;
+      }
     }
   }
+  (*out)[width] = first;
+  (*out)[width + 1] = last;
   return out->data();
 }
 
@@ -144,18 +228,26 @@ double PulseSlips::forwardStep(const SlipStepSample& s, const double* prev, cons
                                std::int64_t prevLo, std::int64_t shift, std::int64_t c, int win, const double* e,
                                double* cur, double slipFloor) {
   rowsFor(s, active, nActive, prevLo, c, slipFloor);
+  // cur[i] = e[i] * sum over q of prev[j] row_q[shift + i - j]: the previous states in the outer
+  // loop, each over the states its row's non-zero slips reach (for each i the same terms in the
+  // same order as state by state, so the same sums)
+  const auto width = static_cast<std::size_t>(2 * h_ + 1);
+  std::fill(cur, cur + win, 0.0);
+  for (int q = 0; q < nActive; ++q) {
+    const int j = active[q];
+    const double* row = rows_[static_cast<std::size_t>(q)];
+    const auto dLo = static_cast<std::int64_t>(row[width]);
+    const auto dHi = static_cast<std::int64_t>(row[width + 1]);
+    const auto iLo = static_cast<int>(std::max<std::int64_t>(0, j - shift + dLo));
+    const auto iHi = static_cast<int>(std::min<std::int64_t>(win - 1, j - shift + dHi));
+    const double pj = prev[j];
+    for (int i = iLo; i <= iHi; ++i) {
+      cur[i] += pj * row[shift + i - j + h_];
+    }
+  }
   double sum = 0.0;
   for (int i = 0; i < win; ++i) {
-    double acc = 0.0;
-    for (int q = 0; q < nActive; ++q) {
-      const int j = active[q];
-      const std::int64_t delta = shift + i - j;
-      if (delta < -h_ || delta > h_) {
-        continue;
-      }
-      acc += prev[j] * rows_[static_cast<std::size_t>(q)][delta + h_];
-    }
-    cur[i] = acc * e[i];
+    cur[i] *= e[i];
     sum += cur[i];
   }
   return sum;
@@ -165,25 +257,33 @@ double PulseSlips::viterbiStep(const SlipStepSample& s, const double* prev, cons
                                std::int64_t prevLo, std::int64_t shift, std::int64_t c, int win, const double* e,
                                double* cur, std::uint16_t* back, int fallback, double slipFloor) {
   rowsFor(s, active, nActive, prevLo, c, slipFloor);
-  double mx = 0.0;
+  // the best predecessor of each state, the previous states in the outer loop over the states
+  // their rows reach (the first of equal candidates wins, as state by state)
+  const auto width = static_cast<std::size_t>(2 * h_ + 1);
+  std::fill(cur, cur + win, 0.0);
   for (int i = 0; i < win; ++i) {
-    double bestV = 0.0;
-    int bestJ = fallback;
-    for (int q = 0; q < nActive; ++q) {
-      const int j = active[q];
-      const std::int64_t delta = shift + i - j;
-      if (delta < -h_ || delta > h_) {
-        continue;
-      }
-      const double v = prev[j] * rows_[static_cast<std::size_t>(q)][delta + h_];
-      if (v > bestV) {
-        bestV = v;
-        bestJ = j;
+    back[i] = static_cast<std::uint16_t>(fallback);
+  }
+  for (int q = 0; q < nActive; ++q) {
+    const int j = active[q];
+    const double* row = rows_[static_cast<std::size_t>(q)];
+    const auto dLo = static_cast<std::int64_t>(row[width]);
+    const auto dHi = static_cast<std::int64_t>(row[width + 1]);
+    const auto iLo = static_cast<int>(std::max<std::int64_t>(0, j - shift + dLo));
+    const auto iHi = static_cast<int>(std::min<std::int64_t>(win - 1, j - shift + dHi));
+    const double pj = prev[j];
+    for (int i = iLo; i <= iHi; ++i) {
+      const double v = pj * row[shift + i - j + h_];
+      if (v > cur[i]) {
+        cur[i] = v;
+        back[i] = static_cast<std::uint16_t>(j);
       }
     }
-    cur[i] = bestV * e[i];
+  }
+  double mx = 0.0;
+  for (int i = 0; i < win; ++i) {
+    cur[i] *= e[i];
     mx = std::max(mx, cur[i]);
-    back[i] = static_cast<std::uint16_t>(bestJ);
   }
   return mx;
 }

@@ -56,12 +56,24 @@ class PulseSlips {
                double slipFloor);
   void compute(const SlipStepSample& s, std::int64_t firstPulse, std::int64_t truePulses, double slipFloor,
                double* out);
-  std::uint64_t key(std::int64_t a, std::int64_t firstPulse) const;
+  /// The sample's class for the caches: 0 when every channel has scope Count or Pulse, the Sample
+  /// channels' historyClass combined, or -1 when one of them is not cacheable.
+  int classOf(const SlipStepSample& s) const;
+  int sampleClass(const SlipStepSample& s) const;
+  const double* pmfOf(const SlipStepSample& s, int cls, std::int64_t firstPulse, std::int64_t truePulses,
+                      double slipFloor);
+  std::uint64_t key(std::int64_t a, std::int64_t firstPulse, int cls) const;
+  /// The cached row for (a, firstPulse mod P, cls): a direct index for small a and cls (the
+  /// forward pass's inner loops read these), the map beyond; empty until filled.
+  std::vector<double>& cached(std::unordered_map<std::uint64_t, std::vector<double>>& map,
+                              std::vector<std::vector<double>>& direct, std::int64_t a, std::int64_t firstPulse,
+                              int cls);
   void checkFloor(double slipFloor);
 
   std::vector<const effects::SlipChannel*> slips_;
   bool active_ = false;
   bool cacheable_ = false;  ///< every channel of scope Count or Pulse: tables depend on (count, pulse mod P)
+                            ///< (and on the sample's class, classOf, with channels of scope Sample)
   int h_ = 0;
   int floorSlips_ = 0;
   int p_ = 1;
@@ -69,6 +81,10 @@ class PulseSlips {
   double floor_ = -1.0;  ///< the floor the caches hold
   std::unordered_map<std::uint64_t, std::vector<double>> pmfCache_;
   std::unordered_map<std::uint64_t, std::vector<double>> transCache_;
+  std::vector<std::vector<double>> pmfDirect_, transDirect_;
+  mutable std::size_t classSample_ = 0;  ///< classOf's last sample and log, and its class
+  mutable const std::int64_t* classCounts_ = nullptr;
+  mutable int class_ = -2;
   std::vector<double> pmfOut_, one_, conv_;
   std::vector<std::vector<double>> transOut_;  ///< per active state, when nothing is cached
   std::vector<const double*> rows_;

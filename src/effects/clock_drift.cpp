@@ -117,7 +117,7 @@ double digitalLineDrift(const FitContext& ctx, double lo, double hi) {
 
 class ClockDriftTerm final : public TermBase<ClockDriftTerm> {
  public:
-  static constexpr double kMaxDrift = 0.02;  // 20000 ppm
+  static constexpr double kMaxDrift = 0.02;    // 20000 ppm
   static constexpr int kErrorBisections = 10;  // the half-width to 1/1024 of its bracket
   using TermBase::TermBase;
   ClockDriftTerm(const ClockDriftTerm& o) : TermBase(o), coef_(o.coef_), err_(o.err_), clamped_(o.clamped_) {}

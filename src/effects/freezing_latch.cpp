@@ -27,6 +27,10 @@ constexpr std::int64_t kMinPulsesMoving = 2;  // a sample this busy had pulses i
 // constant-speed wheel changes by at most one from one sample to the next)
 constexpr double kCatchUpSame = 0.5;
 constexpr double kCatchUpNeighbour = 0.25;
+constexpr int kMaxRun = 2;  // up to this many frozen samples in a row ("0, 0, then three times the count")
+// the engine's slip tables reach 5 times the channels' deltaSpread (slip_tables.cpp): this makes
+// them reach the largest catch-up
+constexpr double kEngineSpread = 5.0;
 
 void add(int h, std::int64_t delta, double w, double* pmf) {
   if (delta >= -h && delta <= h) {
@@ -40,27 +44,44 @@ void addFreeze(std::int64_t m, double q, double w, int h, double* pmf) {
   add(h, m, w * q, pmf);
 }
 
-/// The catch-up half: the frozen sample's m' pulses counted now (delta = -m').
-void addCatchUp(std::int64_t m, double w, int h, double* pmf) {
-  add(h, -m, w * kCatchUpSame, pmf);
-  add(h, -(m + 1), w * kCatchUpNeighbour, pmf);
-  add(h, -std::max<std::int64_t>(m - 1, 0), w * kCatchUpNeighbour, pmf);
+/// The catch-up half: the frozen samples' m' pulses counted now (delta = -m'), m' about k times
+/// this sample's m after k frozen samples.
+void addCatchUp(int k, std::int64_t m, double w, int h, double* pmf) {
+  const std::int64_t mm = k * m;
+  add(h, -mm, w * kCatchUpSame, pmf);
+  add(h, -(mm + 1), w * kCatchUpNeighbour, pmf);
+  add(h, -std::max<std::int64_t>(mm - 1, 0), w * kCatchUpNeighbour, pmf);
+}
+
+/// How many zeros were logged just before sample n (up to kMaxRun): the table's only history.
+int zerosBefore(const SlipSample& s) {
+  int k = 0;
+  while (s.counts != nullptr && k < kMaxRun && s.sample > static_cast<std::size_t>(k) &&
+         s.counts[s.sample - 1 - static_cast<std::size_t>(k)] == 0) {
+    ++k;
+  }
+  return k;
 }
 
 class LatchChannel final : public SlipChannel {
  public:
   double q = 1e-3;
   SlipScope scope() const override { return SlipScope::Sample; }
+  // the table depends on the history only through the zeros logged just before: the engine
+  // caches one table per count and run length, so a sample costs a lookup, not a table
+  int historyClass(const SlipSample& s) const override { return zerosBefore(s); }
   void deltaPmfAt(const SlipSample& s, int h, double* pmf) const override {
     const std::int64_t m = std::max<std::int64_t>(s.truePulses, 0);
-    const bool afterZero = s.sample > 0 && s.counts != nullptr && s.counts[s.sample - 1] == 0;
-    if (!afterZero) {
+    const int k = zerosBefore(s);
+    if (k == 0) {
       addFreeze(m, q, 1.0, h, pmf);
       return;
     }
-    // after a logged 0: a catch-up if that 0 was a freeze; a busy wheel had pulses in it
+    // after k logged zeros: freezes if a busy wheel passed pulses in them (else, with the
+    // probability of a freeze, a slow wheel's zeros); the latch stays frozen (q) or catches up
     const double w = m >= kMinPulsesMoving ? 1.0 : q;
-    addCatchUp(m, w, h, pmf);
+    add(h, m, w * q, pmf);
+    addCatchUp(k, m, w * (1.0 - q), h, pmf);
     addFreeze(m, q, 1.0 - w, h, pmf);
   }
   // averaged over the samples: a freeze (delta +m) and its catch-up (delta -m), each with p
@@ -70,9 +91,10 @@ class LatchChannel final : public SlipChannel {
     add(h, mm, q, pmf);
     add(h, -mm, q, pmf);
   }
-  // every sample may lose all its pulses or catch up a whole sample's: the spread is the count
+  // every sample may lose all its pulses or catch up kMaxRun samples' (the largest count, the
+  // catch-up of a run, holds kMaxRun + 1 samples' pulses): the spread is a fraction of the count
   double deltaSpread(std::int64_t m, double) const override {
-    return (static_cast<double>(std::max<std::int64_t>(m, 0)) + 2.0) / 10.0;
+    return (static_cast<double>(std::max<std::int64_t>(m, 0)) + 2.0) * kMaxRun / (kMaxRun + 1) / kEngineSpread;
   }
 };
 

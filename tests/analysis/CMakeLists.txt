@@ -39,9 +39,18 @@ endif()
 # a library effect that reads the sample history (freezing_latch) found from an independent log
 find_package(Python3 COMPONENTS Interpreter)
 if(Python3_Interpreter_FOUND)
-  add_test(NAME analysis_freezing_latch COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/test_freezing_latch.py
-                                                $<TARGET_FILE:rwtacho> ${CMAKE_CURRENT_BINARY_DIR}/freezing_latch)
-  set_tests_properties(analysis_freezing_latch PROPERTIES LABELS analysis TIMEOUT 600)
+  foreach(rpm 437 1500)
+    add_test(NAME analysis_freezing_latch_${rpm}rpm
+             COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/test_freezing_latch.py $<TARGET_FILE:rwtacho>
+                     ${CMAKE_CURRENT_BINARY_DIR}/freezing_latch ${rpm} 1000)
+    set_tests_properties(analysis_freezing_latch_${rpm}rpm PROPERTIES LABELS analysis TIMEOUT 600)
+  endforeach()
+  # clock drift at P 36, 300 rpm: a short log fitted whole (the grid's 20 000-sample log, screened
+  # on 1 000 samples, is the same fit on the screen block: about 20 s of CPU, run by hand)
+  add_test(NAME analysis_short_block_drift
+           COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/test_short_block_drift.py $<TARGET_FILE:rwtacho>
+                   ${CMAKE_CURRENT_BINARY_DIR}/short_block_drift 1500)
+  set_tests_properties(analysis_short_block_drift PROPERTIES LABELS analysis TIMEOUT 600)
 endif()
 # The report's words against its own numbers (issue 15): black-box tests of `rwtacho analyze` on
 # logs from an independent generator (mark_logs.py); the analyses run once as a fixture.
