@@ -27,10 +27,12 @@ void PulseSlips::prepare(const std::vector<const effects::SlipChannel*>& slips, 
   slips_ = slips;
   active_ = false;
   cacheable_ = true;
+  byPulse_ = false;
   for (const auto* ch : slips_) {
     const effects::SlipScope sc = ch->scope();
     active_ = active_ || sc != effects::SlipScope::Count;
     cacheable_ = cacheable_ && sc != effects::SlipScope::Sample;
+    byPulse_ = byPulse_ || sc == effects::SlipScope::Pulse;
   }
   h_ = halfWidth;
   floorSlips_ = floorSlips;
@@ -58,12 +60,14 @@ void PulseSlips::checkFloor(double slipFloor) {
   }
 }
 
+std::int64_t PulseSlips::pulseKey(std::int64_t firstPulse) const { return byPulse_ ? floorMod(firstPulse, p_) : 0; }
+
 std::uint64_t PulseSlips::key(std::int64_t a, std::int64_t firstPulse, int cls) const {
   // a >= -H (a count or a number of pulses, shifted to be non-negative) and the pulse mod P in the
   // low bits (below 2^44 for any count a log holds), the sample's class above them
   return (static_cast<std::uint64_t>(cls) << kClassShift) |
          (static_cast<std::uint64_t>(a + h_) * static_cast<std::uint64_t>(p_) +
-          static_cast<std::uint64_t>(floorMod(firstPulse, p_)));
+          static_cast<std::uint64_t>(pulseKey(firstPulse)));
 }
 
 std::vector<double>& PulseSlips::cached(std::unordered_map<std::uint64_t, std::vector<double>>& map,
@@ -72,7 +76,7 @@ std::vector<double>& PulseSlips::cached(std::unordered_map<std::uint64_t, std::v
   const std::int64_t row = a + h_;
   if (cls < kDirectClasses && row < kDirectRows) {
     const auto i = (static_cast<std::size_t>(row) * static_cast<std::size_t>(p_) +
-                    static_cast<std::size_t>(floorMod(firstPulse, p_))) *
+                    static_cast<std::size_t>(pulseKey(firstPulse))) *
                        kDirectClasses +
                    static_cast<std::size_t>(cls);
     if (i >= direct.size()) {

@@ -63,6 +63,8 @@ class PulseSlips {
   const double* pmfOf(const SlipStepSample& s, int cls, std::int64_t firstPulse, std::int64_t truePulses,
                       double slipFloor);
   std::uint64_t key(std::int64_t a, std::int64_t firstPulse, int cls) const;
+  /// firstPulse mod P when a channel of scope Pulse reads it, else 0 (one table for every pulse).
+  std::int64_t pulseKey(std::int64_t firstPulse) const;
   /// The cached row for (a, firstPulse mod P, cls): a direct index for small a and cls (the
   /// forward pass's inner loops read these), the map beyond; empty until filled.
   std::vector<double>& cached(std::unordered_map<std::uint64_t, std::vector<double>>& map,
@@ -72,6 +74,7 @@ class PulseSlips {
 
   std::vector<const effects::SlipChannel*> slips_;
   bool active_ = false;
+  bool byPulse_ = false;    ///< a channel of scope Pulse: tables differ by firstPulse mod P
   bool cacheable_ = false;  ///< every channel of scope Count or Pulse: tables depend on (count, pulse mod P)
                             ///< (and on the sample's class, classOf, with channels of scope Sample)
   int h_ = 0;

@@ -96,8 +96,8 @@ class SlipChannel {
     deltaPmf(s.truePulses, s.tsSec, halfWidth, pmf);
   }
   /// For scope Sample: a small class k (0 <= k < kMaxHistoryClass) such that deltaPmfAt depends on
-  /// the sample only through truePulses, firstPulse mod P and k (e.g. how many zeros were logged
-  /// just before); the engine then caches the tables by it instead of building them per sample
+  /// the sample only through truePulses and k (e.g. how many zeros were logged just before), not
+  /// on firstPulse; the engine then caches the tables by it instead of building them per sample
   /// and path. Called with firstPulse and truePulses unset. -1 (the default): not cacheable.
   virtual int historyClass(const SlipSample& /*s*/) const { return -1; }
   static constexpr int kMaxHistoryClass = 64;
