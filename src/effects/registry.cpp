@@ -17,8 +17,8 @@
   X(spuriousPulses)        \
   X(edgeJitter)            \
   X(debounce)              \
-  X(counterWidth)          \
-  X(freezingLatch)
+  X(freezingLatch)         \
+  X(counterWidth)
 
 namespace rwtacho::effects {
 
