@@ -17,6 +17,7 @@
   X(spuriousPulses)        \
   X(edgeJitter)            \
   X(debounce)              \
+  X(freezingLatch)         \
   X(counterWidth)
 
 namespace rwtacho::effects {

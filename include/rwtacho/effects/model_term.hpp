@@ -100,6 +100,12 @@ class SlipChannel {
   virtual void deltaPmfAt(const SlipSample& s, int halfWidth, double* pmf) const {
     deltaPmf(s.truePulses, s.tsSec, halfWidth, pmf);
   }
+  /// For scope Sample: a small class k (0 <= k < kMaxHistoryClass) such that deltaPmfAt depends on
+  /// the sample only through truePulses and k (e.g. how many zeros were logged just before), not
+  /// on firstPulse; the engine then caches the tables by it instead of building them per sample
+  /// and path. Called with firstPulse and truePulses unset. -1 (the default): not cacheable.
+  virtual int historyClass(const SlipSample& /*s*/) const { return -1; }
+  static constexpr int kMaxHistoryClass = 64;
 };
 
 /// Where the pulses sit on the wheel: pulse j at j + d_(j mod P) pulse spacings (d: the P offsets,
