@@ -89,30 +89,8 @@ double digitalLineDrift(const FitContext& ctx, double lo, double hi) {
     }
     return upper - lower;
   };
-  constexpr double kGolden = 0.6180339887498949;
   constexpr int kSteps = 80;  // the bracket shrinks by 0.618^80: ~1e-17 of its width
-  double a = lo;
-  double b = hi;
-  double x1 = b - kGolden * (b - a);
-  double x2 = a + kGolden * (b - a);
-  double f1 = slack(x1);
-  double f2 = slack(x2);
-  for (int k = 0; k < kSteps && b - a > 0.0; ++k) {
-    if (f1 < f2) {
-      a = x1;
-      x1 = x2;
-      f1 = f2;
-      x2 = a + kGolden * (b - a);
-      f2 = slack(x2);
-    } else {
-      b = x2;
-      x2 = x1;
-      f2 = f1;
-      x1 = b - kGolden * (b - a);
-      f1 = slack(x1);
-    }
-  }
-  return 0.5 * (a + b);
+  return numeric::goldenMaximize(slack, lo, hi, kSteps).x;
 }
 
 class ClockDriftTerm final : public TermBase<ClockDriftTerm> {
