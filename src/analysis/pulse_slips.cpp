@@ -228,6 +228,14 @@ void PulseSlips::rowsFor(const SlipStepSample& s, const int* active, int nActive
   }
 }
 
+std::pair<int, int> PulseSlips::reach(const double* row, int j, std::int64_t shift, int win) const {
+  const auto width = static_cast<std::size_t>(2 * h_ + 1);
+  const auto dLo = static_cast<std::int64_t>(row[width]);
+  const auto dHi = static_cast<std::int64_t>(row[width + 1]);
+  return {static_cast<int>(std::max<std::int64_t>(0, j - shift + dLo)),
+          static_cast<int>(std::min<std::int64_t>(win - 1, j - shift + dHi))};
+}
+
 double PulseSlips::forwardStep(const SlipStepSample& s, const double* prev, const int* active, int nActive,
                                std::int64_t prevLo, std::int64_t shift, std::int64_t c, int win, const double* e,
                                double* cur, double slipFloor) {
@@ -235,15 +243,11 @@ double PulseSlips::forwardStep(const SlipStepSample& s, const double* prev, cons
   // cur[i] = e[i] * sum over q of prev[j] row_q[shift + i - j]: the previous states in the outer
   // loop, each over the states its row's non-zero slips reach (for each i the same terms in the
   // same order as state by state, so the same sums)
-  const auto width = static_cast<std::size_t>(2 * h_ + 1);
   std::fill(cur, cur + win, 0.0);
   for (int q = 0; q < nActive; ++q) {
     const int j = active[q];
     const double* row = rows_[static_cast<std::size_t>(q)];
-    const auto dLo = static_cast<std::int64_t>(row[width]);
-    const auto dHi = static_cast<std::int64_t>(row[width + 1]);
-    const auto iLo = static_cast<int>(std::max<std::int64_t>(0, j - shift + dLo));
-    const auto iHi = static_cast<int>(std::min<std::int64_t>(win - 1, j - shift + dHi));
+    const auto [iLo, iHi] = reach(row, j, shift, win);
     const double pj = prev[j];
     for (int i = iLo; i <= iHi; ++i) {
       cur[i] += pj * row[shift + i - j + h_];
@@ -263,7 +267,6 @@ double PulseSlips::viterbiStep(const SlipStepSample& s, const double* prev, cons
   rowsFor(s, active, nActive, prevLo, c, slipFloor);
   // the best predecessor of each state, the previous states in the outer loop over the states
   // their rows reach (the first of equal candidates wins, as state by state)
-  const auto width = static_cast<std::size_t>(2 * h_ + 1);
   std::fill(cur, cur + win, 0.0);
   for (int i = 0; i < win; ++i) {
     back[i] = static_cast<std::uint16_t>(fallback);
@@ -271,10 +274,7 @@ double PulseSlips::viterbiStep(const SlipStepSample& s, const double* prev, cons
   for (int q = 0; q < nActive; ++q) {
     const int j = active[q];
     const double* row = rows_[static_cast<std::size_t>(q)];
-    const auto dLo = static_cast<std::int64_t>(row[width]);
-    const auto dHi = static_cast<std::int64_t>(row[width + 1]);
-    const auto iLo = static_cast<int>(std::max<std::int64_t>(0, j - shift + dLo));
-    const auto iHi = static_cast<int>(std::min<std::int64_t>(win - 1, j - shift + dHi));
+    const auto [iLo, iHi] = reach(row, j, shift, win);
     const double pj = prev[j];
     for (int i = iLo; i <= iHi; ++i) {
       const double v = pj * row[shift + i - j + h_];

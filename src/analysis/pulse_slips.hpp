@@ -9,6 +9,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <unordered_map>
+#include <utility>
 #include <vector>
 
 #include "rwtacho/effects/model_term.hpp"
@@ -54,6 +55,9 @@ class PulseSlips {
   /// The steps' common part: rows_[q] = the table of active state q.
   void rowsFor(const SlipStepSample& s, const int* active, int nActive, std::int64_t prevLo, std::int64_t c,
                double slipFloor);
+  /// The states i in [0, win) that active state j reaches through its row's non-zero slips (the
+  /// row's range, kept in its two slots after the table), first and last.
+  std::pair<int, int> reach(const double* row, int j, std::int64_t shift, int win) const;
   void compute(const SlipStepSample& s, std::int64_t firstPulse, std::int64_t truePulses, double slipFloor,
                double* out);
   /// The sample's class for the caches: 0 when every channel has scope Count or Pulse, the Sample
