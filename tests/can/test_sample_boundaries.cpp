@@ -101,6 +101,14 @@ std::int64_t truthBetween(const Bench& b, const PlacedSamples& r, std::uint64_t 
   return b.totalAt(at(k, endShiftUs)) - b.totalAt(at(k - 1U, startShiftUs));
 }
 
+/// Row i's count as a reader of the count log sees it: from the previous row's t where the log is
+/// contiguous, else from Ts before the row's own t (the first row, or after rows left out).
+std::int64_t truthAsRead(const Bench& b, const PlacedSamples& r, const std::vector<SetBoundary>& sets, std::size_t i) {
+  auto shift = [&](std::size_t row) { return (r.t[row] - static_cast<double>(sets[row + 1U].index) * 0.02) * 1e6; };
+  const bool contiguous = i > 0U && r.keep[i - 1U] != 0 && r.t[i] - r.t[i - 1U] <= 1.5 * 0.02;
+  return truthBetween(b, r, sets[i + 1U].index, shift(i), contiguous ? shift(i - 1U) : shift(i));
+}
+
 }  // namespace
 
 TEST(SampleBoundaries, EveryKeptCountIsExactAtItsTickOnTheWheelClock) {
@@ -183,17 +191,13 @@ TEST(SampleBoundaries, EveryKeptCountStartsWhereAReaderOfTheLogPutsIt) {
   const PlacedSamples r = placeSamples(sets, 0.02, BoundaryMode::Auto);
   ASSERT_TRUE(r.grid);
   ASSERT_EQ(r.keep.size(), 399U);
-  auto shift = [&](std::size_t row) { return (r.t[row] - static_cast<double>(sets[row + 1U].index) * 0.02) * 1e6; };
   std::size_t kept = 0;
   for (std::size_t i = 0; i < r.keep.size(); ++i) {
     if (r.keep[i] == 0) {
       continue;
     }
     ++kept;
-    const std::uint64_t k = sets[i + 1U].index;
-    const bool contiguous = i > 0U && r.keep[i - 1U] != 0 && r.t[i] - r.t[i - 1U] <= 1.5 * 0.02;
-    const double startShift = contiguous ? shift(i - 1U) : shift(i);  // else t - Ts
-    EXPECT_EQ(r.count[i], truthBetween(b, r, k, shift(i), startShift)) << "sample " << k;
+    EXPECT_EQ(r.count[i], truthAsRead(b, r, sets, i)) << "sample " << sets[i + 1U].index;
   }
   EXPECT_EQ(r.keep[0], 0) << "the first row starts at tick 1's moved boundary";
   EXPECT_EQ(r.keep[252], 0) << "tick 254's row starts at tick 253's moved boundary, after a gap";
@@ -211,16 +215,13 @@ TEST(SampleBoundaries, AfterAGapBothBoundariesOfARowMayTakeOneShiftTheirEdgesAll
   const std::vector<SetBoundary> sets = b.sets(400, stale, [](int k) { return std::int64_t{k <= 30 ? -2600 + k : 0}; });
   const PlacedSamples r = placeSamples(sets, 0.02, BoundaryMode::Auto);
   ASSERT_TRUE(r.grid);
-  auto shift = [&](std::size_t row) { return (r.t[row] - static_cast<double>(sets[row + 1U].index) * 0.02) * 1e6; };
   std::size_t kept = 0;
   for (std::size_t i = 0; i < r.keep.size(); ++i) {
     if (r.keep[i] == 0) {
       continue;
     }
     ++kept;
-    const std::uint64_t k = sets[i + 1U].index;
-    const bool contiguous = i > 0U && r.keep[i - 1U] != 0 && r.t[i] - r.t[i - 1U] <= 1.5 * 0.02;
-    EXPECT_EQ(r.count[i], truthBetween(b, r, k, shift(i), contiguous ? shift(i - 1U) : shift(i))) << "sample " << k;
+    EXPECT_EQ(r.count[i], truthAsRead(b, r, sets, i)) << "sample " << sets[i + 1U].index;
   }
   EXPECT_GE(r.boundariesMoved, 5U) << "the bench: boundaries off the line at the start";
   EXPECT_EQ(r.keep[0], 1) << "the first row";
@@ -271,7 +272,6 @@ TEST(SampleBoundaries, ANodeWhoseClockEstimateIsStillEarlyAtItsFirstTicksGivesNo
     }
     const PlacedSamples r = placeSamples(sets, 0.02, BoundaryMode::Auto);
     ASSERT_TRUE(r.grid);
-    auto shift = [&](std::size_t row) { return (r.t[row] - static_cast<double>(sets[row + 1U].index) * 0.02) * 1e6; };
     std::size_t kept = 0;
     for (std::size_t i = 0; i < r.keep.size(); ++i) {
       if (r.keep[i] == 0) {
@@ -279,8 +279,7 @@ TEST(SampleBoundaries, ANodeWhoseClockEstimateIsStillEarlyAtItsFirstTicksGivesNo
       }
       ++kept;
       const std::uint64_t k = sets[i + 1U].index;
-      const bool contiguous = i > 0U && r.keep[i - 1U] != 0 && r.t[i] - r.t[i - 1U] <= 1.5 * 0.02;
-      const std::int64_t asRead = truthBetween(b, r, k, shift(i), contiguous ? shift(i - 1U) : shift(i));
+      const std::int64_t asRead = truthAsRead(b, r, sets, i);
       impossible += r.count[i] == 3 || r.count[i] == 4 ? 0 : 1;
       wrong += r.count[i] == asRead ? 0 : 1;
       EXPECT_EQ(r.count[i], asRead) << "run " << run << ", sample " << k << " (count " << r.count[i] << ")";
