@@ -8,10 +8,16 @@
 #include <vector>
 
 #include "engine_impl.hpp"
+#include "normal_cdf.hpp"
+#include "poisson_binomial.hpp"
 
 namespace rwtacho::analysis {
 
-inline double normalCdf(double z) { return 0.5 * std::erfc(-z * 0.70710678118654752); }
+/// The edge jitter's row against the computation with std::erfc and the full DP: each probability
+/// within n kEdgeJitterRowError, n the pulses spread (a per-pulse q error of kFastNormalCdfError,
+/// std::erfc's own rounding and 1 / sig for / sig, about 4.5e-16, plus both DPs' rounding; test
+/// EmissionTest.EdgeJitterRowIsWithinItsStatedBoundOfTheFullComputation, docs/analysis.md "The model")
+constexpr double kEdgeJitterRowError = 1e-15;
 
 struct Emission {
   const Engine::Impl* m;
@@ -76,25 +82,29 @@ struct Emission {
     }
     if (m->slots.edgeJitterSec > 0.0 && m->slots.coherentJitterSec <= 0.0 && annealSigma <= 0.0) {
       // each pulse independently: A = (first - 1) + (#pulses among first..last whose jittered
-      // position is <= u), a Poisson-binomial computed once for the boundary
+      // position is <= u), a Poisson-binomial computed once for the boundary, only on the entries
+      // that reach the window (bit for bit the full DP's), with q from the table of FastNormalCdf
+      // (within kFastNormalCdfError of Phi: the bound in docs/analysis.md, "The model")
       const auto span = static_cast<std::int64_t>(std::ceil(7.0 * sig)) + 2;
       const std::int64_t c = g.index(ub);
       const std::int64_t first = c - span;
-      const auto n = static_cast<std::size_t>(2 * span + 1);
-      thread_local std::vector<double> dp;
-      dp.assign(n + 1, 0.0);
-      dp[0] = 1.0;
-      for (std::size_t i = 0; i < n; ++i) {
-        const double q = normalCdf((ub - g.pos(first + static_cast<std::int64_t>(i))) / sig);
-        for (std::size_t k = i + 1; k-- > 0;) {
-          dp[k + 1] += dp[k] * q;
-          dp[k] *= (1.0 - q);
-        }
+      const auto n = static_cast<int>(2 * span + 1);
+      thread_local std::vector<double> q;
+      thread_local std::vector<double> scratch;
+      q.resize(static_cast<std::size_t>(n));
+      const FastNormalCdf& cdf = FastNormalCdf::instance();
+      const double invSig = 1.0 / sig;
+      std::int64_t k = first % g.P;  // (first + i) mod P, kept as i grows: pos() without a division
+      k += k < 0 ? g.P : 0;
+      for (int i = 0; i < n; ++i) {
+        const double pos = static_cast<double>(first + i) + (*g.d)[static_cast<std::size_t>(k)];
+        q[static_cast<std::size_t>(i)] = cdf((ub - pos) * invSig);
+        k = k + 1 == g.P ? 0 : k + 1;
       }
+      const auto kLo = static_cast<int>(lo - (first - 1));
+      poissonBinomialBand(q.data(), n, kLo, kLo + win - 1, e, scratch);
       for (int i = 0; i < win; ++i) {
-        const std::int64_t k = lo + i - (first - 1);
-        const double p = (k >= 0 && static_cast<std::size_t>(k) <= n) ? dp[static_cast<std::size_t>(k)] : 0.0;
-        e[i] = std::max(p, floor);
+        e[i] = std::max(e[i], floor);
       }
       return;
     }

@@ -2,7 +2,9 @@
 // boundary, sharp, spread as a whole (sampling jitter) or pulse by pulse (edge jitter), against
 // direct integration and enumeration.
 #include <cmath>
+#include <cstdio>
 #include <gtest/gtest.h>
+#include <random>
 #include <vector>
 
 #include "debounce.hpp"
@@ -116,4 +118,65 @@ TEST_F(EmissionTest, AnAcceptedEdgeSetOverridesTheTrajectory) {
   EXPECT_EQ(e[0], kFloor);
   EXPECT_EQ(e[1], 1.0);
   EXPECT_EQ(e[2], kFloor);
+}
+
+namespace {
+
+/// The edge jitter's row as computed before the band and the table (std::erfc per pulse, the full
+/// DP over all 2 span + 2 entries, q from (u - pos) / sig): the reference of the stated bound.
+std::vector<double> edgeRowReference(const an::Geometry& g, double ub, double sig, std::int64_t lo, int win,
+                                     double floor, int& nPulses) {
+  const auto span = static_cast<std::int64_t>(std::ceil(7.0 * sig)) + 2;
+  const std::int64_t c = g.index(ub);
+  const std::int64_t first = c - span;
+  const auto n = static_cast<std::size_t>(2 * span + 1);
+  nPulses = static_cast<int>(n);
+  std::vector<double> dp(n + 1, 0.0);
+  dp[0] = 1.0;
+  for (std::size_t i = 0; i < n; ++i) {
+    const double q = 0.5 * std::erfc(-((ub - g.pos(first + static_cast<std::int64_t>(i))) / sig) / std::sqrt(2.0));
+    for (std::size_t k = i + 1; k-- > 0;) {
+      dp[k + 1] += dp[k] * q;
+      dp[k] *= (1.0 - q);
+    }
+  }
+  std::vector<double> e(static_cast<std::size_t>(win));
+  for (int i = 0; i < win; ++i) {
+    const std::int64_t k = lo + i - (first - 1);
+    const double p = (k >= 0 && static_cast<std::size_t>(k) <= n) ? dp[static_cast<std::size_t>(k)] : 0.0;
+    e[static_cast<std::size_t>(i)] = std::max(p, floor);
+  }
+  return e;
+}
+
+}  // namespace
+
+// The bound in docs/analysis.md ("The model"): each probability of the edge jitter's row is within
+// n * kEdgeJitterRowError of the computation with std::erfc and the full DP (n pulses spread).
+TEST_F(EmissionTest, EdgeJitterRowIsWithinItsStatedBoundOfTheFullComputation) {
+  std::mt19937_64 rng(13);
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  double worstPerPulse = 0.0;
+  int compared = 0;
+  for (int trial = 0; trial < 4000; ++trial) {
+    const double sig = 0.02 + 2.6 * unit(rng);  // pulse spacings
+    m.slots.edgeJitterSec = sig / speed[2];
+    u[2] = 40.0 + 200.0 * unit(rng);
+    const int W = 3 + static_cast<int>(rng() % 6);
+    const std::int64_t lo = g.index(u[2]) - W + static_cast<std::int64_t>(rng() % 5) - 2;
+    const int win = 2 * W + 1;
+    std::vector<double> e(static_cast<std::size_t>(win));
+    em().row(2, lo, win, e.data());
+    int n = 0;
+    const std::vector<double> ref = edgeRowReference(g, u[2], sig, lo, win, kFloor, n);
+    for (int i = 0; i < win; ++i) {
+      const double d = std::fabs(e[static_cast<std::size_t>(i)] - ref[static_cast<std::size_t>(i)]);
+      ASSERT_LE(d, n * an::kEdgeJitterRowError) << "sig " << sig << " u " << u[2] << " i " << i;
+      worstPerPulse = std::max(worstPerPulse, d / n);
+      ++compared;
+    }
+  }
+  EXPECT_GT(compared, 20000);
+  std::printf("edge jitter row: largest |difference| / pulses = %.3g (bound %.3g)\n", worstPerPulse,
+              an::kEdgeJitterRowError);
 }
