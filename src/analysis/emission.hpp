@@ -44,23 +44,43 @@ struct Emission {
 
   /// An upper bound on every e[i] of row(b): the floor, or the most a single bin between two
   /// neighbouring pulses can hold when the whole boundary is spread (a normal of sigma sig puts at
-  /// most erf(w / (2 sqrt 2 sig)) into an interval of width w: the widest bin, centred); 1
-  /// otherwise.
+  /// most erf(w / (2 sqrt 2 sig)) into an interval of width w: the widest bin, centred), or with
+  /// each pulse spread on its own the largest probability of the four nearest pulses' count
+  /// (edgeModeBound()); 1 otherwise.
   double maxProbability(std::size_t b, double widestBin) const {
     const double sigT2 =
         m->slots.coherentJitterSec * m->slots.coherentJitterSec + m->slots.edgeJitterSec * m->slots.edgeJitterSec;
     if (filtered() || !(sigT2 > 0.0 || annealSigma > 0.0)) {
       return 1.0;
     }
-    if (m->slots.edgeJitterSec > 0.0 && m->slots.coherentJitterSec <= 0.0 && annealSigma <= 0.0) {
-      return 1.0;  // each pulse independently: no bound used
-    }
     const double sigModel = std::sqrt(sigT2) * std::fabs((*speed)[b]);
     const double sig = std::sqrt(sigModel * sigModel + annealSigma * annealSigma);
     if (sig < kSharpBoundary) {
       return 1.0;
     }
+    if (m->slots.edgeJitterSec > 0.0 && m->slots.coherentJitterSec <= 0.0 && annealSigma <= 0.0) {
+      return std::max(std::min(1.0, edgeModeBound((*u)[b], sig)), floor);
+    }
     return std::max(std::min(1.0, std::erf(widestBin / (2.0 * 1.4142135623730951 * sig))), floor);
+  }
+
+  /// Each pulse independently: A = (first - 1) + K, K a sum of independent Bernoulli variables,
+  /// so P(K = k) = sum_m P(K_S = m) P(K_rest = k - m) <= max_m P(K_S = m) for any subset S of the
+  /// pulses. S: the four nearest u (q as row() computes them), with a relative margin of 1e-12
+  /// over the rounding of both DPs.
+  double edgeModeBound(double ub, double sig) const {
+    const FastNormalCdf& cdf = FastNormalCdf::instance();
+    const double invSig = 1.0 / sig;
+    const std::int64_t c = g.index(ub);
+    double pmf[5] = {1.0, 0.0, 0.0, 0.0, 0.0};
+    for (int i = 0; i < 4; ++i) {
+      const double q = cdf((ub - g.pos(c - 1 + i)) * invSig);
+      for (int k = i + 1; k > 0; --k) {
+        pmf[k] = pmf[k] * (1.0 - q) + pmf[k - 1] * q;
+      }
+      pmf[0] *= 1.0 - q;
+    }
+    return *std::max_element(pmf, pmf + 5) * (1.0 + 1e-12);
   }
 
   /// e[i] = P(A_b = lo + i), floored, for i = 0..win-1: one pass per boundary.

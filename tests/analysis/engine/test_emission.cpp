@@ -180,3 +180,33 @@ TEST_F(EmissionTest, EdgeJitterRowIsWithinItsStatedBoundOfTheFullComputation) {
   std::printf("edge jitter row: largest |difference| / pulses = %.3g (bound %.3g)\n", worstPerPulse,
               an::kEdgeJitterRowError);
 }
+
+// runForward()'s early stop reads maxProbability(): with each pulse spread on its own it must bound
+// every probability of the row (or the early stop could end a pass that would have won), and say
+// something (below 1) once the spread covers a spacing.
+TEST_F(EmissionTest, EdgeJitterMaxProbabilityBoundsEveryProbabilityOfTheRow) {
+  std::mt19937_64 rng(17);
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  double widest = 0.0;
+  for (int k = 0; k < kP; ++k) {
+    widest = std::max(widest, g.pos(k + 1) - g.pos(k));
+  }
+  double tightest = 1.0;
+  for (int trial = 0; trial < 4000; ++trial) {
+    const double sig = 0.01 + 2.6 * unit(rng);
+    m.slots.edgeJitterSec = sig / speed[2];
+    u[2] = 40.0 + 200.0 * unit(rng);
+    const std::int64_t lo = g.index(u[2]) - 6;
+    std::vector<double> e(13);
+    em().row(2, lo, 13, e.data());
+    const double bound = em().maxProbability(2, widest);
+    for (int i = 0; i < 13; ++i) {
+      ASSERT_LE(e[static_cast<std::size_t>(i)], bound) << "sig " << sig << " u " << u[2] << " i " << i;
+    }
+    if (sig > 1.0) {
+      tightest = std::min(tightest, bound);
+      EXPECT_LT(bound, 0.75) << "sig " << sig;
+    }
+  }
+  EXPECT_LT(tightest, 0.5);
+}
