@@ -20,6 +20,7 @@
 #include "rwtacho/effects/registry.hpp"
 #include "rwtacho/model/equations.hpp"
 #include "rwtacho/numeric/fft.hpp"
+#include "whole_log_refits.hpp"
 
 namespace rwtacho::analysis {
 
@@ -993,24 +994,45 @@ std::string analyzeOnce(const Observations& obs, const AnalyzeOptions& opt, Anal
         // scale); and with the refitted figure when that is lower (a best whose whole-log fit
         // gains less than its block promised leaves room for the runner-up)
         const double bestScreened = eligible.empty() ? 0.0 : tried[eligible.front()].c.deltaBic;
+        std::vector<double> eligibleBic;
         for (std::size_t r = 0; r < eligible.size() && r < 2; ++r) {
-          const std::size_t i = eligible[r];
-          if (tried[i].c.deltaBic <= 0.0 ||
-              (r == 1 && std::min(bestScreened, tried[eligible.front()].c.deltaBic) - tried[i].c.deltaBic >
-                             2.0 * opt.acceptDeltaBic * scaleUp)) {
-            break;
-          }
-          timer.report("step " + std::to_string(stepNo + 1) + ": refit " + tried[i].c.effect + " on the whole log");
-          // its warm and fresh halves are independent: on the threads. The fresh half (a cold
-          // structure fit of the whole log, the refit's largest cost on a long log) only when it
-          // was strictly better on the block: the block is a part of the same log
+          eligibleBic.push_back(tried[eligible[r]].c.deltaBic);
+        }
+        const double margin = 2.0 * opt.acceptDeltaBic * scaleUp;
+        const WholeLogRefits plan = planWholeLogRefits(eligibleBic, margin);
+        // the refits in one batch are independent (each fits its own copy of the whole log's
+        // model, and each half of each is deterministic): on the threads together, their results
+        // the same as one after the other
+        auto refitBatch = [&](const std::vector<std::size_t>& batch) {
+          std::string what;
           std::vector<CandidateFit> fits;
-          fits.push_back(planCandidate(*current, ev, effects::findEffect(tried[i].c.effect), true));
-          fits.front().needFresh = fits.front().needFresh && tried[i].freshWon;
-          runCandidateFits(fits, candidateThreads(opt), costs, [](std::size_t, double) {});
-          tried[i] = finishCandidate(fits.front());
-          ++refit;
+          for (std::size_t k = 0; k < batch.size(); ++k) {
+            const Tried& t = tried[eligible[batch[k]]];
+            what += (k == 0 ? "" : " and ") + t.c.effect;
+            // its warm and fresh halves are independent too. The fresh half (a cold structure fit
+            // of the whole log, the refit's largest cost on a long log) only when it was strictly
+            // better on the block: the block is a part of the same log
+            fits.push_back(planCandidate(*current, ev, effects::findEffect(t.c.effect), true));
+            fits.back().needFresh = fits.back().needFresh && t.freshWon;
+          }
+          timer.report("step " + std::to_string(stepNo + 1) + ": refit " + what + " on the whole log");
+          runCandidateFits(fits, candidateThreads(opt), costs, [&](std::size_t k, double sec) {
+            if (opt.timing) {
+              std::fprintf(stderr, "timing:   refit %-22s %8.3f s\n", fits[k].effect->name().c_str(), sec);
+            }
+          });
+          for (std::size_t k = 0; k < batch.size(); ++k) {
+            tried[eligible[batch[k]]] = finishCandidate(fits[k]);
+          }
+          refit += batch.size();
           timer.mark("refit on the whole log");
+        };
+        if (!plan.together.empty()) {
+          refitBatch(plan.together);
+        }
+        if (plan.runnerUpAfter &&
+            runnerUpInReach(bestScreened, tried[eligible[0]].c.deltaBic, tried[eligible[1]].c.deltaBic, margin)) {
+          refitBatch({1});
         }
         // the refitted ones first (the whole log's figures), then the screened ones as they were
         std::stable_partition(tried.begin(), tried.end(), [](const Tried& t) { return !t.c.screened; });

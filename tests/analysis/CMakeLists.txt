@@ -1,9 +1,10 @@
 # Analysis suite (GoogleTest): the engine, and the loop on data with hidden effects.
 find_package(GTest REQUIRED)
 add_executable(analysis_tests test_engine.cpp test_forward_bruteforce.cpp test_gaps.cpp test_hidden_effects.cpp
-                              test_warm_terms.cpp test_fresh_start.cpp)
-target_link_libraries(analysis_tests PRIVATE rwtacho_analysis rwtacho_sim GTest::gtest GTest::gtest_main)
+                              test_warm_terms.cpp test_fresh_start.cpp test_whole_log_refits.cpp)
+target_link_libraries(analysis_tests PRIVATE rwtacho_analysis rwtacho_sim rwtacho_io GTest::gtest GTest::gtest_main)
 target_include_directories(analysis_tests PRIVATE ${PROJECT_SOURCE_DIR}/src/analysis)
+target_compile_definitions(analysis_tests PRIVATE RWTACHO_TEST_DATA_DIR="${PROJECT_SOURCE_DIR}/tests/data")
 rwtacho_host_target(analysis_tests)
 # an effect tied to one pulse, as a user adds it: the tutorial's file compiled in (docs/tutorial-pulse-effect.md)
 add_executable(pulse_slip_tests test_pulse_slips.cpp ${PROJECT_SOURCE_DIR}/docs/tutorial/chattering_magnet.cpp)
