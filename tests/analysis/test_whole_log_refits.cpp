@@ -51,7 +51,7 @@ an::Observations jitterLog() {
   o.t = log.t;
   o.counts = log.count;
   o.refRpm = log.refRpm;
-  return o;
+  return o.slice(0, 1000);  // half of it: seconds, also under ThreadSanitizer
 }
 
 struct Diagnosis {
@@ -63,8 +63,8 @@ Diagnosis diagnoseScreened(const an::Observations& o, unsigned threads) {
   an::AnalyzeOptions opt;
   opt.diagnose = true;
   opt.maxSteps = 1;
-  opt.screenAboveSamples = 1000;
-  opt.screenSamples = 600;
+  opt.screenAboveSamples = 800;
+  opt.screenSamples = 300;
   opt.threads = threads;
   Diagnosis run;
   opt.progress = [&run](const an::Progress& p) {
@@ -80,15 +80,25 @@ Diagnosis diagnoseScreened(const an::Observations& o, unsigned threads) {
 }  // namespace
 
 // Named Analyze.* so that it also runs under ThreadSanitizer (the host-tsan preset's filter).
-TEST(Analyze, TheTwoJittersAreRefittedOnTheWholeLogTogetherWithTheSameResultsAsOnOneThread) {
-  // the sampling-jitter log (P 18, 1500 rpm), screened on a fifth of it: both jitters fit
-  // the block alike, so both are refitted on the whole log, in one phase, at the same time
-  const an::Observations o = jitterLog();
-  const Diagnosis two = diagnoseScreened(o, 2);
-  const Diagnosis one = diagnoseScreened(o, 1);
+TEST(Analyze, TheTwoJittersAreRefittedOnTheWholeLogTogether) {
+  // the sampling-jitter log (P 18, 1500 rpm), 1 000 samples screened on 300 of them: both
+  // jitters fit the block alike, so both are refitted on the whole log, in one phase, on two threads
+  const Diagnosis two = diagnoseScreened(jitterLog(), 2);
   ASSERT_EQ(two.refitPhases.size(), 1U);
   EXPECT_NE(two.refitPhases[0].find("edge_jitter"), std::string::npos) << two.refitPhases[0];
   EXPECT_NE(two.refitPhases[0].find("sampling_jitter"), std::string::npos) << two.refitPhases[0];
+  ASSERT_FALSE(two.r.steps.empty());
+  int refitted = 0;
+  for (const an::Candidate& c : two.r.steps[0].candidates) {
+    refitted += c.screened ? 0 : 1;
+  }
+  EXPECT_EQ(refitted, 2) << "both jitters refitted on the whole log";
+}
+
+TEST(WholeLogRefits, TheRefitsTogetherGiveTheSameResultsAsOnOneThread) {
+  const an::Observations o = jitterLog();
+  const Diagnosis two = diagnoseScreened(o, 2);
+  const Diagnosis one = diagnoseScreened(o, 1);
   EXPECT_EQ(one.refitPhases, two.refitPhases);
   // the same results, bit for bit, in the same order
   ASSERT_EQ(one.r.steps.size(), two.r.steps.size());
@@ -97,7 +107,6 @@ TEST(Analyze, TheTwoJittersAreRefittedOnTheWholeLogTogetherWithTheSameResultsAsO
     const auto& a = one.r.steps[s].candidates;
     const auto& b = two.r.steps[s].candidates;
     ASSERT_EQ(a.size(), b.size());
-    int refitted = 0;
     for (std::size_t i = 0; i < a.size(); ++i) {
       EXPECT_EQ(a[i].effect, b[i].effect);
       EXPECT_EQ(a[i].deltaBic, b[i].deltaBic) << a[i].effect;
@@ -108,9 +117,7 @@ TEST(Analyze, TheTwoJittersAreRefittedOnTheWholeLogTogetherWithTheSameResultsAsO
       for (std::size_t k = 0; k < a[i].params.size(); ++k) {
         EXPECT_EQ(a[i].params[k].value, b[i].params[k].value) << a[i].effect << " " << a[i].params[k].key;
       }
-      refitted += b[i].screened ? 0 : 1;
     }
-    EXPECT_EQ(refitted, 2) << "both jitters refitted on the whole log";
     EXPECT_EQ(one.r.steps[s].added, two.r.steps[s].added);
   }
   EXPECT_EQ(one.r.verdict, two.r.verdict);
