@@ -46,12 +46,16 @@ an::Observations jitterLog() {
   an::Observations o;
   rwtacho::io::CountLog log;
   EXPECT_EQ(rwtacho::io::readCountLog(std::string(RWTACHO_TEST_DATA_DIR) + "/jitter_P18_1500rpm_3000.csv", log), "");
+  if (!log.pulsesPerRev || !log.tsSec) {
+    ADD_FAILURE() << "the log names no pulses_per_rev or ts";
+    return o;
+  }
   o.pulsesPerRev = *log.pulsesPerRev;
   o.tsSec = *log.tsSec;
   o.t = log.t;
   o.counts = log.count;
   o.refRpm = log.refRpm;
-  return o.slice(0, 1000);  // half of it: seconds, also under ThreadSanitizer
+  return o.slice(0, 1000);  // a third of it: seconds, also under ThreadSanitizer
 }
 
 struct Diagnosis {
