@@ -249,10 +249,12 @@ double PulseSlips::forwardStep(const SlipStepSample& s, const double* prev, cons
     const double* row = rows_[static_cast<std::size_t>(q)];
     const auto [iLo, iHi] = reach(row, j, shift, win);
     const double pj = prev[j];
+    work_ += static_cast<std::size_t>(std::max(0, iHi - iLo + 1));
     for (int i = iLo; i <= iHi; ++i) {
       cur[i] += pj * row[shift + i - j + h_];
     }
   }
+  work_ += static_cast<std::size_t>(win);  // the emission row and the products
   double sum = 0.0;
   for (int i = 0; i < win; ++i) {
     cur[i] *= e[i];

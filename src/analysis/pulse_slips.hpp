@@ -31,6 +31,9 @@ class PulseSlips {
   void prepare(const std::vector<const effects::SlipChannel*>& slips, int halfWidth, int floorSlips, int pulsesPerRev,
                double tsSec);
   bool active() const { return active_; }
+  /// The states the forward steps computed since resetWork(): emissions and reached states.
+  std::size_t work() const { return work_; }
+  void resetWork() { work_ = 0; }
 
   /// pmf[delta + H], delta = -H..H, floored, for `truePulses` pulses from `firstPulse` on. Valid
   /// until the next call.
@@ -95,6 +98,7 @@ class PulseSlips {
   std::vector<double> pmfOut_, one_, conv_;
   std::vector<std::vector<double>> transOut_;  ///< per active state, when nothing is cached
   std::vector<const double*> rows_;
+  std::size_t work_ = 0;
 };
 
 }  // namespace rwtacho::analysis

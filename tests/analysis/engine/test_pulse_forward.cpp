@@ -1,0 +1,266 @@
+// The forward pass and Viterbi with a slip channel of scope Sample (src/analysis/pulse_forward.cpp),
+// on logs of the freezing latch at 300 and 1000 rpm: the likelihood, each sample's error and
+// predictive entropy, and the most likely path equal those of the dense algorithm (every state of
+// the window against every slip of the table, written out below as the reference) to the last
+// bit, while the work per sample does not grow with the count.
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <gtest/gtest.h>
+#include <map>
+#include <memory>
+#include <vector>
+
+#include "emission.hpp"
+#include "engine_fixture.hpp"
+#include "rwtacho/analysis/engine.hpp"
+
+namespace an = rwtacho::analysis;
+namespace fx = rwtacho::effects;
+
+namespace {
+
+constexpr double kFloor = 1e-6;
+
+int argmaxOf(const std::vector<double>& v) {
+  int best = 0;
+  for (int i = 1; i < static_cast<int>(v.size()); ++i) {
+    if (v[static_cast<std::size_t>(i)] > v[static_cast<std::size_t>(best)]) {
+      best = i;
+    }
+  }
+  return best;
+}
+
+/// The dense reference: the window of 2W+1 states around the most likely previous state advanced
+/// by the logged count, every previous state above 1e-13 against every slip -H..H of its table,
+/// the emission of every state; the predictive distribution of the logged count over c-H..c+H.
+struct DenseOut {
+  double logLik = 0.0;
+  std::vector<double> nll, entropy;
+  std::vector<std::int64_t> path;
+};
+
+DenseOut denseForward(an::Engine::Impl& m, const an::Emission& em) {
+  DenseOut out;
+  const int H = m.deltaHalf;
+  const int W = m.stateHalf;
+  const int win = 2 * W + 1;
+  const int tw = 2 * H + 1;
+  std::vector<double> prev(win), cur(win), e(win);
+  std::int64_t prevLo = 0;
+  std::size_t sample = 0;
+  for (std::size_t b = 0; b < m.nBoundaries; ++b) {
+    if (m.isReset[b] != 0) {
+      const std::int64_t lo = em.predicted(b) - W;
+      em.row(b, lo, win, cur.data());
+      double s = 0.0;
+      for (double x : cur) {
+        s += x;
+      }
+      for (double& x : cur) {
+        x /= s;
+      }
+      prevLo = lo;
+      prev.swap(cur);
+      continue;
+    }
+    const std::int64_t c = m.countsEff[sample];
+    const double ed = an::expectedDelta(m, c, kFloor);
+    const std::int64_t lo = prevLo + argmaxOf(prev) + c + static_cast<std::int64_t>(std::llround(ed)) - W;
+    em.row(b, lo, win, e.data());
+    const an::SlipStepSample here{sample, m.tB[b], m.countsEff.data()};
+    double sum = 0.0;
+    for (int i = 0; i < win; ++i) {
+      double x = 0.0;
+      for (int j = 0; j < win; ++j) {
+        if (!(prev[j] > 1e-13)) {
+          continue;
+        }
+        const std::int64_t d = (lo + i) - (prevLo + j) - c;  // true pulses c + d
+        if (d < -H || d > H || c + d < 0) {
+          continue;
+        }
+        x += prev[j] * m.pulseSlips.pmf(here, prevLo + j + 1, c + d, kFloor)[d + H];
+      }
+      cur[i] = x * e[i];
+      sum += cur[i];
+    }
+    std::vector<double> ec(3 * tw), pc(tw, 0.0);
+    const std::int64_t eLo = prevLo + c - 2 * H;
+    em.row(b, eLo, 3 * tw, ec.data());
+    double total = 0.0;
+    for (int dc = -H; dc <= H; ++dc) {
+      const std::int64_t cc = c + dc;
+      for (int j = 0; j < win && cc >= 0; ++j) {
+        if (!(prev[j] > 1e-12)) {
+          continue;
+        }
+        for (int dd = -H; dd <= H; ++dd) {
+          const std::int64_t mTrue = cc + dd;
+          const std::int64_t k = prevLo + j + mTrue - eLo;
+          if (mTrue < 0 || k < 0 || k >= 3 * tw) {
+            continue;
+          }
+          pc[dc + H] += prev[j] * m.pulseSlips.pmf(here, prevLo + j + 1, mTrue, kFloor)[dd + H] * ec[k];
+        }
+      }
+      total += pc[dc + H];
+    }
+    double h = 0.0;
+    for (double p : pc) {
+      if (p > 0.0 && total > 0.0) {
+        h -= p / total * std::log(p / total);
+      }
+    }
+    out.entropy.push_back(h);
+    sum = sum > 0.0 ? sum : 1e-300;
+    out.logLik += std::log(sum);
+    out.nll.push_back(-std::log(sum));
+    const double inv = 1.0 / sum;
+    for (double& x : cur) {
+      x *= inv;
+    }
+    prevLo = lo;
+    prev.swap(cur);
+    ++sample;
+  }
+  return out;
+}
+
+/// The dense Viterbi path (the first of equal predecessors wins).
+std::vector<std::int64_t> denseViterbi(an::Engine::Impl& m, const an::Emission& em) {
+  const int H = m.deltaHalf;
+  const int W = m.stateHalf;
+  const int win = 2 * W + 1;
+  std::vector<double> prev(win), cur(win), e(win);
+  std::vector<std::vector<int>> back(m.nBoundaries, std::vector<int>(win, 0));
+  std::vector<std::int64_t> winLo(m.nBoundaries, 0);
+  std::int64_t prevLo = 0;
+  std::size_t sample = 0;
+  for (std::size_t b = 0; b < m.nBoundaries; ++b) {
+    if (m.isReset[b] != 0) {
+      const std::int64_t lo = em.predicted(b) - W;
+      em.row(b, lo, win, prev.data());
+      winLo[b] = prevLo = lo;
+      continue;
+    }
+    const std::int64_t c = m.countsEff[sample];
+    const int best = argmaxOf(prev);
+    const std::int64_t lo =
+        prevLo + best + c + static_cast<std::int64_t>(std::llround(an::expectedDelta(m, c, kFloor))) - W;
+    em.row(b, lo, win, e.data());
+    const an::SlipStepSample here{sample, m.tB[b], m.countsEff.data()};
+    double mx = 0.0;
+    for (int i = 0; i < win; ++i) {
+      double x = 0.0;
+      int arg = best;
+      for (int j = 0; j < win; ++j) {
+        const std::int64_t d = (lo + i) - (prevLo + j) - c;
+        if (!(prev[j] > 1e-24) || d < -H || d > H || c + d < 0) {
+          continue;
+        }
+        const double v = prev[j] * m.pulseSlips.pmf(here, prevLo + j + 1, c + d, kFloor)[d + H];
+        if (v > x) {
+          x = v;
+          arg = j;
+        }
+      }
+      cur[i] = x * e[i];
+      back[b][i] = arg;
+      mx = std::max(mx, cur[i]);
+    }
+    const double inv = 1.0 / mx;
+    for (double& x : cur) {
+      x *= inv;
+    }
+    winLo[b] = prevLo = lo;
+    prev.swap(cur);
+    ++sample;
+  }
+  std::vector<std::int64_t> path(m.nBoundaries);
+  int s = argmaxOf(prev);
+  for (std::size_t b = m.nBoundaries; b-- > 0;) {
+    path[b] = winLo[b] + s;
+    s = b > 0 ? back[b][s] : s;
+  }
+  return path;
+}
+
+/// A latch log: c0 pulses per sample, frozen at samples 4 and 11 and twice in a row at 17 and
+/// 18 (0, then the catch-up), and the true trajectory it was counted from.
+struct LatchLog {
+  std::unique_ptr<fx::ModelTerm> term = an::makeTerm("freezing_latch");
+  std::vector<double> offsets;
+  std::vector<double> u, speed;
+  an::Engine::Impl m;
+  LatchLog(int p, std::int64_t c0) {
+    const std::size_t n = 26;
+    std::vector<std::int64_t> counts(n, c0);
+    counts[4] = 0;
+    counts[5] = 2 * c0;
+    counts[11] = 0;
+    counts[12] = 2 * c0;
+    counts[17] = counts[18] = 0;
+    counts[19] = 3 * c0;
+    m = an::test::makeImpl(p, 0.1, n, counts);
+    offsets.assign(static_cast<std::size_t>(p), 0.0);
+    for (std::size_t b = 0; b <= n; ++b) {
+      u.push_back(0.37 + static_cast<double>(c0) * static_cast<double>(b));
+      speed.push_back(static_cast<double>(c0) / 0.1);
+    }
+    EXPECT_EQ(term->setFixed(fx::Params(std::map<std::string, std::string>{{"p", "0.01"}})), "");
+    term->contribute(m.slots);
+    an::prepareSlips(m);
+  }
+  an::Emission em() const { return an::Emission{&m, an::Geometry{&offsets, m.P}, &u, &speed, kFloor}; }
+};
+
+void expectSameAsDense(int p, std::int64_t c0) {
+  LatchLog log(p, c0);
+  ASSERT_TRUE(log.m.pulseSlips.active());
+  ASSERT_GE(log.m.stateHalf, 2 * c0);  // the window holds the catch-up of a run of two
+  const an::Emission em = log.em();
+  const DenseOut ref = denseForward(log.m, em);
+  std::vector<double> nll(log.m.nSamples), ent(log.m.nSamples);
+  an::ForwardOut fo;
+  fo.nll = &nll;
+  fo.entropy = &ent;
+  an::runForward(log.m, em, kFloor, fo);
+  EXPECT_EQ(fo.logLik, ref.logLik);
+  for (std::size_t i = 0; i < nll.size(); ++i) {
+    EXPECT_EQ(nll[i], ref.nll[i]) << "sample " << i;
+    EXPECT_EQ(ent[i], ref.entropy[i]) << "sample " << i;
+  }
+  // the freezes are explained by the latch, not by the floor
+  EXPECT_GT(fo.logLik, 5.0 * std::log(0.01) - 1.0);
+  an::runViterbi(log.m, em, kFloor);
+  EXPECT_EQ(log.m.path, denseViterbi(log.m, em));
+  for (std::size_t b = 0; b < log.m.nBoundaries; ++b) {
+    EXPECT_EQ(log.m.path[b], static_cast<std::int64_t>(std::floor(log.u[b]))) << "boundary " << b;
+  }
+}
+
+/// The forward pass's work per sample on a latch log (PulseSlips::work()).
+double workPerSample(int p, std::int64_t c0) {
+  LatchLog log(p, c0);
+  const an::Emission em = log.em();
+  an::ForwardOut fo;
+  log.m.pulseSlips.resetWork();
+  an::runForward(log.m, em, kFloor, fo);
+  return static_cast<double>(log.m.pulseSlips.work()) / static_cast<double>(log.m.nSamples);
+}
+
+}  // namespace
+
+TEST(PulseForward, LatchAt300RpmEqualsTheDenseAlgorithm) { expectSameAsDense(18, 9); }
+
+TEST(PulseForward, LatchAt1000RpmEqualsTheDenseAlgorithm) { expectSameAsDense(36, 60); }
+
+TEST(PulseForward, LatchWorkPerSampleDoesNotGrowWithTheCount) {
+  // 9 and 360 pulses per sample (300 rpm P 18, 6000 rpm P 36): the window grows 40-fold, the
+  // states a step computes (its emission and its rows' non-zero slips) must not
+  const double slow = workPerSample(18, 9);
+  const double fast = workPerSample(36, 360);
+  EXPECT_LT(fast, 2.0 * slow) << "work per sample " << slow << " at 9 pulses, " << fast << " at 360";
+}
