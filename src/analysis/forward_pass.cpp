@@ -4,17 +4,12 @@
 
 #include "emission.hpp"
 #include "engine_impl.hpp"
+#include "forward_thresholds.hpp"
+#include "pulse_forward.hpp"
 
 namespace rwtacho::analysis {
 
 namespace {
-// States below this (relative to the window's total or maximum) carry no weight worth the work:
-// below the floors' products (1e-6 squared), far below any reported digit.
-constexpr double kPrune = 1e-13;         // forward pass (probabilities, normalised to sum 1)
-constexpr double kPruneViterbi = 1e-24;  // Viterbi (relative to the best state): paths this far
-                                         // behind do not come back within a window of states
-constexpr double kEntropyPrune = 1e-12;  // the noise floor's predictive sum skips states below this
-constexpr double kMinSum = 1e-300;       // a sample nothing explains: its probability, not zero
 // runForward()'s early stop of a pass that cannot win: a margin (relative to the target) far above
 // the rounding of the sums, so the bound never stops a pass that would have won
 constexpr double kAbandonMargin = 1e-9;
@@ -71,6 +66,10 @@ double logTransitionBound(Engine::Impl& m, std::size_t B, bool uniform, const do
 // The forward algorithm over A_b, windowed: the states lo..lo+2H around the most likely
 // previous state advanced by the logged count (and the channels' expected slip).
 void runForward(Engine::Impl& m, const Emission& em, double slipFloor, ForwardOut& out) {
+  if (m.pulseSlips.active()) {
+    runForwardByPulse(m, em, slipFloor, out);  // slips by pulse or history: pulse_forward.cpp
+    return;
+  }
   const std::size_t B = m.nBoundaries;
   const int H = m.deltaHalf;  // slips -H..H
   const int W = m.stateHalf;  // states lo..lo+2W
@@ -86,9 +85,7 @@ void runForward(Engine::Impl& m, const Emission& em, double slipFloor, ForwardOu
   std::size_t sample = 0;
   const bool uniform = m.slots.slips.empty();
   const double* t0 = uniform ? slipPmf(m, 0, slipFloor) : nullptr;
-  // (not with channels that depend on which pulses pass: their rows are not the count's table)
-  const bool mayAbandon =
-      out.abandonBelow > kNegInf && out.nll == nullptr && out.entropy == nullptr && !m.pulseSlips.active();
+  const bool mayAbandon = out.abandonBelow > kNegInf && out.nll == nullptr && out.entropy == nullptr;
   // what the samples after boundary b can add at most: per sample the log of the largest
   // transition row sum plus the log of the largest emission probability (a spread boundary cannot
   // put more than one bin's mass on one pulse index)
@@ -135,30 +132,23 @@ void runForward(Engine::Impl& m, const Emission& em, double slipFloor, ForwardOu
       }
     }
     const double* trans = transitions(m, c, uniform, t0, slipFloor, scratch);
-    const bool byPulse = m.pulseSlips.active();
-    const SlipStepSample here{sample, m.tB[b], m.countsEff.data()};
+    // cur[i] = e[i] * sum_j prev[j] trans[shift + i - j]: the previous states in the outer loop,
+    // each over the states its slips reach (the same sums in the same order as state by state)
     double sum = 0.0;
-    if (byPulse) {
-      sum = m.pulseSlips.forwardStep(here, prev.data(), active.data(), nActive, prevLo, shift, c, win, e.data(),
-                                     cur.data(), slipFloor);
-    } else {
-      // cur[i] = e[i] * sum_j prev[j] trans[shift + i - j]: the previous states in the outer loop,
-      // each over the states its slips reach (the same sums in the same order as state by state)
-      std::fill(cur.begin(), cur.end(), 0.0);
-      for (int q = 0; q < nActive; ++q) {
-        const int j = active[static_cast<std::size_t>(q)];
-        const double pj = prev[static_cast<std::size_t>(j)];
-        const auto iLo = static_cast<int>(std::max<std::int64_t>(0, j - shift - H));
-        const auto iHi = static_cast<int>(std::min<std::int64_t>(win - 1, j - shift + H));
-        const auto off = static_cast<std::ptrdiff_t>(shift - j + H);  // trans index of state 0
-        for (int i = iLo; i <= iHi; ++i) {
-          cur[static_cast<std::size_t>(i)] += pj * trans[off + i];
-        }
+    std::fill(cur.begin(), cur.end(), 0.0);
+    for (int q = 0; q < nActive; ++q) {
+      const int j = active[static_cast<std::size_t>(q)];
+      const double pj = prev[static_cast<std::size_t>(j)];
+      const auto iLo = static_cast<int>(std::max<std::int64_t>(0, j - shift - H));
+      const auto iHi = static_cast<int>(std::min<std::int64_t>(win - 1, j - shift + H));
+      const auto off = static_cast<std::ptrdiff_t>(shift - j + H);  // trans index of state 0
+      for (int i = iLo; i <= iHi; ++i) {
+        cur[static_cast<std::size_t>(i)] += pj * trans[off + i];
       }
-      for (int i = 0; i < win; ++i) {
-        cur[static_cast<std::size_t>(i)] *= e[static_cast<std::size_t>(i)];
-        sum += cur[static_cast<std::size_t>(i)];
-      }
+    }
+    for (int i = 0; i < win; ++i) {
+      cur[static_cast<std::size_t>(i)] *= e[static_cast<std::size_t>(i)];
+      sum += cur[static_cast<std::size_t>(i)];
     }
     if (out.entropy != nullptr) {
       // the predictive distribution of the logged count, p(c') for c' near c, and its entropy
@@ -167,76 +157,47 @@ void runForward(Engine::Impl& m, const Emission& em, double slipFloor, ForwardOu
       std::vector<double> ec(static_cast<std::size_t>(3 * tw), 0.0);
       const std::int64_t eLo = prevLo + c - 2 * H;
       em.row(b, eLo, 3 * tw, ec.data());
-      if (!byPulse) {
-        // The same sum, factored: with slips that depend on the count alone the weight of a true
-        // count mTrue, q(mTrue) = sum_j prev[j] ec[j + mTrue - c + 2H], is shared by every logged
-        // count c' = mTrue - delta, so p(c') = sum_mTrue q(mTrue) pmf_mTrue(mTrue - c') costs
-        // (4H + 1) (win + 2H + 1) products instead of (2H + 1)^2 win (the same terms; only the order
-        // of the roundings differs)
-        std::vector<double> q(static_cast<std::size_t>(4 * H + 1), 0.0);  // mTrue = c - 2H + i
-        for (int j = 0; j < win; ++j) {
-          const double pj = prev[static_cast<std::size_t>(j)];
-          if (pj <= kEntropyPrune) {
-            continue;
-          }
-          for (int i = 0; i <= 4 * H; ++i) {
-            q[static_cast<std::size_t>(i)] += pj * ec[static_cast<std::size_t>(j + i)];
-          }
-        }
-        for (int i = 0; i <= 4 * H; ++i) {
-          const std::int64_t mTrue = c - 2 * H + i;
-          const double qi = q[static_cast<std::size_t>(i)];
-          if (mTrue < 0 || qi == 0.0) {
-            continue;
-          }
-          const double* t = uniform ? t0 : slipPmf(m, mTrue, slipFloor);
-          // c' = mTrue - dd in [c - H, c + H]: dd in [mTrue - c - H, mTrue - c + H] within [-H, H]
-          const int ddLo = std::max(-H, static_cast<int>(mTrue - c) - H);
-          const int ddHi = std::min(H, static_cast<int>(mTrue - c) + H);
-          for (int dd = ddLo; dd <= ddHi; ++dd) {
-            const std::int64_t cc = mTrue - dd;
-            if (cc < 0) {
-              continue;
-            }
-            pc[static_cast<std::size_t>(cc - c + H)] += qi * t[dd + H];
-          }
-        }
-        for (double p : pc) {
-          total += p;
-        }
-      }
-      for (int dc = -H; dc <= H && byPulse; ++dc) {
-        const std::int64_t cc = c + dc;
-        if (cc < 0) {
+      // The same sum, factored: with slips that depend on the count alone the weight of a true
+      // count mTrue, q(mTrue) = sum_j prev[j] ec[j + mTrue - c + 2H], is shared by every logged
+      // count c' = mTrue - delta, so p(c') = sum_mTrue q(mTrue) pmf_mTrue(mTrue - c') costs
+      // (4H + 1) (win + 2H + 1) products instead of (2H + 1)^2 win (the same terms; only the order
+      // of the roundings differs)
+      std::vector<double> q(static_cast<std::size_t>(4 * H + 1), 0.0);  // mTrue = c - 2H + i
+      for (int j = 0; j < win; ++j) {
+        const double pj = prev[static_cast<std::size_t>(j)];
+        if (pj <= kEntropyPrune) {
           continue;
         }
-        double pcc = 0.0;
-        for (int j = 0; j < win; ++j) {
-          const double pj = prev[static_cast<std::size_t>(j)];
-          if (pj <= kEntropyPrune) {
+        for (int i = 0; i <= 4 * H; ++i) {
+          q[static_cast<std::size_t>(i)] += pj * ec[static_cast<std::size_t>(j + i)];
+        }
+      }
+      for (int i = 0; i <= 4 * H; ++i) {
+        const std::int64_t mTrue = c - 2 * H + i;
+        const double qi = q[static_cast<std::size_t>(i)];
+        if (mTrue < 0 || qi == 0.0) {
+          continue;
+        }
+        const double* t = uniform ? t0 : slipPmf(m, mTrue, slipFloor);
+        // c' = mTrue - dd in [c - H, c + H]: dd in [mTrue - c - H, mTrue - c + H] within [-H, H]
+        const int ddLo = std::max(-H, static_cast<int>(mTrue - c) - H);
+        const int ddHi = std::min(H, static_cast<int>(mTrue - c) + H);
+        for (int dd = ddLo; dd <= ddHi; ++dd) {
+          const std::int64_t cc = mTrue - dd;
+          if (cc < 0) {
             continue;
           }
-          for (int dd = -H; dd <= H; ++dd) {
-            const std::int64_t mTrue = cc + dd;
-            const std::int64_t a = prevLo + j + mTrue;
-            const std::int64_t k = a - eLo;
-            if (mTrue < 0 || k < 0 || k >= 3 * tw) {
-              continue;
-            }
-            const double* t = byPulse   ? m.pulseSlips.pmf(here, prevLo + j + 1, mTrue, slipFloor)
-                              : uniform ? t0
-                                        : slipPmf(m, mTrue, slipFloor);
-            pcc += pj * t[dd + H] * ec[static_cast<std::size_t>(k)];
-          }
+          pc[static_cast<std::size_t>(cc - c + H)] += qi * t[dd + H];
         }
-        pc[static_cast<std::size_t>(dc + H)] = pcc;
-        total += pcc;
+      }
+      for (double p : pc) {
+        total += p;
       }
       double h = 0.0;
       for (double p : pc) {
         if (p > 0.0 && total > 0.0) {
-          const double q = p / total;
-          h -= q * std::log(q);
+          const double share = p / total;
+          h -= share * std::log(share);
         }
       }
       (*out.entropy)[sample] = h;
@@ -267,6 +228,10 @@ void runForward(Engine::Impl& m, const Emission& em, double slipFloor, ForwardOu
 // Viterbi (max-product in the linear domain, renormalised by the maximum at each boundary),
 // with the back pointers kept per boundary and a backtrack per segment.
 void runViterbi(Engine::Impl& m, const Emission& em, double slipFloor) {
+  if (m.pulseSlips.active()) {
+    runViterbiByPulse(m, em, slipFloor);  // slips by pulse or history: pulse_forward.cpp
+    return;
+  }
   const std::size_t B = m.nBoundaries;
   const int H = m.deltaHalf;  // slips -H..H
   const int W = m.stateHalf;  // states lo..lo+2W
@@ -322,36 +287,29 @@ void runViterbi(Engine::Impl& m, const Emission& em, double slipFloor) {
       }
     }
     double mx = 0.0;
-    const bool byPulse = m.pulseSlips.active();
-    if (byPulse) {
-      mx = m.pulseSlips.viterbiStep(SlipStepSample{sample, m.tB[b], m.countsEff.data()}, prev.data(), active.data(),
-                                    nActive, prevLo, shift, c, win, e.data(), cur.data(),
-                                    m.back.data() + b * static_cast<std::size_t>(win), best, slipFloor);
-    } else {
-      // the best predecessor of each state, the previous states in the outer loop (the first of
-      // equal candidates wins, as state by state)
-      std::fill(cur.begin(), cur.end(), 0.0);
-      std::fill(bestJ.begin(), bestJ.end(), best);
-      for (int q = 0; q < nActive; ++q) {
-        const int j = active[static_cast<std::size_t>(q)];
-        const double pj = prev[static_cast<std::size_t>(j)];
-        const auto iLo = static_cast<int>(std::max<std::int64_t>(0, j - shift - H));
-        const auto iHi = static_cast<int>(std::min<std::int64_t>(win - 1, j - shift + H));
-        const auto off = static_cast<std::ptrdiff_t>(shift - j + H);  // trans index of state 0
-        for (int i = iLo; i <= iHi; ++i) {
-          const double v = pj * trans[off + i];
-          if (v > cur[static_cast<std::size_t>(i)]) {
-            cur[static_cast<std::size_t>(i)] = v;
-            bestJ[static_cast<std::size_t>(i)] = j;
-          }
+    // the best predecessor of each state, the previous states in the outer loop (the first of
+    // equal candidates wins, as state by state)
+    std::fill(cur.begin(), cur.end(), 0.0);
+    std::fill(bestJ.begin(), bestJ.end(), best);
+    for (int q = 0; q < nActive; ++q) {
+      const int j = active[static_cast<std::size_t>(q)];
+      const double pj = prev[static_cast<std::size_t>(j)];
+      const auto iLo = static_cast<int>(std::max<std::int64_t>(0, j - shift - H));
+      const auto iHi = static_cast<int>(std::min<std::int64_t>(win - 1, j - shift + H));
+      const auto off = static_cast<std::ptrdiff_t>(shift - j + H);  // trans index of state 0
+      for (int i = iLo; i <= iHi; ++i) {
+        const double v = pj * trans[off + i];
+        if (v > cur[static_cast<std::size_t>(i)]) {
+          cur[static_cast<std::size_t>(i)] = v;
+          bestJ[static_cast<std::size_t>(i)] = j;
         }
       }
-      std::uint16_t* backRow = m.back.data() + b * static_cast<std::size_t>(win);
-      for (int i = 0; i < win; ++i) {
-        cur[static_cast<std::size_t>(i)] *= e[static_cast<std::size_t>(i)];
-        mx = std::max(mx, cur[static_cast<std::size_t>(i)]);
-        backRow[i] = static_cast<std::uint16_t>(bestJ[static_cast<std::size_t>(i)]);
-      }
+    }
+    std::uint16_t* backRow = m.back.data() + b * static_cast<std::size_t>(win);
+    for (int i = 0; i < win; ++i) {
+      cur[static_cast<std::size_t>(i)] *= e[static_cast<std::size_t>(i)];
+      mx = std::max(mx, cur[static_cast<std::size_t>(i)]);
+      backRow[i] = static_cast<std::uint16_t>(bestJ[static_cast<std::size_t>(i)]);
     }
     m.winLo[b] = lo;
     if (mx > 0.0) {

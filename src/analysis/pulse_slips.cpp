@@ -45,7 +45,7 @@ void PulseSlips::prepare(const std::vector<const effects::SlipChannel*>& slips, 
   transDirect_.clear();
   class_ = -2;
   const auto width = static_cast<std::size_t>(2 * h_ + 1);
-  pmfOut_.assign(width, 0.0);
+  pmfOut_.p.assign(width, 0.0);
   one_.assign(width, 0.0);
   conv_.assign(width, 0.0);
 }
@@ -70,9 +70,8 @@ std::uint64_t PulseSlips::key(std::int64_t a, std::int64_t firstPulse, int cls) 
           static_cast<std::uint64_t>(pulseKey(firstPulse)));
 }
 
-std::vector<double>& PulseSlips::cached(std::unordered_map<std::uint64_t, std::vector<double>>& map,
-                                        std::vector<std::vector<double>>& direct, std::int64_t a,
-                                        std::int64_t firstPulse, int cls) {
+PulseSlips::Row& PulseSlips::cached(std::unordered_map<std::uint64_t, Row>& map, std::vector<Row>& direct,
+                                    std::int64_t a, std::int64_t firstPulse, int cls) {
   const std::int64_t row = a + h_;
   if (cls < kDirectClasses && row < kDirectRows) {
     const auto i = (static_cast<std::size_t>(row) * static_cast<std::size_t>(p_) +
@@ -160,37 +159,60 @@ void PulseSlips::compute(const SlipStepSample& s, std::int64_t firstPulse, std::
   }
 }
 
+namespace {
+
+/// The indices of a row's non-zero entries, increasing.
+void listNonZero(PulseSlips::Row& r) {
+  r.nz.clear();
+  for (int i = 0; i < static_cast<int>(r.p.size()); ++i) {
+    if (r.p[static_cast<std::size_t>(i)] != 0.0) {
+      r.nz.push_back(i);
+    }
+  }
+}
+
+}  // namespace
+
 const double* PulseSlips::pmf(const SlipStepSample& s, std::int64_t firstPulse, std::int64_t truePulses,
                               double slipFloor) {
+  return pmfOf(s, classOf(s), firstPulse, truePulses, slipFloor).p.data();
+}
+
+const PulseSlips::Row& PulseSlips::pmfRow(const SlipStepSample& s, std::int64_t firstPulse, std::int64_t truePulses,
+                                          double slipFloor) {
   return pmfOf(s, classOf(s), firstPulse, truePulses, slipFloor);
 }
 
-const double* PulseSlips::pmfOf(const SlipStepSample& s, int cls, std::int64_t firstPulse, std::int64_t truePulses,
-                                double slipFloor) {
+const PulseSlips::Row& PulseSlips::pmfOf(const SlipStepSample& s, int cls, std::int64_t firstPulse,
+                                         std::int64_t truePulses, double slipFloor) {
   checkFloor(slipFloor);
   const std::int64_t m = std::max<std::int64_t>(truePulses, 0);
+  const auto width = static_cast<std::size_t>(2 * h_ + 1);
   if (cls < 0) {
-    compute(s, firstPulse, m, slipFloor, pmfOut_.data());
-    return pmfOut_.data();
+    pmfOut_.p.resize(width);
+    compute(s, firstPulse, m, slipFloor, pmfOut_.p.data());
+    listNonZero(pmfOut_);
+    return pmfOut_;
   }
-  std::vector<double>& row = cached(pmfCache_, pmfDirect_, m, firstPulse, cls);
-  if (row.empty()) {
-    row.resize(static_cast<std::size_t>(2 * h_ + 1));
-    compute(s, firstPulse, m, slipFloor, row.data());
+  Row& row = cached(pmfCache_, pmfDirect_, m, firstPulse, cls);
+  if (row.p.empty()) {
+    row.p.resize(width);
+    compute(s, firstPulse, m, slipFloor, row.p.data());
+    listNonZero(row);
   }
-  return row.data();
+  return row;
 }
 
-const double* PulseSlips::transitions(const SlipStepSample& s, std::int64_t firstPulse, std::int64_t c,
-                                      double slipFloor, int slot) {
+const PulseSlips::Row& PulseSlips::transitions(const SlipStepSample& s, std::int64_t firstPulse, std::int64_t c,
+                                               double slipFloor, int slot) {
   checkFloor(slipFloor);
   const auto width = static_cast<std::size_t>(2 * h_ + 1);
-  std::vector<double>* out = nullptr;
+  Row* out = nullptr;
   const int cls = classOf(s);
   if (cls >= 0) {
     out = &cached(transCache_, transDirect_, c, firstPulse, cls);
-    if (!out->empty()) {
-      return out->data();
+    if (!out->p.empty()) {
+      return *out;
     }
   } else {
     if (transOut_.size() <= static_cast<std::size_t>(slot)) {
@@ -198,100 +220,84 @@ const double* PulseSlips::transitions(const SlipStepSample& s, std::int64_t firs
     }
     out = &transOut_[static_cast<std::size_t>(slot)];
   }
-  // the row, then the range of its non-zero entries (first and last delta) in two more slots:
-  // a table of a few slips (a latch that freezes: no slip, or the sample's whole count) is read
-  // only where it has mass
-  out->assign(width + 2, 0.0);
-  int first = h_ + 1;
-  int last = -h_ - 1;
+  // the row and its non-zero slips: a table of a few slips (a latch that freezes: no slip, or the
+  // sample's whole count) is read only where it has mass
+  out->p.assign(width, 0.0);
   for (int d = -h_; d <= h_; ++d) {
     const std::int64_t mTrue = c + d;
     if (mTrue >= 0) {
-      const double v = pmfOf(s, cls, firstPulse, mTrue, slipFloor)[d + h_];
-      (*out)[static_cast<std::size_t>(d + h_)] = v;
-      if (v != 0.0) {
-        first = std::min(first, d);
-        last = d;
-      }
+      out->p[static_cast<std::size_t>(d + h_)] = pmfOf(s, cls, firstPulse, mTrue, slipFloor).p[d + h_];
     }
   }
-  (*out)[width] = first;
-  (*out)[width + 1] = last;
-  return out->data();
+  listNonZero(*out);
+  return *out;
 }
 
 void PulseSlips::rowsFor(const SlipStepSample& s, const int* active, int nActive, std::int64_t prevLo, std::int64_t c,
                          double slipFloor) {
   rows_.resize(static_cast<std::size_t>(nActive));
   for (int q = 0; q < nActive; ++q) {
-    rows_[static_cast<std::size_t>(q)] = transitions(s, prevLo + active[q] + 1, c, slipFloor, q);
+    const Row& row = transitions(s, prevLo + active[q] + 1, c, slipFloor, q);
+    rows_[static_cast<std::size_t>(q)] = RowView{row.p.data(), row.nz.data(), row.nz.size()};
   }
 }
 
-std::pair<int, int> PulseSlips::reach(const double* row, int j, std::int64_t shift, int win) const {
-  const auto width = static_cast<std::size_t>(2 * h_ + 1);
-  const auto dLo = static_cast<std::int64_t>(row[width]);
-  const auto dHi = static_cast<std::int64_t>(row[width + 1]);
-  return {static_cast<int>(std::max<std::int64_t>(0, j - shift + dLo)),
-          static_cast<int>(std::min<std::int64_t>(win - 1, j - shift + dHi))};
-}
-
-double PulseSlips::forwardStep(const SlipStepSample& s, const double* prev, const int* active, int nActive,
-                               std::int64_t prevLo, std::int64_t shift, std::int64_t c, int win, const double* e,
-                               double* cur, double slipFloor) {
+PulseSlips::Range PulseSlips::forwardSums(const SlipStepSample& s, const double* prev, const int* active, int nActive,
+                                          std::int64_t prevLo, std::int64_t shift, std::int64_t c, int win, double* cur,
+                                          double slipFloor) {
   rowsFor(s, active, nActive, prevLo, c, slipFloor);
-  // cur[i] = e[i] * sum over q of prev[j] row_q[shift + i - j]: the previous states in the outer
-  // loop, each over the states its row's non-zero slips reach (for each i the same terms in the
-  // same order as state by state, so the same sums)
-  std::fill(cur, cur + win, 0.0);
+  // the previous states in the outer loop, each over its row's non-zero slips (for each i the same
+  // terms in the same order as state by state, less the zero ones: the same sums)
+  Range r{win, -1};
   for (int q = 0; q < nActive; ++q) {
     const int j = active[q];
-    const double* row = rows_[static_cast<std::size_t>(q)];
-    const auto [iLo, iHi] = reach(row, j, shift, win);
+    const RowView& row = rows_[static_cast<std::size_t>(q)];
     const double pj = prev[j];
-    work_ += static_cast<std::size_t>(std::max(0, iHi - iLo + 1));
-    for (int i = iLo; i <= iHi; ++i) {
-      cur[i] += pj * row[shift + i - j + h_];
+    const auto off = static_cast<std::int64_t>(j) - shift - h_;  // state of index 0
+    for (std::size_t t = 0; t < row.n; ++t) {
+      const int k = row.nz[t];
+      const std::int64_t i = off + k;
+      if (i < 0 || i >= win) {
+        continue;
+      }
+      cur[i] += pj * row.p[k];
+      r.first = std::min(r.first, static_cast<int>(i));
+      r.last = std::max(r.last, static_cast<int>(i));
     }
+    work_ += row.n;
   }
-  work_ += static_cast<std::size_t>(win);  // the emission row and the products
-  double sum = 0.0;
-  for (int i = 0; i < win; ++i) {
-    cur[i] *= e[i];
-    sum += cur[i];
-  }
-  return sum;
+  work_ += static_cast<std::size_t>(std::max(0, r.last - r.first + 1));  // the emission there
+  return r;
 }
 
-double PulseSlips::viterbiStep(const SlipStepSample& s, const double* prev, const int* active, int nActive,
-                               std::int64_t prevLo, std::int64_t shift, std::int64_t c, int win, const double* e,
-                               double* cur, std::uint16_t* back, int fallback, double slipFloor) {
+PulseSlips::Range PulseSlips::viterbiMaxima(const SlipStepSample& s, const double* prev, const int* active, int nActive,
+                                            std::int64_t prevLo, std::int64_t shift, std::int64_t c, int win,
+                                            double* cur, std::uint16_t* back, double slipFloor) {
   rowsFor(s, active, nActive, prevLo, c, slipFloor);
-  // the best predecessor of each state, the previous states in the outer loop over the states
-  // their rows reach (the first of equal candidates wins, as state by state)
-  std::fill(cur, cur + win, 0.0);
-  for (int i = 0; i < win; ++i) {
-    back[i] = static_cast<std::uint16_t>(fallback);
-  }
+  // the best predecessor of each state, the previous states in the outer loop over their rows'
+  // non-zero slips (the first of equal candidates wins, as state by state)
+  Range r{win, -1};
   for (int q = 0; q < nActive; ++q) {
     const int j = active[q];
-    const double* row = rows_[static_cast<std::size_t>(q)];
-    const auto [iLo, iHi] = reach(row, j, shift, win);
+    const RowView& row = rows_[static_cast<std::size_t>(q)];
     const double pj = prev[j];
-    for (int i = iLo; i <= iHi; ++i) {
-      const double v = pj * row[shift + i - j + h_];
+    const auto off = static_cast<std::int64_t>(j) - shift - h_;
+    for (std::size_t t = 0; t < row.n; ++t) {
+      const int k = row.nz[t];
+      const std::int64_t i = off + k;
+      if (i < 0 || i >= win) {
+        continue;
+      }
+      const double v = pj * row.p[k];
       if (v > cur[i]) {
         cur[i] = v;
         back[i] = static_cast<std::uint16_t>(j);
       }
+      r.first = std::min(r.first, static_cast<int>(i));
+      r.last = std::max(r.last, static_cast<int>(i));
     }
   }
-  double mx = 0.0;
-  for (int i = 0; i < win; ++i) {
-    cur[i] *= e[i];
-    mx = std::max(mx, cur[i]);
-  }
-  return mx;
+  return r;
 }
 
 }  // namespace rwtacho::analysis

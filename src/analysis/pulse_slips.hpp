@@ -35,48 +35,60 @@ class PulseSlips {
   std::size_t work() const { return work_; }
   void resetWork() { work_ = 0; }
 
+  /// A row of slip probabilities, p[delta + H] for delta = -H..H, and where it is not zero.
+  struct Row {
+    std::vector<double> p;
+    std::vector<int> nz;  ///< the indices delta + H with p != 0, increasing
+  };
+
   /// pmf[delta + H], delta = -H..H, floored, for `truePulses` pulses from `firstPulse` on. Valid
   /// until the next call.
   const double* pmf(const SlipStepSample& s, std::int64_t firstPulse, std::int64_t truePulses, double slipFloor);
+  /// The same pmf with its non-zero slips listed.
+  const Row& pmfRow(const SlipStepSample& s, std::int64_t firstPulse, std::int64_t truePulses, double slipFloor);
 
-  /// One forward step: cur[i] = e[i] * sum over the active previous states j of prev[j] *
-  /// P(delta = shift + i - j | c + delta pulses from pulse prevLo + j + 1 on). Returns sum_i cur[i].
-  double forwardStep(const SlipStepSample& s, const double* prev, const int* active, int nActive, std::int64_t prevLo,
-                     std::int64_t shift, std::int64_t c, int win, const double* e, double* cur, double slipFloor);
+  /// States first..last of a step's window (first > last: none).
+  struct Range {
+    int first = 0;
+    int last = -1;
+  };
 
-  /// One Viterbi step: the same with the maximum instead of the sum; back[i] gets the best j
-  /// (`fallback` when no state reaches i). Returns max_i cur[i].
-  double viterbiStep(const SlipStepSample& s, const double* prev, const int* active, int nActive, std::int64_t prevLo,
-                     std::int64_t shift, std::int64_t c, int win, const double* e, double* cur, std::uint16_t* back,
-                     int fallback, double slipFloor);
+  /// One forward step's sums: cur[i] += prev[j] * P(delta = shift + i - j | c + delta pulses from
+  /// pulse prevLo + j + 1 on) over the active previous states j (in their order) and the states i
+  /// in [0, win) their rows' non-zero slips reach; cur must be 0 there before. Returns the range
+  /// of the states reached: cur is 0 outside it, so the emission is needed only there.
+  Range forwardSums(const SlipStepSample& s, const double* prev, const int* active, int nActive, std::int64_t prevLo,
+                    std::int64_t shift, std::int64_t c, int win, double* cur, double slipFloor);
+
+  /// One Viterbi step's maxima: the same with the maximum instead of the sum (cur 0 before);
+  /// back[i] gets the best j where a state reaches i (the first of equal candidates) and is left
+  /// as it is elsewhere.
+  Range viterbiMaxima(const SlipStepSample& s, const double* prev, const int* active, int nActive, std::int64_t prevLo,
+                      std::int64_t shift, std::int64_t c, int win, double* cur, std::uint16_t* back, double slipFloor);
 
  private:
-  /// trans[delta + H] = P(delta | c + delta pulses from firstPulse on), 0 where c + delta < 0;
-  /// uncached tables go to buffer `slot` (one per active state of a step).
-  const double* transitions(const SlipStepSample& s, std::int64_t firstPulse, std::int64_t c, double slipFloor,
-                            int slot);
-  /// The steps' common part: rows_[q] = the table of active state q.
+  /// The transition row of logged count c: p[delta + H] = P(delta | c + delta pulses from
+  /// firstPulse on), 0 where c + delta < 0; uncached rows go to buffer `slot` (one per active
+  /// state of a step).
+  const Row& transitions(const SlipStepSample& s, std::int64_t firstPulse, std::int64_t c, double slipFloor, int slot);
+  /// The steps' common part: rows_[q] = the row of active state q.
   void rowsFor(const SlipStepSample& s, const int* active, int nActive, std::int64_t prevLo, std::int64_t c,
                double slipFloor);
-  /// The states i in [0, win) that active state j reaches through its row's non-zero slips (the
-  /// row's range, kept in its two slots after the table), first and last.
-  std::pair<int, int> reach(const double* row, int j, std::int64_t shift, int win) const;
   void compute(const SlipStepSample& s, std::int64_t firstPulse, std::int64_t truePulses, double slipFloor,
                double* out);
   /// The sample's class for the caches: 0 when every channel has scope Count or Pulse, the Sample
   /// channels' historyClass combined, or -1 when one of them is not cacheable.
   int classOf(const SlipStepSample& s) const;
   int sampleClass(const SlipStepSample& s) const;
-  const double* pmfOf(const SlipStepSample& s, int cls, std::int64_t firstPulse, std::int64_t truePulses,
-                      double slipFloor);
+  const Row& pmfOf(const SlipStepSample& s, int cls, std::int64_t firstPulse, std::int64_t truePulses,
+                   double slipFloor);
   std::uint64_t key(std::int64_t a, std::int64_t firstPulse, int cls) const;
   /// firstPulse mod P when a channel of scope Pulse reads it, else 0 (one table for every pulse).
   std::int64_t pulseKey(std::int64_t firstPulse) const;
   /// The cached row for (a, firstPulse mod P, cls): a direct index for small a and cls (the
   /// forward pass's inner loops read these), the map beyond; empty until filled.
-  std::vector<double>& cached(std::unordered_map<std::uint64_t, std::vector<double>>& map,
-                              std::vector<std::vector<double>>& direct, std::int64_t a, std::int64_t firstPulse,
-                              int cls);
+  Row& cached(std::unordered_map<std::uint64_t, Row>& map, std::vector<Row>& direct, std::int64_t a,
+              std::int64_t firstPulse, int cls);
   void checkFloor(double slipFloor);
 
   std::vector<const effects::SlipChannel*> slips_;
@@ -89,15 +101,22 @@ class PulseSlips {
   int p_ = 1;
   double ts_ = 0.0;
   double floor_ = -1.0;  ///< the floor the caches hold
-  std::unordered_map<std::uint64_t, std::vector<double>> pmfCache_;
-  std::unordered_map<std::uint64_t, std::vector<double>> transCache_;
-  std::vector<std::vector<double>> pmfDirect_, transDirect_;
+  std::unordered_map<std::uint64_t, Row> pmfCache_;
+  std::unordered_map<std::uint64_t, Row> transCache_;
+  std::vector<Row> pmfDirect_, transDirect_;
   mutable std::size_t classSample_ = 0;  ///< classOf's last sample and log, and its class
   mutable const std::int64_t* classCounts_ = nullptr;
   mutable int class_ = -2;
-  std::vector<double> pmfOut_, one_, conv_;
-  std::vector<std::vector<double>> transOut_;  ///< per active state, when nothing is cached
-  std::vector<const double*> rows_;
+  Row pmfOut_;
+  std::vector<double> one_, conv_;
+  std::vector<Row> transOut_;  ///< per active state, when nothing is cached
+  /// a step's rows by their buffers (which stay put when the caches grow; the Rows may move)
+  struct RowView {
+    const double* p;
+    const int* nz;
+    std::size_t n;
+  };
+  std::vector<RowView> rows_;
   std::size_t work_ = 0;
 };
 

@@ -7,6 +7,7 @@
 #include <cmath>
 #include <cstdint>
 #include <gtest/gtest.h>
+#include <iostream>
 #include <map>
 #include <memory>
 #include <vector>
@@ -187,22 +188,28 @@ std::vector<std::int64_t> denseViterbi(an::Engine::Impl& m, const an::Emission& 
   return path;
 }
 
-/// A latch log: c0 pulses per sample, frozen at samples 4 and 11 and twice in a row at 17 and
-/// 18 (0, then the catch-up), and the true trajectory it was counted from.
+/// c0 pulses per sample over n samples, frozen at the samples in `freezes` (0, then the
+/// catch-up of every frozen sample before it).
+std::vector<std::int64_t> latchCounts(std::int64_t c0, std::size_t n, const std::vector<std::size_t>& freezes) {
+  std::vector<std::int64_t> counts(n, c0);
+  for (std::size_t f : freezes) {
+    counts[f + 1] += counts[f];
+    counts[f] = 0;
+  }
+  return counts;
+}
+
+/// 200 samples frozen at 40 and 110 and twice in a row at 160 and 161: a freeze in 50 samples.
+std::vector<std::int64_t> latchCounts(std::int64_t c0) { return latchCounts(c0, 200, {40, 110, 160, 161}); }
+
+/// A latch log with these counts, and the true trajectory they were counted from.
 struct LatchLog {
   std::unique_ptr<fx::ModelTerm> term = an::makeTerm("freezing_latch");
   std::vector<double> offsets;
   std::vector<double> u, speed;
   an::Engine::Impl m;
-  LatchLog(int p, std::int64_t c0) {
-    const std::size_t n = 26;
-    std::vector<std::int64_t> counts(n, c0);
-    counts[4] = 0;
-    counts[5] = 2 * c0;
-    counts[11] = 0;
-    counts[12] = 2 * c0;
-    counts[17] = counts[18] = 0;
-    counts[19] = 3 * c0;
+  LatchLog(int p, std::int64_t c0, const std::vector<std::int64_t>& counts) {
+    const std::size_t n = counts.size();
     m = an::test::makeImpl(p, 0.1, n, counts);
     offsets.assign(static_cast<std::size_t>(p), 0.0);
     for (std::size_t b = 0; b <= n; ++b) {
@@ -217,7 +224,7 @@ struct LatchLog {
 };
 
 void expectSameAsDense(int p, std::int64_t c0) {
-  LatchLog log(p, c0);
+  LatchLog log(p, c0, latchCounts(c0));
   ASSERT_TRUE(log.m.pulseSlips.active());
   ASSERT_GE(log.m.stateHalf, 2 * c0);  // the window holds the catch-up of a run of two
   const an::Emission em = log.em();
@@ -241,14 +248,24 @@ void expectSameAsDense(int p, std::int64_t c0) {
   }
 }
 
-/// The forward pass's work per sample on a latch log (PulseSlips::work()).
-double workPerSample(int p, std::int64_t c0) {
-  LatchLog log(p, c0);
+/// The forward pass's work on a latch log (PulseSlips::work()).
+double work(int p, std::int64_t c0, const std::vector<std::int64_t>& counts) {
+  LatchLog log(p, c0, counts);
   const an::Emission em = log.em();
   an::ForwardOut fo;
   log.m.pulseSlips.resetWork();
   an::runForward(log.m, em, kFloor, fo);
-  return static_cast<double>(log.m.pulseSlips.work()) / static_cast<double>(log.m.nSamples);
+  return static_cast<double>(log.m.pulseSlips.work());
+}
+
+/// The work of a sample, past the first boundary's (every state of the window carries the
+/// emission floor there): 200 more samples with `freezes` in them.
+double workPerSample(int p, std::int64_t c0, const std::vector<std::size_t>& freezes) {
+  std::vector<std::size_t> longer = freezes;
+  for (std::size_t f : freezes) {
+    longer.push_back(f + 200);
+  }
+  return (work(p, c0, latchCounts(c0, 400, longer)) - work(p, c0, latchCounts(c0, 200, freezes))) / 200.0;
 }
 
 }  // namespace
@@ -258,9 +275,18 @@ TEST(PulseForward, LatchAt300RpmEqualsTheDenseAlgorithm) { expectSameAsDense(18,
 TEST(PulseForward, LatchAt1000RpmEqualsTheDenseAlgorithm) { expectSameAsDense(36, 60); }
 
 TEST(PulseForward, LatchWorkPerSampleDoesNotGrowWithTheCount) {
-  // 9 and 360 pulses per sample (300 rpm P 18, 6000 rpm P 36): the window grows 40-fold, the
-  // states a step computes (its emission and its rows' non-zero slips) must not
-  const double slow = workPerSample(18, 9);
-  const double fast = workPerSample(36, 360);
-  EXPECT_LT(fast, 2.0 * slow) << "work per sample " << slow << " at 9 pulses, " << fast << " at 360";
+  // 9 and 360 pulses per sample (300 rpm P 18, 6000 rpm P 36): the window grows 40-fold. A
+  // sample the latch did not freeze costs the same at both (its row: no slip and the floor's
+  // few); a freeze costs in proportion to the count (the emission floor leaves every true count
+  // of the frozen sample some weight, about 1e-6 each), so at the generator's p = 0.01 the work
+  // per sample stays within a small factor
+  const double slow = workPerSample(18, 9, {});
+  const double fast = workPerSample(36, 360, {});
+  EXPECT_EQ(fast, slow);
+  const double slowLatch = workPerSample(18, 9, {50, 150});
+  const double fastLatch = workPerSample(36, 360, {50, 150});
+  EXPECT_LT(fastLatch, 5.0 * slowLatch) << "work per sample " << slowLatch << " at 9 pulses, " << fastLatch
+                                        << " at 360";
+  std::cout << "work per sample: " << slow << " at 9 and 360 pulses without a freeze; with one in 100, " << slowLatch
+            << " at 9 and " << fastLatch << " at 360\n";
 }

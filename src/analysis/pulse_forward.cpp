@@ -1,0 +1,266 @@
+// The forward pass and Viterbi with slip channels by pulse or by the sample's history. The same
+// sums as the dense steps, in the same order, so the same results to the last bit
+// (tests/analysis/engine/test_pulse_forward.cpp), but each step works only where there is weight:
+// - a channel of scope Sample may move one sample by its whole count (a latch that freezes), so
+//   the window holds as many states as the tables have slips (prepareSlips()); yet its rows are
+//   sparse (no slip, the floor's few, the sample's count), so a step visits the active previous
+//   states times their rows' non-zero slips, not the window;
+// - the states a step reaches (PulseSlips::Range) are the only ones whose emission is computed,
+//   and the next step's argmax, active states and normalisation run over that range alone (the
+//   window's other states are exactly 0);
+// - the noise floor's predictive sum visits each row's non-zero slips.
+// A sample's cost thus follows the states with weight, not the count per sample.
+#include "pulse_forward.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "emission.hpp"
+#include "forward_thresholds.hpp"
+
+namespace rwtacho::analysis {
+
+namespace {
+
+using Range = PulseSlips::Range;
+
+/// The first state of the largest weight (0 when every weight is 0), as forward_pass.cpp's
+/// argmaxOf over the whole window: outside r every weight is 0.
+int argmaxIn(const std::vector<double>& v, Range r) {
+  int best = 0;
+  for (int i = r.first; i <= r.last; ++i) {
+    if (v[static_cast<std::size_t>(i)] > v[static_cast<std::size_t>(best)]) {
+      best = i;
+    }
+  }
+  return best;
+}
+
+void zero(std::vector<double>& v, Range r) {
+  if (r.first <= r.last) {
+    std::fill(v.begin() + r.first, v.begin() + r.last + 1, 0.0);
+  }
+}
+
+/// The states of r above the threshold, in order.
+int activeIn(const std::vector<double>& v, Range r, double above, std::vector<int>& active) {
+  int n = 0;
+  for (int j = r.first; j <= r.last; ++j) {
+    if (v[static_cast<std::size_t>(j)] > above) {
+      active[static_cast<std::size_t>(n++)] = j;
+    }
+  }
+  return n;
+}
+
+/// The predictive entropy of the logged count near c (forward_pass.cpp's sum over c' = c-H..c+H,
+/// previous states j and slips dd of P(c') = sum prev[j] pmf(c' + dd)[dd] ec[...]): here over the
+/// rows' non-zero slips, scattered into P(c'). For each c' the terms arrive in the order of j,
+/// then of the true count c' + dd, that is of dd: the dense sum's order, less its zero terms.
+double predictiveEntropy(Engine::Impl& m, const Emission& em, std::size_t b, const SlipStepSample& here,
+                         const std::vector<double>& prev, Range pr, std::int64_t prevLo, std::int64_t c,
+                         double slipFloor, std::vector<double>& ec, std::vector<double>& pc) {
+  const int H = m.deltaHalf;
+  const int tw = 2 * H + 1;
+  const std::int64_t eLo = prevLo + c - 2 * H;
+  em.row(b, eLo, 3 * tw, ec.data());
+  std::fill(pc.begin(), pc.end(), 0.0);
+  for (int j = pr.first; j <= pr.last; ++j) {
+    const double pj = prev[static_cast<std::size_t>(j)];
+    if (pj <= kEntropyPrune) {
+      continue;
+    }
+    for (std::int64_t mTrue = std::max<std::int64_t>(0, c - 2 * H); mTrue <= c + 2 * H; ++mTrue) {
+      const std::int64_t k = prevLo + j + mTrue - eLo;
+      if (k < 0 || k >= 3 * tw) {
+        continue;
+      }
+      const double ek = ec[static_cast<std::size_t>(k)];
+      const PulseSlips::Row& row = m.pulseSlips.pmfRow(here, prevLo + j + 1, mTrue, slipFloor);
+      for (const int t : row.nz) {
+        const std::int64_t cc = mTrue - (t - H);  // the logged count of slip dd = t - H
+        if (cc < 0 || cc < c - H || cc > c + H) {
+          continue;
+        }
+        pc[static_cast<std::size_t>(cc - c + H)] += pj * row.p[static_cast<std::size_t>(t)] * ek;
+      }
+    }
+  }
+  double total = 0.0;
+  for (double p : pc) {
+    total += p;
+  }
+  double h = 0.0;
+  for (double p : pc) {
+    if (p > 0.0 && total > 0.0) {
+      const double q = p / total;
+      h -= q * std::log(q);
+    }
+  }
+  return h;
+}
+
+}  // namespace
+
+void runForwardByPulse(Engine::Impl& m, const Emission& em, double slipFloor, ForwardOut& out) {
+  const std::size_t B = m.nBoundaries;
+  const int H = m.deltaHalf;
+  const int W = m.stateHalf;
+  const int win = 2 * W + 1;
+  const int tw = 2 * H + 1;
+  std::vector<double> prev(static_cast<std::size_t>(win), 0.0);
+  std::vector<double> cur(static_cast<std::size_t>(win), 0.0);
+  std::vector<double> e(static_cast<std::size_t>(win), 0.0);
+  std::vector<int> active(static_cast<std::size_t>(win), 0);
+  std::vector<double> ec, pc;
+  if (out.entropy != nullptr) {
+    ec.assign(static_cast<std::size_t>(3 * tw), 0.0);
+    pc.assign(static_cast<std::size_t>(tw), 0.0);
+  }
+  Range pr;  // where prev may be non-zero
+  Range cr;  // where cur may be non-zero (what it held two steps ago)
+  std::int64_t prevLo = 0;
+  out.logLik = 0.0;
+  std::size_t sample = 0;
+  for (std::size_t b = 0; b < B; ++b) {
+    if (m.isReset[b] != 0) {
+      const std::int64_t lo = em.predicted(b) - W;
+      em.row(b, lo, win, cur.data());
+      double sum = 0.0;
+      for (double x : cur) {
+        sum += x;
+      }
+      for (double& x : cur) {
+        x /= sum;
+      }
+      prevLo = lo;
+      prev.swap(cur);
+      cr = pr;
+      pr = Range{0, win - 1};
+      continue;
+    }
+    const std::int64_t c = m.countsEff[sample];
+    const double ed = expectedDelta(m, c, slipFloor);
+    const std::int64_t lo = prevLo + argmaxIn(prev, pr) + c + static_cast<std::int64_t>(std::llround(ed)) - W;
+    const std::int64_t shift = lo - prevLo - c;  // delta = shift + i - j
+    const int nActive = activeIn(prev, pr, kPrune, active);
+    const SlipStepSample here{sample, m.tB[b], m.countsEff.data()};
+    zero(cur, cr);
+    const Range r = m.pulseSlips.forwardSums(here, prev.data(), active.data(), nActive, prevLo, shift, c, win,
+                                             cur.data(), slipFloor);
+    double sum = 0.0;
+    if (r.first <= r.last) {
+      em.row(b, lo + r.first, r.last - r.first + 1, e.data() + r.first);
+      for (int i = r.first; i <= r.last; ++i) {
+        cur[static_cast<std::size_t>(i)] *= e[static_cast<std::size_t>(i)];
+        sum += cur[static_cast<std::size_t>(i)];
+      }
+    }
+    if (out.entropy != nullptr) {
+      (*out.entropy)[sample] = predictiveEntropy(m, em, b, here, prev, pr, prevLo, c, slipFloor, ec, pc);
+    }
+    if (!(sum > 0.0)) {
+      sum = kMinSum;
+    }
+    const double lsum = std::log(sum);
+    out.logLik += lsum;
+    if (out.nll != nullptr) {
+      (*out.nll)[sample] = -lsum;
+    }
+    const double inv = 1.0 / sum;
+    for (int i = r.first; i <= r.last; ++i) {
+      cur[static_cast<std::size_t>(i)] *= inv;
+    }
+    prevLo = lo;
+    prev.swap(cur);
+    cr = pr;
+    pr = r;
+    ++sample;
+  }
+}
+
+void runViterbiByPulse(Engine::Impl& m, const Emission& em, double slipFloor) {
+  const std::size_t B = m.nBoundaries;
+  const int W = m.stateHalf;
+  const int win = 2 * W + 1;
+  m.winLo.assign(B, 0);
+  m.maxWin = win;
+  m.back.assign(B * static_cast<std::size_t>(win), 0);
+  m.path.assign(B, 0);
+  std::vector<double> prev(static_cast<std::size_t>(win), 0.0);
+  std::vector<double> cur(static_cast<std::size_t>(win), 0.0);
+  std::vector<double> e(static_cast<std::size_t>(win), 0.0);
+  std::vector<int> active(static_cast<std::size_t>(win), 0);
+  Range pr;
+  Range cr;
+  std::int64_t prevLo = 0;
+  std::size_t sample = 0;
+  std::size_t segStart = 0;
+  auto finishSegment = [&](std::size_t endB) {
+    int s = argmaxIn(prev, pr);
+    for (std::size_t b = endB + 1; b-- > segStart;) {
+      m.path[b] = m.winLo[b] + s;
+      if (b > segStart) {
+        s = m.back[b * static_cast<std::size_t>(win) + static_cast<std::size_t>(s)];
+      }
+    }
+  };
+  for (std::size_t b = 0; b < B; ++b) {
+    if (m.isReset[b] != 0) {
+      if (b > 0) {
+        finishSegment(b - 1);
+      }
+      segStart = b;
+      const std::int64_t lo = em.predicted(b) - W;
+      em.row(b, lo, win, cur.data());
+      m.winLo[b] = lo;
+      prevLo = lo;
+      prev.swap(cur);
+      cr = pr;
+      pr = Range{0, win - 1};
+      continue;
+    }
+    const std::int64_t c = m.countsEff[sample];
+    const int best = argmaxIn(prev, pr);
+    const double ed = expectedDelta(m, c, slipFloor);
+    const std::int64_t lo = prevLo + best + c + static_cast<std::int64_t>(std::llround(ed)) - W;
+    const std::int64_t shift = lo - prevLo - c;
+    const int nActive = activeIn(prev, pr, kPruneViterbi, active);
+    std::uint16_t* back = m.back.data() + b * static_cast<std::size_t>(win);
+    std::fill(back, back + win, static_cast<std::uint16_t>(best));  // where no state reaches
+    zero(cur, cr);
+    const Range r =
+        m.pulseSlips.viterbiMaxima(SlipStepSample{sample, m.tB[b], m.countsEff.data()}, prev.data(), active.data(),
+                                   nActive, prevLo, shift, c, win, cur.data(), back, slipFloor);
+    double mx = 0.0;
+    if (r.first <= r.last) {
+      em.row(b, lo + r.first, r.last - r.first + 1, e.data() + r.first);
+      for (int i = r.first; i <= r.last; ++i) {
+        cur[static_cast<std::size_t>(i)] *= e[static_cast<std::size_t>(i)];
+        mx = std::max(mx, cur[static_cast<std::size_t>(i)]);
+      }
+    }
+    m.winLo[b] = lo;
+    Range next = r;
+    if (mx > 0.0) {
+      const double inv = 1.0 / mx;
+      for (int i = r.first; i <= r.last; ++i) {
+        cur[static_cast<std::size_t>(i)] *= inv;
+      }
+    } else {
+      std::fill(cur.begin(), cur.end(), 1.0);  // nothing reachable: restart uniformly
+      next = Range{0, win - 1};
+    }
+    prevLo = lo;
+    prev.swap(cur);
+    cr = pr;
+    pr = next;
+    ++sample;
+  }
+  if (B > 0) {
+    finishSegment(B - 1);
+  }
+  m.havePath = true;
+}
+
+}  // namespace rwtacho::analysis
