@@ -50,6 +50,7 @@ GRID_EFFECTS = {
     "edge_jitter": dict(edge_jitter=0.0005),
     "clock_drift": dict(ppm=300.0),
     "counter_width": dict(bits=4),
+    "freezing_latch": dict(freeze=0.01),
 }
 GRID_SPEEDS = [10.0, 300.0, 1500.0, 3000.0, 6000.0]
 GRID_P = [18, 36]
