@@ -161,11 +161,11 @@ void PulseSlips::compute(const SlipStepSample& s, std::int64_t firstPulse, std::
 
 namespace {
 
-/// The indices of a row's non-zero entries, increasing.
+/// The indices of a row's entries above kNegligibleSlip, increasing.
 void listNonZero(PulseSlips::Row& r) {
   r.nz.clear();
   for (int i = 0; i < static_cast<int>(r.p.size()); ++i) {
-    if (r.p[static_cast<std::size_t>(i)] != 0.0) {
+    if (r.p[static_cast<std::size_t>(i)] > PulseSlips::kNegligibleSlip) {
       r.nz.push_back(i);
     }
   }

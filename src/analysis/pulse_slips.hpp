@@ -35,10 +35,17 @@ class PulseSlips {
   std::size_t work() const { return work_; }
   void resetWork() { work_ = 0; }
 
-  /// A row of slip probabilities, p[delta + H] for delta = -H..H, and where it is not zero.
+  /// The steps read a row only where it exceeds this: a count-only channel convolved in (a
+  /// binomial, a Poisson) leaves every slip some mass, if 1e-100, which would make each row dense.
+  /// Each step then drops at most (2H + 1) kNegligibleSlip from a sample's sum (the previous
+  /// states sum to 1, the emission is at most 1): a relative error of (2H + 1) kNegligibleSlip / S_n
+  /// in the sample's probability S_n (docs/analysis.md "The model"; test
+  /// PulseForward.LatchWithMissedPulsesIsWithinTheTruncationBound).
+  static constexpr double kNegligibleSlip = 1e-30;
+  /// A row of slip probabilities, p[delta + H] for delta = -H..H, and where it is not negligible.
   struct Row {
     std::vector<double> p;
-    std::vector<int> nz;  ///< the indices delta + H with p != 0, increasing
+    std::vector<int> nz;  ///< the indices delta + H with p > kNegligibleSlip, increasing
   };
 
   /// pmf[delta + H], delta = -H..H, floored, for `truePulses` pulses from `firstPulse` on. Valid

@@ -208,7 +208,8 @@ struct LatchLog {
   std::vector<double> offsets;
   std::vector<double> u, speed;
   an::Engine::Impl m;
-  LatchLog(int p, std::int64_t c0, const std::vector<std::int64_t>& counts) {
+  std::unique_ptr<fx::ModelTerm> extra;
+  LatchLog(int p, std::int64_t c0, const std::vector<std::int64_t>& counts, const char* alsoMissedP = nullptr) {
     const std::size_t n = counts.size();
     m = an::test::makeImpl(p, 0.1, n, counts);
     offsets.assign(static_cast<std::size_t>(p), 0.0);
@@ -218,6 +219,11 @@ struct LatchLog {
     }
     EXPECT_EQ(term->setFixed(fx::Params(std::map<std::string, std::string>{{"p", "0.01"}})), "");
     term->contribute(m.slots);
+    if (alsoMissedP != nullptr) {
+      extra = an::makeTerm("missed_pulses");
+      EXPECT_EQ(extra->setFixed(fx::Params(std::map<std::string, std::string>{{"p", alsoMissedP}})), "");
+      extra->contribute(m.slots);
+    }
     an::prepareSlips(m);
   }
   an::Emission em() const { return an::Emission{&m, an::Geometry{&offsets, m.P}, &u, &speed, kFloor}; }
@@ -273,6 +279,41 @@ double workPerSample(int p, std::int64_t c0, const std::vector<std::size_t>& fre
 TEST(PulseForward, LatchAt300RpmEqualsTheDenseAlgorithm) { expectSameAsDense(18, 9); }
 
 TEST(PulseForward, LatchAt1000RpmEqualsTheDenseAlgorithm) { expectSameAsDense(36, 60); }
+
+TEST(PulseForward, LatchWithMissedPulsesIsWithinTheTruncationBound) {
+  // missed pulses (a binomial, non-zero at every slip) convolved into the latch's rows: the steps
+  // drop the entries below kNegligibleSlip; each sample's probability S_n may then be off by at
+  // most (2H + 1) kNegligibleSlip / S_n relative, the log-likelihood by the sum of those
+  LatchLog log(36, 60, latchCounts(60), "0.001");
+  const an::Emission em = log.em();
+  const DenseOut ref = denseForward(log.m, em);
+  std::vector<double> nll(log.m.nSamples), ent(log.m.nSamples);
+  an::ForwardOut fo;
+  fo.nll = &nll;
+  fo.entropy = &ent;
+  log.m.pulseSlips.resetWork();
+  an::runForward(log.m, em, kFloor, fo);
+  const double drop = (2.0 * log.m.deltaHalf + 1.0) * an::PulseSlips::kNegligibleSlip;
+  double bound = 0.0;
+  for (std::size_t i = 0; i < nll.size(); ++i) {
+    const double perSample = drop / std::exp(-ref.nll[i]);
+    EXPECT_LE(std::fabs(nll[i] - ref.nll[i]), perSample + 1e-15 * ref.nll[i]) << "sample " << i;
+    EXPECT_NEAR(ent[i], ref.entropy[i], 1e-12) << "sample " << i;
+    bound += perSample;
+  }
+  EXPECT_LT(bound, 1e-20);  // far below any printed digit
+  EXPECT_LE(std::fabs(fo.logLik - ref.logLik), bound + 1e-14 * std::fabs(ref.logLik));
+  an::runViterbi(log.m, em, kFloor);
+  EXPECT_EQ(log.m.path, denseViterbi(log.m, em));
+  // and the rows stay sparse: the work stays within a small factor of the latch's alone (without
+  // the truncation every row would hold all 2H + 1 slips)
+  const double withMissed = static_cast<double>(log.m.pulseSlips.work());
+  const double latchAlone = work(36, 60, latchCounts(60));
+  EXPECT_LT(withMissed, 3.0 * latchAlone)
+      << "work " << withMissed << " with missed pulses, " << latchAlone << " without";
+  std::cout << "work " << withMissed << " with missed pulses, " << latchAlone << " without; bound " << bound
+            << " nats\n";
+}
 
 TEST(PulseForward, LatchWorkPerSampleDoesNotGrowWithTheCount) {
   // 9 and 360 pulses per sample (300 rpm P 18, 6000 rpm P 36): the window grows 40-fold. A
