@@ -1,0 +1,333 @@
+// The forward pass and Viterbi with a slip channel of scope Sample (src/analysis/pulse_forward.cpp),
+// on logs of the freezing latch at 300 and 1000 rpm: the likelihood, each sample's error and
+// predictive entropy, and the most likely path equal those of the dense algorithm (every state of
+// the window against every slip of the table, written out below as the reference) to the last
+// bit, while the work per sample does not grow with the count.
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <gtest/gtest.h>
+#include <iostream>
+#include <map>
+#include <memory>
+#include <vector>
+
+#include "emission.hpp"
+#include "engine_fixture.hpp"
+#include "rwtacho/analysis/engine.hpp"
+
+namespace an = rwtacho::analysis;
+namespace fx = rwtacho::effects;
+
+namespace {
+
+constexpr double kFloor = 1e-6;
+
+int argmaxOf(const std::vector<double>& v) {
+  int best = 0;
+  for (int i = 1; i < static_cast<int>(v.size()); ++i) {
+    if (v[static_cast<std::size_t>(i)] > v[static_cast<std::size_t>(best)]) {
+      best = i;
+    }
+  }
+  return best;
+}
+
+/// The dense reference: the window of 2W+1 states around the most likely previous state advanced
+/// by the logged count, every previous state above 1e-13 against every slip -H..H of its table,
+/// the emission of every state; the predictive distribution of the logged count over c-H..c+H.
+struct DenseOut {
+  double logLik = 0.0;
+  std::vector<double> nll, entropy;
+  std::vector<std::int64_t> path;
+};
+
+DenseOut denseForward(an::Engine::Impl& m, const an::Emission& em) {
+  DenseOut out;
+  const int H = m.deltaHalf;
+  const int W = m.stateHalf;
+  const int win = 2 * W + 1;
+  const int tw = 2 * H + 1;
+  std::vector<double> prev(win), cur(win), e(win);
+  std::int64_t prevLo = 0;
+  std::size_t sample = 0;
+  for (std::size_t b = 0; b < m.nBoundaries; ++b) {
+    if (m.isReset[b] != 0) {
+      const std::int64_t lo = em.predicted(b) - W;
+      em.row(b, lo, win, cur.data());
+      double s = 0.0;
+      for (double x : cur) {
+        s += x;
+      }
+      for (double& x : cur) {
+        x /= s;
+      }
+      prevLo = lo;
+      prev.swap(cur);
+      continue;
+    }
+    const std::int64_t c = m.countsEff[sample];
+    const double ed = an::expectedDelta(m, c, kFloor);
+    const std::int64_t lo = prevLo + argmaxOf(prev) + c + static_cast<std::int64_t>(std::llround(ed)) - W;
+    em.row(b, lo, win, e.data());
+    const an::SlipStepSample here{sample, m.tB[b], m.countsEff.data()};
+    double sum = 0.0;
+    for (int i = 0; i < win; ++i) {
+      double x = 0.0;
+      for (int j = 0; j < win; ++j) {
+        if (!(prev[j] > 1e-13)) {
+          continue;
+        }
+        const std::int64_t d = (lo + i) - (prevLo + j) - c;  // true pulses c + d
+        if (d < -H || d > H || c + d < 0) {
+          continue;
+        }
+        x += prev[j] * m.pulseSlips.pmf(here, prevLo + j + 1, c + d, kFloor)[d + H];
+      }
+      cur[i] = x * e[i];
+      sum += cur[i];
+    }
+    std::vector<double> ec(3 * tw), pc(tw, 0.0);
+    const std::int64_t eLo = prevLo + c - 2 * H;
+    em.row(b, eLo, 3 * tw, ec.data());
+    double total = 0.0;
+    for (int dc = -H; dc <= H; ++dc) {
+      const std::int64_t cc = c + dc;
+      for (int j = 0; j < win && cc >= 0; ++j) {
+        if (!(prev[j] > 1e-12)) {
+          continue;
+        }
+        for (int dd = -H; dd <= H; ++dd) {
+          const std::int64_t mTrue = cc + dd;
+          const std::int64_t k = prevLo + j + mTrue - eLo;
+          if (mTrue < 0 || k < 0 || k >= 3 * tw) {
+            continue;
+          }
+          pc[dc + H] += prev[j] * m.pulseSlips.pmf(here, prevLo + j + 1, mTrue, kFloor)[dd + H] * ec[k];
+        }
+      }
+      total += pc[dc + H];
+    }
+    double h = 0.0;
+    for (double p : pc) {
+      if (p > 0.0 && total > 0.0) {
+        h -= p / total * std::log(p / total);
+      }
+    }
+    out.entropy.push_back(h);
+    sum = sum > 0.0 ? sum : 1e-300;
+    out.logLik += std::log(sum);
+    out.nll.push_back(-std::log(sum));
+    const double inv = 1.0 / sum;
+    for (double& x : cur) {
+      x *= inv;
+    }
+    prevLo = lo;
+    prev.swap(cur);
+    ++sample;
+  }
+  return out;
+}
+
+/// The dense Viterbi path (the first of equal predecessors wins).
+std::vector<std::int64_t> denseViterbi(an::Engine::Impl& m, const an::Emission& em) {
+  const int H = m.deltaHalf;
+  const int W = m.stateHalf;
+  const int win = 2 * W + 1;
+  std::vector<double> prev(win), cur(win), e(win);
+  std::vector<std::vector<int>> back(m.nBoundaries, std::vector<int>(win, 0));
+  std::vector<std::int64_t> winLo(m.nBoundaries, 0);
+  std::int64_t prevLo = 0;
+  std::size_t sample = 0;
+  for (std::size_t b = 0; b < m.nBoundaries; ++b) {
+    if (m.isReset[b] != 0) {
+      const std::int64_t lo = em.predicted(b) - W;
+      em.row(b, lo, win, prev.data());
+      winLo[b] = prevLo = lo;
+      continue;
+    }
+    const std::int64_t c = m.countsEff[sample];
+    const int best = argmaxOf(prev);
+    const std::int64_t lo =
+        prevLo + best + c + static_cast<std::int64_t>(std::llround(an::expectedDelta(m, c, kFloor))) - W;
+    em.row(b, lo, win, e.data());
+    const an::SlipStepSample here{sample, m.tB[b], m.countsEff.data()};
+    double mx = 0.0;
+    for (int i = 0; i < win; ++i) {
+      double x = 0.0;
+      int arg = best;
+      for (int j = 0; j < win; ++j) {
+        const std::int64_t d = (lo + i) - (prevLo + j) - c;
+        if (!(prev[j] > 1e-24) || d < -H || d > H || c + d < 0) {
+          continue;
+        }
+        const double v = prev[j] * m.pulseSlips.pmf(here, prevLo + j + 1, c + d, kFloor)[d + H];
+        if (v > x) {
+          x = v;
+          arg = j;
+        }
+      }
+      cur[i] = x * e[i];
+      back[b][i] = arg;
+      mx = std::max(mx, cur[i]);
+    }
+    const double inv = 1.0 / mx;
+    for (double& x : cur) {
+      x *= inv;
+    }
+    winLo[b] = prevLo = lo;
+    prev.swap(cur);
+    ++sample;
+  }
+  std::vector<std::int64_t> path(m.nBoundaries);
+  int s = argmaxOf(prev);
+  for (std::size_t b = m.nBoundaries; b-- > 0;) {
+    path[b] = winLo[b] + s;
+    s = b > 0 ? back[b][s] : s;
+  }
+  return path;
+}
+
+/// c0 pulses per sample over n samples, frozen at the samples in `freezes` (0, then the
+/// catch-up of every frozen sample before it).
+std::vector<std::int64_t> latchCounts(std::int64_t c0, std::size_t n, const std::vector<std::size_t>& freezes) {
+  std::vector<std::int64_t> counts(n, c0);
+  for (std::size_t f : freezes) {
+    counts[f + 1] += counts[f];
+    counts[f] = 0;
+  }
+  return counts;
+}
+
+/// 200 samples frozen at 40 and 110 and twice in a row at 160 and 161: a freeze in 50 samples.
+std::vector<std::int64_t> latchCounts(std::int64_t c0) { return latchCounts(c0, 200, {40, 110, 160, 161}); }
+
+/// A latch log with these counts, and the true trajectory they were counted from.
+struct LatchLog {
+  std::unique_ptr<fx::ModelTerm> term = an::makeTerm("freezing_latch");
+  std::vector<double> offsets;
+  std::vector<double> u, speed;
+  an::Engine::Impl m;
+  std::unique_ptr<fx::ModelTerm> extra;
+  LatchLog(int p, std::int64_t c0, const std::vector<std::int64_t>& counts, const char* alsoMissedP = nullptr) {
+    const std::size_t n = counts.size();
+    m = an::test::makeImpl(p, 0.1, n, counts);
+    offsets.assign(static_cast<std::size_t>(p), 0.0);
+    for (std::size_t b = 0; b <= n; ++b) {
+      u.push_back(0.37 + static_cast<double>(c0) * static_cast<double>(b));
+      speed.push_back(static_cast<double>(c0) / 0.1);
+    }
+    EXPECT_EQ(term->setFixed(fx::Params(std::map<std::string, std::string>{{"p", "0.01"}})), "");
+    term->contribute(m.slots);
+    if (alsoMissedP != nullptr) {
+      extra = an::makeTerm("missed_pulses");
+      EXPECT_EQ(extra->setFixed(fx::Params(std::map<std::string, std::string>{{"p", alsoMissedP}})), "");
+      extra->contribute(m.slots);
+    }
+    an::prepareSlips(m);
+  }
+  an::Emission em() const { return an::Emission{&m, an::Geometry{&offsets, m.P}, &u, &speed, kFloor}; }
+};
+
+void expectSameAsDense(int p, std::int64_t c0) {
+  LatchLog log(p, c0, latchCounts(c0));
+  ASSERT_TRUE(log.m.pulseSlips.active());
+  ASSERT_GE(log.m.stateHalf, 2 * c0);  // the window holds the catch-up of a run of two
+  const an::Emission em = log.em();
+  const DenseOut ref = denseForward(log.m, em);
+  std::vector<double> nll(log.m.nSamples), ent(log.m.nSamples);
+  an::ForwardOut fo;
+  fo.nll = &nll;
+  fo.entropy = &ent;
+  an::runForward(log.m, em, kFloor, fo);
+  EXPECT_EQ(fo.logLik, ref.logLik);
+  for (std::size_t i = 0; i < nll.size(); ++i) {
+    EXPECT_EQ(nll[i], ref.nll[i]) << "sample " << i;
+    EXPECT_EQ(ent[i], ref.entropy[i]) << "sample " << i;
+  }
+  // the freezes are explained by the latch, not by the floor
+  EXPECT_GT(fo.logLik, 5.0 * std::log(0.01) - 1.0);
+  an::runViterbi(log.m, em, kFloor);
+  EXPECT_EQ(log.m.path, denseViterbi(log.m, em));
+  for (std::size_t b = 0; b < log.m.nBoundaries; ++b) {
+    EXPECT_EQ(log.m.path[b], static_cast<std::int64_t>(std::floor(log.u[b]))) << "boundary " << b;
+  }
+}
+
+/// The forward pass's work on a latch log (PulseSlips::work()).
+double work(int p, std::int64_t c0, const std::vector<std::int64_t>& counts) {
+  LatchLog log(p, c0, counts);
+  const an::Emission em = log.em();
+  an::ForwardOut fo;
+  log.m.pulseSlips.resetWork();
+  an::runForward(log.m, em, kFloor, fo);
+  return static_cast<double>(log.m.pulseSlips.work());
+}
+
+/// The work of a sample, past the first boundary's (every state of the window carries the
+/// emission floor there): 200 more samples with `freezes` in them.
+double workPerSample(int p, std::int64_t c0, const std::vector<std::size_t>& freezes) {
+  std::vector<std::size_t> longer = freezes;
+  for (std::size_t f : freezes) {
+    longer.push_back(f + 200);
+  }
+  return (work(p, c0, latchCounts(c0, 400, longer)) - work(p, c0, latchCounts(c0, 200, freezes))) / 200.0;
+}
+
+}  // namespace
+
+TEST(PulseForward, LatchAt300RpmEqualsTheDenseAlgorithm) { expectSameAsDense(18, 9); }
+
+TEST(PulseForward, LatchAt1000RpmEqualsTheDenseAlgorithm) { expectSameAsDense(36, 60); }
+
+TEST(PulseForward, LatchWithMissedPulsesIsWithinTheTruncationBound) {
+  // missed pulses (a binomial, non-zero at every slip) convolved into the latch's rows: the steps
+  // drop the entries below kNegligibleSlip; each sample's probability S_n may then be off by at
+  // most (2H + 1) kNegligibleSlip / S_n relative, the log-likelihood by the sum of those
+  LatchLog log(36, 60, latchCounts(60), "0.001");
+  const an::Emission em = log.em();
+  const DenseOut ref = denseForward(log.m, em);
+  std::vector<double> nll(log.m.nSamples), ent(log.m.nSamples);
+  an::ForwardOut fo;
+  fo.nll = &nll;
+  fo.entropy = &ent;
+  log.m.pulseSlips.resetWork();
+  an::runForward(log.m, em, kFloor, fo);
+  const double drop = (2.0 * log.m.deltaHalf + 1.0) * an::PulseSlips::kNegligibleSlip;
+  double bound = 0.0;
+  for (std::size_t i = 0; i < nll.size(); ++i) {
+    const double perSample = drop / std::exp(-ref.nll[i]);
+    EXPECT_LE(std::fabs(nll[i] - ref.nll[i]), perSample + 1e-15 * ref.nll[i]) << "sample " << i;
+    EXPECT_NEAR(ent[i], ref.entropy[i], 1e-12) << "sample " << i;
+    bound += perSample;
+  }
+  EXPECT_LT(bound, 1e-20);  // far below any printed digit
+  EXPECT_LE(std::fabs(fo.logLik - ref.logLik), bound + 1e-14 * std::fabs(ref.logLik));
+  an::runViterbi(log.m, em, kFloor);
+  EXPECT_EQ(log.m.path, denseViterbi(log.m, em));
+  // and the rows stay sparse: the work stays within a small factor of the latch's alone (without
+  // the truncation every row would hold all 2H + 1 slips)
+  const double withMissed = static_cast<double>(log.m.pulseSlips.work());
+  const double latchAlone = work(36, 60, latchCounts(60));
+  EXPECT_LT(withMissed, 3.0 * latchAlone)
+      << "work " << withMissed << " with missed pulses, " << latchAlone << " without";
+  std::cout << "work " << withMissed << " with missed pulses, " << latchAlone << " without; bound " << bound
+            << " nats\n";
+}
+
+TEST(PulseForward, LatchWorkPerSampleDoesNotGrowWithTheCount) {
+  // 9 and 360 pulses per sample (300 rpm P 18, 6000 rpm P 36): the window grows 40-fold. A
+  // sample the latch did not freeze costs the same at both (its row: no slip and the floor's
+  // few); a freeze costs in proportion to the count (the emission floor leaves every true count
+  // of the frozen sample some weight, about 1e-6 each), so at the generator's p = 0.01 the work
+  // per sample stays within a small factor
+  const double slow = workPerSample(18, 9, {});
+  const double fast = workPerSample(36, 360, {});
+  EXPECT_EQ(fast, slow);
+  const double slowLatch = workPerSample(18, 9, {50, 150});
+  const double fastLatch = workPerSample(36, 360, {50, 150});
+  EXPECT_LT(fastLatch, 5.0 * slowLatch) << "work per sample " << slowLatch << " at 9 pulses, " << fastLatch
+                                        << " at 360";
+  std::cout << "work per sample: " << slow << " at 9 and 360 pulses without a freeze; with one in 100, " << slowLatch
+            << " at 9 and " << fastLatch << " at 360\n";
+}
