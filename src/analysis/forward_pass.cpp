@@ -6,6 +6,7 @@
 #include "engine_impl.hpp"
 #include "forward_thresholds.hpp"
 #include "pulse_forward.hpp"
+#include "viterbi_backtrack.hpp"
 
 namespace rwtacho::analysis {
 
@@ -251,15 +252,7 @@ void runViterbi(Engine::Impl& m, const Emission& em, double slipFloor) {
   std::size_t segStart = 0;
   const bool uniform = m.slots.slips.empty();
   const double* t0 = uniform ? slipPmf(m, 0, slipFloor) : nullptr;
-  auto finishSegment = [&](std::size_t endB) {
-    int s = argmaxOf(prev);
-    for (std::size_t b = endB + 1; b-- > segStart;) {
-      m.path[b] = m.winLo[b] + s;
-      if (b > segStart) {
-        s = m.back[b * static_cast<std::size_t>(win) + static_cast<std::size_t>(s)];
-      }
-    }
-  };
+  auto finishSegment = [&](std::size_t endB) { backtrackSegment(m, win, segStart, endB, argmaxOf(prev)); };
   for (std::size_t b = 0; b < B; ++b) {
     if (m.isReset[b] != 0) {
       if (b > 0) {

@@ -17,6 +17,7 @@
 
 #include "emission.hpp"
 #include "forward_thresholds.hpp"
+#include "viterbi_backtrack.hpp"
 
 namespace rwtacho::analysis {
 
@@ -196,15 +197,7 @@ void runViterbiByPulse(Engine::Impl& m, const Emission& em, double slipFloor) {
   std::int64_t prevLo = 0;
   std::size_t sample = 0;
   std::size_t segStart = 0;
-  auto finishSegment = [&](std::size_t endB) {
-    int s = argmaxIn(prev, pr);
-    for (std::size_t b = endB + 1; b-- > segStart;) {
-      m.path[b] = m.winLo[b] + s;
-      if (b > segStart) {
-        s = m.back[b * static_cast<std::size_t>(win) + static_cast<std::size_t>(s)];
-      }
-    }
-  };
+  auto finishSegment = [&](std::size_t endB) { backtrackSegment(m, win, segStart, endB, argmaxIn(prev, pr)); };
   for (std::size_t b = 0; b < B; ++b) {
     if (m.isReset[b] != 0) {
       if (b > 0) {
