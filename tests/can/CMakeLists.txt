@@ -24,6 +24,16 @@ target_compile_definitions(can_tests PRIVATE RWTACHO_DBC_PATH="${PROJECT_SOURCE_
 rwtacho_host_target(can_tests)
 gtest_discover_tests(can_tests TEST_PREFIX "can." DISCOVERY_MODE PRE_TEST PROPERTIES LABELS "can" TIMEOUT 30)
 
+# VM test 14's bus made here (bus_bench.hpp), and whether that test's configuration (its speeds,
+# TICKS, TS) lets the analysis name nonuniformity with strong evidence at any phase
+add_executable(can_bus_bench bus_bench_main.cpp)
+target_link_libraries(can_bus_bench PRIVATE rwtacho_can)
+rwtacho_host_target(can_bus_bench)
+add_test(NAME can.vm14_evidence
+         COMMAND /bin/bash ${CMAKE_CURRENT_SOURCE_DIR}/check_vm14_evidence.sh $<TARGET_FILE:rwtacho>
+                 $<TARGET_FILE:can_bus_bench> ${PROJECT_SOURCE_DIR}/tests/vm/14_telemetry_grid.sh)
+set_tests_properties(can.vm14_evidence PROPERTIES LABELS "can" TIMEOUT 120)
+
 add_executable(can_vectors can_vectors.cpp)
 target_link_libraries(can_vectors PRIVATE rwtacho_can)
 rwtacho_host_target(can_vectors)

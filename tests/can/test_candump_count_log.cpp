@@ -1,9 +1,11 @@
 // A recorded bus log decoded into the count-log contract; losses counted, bad input named.
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <gtest/gtest.h>
 #include <string>
 
+#include "bus_bench.hpp"
 #include "rwtacho/can/candump_count_log.hpp"
 #include "rwtacho/can/candump_log.hpp"
 #include "rwtacho/can/signal_codec.hpp"
@@ -13,6 +15,7 @@
 
 using namespace rwtacho;
 using namespace rwtacho::can;
+using rwtacho::can::test::BusBench;
 
 namespace {
 std::string configLine(std::uint32_t p, std::uint32_t tsUs, std::uint64_t ts) {
@@ -266,4 +269,58 @@ TEST(CandumpCountLog, ARecordingCutAtAnyByteReadsUpToItsLastCompleteLine) {
     cutRead += midLine && !lastParses ? 1U : 0U;
   }
   EXPECT_GT(cutRead, 100U);  // most cut points read (a whole set complete before them)
+}
+
+// VM test 14's bus at 611 rpm (tests/can/bus_bench.hpp: an edge timeline of its own, a node whose
+// clock estimate wanders, so 10-25 boundaries a log fall off the decoder's line, as in CI's log of
+// 15) with one set lost on the bus (a gap). Every decoded count must be exactly the pulses between
+// the decoded sample's boundaries as a reader of the count log takes them: from the previous row's
+// t where the log is contiguous (a step of at most 1.5 Ts), else from t - Ts; t on the wheel's
+// clock through the line the decoder reports (can_wheel_clock_offset_us at the first row's
+// start, can_wheel_clock_rate_ppm). Within 1.5 us of an edge the line's rounding decides: such a
+// row is counted apart, not checked.
+TEST(CandumpCountLog, EveryDecodedCountIsThePulsesBetweenItsBoundariesAsAReaderTakesThem) {
+  std::size_t rows = 0, wrong = 0, moved = 0, ambiguous = 0;
+  for (std::uint32_t run = 1; run <= 6U; ++run) {
+    BusBench b;
+    b.seed = run;
+    b.firstEdgeUs = 517.0 * run;
+    const std::string text = b.log(1800, 900);
+    io::CountLog log;
+    ASSERT_EQ(countLogFromCandump(text, "bus_611.log", log), "");
+    ASSERT_EQ(log.metadata["can_boundaries"], "grid");
+    const double offsetUs = std::stod(log.metadata["can_wheel_clock_offset_us"]);
+    const double ratePpm = std::stod(log.metadata["can_wheel_clock_rate_ppm"]);
+    moved += std::stoul(log.metadata["can_boundaries_off_line"]);
+    // the first instant the line was fitted through: the first set's tick (all of them known)
+    const double x0 = 1.0 * BusBench::kTsUs;
+    auto wheelAt = [&](double tSec) {
+      const double tick = tSec * 1e6;
+      // the line is modulo 2^24 us: unwrapped near the bench's own clock there
+      const double near = static_cast<double>(b.wheelMinusNode) + tick;
+      double w = tick + offsetUs + ratePpm * 1e-6 * (tick - x0);
+      w += std::round((near - w) / 16777216.0) * 16777216.0;
+      return w;
+    };
+    for (std::size_t i = 0; i < log.size(); ++i) {
+      const bool contiguous = i > 0 && log.t[i] - log.t[i - 1] <= 1.5 * 0.02;
+      const double from = contiguous ? log.t[i - 1] : log.t[i] - 0.02;
+      const double w0 = wheelAt(from), w1 = wheelAt(log.t[i]);
+      const std::int64_t truth = b.beforeReal(w1) - b.beforeReal(w0);
+      if (b.beforeReal(w1 - 1.5) != b.beforeReal(w1 + 1.5) || b.beforeReal(w0 - 1.5) != b.beforeReal(w0 + 1.5)) {
+        ++ambiguous;
+        continue;
+      }
+      ++rows;
+      if (log.count[i] != truth) {
+        ++wrong;
+        ADD_FAILURE() << "run " << run << ", row " << i << " t " << log.t[i] << ": count " << log.count[i]
+                      << ", pulses between its boundaries " << truth;
+      }
+    }
+  }
+  EXPECT_EQ(wrong, 0U);
+  EXPECT_GE(rows, 6U * 1760U);
+  EXPECT_GE(moved, 30U) << "the bench: boundaries off the line";
+  EXPECT_LE(ambiguous, 30U) << "the bench: about 1 boundary in 900 within 1.5 us of an edge";
 }

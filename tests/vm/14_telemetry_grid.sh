@@ -1,5 +1,5 @@
 # The flight node's own telemetry as the analysis input (the last clause of issue 9's end-to-end
-# test), and the wheel's own frames as a capture of the tacho: two wheels, 611 and 437 rpm
+# test), and the wheel's own frames as a capture of the tacho: two wheels, 613 and 437 rpm
 # (P = 18, theta_e = 1 deg, with edge events), each on its own vcan with its own flight node
 # (Ts = 0.02 s) and the real candump -L recording the bus; both pairs at once, so two speeds cost
 # one run. The counter frames go every 10 ms: the counts are made exact from the edges' own
@@ -13,16 +13,23 @@
 # itself, so a failing check can be replayed from what the bus carried). 1 800 ticks: the analysis prefers 17 fitted pulse
 # offsets to one jitter sigma from about 1 300 exact counts on (docs/can-bench.md), and a loaded
 # machine leaves some counts not exact; neither speed makes a sample a whole number of revolutions.
-# At 611 rpm, also:
+# 613 rpm, not 611: at 611 rpm a 20 ms sample holds 3.666 pulses and three of them 10.998, so the
+# boundaries' phase against the pulses drifts 1.2 pulse spacings in 1 800 ticks, and how much of
+# the misplacement a log shows (so whether BIC prefers the 17 offsets to one jitter sigma, which
+# costs 16 ln N less) was left to the run's phase: a CI log of 1 792 exact counts named
+# sampling_jitter first by 7.9 of delta BIC. At 613 rpm three samples hold 11.034 pulses: the phase
+# sweeps 20 spacings, and 437 rpm's eight samples (20.976 pulses) 5.4; tests/can/
+# check_vm14_evidence.sh checks both speeds of this file at phases where 611 rpm fell short.
+# At 613 rpm, also:
 #  - the wheel's frames (WHEEL_COUNTER, WHEEL_EDGES: the wheel-clock time of every counted edge)
 #    decoded with `rwtacho record --decode --wheel` into a count log sampled every 5 ms of the
-#    wheel's clock (the host decodes the raw log again), for tests/vm/host/12_analyze_wheel.sh (611 rpm, not 600: at 600 rpm a 5 ms grid
+#    wheel's clock (the host decodes the raw log again), for tests/vm/host/12_analyze_wheel.sh (613 rpm, not 600: at 600 rpm a 5 ms grid
 #    holds exactly 20 samples per revolution, and a pattern that repeats with the grid is a
 #    once-per-revolution speed ripple to any analysis);
 #  - the node runs the calibrated capture estimator (rwtacho fsw --estimator calibrated: the edge
 #    events through the capture path, the wheel's clock as the capture timer; issue 11): its
 #    telemetry must say the capture estimate is in force, the pattern learned, and the estimate
-#    within the bound it claims of the wheel's 611 rpm.
+#    within the bound it claims of the wheel's 613 rpm.
 set -e
 . "$(dirname "$0")/lib.inc"
 TICKS=1800
@@ -31,15 +38,15 @@ dur=$(awk -v n=$TICKS -v t=$TS 'BEGIN { print n * t }')
 # Both pairs for $TICKS ticks, recorded.
 run_pairs() {
   dumps="" wheels="" nodes=""
-  for pair in vcan2:611:21 vcan3:437:22; do
+  for pair in vcan2:613:21 vcan3:437:22; do
     ifc=${pair%%:*}; rest=${pair#*:}; prpm=${rest%%:*}; seed=${rest#*:}
     ip link add dev "$ifc" type vcan 2>/dev/null || true
     ip link set up "$ifc"
-    # the telemetry (ids 0x2xx), with a receive buffer for a stall of seconds (-r); at 611 rpm also
+    # the telemetry (ids 0x2xx), with a receive buffer for a stall of seconds (-r); at 613 rpm also
     # the wheel's counter and edge frames for the first 13 s
     candump -r 4194304 -L "$ifc",200:700 >bus_$prpm.log 2>candump_$prpm.err &
     dumps="$dumps $!"
-    if [ $prpm = 611 ]; then
+    if [ $prpm = 613 ]; then
       timeout 13 candump -r 4194304 -L "$ifc",101:7FF,121:7FF >wheel_bus.log 2>/dev/null &
       wheeldump=$!
     fi
@@ -47,7 +54,7 @@ run_pairs() {
       --counter-period-us 10000 --duration 600 2>wheel_$prpm.err &
     wheels="$wheels $!"
   done
-  for pair in vcan2:611:calibrated vcan3:437:moving_average; do
+  for pair in vcan2:613:calibrated vcan3:437:moving_average; do
     ifc=${pair%%:*}; rest=${pair#*:}; prpm=${rest%%:*}; est=${rest#*:}
     # the band is not what this test checks: the tick-timing bound is the largest the core takes
     rwtacho fsw --can "$ifc" --pulses-per-rev 18 --ts $TS --window 8 --theta-e 1 --max-rpm 6000 --estimator $est \
@@ -59,7 +66,7 @@ run_pairs() {
   stop $wheels
   # candump may lag seconds behind on a starved VM (its 4 MB socket buffer holds the rest): it is
   # stopped only once its log holds every set the node sent (at most 60 s more)
-  for prpm in 611 437; do
+  for prpm in 613 437; do
     sent=$(kv fsw_$prpm.txt telemetry_sets_sent) i=0
     until [ "$(grep -c ' 202#' bus_$prpm.log)" -ge "${sent:-0}" ] || [ $i -ge 120 ]; do i=$((i + 1)); sleep 0.5; done
     [ $i = 0 ] || echo "$prpm rpm: candump caught up after about $((i / 2)) s"
@@ -74,7 +81,7 @@ starved() { sed -n 's/.* \([0-9]*\) timer periods, \([0-9]*\) of them passed whi
 # failure, here or in a host check, replays there); short: the speeds with under 1 500 exact counts.
 decode_all() {
   short=""
-  for rpm in 611 437; do
+  for rpm in 613 437; do
     echo "wheel $rpm: $(cat wheel_$rpm.err)"
     echo "fsw $rpm: $(tr '\n' ' ' <fsw_$rpm.txt)"
     print_raw bus_$rpm.log bus_$rpm.log
@@ -103,12 +110,12 @@ for s in $short; do
   fi
 done
 for s in $short; do fail "${s%%:*} rpm: only ${s#*:} exact counts"; done
-# the capture node (611 rpm): columns 3 avg_rpm, 4 status, 8 est_rpm, 9 est_uncertainty (pulses
+# the capture node (613 rpm): columns 3 avg_rpm, 4 status, 8 est_rpm, 9 est_uncertainty (pulses
 # per period); status bit 22 the capture estimate in force, bit 25 the pattern learned. Decoded
 # as received: every sample the node sent.
-[ "$(kv fsw_611.txt edges_queued)" -gt 0 ] || fail "the capture path got no edges"
-rwtacho record --decode bus_611.log --boundaries received --out cal.csv || fail "decoding the capture node's telemetry"
-awk -F, -v rpm=611 -v p=18 -v ts=$TS '/^[0-9]/ { n++; st = $4 + 0; row[n] = $0; est[n] = $8; unc[n] = $9
+[ "$(kv fsw_613.txt edges_queued)" -gt 0 ] || fail "the capture path got no edges"
+rwtacho record --decode bus_613.log --boundaries received --out cal.csv || fail "decoding the capture node's telemetry"
+awk -F, -v rpm=613 -v p=18 -v ts=$TS '/^[0-9]/ { n++; st = $4 + 0; row[n] = $0; est[n] = $8; unc[n] = $9
     cap[n] = int(st / 4194304) % 2; learned[n] = int(st / 33554432) % 2 }
   END { for (i = int(n / 2) + 1; i <= n; i++) { checked++; claim = unc[i] * 60 / (p * ts); d = est[i] - rpm; if (d < 0) d = -d
       worst = d > worst ? d : worst; if (!cap[i] || !learned[i] || d > claim) { print "not held: " row[i]; miss++ } }

@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # Host check after the VM: rwtacho analyze on the count log decoded here from the raw candump of
-# the wheel's own frames (tests/vm/14_telemetry_grid.sh: 611 rpm, theta_e = 1 deg, 5 ms samples
+# the wheel's own frames (tests/vm/14_telemetry_grid.sh: 613 rpm, theta_e = 1 deg, 5 ms samples
 # of the wheel's clock) must name nonuniformity first.
 # Usage: 12_analyze_wheel.sh FILES_DIR BUILD_DIR
 set -euo pipefail
