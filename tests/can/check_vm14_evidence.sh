@@ -26,9 +26,11 @@ trap 'rm -rf "$tmp"' EXIT
 bad=0
 for rpm in $speeds; do
   # PHASE:SEED: the first edge's phase against the ticks (us; a pulse spacing is 5.46 ms at 611 rpm)
-  # and the seed of the wheel's and node's timing; 2068:4 is one of the logs where 611 rpm gave
-  # sampling_jitter within 10 of nonuniformity (829.94 against 839.75)
-  for point in 2068:4 4136:8; do
+  # and the seed of the wheel's and node's timing: three of the 5 in 70 logs where 611 rpm fell
+  # short (3780:10: sampling_jitter first, as in CI, on a log of 1 789 exact counts, 16 boundaries
+  # off the line; 2068:4: sampling_jitter within 10 of nonuniformity, 829.94 against 839.75;
+  # 4136:8: the paper model's speed locked on the 11/3 alias, 611.16 rpm, NOT explained)
+  for point in 3780:10 2068:4 4136:8; do
     phase=${point%%:*} seed=${point#*:}
     "$bench" "$rpm" "$ticks" "$phase" "$seed" >"$tmp/bus.log"
     "$rwtacho" record --decode "$tmp/bus.log" --out "$tmp/grid.csv" >/dev/null
