@@ -42,6 +42,21 @@ struct Emission {
     return g.index((*u)[b]);
   }
 
+  /// The standard deviation of boundary b's spread, pulse spacings (0: sharp, or an edge filter
+  /// decides the count): what row() spreads the boundary by.
+  double spread(std::size_t b) const {
+    if (filtered()) {
+      return 0.0;
+    }
+    const double sigT2 =
+        m->slots.coherentJitterSec * m->slots.coherentJitterSec + m->slots.edgeJitterSec * m->slots.edgeJitterSec;
+    if (!(sigT2 > 0.0 || annealSigma > 0.0)) {
+      return 0.0;
+    }
+    const double sigModel = std::sqrt(sigT2) * std::fabs((*speed)[b]);
+    return std::sqrt(sigModel * sigModel + annealSigma * annealSigma);
+  }
+
   /// An upper bound on every e[i] of row(b): the floor, or the most a single bin between two
   /// neighbouring pulses can hold when the whole boundary is spread (a normal of sigma sig puts at
   /// most erf(w / (2 sqrt 2 sig)) into an interval of width w: the widest bin, centred), or with

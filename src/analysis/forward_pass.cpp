@@ -14,6 +14,8 @@ namespace {
 // runForward()'s early stop of a pass that cannot win: a margin (relative to the target) far above
 // the rounding of the sums, so the bound never stops a pass that would have won
 constexpr double kAbandonMargin = 1e-9;
+// the noise floor's range of counts: this many standard deviations of a spread boundary (entropyReach)
+constexpr double kEntropySpreadSd = 10.0;
 }  // namespace
 
 namespace {
@@ -62,6 +64,19 @@ double logTransitionBound(Engine::Impl& m, std::size_t B, bool uniform, const do
     maxSum = std::max(maxSum, sum);
   }
   return std::log(maxSum);
+}
+
+// The noise floor's range of logged counts about the logged one: the slips' reach H, or
+// kEntropySpreadSd standard deviations of the boundary's spread (pulse spacings) when that is
+// wider. A count is the difference of two boundaries' pulse indices; the earlier one is pinned by
+// the counts before it, so the count spreads as the later boundary does, and two draws of it lie
+// more than 10 sd apart (sd sqrt 2 sig) with probability 2 Phi(-10 / sqrt 2) = 1.5e-12: the mass the
+// range leaves out, on average over the logged count. With a boundary spread of at most H / 10
+// spacings the range is H, as it always was.
+static int entropyReach(const Emission& em, std::size_t b, int H) {
+  const double sig = em.spread(b);
+  const double reach = std::ceil(kEntropySpreadSd * sig);
+  return reach > static_cast<double>(H) && reach < 1e6 ? static_cast<int>(reach) : H;
 }
 
 // The forward algorithm over A_b, windowed: the states lo..lo+2H around the most likely
@@ -152,43 +167,49 @@ void runForward(Engine::Impl& m, const Emission& em, double slipFloor, ForwardOu
       sum += cur[static_cast<std::size_t>(i)];
     }
     if (out.entropy != nullptr) {
-      // the predictive distribution of the logged count, p(c') for c' near c, and its entropy
+      // the predictive distribution of the logged count, p(c') for c' near c, and its entropy: c'
+      // in [c - R, c + R], R the slips' reach H, or kEntropySpreadSd standard deviations of a
+      // spread boundary when that is wider (a jitter of several pulse spacings spreads the count
+      // over more than the slips reach; see entropyReach())
+      const int R = entropyReach(em, b, H);
+      const auto nc = static_cast<std::size_t>(2 * R + 1);
       double total = 0.0;
-      std::vector<double> pc(static_cast<std::size_t>(tw), 0.0);
-      std::vector<double> ec(static_cast<std::size_t>(3 * tw), 0.0);
-      const std::int64_t eLo = prevLo + c - 2 * H;
-      em.row(b, eLo, 3 * tw, ec.data());
+      std::vector<double> pc(nc, 0.0);
+      std::vector<double> ec(R == H ? static_cast<std::size_t>(3 * tw) : static_cast<std::size_t>(win + 2 * R + 2 * H),
+                             0.0);
+      const std::int64_t eLo = prevLo + c - R - H;
+      em.row(b, eLo, static_cast<int>(ec.size()), ec.data());
       // The same sum, factored: with slips that depend on the count alone the weight of a true
-      // count mTrue, q(mTrue) = sum_j prev[j] ec[j + mTrue - c + 2H], is shared by every logged
+      // count mTrue, q(mTrue) = sum_j prev[j] ec[j + mTrue - c + R + H], is shared by every logged
       // count c' = mTrue - delta, so p(c') = sum_mTrue q(mTrue) pmf_mTrue(mTrue - c') costs
-      // (4H + 1) (win + 2H + 1) products instead of (2H + 1)^2 win (the same terms; only the order
-      // of the roundings differs)
-      std::vector<double> q(static_cast<std::size_t>(4 * H + 1), 0.0);  // mTrue = c - 2H + i
+      // (2R + 2H + 1) (win + 2H + 1) products instead of (2H + 1)(2R + 1) win (the same terms;
+      // only the order of the roundings differs)
+      std::vector<double> q(static_cast<std::size_t>(2 * R + 2 * H + 1), 0.0);  // mTrue = c - R - H + i
       for (int j = 0; j < win; ++j) {
         const double pj = prev[static_cast<std::size_t>(j)];
         if (pj <= kEntropyPrune) {
           continue;
         }
-        for (int i = 0; i <= 4 * H; ++i) {
+        for (int i = 0; i <= 2 * R + 2 * H; ++i) {
           q[static_cast<std::size_t>(i)] += pj * ec[static_cast<std::size_t>(j + i)];
         }
       }
-      for (int i = 0; i <= 4 * H; ++i) {
-        const std::int64_t mTrue = c - 2 * H + i;
+      for (int i = 0; i <= 2 * R + 2 * H; ++i) {
+        const std::int64_t mTrue = c - R - H + i;
         const double qi = q[static_cast<std::size_t>(i)];
         if (mTrue < 0 || qi == 0.0) {
           continue;
         }
         const double* t = uniform ? t0 : slipPmf(m, mTrue, slipFloor);
-        // c' = mTrue - dd in [c - H, c + H]: dd in [mTrue - c - H, mTrue - c + H] within [-H, H]
-        const int ddLo = std::max(-H, static_cast<int>(mTrue - c) - H);
-        const int ddHi = std::min(H, static_cast<int>(mTrue - c) + H);
+        // c' = mTrue - dd in [c - R, c + R]: dd in [mTrue - c - R, mTrue - c + R] within [-H, H]
+        const int ddLo = std::max(-H, static_cast<int>(mTrue - c) - R);
+        const int ddHi = std::min(H, static_cast<int>(mTrue - c) + R);
         for (int dd = ddLo; dd <= ddHi; ++dd) {
           const std::int64_t cc = mTrue - dd;
           if (cc < 0) {
             continue;
           }
-          pc[static_cast<std::size_t>(cc - c + H)] += qi * t[dd + H];
+          pc[static_cast<std::size_t>(cc - c + R)] += qi * t[dd + H];
         }
       }
       for (double p : pc) {

@@ -29,11 +29,18 @@ bool DeadTimeFilter::accept(const EdgeFilterContext& c, std::vector<std::int64_t
                             std::vector<std::int64_t>& before, std::int64_t& base) const {
   const PulseGeometry& g = c.pulses;
   const double tau = tau_;
+  timed_ = 0;
   before.assign(c.boundaries, 0);
   // the shortest distance between neighbouring pulses, in spacings (for the fast path below)
   double minGap = std::numeric_limits<double>::infinity();
   for (int k = 0; k < g.P; ++k) {
     minGap = std::min(minGap, g.pos(k + 1) - g.pos(k));
+  }
+  // every pulse one spacing after the last (no offsets): the accepted ones of a sample are a
+  // progression once the first is known (the jump below)
+  bool evenPulses = true;
+  for (int k = 0; k < g.P; ++k) {
+    evenPulses = evenPulses && (*g.d)[static_cast<std::size_t>(k)] == 0.0;
   }
   std::int64_t acceptedCount = 0;  // accepted edges so far (index of the last one = count - 1)
   // Which pulses a dead time accepts depends on when the last one before the log was accepted
@@ -79,20 +86,79 @@ bool DeadTimeFilter::accept(const EdgeFilterContext& c, std::vector<std::int64_t
           }
           lastT = t0 + (g.pos(last) - u0) / (u1 - u0) * (t1 - t0);
         }
-        // pulse by pulse: pos(j) with j mod P kept incrementally (no division per pulse)
-        std::int64_t k = j % g.P;
-        k += k < 0 ? g.P : 0;
-        const double* offs = g.d->data();
-        for (double pj = static_cast<double>(j) + offs[k]; pj <= u1;) {
-          const double te = t0 + (pj - u0) / (u1 - u0) * (t1 - t0);
-          if (te - lastT >= tau) {
-            lastT = te;
-            accepted.push_back(j);
+        // from one accepted pulse to the next. Exact: the time of pulse j, te(j) = t0 + (pos(j) -
+        // u0) / (u1 - u0) (t1 - t0), is nondecreasing in j when the pulse positions are increasing (minGap >
+        // 0; every rounding step is monotone), so whether a pulse passes, te(j) - lastT >= tau, is
+        // false up to the first pulse that passes and true after: that pulse is found from an
+        // estimate (where lastT + tau falls) and checked against both neighbours, the same pulse as
+        // timing each one in turn. The pulses timed: about two per accepted one, not every pulse
+        // (at 3600 pulses/s and a dead time of k spacings, a k-th of them; issue 13), and with evenly
+        // spaced pulses a few per sample.
+        const auto teOf = [&](double pj) { return t0 + (pj - u0) / (u1 - u0) * (t1 - t0); };
+        const auto passes = [&](std::int64_t jj) {
+          ++timed_;
+          return teOf(g.pos(jj)) - lastT >= tau;
+        };
+        if (minGap > 0.0) {
+          const double uPerSec = (u1 - u0) / (t1 - t0);
+          while (g.pos(j) <= u1) {
+            // the estimate: the first pulse after where lastT + tau falls (the sample's end at most)
+            const double uStar = u0 + (lastT + tau - t0) * uPerSec;
+            std::int64_t jn = std::max(j, (uStar < u1 ? g.index(uStar) : g.index(u1)) + 1);
+            if (jn > j && passes(jn - 1)) {
+              do {
+                --jn;
+              } while (jn > j && passes(jn - 1));
+            } else {
+              while (g.pos(jn) <= u1 && !passes(jn)) {
+                ++jn;
+              }
+            }
+            if (!(g.pos(jn) <= u1)) {
+              j = jn;  // no pulse left in the sample passes: jn is the first one after it
+              break;
+            }
+            lastT = teOf(g.pos(jn));
+            accepted.push_back(jn);
             ++acceptedCount;
+            if (evenPulses) {
+              // evenly spaced pulses, s seconds apart in this sample: after jn the filter keeps
+              // every m-th pulse, m = ceil(tau / s), when m s and (m - 1) s are clear of tau by
+              // the fast path's margins (far above the rounding of te and of the differences)
+              const double s = (t1 - t0) / (u1 - u0);
+              const double mReal = std::ceil(tau / s);
+              const double gapClear = tau * kDebounceFastMargin + kDebounceFastMarginSec;
+              if (mReal >= 1.0 && mReal < 1e9 && mReal * s > tau + gapClear && (mReal - 1.0) * s < tau - gapClear) {
+                const auto step = static_cast<std::int64_t>(mReal);
+                const std::int64_t n = std::max<std::int64_t>(0, (g.index(u1) - jn) / step);
+                for (std::int64_t i = 1; i <= n; ++i) {
+                  accepted.push_back(jn + i * step);
+                }
+                acceptedCount += n;
+                jn += n * step;
+                lastT = teOf(g.pos(jn));
+              }
+            }
+            j = jn + 1;
           }
-          ++j;
-          k = k + 1 == g.P ? 0 : k + 1;
-          pj = static_cast<double>(j) + offs[k];
+        } else {
+          // pulse positions out of order (offsets beyond half a spacing): every pulse in turn,
+          // pos(j) with j mod P kept incrementally (no division per pulse)
+          std::int64_t k = j % g.P;
+          k += k < 0 ? g.P : 0;
+          const double* offs = g.d->data();
+          for (double pj = static_cast<double>(j) + offs[k]; pj <= u1;) {
+            ++timed_;
+            const double te = teOf(pj);
+            if (te - lastT >= tau) {
+              lastT = te;
+              accepted.push_back(j);
+              ++acceptedCount;
+            }
+            ++j;
+            k = k + 1 == g.P ? 0 : k + 1;
+            pj = static_cast<double>(j) + offs[k];
+          }
         }
       }
     }

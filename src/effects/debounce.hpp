@@ -2,6 +2,7 @@
 // keeps along a trajectory, the engine's EdgeFilter for the debounce effect.
 #pragma once
 
+#include <cstddef>
 #include <cstdint>
 #include <vector>
 
@@ -17,10 +18,14 @@ class DeadTimeFilter final : public EdgeFilter {
   DeadTimeFilter(double deadTimeSec, double leadSec) : tau_(deadTimeSec), lead_(leadSec) {}
   bool accept(const EdgeFilterContext& ctx, std::vector<std::int64_t>& accepted, std::vector<std::int64_t>& before,
               std::int64_t& base) const override;
+  /// Pulses whose time the last accept() compared with the dead time (its work; the fast path's
+  /// samples, accepted whole, time none).
+  std::size_t timed() const { return timed_; }
 
  private:
   double tau_ = 0.0;
   double lead_ = 0.0;
+  mutable std::size_t timed_ = 0;
 };
 
 }  // namespace rwtacho::effects

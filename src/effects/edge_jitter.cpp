@@ -69,6 +69,10 @@ class EdgeJitter final : public Effect {
 class EdgeJitterTerm final : public JitterTerm<EdgeJitterTerm> {
  public:
   using JitterTerm::JitterTerm;
+  // Not above two spacings: the row costs in proportion to the spread, and a spread of several
+  // spacings spreads a count normally as a sampling jitter does (the same likelihood to 1e-5
+  // nats/sample on issue 13's P 36, 6000 rpm log), whose fit goes on up to Ts / 4 (JitterTerm)
+  static constexpr bool kSearchAboveTwoSpacings = false;
   void contribute(ModelSlots& s) override { s.edgeJitterSec += sigma_; }
   std::string evidence(const FitContext& ctx) const override {
     std::ostringstream o;

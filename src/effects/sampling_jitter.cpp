@@ -48,6 +48,7 @@ class SamplingJitter final : public Effect {
 class SamplingJitterTerm final : public JitterTerm<SamplingJitterTerm> {
  public:
   using JitterTerm::JitterTerm;
+  static constexpr bool kSearchAboveTwoSpacings = true;  // a time error of the instants: any size (JitterTerm)
   void contribute(ModelSlots& s) override { s.coherentJitterSec += sigma_; }
   std::string evidence(const FitContext& ctx) const override {
     std::ostringstream o;

@@ -155,8 +155,8 @@ inline double fitJitterSigma(FitContext& ctx, const std::function<void(double)>&
 }
 
 /// A jitter term (sampling or edge jitter): one sigma in seconds, fixed by `sigma=` or fitted by
-/// fitJitterSigma over [1e-4, min(0.25 Ts, 2 pulse periods)]. Derived supplies contribute() (which
-/// slot the sigma spreads) and evidence().
+/// fitJitterSigma over [1e-4, min(0.25 Ts, 2 pulse periods)], and above that up to 0.25 Ts when the fit ends at its
+/// edge (extendAboveRange). Derived supplies contribute() (which slot the sigma spreads) and evidence().
 template <typename Derived>
 class JitterTerm : public TermBase<Derived> {
  public:
@@ -174,14 +174,23 @@ class JitterTerm : public TermBase<Derived> {
       sigma_ = 0.0;
       return;
     }
-    const double hi = std::min(0.25 * ctx.tsSec(), 2.0 / v);
+    const double top = 0.25 * ctx.tsSec();
+    const double hi = std::min(top, 2.0 / v);
+    // a sigma fitted above the first search's range (extendAboveRange) is refined within [lo, top]
+    const bool above = aboveRange_ && sigma_ > hi;
     if (this->warm(ctx) &&
         refineScalarLog(
-            ctx, [this](double x) { sigma_ = x; }, sigma_, kRefineFactor, 1e-4 / v, hi, sigma_, err_)) {
+            ctx, [this](double x) { sigma_ = x; }, sigma_, kRefineFactor, 1e-4 / v, above ? top : hi, sigma_, err_)) {
+      if (above) {
+        aboveRange_ = sigma_ > hi;  // refined where it was: no search from the range's edge again
+      } else {
+        extendAboveRange(ctx, hi, top);
+      }
       return;
     }
     sigma_ = fitJitterSigma(
         ctx, [this](double x) { sigma_ = x; }, 1e-4 / v, hi, v, err_);
+    extendAboveRange(ctx, hi, top);
   }
   int degreesOfFreedom(int) const override { return this->fixed_ ? 0 : 1; }
   std::vector<FittedParam> fitted(const FitContext& ctx) const override {
@@ -192,6 +201,46 @@ class JitterTerm : public TermBase<Derived> {
  protected:
   double sigma_ = 0.0;
   double err_ = -1.0;
+
+ private:
+  /// The search's range ends at two pulse periods (a boundary spread over two pulse spacings),
+  /// but a sampling jitter is a time error of the instants, of any size up to `top` (a quarter of
+  /// Ts) whatever the pulse rate (issue 13: 1 ms at 3600 pulses/s is 3.6 spacings). When the fit
+  /// ends at the range's upper edge (within 1 %, more than the golden search's last bracket), the
+  /// search goes on above it in steps of a factor kRefineFactor^2, each from the edge reached, and
+  /// the result is kept only if more likely than the edge; nothing changes for a fit inside the range.
+  void extendAboveRange(FitContext& ctx, double hi, double top) {
+    constexpr double kAtEdge = 1.01;
+    aboveRange_ = false;
+    if (!Derived::kSearchAboveTwoSpacings || !(hi < top) || sigma_ * kAtEdge < hi) {
+      return;
+    }
+    const double startSigma = sigma_;
+    const double startErr = err_;
+    const double startLl = ctx.logLikelihood();
+    std::unique_ptr<StructureSnapshot> snap = ctx.saveStructure();
+    double a = hi;
+    for (int k = 0; k < 8; ++k) {
+      const double b = std::min(top, a * kRefineFactor * kRefineFactor);
+      double err = -1.0;
+      sigma_ = fitScalarLog(
+          ctx, [this](double x) { sigma_ = x; }, a, b, err, kRefineGrid, kRefineGolden);
+      err_ = err;
+      if (!(b < top) || sigma_ * kAtEdge < b) {
+        break;
+      }
+      a = b;
+    }
+    if (ctx.logLikelihood() > startLl) {
+      aboveRange_ = sigma_ > hi;
+      return;
+    }
+    ctx.restoreStructure(*snap);
+    sigma_ = startSigma;
+    err_ = startErr;
+  }
+
+  bool aboveRange_ = false;
 };
 
 }  // namespace rwtacho::effects

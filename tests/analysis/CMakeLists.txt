@@ -15,7 +15,7 @@ rwtacho_host_target(pulse_slip_tests)
 add_executable(engine_parts_tests engine/test_trajectory.cpp engine/test_emission.cpp engine/test_slip_tables.cpp
                engine/test_debounce_filter.cpp engine/test_counter_unwrap.cpp engine/test_initial_fits.cpp
                engine/test_structure_fit.cpp engine/test_structure_steps.cpp engine/test_normal_cdf.cpp
-               engine/test_poisson_binomial.cpp
+               engine/test_poisson_binomial.cpp engine/test_debounce_jump.cpp
                engine/test_new_effect_slots.cpp engine/test_pulse_forward.cpp)
 target_include_directories(engine_parts_tests PRIVATE ${PROJECT_SOURCE_DIR}/src/analysis ${PROJECT_SOURCE_DIR}/src/effects)
 target_link_libraries(engine_parts_tests PRIVATE rwtacho_analysis GTest::gtest GTest::gtest_main)
@@ -26,7 +26,7 @@ target_include_directories(true_beside_fitted_tests PRIVATE ${PROJECT_SOURCE_DIR
 target_link_libraries(true_beside_fitted_tests PRIVATE rwtacho_cli GTest::gtest GTest::gtest_main)
 rwtacho_host_target(true_beside_fitted_tests)
 # no catch-all acceptance: own gains, claims, aliases (src/analysis/diagnose.cpp), on logs written here
-add_executable(acceptance_tests test_acceptance.cpp test_refit_evidence.cpp)
+add_executable(acceptance_tests test_acceptance.cpp test_refit_evidence.cpp test_jitter_at_speed.cpp)
 target_include_directories(acceptance_tests PRIVATE ${PROJECT_SOURCE_DIR}/src/analysis)
 target_link_libraries(acceptance_tests PRIVATE rwtacho_analysis rwtacho_io GTest::gtest GTest::gtest_main)
 target_compile_definitions(acceptance_tests PRIVATE RWTACHO_TEST_DATA_DIR="${PROJECT_SOURCE_DIR}/tests/data")
