@@ -186,8 +186,15 @@ void runViterbiByPulse(Engine::Impl& m, const Emission& em, double slipFloor) {
   const int win = 2 * W + 1;
   m.winLo.assign(B, 0);
   m.maxWin = win;
-  m.back.assign(B * static_cast<std::size_t>(win), 0);
   m.path.assign(B, 0);
+  // the back pointers only over the states each step reached (SparseBack, viterbi_backtrack.hpp):
+  // a dense row per boundary would cost 2W + 1 entries per sample, 2.9 GB at a million samples
+  // of 6000 rpm with a latch; m.back holds the rows' entries one after the other
+  m.back.clear();
+  m.back.shrink_to_fit();
+  SparseBack sb;
+  sb.rows.assign(B, SparseBack::RowAt{});
+  std::vector<std::uint16_t> back(static_cast<std::size_t>(win), SparseBack::kUnset);
   std::vector<double> prev(static_cast<std::size_t>(win), 0.0);
   std::vector<double> cur(static_cast<std::size_t>(win), 0.0);
   std::vector<double> e(static_cast<std::size_t>(win), 0.0);
@@ -197,7 +204,7 @@ void runViterbiByPulse(Engine::Impl& m, const Emission& em, double slipFloor) {
   std::int64_t prevLo = 0;
   std::size_t sample = 0;
   std::size_t segStart = 0;
-  auto finishSegment = [&](std::size_t endB) { backtrackSegment(m, win, segStart, endB, argmaxIn(prev, pr)); };
+  auto finishSegment = [&](std::size_t endB) { backtrackSparse(m, sb, segStart, endB, argmaxIn(prev, pr)); };
   for (std::size_t b = 0; b < B; ++b) {
     if (m.isReset[b] != 0) {
       if (b > 0) {
@@ -219,12 +226,12 @@ void runViterbiByPulse(Engine::Impl& m, const Emission& em, double slipFloor) {
     const std::int64_t lo = prevLo + best + c + static_cast<std::int64_t>(std::llround(ed)) - W;
     const std::int64_t shift = lo - prevLo - c;
     const int nActive = activeIn(prev, pr, kPruneViterbi, active);
-    std::uint16_t* back = m.back.data() + b * static_cast<std::size_t>(win);
-    std::fill(back, back + win, static_cast<std::uint16_t>(best));  // where no state reaches
     zero(cur, cr);
     const Range r =
         m.pulseSlips.viterbiMaxima(SlipStepSample{sample, m.tB[b], m.countsEff.data()}, prev.data(), active.data(),
-                                   nActive, prevLo, shift, c, win, cur.data(), back, slipFloor);
+                                   nActive, prevLo, shift, c, win, cur.data(), back.data(), slipFloor);
+    // the states no previous state reaches point to the best one (as a row filled with it first)
+    sb.keep(b, r.first, r.last, static_cast<std::uint16_t>(best), back.data(), m.back);
     double mx = 0.0;
     if (r.first <= r.last) {
       em.row(b, lo + r.first, r.last - r.first + 1, e.data() + r.first);

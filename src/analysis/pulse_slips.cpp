@@ -242,13 +242,58 @@ void PulseSlips::rowsFor(const SlipStepSample& s, const int* active, int nActive
   }
 }
 
+bool PulseSlips::rowsShared(const SlipStepSample& s) const { return !byPulse_ && classOf(s) >= 0; }
+
+PulseSlips::Range PulseSlips::sharedTaps(const int* active, int nActive, std::int64_t shift, int win,
+                                         const RowView& row) {
+  // the active states are increasing, so those a tap k takes into [0, win) are a run of them:
+  // i = active[q] + k - shift - H
+  taps_.resize(row.n);
+  Range r{win, -1};
+  for (std::size_t t = 0; t < row.n; ++t) {
+    const std::int64_t base = static_cast<std::int64_t>(row.nz[t]) - shift - h_;
+    const int* lo = std::lower_bound(active, active + nActive, -base, [](int a, std::int64_t v) { return a < v; });
+    const int* hi = std::lower_bound(lo, active + nActive, win - base, [](int a, std::int64_t v) { return a < v; });
+    Tap& tp = taps_[t];
+    tp.base = base;
+    tp.qLo = static_cast<int>(lo - active);
+    tp.qHi = static_cast<int>(hi - active);
+    if (tp.qLo < tp.qHi) {
+      r.first = std::min(r.first, static_cast<int>(active[tp.qLo] + base));
+      r.last = std::max(r.last, static_cast<int>(active[tp.qHi - 1] + base));
+    }
+  }
+  work_ += row.n * static_cast<std::size_t>(nActive);
+  return r;
+}
+
 PulseSlips::Range PulseSlips::forwardSums(const SlipStepSample& s, const double* prev, const int* active, int nActive,
                                           std::int64_t prevLo, std::int64_t shift, std::int64_t c, int win, double* cur,
                                           double slipFloor) {
-  rowsFor(s, active, nActive, prevLo, c, slipFloor);
+  Range r{win, -1};
+  if (nActive > 1 && rowsShared(s)) {
+    rowsFor(s, active, 1, prevLo, c, slipFloor);  // the one row of every active state
+    // every active state reads the same row (no channel of scope Pulse): the slips in the outer
+    // loop, from the largest down, each over the active states in their order. A state i gets at
+    // most one term per slip, from j = i - k + shift + H: as k falls j rises, so each cur[i]
+    // sums the same terms in the same order as below (j increasing), to the last bit, in a loop
+    // without the range test per pair
+    const RowView& row = rows_[0];
+    r = sharedTaps(active, nActive, shift, win, row);
+    for (std::size_t t = row.n; t-- > 0;) {
+      const Tap& tp = taps_[t];
+      const double pk = row.p[row.nz[t]];
+      for (int q = tp.qLo; q < tp.qHi; ++q) {
+        const int j = active[q];
+        cur[j + tp.base] += prev[j] * pk;
+      }
+    }
+    work_ += static_cast<std::size_t>(std::max(0, r.last - r.first + 1));  // the emission there
+    return r;
+  }
   // the previous states in the outer loop, each over its row's non-zero slips (for each i the same
   // terms in the same order as state by state, less the zero ones: the same sums)
-  Range r{win, -1};
+  rowsFor(s, active, nActive, prevLo, c, slipFloor);
   for (int q = 0; q < nActive; ++q) {
     const int j = active[q];
     const RowView& row = rows_[static_cast<std::size_t>(q)];
@@ -273,10 +318,34 @@ PulseSlips::Range PulseSlips::forwardSums(const SlipStepSample& s, const double*
 PulseSlips::Range PulseSlips::viterbiMaxima(const SlipStepSample& s, const double* prev, const int* active, int nActive,
                                             std::int64_t prevLo, std::int64_t shift, std::int64_t c, int win,
                                             double* cur, std::uint16_t* back, double slipFloor) {
-  rowsFor(s, active, nActive, prevLo, c, slipFloor);
+  if (nActive > 1 && rowsShared(s)) {
+    rowsFor(s, active, 1, prevLo, c, slipFloor);  // the one row of every active state
+    // one row for every active state: the slips from the largest down, each over the active
+    // states in their order, so each state's candidates arrive with j increasing as below (the
+    // first of equal candidates wins the same)
+    const RowView& row = rows_[0];
+    const std::size_t w0 = work_;
+    const Range r = sharedTaps(active, nActive, shift, win, row);
+    work_ = w0;  // Viterbi's work is not counted
+    for (std::size_t t = row.n; t-- > 0;) {
+      const Tap& tp = taps_[t];
+      const double pk = row.p[row.nz[t]];
+      for (int q = tp.qLo; q < tp.qHi; ++q) {
+        const int j = active[q];
+        const std::int64_t i = j + tp.base;
+        const double v = prev[j] * pk;
+        if (v > cur[i]) {
+          cur[i] = v;
+          back[i] = static_cast<std::uint16_t>(j);
+        }
+      }
+    }
+    return r;
+  }
   // the best predecessor of each state, the previous states in the outer loop over their rows'
   // non-zero slips (the first of equal candidates wins, as state by state)
   Range r{win, -1};
+  rowsFor(s, active, nActive, prevLo, c, slipFloor);
   for (int q = 0; q < nActive; ++q) {
     const int j = active[q];
     const RowView& row = rows_[static_cast<std::size_t>(q)];

@@ -124,6 +124,18 @@ class PulseSlips {
     std::size_t n;
   };
   std::vector<RowView> rows_;
+  /// every active state of the sample reads the same row (no channel of scope Pulse, a cacheable
+  /// class): the steps then run slip by slip (forwardSums())
+  bool rowsShared(const SlipStepSample& s) const;
+  /// a slip's run of active states qLo..qHi-1 that reach the window, state i = active[q] + base
+  struct Tap {
+    std::int64_t base = 0;
+    int qLo = 0;
+    int qHi = 0;
+  };
+  std::vector<Tap> taps_;
+  /// taps_ for one row over the active states, the range of the states they reach (and the work)
+  Range sharedTaps(const int* active, int nActive, std::int64_t shift, int win, const RowView& row);
   std::size_t work_ = 0;
 };
 

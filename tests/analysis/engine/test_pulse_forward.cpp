@@ -331,3 +331,41 @@ TEST(PulseForward, LatchWorkPerSampleDoesNotGrowWithTheCount) {
   std::cout << "work per sample: " << slow << " at 9 and 360 pulses without a freeze; with one in 100, " << slowLatch
             << " at 9 and " << fastLatch << " at 360\n";
 }
+
+namespace {
+
+/// The back pointers Viterbi keeps (m.back's entries) on a latch log.
+double backPointers(int p, std::int64_t c0, const std::vector<std::int64_t>& counts) {
+  LatchLog log(p, c0, counts);
+  an::runViterbi(log.m, log.em(), kFloor);
+  return static_cast<double>(log.m.back.size());
+}
+
+/// The back pointers of a sample, past the first boundary's: 200 more samples with `freezes`.
+double backPointersPerSample(int p, std::int64_t c0, const std::vector<std::size_t>& freezes) {
+  std::vector<std::size_t> longer = freezes;
+  for (std::size_t f : freezes) {
+    longer.push_back(f + 200);
+  }
+  return (backPointers(p, c0, latchCounts(c0, 400, longer)) - backPointers(p, c0, latchCounts(c0, 200, freezes))) /
+         200.0;
+}
+
+}  // namespace
+
+TEST(PulseForward, LatchViterbiBackPointersFollowTheStatesNotTheWindow) {
+  // a dense row of back pointers per boundary holds the whole window, 2H + 1 entries (1 453 at
+  // 360 pulses per sample: 2.9 GB at a million samples); kept only where a step reached, a sample
+  // the latch did not freeze keeps the same few at 9 and at 360 pulses per sample, and a freeze
+  // in 100 samples (the window of states it reaches spans its count) stays within a small factor
+  const double slow = backPointersPerSample(18, 9, {});
+  const double fast = backPointersPerSample(36, 360, {});
+  EXPECT_EQ(fast, slow);
+  EXPECT_LT(slow, 20.0);
+  const double slowLatch = backPointersPerSample(18, 9, {50, 150});
+  const double fastLatch = backPointersPerSample(36, 360, {50, 150});
+  EXPECT_LT(fastLatch, 5.0 * slowLatch) << "back pointers per sample " << slowLatch << " at 9 pulses, " << fastLatch
+                                        << " at 360";
+  std::cout << "back pointers per sample: " << slow << " at 9 and " << fast << " at 360 pulses without a freeze; "
+            << "with one in 100, " << slowLatch << " at 9 and " << fastLatch << " at 360\n";
+}
