@@ -13,6 +13,7 @@
 #include <sstream>
 #include <thread>
 
+#include "fit_threads.hpp"
 #include "fresh_start.hpp"
 #include "refit_evidence.hpp"
 #include "rwtacho/effects/effect.hpp"
@@ -581,43 +582,36 @@ void runCandidateFits(std::vector<CandidateFit>& fits, unsigned threads, std::ma
     ++left[j.fit];
   }
   std::mutex lock;
-  std::atomic<std::size_t> next{0};
-  auto worker = [&] {
-    for (std::size_t k = next.fetch_add(1); k < jobs.size(); k = next.fetch_add(1)) {
-      const Job& j = jobs[k];
-      CandidateFit& f = fits[j.fit];
-      const auto t0 = std::chrono::steady_clock::now();
-      if (j.fresh) {
-        fitFresh(f);
-      } else {
-        fitWarm(f);
-      }
-      const double sec = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-      bool done = false;
-      double total = 0.0;
-      {
-        const std::lock_guard<std::mutex> g(lock);
-        HalfCost& c = costs[f.effect->name()];
-        (j.fresh ? c.fresh : c.warm) =
-            sec / static_cast<double>(std::max<std::size_t>(f.current->observations().size(), 1));
-        spent[j.fit] += sec;
-        done = --left[j.fit] == 0;
-        total = spent[j.fit];
-      }
-      if (done) {
-        onDone(j.fit, total);
-      }
-    }
-  };
-  std::vector<std::thread> pool;
-  const std::size_t extra = std::min<std::size_t>(std::max(threads, 1U) - 1, jobs.empty() ? 0 : jobs.size() - 1);
-  for (std::size_t t = 0; t < extra; ++t) {
-    pool.emplace_back(worker);
-  }
-  worker();
-  for (auto& th : pool) {
-    th.join();
-  }
+  // the fit threads (fit_threads.cpp): a thread with no job left runs the halves a running fit hands
+  // over (the jitter's cold start), so the thread count bounds every fit running at once
+  runJobs(
+      jobs.size(), threads,
+      [&](std::size_t k) {
+        const Job& j = jobs[k];
+        if (j.fresh) {
+          fitFresh(fits[j.fit]);
+        } else {
+          fitWarm(fits[j.fit]);
+        }
+      },
+      [&](std::size_t k, double sec) {
+        const Job& j = jobs[k];
+        CandidateFit& f = fits[j.fit];
+        bool done = false;
+        double total = 0.0;
+        {
+          const std::lock_guard<std::mutex> g(lock);
+          HalfCost& c = costs[f.effect->name()];
+          (j.fresh ? c.fresh : c.warm) =
+              sec / static_cast<double>(std::max<std::size_t>(f.current->observations().size(), 1));
+          spent[j.fit] += sec;
+          done = --left[j.fit] == 0;
+          total = spent[j.fit];
+        }
+        if (done) {
+          onDone(j.fit, total);
+        }
+      });
   for (std::size_t i = 0; i < fits.size(); ++i) {
     if (!fits[i].identifiable) {
       onDone(i, 0.0);

@@ -10,6 +10,7 @@
 
 #include "emission.hpp"
 #include "engine_impl.hpp"
+#include "fit_threads.hpp"
 #include "rwtacho/effects/effect.hpp"
 #include "rwtacho/effects/registry.hpp"
 
@@ -119,6 +120,52 @@ std::unique_ptr<Engine> Engine::fork(std::vector<std::unique_ptr<effects::ModelT
   e->offsetErr_ = offsetErr_;
   e->bracketResid_ = bracketResid_;
   return e;
+}
+
+bool Engine::restartReadsNothing() const {
+  const Impl& m = *impl_;
+  effects::ModelSlots s;
+  rebuildSlots(terms_, s, obs_.hasRef(), obs_.pulsesPerRev);
+  if (!s.bases.empty()) {
+    return false;
+  }
+  if (obs_.hasRef()) {
+    return true;  // referenceStart(): the reference at the best phase (the scan order aside)
+  }
+  // progressiveStart() (refitStructure()'s rule): it seeds the whole trajectory
+  const bool gaps = m.nBoundaries > m.nSamples + 1;
+  return m.nSamples > (gaps ? 1 : 2) * kProgressiveBlock;
+}
+
+std::unique_ptr<effects::FitContext> Engine::forkForRestart(const effects::ModelTerm& self,
+                                                            effects::ModelTerm*& selfCopy) {
+  selfCopy = nullptr;
+  std::size_t at = terms_.size();
+  for (std::size_t i = 0; i < terms_.size(); ++i) {
+    at = terms_[i].get() == &self ? i : at;
+  }
+  if (at == terms_.size() || !besideCanRunElsewhere() || !restartReadsNothing()) {
+    return nullptr;
+  }
+  auto e = std::make_unique<Engine>(obs_, opt_);
+  e->terms_ = cloneTerms();
+  e->restoreState(saveState());
+  e->converged_ = converged_;
+  selfCopy = e->terms_[at].get();
+  return e;
+}
+
+void Engine::runBeside(const std::function<void()>& here, const std::function<void()>& beside) {
+  analysis::runBeside(here, beside);
+}
+
+void Engine::adoptStructure(effects::FitContext& fork) {
+  auto* e = dynamic_cast<Engine*>(&fork);
+  if (e == nullptr || e == this) {
+    return;
+  }
+  restoreState(e->saveState());
+  converged_ = e->converged_;
 }
 
 void Engine::setTerms(std::vector<std::unique_ptr<effects::ModelTerm>> terms) {

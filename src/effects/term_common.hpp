@@ -121,37 +121,70 @@ inline bool refineScalarLog(FitContext& ctx, const std::function<void(double)>& 
   return true;
 }
 
-/// A jitter's sigma (seconds), fitted warm and from cold starts at probe values. A jitter
+/// A jitter's sigma (seconds), fitted warm and from a cold start at a probe value. A jitter
 /// changes how sharply the counts pin the phase: with whole-number counts per sample every
 /// boundary sits at the same pulse phase, a few jitter crossings pull a sharp (jitter-free) fit
 /// onto the pulse edge, and from there no small sigma helps. A cold start at sigma * v = 0.1
 /// pulse spacing (v: pulse rate, 1/s), then the warm fit from there, finds the phase the jitter
-/// implies. The better fit is kept.
-inline double fitJitterSigma(FitContext& ctx, const std::function<void(double)>& set, double lo, double hi, double v,
-                             double& stderrOut) {
-  double best = fitScalarLog(ctx, set, lo, hi, stderrOut);
-  double bestErr = stderrOut;
-  double bestLl = ctx.logLikelihood();
-  std::unique_ptr<StructureSnapshot> snap = ctx.saveStructure();
-  for (double q : {0.1}) {
-    const double s0 = std::clamp(q / v, lo, hi);
+/// implies. The better fit is kept (the warm one unless the cold one is more likely by 1e-9).
+///
+/// The two starts are independent when a restarted structure fit reads nothing of the first
+/// start's (FitContext::forkForRestart()): the cold one then runs on a fork of the context, beside
+/// the warm one when a thread is free, and the fork's structure is taken over when it wins. The
+/// result is the one of the two starts one after the other, bit for bit. `setOn(term, x)` sets
+/// sigma x on `term` (`self` or its copy in the fork).
+inline double fitJitterSigma(FitContext& ctx, ModelTerm& self, const std::function<void(ModelTerm&, double)>& setOn,
+                             double lo, double hi, double v, double& stderrOut) {
+  constexpr double kColdStart = 0.1;  // sigma * v of the cold start, pulse spacings
+  const double s0 = std::clamp(kColdStart / v, lo, hi);
+  const std::function<void(double)> set = [&](double x) { setOn(self, x); };
+  ModelTerm* copy = nullptr;
+  const std::unique_ptr<FitContext> fork = ctx.forkForRestart(self, copy);
+  if (fork == nullptr) {
+    double best = fitScalarLog(ctx, set, lo, hi, stderrOut);
+    double bestErr = stderrOut;
+    const double bestLl = ctx.logLikelihood();
+    std::unique_ptr<StructureSnapshot> snap = ctx.saveStructure();
     set(s0);
     ctx.restartStructure();
     ctx.refitStructureQuick(3);
     double err = -1.0;
     const double x = fitScalarLog(ctx, set, lo, hi, err);
-    const double ll = ctx.logLikelihood();
-    if (ll > bestLl + 1e-9) {
-      bestLl = ll;
+    if (ctx.logLikelihood() > bestLl + 1e-9) {
       best = x;
       bestErr = err;
       snap = ctx.saveStructure();
     }
+    ctx.restoreStructure(*snap);
+    set(best);
+    stderrOut = bestErr;
+    return best;
   }
-  ctx.restoreStructure(*snap);
-  set(best);
-  stderrOut = bestErr;
-  return best;
+  struct Start {
+    double x = 0.0;
+    double err = -1.0;
+    double ll = 0.0;
+  } warm, cold;
+  ctx.runBeside(
+      [&] {
+        warm.x = fitScalarLog(ctx, set, lo, hi, warm.err);
+        warm.ll = ctx.logLikelihood();
+      },
+      [&] {
+        const std::function<void(double)> setCopy = [&](double x) { setOn(*copy, x); };
+        setCopy(s0);
+        fork->restartStructure();
+        fork->refitStructureQuick(3);
+        cold.x = fitScalarLog(*fork, setCopy, lo, hi, cold.err);
+        cold.ll = fork->logLikelihood();
+      });
+  const Start& best = cold.ll > warm.ll + 1e-9 ? cold : warm;
+  if (&best == &cold) {
+    ctx.adoptStructure(*fork);
+  }
+  set(best.x);
+  stderrOut = best.err;
+  return best.x;
 }
 
 /// A jitter term (sampling or edge jitter): one sigma in seconds, fixed by `sigma=` or fitted by
@@ -181,7 +214,7 @@ class JitterTerm : public TermBase<Derived> {
       return;
     }
     sigma_ = fitJitterSigma(
-        ctx, [this](double x) { sigma_ = x; }, 1e-4 / v, hi, v, err_);
+        ctx, *this, [](ModelTerm& t, double x) { static_cast<JitterTerm&>(t).sigma_ = x; }, 1e-4 / v, hi, v, err_);
   }
   int degreesOfFreedom(int) const override { return this->fixed_ ? 0 : 1; }
   std::vector<FittedParam> fitted(const FitContext& ctx) const override {

@@ -1,7 +1,8 @@
 # Analysis suite (GoogleTest): the engine, and the loop on data with hidden effects.
 find_package(GTest REQUIRED)
 add_executable(analysis_tests test_engine.cpp test_forward_bruteforce.cpp test_gaps.cpp test_hidden_effects.cpp
-                              test_warm_terms.cpp test_fresh_start.cpp test_whole_log_refits.cpp)
+                              test_warm_terms.cpp test_fresh_start.cpp test_whole_log_refits.cpp
+                              test_jitter_starts.cpp)
 target_link_libraries(analysis_tests PRIVATE rwtacho_analysis rwtacho_sim rwtacho_io GTest::gtest GTest::gtest_main)
 target_include_directories(analysis_tests PRIVATE ${PROJECT_SOURCE_DIR}/src/analysis)
 target_compile_definitions(analysis_tests PRIVATE RWTACHO_TEST_DATA_DIR="${PROJECT_SOURCE_DIR}/tests/data")

@@ -19,6 +19,7 @@
 #pragma once
 
 #include <cstdint>
+#include <functional>
 #include <memory>
 #include <string>
 #include <vector>
@@ -120,6 +121,21 @@ class Engine final : public effects::FitContext {
   const std::vector<double>& bracketResiduals() const override { return bracketResid_; }
   void slipCounts(std::int64_t& lost, std::int64_t& extra) const override;
   double truePulses() const override;
+  /// A copy of this engine (its whole fitted state) and its terms, for a restarted start beside the
+  /// current one: only inside the fit threads with a second thread (fit_threads.hpp), and only when
+  /// a restarted structure fit reads nothing of the current fit but the order of its phase scan
+  /// (restartReadsNothing()).
+  std::unique_ptr<effects::FitContext> forkForRestart(const effects::ModelTerm& self,
+                                                      effects::ModelTerm*& selfCopy) override;
+  void runBeside(const std::function<void()>& here, const std::function<void()>& beside) override;
+  void adoptStructure(effects::FitContext& fork) override;
+  /// True when restartStructure() and a structure fit after it read nothing of the current fit
+  /// (so they give the same result from any fitted state): no trajectory basis (a cold fit starts
+  /// from the bases' coefficients and evaluates them on the previous trajectory) and a start that
+  /// lays a whole new trajectory (the reference's phase scan, or without a reference the
+  /// progressive start; a short log without a reference starts from the counts' path, whose hinge
+  /// fit falls back on the previous trajectory when it fails).
+  bool restartReadsNothing() const;
 
   struct Impl;  // opaque: the engine's internal state (src/analysis/engine_impl.hpp)
 

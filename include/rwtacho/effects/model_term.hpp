@@ -22,6 +22,7 @@
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
+#include <functional>
 #include <memory>
 #include <string>
 #include <vector>
@@ -31,6 +32,7 @@
 namespace rwtacho::effects {
 
 class Effect;
+class ModelTerm;
 
 /// What a basis function sees at sample boundary n (all arrays have N+1 entries, n = 0..N).
 struct BasisContext {
@@ -260,6 +262,26 @@ class FitContext {
   virtual void slipCounts(std::int64_t& lost, std::int64_t& extra) const = 0;
   /// Sum of the true counts on the most likely path (pulses that passed).
   virtual double truePulses() const = 0;
+  /// For a term whose fit tries a second start from a restarted structure (restartStructure())
+  /// beside the fit from the current one: an independent copy of this context (the same log and
+  /// structure, a copy of every term; `selfCopy` is set to the copy of `self`), on which that
+  /// start may run on another thread (runBeside()) with the same result as after the first start.
+  /// nullptr (run the starts one after the other) when no other thread is free to run it, or when
+  /// a restarted fit reads what the first start leaves (a trajectory basis: its coefficients).
+  virtual std::unique_ptr<FitContext> forkForRestart(const ModelTerm& self, ModelTerm*& selfCopy) {
+    (void)self;
+    selfCopy = nullptr;
+    return nullptr;
+  }
+  /// Runs `here` (on this context) and `beside` (on a fork of it), possibly at the same time on two
+  /// threads; returns when both have ended.
+  virtual void runBeside(const std::function<void()>& here, const std::function<void()>& beside) {
+    here();
+    beside();
+  }
+  /// Takes over the fitted structure of a fork from forkForRestart() (its start won), as
+  /// restoreStructure() takes a snapshot.
+  virtual void adoptStructure(FitContext& fork) { (void)fork; }
 };
 
 class ModelTerm {

@@ -1,0 +1,236 @@
+// The jitter fit's two starts (fitJitterSigma, src/effects/term_common.hpp): from the current
+// structure and from a restarted one. Issue 13: on the 1 000 000-sample sampling-jitter log the
+// edge-jitter refit on the whole log took 57.7 s of the run's 75.8 s with its two starts one after
+// the other on one thread, while the other thread idled after the sampling-jitter refit ended.
+// The cold start now runs on a fork of the engine (Engine::forkForRestart), beside the warm start
+// when a fit thread is free (fit_threads.hpp); the result must be the serial order's, bit for bit.
+#include <atomic>
+#include <chrono>
+#include <gtest/gtest.h>
+#include <memory>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "fit_threads.hpp"
+#include "rwtacho/analysis/engine.hpp"
+#include "rwtacho/io/count_log.hpp"
+
+namespace an = rwtacho::analysis;
+namespace fx = rwtacho::effects;
+
+namespace {
+
+an::Observations readLog(const std::string& name) {
+  an::Observations o;
+  rwtacho::io::CountLog log;
+  EXPECT_EQ(rwtacho::io::readCountLog(std::string(RWTACHO_TEST_DATA_DIR) + "/" + name, log), "");
+  if (!log.pulsesPerRev || !log.tsSec) {
+    ADD_FAILURE() << name << " names no pulses_per_rev or ts";
+    return o;
+  }
+  o.pulsesPerRev = *log.pulsesPerRev;
+  o.tsSec = *log.tsSec;
+  o.t = log.t;
+  o.counts = log.count;
+  o.refRpm = log.refRpm;
+  return o;
+}
+
+/// The issue's sampling-jitter log (P 18, 1500 rpm), its first `n` samples, with or without ref_rpm.
+an::Observations jitterLog(std::size_t n, bool withRef) {
+  an::Observations o = readLog("jitter_P18_1500rpm_3000.csv").slice(0, n);
+  if (!withRef) {
+    o.refRpm.clear();
+  }
+  return o;
+}
+
+std::unique_ptr<an::Engine> engineWith(const an::Observations& o, const std::vector<std::string>& effects) {
+  auto e = std::make_unique<an::Engine>(o);
+  std::vector<std::unique_ptr<fx::ModelTerm>> terms;
+  for (const std::string& name : effects) {
+    terms.push_back(an::makeTerm(name));
+    EXPECT_NE(terms.back(), nullptr) << name;
+  }
+  e->setTerms(std::move(terms));
+  return e;
+}
+
+struct Fitted {
+  std::vector<fx::FittedParam> params;  // every term's, in order
+  double logLik = 0.0;
+  an::Evaluation eval;
+  std::vector<double> u, offsets;
+};
+
+Fitted fitModel(const an::Observations& o, const std::vector<std::string>& effects, unsigned threads) {
+  Fitted out;
+  auto e = engineWith(o, effects);
+  // one job on `threads` fit threads: with two, the other thread is free for the cold start
+  an::runJobs(
+      1, threads, [&](std::size_t) { e->fitAll(); }, [](std::size_t, double) {});
+  for (const auto& t : e->terms()) {
+    const auto p = t->fitted(*e);
+    out.params.insert(out.params.end(), p.begin(), p.end());
+  }
+  out.logLik = e->logLikelihood();
+  out.eval = e->evaluate(true);
+  out.u = e->trajectory();
+  out.offsets = e->offsets();
+  return out;
+}
+
+void expectSame(const Fitted& a, const Fitted& b) {
+  ASSERT_EQ(a.params.size(), b.params.size());
+  for (std::size_t i = 0; i < a.params.size(); ++i) {
+    EXPECT_EQ(a.params[i].key, b.params[i].key);
+    EXPECT_EQ(a.params[i].value, b.params[i].value) << a.params[i].key;
+    EXPECT_EQ(a.params[i].uncertainty, b.params[i].uncertainty) << a.params[i].key;
+  }
+  EXPECT_EQ(a.logLik, b.logLik);
+  EXPECT_EQ(a.eval.meanNll, b.eval.meanNll);
+  EXPECT_EQ(a.eval.noiseFloor, b.eval.noiseFloor);
+  EXPECT_EQ(a.eval.nll, b.eval.nll);
+  EXPECT_EQ(a.eval.truePulses, b.eval.truePulses);
+  EXPECT_EQ(a.u, b.u);
+  EXPECT_EQ(a.offsets, b.offsets);
+}
+
+}  // namespace
+
+// Analyze.*: these also run under ThreadSanitizer (the host-tsan preset's filter).
+TEST(Analyze, RunBesideRunsTheSecondHalfOnAFreeFitThread) {
+  // `here` waits (up to 20 s) for `beside` to start: only true when they run at the same time
+  std::atomic<bool> besideStarted{false};
+  bool together = false;
+  std::thread::id hereThread, besideThread;
+  const std::size_t before = an::halvesRunElsewhere();
+  an::runJobs(
+      1, 2,
+      [&](std::size_t) {
+        EXPECT_TRUE(an::besideCanRunElsewhere());
+        an::runBeside(
+            [&] {
+              hereThread = std::this_thread::get_id();
+              const auto t0 = std::chrono::steady_clock::now();
+              while (!besideStarted.load() && std::chrono::steady_clock::now() - t0 < std::chrono::seconds(20)) {
+                std::this_thread::sleep_for(std::chrono::milliseconds(1));
+              }
+              together = besideStarted.load();
+            },
+            [&] {
+              besideThread = std::this_thread::get_id();
+              besideStarted.store(true);
+            });
+      },
+      [](std::size_t, double) {});
+  EXPECT_TRUE(together) << "the second half did not start while the first ran";
+  EXPECT_NE(hereThread, besideThread);
+  EXPECT_EQ(an::halvesRunElsewhere(), before + 1);
+}
+
+TEST(Analyze, RunBesideOnOneThreadOrOutsideTheFitThreadsRunsInOrder) {
+  std::vector<int> order;
+  EXPECT_FALSE(an::besideCanRunElsewhere());
+  an::runBeside([&] { order.push_back(1); }, [&] { order.push_back(2); });
+  an::runJobs(
+      1, 1,
+      [&](std::size_t) {
+        EXPECT_FALSE(an::besideCanRunElsewhere());
+        an::runBeside([&] { order.push_back(3); }, [&] { order.push_back(4); });
+      },
+      [](std::size_t, double) {});
+  EXPECT_EQ(order, (std::vector<int>{1, 2, 3, 4}));
+}
+
+TEST(Analyze, EveryJobRunsOnceAndEveryHalfBeforeItsJobEnds) {
+  // more jobs than threads, each handing a half over: every half ran, before its job's done()
+  constexpr std::size_t kJobs = 7;
+  std::vector<std::atomic<int>> ran(kJobs), halves(kJobs), halvesAtDone(kJobs);
+  an::runJobs(
+      kJobs, 2,
+      [&](std::size_t k) {
+        ran[k].fetch_add(1);
+        an::runBeside([] { std::this_thread::sleep_for(std::chrono::milliseconds(2)); },
+                      [&halves, k] { halves[k].fetch_add(1); });
+      },
+      [&](std::size_t k, double sec) {
+        EXPECT_GE(sec, 0.0);
+        halvesAtDone[k].store(halves[k].load());
+      });
+  for (std::size_t k = 0; k < kJobs; ++k) {
+    EXPECT_EQ(ran[k].load(), 1) << k;
+    EXPECT_EQ(halvesAtDone[k].load(), 1) << k;
+  }
+}
+
+TEST(JitterStarts, AForkForARestartOnlyInsideTheFitThreadsAndWhenTheRestartReadsNothing) {
+  const an::Observations withRef = jitterLog(600, true);
+  auto jitter = engineWith(withRef, {"edge_jitter"});
+  fx::ModelTerm* copy = nullptr;
+  // outside the fit threads: no thread to run it
+  EXPECT_EQ(jitter->forkForRestart(*jitter->terms()[0], copy), nullptr);
+  EXPECT_TRUE(jitter->restartReadsNothing());
+  // a trajectory basis: the restarted fit starts from its coefficients, which the first start moves
+  auto drift = engineWith(withRef, {"clock_drift", "edge_jitter"});
+  EXPECT_FALSE(drift->restartReadsNothing());
+  // without a reference: the progressive start lays a new trajectory; a short log's path does not
+  EXPECT_TRUE(engineWith(jitterLog(600, false), {"edge_jitter"})->restartReadsNothing());
+  EXPECT_FALSE(engineWith(jitterLog(400, false), {"edge_jitter"})->restartReadsNothing());
+  an::runJobs(
+      1, 2,
+      [&](std::size_t) {
+        std::unique_ptr<fx::FitContext> fork = jitter->forkForRestart(*jitter->terms()[0], copy);
+        ASSERT_NE(fork, nullptr);
+        ASSERT_NE(copy, nullptr);
+        EXPECT_NE(copy, jitter->terms()[0].get());
+        EXPECT_EQ(&copy->effect(), &jitter->terms()[0]->effect());
+        EXPECT_EQ(fork->samples(), jitter->samples());
+        EXPECT_EQ(drift->forkForRestart(*drift->terms()[1], copy), nullptr);
+        EXPECT_EQ(copy, nullptr);
+        // a term the engine does not hold
+        const auto stranger = an::makeTerm("edge_jitter");
+        EXPECT_EQ(jitter->forkForRestart(*stranger, copy), nullptr);
+      },
+      [](std::size_t, double) {});
+}
+
+TEST(Analyze, TheJitterStartsSideBySideGiveTheSerialResultWithRef) {
+  // the edge jitter from the reference's phase scan: both starts, the same choice, sigma, structure
+  const an::Observations o = jitterLog(700, true);
+  const std::size_t before = an::halvesRunElsewhere();
+  const Fitted two = fitModel(o, {"edge_jitter"}, 2);
+  EXPECT_GT(an::halvesRunElsewhere(), before) << "the cold start did not run on the free thread";
+  const Fitted one = fitModel(o, {"edge_jitter"}, 1);
+  expectSame(one, two);
+}
+
+TEST(Analyze, TheJitterStartsSideBySideGiveTheSerialResultWithoutRef) {
+  // sampling jitter from the progressive start (no reference), with missed pulses beside it
+  const an::Observations o = jitterLog(700, false);
+  const Fitted two = fitModel(o, {"sampling_jitter"}, 2);
+  const Fitted one = fitModel(o, {"sampling_jitter"}, 1);
+  expectSame(one, two);
+}
+
+TEST(JitterStarts, WithATrajectoryBasisTheStartsRunInOrder) {
+  // clock drift beside the jitter: no fork (the restart reads the drift's coefficients), no half
+  // handed over, and the same result as on one thread
+  const an::Observations o = jitterLog(600, true);
+  const std::size_t before = an::halvesRunElsewhere();
+  const Fitted two = fitModel(o, {"clock_drift", "sampling_jitter"}, 2);
+  EXPECT_EQ(an::halvesRunElsewhere(), before);
+  const Fitted one = fitModel(o, {"clock_drift", "sampling_jitter"}, 1);
+  expectSame(one, two);
+}
+
+TEST(Analyze, AColdStartThatWinsIsTakenOverFromTheFork) {
+  // the missed-pulse log (P 30, 3000 rpm: 150 pulses a sample, a whole number) fitted with an edge
+  // jitter alone: the start from the restarted structure wins here (by 26 nats), so the structure
+  // comes back from the fork (Engine::adoptStructure)
+  const an::Observations o = readLog("missed_P30_3000rpm_2000.csv");
+  const Fitted two = fitModel(o, {"edge_jitter"}, 2);
+  const Fitted one = fitModel(o, {"edge_jitter"}, 1);
+  expectSame(one, two);
+}
