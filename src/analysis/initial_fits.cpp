@@ -15,6 +15,11 @@ namespace {
 // the rest of the trajectory, and a longer scan costs 64 forward passes per cold start (issue 13)
 constexpr std::size_t kReferenceScanBoundaries = 8192;
 
+// progressiveStart(): the spectral speeds whose best likelihood on a block is this close (nats) to
+// the best speed's stay alive for the next, longer block; less than one parameter's BIC charge on
+// the first block (0.5 ln 256 = 2.8 nats): a difference the block cannot be said to show
+constexpr double kStartAliveNats = 2.0;
+
 // the straight trajectory u0 + nuPerSec (t - t0) laid on the boundaries, with what the forward
 // pass and Viterbi read derived from it: the emission both run on
 Emission layLine(Engine::Impl& m, const std::vector<std::unique_ptr<effects::ModelTerm>>& terms,
@@ -308,6 +313,41 @@ void Engine::progressiveStart() {
     e->setTerms(cloneTerms());
     return e;
   };
+  // every speed of `alive` at 16 phases on engine e's block: the best line (phase ph, xBest
+  // counts a sample) and its likelihood; `alive` keeps the speeds within kStartAliveNats of it.
+  // Only a strictly better score replaces the best: a pass that cannot end above it stops early
+  // (-inf), and one the memo knows is not run again (its stored score is then the same, or -inf
+  // when it stopped early against a best no higher than today's)
+  std::vector<double> alive;
+  auto scanSpeeds = [&](Engine& e, double& phBest, double& xBest) {
+    double bestLl = kNegInf;
+    std::vector<double> candLl(alive.size(), kNegInf);
+    std::map<std::vector<std::int64_t>, double> seen;
+    e.impl_->scoreMemo = &seen;
+    for (std::size_t c = 0; c < alive.size(); ++c) {
+      for (int i = 0; i < 16; ++i) {
+        const double ph = i / 16.0;
+        e.impl_->scoreAbandonBelow = bestLl;
+        const double ll = e.scoreTrajectory(ph, alive[c] / m.ts);
+        candLl[c] = std::max(candLl[c], ll);
+        if (ll > bestLl) {
+          bestLl = ll;
+          phBest = ph;
+          xBest = alive[c];
+        }
+      }
+    }
+    e.impl_->scoreMemo = nullptr;
+    e.impl_->scoreAbandonBelow = kNegInf;
+    std::vector<double> kept;
+    for (std::size_t c = 0; c < alive.size(); ++c) {
+      if (candLl[c] >= bestLl - kStartAliveNats) {
+        kept.push_back(alive[c]);
+      }
+    }
+    alive = kept;
+    return bestLl;
+  };
   auto sub = makeSub(len);
   {
     // two starts for the first block: the raw cumulative count, and the spectral speed with the
@@ -343,28 +383,10 @@ void Engine::progressiveStart() {
       }
       cands = kept;
     }
-    double bestLl = kNegInf;
+    alive = cands;
     double bestPhase = 0.0;
     double x = cands.front();
-    // only a strictly better score replaces the best: a pass that cannot end above it stops early
-    // (-inf), and one the memo knows is not run again (its stored score is then the same, or -inf
-    // when it stopped early against a best no higher than today's)
-    std::map<std::vector<std::int64_t>, double> seen;
-    alt->impl_->scoreMemo = &seen;
-    for (double cand : cands) {
-      for (int i = 0; i < 16; ++i) {
-        const double ph = i / 16.0;
-        alt->impl_->scoreAbandonBelow = bestLl;
-        const double ll = alt->scoreTrajectory(ph, cand / m.ts);
-        if (ll > bestLl) {
-          bestLl = ll;
-          bestPhase = ph;
-          x = cand;
-        }
-      }
-    }
-    alt->impl_->scoreMemo = nullptr;
-    alt->impl_->scoreAbandonBelow = kNegInf;
+    scanSpeeds(*alt, bestPhase, x);
     alt->seedTrajectory(bestPhase, x / m.ts);
     const double llAlt = alt->refitStructure();
     const double llRaw = sub->refitStructure();
@@ -375,16 +397,39 @@ void Engine::progressiveStart() {
   while (len < m.nSamples) {
     const auto& su = sub->u_;
     const Impl& sm = *sub->impl_;
-    const double nu = (su.back() - su.front()) / (sm.tB.back() - sm.tB.front());
-    const double u0 = su.front();
+    double nu = (su.back() - su.front()) / (sm.tB.back() - sm.tB.front());
+    double u0 = su.front();
     len = std::min(m.nSamples, len * 4);
+    // A short block fits a near-alias speed (one whose boundaries drift against the pulses by
+    // less than a spacing over the block) as well as the true one, and its refit can end anywhere
+    // among them; so the speeds the previous block could not tell apart are scanned again on the
+    // longer one, and their best line replaces the refit's line if it is strictly better there.
     if (len >= m.nSamples) {
+      if (alive.size() > 1) {
+        const double llLine = scoreTrajectory(u0, nu);
+        double ph = 0.0;
+        double xs = 0.0;
+        if (scanSpeeds(*this, ph, xs) > llLine) {
+          u0 = ph;
+          nu = xs / m.ts;
+        }
+      }
       seedTrajectory(u0, nu);
       return;
     }
     auto next = makeSub(len);
     next->seedTrajectory(u0, nu);
-    next->refitStructure();
+    const double llNext = next->refitStructure();
+    if (alive.size() > 1) {
+      auto scan = makeSub(len);
+      double ph = 0.0;
+      double xs = 0.0;
+      scanSpeeds(*scan, ph, xs);
+      scan->seedTrajectory(ph, xs / m.ts);
+      if (scan->refitStructure() > llNext) {
+        next = std::move(scan);
+      }
+    }
     sub = std::move(next);
   }
   seedTrajectory(sub->u_.front(),

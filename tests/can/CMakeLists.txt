@@ -33,6 +33,11 @@ add_test(NAME can.vm14_evidence
          COMMAND /bin/bash ${CMAKE_CURRENT_SOURCE_DIR}/check_vm14_evidence.sh $<TARGET_FILE:rwtacho>
                  $<TARGET_FILE:can_bus_bench> ${PROJECT_SOURCE_DIR}/tests/vm/14_telemetry_grid.sh)
 set_tests_properties(can.vm14_evidence PROPERTIES LABELS "can" TIMEOUT 120)
+# the progressive start on a log whose first block fits a near-alias speed as well (611 rpm)
+add_test(NAME can.alias_start
+         COMMAND /bin/bash ${CMAKE_CURRENT_SOURCE_DIR}/check_alias_start.sh $<TARGET_FILE:rwtacho>
+                 $<TARGET_FILE:can_bus_bench>)
+set_tests_properties(can.alias_start PROPERTIES LABELS "can" TIMEOUT 60)
 
 add_executable(can_vectors can_vectors.cpp)
 target_link_libraries(can_vectors PRIVATE rwtacho_can)
