@@ -14,32 +14,18 @@
 
 #include "fit_threads.hpp"
 #include "rwtacho/analysis/engine.hpp"
-#include "rwtacho/io/count_log.hpp"
+#include "test_data_log.hpp"
 
 namespace an = rwtacho::analysis;
 namespace fx = rwtacho::effects;
 
 namespace {
 
-an::Observations readLog(const std::string& name) {
-  an::Observations o;
-  rwtacho::io::CountLog log;
-  EXPECT_EQ(rwtacho::io::readCountLog(std::string(RWTACHO_TEST_DATA_DIR) + "/" + name, log), "");
-  if (!log.pulsesPerRev || !log.tsSec) {
-    ADD_FAILURE() << name << " names no pulses_per_rev or ts";
-    return o;
-  }
-  o.pulsesPerRev = *log.pulsesPerRev;
-  o.tsSec = *log.tsSec;
-  o.t = log.t;
-  o.counts = log.count;
-  o.refRpm = log.refRpm;
-  return o;
-}
+using an::testing::readDataLog;
 
 /// The sampling-jitter log (P 18, 1500 rpm), its first `n` samples, with or without ref_rpm.
 an::Observations jitterLog(std::size_t n, bool withRef) {
-  an::Observations o = readLog("jitter_P18_1500rpm_3000.csv").slice(0, n);
+  an::Observations o = readDataLog("jitter_P18_1500rpm_3000.csv").slice(0, n);
   if (!withRef) {
     o.refRpm.clear();
   }
@@ -229,7 +215,7 @@ TEST(Analyze, AColdStartThatWinsIsTakenOverFromTheFork) {
   // the missed-pulse log (P 30, 3000 rpm: 150 pulses a sample, a whole number) fitted with an edge
   // jitter alone: the start from the restarted structure wins here (by 26 nats), so the structure
   // comes back from the fork (Engine::adoptStructure)
-  const an::Observations o = readLog("missed_P30_3000rpm_2000.csv");
+  const an::Observations o = readDataLog("missed_P30_3000rpm_2000.csv");
   const Fitted two = fitModel(o, {"edge_jitter"}, 2);
   const Fitted one = fitModel(o, {"edge_jitter"}, 1);
   expectSame(one, two);

@@ -7,7 +7,7 @@
 #include <vector>
 
 #include "rwtacho/analysis/diagnose.hpp"
-#include "rwtacho/io/count_log.hpp"
+#include "test_data_log.hpp"
 #include "whole_log_refits.hpp"
 
 namespace an = rwtacho::analysis;
@@ -43,19 +43,8 @@ TEST(WholeLogRefits, NothingThatLosesIsRefitted) {
 namespace {
 
 an::Observations jitterLog() {
-  an::Observations o;
-  rwtacho::io::CountLog log;
-  EXPECT_EQ(rwtacho::io::readCountLog(std::string(RWTACHO_TEST_DATA_DIR) + "/jitter_P18_1500rpm_3000.csv", log), "");
-  if (!log.pulsesPerRev || !log.tsSec) {
-    ADD_FAILURE() << "the log names no pulses_per_rev or ts";
-    return o;
-  }
-  o.pulsesPerRev = *log.pulsesPerRev;
-  o.tsSec = *log.tsSec;
-  o.t = log.t;
-  o.counts = log.count;
-  o.refRpm = log.refRpm;
-  return o.slice(0, 1000);  // a third of it: seconds, also under ThreadSanitizer
+  // a third of it: seconds, also under ThreadSanitizer
+  return an::testing::readDataLog("jitter_P18_1500rpm_3000.csv").slice(0, 1000);
 }
 
 struct Diagnosis {
