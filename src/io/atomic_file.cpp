@@ -1,11 +1,10 @@
 #include "rwtacho/io/atomic_file.hpp"
 
+#include <cerrno>
+#include <cstring>
 #include <fcntl.h>
 #include <sys/stat.h>
 #include <unistd.h>
-
-#include <cerrno>
-#include <cstring>
 
 #include "rwtacho/io/interrupt_cleanup.hpp"
 #include "rwtacho/io/staged_dir.hpp"
@@ -37,21 +36,42 @@ AtomicFileWriter::AtomicFileWriter(std::string path) : path_(std::move(path)) {
   const std::string stem = dirOf(path_) + "/." + baseOf(path_) + ".tmp." + std::to_string(::getpid()) + ".";
   for (int attempt = 0; attempt < 1000; ++attempt) {
     const std::string candidate = stem + std::to_string(attempt);
-    const int fd = ::open(candidate.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0666);
-    if (fd >= 0) {
-      file_ = ::fdopen(fd, "w");
-      if (file_ == nullptr) {
-        ::close(fd);
-        ::unlink(candidate.c_str());
-        error_ = path_ + ": cannot open for writing (" + std::strerror(errno) + ")";
+    int fd = -1;
+    int openErrno = 0;
+    {
+      // created and registered with SIGINT/SIGTERM held off: a signal never finds it unregistered
+      const CleanupWindow window;
+      if (!window.open()) {
+        error_ = path_ + ": not created, the run is being interrupted";
         return;
       }
-      tmpPath_ = candidate;
-      signalSlot_ = registerTemporary(tmpPath_.c_str());
+      fd = ::open(candidate.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0666);
+      openErrno = errno;
+      if (fd >= 0) {
+        cleanupTestPoint(CleanupPoint::kCreated);
+        signalSlot_ = registerTemporary(candidate.c_str());
+        if (signalSlot_ < 0) {
+          ::close(fd);
+          ::unlink(candidate.c_str());
+        }
+      }
+    }
+    if (fd >= 0 && signalSlot_ < 0) {
+      error_ = path_ + ": too many files being written at once (no slot left for its signal cleanup)";
       return;
     }
-    if (errno != EEXIST) {
-      error_ = path_ + ": cannot open for writing (" + std::strerror(errno) + ")";
+    if (fd >= 0) {
+      tmpPath_ = candidate;
+      file_ = ::fdopen(fd, "w");  // allocates (slow under ASan): after the registration
+      if (file_ == nullptr) {
+        error_ = path_ + ": cannot open for writing (" + std::strerror(errno) + ")";
+        ::close(fd);
+        discard();
+      }
+      return;
+    }
+    if (openErrno != EEXIST) {
+      error_ = path_ + ": cannot open for writing (" + std::strerror(openErrno) + ")";
       return;
     }
   }
@@ -65,9 +85,11 @@ void AtomicFileWriter::discard() {
     std::fclose(file_);
     file_ = nullptr;
   }
+  const CleanupWindow window;
   if (!tmpPath_.empty()) {
     ::unlink(tmpPath_.c_str());
     tmpPath_.clear();
+    cleanupTestPoint(CleanupPoint::kUnlinked);
   }
   unregisterTemporary(signalSlot_);
   signalSlot_ = -1;
@@ -88,14 +110,22 @@ std::string AtomicFileWriter::commit() {
     discard();
     return path_ + ": write failed (disk full?); the existing file is unchanged";
   }
-  if (::rename(tmpPath_.c_str(), path_.c_str()) != 0) {
-    const std::string why = std::strerror(errno);
-    discard();
-    return path_ + ": cannot replace the file (" + why + ")";
+  int renameErrno = 0;
+  {
+    const CleanupWindow window;
+    if (::rename(tmpPath_.c_str(), path_.c_str()) == 0) {
+      tmpPath_.clear();
+      cleanupTestPoint(CleanupPoint::kRenamed);
+      unregisterTemporary(signalSlot_);
+      signalSlot_ = -1;
+    } else {
+      renameErrno = errno;
+    }
   }
-  tmpPath_.clear();
-  unregisterTemporary(signalSlot_);
-  signalSlot_ = -1;
+  if (renameErrno != 0) {
+    discard();
+    return path_ + ": cannot replace the file (" + std::strerror(renameErrno) + ")";
+  }
   return "";
 }
 

@@ -9,6 +9,9 @@
 #include <signal.h>
 #include <sys/stat.h>
 #include <unistd.h>
+#include <utility>
+
+#include "rwtacho/io/interrupt_cleanup.hpp"
 
 namespace rwtacho::io {
 
@@ -86,12 +89,35 @@ StagedDirectory::StagedDirectory(std::string dir) : dir_(std::move(dir)) {
   const std::string stem = dir_ + "/.rwtacho-staging." + std::to_string(::getpid()) + ".";
   for (int attempt = 0; attempt < 1000; ++attempt) {
     const std::string candidate = stem + std::to_string(attempt);
-    if (::mkdir(candidate.c_str(), 0777) == 0) {
+    int made = -1;
+    int mkdirErrno = 0;
+    {
+      // created and registered with SIGINT/SIGTERM held off (io/interrupt_cleanup.hpp)
+      const CleanupWindow window;
+      if (!window.open()) {
+        error_ = dir_ + ": not written, the run is being interrupted";
+        return;
+      }
+      made = ::mkdir(candidate.c_str(), 0777);
+      mkdirErrno = errno;
+      if (made == 0) {
+        cleanupTestPoint(CleanupPoint::kCreated);
+        signalSlot_ = registerTemporaryDirectory(candidate.c_str());
+        if (signalSlot_ < 0) {
+          ::rmdir(candidate.c_str());
+        }
+      }
+    }
+    if (made == 0 && signalSlot_ < 0) {
+      error_ = dir_ + ": too many files being written at once (no slot left for its signal cleanup)";
+      return;
+    }
+    if (made == 0) {
       staging_ = candidate;
       return;
     }
-    if (errno != EEXIST) {
-      error_ = dir_ + ": cannot write into the directory (" + std::strerror(errno) + ")";
+    if (mkdirErrno != EEXIST) {
+      error_ = dir_ + ": cannot write into the directory (" + std::strerror(mkdirErrno) + ")";
       return;
     }
   }
@@ -112,6 +138,8 @@ void StagedDirectory::removeStaging() {
     ::unlink((staging_ + "/" + f).c_str());
   }
   ::rmdir(staging_.c_str());
+  unregisterTemporary(signalSlot_);
+  signalSlot_ = -1;
 }
 
 void StagedDirectory::write(const std::string& name, const std::string& content) {
@@ -151,11 +179,28 @@ std::string StagedDirectory::commit() {
       return error_;
     }
   }
+  // the paths are built first: no allocation while SIGINT/SIGTERM are held off
+  std::vector<std::pair<std::string, std::string>> moves;
   for (const std::string& n : names_) {
-    if (::rename((staging_ + "/" + n).c_str(), (dir_ + "/" + n).c_str()) != 0) {
-      error_ = dir_ + "/" + n + ": cannot replace the file (" + std::strerror(errno) + ")";
-      return error_;
+    moves.emplace_back(staging_ + "/" + n, dir_ + "/" + n);
+  }
+  // all renamed before a signal is let in: an interrupted commit leaves all the old files or all the new
+  std::size_t failed = moves.size();
+  int renameErrno = 0;
+  {
+    const CleanupWindow window;
+    for (std::size_t i = 0; i < moves.size() && failed == moves.size(); ++i) {
+      if (::rename(moves[i].first.c_str(), moves[i].second.c_str()) != 0) {
+        failed = i;
+        renameErrno = errno;
+      } else {
+        cleanupTestPoint(CleanupPoint::kRenamed);
+      }
     }
+  }
+  if (failed < moves.size()) {
+    error_ = dir_ + "/" + names_[failed] + ": cannot replace the file (" + std::strerror(renameErrno) + ")";
+    return error_;
   }
   committed_ = true;
   removeStaging();

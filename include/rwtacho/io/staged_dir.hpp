@@ -2,8 +2,10 @@
 // disk never leaves a truncated file there and never damages the files already in it: everything
 // is written into a staging directory inside the target (DIR/.rwtacho-staging.PID.N), checked,
 // synced, and only then renamed into DIR file by file (each replacement atomic, as
-// io/atomic_file.hpp does for one file). Staging left by a killed process is removed by the
-// next run in the same directory.
+// io/atomic_file.hpp does for one file; SIGINT/SIGTERM are held off until the last rename, so an
+// interrupted commit leaves all the old files or all the new). SIGINT/SIGTERM remove the staging
+// directory (io/interrupt_cleanup.hpp); staging left by a killed process (SIGKILL) is removed by
+// the next run in the same directory.
 #pragma once
 
 #include <sstream>
@@ -61,6 +63,7 @@ class StagedDirectory {
   std::vector<std::string> names_;
   std::string error_;
   bool committed_ = false;
+  int signalSlot_ = -1;  ///< io/interrupt_cleanup.hpp: removed if SIGINT/SIGTERM ends the run
 };
 
 /// Removes leftovers of killed processes in `dir`: entries whose name starts with `prefix` and
