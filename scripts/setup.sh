@@ -7,7 +7,8 @@
 #                file for `apt-get source cpputest` (scripts/ci/cpputest.sh), the CAN test VM's
 #                tools (QEMU, busybox-static, can-utils, python-can, canmatrix), sigrok-cli
 #                (captures written by the real sigrok tool), chromium (the HTML report's browser
-#                test), clang with libFuzzer (the fuzz targets) and clang-format (tests/checks)
+#                test), clang with libFuzzer (the fuzz targets), clang-format (tests/checks) and
+#                ccache (scripts/test.sh: the tutorial test's build reuses the host build's objects)
 #   --with-lint  also cppcheck, clang-tidy and clang
 set -euo pipefail
 
@@ -30,6 +31,10 @@ for arg in "$@"; do
              packages+=(clang libfuzzer-14-dev)
              # the formatting check (tests/checks/check_format.py, ctest checks_clang_format)
              packages+=(clang-format)
+             # ccache: scripts/test.sh's compiler launcher for the host-release build, so that
+             # docs.tutorials' build of the tool in a copy of the repository hits that build's
+             # cache (build/ccache) instead of compiling everything again (docs/ci.md)
+             packages+=(ccache)
              deb_src=1 ;;
     --with-lint) packages+=(cppcheck clang-tidy clang) ;;  # clang: the Cortex-M0 soft-float layer of tests/checks
     *) echo "scripts/setup.sh: unknown option '$arg' (known: --tests, --with-lint)" >&2; exit 2 ;;

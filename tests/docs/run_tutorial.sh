@@ -14,7 +14,11 @@ shift
 for d in "$@"; do
   [ -f "$repo/$d" ] || { echo "run_tutorial.sh: no such tutorial: $repo/$d" >&2; exit 2; }
 done
-work=$(mktemp -d "${TMPDIR:-/tmp}/rwtacho-tutorial.XXXXXX")
+# the copy's parent: RWTACHO_TUTORIAL_PARENT (the ctest sets it to its build tree, where a ccache
+# launcher of that build with base_dir = the repository finds the same relative paths), else TMPDIR
+parent=${RWTACHO_TUTORIAL_PARENT:-${TMPDIR:-/tmp}}
+mkdir -p "$parent"
+work=$(mktemp -d "$parent/rwtacho-tutorial.XXXXXX")
 list="$work.files"
 pristine="$work.snapshot"
 trap 'rm -rf "$work" "$list" "$list.times" "$pristine"' EXIT
