@@ -39,6 +39,10 @@ static_assert(std::atomic<int>::is_always_lock_free && std::atomic<bool>::is_alw
 // started meanwhile is waiting for it), only the outermost one checks handlerStarted.
 thread_local int admittedWindows = 0;
 
+// The process that installed the handlers: a child forked from it (the plots' gnuplot, before its
+// exec) inherits them and the table, but the temporaries are not its own to remove.
+pid_t ownerPid = 0;
+
 void (*testHook)(CleanupPoint) = nullptr;
 
 void sleepOneMillisecond() {
@@ -78,13 +82,14 @@ void removeDirectory(const char* path) {
 
 extern "C" void onInterrupt(int sig) {
   const int savedErrno = errno;
+  const bool owner = ::getpid() == ownerPid;
   handlerStarted.store(true, std::memory_order_seq_cst);
   // a window on this thread cannot be open (it blocks the signal); one on another thread closes soon
-  for (int i = 0; i < 2000 && openWindows.load(std::memory_order_seq_cst) != 0; ++i) {
+  for (int i = 0; owner && i < 2000 && openWindows.load(std::memory_order_seq_cst) != 0; ++i) {
     sleepOneMillisecond();
   }
   for (Slot& s : slots) {
-    if (s.state.load(std::memory_order_acquire) != 2) {
+    if (!owner || s.state.load(std::memory_order_acquire) != 2) {
       continue;
     }
     if (s.directory) {
@@ -130,6 +135,7 @@ int claimSlot(const char* path, bool directory) {
 }  // namespace
 
 void removeTemporariesOnInterrupt() {
+  ownerPid = ::getpid();
   struct sigaction sa {};
   sa.sa_handler = onInterrupt;
   sa.sa_mask = interruptSignals();

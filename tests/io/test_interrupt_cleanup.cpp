@@ -164,6 +164,8 @@ std::string runChild(const Case& c, int sig, const std::function<void()>& work) 
   return "the child died of signal " + std::to_string(WTERMSIG(status));
 }
 
+const Case kNoHook = {CleanupPoint::kCreated, 1 << 30, false};  // the work signals itself
+
 const Case kWriterCases[] = {
     {CleanupPoint::kCreated, 0, false},  {CleanupPoint::kCreated, 0, true},  {CleanupPoint::kFilling, 0, false},
     {CleanupPoint::kFilling, 0, true},   {CleanupPoint::kRenamed, 0, false}, {CleanupPoint::kRenamed, 0, true},
@@ -233,8 +235,7 @@ TEST(InterruptCleanup, ASignalAfterTheStagedWritesRemovesTheStaging) {
   const std::string dir = freshDir("interrupt_staged_written");
   for (const int sig : {SIGTERM, SIGINT}) {
     put(dir + "/a.dat", "old a\n");
-    // the hook is armed for a point no staging passes: the signal comes from the work itself
-    const std::string how = runChild({CleanupPoint::kUnlinked, 0, false}, sig, [&] {
+    const std::string how = runChild(kNoHook, sig, [&] {
       StagedDirectory s(dir);
       s.write("a.dat", "new a\n");
       s.write("b.dat", "new b\n");
@@ -245,6 +246,30 @@ TEST(InterruptCleanup, ASignalAfterTheStagedWritesRemovesTheStaging) {
     clearDebris(dir);
     EXPECT_EQ(slurp(dir + "/a.dat"), "old a\n");
   }
+}
+
+TEST(InterruptCleanup, AForkedChildSignalledBeforeItsExecLeavesTheParentsTemporaries) {
+  const std::string dir = freshDir("interrupt_fork");
+  const std::string path = dir + "/log.csv";
+  put(path, "old\n");
+  const std::string how = runChild(kNoHook, SIGTERM, [&] {
+    AtomicFileWriter w(path);
+    std::fputs("new\n", w.file());
+    const pid_t child = ::fork();  // as the plots fork gnuplot: the handlers are inherited until the exec
+    if (child == 0) {
+      ::raise(SIGTERM);
+      ::_exit(0);
+    }
+    int status = 0;
+    ::waitpid(child, &status, 0);
+    if (!WIFSIGNALED(status) || w.commit() != "") {
+      ::_exit(6);  // "the child survived the signal"
+    }
+    ::raise(SIGTERM);
+  });
+  EXPECT_EQ(how, "") << "the forked child removed its parent's temporary, the commit failed";
+  EXPECT_EQ(slurp(path), "new\n");
+  EXPECT_EQ(debris(dir), "");
 }
 
 TEST(InterruptCleanup, AWriterThatCannotBeRegisteredFailsInsteadOfRiskingDebris) {

@@ -11,6 +11,8 @@
 // when the window closes), and a handler that runs on another thread (the kernel hands a process
 // signal to any thread that does not block it, e.g. an analysis fit worker) waits for every open
 // window to close before it reads the table (at most 2 s), and no window opens after it started.
+// A child forked by the process (the plots' gnuplot, until its exec) inherits the handlers and the
+// table but removes nothing: the temporaries belong to the process that installed the handlers.
 #pragma once
 
 #include <signal.h>
