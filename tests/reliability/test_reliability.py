@@ -253,6 +253,37 @@ class Signals(Base):
             self.assertEqual(self.read("log.csv").decode(), RECORDED)
             self.assertEqual(self.debris(), [], "temporary files left behind after %s" % sig.name)
 
+    def test_sigterm_and_sigint_while_plotting_leave_the_old_plots_and_no_staging(self):
+        log = self.small_log()
+        plots = self.path("plots")
+        args = [RWTACHO, "analyze", log, "--quiet", "--plots", plots]
+        r = self.run_tool(args[1:])
+        self.assertEqual(r.returncode, 0, r.stderr)
+
+        def contents():
+            return {n: open(os.path.join(plots, n), "rb").read() for n in sorted(os.listdir(plots))}
+
+        def staging():
+            return [n for n in os.listdir(plots) if n.startswith(".rwtacho-staging.")]
+
+        before = contents()
+        for sig in (signal.SIGTERM, signal.SIGINT):
+            # the signal goes as soon as the staging directory exists (while the data and gnuplot's
+            # PNGs are written into it); a run that finished first does not count: run again
+            for _ in range(10):
+                proc = subprocess.Popen(args, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE)
+                deadline = time.monotonic() + 300.0
+                while not staging() and proc.poll() is None and time.monotonic() < deadline:
+                    time.sleep(0.002)
+                proc.send_signal(sig)
+                proc.communicate()
+                if proc.returncode == -sig:
+                    break
+            self.assertEqual(proc.returncode, -sig, "the signal never landed while plotting (10 runs)")
+            self.assertEqual(staging(), [], "staging left behind after %s" % sig.name)
+            # all old (or all replaced by the same plots, if the signal came after the commit)
+            self.assertEqual(contents(), before, "the plots changed after %s" % sig.name)
+
 
 class FullDisk(Base):
     """RLIMIT_FSIZE stands in for a full disk: below the limit writes succeed, at it they fail
