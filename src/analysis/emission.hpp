@@ -153,4 +153,22 @@ struct Emission {
   }
 };
 
+/// The noise floor's range of counts: this many standard deviations of a spread boundary
+/// (entropyReach()).
+constexpr double kEntropySpreadSd = 10.0;
+
+/// The noise floor's range of logged counts about the logged one, R: c' in [c - R, c + R], R the
+/// slips' reach H, or kEntropySpreadSd standard deviations of boundary b's spread (pulse spacings)
+/// when that is wider. A count is the difference of two boundaries' pulse indices; the earlier one
+/// is pinned by the counts before it, so the count spreads as the later boundary does, and two
+/// draws of it lie more than 10 sd apart (sd sqrt 2 sig) with probability 2 Phi(-10 / sqrt 2) =
+/// 1.5e-12: the mass the range leaves out, on average over the logged count. With a boundary
+/// spread of at most H / 10 spacings the range is H, as it always was. One range for both forward
+/// passes' predictive sums (forward_pass.cpp, pulse_forward.cpp).
+inline int entropyReach(const Emission& em, std::size_t b, int H) {
+  const double sig = em.spread(b);
+  const double reach = std::ceil(kEntropySpreadSd * sig);
+  return reach > static_cast<double>(H) && reach < 1e6 ? static_cast<int>(reach) : H;
+}
+
 }  // namespace rwtacho::analysis

@@ -14,8 +14,6 @@ namespace {
 // runForward()'s early stop of a pass that cannot win: a margin (relative to the target) far above
 // the rounding of the sums, so the bound never stops a pass that would have won
 constexpr double kAbandonMargin = 1e-9;
-// the noise floor's range of counts: this many standard deviations of a spread boundary (entropyReach)
-constexpr double kEntropySpreadSd = 10.0;
 }  // namespace
 
 namespace {
@@ -64,19 +62,6 @@ double logTransitionBound(Engine::Impl& m, std::size_t B, bool uniform, const do
     maxSum = std::max(maxSum, sum);
   }
   return std::log(maxSum);
-}
-
-// The noise floor's range of logged counts about the logged one: the slips' reach H, or
-// kEntropySpreadSd standard deviations of the boundary's spread (pulse spacings) when that is
-// wider. A count is the difference of two boundaries' pulse indices; the earlier one is pinned by
-// the counts before it, so the count spreads as the later boundary does, and two draws of it lie
-// more than 10 sd apart (sd sqrt 2 sig) with probability 2 Phi(-10 / sqrt 2) = 1.5e-12: the mass the
-// range leaves out, on average over the logged count. With a boundary spread of at most H / 10
-// spacings the range is H, as it always was.
-static int entropyReach(const Emission& em, std::size_t b, int H) {
-  const double sig = em.spread(b);
-  const double reach = std::ceil(kEntropySpreadSd * sig);
-  return reach > static_cast<double>(H) && reach < 1e6 ? static_cast<int>(reach) : H;
 }
 
 // The forward algorithm over A_b, windowed: the states lo..lo+2H around the most likely

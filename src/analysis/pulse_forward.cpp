@@ -54,36 +54,41 @@ int activeIn(const std::vector<double>& v, Range r, double above, std::vector<in
   return n;
 }
 
-/// The predictive entropy of the logged count near c (forward_pass.cpp's sum over c' = c-H..c+H,
-/// previous states j and slips dd of P(c') = sum prev[j] pmf(c' + dd)[dd] ec[...]): here over the
-/// rows' non-zero slips, scattered into P(c'). For each c' the terms arrive in the order of j,
-/// then of the true count c' + dd, that is of dd: the dense sum's order, less its zero terms.
+/// The predictive entropy of the logged count near c (forward_pass.cpp's sum over c' = c-R..c+R,
+/// R = entropyReach(): the slips' reach H or 10 sd of a spread boundary, previous states j and
+/// slips dd of P(c') = sum prev[j] pmf(c' + dd)[dd] ec[...]): here over the rows' non-zero slips,
+/// scattered into P(c'). For each c' the terms arrive in the order of j, then of the true count
+/// c' + dd, that is of dd: the dense sum's order, less its zero terms.
 double predictiveEntropy(Engine::Impl& m, const Emission& em, std::size_t b, const SlipStepSample& here,
                          const std::vector<double>& prev, Range pr, std::int64_t prevLo, std::int64_t c,
                          double slipFloor, std::vector<double>& ec, std::vector<double>& pc) {
   const int H = m.deltaHalf;
   const int tw = 2 * H + 1;
-  const std::int64_t eLo = prevLo + c - 2 * H;
-  em.row(b, eLo, 3 * tw, ec.data());
-  std::fill(pc.begin(), pc.end(), 0.0);
+  const int R = entropyReach(em, b, H);
+  // the true pulse indices prevLo + j + mTrue, j in the window, mTrue in [c - R - H, c + R + H]
+  const int ne = R == H ? 3 * tw : static_cast<int>(prev.size()) + 2 * R + 2 * H;
+  ec.resize(static_cast<std::size_t>(ne));
+  pc.assign(static_cast<std::size_t>(2 * R + 1), 0.0);
+  const std::int64_t eLo = prevLo + c - R - H;
+  em.row(b, eLo, ne, ec.data());
   for (int j = pr.first; j <= pr.last; ++j) {
     const double pj = prev[static_cast<std::size_t>(j)];
     if (pj <= kEntropyPrune) {
       continue;
     }
-    for (std::int64_t mTrue = std::max<std::int64_t>(0, c - 2 * H); mTrue <= c + 2 * H; ++mTrue) {
+    for (std::int64_t mTrue = std::max<std::int64_t>(0, c - R - H); mTrue <= c + R + H; ++mTrue) {
       const std::int64_t k = prevLo + j + mTrue - eLo;
-      if (k < 0 || k >= 3 * tw) {
+      if (k < 0 || k >= ne) {
         continue;
       }
       const double ek = ec[static_cast<std::size_t>(k)];
       const PulseSlips::Row& row = m.pulseSlips.pmfRow(here, prevLo + j + 1, mTrue, slipFloor);
       for (const int t : row.nz) {
         const std::int64_t cc = mTrue - (t - H);  // the logged count of slip dd = t - H
-        if (cc < 0 || cc < c - H || cc > c + H) {
+        if (cc < 0 || cc < c - R || cc > c + R) {
           continue;
         }
-        pc[static_cast<std::size_t>(cc - c + H)] += pj * row.p[static_cast<std::size_t>(t)] * ek;
+        pc[static_cast<std::size_t>(cc - c + R)] += pj * row.p[static_cast<std::size_t>(t)] * ek;
       }
     }
   }
@@ -105,21 +110,15 @@ double predictiveEntropy(Engine::Impl& m, const Emission& em, std::size_t b, con
 
 void runForwardByPulse(Engine::Impl& m, const Emission& em, double slipFloor, ForwardOut& out) {
   const std::size_t B = m.nBoundaries;
-  const int H = m.deltaHalf;
   const int W = m.stateHalf;
   const int win = 2 * W + 1;
-  const int tw = 2 * H + 1;
   std::vector<double> prev(static_cast<std::size_t>(win), 0.0);
   std::vector<double> cur(static_cast<std::size_t>(win), 0.0);
   std::vector<double> e(static_cast<std::size_t>(win), 0.0);
   std::vector<int> active(static_cast<std::size_t>(win), 0);
-  std::vector<double> ec, pc;
-  if (out.entropy != nullptr) {
-    ec.assign(static_cast<std::size_t>(3 * tw), 0.0);
-    pc.assign(static_cast<std::size_t>(tw), 0.0);
-  }
-  Range pr;  // where prev may be non-zero
-  Range cr;  // where cur may be non-zero (what it held two steps ago)
+  std::vector<double> ec, pc;  // predictiveEntropy()'s emission row and P(c'), sized there
+  Range pr;                    // where prev may be non-zero
+  Range cr;                    // where cur may be non-zero (what it held two steps ago)
   std::int64_t prevLo = 0;
   out.logLik = 0.0;
   std::size_t sample = 0;

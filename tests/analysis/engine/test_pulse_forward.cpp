@@ -42,7 +42,50 @@ struct DenseOut {
   std::vector<std::int64_t> path;
 };
 
-DenseOut denseForward(an::Engine::Impl& m, const an::Emission& em) {
+/// The predictive entropy of boundary b's logged count by brute force: P(c') for every count
+/// c' = 0..c + kAll, over every previous state with weight, every slip of its table and the true
+/// pulse index it gives (the emission of each), normalised; no range about the logged count.
+/// kAll reaches 2H + 40 sd of the boundary's spread past c: beyond, every term is the floor's.
+double bruteForceEntropy(an::Engine::Impl& m, const an::Emission& em, std::size_t b, const an::SlipStepSample& here,
+                         const std::vector<double>& prev, std::int64_t prevLo, std::int64_t c) {
+  const int H = m.deltaHalf;
+  const auto all = static_cast<std::int64_t>(2 * H + std::ceil(40.0 * em.spread(b)));
+  const std::int64_t cMax = c + all;
+  const std::int64_t aLo = prevLo;  // the true pulse index prevLo + j + mTrue, mTrue >= 0
+  const std::int64_t aHi = prevLo + static_cast<std::int64_t>(prev.size()) + cMax + H;
+  std::vector<double> e(static_cast<std::size_t>(aHi - aLo + 1));
+  em.row(b, aLo, static_cast<int>(e.size()), e.data());
+  std::vector<double> pc(static_cast<std::size_t>(cMax + 1), 0.0);
+  for (std::size_t j = 0; j < prev.size(); ++j) {
+    if (!(prev[j] > 0.0)) {
+      continue;
+    }
+    for (std::int64_t mTrue = 0; mTrue <= cMax + H; ++mTrue) {
+      const double* t = m.pulseSlips.pmf(here, prevLo + static_cast<std::int64_t>(j) + 1, mTrue, kFloor);
+      const double ej = e[static_cast<std::size_t>(static_cast<std::int64_t>(j) + mTrue)];
+      for (int dd = -H; dd <= H; ++dd) {
+        const std::int64_t cc = mTrue - dd;
+        if (cc >= 0 && cc <= cMax) {
+          pc[static_cast<std::size_t>(cc)] += prev[j] * t[dd + H] * ej;
+        }
+      }
+    }
+  }
+  double total = 0.0;
+  for (double p : pc) {
+    total += p;
+  }
+  double h = 0.0;
+  for (double p : pc) {
+    if (p > 0.0) {
+      h -= p / total * std::log(p / total);
+    }
+  }
+  return h;
+}
+
+/// With `brute`, each sample's predictive entropy by bruteForceEntropy() as well.
+DenseOut denseForward(an::Engine::Impl& m, const an::Emission& em, std::vector<double>* brute = nullptr) {
   DenseOut out;
   const int H = m.deltaHalf;
   const int W = m.stateHalf;
@@ -115,6 +158,9 @@ DenseOut denseForward(an::Engine::Impl& m, const an::Emission& em) {
       }
     }
     out.entropy.push_back(h);
+    if (brute != nullptr) {
+      brute->push_back(bruteForceEntropy(m, em, b, here, prev, prevLo, c));
+    }
     sum = sum > 0.0 ? sum : 1e-300;
     out.logLik += std::log(sum);
     out.nll.push_back(-std::log(sum));
@@ -279,6 +325,41 @@ double workPerSample(int p, std::int64_t c0, const std::vector<std::size_t>& fre
 TEST(PulseForward, LatchAt300RpmEqualsTheDenseAlgorithm) { expectSameAsDense(18, 9); }
 
 TEST(PulseForward, LatchAt1000RpmEqualsTheDenseAlgorithm) { expectSameAsDense(36, 60); }
+
+TEST(PulseForward, LatchNoiseFloorWithAWideJitterSumsEveryCountThatCarriesWeight) {
+  // 2 pulses per sample with a sampling jitter of 4 pulse spacings: the logged count spreads by
+  // 4 sqrt 2 spacings, beyond the slips' reach H (10: the latch's catch-up of 6), so the
+  // predictive sum must reach 10 sd (entropyReach(), 40 counts) as the dense forward pass's does.
+  // Summed within +-H (main 6612a2f) the noise floor came out 2.389 nats against the brute
+  // force's 2.446, one sample 0.69 nats low. The emission floor is 1e-15 here, so that the counts
+  // far out add nothing visible.
+  LatchLog log(18, 2, latchCounts(2));
+  log.m.slots.coherentJitterSec = 4.0 / log.speed[0];
+  const an::Emission em{&log.m, an::Geometry{&log.offsets, log.m.P}, &log.u, &log.speed, 1e-15};
+  ASSERT_TRUE(log.m.pulseSlips.active());
+  ASSERT_GT(an::entropyReach(em, 1, log.m.deltaHalf), 3 * log.m.deltaHalf);
+  std::vector<double> brute;
+  (void)denseForward(log.m, em, &brute);
+  std::vector<double> nll(log.m.nSamples), ent(log.m.nSamples);
+  an::ForwardOut fo;
+  fo.nll = &nll;
+  fo.entropy = &ent;
+  an::runForward(log.m, em, kFloor, fo);
+  // left out: the states below kEntropyPrune and the mass beyond 10 sd (1.5e-12 on average),
+  // each ~1e-12 of the sum, ~1e-10 nats
+  double worst = 0.0;
+  double floor = 0.0;
+  double bruteFloor = 0.0;
+  for (std::size_t i = 0; i < ent.size(); ++i) {
+    EXPECT_NEAR(ent[i], brute[i], 1e-9) << "sample " << i;
+    worst = std::max(worst, std::fabs(ent[i] - brute[i]));
+    floor += ent[i] / static_cast<double>(ent.size());
+    bruteFloor += brute[i] / static_cast<double>(ent.size());
+  }
+  EXPECT_NEAR(floor, bruteFloor, 1e-9);
+  std::cout << "noise floor " << floor << " nats, brute force " << bruteFloor << "; largest difference of a sample "
+            << worst << " nats\n";
+}
 
 TEST(PulseForward, LatchWithMissedPulsesIsWithinTheTruncationBound) {
   // missed pulses (a binomial, non-zero at every slip) convolved into the latch's rows: the steps
