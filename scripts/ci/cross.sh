@@ -3,7 +3,7 @@
 # scripts/test.sh after scripts/setup.sh --tests installed the cross compilers and QEMU).
 # For each cross preset (CMakePresets.json): CppUTest for the target from Debian's source
 # (scripts/ci/cpputest.sh, once per target into build/cpputest/<preset>), configure, build,
-# ctest (the suite runs through CMAKE_CROSSCOMPILING_EMULATOR: cmake/RwtachoEmulator.cmake).
+# ctest -j (the suite runs through CMAKE_CROSSCOMPILING_EMULATOR: cmake/RwtachoEmulator.cmake).
 # Prints the time of each target. usage: scripts/ci/cross.sh [PRESET...] (default: all six)
 set -euo pipefail
 cd "$(dirname "$0")/../.."
@@ -26,7 +26,10 @@ for preset in "${presets[@]}"; do
   RWTACHO_JOBS=$jobs scripts/ci/cpputest.sh "toolchains/$tc.cmake" "build/cpputest/$preset"
   cmake --preset "$preset" > "build/$preset.configure.log" 2>&1 || { cat "build/$preset.configure.log"; exit 1; }
   cmake --build --preset "$preset" -j "$jobs"
-  ctest --preset "$preset"
+  # -j: every test is one QEMU (or qemu-user) process, single-threaded, in virtual time (-icount)
+  # or counting instructions, so two at once give the same results in about half the wall time;
+  # the tests that build an image in the tree hold a RESOURCE_LOCK (tests/firmware)
+  ctest --preset "$preset" -j "$jobs"
   summary+=("$preset: $(($(date +%s) - start)) s")
 done
 # issue 10: the soft-float Cortex-M3 must not be slower than the hard-float M4F (the core has no

@@ -21,6 +21,8 @@ if(NOT RWTACHO_QEMU_SYSTEM_ARM)
   set(RWTACHO_QEMU_SYSTEM_ARM qemu-system-arm)  # the check scripts report the SKIP (exit 77)
 endif()
 include(${CMAKE_CURRENT_SOURCE_DIR}/stress_tests.cmake)  # every board that builds preempt_stress
+# the tests that run `cmake --build` in this tree: one ninja at a time in it (scripts/ci/cross.sh: ctest -j)
+set_tests_properties(firmware_preempt_stress_catches_unsynced PROPERTIES RESOURCE_LOCK rwtacho_build_tree)
 if(NOT TARGET tacho_demo)
   get_property(fw_tests DIRECTORY PROPERTY TESTS)
   set_tests_properties(${fw_tests} PROPERTIES LABELS "firmware;target" SKIP_RETURN_CODE 77)
@@ -91,6 +93,8 @@ violation_test(throws "exceptions: defines __cxa_throw")
 violation_test(static_dtor "os-libc: defines (__cxa_atexit|__dso_handle)")
 add_test(NAME firmware_violation_heap_wrapped
          COMMAND bash ${expect} link ${PROJECT_BINARY_DIR} fw_violation_heap_wrapped "undefined reference to .__wrap_")
+set_tests_properties(firmware_violation_heap firmware_violation_double firmware_violation_throws
+                     firmware_violation_static_dtor firmware_violation_heap_wrapped PROPERTIES RESOURCE_LOCK rwtacho_build_tree)
 
 # Stack budgets (docs/targets.md): an interrupt handler's own frames (the hardware's exception
 # frame, 32 B or 104 B with the FPU context, comes on top: docs), the step, and main (everything
