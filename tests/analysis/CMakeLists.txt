@@ -73,6 +73,8 @@ if(Python3_Interpreter_FOUND)
   add_test(NAME analysis_words.runs COMMAND ${Python3_EXECUTABLE} ${_words} $<TARGET_FILE:rwtacho> --make ${_wdir})
   set_tests_properties(analysis_words.runs PROPERTIES LABELS "analysis;analysis_words" TIMEOUT 1200
                                                       FIXTURES_SETUP analysis_words)
+  # COST: about 100 s, the second-longest host test: ctest -j starts it first (docs/ci.md)
+  set_tests_properties(analysis_words.runs PROPERTIES COST 100)
   foreach(t IN LISTS _wtests)
     add_test(NAME analysis_words.${t} COMMAND ${Python3_EXECUTABLE} ${_words} $<TARGET_FILE:rwtacho> ${t})
     set_tests_properties(analysis_words.${t} PROPERTIES LABELS "analysis;analysis_words" TIMEOUT 300

@@ -111,4 +111,6 @@ set_tests_properties(checks_clang_format PROPERTIES TIMEOUT 300)
 foreach(target IN ITEMS arm-none-eabi-cortex-m4f arm-none-eabi-cortex-m3 arm-none-eabi-cortex-m0
                        arm-linux-gnueabihf aarch64-linux-gnu riscv64-linux-gnu)
   set_tests_properties(checks_cross_core_${target} PROPERTIES TIMEOUT 600)
+  set_tests_properties(checks_cross_core_${target} PROPERTIES COST 15)  # 10-16 s each: started early (docs/ci.md)
 endforeach()
+set_tests_properties(checks_clang_tidy_flight PROPERTIES COST 18)  # 18 s: started early (docs/ci.md)
