@@ -160,6 +160,9 @@ void runViterbi(Engine::Impl& m, const Emission& em, double slipFloor);
 // ---- the initial fits (initial_fits.cpp)
 /// The cumulative observed counts as the path, each segment's start at its expected pulse index.
 void initialPath(Engine::Impl& m);
+/// How many reference phase scans (Engine::referenceStart()) ran their second half of passes on
+/// another fit thread than the first, since the program started (for tests).
+std::size_t referenceScanHalvesElsewhere();
 /// Candidate counts per sample of a constant-speed wheel from the spectrum of the first n counts
 /// (progressiveStart()'s speeds; each is scored by the likelihood).
 std::vector<double> spectralCandidates(const std::vector<std::int64_t>& counts, std::size_t n);

@@ -1,11 +1,14 @@
 // The initial fits: the counts as the path, the reference phase scan, the progressive spectral start.
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <map>
+#include <thread>
 #include <vector>
 
 #include "emission.hpp"
 #include "engine_impl.hpp"
+#include "fit_threads.hpp"
 #include "rwtacho/numeric/fft.hpp"
 
 namespace rwtacho::analysis {
@@ -14,6 +17,11 @@ namespace {
 // referenceStart()'s phase scan runs on at most this many boundaries: the reference and the terms fix
 // the rest of the trajectory, and a longer scan costs 64 forward passes per cold start (issue 13)
 constexpr std::size_t kReferenceScanBoundaries = 8192;
+// a scan this short is not split in two halves (the copy of the engine's state and the hand-over
+// would cost more than the half)
+constexpr std::size_t kSplitScanBoundaries = 256;
+// phase scans whose second half ran on another thread than the first (referenceScanHalvesElsewhere())
+std::atomic<std::size_t> gScanHalvesElsewhere{0};
 
 // progressiveStart(): the spectral speeds whose best likelihood on a block is this close (nats) to
 // the best speed's stay alive for the next, longer block; less than one parameter's BIC charge on
@@ -79,6 +87,8 @@ static void phaseKey(const Engine::Impl& m, const Emission& em, std::vector<std:
   }
 }
 
+std::size_t referenceScanHalvesElsewhere() { return gScanHalvesElsewhere.load(); }
+
 void Engine::referenceStart() {
   // the reference fixes the trajectory but for its phase: take the best of 32 phases (the raw
   // cumulative count would drift with every missed or spurious pulse)
@@ -134,7 +144,77 @@ void Engine::referenceStart() {
   std::vector<Scanned> scanned;
   std::vector<std::int64_t> key;
   int bestPos = 64;
-  for (int pass = 0; pass < 2; ++pass) {
+  // A spread boundary (a jitter) makes every pass read the trajectory itself, not only the indices
+  // it predicts: no pass is the same as another, and the 64 passes are the cost of a cold start
+  // (issue 13: under an accepted wide edge jitter, clock drift's ten starts' scans were 37 % of the
+  // 20 000-sample jitter case's CPU, in its longest job). Inside the fit threads the passes then
+  // run two at a time, the second on its own copy of the engine's state and on a free thread when
+  // there is one (runBeside()), with the result of one after the other:
+  //  * each pass's likelihood is its own: the early stop only ends a pass that cannot reach the best
+  //    before the pair (which cannot win, nor would it one after the other);
+  //  * the best is updated pass by pass in scan order, as one after the other;
+  //  * a fine phase is placed about the best so far: when the first of a pair moves the best, the
+  //    second's phase was not the one the scan places there, and it runs again from the new best.
+  const bool sharpScan =
+      m.slots.edgeFilter != nullptr || (m.slots.coherentJitterSec <= 0.0 && m.slots.edgeJitterSec <= 0.0);
+  const bool splitScan = !sharpScan && m.slots.counter == nullptr && !m.pulseSlips.active() &&
+                         m.nBoundaries >= kSplitScanBoundaries && besideCanRunElsewhere();
+  if (splitScan) {
+    Impl other = m;  // the second pass's state: what a pass derives and the tables it fills
+    std::vector<double> otherU = u_;
+    std::vector<double> otherSpeed = speed_;
+    const std::thread::id giver = std::this_thread::get_id();
+    auto runPass = [&](Impl& mm, std::vector<double>& uu, std::vector<double>& ss, double ph, double below) {
+      for (std::size_t b = 0; b < mm.nBoundaries; ++b) {
+        uu[b] = base[b] + ph;
+      }
+      deriveFromTrajectory(mm, obs_, g, uu, ss);
+      const Emission em{&mm, g, &uu, &ss, kStructureEmissionFloor};
+      ForwardOut fo;
+      fo.abandonBelow = below;  // only a better phase matters
+      runForward(mm, em, opt_.slipFloor, fo);
+      return fo.logLik;
+    };
+    auto place = [&](int pass, int k, double& ph) {
+      // coarse: the probe first, then the others in order; fine: in order, about the best so far
+      const int i = pass == 1 ? k : (k == 0 ? probe : (k <= probe ? k - 1 : k));
+      ph = pass == 0 ? i / 32.0 : bestPhase + (i - 16) / 512.0;
+      return 32 * pass + i;
+    };
+    auto update = [&](double ll, int pos, double ph) {
+      if (ll > bestLl || (ll == bestLl && ll > kNegInf && pos < bestPos)) {
+        bestLl = ll;
+        bestPhase = ph;
+        bestPos = pos;
+      }
+    };
+    for (int pass = 0; pass < 2; ++pass) {
+      for (int k = 0; k < 32; k += 2) {
+        double ph0 = 0.0;
+        double ph1 = 0.0;
+        const int pos0 = place(pass, k, ph0);
+        const int pos1 = place(pass, k + 1, ph1);
+        const double below = bestLl;
+        double ll0 = kNegInf;
+        double ll1 = kNegInf;
+        runBeside([&] { ll0 = runPass(m, u_, speed_, ph0, below); },
+                  [&] {
+                    ll1 = runPass(other, otherU, otherSpeed, ph1, below);
+                    if (std::this_thread::get_id() != giver) {
+                      gScanHalvesElsewhere.fetch_add(1);
+                    }
+                  });
+        update(ll0, pos0, ph0);
+        double again = 0.0;
+        if (place(pass, k + 1, again) == pos1 && again != ph1) {
+          ph1 = again;  // the first moved the best a fine phase is placed about
+          ll1 = runPass(m, u_, speed_, ph1, bestLl);
+        }
+        update(ll1, pos1, ph1);
+      }
+    }
+  }
+  for (int pass = 0; pass < 2 && !splitScan; ++pass) {
     for (int k = 0; k < 32; ++k) {
       // coarse: the probe first, then the others in order; fine: in order
       const int i = pass == 1 ? k : (k == 0 ? probe : (k <= probe ? k - 1 : k));

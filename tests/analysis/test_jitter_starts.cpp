@@ -12,6 +12,7 @@
 #include <thread>
 #include <vector>
 
+#include "engine_impl.hpp"
 #include "fit_threads.hpp"
 #include "rwtacho/analysis/engine.hpp"
 #include "test_data_log.hpp"
@@ -205,8 +206,10 @@ TEST(JitterStarts, WithATrajectoryBasisTheStartsRunInOrder) {
   // handed over, and the same result as on one thread
   const an::Observations o = jitterLog(600, true);
   const std::size_t before = an::halvesRunElsewhere();
+  const std::size_t scansBefore = an::referenceScanHalvesElsewhere();
   const Fitted two = fitModel(o, {"clock_drift", "sampling_jitter"}, 2);
-  EXPECT_EQ(an::halvesRunElsewhere(), before);
+  // the only halves handed over are the phase scans' (below), none a jitter's cold start
+  EXPECT_EQ(an::halvesRunElsewhere() - before, an::referenceScanHalvesElsewhere() - scansBefore);
   const Fitted one = fitModel(o, {"clock_drift", "sampling_jitter"}, 1);
   expectSame(one, two);
 }
@@ -218,5 +221,21 @@ TEST(Analyze, AColdStartThatWinsIsTakenOverFromTheFork) {
   const an::Observations o = readDataLog("missed_P30_3000rpm_2000.csv");
   const Fitted two = fitModel(o, {"edge_jitter"}, 2);
   const Fitted one = fitModel(o, {"edge_jitter"}, 1);
+  expectSame(one, two);
+}
+
+// Issue 13: under an accepted wide edge jitter, clock drift's ten starts each scan the reference's
+// phase (64 forward passes with the jitter's emission) one after the other; that was the longest
+// job of the 20 000-sample jitter case's step 2. The scan's passes now run two at a time, the
+// second on a free fit thread; the result must be the one thread's, bit for bit. On main no half
+// is handed over here (clock drift is a trajectory basis: no fork), so the first check fails.
+TEST(Analyze, TheReferencePhaseScanTwoPassesAtATimeGivesTheSerialResult) {
+  const an::Observations o = jitterLog(600, true);
+  const std::size_t before = an::halvesRunElsewhere();
+  const std::size_t scansBefore = an::referenceScanHalvesElsewhere();
+  const Fitted two = fitModel(o, {"clock_drift", "edge_jitter"}, 2);
+  EXPECT_GT(an::halvesRunElsewhere(), before) << "no phase scan ran a pass on the free thread";
+  EXPECT_GT(an::referenceScanHalvesElsewhere(), scansBefore);
+  const Fitted one = fitModel(o, {"clock_drift", "edge_jitter"}, 1);
   expectSame(one, two);
 }
