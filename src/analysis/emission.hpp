@@ -19,13 +19,71 @@ namespace rwtacho::analysis {
 /// EmissionTest.EdgeJitterRowIsWithinItsStatedBoundOfTheFullComputation, docs/analysis.md "The model")
 constexpr double kEdgeJitterRowError = 1e-15;
 
+/// The edge jitter's rows of one trajectory, unfloored, one per boundary: a pass that asks a
+/// boundary for a row inside the one kept (the same u_b and spread, bit for bit) reads it instead of
+/// computing it again. Exact: a row's entries depend on u_b, the spread and the pulse positions
+/// only, not on the window asked for (poissonBinomialBand() computes each entry of its band as the
+/// full DP does), and the floor is applied after. The caller keeps the pulse positions fixed while
+/// the rows are kept and calls newTrajectory() before they change (the structure fit: per
+/// iteration, for its Viterbi pass and the forward pass after it at the same trajectory, which
+/// differ only in their floor and, at a few boundaries, in their window).
+struct EdgeRowCache {
+  /// Forgets every row (O(1)).
+  void newTrajectory() { ++generation_; }
+  /// Copies the kept row of boundary b onto e[0..win-1] when it holds lo..lo+win-1 for (ub, sig).
+  bool read(std::size_t b, double ub, double sig, std::int64_t lo, int win, double* e) {
+    if (b >= gen_.size() || gen_[b] != generation_ || ub_[b] != ub || sig_[b] != sig || lo < lo_[b] ||
+        lo + win > lo_[b] + win_[b]) {
+      return false;
+    }
+    const double* v = val_.data() + b * kStride + static_cast<std::size_t>(lo - lo_[b]);
+    std::copy(v, v + win, e);
+    ++hits_;
+    return true;
+  }
+  /// Keeps e[0..win-1], the unfloored row of boundary b for lo..lo+win-1 (up to kStride entries).
+  void keep(std::size_t b, double ub, double sig, std::int64_t lo, int win, const double* e) {
+    if (win > static_cast<int>(kStride)) {
+      return;
+    }
+    if (b >= gen_.size()) {
+      const std::size_t n = std::max<std::size_t>(b + 1, 2 * gen_.size());
+      gen_.resize(n, 0);
+      ub_.resize(n, 0.0);
+      sig_.resize(n, 0.0);
+      lo_.resize(n, 0);
+      win_.resize(n, 0);
+      val_.resize(n * kStride, 0.0);
+    }
+    gen_[b] = generation_;
+    ub_[b] = ub;
+    sig_[b] = sig;
+    lo_[b] = lo;
+    win_[b] = win;
+    std::copy(e, e + win, val_.data() + b * kStride);
+  }
+  /// Rows read instead of computed, since this cache was made (for tests).
+  std::size_t hits() const { return hits_; }
+
+ private:
+  static constexpr std::size_t kStride = 16;  // the widest row kept (the window without slip channels: 7)
+  std::uint64_t generation_ = 1;
+  std::size_t hits_ = 0;
+  std::vector<std::uint64_t> gen_;
+  std::vector<double> ub_, sig_;
+  std::vector<std::int64_t> lo_;
+  std::vector<int> win_;
+  std::vector<double> val_;
+};
+
 struct Emission {
   const Engine::Impl* m;
   Geometry g;
   const std::vector<double>* u;
   const std::vector<double>* speed;
   double floor;
-  double annealSigma = 0.0;  // extra boundary spread (pulse spacings) used only while fitting
+  double annealSigma = 0.0;      // extra boundary spread (pulse spacings) used only while fitting
+  EdgeRowCache* rows = nullptr;  // the edge jitter's rows of this trajectory, kept (none: computed each time)
 
   /// An edge filter (e.g. a debounce) decides the count: A_b counts the accepted edges, sharp.
   bool filtered() const { return m->slots.edgeFilter != nullptr && !m->acceptedBefore.empty(); }
@@ -120,6 +178,12 @@ struct Emission {
       // position is <= u), a Poisson-binomial computed once for the boundary, only on the entries
       // that reach the window (bit for bit the full DP's), with q from the table of FastNormalCdf
       // (within kFastNormalCdfError of Phi: the bound in docs/analysis.md, "The model")
+      if (rows != nullptr && rows->read(b, ub, sig, lo, win, e)) {
+        for (int i = 0; i < win; ++i) {
+          e[i] = std::max(e[i], floor);
+        }
+        return;
+      }
       const auto span = static_cast<std::int64_t>(std::ceil(7.0 * sig)) + 2;
       const std::int64_t c = g.index(ub);
       const std::int64_t first = c - span;
@@ -138,6 +202,9 @@ struct Emission {
       }
       const auto kLo = static_cast<int>(lo - (first - 1));
       poissonBinomialBand(q.data(), n, kLo, kLo + win - 1, e, scratch);
+      if (rows != nullptr) {
+        rows->keep(b, ub, sig, lo, win, e);
+      }
       for (int i = 0; i < win; ++i) {
         e[i] = std::max(e[i], floor);
       }

@@ -129,6 +129,11 @@ double Engine::structureLoop(const Design& d, bool anneal) {
     best.path = m.path;
     best.uShift = m.uShift;
   };
+  // the edge jitter's rows of the trajectory of the moment: the Viterbi pass and the forward pass
+  // at one trajectory differ only in their floor (and at a few boundaries in their window), so the
+  // second reads most of its rows from the first (exact, EdgeRowCache; issue 13: 19 % of the
+  // jitter case's rows were a row the pass before had computed)
+  EdgeRowCache keptRows;
   if (m.haveTheta && m.havePath) {
     // the state we start from counts as a candidate too: a refit never ends worse than it began
     // (its trajectory from the current parameters and terms, not whatever u_ last held)
@@ -136,6 +141,8 @@ double Engine::structureLoop(const Design& d, bool anneal) {
     acceptEdges(m, g, u_);
     unwrapCounts(m, obs_, g, u_, true);
     Emission em0{&m, g, &u_, &speed_, opt_.emissionFloor};
+    keptRows.newTrajectory();
+    em0.rows = &keptRows;
     ForwardOut f0;
     runForward(m, em0, opt_.slipFloor, f0);
     save(f0.logLik);
@@ -178,6 +185,8 @@ double Engine::structureLoop(const Design& d, bool anneal) {
     // unexplained slip, so a slightly wrong phase shows up as a violated bracket that the next
     // hinge fit corrects, instead of being explained away by slips that keep the wrong phase.
     Emission em{&m, g, &u_, &speed_, kStructureEmissionFloor};
+    keptRows.newTrajectory();  // the trajectory and the pulse offsets have just moved
+    em.rows = &keptRows;
     // deterministic annealing on a cold start: the path is first found with boundaries blurred
     // by a few tenths of a spacing, then sharper, so the fit does not lock onto the first
     // consistent-looking path (a hard 0/1 emission has many poor fixed points)

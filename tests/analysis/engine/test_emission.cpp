@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <gtest/gtest.h>
 #include <random>
+#include <utility>
 #include <vector>
 
 #include "debounce.hpp"
@@ -209,4 +210,64 @@ TEST_F(EmissionTest, EdgeJitterMaxProbabilityBoundsEveryProbabilityOfTheRow) {
     }
   }
   EXPECT_LT(tightest, 0.5);
+}
+
+// Issue 13: the structure fit's Viterbi pass and the forward pass after it, at one trajectory,
+// asked every boundary for the same edge-jitter row (only the floor differs); the rows kept by
+// EdgeRowCache must be the rows computed, bit for bit, for any window inside the one kept and any
+// floor, and a row of another trajectory, boundary position or spread is never read.
+TEST_F(EmissionTest, EdgeJitterRowsKeptForATrajectoryAreTheRowsComputedBitForBit) {
+  m.slots.edgeJitterSec = 0.004;  // 1.6 spacings: 2 * (ceil(7 * 1.6) + 2) + 1 = 29 pulses a row
+  an::EdgeRowCache rows;
+  rows.newTrajectory();
+  an::Emission kept = em();
+  kept.rows = &rows;
+  kept.floor = 1e-3;  // the Viterbi pass's floor; the forward pass below asks with kFloor
+  std::size_t hits = 0;
+  for (std::size_t b = 0; b < u.size(); ++b) {
+    const std::int64_t lo = g.index(u[b]) - 3;
+    std::vector<double> first(7);
+    kept.floor = 1e-3;
+    kept.row(b, lo, 7, first.data());  // computed and kept
+    EXPECT_EQ(rows.hits(), hits);
+    std::vector<double> fresh(7);
+    an::Emission plain = em();
+    plain.floor = 1e-3;
+    plain.row(b, lo, 7, fresh.data());
+    EXPECT_EQ(first, fresh) << b;
+    // inside the kept window, with another floor: read, and equal to the computation
+    kept.floor = kFloor;
+    for (const auto& [from, win] : {std::pair<int, int>{0, 7}, {1, 5}, {2, 3}, {6, 1}}) {
+      std::vector<double> read(static_cast<std::size_t>(win));
+      std::vector<double> computed(static_cast<std::size_t>(win));
+      kept.row(b, lo + from, win, read.data());
+      EXPECT_EQ(rows.hits(), ++hits) << b << " " << from;
+      em().row(b, lo + from, win, computed.data());
+      EXPECT_EQ(read, computed) << b << " " << from;
+    }
+    // a window reaching outside the kept one is computed (and kept in its place)
+    std::vector<double> wider(9);
+    std::vector<double> widerComputed(9);
+    kept.row(b, lo - 1, 9, wider.data());
+    EXPECT_EQ(rows.hits(), hits);
+    em().row(b, lo - 1, 9, widerComputed.data());
+    EXPECT_EQ(wider, widerComputed);
+  }
+  // another position of the boundary, another spread, another trajectory: not read
+  std::vector<double> e(7);
+  const std::int64_t lo3 = g.index(u[3]) - 3;
+  u[3] += 1e-12;
+  kept.row(3, lo3, 7, e.data());
+  EXPECT_EQ(rows.hits(), hits);
+  speed[3] *= 1.0 + 1e-12;
+  kept.row(3, lo3, 7, e.data());
+  EXPECT_EQ(rows.hits(), hits);
+  kept.row(3, lo3, 7, e.data());
+  EXPECT_EQ(rows.hits(), ++hits);  // the same again: read
+  rows.newTrajectory();
+  kept.row(3, lo3, 7, e.data());
+  EXPECT_EQ(rows.hits(), hits);
+  std::vector<double> computed(7);
+  em().row(3, lo3, 7, computed.data());
+  EXPECT_EQ(e, computed);
 }
