@@ -56,6 +56,12 @@ if(Python3_Interpreter_FOUND)
            COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/test_short_block_drift.py $<TARGET_FILE:rwtacho>
                    ${CMAKE_CURRENT_BINARY_DIR}/short_block_drift 1500)
   set_tests_properties(analysis_short_block_drift PROPERTIES LABELS analysis TIMEOUT 600)
+  # the independent log writer's own effects (debounce, acceleration, speed ripple) and --no-ref,
+  # against their physics: small logs, about 1 s of CPU
+  add_test(NAME analysis_speed_logs
+           COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/test_speed_logs.py
+                   ${CMAKE_CURRENT_BINARY_DIR}/speed_logs)
+  set_tests_properties(analysis_speed_logs PROPERTIES LABELS analysis TIMEOUT 120)
 endif()
 # The report's words against its own numbers (issue 15): black-box tests of `rwtacho analyze` on
 # logs from an independent generator (mark_logs.py); the analyses run once as a fixture.
