@@ -36,14 +36,18 @@ struct EdgeRowCache {
         lo + win > lo_[b] + win_[b]) {
       return false;
     }
-    const double* v = val_.data() + b * kStride + static_cast<std::size_t>(lo - lo_[b]);
+    const double* v = val_.data() + b * stride_ + static_cast<std::size_t>(lo - lo_[b]);
     std::copy(v, v + win, e);
     ++hits_;
     return true;
   }
-  /// Keeps e[0..win-1], the unfloored row of boundary b for lo..lo+win-1 (up to kStride entries).
+  /// Keeps e[0..win-1], the unfloored row of boundary b for lo..lo+win-1, when win is at most the
+  /// first window kept (the passes of one structure fit ask for one window: 7 without slip channels).
   void keep(std::size_t b, double ub, double sig, std::int64_t lo, int win, const double* e) {
-    if (win > static_cast<int>(kStride)) {
+    if (stride_ == 0 && win > 0 && win <= kMaxStride) {
+      stride_ = static_cast<std::size_t>(win);
+    }
+    if (win <= 0 || static_cast<std::size_t>(win) > stride_) {
       return;
     }
     if (b >= gen_.size()) {
@@ -53,20 +57,23 @@ struct EdgeRowCache {
       sig_.resize(n, 0.0);
       lo_.resize(n, 0);
       win_.resize(n, 0);
-      val_.resize(n * kStride, 0.0);
+      val_.resize(n * stride_, 0.0);
     }
     gen_[b] = generation_;
     ub_[b] = ub;
     sig_[b] = sig;
     lo_[b] = lo;
     win_[b] = win;
-    std::copy(e, e + win, val_.data() + b * kStride);
+    std::copy(e, e + win, val_.data() + b * stride_);
   }
+  /// Values kept per boundary (0 before the first row): the first window kept.
+  std::size_t valuesPerBoundary() const { return stride_; }
   /// Rows read instead of computed, since this cache was made (for tests).
   std::size_t hits() const { return hits_; }
 
  private:
-  static constexpr std::size_t kStride = 16;  // the widest row kept (the window without slip channels: 7)
+  static constexpr int kMaxStride = 64;  // a wider window is not kept
+  std::size_t stride_ = 0;               // values kept per boundary: the first window kept
   std::uint64_t generation_ = 1;
   std::size_t hits_ = 0;
   std::vector<std::uint64_t> gen_;

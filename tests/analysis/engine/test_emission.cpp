@@ -218,6 +218,11 @@ TEST_F(EmissionTest, EdgeJitterMaxProbabilityBoundsEveryProbabilityOfTheRow) {
 // floor, and a row of another trajectory, boundary position or spread is never read.
 TEST_F(EmissionTest, EdgeJitterRowsKeptForATrajectoryAreTheRowsComputedBitForBit) {
   m.slots.edgeJitterSec = 0.004;  // 1.6 spacings: 2 * (ceil(7 * 1.6) + 2) + 1 = 29 pulses a row
+  auto computedAt = [&](std::size_t b, std::int64_t lo, int win) {
+    std::vector<double> e(static_cast<std::size_t>(win));
+    em().row(b, lo, win, e.data());  // floor kFloor
+    return e;
+  };
   an::EdgeRowCache rows;
   rows.newTrajectory();
   an::Emission kept = em();
@@ -245,13 +250,18 @@ TEST_F(EmissionTest, EdgeJitterRowsKeptForATrajectoryAreTheRowsComputedBitForBit
       em().row(b, lo + from, win, computed.data());
       EXPECT_EQ(read, computed) << b << " " << from;
     }
-    // a window reaching outside the kept one is computed (and kept in its place)
+    // a window reaching outside the kept one is computed (and not kept: wider than the first)
     std::vector<double> wider(9);
     std::vector<double> widerComputed(9);
     kept.row(b, lo - 1, 9, wider.data());
     EXPECT_EQ(rows.hits(), hits);
     em().row(b, lo - 1, 9, widerComputed.data());
     EXPECT_EQ(wider, widerComputed);
+    kept.row(b, lo, 7, first.data());  // the first row is still kept
+    EXPECT_EQ(rows.hits(), ++hits);
+    EXPECT_EQ(first, computedAt(b, lo, 7));
+    // the memory: the window's 7 values per boundary (a million boundaries: 56 MB of values)
+    EXPECT_EQ(rows.valuesPerBoundary(), 7U);
   }
   // another position of the boundary, another spread, another trajectory: not read
   std::vector<double> e(7);
