@@ -54,6 +54,19 @@ int activeIn(const std::vector<double>& v, Range r, double above, std::vector<in
   return n;
 }
 
+/// The noise floor's terms of one logged count c and history class when every state reads the
+/// same row for a true count (PulseSlips::sharedRowClass()): each true count's non-zero slips that
+/// give a logged count within [c - R, c + R], in the order predictiveEntropy() takes them (true
+/// count, then slip). Valid for one forward pass (its tables and floor).
+struct EntropyTaps {
+  std::int64_t c = -1;
+  int reach = -1;
+  int cls = -1;
+  std::vector<int> off;   // mTrue - (c - R - H): the emission's index less the state j
+  std::vector<int> at;    // the logged count's index cc - (c - R)
+  std::vector<double> p;  // the slip's probability
+};
+
 /// The predictive entropy of the logged count near c (forward_pass.cpp's sum over c' = c-R..c+R,
 /// R = entropyReach(): the slips' reach H or 10 sd of a spread boundary, previous states j and
 /// slips dd of P(c') = sum prev[j] pmf(c' + dd)[dd] ec[...]): here over the rows' non-zero slips,
@@ -61,7 +74,7 @@ int activeIn(const std::vector<double>& v, Range r, double above, std::vector<in
 /// c' + dd, that is of dd: the dense sum's order, less its zero terms.
 double predictiveEntropy(Engine::Impl& m, const Emission& em, std::size_t b, const SlipStepSample& here,
                          const std::vector<double>& prev, Range pr, std::int64_t prevLo, std::int64_t c,
-                         double slipFloor, std::vector<double>& ec, std::vector<double>& pc) {
+                         double slipFloor, std::vector<double>& ec, std::vector<double>& pc, EntropyTaps& taps) {
   const int H = m.deltaHalf;
   const int tw = 2 * H + 1;
   const int R = entropyReach(em, b, H);
@@ -71,7 +84,47 @@ double predictiveEntropy(Engine::Impl& m, const Emission& em, std::size_t b, con
   pc.assign(static_cast<std::size_t>(2 * R + 1), 0.0);
   const std::int64_t eLo = prevLo + c - R - H;
   em.row(b, eLo, ne, ec.data());
-  for (int j = pr.first; j <= pr.last; ++j) {
+  const int cls = m.pulseSlips.sharedRowClass(here);
+  if (cls >= 0) {
+    // every state reads the same rows: the terms of the loop below, less the row lookups and the
+    // slips that miss [c - R, c + R], listed once per logged count and class (the same products
+    // added in the same order, so the same sums to the last bit)
+    if (taps.c != c || taps.reach != R || taps.cls != cls) {
+      taps.c = c;
+      taps.reach = R;
+      taps.cls = cls;
+      taps.off.clear();
+      taps.at.clear();
+      taps.p.clear();
+      for (std::int64_t mTrue = std::max<std::int64_t>(0, c - R - H); mTrue <= c + R + H; ++mTrue) {
+        const PulseSlips::Row& row = m.pulseSlips.pmfRow(here, prevLo + pr.first + 1, mTrue, slipFloor);
+        for (const int t : row.nz) {
+          const std::int64_t cc = mTrue - (t - H);
+          if (cc < 0 || cc < c - R || cc > c + R) {
+            continue;
+          }
+          taps.off.push_back(static_cast<int>(mTrue - (c - R - H)));
+          taps.at.push_back(static_cast<int>(cc - (c - R)));
+          taps.p.push_back(row.p[static_cast<std::size_t>(t)]);
+        }
+      }
+    }
+    const std::size_t nt = taps.p.size();
+    for (int j = pr.first; j <= pr.last; ++j) {
+      const double pj = prev[static_cast<std::size_t>(j)];
+      if (pj <= kEntropyPrune) {
+        continue;
+      }
+      for (std::size_t q = 0; q < nt; ++q) {
+        const int k = j + taps.off[q];  // prevLo + j + mTrue - eLo
+        if (k >= ne) {
+          continue;
+        }
+        pc[static_cast<std::size_t>(taps.at[q])] += pj * taps.p[q] * ec[static_cast<std::size_t>(k)];
+      }
+    }
+  }
+  for (int j = pr.first; j <= pr.last && cls < 0; ++j) {
     const double pj = prev[static_cast<std::size_t>(j)];
     if (pj <= kEntropyPrune) {
       continue;
@@ -117,6 +170,7 @@ void runForwardByPulse(Engine::Impl& m, const Emission& em, double slipFloor, Fo
   std::vector<double> e(static_cast<std::size_t>(win), 0.0);
   std::vector<int> active(static_cast<std::size_t>(win), 0);
   std::vector<double> ec, pc;  // predictiveEntropy()'s emission row and P(c'), sized there
+  EntropyTaps taps;            // and its terms of the last logged count
   Range pr;                    // where prev may be non-zero
   Range cr;                    // where cur may be non-zero (what it held two steps ago)
   std::int64_t prevLo = 0;
@@ -157,7 +211,7 @@ void runForwardByPulse(Engine::Impl& m, const Emission& em, double slipFloor, Fo
       }
     }
     if (out.entropy != nullptr) {
-      (*out.entropy)[sample] = predictiveEntropy(m, em, b, here, prev, pr, prevLo, c, slipFloor, ec, pc);
+      (*out.entropy)[sample] = predictiveEntropy(m, em, b, here, prev, pr, prevLo, c, slipFloor, ec, pc, taps);
     }
     if (!(sum > 0.0)) {
       sum = kMinSum;

@@ -180,6 +180,7 @@ const double* PulseSlips::pmf(const SlipStepSample& s, std::int64_t firstPulse, 
 
 const PulseSlips::Row& PulseSlips::pmfRow(const SlipStepSample& s, std::int64_t firstPulse, std::int64_t truePulses,
                                           double slipFloor) {
+  ++lookups_;
   return pmfOf(s, classOf(s), firstPulse, truePulses, slipFloor);
 }
 

@@ -33,7 +33,16 @@ class PulseSlips {
   bool active() const { return active_; }
   /// The states the forward steps computed since resetWork(): emissions and reached states.
   std::size_t work() const { return work_; }
-  void resetWork() { work_ = 0; }
+  /// The rows pmfRow() was asked for since resetWork() (the noise floor's predictive sum reads them).
+  std::size_t pmfLookups() const { return lookups_; }
+  void resetWork() {
+    work_ = 0;
+    lookups_ = 0;
+  }
+  /// The class of sample s's rows when every state reads the same pmf row for a true count (no
+  /// channel of scope Pulse, a cacheable history class): pmfRow(s, any firstPulse, m) is then the
+  /// same row for every sample of this class; -1 otherwise.
+  int sharedRowClass(const SlipStepSample& s) const { return rowsShared(s) ? classOf(s) : -1; }
 
   /// The steps read a row only where it exceeds this: a count-only channel convolved in (a
   /// binomial, a Poisson) leaves every slip some mass, if 1e-100, which would make each row dense.
@@ -137,6 +146,7 @@ class PulseSlips {
   /// taps_ for one row over the active states, the range of the states they reach (and the work)
   Range sharedTaps(const int* active, int nActive, std::int64_t shift, int win, const RowView& row);
   std::size_t work_ = 0;
+  std::size_t lookups_ = 0;
 };
 
 }  // namespace rwtacho::analysis

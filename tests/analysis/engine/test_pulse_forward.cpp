@@ -361,6 +361,27 @@ TEST(PulseForward, LatchNoiseFloorWithAWideJitterSumsEveryCountThatCarriesWeight
             << worst << " nats\n";
 }
 
+TEST(PulseForward, LatchNoiseFloorReadsEachTrueCountsRowOncePerLoggedCount) {
+  // the predictive sum of a sample reads the rows of the true counts c - 2H..c + 2H. With the
+  // latch every previous state reads the same row for a true count, and a sample of the same
+  // logged count and history class as the one before reads the same rows again: they are read
+  // once per change of the logged count or class, not once per previous state with weight and
+  // sample (main 6612a2f: 4H + 1 per active state and sample, with several states active after
+  // each sample, the floor's slips; the sums, and so the entropies, stay those of the dense
+  // algorithm, PulseForward.LatchAt*EqualsTheDenseAlgorithm)
+  LatchLog log(36, 360, latchCounts(360));
+  const an::Emission em = log.em();
+  std::vector<double> ent(log.m.nSamples);
+  an::ForwardOut fo;
+  fo.entropy = &ent;
+  log.m.pulseSlips.resetWork();
+  an::runForward(log.m, em, kFloor, fo);
+  const double perSample = static_cast<double>(log.m.pulseSlips.pmfLookups()) / static_cast<double>(log.m.nSamples);
+  const double perCount = 4.0 * log.m.deltaHalf + 1.0;
+  EXPECT_LT(perSample, 0.25 * perCount) << perSample << " row lookups per sample, " << perCount << " true counts";
+  std::cout << "noise floor: " << perSample << " row lookups per sample (" << perCount << " true counts a sample)\n";
+}
+
 TEST(PulseForward, LatchWithMissedPulsesIsWithinTheTruncationBound) {
   // missed pulses (a binomial, non-zero at every slip) convolved into the latch's rows: the steps
   // drop the entries below kNegligibleSlip; each sample's probability S_n may then be off by at
