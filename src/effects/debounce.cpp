@@ -23,6 +23,8 @@ constexpr double kDebounceFastMarginSec = 1e-9;  // ... and absolute (rounding o
 // dead time longer than the spacing keeps (odd or even ones) flips with any trajectory error of
 // one spacing, which a fitted trajectory accumulates long before 1e5 spacings.
 constexpr double kMaxGapPulsesWalked = 1e5;
+// the coarse dead times: one in each class of k - 1 to k spacings (one evenly spaced pulse in k kept)
+constexpr int kDebounceClasses = 6;
 }  // namespace
 
 bool DeadTimeFilter::accept(const EdgeFilterContext& c, std::vector<std::int64_t>& accepted,
@@ -238,7 +240,12 @@ class DebounceTerm final : public TermBase<DebounceTerm> {
     const double spacing = 1.0 / v;  // shortest time between nominal pulses
     // A dead time shorter than half the nominal spacing merges nothing (a pulse would have to
     // be misplaced by more than half a spacing, beyond the paper's precondition theta_e <=
-    // 180/P), so the coarse grid starts there: 0.5 to 6 spacings, 5 values.
+    // 180/P), so the coarse grid starts there. A dead time between k - 1 and k spacings keeps
+    // one evenly spaced pulse in k, and a value of another class predicts other counts
+    // altogether (every sample off by a third or more), so the grid holds one value in each
+    // class, its middle: k - 0.5 spacings for k = 1 .. kDebounceClasses (up to 6 spacings, as
+    // before; a geometric grid of 5 values from 0.5 to 6 spacings missed the classes 3, 5 and 6:
+    // a dead time of 2.25 spacings was refined from class 2 to 2.02 spacings, not explained).
     // A dead time changes which pulses are counted at all: each coarse value is fitted from a
     // cold start (the current trajectory made sense of the merged counts some other way); the
     // time since the last edge accepted before the log (which of every other pulse, every
@@ -246,8 +253,8 @@ class DebounceTerm final : public TermBase<DebounceTerm> {
     double bestLl = -INFINITY;
     double best = spacing;
     std::unique_ptr<StructureSnapshot> bestFit;
-    for (int i = 0; i < 5; ++i) {
-      const double tau = 0.5 * spacing * std::pow(12.0, i / 4.0);
+    for (int k = 1; k <= kDebounceClasses; ++k) {
+      const double tau = (k - 0.5) * spacing;
       tau_ = tau;
       lead_ = 0.5 * tau;
       ctx.restartStructure();

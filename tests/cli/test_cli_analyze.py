@@ -7,10 +7,12 @@ FILE:LINE with exit status 2 and no crash, and outputs that are never half-writt
 usage: test_cli_analyze.py RWTACHO_BINARY [TestClass.test_name ...]
        test_cli_analyze.py --list           (one test id per line, for CMake)
 """
+import bisect
 import json
 import math
 import os
 import random
+import re
 import shutil
 import subprocess
 import tempfile
@@ -230,6 +232,40 @@ class HandMade(Base):
         r = run(["analyze", log, "--pulses-per-rev", "24", "--ts", "0.125"])
         self.assertEqual(r.returncode, 0, r.stderr)
         self.assertIn("P = 24", r.stdout)
+
+    def test_hand_made_debounce_keeping_one_pulse_in_three_is_fitted_in_its_class(self):
+        # A dead time of 2.25 pulse spacings keeps every third evenly spaced pulse (P 18 at 1037 rpm:
+        # 31.1 pulses a sample, 10 or 11 kept). Written here from the physics, not the simulator.
+        # The coarse search of 5 dead times (0.5 to 6 spacings, geometric) had none between 2 and 3
+        # spacings: the refinement from 1.73 spacings ended at 2.02, on the class's edge, where the
+        # kept pulses flip with a fraction of a spacing of trajectory error: error 2.49 nats/sample.
+        p, rpm, ts, n = 18, 1037.0, 0.1, 1500
+        rate = p * rpm / 60.0
+        dead = 2.25 / rate
+        accepted, last, j = [], -1e9, 0
+        while (j + 0.37) / rate <= n * ts:
+            t = (j + 0.37) / rate
+            if t - last >= dead:
+                accepted.append(t)
+                last = t
+            j += 1
+        counts = [bisect.bisect_right(accepted, (i + 1) * ts) - bisect.bisect_right(accepted, i * ts)
+                  for i in range(n)]
+        self.assertEqual(sorted(set(counts)), [10, 11])
+        lines = ["# pulses_per_rev: 18", "# ts: 0.1", "t,count,ref_rpm"]
+        lines += ["%.1f,%d,%.1f" % ((i + 1) * ts, c, rpm) for i, c in enumerate(counts)]
+        log = self.path("debounce3.csv")
+        write(log, "\n".join(lines) + "\n")
+        js = self.path("debounce3.json")
+        r = run(["analyze", log, "--effect", "debounce", "--json", js])
+        self.assertEqual(r.returncode, 0, r.stderr)
+        with open(js) as f:
+            d = json.load(f)
+        fitted = re.search(r"min_spacing=([0-9.]+(?:e[+-]?[0-9]+)?)", r.stdout)
+        self.assertIsNotNone(fitted, r.stdout)
+        spacings = float(fitted.group(1)) * rate
+        self.assertTrue(2.0 < spacings < 3.0, "dead time fitted at %.3f spacings, not in (2, 3)" % spacings)
+        self.assertLess(d["error_before"], 1e-3, "the debounce model does not explain the log")
 
     def lost_pulse_log(self, name, drop):
         # an ideal 47 rpm wheel with a reference, and a pulse dropped in the samples drop(i) picks
