@@ -1,41 +1,22 @@
 // Atomic replacement of files (include/rwtacho/io/atomic_file.hpp): nothing already recorded is
 // lost when a write fails or is abandoned, and no temporary file is left behind.
-#include <gtest/gtest.h>
-
 #include <dirent.h>
-#include <sys/stat.h>
-
 #include <fstream>
+#include <gtest/gtest.h>
 #include <sstream>
 #include <string>
+#include <sys/stat.h>
 
 #include "rwtacho/io/atomic_file.hpp"
+#include "scratch_dir.hpp"
 
 namespace rwtacho::io {
 namespace {
 
-std::string freshDir(const std::string& name) {
-  const std::string d = ::testing::TempDir() + "/" + name;
-  ::mkdir(d.c_str(), 0755);
-  return d;
-}
+using testing::freshDir;
+using testing::slurp;
 
-std::string slurp(const std::string& path) {
-  std::ifstream in(path);
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
-int entries(const std::string& dir) {
-  int n = 0;
-  DIR* d = ::opendir(dir.c_str());
-  while (dirent* e = ::readdir(d)) {
-    n += std::string(e->d_name) != "." && std::string(e->d_name) != ".." ? 1 : 0;
-  }
-  ::closedir(d);
-  return n;
-}
+int entries(const std::string& dir) { return static_cast<int>(testing::names(dir).size()); }
 
 TEST(AtomicFileWriter, CommitReplacesTheFile) {
   const std::string dir = freshDir("atomic_commit");
@@ -83,7 +64,9 @@ TEST(AtomicFileWriter, CreatesANewFileWithNormalPermissions) {
 }
 
 TEST(AtomicFileWriter, ErrorsNameThePath) {
-  EXPECT_EQ(AtomicFileWriter("/nonexistent/dir/x.csv").error().rfind("/nonexistent/dir/x.csv: cannot open for writing", 0), 0U);
+  EXPECT_EQ(
+      AtomicFileWriter("/nonexistent/dir/x.csv").error().rfind("/nonexistent/dir/x.csv: cannot open for writing", 0),
+      0U);
   EXPECT_EQ(AtomicFileWriter(::testing::TempDir()).error(), ::testing::TempDir() + ": is a directory");
   EXPECT_EQ(AtomicFileWriter("").error(), "'': not a file name");
   AtomicFileWriter bad("/nonexistent/dir/x.csv");

@@ -21,37 +21,16 @@
 #include "rwtacho/io/atomic_file.hpp"
 #include "rwtacho/io/interrupt_cleanup.hpp"
 #include "rwtacho/io/staged_dir.hpp"
+#include "scratch_dir.hpp"
 
 namespace rwtacho::io {
 namespace {
 
-std::string freshDir(const std::string& name) {
-  const std::string d = ::testing::TempDir() + "/" + name;
-  ::mkdir(d.c_str(), 0755);
-  return d;
-}
+using testing::freshDir;
+using testing::names;
+using testing::slurp;
 
 void put(const std::string& path, const std::string& text) { std::ofstream(path) << text; }
-
-std::string slurp(const std::string& path) {
-  std::ifstream in(path);
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
-std::vector<std::string> names(const std::string& dir) {
-  std::vector<std::string> out;
-  DIR* d = ::opendir(dir.c_str());
-  while (const dirent* e = ::readdir(d)) {
-    const std::string n = e->d_name;
-    if (n != "." && n != "..") {
-      out.push_back(n);
-    }
-  }
-  ::closedir(d);
-  return out;
-}
 
 /// The temporaries and staging directories in `dir` (names starting with '.').
 std::string debris(const std::string& dir) {
