@@ -159,34 +159,41 @@ void Engine::referenceStart() {
       m.slots.edgeFilter != nullptr || (m.slots.coherentJitterSec <= 0.0 && m.slots.edgeJitterSec <= 0.0);
   const bool splitScan = !sharpScan && m.slots.counter == nullptr && !m.pulseSlips.active() &&
                          m.nBoundaries >= kSplitScanBoundaries && besideCanRunElsewhere();
+  // one pass: the phase ph laid on the trajectory, what the emission reads derived from it
+  auto setPhase = [&](Impl& mm, std::vector<double>& uu, std::vector<double>& ss, double ph) {
+    for (std::size_t b = 0; b < mm.nBoundaries; ++b) {
+      uu[b] = base[b] + ph;
+    }
+    deriveFromTrajectory(mm, obs_, g, uu, ss);
+  };
+  auto forward = [&](Impl& mm, const Emission& em, double below) {
+    ForwardOut fo;
+    fo.abandonBelow = below;  // only a better phase matters
+    runForward(mm, em, opt_.slipFloor, fo);
+    return fo.logLik;
+  };
+  auto place = [&](int pass, int k, double& ph) {
+    // coarse: the probe first, then the others in order; fine: in order, about the best so far
+    const int i = pass == 1 ? k : (k == 0 ? probe : (k <= probe ? k - 1 : k));
+    ph = pass == 0 ? i / 32.0 : bestPhase + (i - 16) / 512.0;
+    return 32 * pass + i;
+  };
+  auto update = [&](double ll, int pos, double ph) {
+    if (ll > bestLl || (ll == bestLl && ll > kNegInf && pos < bestPos)) {
+      bestLl = ll;
+      bestPhase = ph;
+      bestPos = pos;
+    }
+  };
   if (splitScan) {
     Impl other = m;  // the second pass's state: what a pass derives and the tables it fills
     std::vector<double> otherU = u_;
     std::vector<double> otherSpeed = speed_;
     const std::thread::id giver = std::this_thread::get_id();
     auto runPass = [&](Impl& mm, std::vector<double>& uu, std::vector<double>& ss, double ph, double below) {
-      for (std::size_t b = 0; b < mm.nBoundaries; ++b) {
-        uu[b] = base[b] + ph;
-      }
-      deriveFromTrajectory(mm, obs_, g, uu, ss);
+      setPhase(mm, uu, ss, ph);
       const Emission em{&mm, g, &uu, &ss, kStructureEmissionFloor};
-      ForwardOut fo;
-      fo.abandonBelow = below;  // only a better phase matters
-      runForward(mm, em, opt_.slipFloor, fo);
-      return fo.logLik;
-    };
-    auto place = [&](int pass, int k, double& ph) {
-      // coarse: the probe first, then the others in order; fine: in order, about the best so far
-      const int i = pass == 1 ? k : (k == 0 ? probe : (k <= probe ? k - 1 : k));
-      ph = pass == 0 ? i / 32.0 : bestPhase + (i - 16) / 512.0;
-      return 32 * pass + i;
-    };
-    auto update = [&](double ll, int pos, double ph) {
-      if (ll > bestLl || (ll == bestLl && ll > kNegInf && pos < bestPos)) {
-        bestLl = ll;
-        bestPhase = ph;
-        bestPos = pos;
-      }
+      return forward(mm, em, below);
     };
     for (int pass = 0; pass < 2; ++pass) {
       for (int k = 0; k < 32; k += 2) {
@@ -216,14 +223,9 @@ void Engine::referenceStart() {
   }
   for (int pass = 0; pass < 2 && !splitScan; ++pass) {
     for (int k = 0; k < 32; ++k) {
-      // coarse: the probe first, then the others in order; fine: in order
-      const int i = pass == 1 ? k : (k == 0 ? probe : (k <= probe ? k - 1 : k));
-      const int pos = 32 * pass + i;
-      const double ph = pass == 0 ? i / 32.0 : bestPhase + (i - 16) / 512.0;
-      for (std::size_t b = 0; b < m.nBoundaries; ++b) {
-        u_[b] = base[b] + ph;
-      }
-      deriveFromTrajectory(m, obs_, g, u_, speed_);
+      double ph = 0.0;
+      const int pos = place(pass, k, ph);
+      setPhase(m, u_, speed_, ph);
       Emission em{&m, g, &u_, &speed_, kStructureEmissionFloor};
       const bool sharp = em.sharp();
       if (sharp) {
@@ -238,17 +240,11 @@ void Engine::referenceStart() {
           continue;
         }
       }
-      ForwardOut fo;
-      fo.abandonBelow = bestLl;  // only a better phase matters
-      runForward(m, em, opt_.slipFloor, fo);
+      const double ll = forward(m, em, bestLl);
       if (sharp) {
-        scanned.push_back({key, fo.logLik});
+        scanned.push_back({key, ll});
       }
-      if (fo.logLik > bestLl || (fo.logLik == bestLl && fo.logLik > kNegInf && pos < bestPos)) {
-        bestLl = fo.logLik;
-        bestPhase = ph;
-        bestPos = pos;
-      }
+      update(ll, pos, ph);
     }
   }
   m.nBoundaries = allBoundaries;
