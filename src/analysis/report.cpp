@@ -5,7 +5,9 @@
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <signal.h>
 #include <sstream>
+#include <sys/prctl.h>
 #include <sys/stat.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -270,6 +272,25 @@ void writeLocation(JsonWriter& w, const Location& l) {
   w.endObject();
 }
 
+/// The forked child's part of runGnuplot: never returns. It dies with its parent: a run killed
+/// while plotting (SIGKILL, or SIGINT/SIGTERM after the cleanup) leaves no gnuplot behind, writing
+/// into the staging directory that the next run or the cleanup removes.
+[[noreturn]] void execGnuplot(const std::string& dir, const std::string& script, int out[2], pid_t parent) {
+  ::prctl(PR_SET_PDEATHSIG, SIGKILL);
+  if (::getppid() != parent) {  // the parent died before the prctl
+    ::_exit(125);
+  }
+  ::dup2(out[1], STDOUT_FILENO);
+  ::dup2(out[1], STDERR_FILENO);
+  ::close(out[0]);
+  ::close(out[1]);
+  if (::chdir(dir.c_str()) != 0) {
+    ::_exit(126);
+  }
+  ::execlp("gnuplot", "gnuplot", script.c_str(), static_cast<char*>(nullptr));
+  ::_exit(127);
+}
+
 /// Runs gnuplot on `script` (a file name) inside `dir`, without a shell: no character of either
 /// is ever interpreted. gnuplot's output goes to stderr. Returns its exit status, or -1.
 int runGnuplot(const std::string& dir, const std::string& script) {
@@ -277,6 +298,7 @@ int runGnuplot(const std::string& dir, const std::string& script) {
   if (::pipe(out) != 0) {
     return -1;
   }
+  const pid_t parent = ::getpid();
   const pid_t pid = ::fork();
   if (pid < 0) {
     ::close(out[0]);
@@ -284,15 +306,7 @@ int runGnuplot(const std::string& dir, const std::string& script) {
     return -1;
   }
   if (pid == 0) {
-    ::dup2(out[1], STDOUT_FILENO);
-    ::dup2(out[1], STDERR_FILENO);
-    ::close(out[0]);
-    ::close(out[1]);
-    if (::chdir(dir.c_str()) != 0) {
-      ::_exit(126);
-    }
-    ::execlp("gnuplot", "gnuplot", script.c_str(), static_cast<char*>(nullptr));
-    ::_exit(127);
+    execGnuplot(dir, script, out, parent);
   }
   ::close(out[1]);
   char buf[256];

@@ -232,6 +232,74 @@ class KilledWriters(Base):
         self.assertGreater(killed, 0)
 
 
+def fake_gnuplot(bindir, marker):
+    """A `gnuplot` for PATH that writes its pid to `marker`, then empty files into its working
+    directory (the staging directory) as fast as a shell can, for about a minute, going on when the
+    directory is gone (`true`, not the special builtin `:`, whose failed redirection would end the
+    shell): it stands in for a real gnuplot still rendering when rwtacho dies."""
+    os.makedirs(bindir, exist_ok=True)
+    script = os.path.join(bindir, "gnuplot")
+    with open(script, "w") as f:
+        f.write("#!/bin/sh\necho $$ > '%s.part' && mv '%s.part' '%s'\n" % (marker, marker, marker)
+                + "i=0\nwhile [ $i -lt 2000000 ]; do true 2>/dev/null > \"f$((i % 50000)).png\"; i=$((i + 1)); done\n")
+    os.chmod(script, 0o755)
+    return dict(os.environ, PATH=bindir + os.pathsep + os.environ.get("PATH", ""))
+
+
+def alive(pid):
+    """True while `pid` runs (a zombie, dead but not yet reaped by its new parent, is not alive)."""
+    try:
+        with open("/proc/%d/stat" % pid) as f:
+            return f.read().rsplit(")", 1)[1].split()[0] != "Z"
+    except (FileNotFoundError, ProcessLookupError):
+        return False
+
+
+class OrphanedPlotter(Base):
+    """gnuplot is rwtacho's child: it must not outlive the run that started it (an orphan would
+    go on writing into the staging directory that the next run or a cleanup is removing)."""
+
+    def plot_until_gnuplot_runs(self, env, marker):
+        log = self.small_log()
+        proc = subprocess.Popen([RWTACHO, "analyze", log, "--quiet", "--plots", self.path("plots")], env=env,
+                                stdout=subprocess.DEVNULL, stderr=subprocess.PIPE)
+        deadline = time.monotonic() + 120.0
+        while not os.path.exists(marker) and proc.poll() is None and time.monotonic() < deadline:
+            time.sleep(0.005)
+        self.assertTrue(os.path.exists(marker), "gnuplot never started")
+        with open(marker) as f:
+            pid = int(f.read())
+        self.addCleanup(lambda: alive(pid) and os.kill(pid, signal.SIGKILL))
+        return proc, pid
+
+    def assert_gone_soon(self, pid, why):
+        deadline = time.monotonic() + 10.0
+        while alive(pid) and time.monotonic() < deadline:
+            time.sleep(0.01)
+        self.assertFalse(alive(pid), "gnuplot (pid %d) still runs %s" % (pid, why))
+
+    def test_gnuplot_dies_with_a_killed_run(self):
+        marker = self.path("gnuplot.pid")
+        env = fake_gnuplot(self.path("bin"), marker)
+        proc, pid = self.plot_until_gnuplot_runs(env, marker)
+        proc.send_signal(signal.SIGKILL)
+        proc.communicate()
+        self.assert_gone_soon(pid, "10 s after rwtacho was killed (SIGKILL)")
+
+    def test_gnuplot_ends_with_an_interrupted_run_which_leaves_no_staging(self):
+        for sig in (signal.SIGTERM, signal.SIGINT):
+            marker = self.path("gnuplot-%d.pid" % sig)
+            env = fake_gnuplot(self.path("bin"), marker)
+            proc, pid = self.plot_until_gnuplot_runs(env, marker)
+            proc.send_signal(sig)
+            proc.communicate(timeout=60)
+            self.assertEqual(proc.returncode, -sig)
+            self.assert_gone_soon(pid, "after rwtacho ended on %s" % sig.name)
+            plots = self.path("plots")
+            self.assertEqual([n for n in os.listdir(plots) if n.startswith(".rwtacho-staging.")], [],
+                             "staging left behind after %s" % sig.name)
+
+
 class Signals(Base):
     def test_sigterm_and_sigint_leave_the_old_log_and_no_debris(self):
         for sig in (signal.SIGTERM, signal.SIGINT):
@@ -396,4 +464,4 @@ class HugeInputs(Base):
 
 
 if __name__ == "__main__":
-    cli_main.main(__name__, [KilledWriters, Signals, FullDisk, HugeInputs])
+    cli_main.main(__name__, [KilledWriters, OrphanedPlotter, Signals, FullDisk, HugeInputs])
