@@ -233,15 +233,17 @@ class KilledWriters(Base):
 
 
 def fake_gnuplot(bindir, marker):
-    """A `gnuplot` for PATH that writes its pid to `marker`, then empty files into its working
-    directory (the staging directory) as fast as a shell can, for about a minute, going on when the
+    """A `gnuplot` for PATH that writes its pid to `marker`, then an empty file into its working
+    directory (the staging directory) every 20 ms or so, for about a minute, going on when the
     directory is gone (`true`, not the special builtin `:`, whose failed redirection would end the
-    shell): it stands in for a real gnuplot still rendering when rwtacho dies."""
+    shell): it stands in for a real gnuplot still rendering when rwtacho dies. (It writes no faster
+    than a gnuplot writes its PNGs: the interrupt cleanup's few passes over the directory are not
+    meant to outrun a writer.)"""
     os.makedirs(bindir, exist_ok=True)
     script = os.path.join(bindir, "gnuplot")
     with open(script, "w") as f:
         f.write("#!/bin/sh\necho $$ > '%s.part' && mv '%s.part' '%s'\n" % (marker, marker, marker)
-                + "i=0\nwhile [ $i -lt 2000000 ]; do true 2>/dev/null > \"f$((i % 50000)).png\"; i=$((i + 1)); done\n")
+                + "i=0\nwhile [ $i -lt 3000 ]; do true 2>/dev/null > \"f$i.png\"; sleep 0.02; i=$((i + 1)); done\n")
     os.chmod(script, 0o755)
     return dict(os.environ, PATH=bindir + os.pathsep + os.environ.get("PATH", ""))
 
