@@ -8,6 +8,7 @@
 #include "input_log.hpp"
 #include "rwtacho/analysis/diagnose.hpp"
 #include "rwtacho/analysis/html_report.hpp"
+#include "rwtacho/analysis/log_observations.hpp"
 #include "rwtacho/analysis/report.hpp"
 #include "rwtacho/effects/registry.hpp"
 #include "rwtacho/io/count_log.hpp"
@@ -21,6 +22,7 @@ namespace {
 /// error; warnings go to `warn`.
 std::string toObservations(const io::CountLog& log, std::optional<std::int64_t> pulses, std::optional<double> ts,
                            bool ignoreRef, analysis::Observations& obs, std::string& warn) {
+  int pulsesPerRev = 0;
   if (pulses) {
     if (*pulses < 1 || *pulses > 1024) {
       return "--pulses-per-rev must be 1..1024 (got " + std::to_string(*pulses) + ")";
@@ -29,12 +31,13 @@ std::string toObservations(const io::CountLog& log, std::optional<std::int64_t> 
       warn += "note: --pulses-per-rev " + std::to_string(*pulses) + " overrides the log's " +
               std::to_string(*log.pulsesPerRev) + "\n";
     }
-    obs.pulsesPerRev = static_cast<int>(*pulses);
+    pulsesPerRev = static_cast<int>(*pulses);
   } else if (log.pulsesPerRev) {
-    obs.pulsesPerRev = *log.pulsesPerRev;
+    pulsesPerRev = *log.pulsesPerRev;
   } else {
     return "the log has no '# pulses_per_rev: P' line: give --pulses-per-rev P";
   }
+  double tsSec = 0.0;
   if (ts) {
     if (!(*ts > 0.0)) {
       return "--ts must be > 0 seconds (got " + io::formatReal(*ts) + ")";
@@ -42,17 +45,13 @@ std::string toObservations(const io::CountLog& log, std::optional<std::int64_t> 
     if (log.tsSec && std::fabs(*log.tsSec - *ts) > 1e-12 * *ts) {
       warn += "note: --ts " + io::formatReal(*ts) + " overrides the log's " + io::formatReal(*log.tsSec) + "\n";
     }
-    obs.tsSec = *ts;
+    tsSec = *ts;
   } else if (log.tsSec) {
-    obs.tsSec = *log.tsSec;
+    tsSec = *log.tsSec;
   } else {
     return "the log has no '# ts: S' line: give --ts S (seconds)";
   }
-  obs.t = log.t;
-  obs.counts = log.count;
-  if (log.hasRef() && !ignoreRef) {
-    obs.refRpm = log.refRpm;
-  }
+  obs = analysis::observationsFromLog(log, pulsesPerRev, tsSec, !ignoreRef);
   // the time step should be Ts; gaps are allowed (lost samples), shorter steps are not
   std::size_t gaps = 0;
   for (std::size_t i = 1; i < obs.t.size(); ++i) {
@@ -77,9 +76,10 @@ int cmdAnalyze(int argc, char** argv) {
   std::optional<double> ts;
   std::vector<std::string> effectTexts;
   bool diagnose = false, quiet = false, noRef = false;
-  ArgParser ap("analyze", "LOG [--pulses-per-rev P] [--ts S] [--effect NAME[:key=value,...]]... [--diagnose]\n"
-                          "       [--json FILE] [--plots DIR] [--report FILE.html]\n"
-                          "       [--format csv|sr|vcd] [--channel C] [--edges E] [--boundary-phase S] [--columns MAP]",
+  ArgParser ap("analyze",
+               "LOG [--pulses-per-rev P] [--ts S] [--effect NAME[:key=value,...]]... [--diagnose]\n"
+               "       [--json FILE] [--plots DIR] [--report FILE.html]\n"
+               "       [--format csv|sr|vcd] [--channel C] [--edges E] [--boundary-phase S] [--columns MAP]",
                "Compares the pulse count model (Son 2021) with a count log, shows where it fails, and with\n"
                "--diagnose tries every effect of the library, names the one that explains the failure, adds\n"
                "it and repeats, showing the error before and after each step.\n"
@@ -105,13 +105,9 @@ int cmdAnalyze(int argc, char** argv) {
   addInputOptions(ap, input);
   ap.epilog("effects:\n" + effects::effectsHelp());
   switch (ap.parse(argc, argv, 2)) {
-    case ArgParser::Result::Help:
-      std::fputs(ap.message().c_str(), stdout);
-      return 0;
-    case ArgParser::Result::Error:
-      return usageError("analyze", ap.message());
-    case ArgParser::Result::Ok:
-      break;
+    case ArgParser::Result::Help: std::fputs(ap.message().c_str(), stdout); return 0;
+    case ArgParser::Result::Error: return usageError("analyze", ap.message());
+    case ArgParser::Result::Ok: break;
   }
   if (!logPath) {
     return usageError("analyze", "missing LOG (a count log CSV; see rwtacho analyze --help)");
@@ -196,6 +192,5 @@ int cmdAnalyze(int argc, char** argv) {
   }
   return rc;
 }
-
 
 }  // namespace rwtacho::cli

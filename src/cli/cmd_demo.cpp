@@ -5,15 +5,15 @@
 //      simulated time, with the embedded default configuration (core::defaultConfig());
 //   3. the analysis compares the paper's model with the flight core's log, locates the failure,
 //      names the missing effect, adds it and shows the error falling, with plots.
-#include <sys/stat.h>
-
 #include <cmath>
 #include <cstdio>
+#include <sys/stat.h>
 
 #include "args.hpp"
 #include "commands.hpp"
 #include "rwtacho/analysis/diagnose.hpp"
 #include "rwtacho/analysis/html_report.hpp"
+#include "rwtacho/analysis/log_observations.hpp"
 #include "rwtacho/analysis/report.hpp"
 #include "rwtacho/core/speed_task.hpp"
 #include "rwtacho/io/count_log.hpp"
@@ -34,13 +34,9 @@ int cmdDemo(int argc, char** argv) {
   ap.integer("--seed", "N", "seed of the hidden misplacement pattern (default 7)", seed);
   ap.flag("--no-plots", "skip the plots", noPlots);
   switch (ap.parse(argc, argv, 2)) {
-    case ArgParser::Result::Help:
-      std::fputs(ap.message().c_str(), stdout);
-      return 0;
-    case ArgParser::Result::Error:
-      return usageError("demo", ap.message());
-    case ArgParser::Result::Ok:
-      break;
+    case ArgParser::Result::Help: std::fputs(ap.message().c_str(), stdout); return 0;
+    case ArgParser::Result::Error: return usageError("demo", ap.message());
+    case ArgParser::Result::Ok: break;
   }
   const std::string dir = outDir.value_or("out/demo");
   ::mkdir("out", 0755);
@@ -121,12 +117,7 @@ int cmdDemo(int argc, char** argv) {
   std::printf("   log: %s\n\n3. analysis (rwtacho analyze %s --diagnose --json %s/analysis.json --plots %s/plots)\n\n",
               logPath.c_str(), logPath.c_str(), dir.c_str(), dir.c_str());
 
-  analysis::Observations obs;
-  obs.pulsesPerRev = static_cast<int>(o.pulsesPerRev);
-  obs.tsSec = o.tsSec;
-  obs.t = log.t;
-  obs.counts = log.count;
-  obs.refRpm = log.refRpm;
+  const analysis::Observations obs = analysis::observationsFromLog(log, static_cast<int>(o.pulsesPerRev), o.tsSec);
   analysis::AnalyzeOptions aopt;
   aopt.diagnose = true;
   analysis::AnalysisResult ar;

@@ -14,7 +14,7 @@
 
 #include "rwtacho/analysis/diagnose.hpp"
 #include "rwtacho/analysis/structure_test.hpp"
-#include "rwtacho/io/count_log.hpp"
+#include "test_data_log.hpp"
 
 namespace an = rwtacho::analysis;
 
@@ -173,16 +173,8 @@ TEST(Acceptance, AGainFromRefittingTheModelIsNotTheCandidates) {
   // the jitter is accepted first, but its fit stops short of its optimum, so every candidate after
   // it (a clock drift of 0 +- 0.2 ppm, an edge jitter of 0.002 deg, a counter that never wraps)
   // gained about 95 of delta BIC by refitting the jitter: the gain is the refit's, not theirs
-  an::Observations obs;
-  {
-    rwtacho::io::CountLog log;
-    ASSERT_EQ(rwtacho::io::readCountLog(std::string(RWTACHO_TEST_DATA_DIR) + "/jitter_P18_1500rpm_3000.csv", log), "");
-    obs.pulsesPerRev = *log.pulsesPerRev;
-    obs.tsSec = *log.tsSec;
-    obs.t = log.t;
-    obs.counts = log.count;
-    obs.refRpm = log.refRpm;
-  }
+  const an::Observations obs = an::testing::readDataLog("jitter_P18_1500rpm_3000.csv");
+  ASSERT_FALSE(HasFailure());
   const an::AnalysisResult r = diagnose(obs);
   ASSERT_FALSE(r.steps.empty());
   EXPECT_EQ(r.steps.front().added, "sampling_jitter") << r.verdict;

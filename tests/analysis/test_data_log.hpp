@@ -5,6 +5,7 @@
 #include <string>
 
 #include "rwtacho/analysis/engine.hpp"
+#include "rwtacho/analysis/log_observations.hpp"
 #include "rwtacho/io/count_log.hpp"
 
 namespace rwtacho::analysis::testing {
@@ -15,15 +16,10 @@ inline Observations readDataLog(const std::string& name) {
   Observations o;
   io::CountLog log;
   EXPECT_EQ(io::readCountLog(std::string(RWTACHO_TEST_DATA_DIR) + "/" + name, log), "");
-  if (!log.pulsesPerRev || !log.tsSec) {
-    ADD_FAILURE() << name << " names no pulses_per_rev or ts";
-    return o;
+  const std::string err = observationsFromLog(log, o);
+  if (!err.empty()) {
+    ADD_FAILURE() << name << ": " << err;
   }
-  o.pulsesPerRev = *log.pulsesPerRev;
-  o.tsSec = *log.tsSec;
-  o.t = log.t;
-  o.counts = log.count;
-  o.refRpm = log.refRpm;
   return o;
 }
 

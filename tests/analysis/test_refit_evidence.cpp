@@ -9,7 +9,7 @@
 
 #include "refit_evidence.hpp"
 #include "rwtacho/analysis/diagnose.hpp"
-#include "rwtacho/io/count_log.hpp"
+#include "test_data_log.hpp"
 
 namespace an = rwtacho::analysis;
 
@@ -39,16 +39,8 @@ TEST(RefitEvidence, TheAcceptedCandidateIsStillRefittedAndNoNoiseIsAccepted) {
   opt.screenAboveSamples = 1000;
   opt.screenSamples = 200;
   opt.threads = 2;
-  an::Observations o;
-  {
-    rwtacho::io::CountLog log;
-    ASSERT_EQ(rwtacho::io::readCountLog(std::string(RWTACHO_TEST_DATA_DIR) + "/missed_P30_3000rpm_2000.csv", log), "");
-    o.pulsesPerRev = *log.pulsesPerRev;
-    o.tsSec = *log.tsSec;
-    o.t = log.t;
-    o.counts = log.count;
-    o.refRpm = log.refRpm;
-  }
+  const an::Observations o = an::testing::readDataLog("missed_P30_3000rpm_2000.csv");
+  ASSERT_FALSE(HasFailure());
   an::AnalysisResult r;
   ASSERT_EQ(an::analyze(o, opt, r), "");
   ASSERT_GE(r.steps.size(), 1U);

@@ -15,6 +15,7 @@
 #include <vector>
 
 #include "rwtacho/analysis/diagnose.hpp"
+#include "rwtacho/analysis/log_observations.hpp"
 #include "rwtacho/io/count_log.hpp"
 
 namespace an = rwtacho::analysis;
@@ -24,17 +25,14 @@ namespace {
 
 bool toObservations(const std::string& path, an::Observations& o) {
   io::CountLog log;
-  const std::string err = io::readCountLog(path, log);
-  if (!err.empty() || !log.pulsesPerRev || !log.tsSec) {
-    std::fprintf(stderr, "analysis_grid_bench: %s: %s\n", path.c_str(),
-                 err.empty() ? "no P or Ts header" : err.c_str());
+  std::string err = io::readCountLog(path, log);
+  if (err.empty()) {
+    err = an::observationsFromLog(log, o);
+  }
+  if (!err.empty()) {
+    std::fprintf(stderr, "analysis_grid_bench: %s: %s\n", path.c_str(), err.c_str());
     return false;
   }
-  o.pulsesPerRev = *log.pulsesPerRev;
-  o.tsSec = *log.tsSec;
-  o.t = log.t;
-  o.counts = log.count;
-  o.refRpm = log.refRpm;
   return true;
 }
 
