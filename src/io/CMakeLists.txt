@@ -3,7 +3,7 @@
 # zlib, VCD) with the edge counter that turns a capture into a count log.
 find_package(ZLIB REQUIRED)
 add_library(rwtacho_io STATIC numbers.cpp csv.cpp count_log.cpp atomic_file.cpp message_text.cpp line_reader.cpp
-            staged_dir.cpp interrupt_cleanup.cpp
+            staged_dir.cpp unique_temporary.cpp interrupt_cleanup.cpp
             zip_archive.cpp logic_trace.cpp sigrok_session.cpp vcd.cpp edge_counter.cpp column_map.cpp json_writer.cpp)
 add_library(rwtacho::io ALIAS rwtacho_io)
 target_include_directories(rwtacho_io PUBLIC ${PROJECT_SOURCE_DIR}/include)

@@ -2,12 +2,13 @@
 
 #include <cerrno>
 #include <cstring>
-#include <fcntl.h>
 #include <sys/stat.h>
 #include <unistd.h>
+#include <utility>
 
 #include "rwtacho/io/interrupt_cleanup.hpp"
 #include "rwtacho/io/staged_dir.hpp"
+#include "rwtacho/io/unique_temporary.hpp"
 
 namespace rwtacho::io {
 
@@ -32,50 +33,21 @@ AtomicFileWriter::AtomicFileWriter(std::string path) : path_(std::move(path)) {
     error_ = "'" + path_ + "': not a file name";
     return;
   }
-  removeStaleTemporaries(dirOf(path_), "." + baseOf(path_) + ".tmp.");
-  const std::string stem = dirOf(path_) + "/." + baseOf(path_) + ".tmp." + std::to_string(::getpid()) + ".";
-  for (int attempt = 0; attempt < 1000; ++attempt) {
-    const std::string candidate = stem + std::to_string(attempt);
-    int fd = -1;
-    int openErrno = 0;
-    {
-      // created and registered with SIGINT/SIGTERM held off: a signal never finds it unregistered
-      const CleanupWindow window;
-      if (!window.open()) {
-        error_ = path_ + ": not created, the run is being interrupted";
-        return;
-      }
-      fd = ::open(candidate.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0666);
-      openErrno = errno;
-      if (fd >= 0) {
-        cleanupTestPoint(CleanupPoint::kCreated);
-        signalSlot_ = registerTemporary(candidate.c_str());
-        if (signalSlot_ < 0) {
-          ::close(fd);
-          ::unlink(candidate.c_str());
-        }
-      }
-    }
-    if (fd >= 0 && signalSlot_ < 0) {
-      error_ = path_ + ": too many files being written at once (no slot left for its signal cleanup)";
-      return;
-    }
-    if (fd >= 0) {
-      tmpPath_ = candidate;
-      file_ = ::fdopen(fd, "w");  // allocates (slow under ASan): after the registration
-      if (file_ == nullptr) {
-        error_ = path_ + ": cannot open for writing (" + std::strerror(errno) + ")";
-        ::close(fd);
-        discard();
-      }
-      return;
-    }
-    if (openErrno != EEXIST) {
-      error_ = path_ + ": cannot open for writing (" + std::strerror(openErrno) + ")";
-      return;
-    }
+  const std::string prefix = "." + baseOf(path_) + ".tmp.";
+  removeStaleTemporaries(dirOf(path_), prefix);
+  UniqueTemporary tmp = createUniqueTemporary(path_, dirOf(path_) + "/" + prefix, TemporaryKind::kFile);
+  if (tmp.outcome != TemporaryOutcome::kCreated) {
+    error_ = tmp.error;
+    return;
   }
-  error_ = path_ + ": cannot create a temporary file beside it";
+  signalSlot_ = tmp.slot;
+  tmpPath_ = std::move(tmp.path);
+  file_ = ::fdopen(tmp.fd, "w");  // allocates (slow under ASan): after the registration
+  if (file_ == nullptr) {
+    error_ = path_ + ": cannot open for writing (" + std::strerror(errno) + ")";
+    ::close(tmp.fd);
+    discard();
+  }
 }
 
 AtomicFileWriter::~AtomicFileWriter() { discard(); }

@@ -12,6 +12,7 @@
 #include <utility>
 
 #include "rwtacho/io/interrupt_cleanup.hpp"
+#include "rwtacho/io/unique_temporary.hpp"
 
 namespace rwtacho::io {
 
@@ -86,42 +87,13 @@ StagedDirectory::StagedDirectory(std::string dir) : dir_(std::move(dir)) {
     return;
   }
   removeStaleTemporaries(dir_, ".rwtacho-staging.");
-  const std::string stem = dir_ + "/.rwtacho-staging." + std::to_string(::getpid()) + ".";
-  for (int attempt = 0; attempt < 1000; ++attempt) {
-    const std::string candidate = stem + std::to_string(attempt);
-    int made = -1;
-    int mkdirErrno = 0;
-    {
-      // created and registered with SIGINT/SIGTERM held off (io/interrupt_cleanup.hpp)
-      const CleanupWindow window;
-      if (!window.open()) {
-        error_ = dir_ + ": not written, the run is being interrupted";
-        return;
-      }
-      made = ::mkdir(candidate.c_str(), 0777);
-      mkdirErrno = errno;
-      if (made == 0) {
-        cleanupTestPoint(CleanupPoint::kCreated);
-        signalSlot_ = registerTemporaryDirectory(candidate.c_str());
-        if (signalSlot_ < 0) {
-          ::rmdir(candidate.c_str());
-        }
-      }
-    }
-    if (made == 0 && signalSlot_ < 0) {
-      error_ = dir_ + ": too many files being written at once (no slot left for its signal cleanup)";
-      return;
-    }
-    if (made == 0) {
-      staging_ = candidate;
-      return;
-    }
-    if (mkdirErrno != EEXIST) {
-      error_ = dir_ + ": cannot write into the directory (" + std::strerror(mkdirErrno) + ")";
-      return;
-    }
+  UniqueTemporary tmp = createUniqueTemporary(dir_, dir_ + "/.rwtacho-staging.", TemporaryKind::kDirectory);
+  if (tmp.outcome != TemporaryOutcome::kCreated) {
+    error_ = tmp.error;
+    return;
   }
-  error_ = dir_ + ": cannot create a staging directory in it";
+  signalSlot_ = tmp.slot;
+  staging_ = std::move(tmp.path);
 }
 
 StagedDirectory::~StagedDirectory() {

@@ -8,6 +8,7 @@ add_executable(io_tests
   test_numbers.cpp
   test_atomic_file.cpp
   test_interrupt_cleanup.cpp
+  test_unique_temporary.cpp
   test_capture_readers.cpp
   test_column_map.cpp
   test_message_text.cpp
