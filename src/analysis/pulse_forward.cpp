@@ -98,14 +98,14 @@ double predictiveEntropy(Engine::Impl& m, const Emission& em, std::size_t b, con
       taps.p.clear();
       for (std::int64_t mTrue = std::max<std::int64_t>(0, c - R - H); mTrue <= c + R + H; ++mTrue) {
         const PulseSlips::Row& row = m.pulseSlips.pmfRow(here, prevLo + pr.first + 1, mTrue, slipFloor);
-        for (const int t : row.nz) {
-          const std::int64_t cc = mTrue - (t - H);
+        for (std::size_t u = 0; u < row.nz.size(); ++u) {
+          const std::int64_t cc = mTrue - (row.nz[u] - H);
           if (cc < 0 || cc < c - R || cc > c + R) {
             continue;
           }
           taps.off.push_back(static_cast<int>(mTrue - (c - R - H)));
           taps.at.push_back(static_cast<int>(cc - (c - R)));
-          taps.p.push_back(row.p[static_cast<std::size_t>(t)]);
+          taps.p.push_back(row.v[u]);
         }
       }
     }
@@ -136,12 +136,12 @@ double predictiveEntropy(Engine::Impl& m, const Emission& em, std::size_t b, con
       }
       const double ek = ec[static_cast<std::size_t>(k)];
       const PulseSlips::Row& row = m.pulseSlips.pmfRow(here, prevLo + j + 1, mTrue, slipFloor);
-      for (const int t : row.nz) {
-        const std::int64_t cc = mTrue - (t - H);  // the logged count of slip dd = t - H
+      for (std::size_t u = 0; u < row.nz.size(); ++u) {
+        const std::int64_t cc = mTrue - (row.nz[u] - H);  // the logged count of slip dd = nz - H
         if (cc < 0 || cc < c - R || cc > c + R) {
           continue;
         }
-        pc[static_cast<std::size_t>(cc - c + R)] += pj * row.p[static_cast<std::size_t>(t)] * ek;
+        pc[static_cast<std::size_t>(cc - c + R)] += pj * row.v[u] * ek;
       }
     }
   }

@@ -39,23 +39,25 @@ void PulseSlips::prepare(const std::vector<const effects::SlipChannel*>& slips, 
   p_ = std::max(pulsesPerRev, 1);
   ts_ = tsSec;
   floor_ = -1.0;
-  pmfCache_.clear();
-  transCache_.clear();
-  pmfDirect_.clear();
-  transDirect_.clear();
+  newGeneration();
   class_ = -2;
   const auto width = static_cast<std::size_t>(2 * h_ + 1);
-  pmfOut_.p.assign(width, 0.0);
+  dense_.assign(width, 0.0);
   one_.assign(width, 0.0);
   conv_.assign(width, 0.0);
 }
 
+void PulseSlips::newGeneration() {
+  // every row is stale; the direct rows keep their buffers for the next fill
+  ++gen_;
+  pmfCache_.clear();
+  transCache_.clear();
+  denseCache_.clear();
+}
+
 void PulseSlips::checkFloor(double slipFloor) {
   if (slipFloor != floor_) {
-    pmfCache_.clear();
-    transCache_.clear();
-    pmfDirect_.clear();
-    transDirect_.clear();
+    newGeneration();
     floor_ = slipFloor;
   }
 }
@@ -74,10 +76,10 @@ PulseSlips::Row& PulseSlips::cached(std::unordered_map<std::uint64_t, Row>& map,
                                     std::int64_t a, std::int64_t firstPulse, int cls) {
   const std::int64_t row = a + h_;
   if (cls < kDirectClasses && row < kDirectRows) {
-    const auto i = (static_cast<std::size_t>(row) * static_cast<std::size_t>(p_) +
-                    static_cast<std::size_t>(pulseKey(firstPulse))) *
-                       kDirectClasses +
-                   static_cast<std::size_t>(cls);
+    const auto pulses = static_cast<std::size_t>(byPulse_ ? p_ : 1);  // pulseKey()'s values
+    const auto i =
+        (static_cast<std::size_t>(row) * pulses + static_cast<std::size_t>(pulseKey(firstPulse))) * kDirectClasses +
+        static_cast<std::size_t>(cls);
     if (i >= direct.size()) {
       direct.resize(i + 1);
     }
@@ -126,7 +128,6 @@ void PulseSlips::compute(const SlipStepSample& s, std::int64_t firstPulse, std::
   const int h = h_;
   const auto width = static_cast<std::size_t>(2 * h + 1);
   std::fill(out, out + width, 0.0);
-  out[h] = 1.0;
   effects::SlipSample ss;
   ss.sample = s.sample;
   ss.tSec = s.tSec;
@@ -135,7 +136,15 @@ void PulseSlips::compute(const SlipStepSample& s, std::int64_t firstPulse, std::
   ss.pulsesPerRev = p_;
   ss.tsSec = ts_;
   ss.counts = s.counts;
+  bool first = true;
   for (const auto* ch : slips_) {
+    if (first) {
+      // the first channel convolved with no slip (1 at delta 0) is its own pmf: 0 + 1 * x = x
+      // for every entry, so it writes into the row directly
+      ch->deltaPmfAt(ss, h, out);
+      first = false;
+      continue;
+    }
     std::fill(one_.begin(), one_.end(), 0.0);
     ch->deltaPmfAt(ss, h, one_.data());
     std::fill(conv_.begin(), conv_.end(), 0.0);
@@ -150,6 +159,9 @@ void PulseSlips::compute(const SlipStepSample& s, std::int64_t firstPulse, std::
     }
     std::copy(conv_.begin(), conv_.end(), out);
   }
+  if (first) {
+    out[h] = 1.0;  // no channel: no slip
+  }
   // the floor of the count-only tables (slip_tables.cpp, slipPmf): an unexplained slip of up to
   // floorSlips pulses either way
   const double keep = 1.0 - slipFloor * 2.0 * floorSlips_;
@@ -159,23 +171,37 @@ void PulseSlips::compute(const SlipStepSample& s, std::int64_t firstPulse, std::
   }
 }
 
-namespace {
-
-/// The indices of a row's entries above kNegligibleSlip, increasing.
-void listNonZero(PulseSlips::Row& r) {
+void PulseSlips::keep(const double* p, Row& r) {
   r.nz.clear();
-  for (int i = 0; i < static_cast<int>(r.p.size()); ++i) {
-    if (r.p[static_cast<std::size_t>(i)] > PulseSlips::kNegligibleSlip) {
+  r.v.clear();
+  const int width = 2 * h_ + 1;
+  for (int i = 0; i < width; ++i) {
+    if (p[i] > kNegligibleSlip) {
       r.nz.push_back(i);
+      r.v.push_back(p[i]);
     }
   }
+  r.gen = gen_;
+  ++rowsFilled_;
+  valuesKept_ += r.v.size();
 }
-
-}  // namespace
 
 const double* PulseSlips::pmf(const SlipStepSample& s, std::int64_t firstPulse, std::int64_t truePulses,
                               double slipFloor) {
-  return pmfOf(s, classOf(s), firstPulse, truePulses, slipFloor).p.data();
+  checkFloor(slipFloor);
+  const std::int64_t m = std::max<std::int64_t>(truePulses, 0);
+  const auto width = static_cast<std::size_t>(2 * h_ + 1);
+  const int cls = classOf(s);
+  if (cls < 0) {
+    compute(s, firstPulse, m, slipFloor, dense_.data());
+    return dense_.data();
+  }
+  std::vector<double>& row = denseCache_[key(m, firstPulse, cls)];
+  if (row.empty()) {
+    row.resize(width);
+    compute(s, firstPulse, m, slipFloor, row.data());
+  }
+  return row.data();
 }
 
 const PulseSlips::Row& PulseSlips::pmfRow(const SlipStepSample& s, std::int64_t firstPulse, std::int64_t truePulses,
@@ -188,18 +214,15 @@ const PulseSlips::Row& PulseSlips::pmfOf(const SlipStepSample& s, int cls, std::
                                          std::int64_t truePulses, double slipFloor) {
   checkFloor(slipFloor);
   const std::int64_t m = std::max<std::int64_t>(truePulses, 0);
-  const auto width = static_cast<std::size_t>(2 * h_ + 1);
   if (cls < 0) {
-    pmfOut_.p.resize(width);
-    compute(s, firstPulse, m, slipFloor, pmfOut_.p.data());
-    listNonZero(pmfOut_);
+    compute(s, firstPulse, m, slipFloor, dense_.data());
+    keep(dense_.data(), pmfOut_);
     return pmfOut_;
   }
   Row& row = cached(pmfCache_, pmfDirect_, m, firstPulse, cls);
-  if (row.p.empty()) {
-    row.p.resize(width);
-    compute(s, firstPulse, m, slipFloor, row.p.data());
-    listNonZero(row);
+  if (row.gen != gen_) {
+    compute(s, firstPulse, m, slipFloor, dense_.data());
+    keep(dense_.data(), row);
   }
   return row;
 }
@@ -207,12 +230,11 @@ const PulseSlips::Row& PulseSlips::pmfOf(const SlipStepSample& s, int cls, std::
 const PulseSlips::Row& PulseSlips::transitions(const SlipStepSample& s, std::int64_t firstPulse, std::int64_t c,
                                                double slipFloor, int slot) {
   checkFloor(slipFloor);
-  const auto width = static_cast<std::size_t>(2 * h_ + 1);
   Row* out = nullptr;
   const int cls = classOf(s);
   if (cls >= 0) {
     out = &cached(transCache_, transDirect_, c, firstPulse, cls);
-    if (!out->p.empty()) {
+    if (out->gen == gen_) {
       return *out;
     }
   } else {
@@ -221,16 +243,26 @@ const PulseSlips::Row& PulseSlips::transitions(const SlipStepSample& s, std::int
     }
     out = &transOut_[static_cast<std::size_t>(slot)];
   }
-  // the row and its non-zero slips: a table of a few slips (a latch that freezes: no slip, or the
-  // sample's whole count) is read only where it has mass
-  out->p.assign(width, 0.0);
+  // the row's non-zero slips: a table of a few slips (a latch that freezes: no slip, or the
+  // sample's whole count) is read only where it has mass. Slip d comes from the row of c + d
+  // true pulses, where it is kept if above kNegligibleSlip (the entries the steps read)
+  out->nz.clear();
+  out->v.clear();
   for (int d = -h_; d <= h_; ++d) {
     const std::int64_t mTrue = c + d;
-    if (mTrue >= 0) {
-      out->p[static_cast<std::size_t>(d + h_)] = pmfOf(s, cls, firstPulse, mTrue, slipFloor).p[d + h_];
+    if (mTrue < 0) {
+      continue;
+    }
+    const Row& row = pmfOf(s, cls, firstPulse, mTrue, slipFloor);
+    const auto at = std::lower_bound(row.nz.begin(), row.nz.end(), d + h_);
+    if (at != row.nz.end() && *at == d + h_) {
+      out->nz.push_back(d + h_);
+      out->v.push_back(row.v[static_cast<std::size_t>(at - row.nz.begin())]);
     }
   }
-  listNonZero(*out);
+  out->gen = gen_;
+  ++rowsFilled_;
+  valuesKept_ += out->v.size();
   return *out;
 }
 
@@ -239,7 +271,7 @@ void PulseSlips::rowsFor(const SlipStepSample& s, const int* active, int nActive
   rows_.resize(static_cast<std::size_t>(nActive));
   for (int q = 0; q < nActive; ++q) {
     const Row& row = transitions(s, prevLo + active[q] + 1, c, slipFloor, q);
-    rows_[static_cast<std::size_t>(q)] = RowView{row.p.data(), row.nz.data(), row.nz.size()};
+    rows_[static_cast<std::size_t>(q)] = RowView{row.v.data(), row.nz.data(), row.nz.size()};
   }
 }
 
@@ -283,7 +315,7 @@ PulseSlips::Range PulseSlips::forwardSums(const SlipStepSample& s, const double*
     r = sharedTaps(active, nActive, shift, win, row);
     for (std::size_t t = row.n; t-- > 0;) {
       const Tap& tp = taps_[t];
-      const double pk = row.p[row.nz[t]];
+      const double pk = row.v[t];
       for (int q = tp.qLo; q < tp.qHi; ++q) {
         const int j = active[q];
         cur[j + tp.base] += prev[j] * pk;
@@ -306,7 +338,7 @@ PulseSlips::Range PulseSlips::forwardSums(const SlipStepSample& s, const double*
       if (i < 0 || i >= win) {
         continue;
       }
-      cur[i] += pj * row.p[k];
+      cur[i] += pj * row.v[t];
       r.first = std::min(r.first, static_cast<int>(i));
       r.last = std::max(r.last, static_cast<int>(i));
     }
@@ -330,7 +362,7 @@ PulseSlips::Range PulseSlips::viterbiMaxima(const SlipStepSample& s, const doubl
     work_ = w0;  // Viterbi's work is not counted
     for (std::size_t t = row.n; t-- > 0;) {
       const Tap& tp = taps_[t];
-      const double pk = row.p[row.nz[t]];
+      const double pk = row.v[t];
       for (int q = tp.qLo; q < tp.qHi; ++q) {
         const int j = active[q];
         const std::int64_t i = j + tp.base;
@@ -358,7 +390,7 @@ PulseSlips::Range PulseSlips::viterbiMaxima(const SlipStepSample& s, const doubl
       if (i < 0 || i >= win) {
         continue;
       }
-      const double v = pj * row.p[k];
+      const double v = pj * row.v[t];
       if (v > cur[i]) {
         cur[i] = v;
         back[i] = static_cast<std::uint16_t>(j);

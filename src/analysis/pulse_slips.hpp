@@ -35,9 +35,15 @@ class PulseSlips {
   std::size_t work() const { return work_; }
   /// The rows pmfRow() was asked for since resetWork() (the noise floor's predictive sum reads them).
   std::size_t pmfLookups() const { return lookups_; }
+  /// The rows the tables filled since resetWork() (pmf and transition rows) and the slip
+  /// probabilities they keep for them.
+  std::size_t rowsFilled() const { return rowsFilled_; }
+  std::size_t valuesKept() const { return valuesKept_; }
   void resetWork() {
     work_ = 0;
     lookups_ = 0;
+    rowsFilled_ = 0;
+    valuesKept_ = 0;
   }
   /// The class of sample s's rows when every state reads the same pmf row for a true count (no
   /// channel of scope Pulse, a cacheable history class): pmfRow(s, any firstPulse, m) is then the
@@ -51,16 +57,19 @@ class PulseSlips {
   /// in the sample's probability S_n (docs/analysis.md "The model"; test
   /// PulseForward.LatchWithMissedPulsesIsWithinTheTruncationBound).
   static constexpr double kNegligibleSlip = 1e-30;
-  /// A row of slip probabilities, p[delta + H] for delta = -H..H, and where it is not negligible.
+  /// A row of slip probabilities P(delta), delta = -H..H, by the slips where it is not
+  /// negligible: the steps and the noise floor read no other (a latch row: no slip, the floor's
+  /// six, the freeze's count, the catch-up's three, against 2H + 1 slips).
   struct Row {
-    std::vector<double> p;
-    std::vector<int> nz;  ///< the indices delta + H with p > kNegligibleSlip, increasing
+    std::vector<int> nz;    ///< the indices delta + H with P(delta) > kNegligibleSlip, increasing
+    std::vector<double> v;  ///< P(delta) at nz[t]
+    std::uint64_t gen = 0;  ///< the tables' generation the row was filled in (0: never)
   };
 
-  /// pmf[delta + H], delta = -H..H, floored, for `truePulses` pulses from `firstPulse` on. Valid
-  /// until the next call.
+  /// pmf[delta + H], delta = -H..H, floored, for `truePulses` pulses from `firstPulse` on, every
+  /// slip (the negligible ones too: the tests' dense reference). Valid until the next call.
   const double* pmf(const SlipStepSample& s, std::int64_t firstPulse, std::int64_t truePulses, double slipFloor);
-  /// The same pmf with its non-zero slips listed.
+  /// The same pmf, its slips above kNegligibleSlip listed.
   const Row& pmfRow(const SlipStepSample& s, std::int64_t firstPulse, std::int64_t truePulses, double slipFloor);
 
   /// States first..last of a step's window (first > last: none).
@@ -102,9 +111,14 @@ class PulseSlips {
   /// firstPulse mod P when a channel of scope Pulse reads it, else 0 (one table for every pulse).
   std::int64_t pulseKey(std::int64_t firstPulse) const;
   /// The cached row for (a, firstPulse mod P, cls): a direct index for small a and cls (the
-  /// forward pass's inner loops read these), the map beyond; empty until filled.
+  /// forward pass's inner loops read these), the map beyond; stale (gen != gen_) until filled.
+  /// The direct rows outlive a change of the tables (prepare(), a new floor): they are refilled
+  /// in their buffers, not allocated again.
   Row& cached(std::unordered_map<std::uint64_t, Row>& map, std::vector<Row>& direct, std::int64_t a,
               std::int64_t firstPulse, int cls);
+  /// Fills r with the slips of the dense row p above kNegligibleSlip.
+  void keep(const double* p, Row& r);
+  void newGeneration();
   void checkFloor(double slipFloor);
 
   std::vector<const effects::SlipChannel*> slips_;
@@ -116,19 +130,22 @@ class PulseSlips {
   int floorSlips_ = 0;
   int p_ = 1;
   double ts_ = 0.0;
-  double floor_ = -1.0;  ///< the floor the caches hold
+  double floor_ = -1.0;    ///< the floor the caches hold
+  std::uint64_t gen_ = 1;  ///< the tables' generation: rows of another are stale
   std::unordered_map<std::uint64_t, Row> pmfCache_;
   std::unordered_map<std::uint64_t, Row> transCache_;
   std::vector<Row> pmfDirect_, transDirect_;
-  mutable std::size_t classSample_ = 0;  ///< classOf's last sample and log, and its class
+  std::unordered_map<std::uint64_t, std::vector<double>> denseCache_;  ///< pmf()'s rows (the tests')
+  mutable std::size_t classSample_ = 0;                                ///< classOf's last sample and log, and its class
   mutable const std::int64_t* classCounts_ = nullptr;
   mutable int class_ = -2;
   Row pmfOut_;
+  std::vector<double> dense_;  ///< compute()'s row before keep()
   std::vector<double> one_, conv_;
   std::vector<Row> transOut_;  ///< per active state, when nothing is cached
   /// a step's rows by their buffers (which stay put when the caches grow; the Rows may move)
   struct RowView {
-    const double* p;
+    const double* v;
     const int* nz;
     std::size_t n;
   };
@@ -147,6 +164,8 @@ class PulseSlips {
   Range sharedTaps(const int* active, int nActive, std::int64_t shift, int win, const RowView& row);
   std::size_t work_ = 0;
   std::size_t lookups_ = 0;
+  std::size_t rowsFilled_ = 0;
+  std::size_t valuesKept_ = 0;
 };
 
 }  // namespace rwtacho::analysis

@@ -382,6 +382,28 @@ TEST(PulseForward, LatchNoiseFloorReadsEachTrueCountsRowOncePerLoggedCount) {
   std::cout << "noise floor: " << perSample << " row lookups per sample (" << perCount << " true counts a sample)\n";
 }
 
+TEST(PulseForward, LatchTablesKeepOnlyTheSlipsThatCarryWeight) {
+  // a latch row has a few slips with weight (no slip, the floor's six, the freeze's count, the
+  // catch-up's three), yet each row of the tables kept all 2H + 1 (main b4ab539: 1 453 doubles a
+  // row at 360 pulses per sample, about 70 MB per forward pass, allocated and zeroed by every
+  // pass since the latch's p changes the rows). Kept as the list of the slips above
+  // kNegligibleSlip, the same values the steps read (the sums stay the dense algorithm's,
+  // PulseForward.LatchAt*EqualsTheDenseAlgorithm)
+  LatchLog log(36, 360, latchCounts(360));
+  const an::Emission em = log.em();
+  std::vector<double> ent(log.m.nSamples);
+  an::ForwardOut fo;
+  fo.entropy = &ent;
+  log.m.pulseSlips.resetWork();
+  an::runForward(log.m, em, kFloor, fo);
+  const double rows = static_cast<double>(log.m.pulseSlips.rowsFilled());
+  ASSERT_GT(rows, 0.0);
+  const double perRow = static_cast<double>(log.m.pulseSlips.valuesKept()) / rows;
+  EXPECT_LT(perRow, 32.0) << perRow << " values kept per row, " << 2 * log.m.deltaHalf + 1 << " slips a row";
+  std::cout << "tables: " << rows << " rows filled, " << perRow << " values kept per row (" << 2 * log.m.deltaHalf + 1
+            << " slips a row)\n";
+}
+
 TEST(PulseForward, LatchWithMissedPulsesIsWithinTheTruncationBound) {
   // missed pulses (a binomial, non-zero at every slip) convolved into the latch's rows: the steps
   // drop the entries below kNegligibleSlip; each sample's probability S_n may then be off by at
