@@ -159,6 +159,32 @@ double predictiveEntropy(Engine::Impl& m, const Emission& em, std::size_t b, con
   return h;
 }
 
+/// Normalises cur over r (cur[i] *= inv) and finds, in the same loop, what the next step's
+/// argmaxIn() and activeIn() would find on the result: the same values in the same order, so the
+/// same first state of the largest weight and the same active states.
+struct Normalised {
+  int best = 0;
+  int nActive = 0;
+};
+Normalised normalise(std::vector<double>& cur, Range r, double inv, double above, std::vector<int>& active) {
+  Normalised out;
+  double bv = cur[0];  // argmaxIn() starts at state 0 (0 outside r, or its normalised value below)
+  for (int i = r.first; i <= r.last; ++i) {
+    const double x = cur[static_cast<std::size_t>(i)] * inv;
+    cur[static_cast<std::size_t>(i)] = x;
+    if (i == 0) {
+      bv = x;
+    } else if (x > bv) {
+      out.best = i;
+      bv = x;
+    }
+    if (x > above) {
+      active[static_cast<std::size_t>(out.nActive++)] = i;
+    }
+  }
+  return out;
+}
+
 }  // namespace
 
 void runForwardByPulse(Engine::Impl& m, const Emission& em, double slipFloor, ForwardOut& out) {
@@ -169,6 +195,9 @@ void runForwardByPulse(Engine::Impl& m, const Emission& em, double slipFloor, Fo
   std::vector<double> cur(static_cast<std::size_t>(win), 0.0);
   std::vector<double> e(static_cast<std::size_t>(win), 0.0);
   std::vector<int> active(static_cast<std::size_t>(win), 0);
+  std::vector<int> activeNext(static_cast<std::size_t>(win), 0);
+  Normalised next;             // prev's argmax and active states (in activeNext), found as it was normalised
+  bool known = false;          // next holds them (false after a reset)
   std::vector<double> ec, pc;  // predictiveEntropy()'s emission row and P(c'), sized there
   EntropyTaps taps;            // and its terms of the last logged count
   Range pr;                    // where prev may be non-zero
@@ -191,13 +220,21 @@ void runForwardByPulse(Engine::Impl& m, const Emission& em, double slipFloor, Fo
       prev.swap(cur);
       cr = pr;
       pr = Range{0, win - 1};
+      known = false;
       continue;
     }
     const std::int64_t c = m.countsEff[sample];
     const double ed = expectedDelta(m, c, slipFloor);
-    const std::int64_t lo = prevLo + argmaxIn(prev, pr) + c + static_cast<std::int64_t>(std::llround(ed)) - W;
+    const int best = known ? next.best : argmaxIn(prev, pr);
+    const std::int64_t lo = prevLo + best + c + static_cast<std::int64_t>(std::llround(ed)) - W;
     const std::int64_t shift = lo - prevLo - c;  // delta = shift + i - j
-    const int nActive = activeIn(prev, pr, kPrune, active);
+    if (known) {
+      active.swap(activeNext);
+    } else {
+      m.pulseSlips.countScan();  // argmaxIn() and activeIn()
+      m.pulseSlips.countScan();
+    }
+    const int nActive = known ? next.nActive : activeIn(prev, pr, kPrune, active);
     const SlipStepSample here{sample, m.tB[b], m.countsEff.data()};
     zero(cur, cr);
     const Range r = m.pulseSlips.forwardSums(here, prev.data(), active.data(), nActive, prevLo, shift, c, win,
@@ -221,10 +258,9 @@ void runForwardByPulse(Engine::Impl& m, const Emission& em, double slipFloor, Fo
     if (out.nll != nullptr) {
       (*out.nll)[sample] = -lsum;
     }
-    const double inv = 1.0 / sum;
-    for (int i = r.first; i <= r.last; ++i) {
-      cur[static_cast<std::size_t>(i)] *= inv;
-    }
+    next = normalise(cur, r, 1.0 / sum, kPrune, activeNext);
+    m.pulseSlips.countScan();
+    known = true;
     prevLo = lo;
     prev.swap(cur);
     cr = pr;
@@ -252,6 +288,9 @@ void runViterbiByPulse(Engine::Impl& m, const Emission& em, double slipFloor) {
   std::vector<double> cur(static_cast<std::size_t>(win), 0.0);
   std::vector<double> e(static_cast<std::size_t>(win), 0.0);
   std::vector<int> active(static_cast<std::size_t>(win), 0);
+  std::vector<int> activeNext(static_cast<std::size_t>(win), 0);
+  Normalised next;  // as in runForwardByPulse()
+  bool known = false;
   Range pr;
   Range cr;
   std::int64_t prevLo = 0;
@@ -271,14 +310,18 @@ void runViterbiByPulse(Engine::Impl& m, const Emission& em, double slipFloor) {
       prev.swap(cur);
       cr = pr;
       pr = Range{0, win - 1};
+      known = false;
       continue;
     }
     const std::int64_t c = m.countsEff[sample];
-    const int best = argmaxIn(prev, pr);
+    const int best = known ? next.best : argmaxIn(prev, pr);
     const double ed = expectedDelta(m, c, slipFloor);
     const std::int64_t lo = prevLo + best + c + static_cast<std::int64_t>(std::llround(ed)) - W;
     const std::int64_t shift = lo - prevLo - c;
-    const int nActive = activeIn(prev, pr, kPruneViterbi, active);
+    if (known) {
+      active.swap(activeNext);
+    }
+    const int nActive = known ? next.nActive : activeIn(prev, pr, kPruneViterbi, active);
     zero(cur, cr);
     const Range r =
         m.pulseSlips.viterbiMaxima(SlipStepSample{sample, m.tB[b], m.countsEff.data()}, prev.data(), active.data(),
@@ -294,20 +337,19 @@ void runViterbiByPulse(Engine::Impl& m, const Emission& em, double slipFloor) {
       }
     }
     m.winLo[b] = lo;
-    Range next = r;
+    Range reached = r;
     if (mx > 0.0) {
-      const double inv = 1.0 / mx;
-      for (int i = r.first; i <= r.last; ++i) {
-        cur[static_cast<std::size_t>(i)] *= inv;
-      }
+      next = normalise(cur, r, 1.0 / mx, kPruneViterbi, activeNext);
+      known = true;
     } else {
       std::fill(cur.begin(), cur.end(), 1.0);  // nothing reachable: restart uniformly
-      next = Range{0, win - 1};
+      reached = Range{0, win - 1};
+      known = false;
     }
     prevLo = lo;
     prev.swap(cur);
     cr = pr;
-    pr = next;
+    pr = reached;
     ++sample;
   }
   if (B > 0) {

@@ -39,9 +39,14 @@ class PulseSlips {
   /// probabilities they keep for them.
   std::size_t rowsFilled() const { return rowsFilled_; }
   std::size_t valuesKept() const { return valuesKept_; }
+  /// The forward pass's loops over a step's reached states after its sums (the normalisation, the
+  /// next step's argmax and active states), since resetWork(); countScan() counts one.
+  std::size_t scans() const { return scans_; }
+  void countScan() { ++scans_; }
   void resetWork() {
     work_ = 0;
     lookups_ = 0;
+    scans_ = 0;
     rowsFilled_ = 0;
     valuesKept_ = 0;
   }
@@ -166,6 +171,7 @@ class PulseSlips {
   std::size_t lookups_ = 0;
   std::size_t rowsFilled_ = 0;
   std::size_t valuesKept_ = 0;
+  std::size_t scans_ = 0;
 };
 
 }  // namespace rwtacho::analysis

@@ -404,6 +404,22 @@ TEST(PulseForward, LatchTablesKeepOnlyTheSlipsThatCarryWeight) {
             << " slips a row)\n";
 }
 
+TEST(PulseForward, LatchStepReadsItsReachedStatesOnceAfterItsSums) {
+  // after a step's sums its reached states (a freeze's catch-up reaches as far as the count, 360
+  // states here) were read three times: to normalise them, then by the next step for its argmax
+  // and for its active states (main b4ab539: 3 loops a sample). The normalisation finds both on
+  // the values it writes, in the same order (the same first state of the largest weight, the
+  // same active states; PulseForward.LatchAt*EqualsTheDenseAlgorithm)
+  LatchLog log(36, 360, latchCounts(360));
+  const an::Emission em = log.em();
+  an::ForwardOut fo;
+  log.m.pulseSlips.resetWork();
+  an::runForward(log.m, em, kFloor, fo);
+  const double perSample = static_cast<double>(log.m.pulseSlips.scans()) / static_cast<double>(log.m.nSamples);
+  EXPECT_LT(perSample, 1.1) << perSample << " loops over the reached states a sample";
+  std::cout << "steps: " << perSample << " loops over the reached states a sample\n";
+}
+
 TEST(PulseForward, LatchWithMissedPulsesIsWithinTheTruncationBound) {
   // missed pulses (a binomial, non-zero at every slip) convolved into the latch's rows: the steps
   // drop the entries below kNegligibleSlip; each sample's probability S_n may then be off by at
