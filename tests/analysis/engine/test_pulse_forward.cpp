@@ -385,7 +385,7 @@ TEST(PulseForward, LatchNoiseFloorReadsEachTrueCountsRowOncePerLoggedCount) {
 TEST(PulseForward, LatchTablesKeepOnlyTheSlipsThatCarryWeight) {
   // a latch row has a few slips with weight (no slip, the floor's six, the freeze's count, the
   // catch-up's three), yet each row of the tables kept all 2H + 1 (main b4ab539: 1 453 doubles a
-  // row at 360 pulses per sample, about 70 MB per forward pass, allocated and zeroed by every
+  // row at 360 pulses per sample, about 75 MB per forward pass, allocated and zeroed by every
   // pass since the latch's p changes the rows). Kept as the list of the slips above
   // kNegligibleSlip, the same values the steps read (the sums stay the dense algorithm's,
   // PulseForward.LatchAt*EqualsTheDenseAlgorithm)
