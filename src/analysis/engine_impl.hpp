@@ -73,6 +73,9 @@ struct Engine::Impl {
   // early stop of a pass that cannot beat the scan's best (-inf: none)
   std::map<std::vector<std::int64_t>, double>* scoreMemo = nullptr;
   double scoreAbandonBelow = -std::numeric_limits<double>::infinity();
+  // scoreTrajectory(): the edge filter gives only the counts per boundary (acceptedBefore), not
+  // the accepted pulses (accepted, left empty), which only the structure fit's brackets read
+  bool edgeCountsOnly = false;
 
   // Viterbi storage
   std::vector<std::int64_t> winLo;

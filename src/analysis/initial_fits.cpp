@@ -267,7 +267,11 @@ void Engine::referenceStart() {
 
 double Engine::scoreTrajectory(double u0, double nuPerSec) {
   Impl& m = *impl_;
+  // the forward pass reads an edge filter's counts per boundary, never its list of accepted
+  // pulses (a debounce at 360 pulses per sample listed them all in every score; issue 13)
+  m.edgeCountsOnly = true;
   const Emission em = layLine(m, terms_, obs_, offsets_, u0, nuPerSec, u_, speed_);
+  m.edgeCountsOnly = false;
   // in a scan, a trajectory the forward pass reads the same as one scored before has its score
   // (exact: with sharp boundaries the pass reads only the predicted indices and the counts)
   std::vector<std::int64_t> key;

@@ -45,6 +45,24 @@ bool DeadTimeFilter::accept(const EdgeFilterContext& c, std::vector<std::int64_t
     evenPulses = evenPulses && (*g.d)[static_cast<std::size_t>(k)] == 0.0;
   }
   std::int64_t acceptedCount = 0;  // accepted edges so far (index of the last one = count - 1)
+  // A score reads only the counts per boundary (c.countsOnly): the accepted pulses are then counted,
+  // not listed, and a sample of evenly spaced pulses costs a few steps however many it holds.
+  const bool listing = !c.countsOnly;
+  // pulses from .. to - 1 accepted (none when to <= from)
+  const auto acceptRun = [&](std::int64_t from, std::int64_t to) {
+    if (to <= from) {
+      return;
+    }
+    acceptedCount += to - from;
+    if (listing) {
+      const std::size_t old = accepted.size();
+      accepted.resize(old + static_cast<std::size_t>(to - from));
+      std::int64_t* out = accepted.data() + old;
+      for (std::int64_t i = 0; i < to - from; ++i) {
+        out[i] = from + i;
+      }
+    }
+  };
   // Which pulses a dead time accepts depends on when the last one before the log was accepted
   // (at twice the pulse rate it keeps every other pulse: odd or even ones); the term fits it.
   double lastT = c.tSec[0] - std::max(0.0, lead_);
@@ -70,10 +88,8 @@ bool DeadTimeFilter::accept(const EdgeFilterContext& c, std::vector<std::int64_t
       // carries across. A gap too long to walk resumes as if every pulse in it passed.
       if (c.segmentStart[b] != 0 && !(u1 - u0 <= kMaxGapPulsesWalked)) {
         const std::int64_t jj = g.index(u1) + 1;
-        for (; j < jj; ++j) {
-          accepted.push_back(j);
-          ++acceptedCount;
-        }
+        acceptRun(j, jj);
+        j = std::max(j, jj);
       } else if (u1 > u0) {
         // Fast path, exact: when the first pulse of the sample comes at least the dead time after
         // the last accepted one and no two pulses in it are closer than the dead time (with a
@@ -82,10 +98,8 @@ bool DeadTimeFilter::accept(const EdgeFilterContext& c, std::vector<std::int64_t
         const double clear = tau * (1.0 + kDebounceFastMargin) + kDebounceFastMarginSec;
         if (g.pos(j) <= u1 && minGap * secPerSpacing > clear && t0 + (g.pos(j) - u0) * secPerSpacing - lastT > clear) {
           const std::int64_t last = g.index(u1);
-          for (; j <= last; ++j) {
-            accepted.push_back(j);
-            ++acceptedCount;
-          }
+          acceptRun(j, last + 1);
+          j = std::max(j, last + 1);
           lastT = t0 + (g.pos(last) - u0) / (u1 - u0) * (t1 - t0);
         }
         // from one accepted pulse to the next. Exact: the time of pulse j, te(j) = t0 + (pos(j) -
@@ -121,7 +135,9 @@ bool DeadTimeFilter::accept(const EdgeFilterContext& c, std::vector<std::int64_t
               break;
             }
             lastT = teOf(g.pos(jn));
-            accepted.push_back(jn);
+            if (listing) {
+              accepted.push_back(jn);
+            }
             ++acceptedCount;
             if (evenPulses) {
               // evenly spaced pulses, s seconds apart in this sample: after jn the filter keeps
@@ -133,8 +149,13 @@ bool DeadTimeFilter::accept(const EdgeFilterContext& c, std::vector<std::int64_t
               if (mReal >= 1.0 && mReal < 1e9 && mReal * s > tau + gapClear && (mReal - 1.0) * s < tau - gapClear) {
                 const auto step = static_cast<std::int64_t>(mReal);
                 const std::int64_t n = std::max<std::int64_t>(0, (g.index(u1) - jn) / step);
-                for (std::int64_t i = 1; i <= n; ++i) {
-                  accepted.push_back(jn + i * step);
+                if (listing) {
+                  const std::size_t old = accepted.size();
+                  accepted.resize(old + static_cast<std::size_t>(n));
+                  std::int64_t* out = accepted.data() + old;
+                  for (std::int64_t i = 0; i < n; ++i) {
+                    out[i] = jn + (i + 1) * step;
+                  }
                 }
                 acceptedCount += n;
                 jn += n * step;
@@ -154,7 +175,9 @@ bool DeadTimeFilter::accept(const EdgeFilterContext& c, std::vector<std::int64_t
             const double te = teOf(pj);
             if (te - lastT >= tau) {
               lastT = te;
-              accepted.push_back(j);
+              if (listing) {
+                accepted.push_back(j);
+              }
               ++acceptedCount;
             }
             ++j;

@@ -137,6 +137,9 @@ struct EdgeFilterContext {
   const double* u = nullptr;           ///< the wheel angle at boundary b, pulse spacings
   const char* segmentStart = nullptr;  ///< 1 where boundary b starts a segment (the log's start, after a gap)
   PulseGeometry pulses;
+  /// The caller reads only `before` and `base` (a trajectory's score): the filter may leave
+  /// `accepted` empty, and its cost per sample then need not grow with the pulses in it.
+  bool countsOnly = false;
 };
 
 /// A filter between the wheel's pulses and the counter that accepts some edges and drops others

@@ -95,6 +95,15 @@ TEST(DebounceJump, AcceptsThePulsesTheWalkOverEveryPulseAccepts) {
           EXPECT_EQ(base, w.base);
           EXPECT_EQ(accepted, w.accepted);
           EXPECT_EQ(before, w.before);
+          // a score's walk (countsOnly): the same counts per boundary, no pulses listed
+          fx::EdgeFilterContext score = c;
+          score.countsOnly = true;
+          std::vector<std::int64_t> none, countsOnly;
+          std::int64_t scoreBase = -1;
+          ASSERT_TRUE(f.accept(score, none, countsOnly, scoreBase));
+          EXPECT_EQ(scoreBase, w.base);
+          EXPECT_EQ(countsOnly, w.before);
+          EXPECT_TRUE(none.empty());
           ++cases;
         }
       }
@@ -126,4 +135,33 @@ TEST(DebounceJump, ThePulsesTimedGrowWithTheAcceptedOnesNotWithThePulses) {
   ASSERT_TRUE(f.accept(c2, accepted, before, base));
   EXPECT_LE(f.timed(), 2 * accepted.size() + 2 * 200);
   EXPECT_LT(static_cast<double>(f.timed()), 0.75 * pulses);
+}
+
+TEST(DebounceJump, AScoreCountsTheAcceptedPulsesWithoutListingThem) {
+  // Without ref_rpm the diagnosis scores thousands of trajectories per debounce fit, and each
+  // score listed every accepted pulse (360 per sample at 6000 rpm, P 36, under one spacing of
+  // dead time) though the forward pass reads only the counts per boundary. The old filter had no
+  // way to skip the list (EdgeFilterContext::countsOnly did not exist: 72 000 entries here).
+  const std::vector<double> offsets(36, 0.0);
+  const Log l = trajectory(200, 360.0, 0.02, 7);
+  fx::EdgeFilterContext c{l.t.size(), l.t.data(), l.u.data(), l.start.data(), fx::PulseGeometry{&offsets, 36}};
+  for (double k : {0.5, 1.5, 2.5, 5.5}) {
+    SCOPED_TRACE(::testing::Message() << "tau " << k << " spacings");
+    const double tau = k * 0.1 / 360.0;
+    const fx::DeadTimeFilter f(tau, 0.5 * tau);
+    c.countsOnly = false;
+    std::vector<std::int64_t> listed, before;
+    std::int64_t base = 0;
+    ASSERT_TRUE(f.accept(c, listed, before, base));
+    ASSERT_GT(listed.size(), 200U * 360U / (static_cast<std::size_t>(k) + 2U));
+    c.countsOnly = true;
+    std::vector<std::int64_t> none, counted;
+    std::int64_t countedBase = 0;
+    ASSERT_TRUE(f.accept(c, none, counted, countedBase));
+    EXPECT_TRUE(none.empty());
+    EXPECT_EQ(counted, before);
+    EXPECT_EQ(countedBase, base);
+    // the counts: the listed pulses up to each boundary
+    EXPECT_EQ(counted.back() + 1 - base, static_cast<std::int64_t>(listed.size()));
+  }
 }
