@@ -45,6 +45,20 @@ bool DeadTimeFilter::accept(const EdgeFilterContext& c, std::vector<std::int64_t
     evenPulses = evenPulses && (*g.d)[static_cast<std::size_t>(k)] == 0.0;
   }
   std::int64_t acceptedCount = 0;  // accepted edges so far (index of the last one = count - 1)
+  // pulse j's position and A(u) (PulseGeometry::pos, index): with evenly spaced pulses pos(j) is
+  // j itself (j + 0.0, the same double), found without the division j mod P, which the walk
+  // otherwise does a few times a sample; index() the same search as PulseGeometry::index
+  const auto pos = [&](std::int64_t jj) { return evenPulses ? static_cast<double>(jj) : g.pos(jj); };
+  const auto index = [&](double u) {
+    if (!evenPulses) {
+      return g.index(u);
+    }
+    auto jj = static_cast<std::int64_t>(std::floor(u)) + 2;
+    for (int i = 0; i < 6 && static_cast<double>(jj) > u; ++i) {
+      --jj;
+    }
+    return jj;
+  };
   // A score reads only the counts per boundary (c.countsOnly): the accepted pulses are then counted,
   // not listed, and a sample of evenly spaced pulses costs a few steps however many it holds.
   const bool listing = !c.countsOnly;
@@ -66,9 +80,9 @@ bool DeadTimeFilter::accept(const EdgeFilterContext& c, std::vector<std::int64_t
   // Which pulses a dead time accepts depends on when the last one before the log was accepted
   // (at twice the pulse rate it keeps every other pulse: odd or even ones); the term fits it.
   double lastT = c.tSec[0] - std::max(0.0, lead_);
-  std::int64_t j = g.index(c.u[0]) + 1;  // next pulse to pass
+  std::int64_t j = index(c.u[0]) + 1;  // next pulse to pass
   // the count before the first boundary: as if every earlier pulse had been accepted
-  acceptedCount = g.index(c.u[0]) + 1;
+  acceptedCount = index(c.u[0]) + 1;
   base = acceptedCount;
   for (std::size_t b = 0; b < c.boundaries; ++b) {
     if (b > 0) {
@@ -87,7 +101,7 @@ bool DeadTimeFilter::accept(const EdgeFilterContext& c, std::vector<std::int64_t
       // running on the wheel's continuous trajectory, so which pulses it accepts after the gap
       // carries across. A gap too long to walk resumes as if every pulse in it passed.
       if (c.segmentStart[b] != 0 && !(u1 - u0 <= kMaxGapPulsesWalked)) {
-        const std::int64_t jj = g.index(u1) + 1;
+        const std::int64_t jj = index(u1) + 1;
         acceptRun(j, jj);
         j = std::max(j, jj);
       } else if (u1 > u0) {
@@ -96,11 +110,11 @@ bool DeadTimeFilter::accept(const EdgeFilterContext& c, std::vector<std::int64_t
         // relative margin far above rounding), the filter accepts every pulse of the sample.
         const double secPerSpacing = (t1 - t0) / (u1 - u0);
         const double clear = tau * (1.0 + kDebounceFastMargin) + kDebounceFastMarginSec;
-        if (g.pos(j) <= u1 && minGap * secPerSpacing > clear && t0 + (g.pos(j) - u0) * secPerSpacing - lastT > clear) {
-          const std::int64_t last = g.index(u1);
+        if (pos(j) <= u1 && minGap * secPerSpacing > clear && t0 + (pos(j) - u0) * secPerSpacing - lastT > clear) {
+          const std::int64_t last = index(u1);
           acceptRun(j, last + 1);
           j = std::max(j, last + 1);
-          lastT = t0 + (g.pos(last) - u0) / (u1 - u0) * (t1 - t0);
+          lastT = t0 + (pos(last) - u0) / (u1 - u0) * (t1 - t0);
         }
         // from one accepted pulse to the next. Exact: the time of pulse j, te(j) = t0 + (pos(j) -
         // u0) / (u1 - u0) (t1 - t0), is nondecreasing in j when the pulse positions are increasing (minGap >
@@ -113,28 +127,28 @@ bool DeadTimeFilter::accept(const EdgeFilterContext& c, std::vector<std::int64_t
         const auto teOf = [&](double pj) { return t0 + (pj - u0) / (u1 - u0) * (t1 - t0); };
         const auto passes = [&](std::int64_t jj) {
           ++timed_;
-          return teOf(g.pos(jj)) - lastT >= tau;
+          return teOf(pos(jj)) - lastT >= tau;
         };
         if (minGap > 0.0) {
           const double uPerSec = (u1 - u0) / (t1 - t0);
-          while (g.pos(j) <= u1) {
+          while (pos(j) <= u1) {
             // the estimate: the first pulse after where lastT + tau falls (the sample's end at most)
             const double uStar = u0 + (lastT + tau - t0) * uPerSec;
-            std::int64_t jn = std::max(j, (uStar < u1 ? g.index(uStar) : g.index(u1)) + 1);
+            std::int64_t jn = std::max(j, (uStar < u1 ? index(uStar) : index(u1)) + 1);
             if (jn > j && passes(jn - 1)) {
               do {
                 --jn;
               } while (jn > j && passes(jn - 1));
             } else {
-              while (g.pos(jn) <= u1 && !passes(jn)) {
+              while (pos(jn) <= u1 && !passes(jn)) {
                 ++jn;
               }
             }
-            if (!(g.pos(jn) <= u1)) {
+            if (!(pos(jn) <= u1)) {
               j = jn;  // no pulse left in the sample passes: jn is the first one after it
               break;
             }
-            lastT = teOf(g.pos(jn));
+            lastT = teOf(pos(jn));
             if (listing) {
               accepted.push_back(jn);
             }
@@ -148,7 +162,7 @@ bool DeadTimeFilter::accept(const EdgeFilterContext& c, std::vector<std::int64_t
               const double gapClear = tau * kDebounceFastMargin + kDebounceFastMarginSec;
               if (mReal >= 1.0 && mReal < 1e9 && mReal * s > tau + gapClear && (mReal - 1.0) * s < tau - gapClear) {
                 const auto step = static_cast<std::int64_t>(mReal);
-                const std::int64_t n = std::max<std::int64_t>(0, (g.index(u1) - jn) / step);
+                const std::int64_t n = std::max<std::int64_t>(0, (index(u1) - jn) / step);
                 if (listing) {
                   const std::size_t old = accepted.size();
                   accepted.resize(old + static_cast<std::size_t>(n));
@@ -159,7 +173,7 @@ bool DeadTimeFilter::accept(const EdgeFilterContext& c, std::vector<std::int64_t
                 }
                 acceptedCount += n;
                 jn += n * step;
-                lastT = teOf(g.pos(jn));
+                lastT = teOf(pos(jn));
               }
             }
             j = jn + 1;
