@@ -300,13 +300,23 @@ void expectSameAsDense(int p, std::int64_t c0) {
   }
 }
 
+/// One forward pass over `log` with PulseSlips' counters reset just before it, for the tests that
+/// read them after it; with `withEntropy` the pass computes the noise floor's predictive sums too.
+void countedForward(LatchLog& log, bool withEntropy) {
+  const an::Emission em = log.em();
+  std::vector<double> ent(log.m.nSamples);
+  an::ForwardOut fo;
+  if (withEntropy) {
+    fo.entropy = &ent;
+  }
+  log.m.pulseSlips.resetWork();
+  an::runForward(log.m, em, kFloor, fo);
+}
+
 /// The forward pass's work on a latch log (PulseSlips::work()).
 double work(int p, std::int64_t c0, const std::vector<std::int64_t>& counts) {
   LatchLog log(p, c0, counts);
-  const an::Emission em = log.em();
-  an::ForwardOut fo;
-  log.m.pulseSlips.resetWork();
-  an::runForward(log.m, em, kFloor, fo);
+  countedForward(log, false);
   return static_cast<double>(log.m.pulseSlips.work());
 }
 
@@ -370,12 +380,7 @@ TEST(PulseForward, LatchNoiseFloorReadsEachTrueCountsRowOncePerLoggedCount) {
   // each sample, the floor's slips; the sums, and so the entropies, stay those of the dense
   // algorithm, PulseForward.LatchAt*EqualsTheDenseAlgorithm)
   LatchLog log(36, 360, latchCounts(360));
-  const an::Emission em = log.em();
-  std::vector<double> ent(log.m.nSamples);
-  an::ForwardOut fo;
-  fo.entropy = &ent;
-  log.m.pulseSlips.resetWork();
-  an::runForward(log.m, em, kFloor, fo);
+  countedForward(log, true);
   const double perSample = static_cast<double>(log.m.pulseSlips.pmfLookups()) / static_cast<double>(log.m.nSamples);
   const double perCount = 4.0 * log.m.deltaHalf + 1.0;
   EXPECT_LT(perSample, 0.25 * perCount) << perSample << " row lookups per sample, " << perCount << " true counts";
@@ -390,12 +395,7 @@ TEST(PulseForward, LatchTablesKeepOnlyTheSlipsThatCarryWeight) {
   // kNegligibleSlip, the same values the steps read (the sums stay the dense algorithm's,
   // PulseForward.LatchAt*EqualsTheDenseAlgorithm)
   LatchLog log(36, 360, latchCounts(360));
-  const an::Emission em = log.em();
-  std::vector<double> ent(log.m.nSamples);
-  an::ForwardOut fo;
-  fo.entropy = &ent;
-  log.m.pulseSlips.resetWork();
-  an::runForward(log.m, em, kFloor, fo);
+  countedForward(log, true);
   const double rows = static_cast<double>(log.m.pulseSlips.rowsFilled());
   ASSERT_GT(rows, 0.0);
   const double perRow = static_cast<double>(log.m.pulseSlips.valuesKept()) / rows;
@@ -411,10 +411,7 @@ TEST(PulseForward, LatchStepReadsItsReachedStatesOnceAfterItsSums) {
   // the values it writes, in the same order (the same first state of the largest weight, the
   // same active states; PulseForward.LatchAt*EqualsTheDenseAlgorithm)
   LatchLog log(36, 360, latchCounts(360));
-  const an::Emission em = log.em();
-  an::ForwardOut fo;
-  log.m.pulseSlips.resetWork();
-  an::runForward(log.m, em, kFloor, fo);
+  countedForward(log, false);
   const double perSample = static_cast<double>(log.m.pulseSlips.scans()) / static_cast<double>(log.m.nSamples);
   EXPECT_LT(perSample, 1.1) << perSample << " loops over the reached states a sample";
   std::cout << "steps: " << perSample << " loops over the reached states a sample\n";
