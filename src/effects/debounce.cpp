@@ -47,18 +47,9 @@ bool DeadTimeFilter::accept(const EdgeFilterContext& c, std::vector<std::int64_t
   std::int64_t acceptedCount = 0;  // accepted edges so far (index of the last one = count - 1)
   // pulse j's position and A(u) (PulseGeometry::pos, index): with evenly spaced pulses pos(j) is
   // j itself (j + 0.0, the same double), found without the division j mod P, which the walk
-  // otherwise does a few times a sample; index() the same search as PulseGeometry::index
+  // otherwise does a few times a sample; index() PulseGeometry's search over those positions
   const auto pos = [&](std::int64_t jj) { return evenPulses ? static_cast<double>(jj) : g.pos(jj); };
-  const auto index = [&](double u) {
-    if (!evenPulses) {
-      return g.index(u);
-    }
-    auto jj = static_cast<std::int64_t>(std::floor(u)) + 2;
-    for (int i = 0; i < 6 && static_cast<double>(jj) > u; ++i) {
-      --jj;
-    }
-    return jj;
-  };
+  const auto index = [&](double u) { return PulseGeometry::lastAtOrBelow(u, pos); };
   // A score reads only the counts per boundary (c.countsOnly): the accepted pulses are then counted,
   // not listed, and a sample of evenly spaced pulses costs a few steps however many it holds.
   const bool listing = !c.countsOnly;

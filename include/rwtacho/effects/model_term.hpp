@@ -122,8 +122,15 @@ struct PulseGeometry {
   }
   /// A(u): the last pulse index with pos(j) <= u.
   std::int64_t index(double u) const {
+    return lastAtOrBelow(u, [this](std::int64_t j) { return pos(j); });
+  }
+  /// A(u) for pulse positions `at(j)` within two spacings of j (as pos is, |d| < 1): the search
+  /// index() runs, for a caller that finds the positions more cheaply (a filter that knows every
+  /// offset is 0).
+  template <class At>
+  static std::int64_t lastAtOrBelow(double u, const At& at) {
     auto j = static_cast<std::int64_t>(std::floor(u)) + 2;
-    for (int i = 0; i < 6 && pos(j) > u; ++i) {
+    for (int i = 0; i < 6 && at(j) > u; ++i) {
       --j;
     }
     return j;
