@@ -39,7 +39,8 @@ class ModeBasis final : public TrajectoryBasis {
 class StructuralModeTerm final : public TermBase<StructuralModeTerm> {
  public:
   using TermBase::TermBase;
-  StructuralModeTerm(const StructuralModeTerm& o) : TermBase(o), freq_(o.freq_), fixedFreq_(o.fixedFreq_), coef_(o.coef_) {}
+  StructuralModeTerm(const StructuralModeTerm& o)
+      : TermBase(o), freq_(o.freq_), fixedFreq_(o.fixedFreq_), coef_(o.coef_) {}
 
   std::string setFixed(const Params& p) override {
     if (p.has("amplitude") || p.has("phase")) {

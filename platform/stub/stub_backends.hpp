@@ -20,7 +20,9 @@ class StubSamplingTick final : public hal::SamplingTick {
   hal::HalStatus attach(hal::TickHandler, void*) override { return hal::HalStatus::NotSupported; }
   hal::HalStatus start(std::uint32_t) override { return hal::HalStatus::NotSupported; }
   hal::HalStatus stop() override { return hal::HalStatus::NotStarted; }
-  hal::HalStatus waitForTick(std::uint32_t, std::uint32_t, std::uint32_t&) override { return hal::HalStatus::NotStarted; }
+  hal::HalStatus waitForTick(std::uint32_t, std::uint32_t, std::uint32_t&) override {
+    return hal::HalStatus::NotStarted;
+  }
 };
 
 class StubCanPort final : public hal::CanPort {

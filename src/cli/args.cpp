@@ -11,7 +11,8 @@ ArgParser::ArgParser(std::string command, std::string synopsis, std::string desc
     : command_(std::move(command)), synopsis_(std::move(synopsis)), description_(std::move(description)) {}
 
 void ArgParser::flag(const std::string& name, const std::string& help, bool& target) {
-  opts_.push_back(Opt{name, "", help, [&target](const std::string&) {
+  opts_.push_back(Opt{name, "", help,
+                      [&target](const std::string&) {
                         target = true;
                         return std::string();
                       },
@@ -20,7 +21,8 @@ void ArgParser::flag(const std::string& name, const std::string& help, bool& tar
 
 void ArgParser::text(const std::string& name, const std::string& metavar, const std::string& help,
                      std::optional<std::string>& target) {
-  opts_.push_back(Opt{name, metavar, help, [&target](const std::string& v) {
+  opts_.push_back(Opt{name, metavar, help,
+                      [&target](const std::string& v) {
                         target = v;
                         return std::string();
                       },
@@ -29,7 +31,8 @@ void ArgParser::text(const std::string& name, const std::string& metavar, const 
 
 void ArgParser::real(const std::string& name, const std::string& metavar, const std::string& help,
                      std::optional<double>& target) {
-  opts_.push_back(Opt{name, metavar, help, [&target, name](const std::string& v) {
+  opts_.push_back(Opt{name, metavar, help,
+                      [&target, name](const std::string& v) {
                         double x = 0.0;
                         if (!io::parseReal(v, x)) {
                           return name + ": '" + v + "' is not a number";
@@ -42,7 +45,8 @@ void ArgParser::real(const std::string& name, const std::string& metavar, const 
 
 void ArgParser::integer(const std::string& name, const std::string& metavar, const std::string& help,
                         std::optional<std::int64_t>& target) {
-  opts_.push_back(Opt{name, metavar, help, [&target, name](const std::string& v) {
+  opts_.push_back(Opt{name, metavar, help,
+                      [&target, name](const std::string& v) {
                         std::int64_t x = 0;
                         if (!io::parseInteger(v, x)) {
                           return name + ": '" + v + "' is not an integer";
@@ -55,7 +59,8 @@ void ArgParser::integer(const std::string& name, const std::string& metavar, con
 
 void ArgParser::repeated(const std::string& name, const std::string& metavar, const std::string& help,
                          std::vector<std::string>& target) {
-  opts_.push_back(Opt{name, metavar, help, [&target](const std::string& v) {
+  opts_.push_back(Opt{name, metavar, help,
+                      [&target](const std::string& v) {
                         target.push_back(v);
                         return std::string();
                       },
@@ -63,7 +68,8 @@ void ArgParser::repeated(const std::string& name, const std::string& metavar, co
 }
 
 void ArgParser::positional(const std::string& metavar, const std::string& help, std::optional<std::string>& target) {
-  positionals_.push_back(Opt{metavar, metavar, help, [&target](const std::string& v) {
+  positionals_.push_back(Opt{metavar, metavar, help,
+                             [&target](const std::string& v) {
                                target = v;
                                return std::string();
                              },

@@ -15,8 +15,10 @@ class ArgParser {
   ArgParser(std::string command, std::string synopsis, std::string description);
 
   void flag(const std::string& name, const std::string& help, bool& target);
-  void text(const std::string& name, const std::string& metavar, const std::string& help, std::optional<std::string>& target);
-  void real(const std::string& name, const std::string& metavar, const std::string& help, std::optional<double>& target);
+  void text(const std::string& name, const std::string& metavar, const std::string& help,
+            std::optional<std::string>& target);
+  void real(const std::string& name, const std::string& metavar, const std::string& help,
+            std::optional<double>& target);
   void integer(const std::string& name, const std::string& metavar, const std::string& help,
                std::optional<std::int64_t>& target);
   void repeated(const std::string& name, const std::string& metavar, const std::string& help,

@@ -6,13 +6,12 @@
 // their targets and renamed over them only when the whole run has succeeded.
 // Exit status: 0 done; 1 the files could not be written (or out of memory); 2 a bad option or
 // value (one line on stderr naming it).
-#include <sys/stat.h>
-#include <unistd.h>
-
 #include <charconv>
 #include <cmath>
 #include <cstdio>
 #include <new>
+#include <sys/stat.h>
+#include <unistd.h>
 
 #include "args.hpp"
 #include "commands.hpp"
@@ -147,8 +146,7 @@ std::string runFlightCore(const sim::SimRequest& req, const SimOptions& o, std::
     return std::string("flight core configuration rejected: ") + core::configErrorName(node.configError());
   }
   bench.attachEdgeHook(node.edgeHook());
-  if (node.attachTick(bench.samplingTick()) != hal::HalStatus::Ok ||
-      bench.edgeInput().start() != hal::HalStatus::Ok ||
+  if (node.attachTick(bench.samplingTick()) != hal::HalStatus::Ok || bench.edgeInput().start() != hal::HalStatus::Ok ||
       bench.samplingTick().start(cfg.samplePeriodUs) != hal::HalStatus::Ok) {
     return "simulated bench did not start";
   }
@@ -220,13 +218,9 @@ int runSimulate(int argc, char** argv) {
   ap.flag("--quiet", "never show progress", quiet);
   ap.epilog("effects (--effect NAME:key=value,...; lists inside a value use ';'):\n" + effects::effectsHelp());
   switch (ap.parse(argc, argv, 2)) {
-    case ArgParser::Result::Help:
-      std::fputs(ap.message().c_str(), stdout);
-      return 0;
-    case ArgParser::Result::Error:
-      return usageError("simulate", ap.message());
-    case ArgParser::Result::Ok:
-      break;
+    case ArgParser::Result::Help: std::fputs(ap.message().c_str(), stdout); return 0;
+    case ArgParser::Result::Error: return usageError("simulate", ap.message());
+    case ArgParser::Result::Ok: break;
   }
   if (!rpm) {
     return usageError("simulate", "--rpm is required");
@@ -272,7 +266,8 @@ int runSimulate(int argc, char** argv) {
     return usageError("simulate", "--theta-e must be >= 0 degrees");
   }
   if (!(o.monitorThetaE >= 0.0 && o.monitorThetaE < 360.0)) {
-    return usageError("simulate", "--monitor-theta-e must be 0..360 degrees (got " + io::formatReal(o.monitorThetaE) + ")");
+    return usageError("simulate",
+                      "--monitor-theta-e must be 0..360 degrees (got " + io::formatReal(o.monitorThetaE) + ")");
   }
   if (edges && (edges->empty() || *edges == *out || sameFile(*edges, *out))) {
     return usageError("simulate", "--edges must name a file other than --out");

@@ -1,11 +1,10 @@
 #include "rwtacho/io/count_log.hpp"
 
-#include <sys/stat.h>
-
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <set>
+#include <sys/stat.h>
 
 #include "rwtacho/io/atomic_file.hpp"
 #include "rwtacho/io/csv.hpp"

@@ -21,8 +21,8 @@ std::vector<std::string> splitCsvLine(const std::string& line) {
   return out;
 }
 
-std::string readXyTable(const std::string& path, std::vector<std::pair<double, double>>& out,
-                        const std::string& xName, const std::string& yName) {
+std::string readXyTable(const std::string& path, std::vector<std::pair<double, double>>& out, const std::string& xName,
+                        const std::string& yName) {
   out.clear();
   std::ifstream in(path);
   if (!in) {
@@ -46,12 +46,13 @@ std::string readXyTable(const std::string& path, std::vector<std::pair<double, d
         sawData = true;  // a header line such as "t,rpm"
         continue;
       }
-      return path + ":" + std::to_string(lineNo) + ": expected two numbers '" + xName + "," + yName + "', got '" + t + "'";
+      return path + ":" + std::to_string(lineNo) + ": expected two numbers '" + xName + "," + yName + "', got '" + t +
+             "'";
     }
     sawData = true;
     if (!out.empty() && x <= out.back().first) {
-      return path + ":" + std::to_string(lineNo) + ": " + xName + " must increase (" + formatReal(x) +
-             " after " + formatReal(out.back().first) + ")";
+      return path + ":" + std::to_string(lineNo) + ": " + xName + " must increase (" + formatReal(x) + " after " +
+             formatReal(out.back().first) + ")";
     }
     out.emplace_back(x, y);
   }

@@ -35,8 +35,8 @@ std::int64_t idealCount(double rpm, int pulsesPerRev, double tsSec, std::int64_t
   if (m >= s * (1.0 - kTieRel)) {  // (n-1) phi_rem is a whole number of spacings, rounded low
     m = 0.0;
   }
-  const double f = m + d.phiRemDeg - s;                                  // eq 7
-  return d.nominalCount(pulsesPerRev) + (f >= -s * kTieRel ? 1 : 0);     // eq 6
+  const double f = m + d.phiRemDeg - s;                               // eq 7
+  return d.nominalCount(pulsesPerRev) + (f >= -s * kTieRel ? 1 : 0);  // eq 6
 }
 
 CountRange idealCountRange(double rpm, int pulsesPerRev, double tsSec) {
@@ -52,7 +52,7 @@ SpeedBounds speedBoundsIdeal(double measuredRpmValue, int pulsesPerRev, double t
 int samplesToResolve(double rpm, int pulsesPerRev, double tsSec, int maxAvg, double tolRel) {
   const Decomposition d = decompose(rpm, pulsesPerRev, tsSec);
   const double frac = fractionOfNPlus1(d.phiRemDeg, pulsesPerRev);  // eq 8
-  for (int navg = 1; navg <= maxAvg; ++navg) {                       // eq 15: frac = k / Navg
+  for (int navg = 1; navg <= maxAvg; ++navg) {                      // eq 15: frac = k / Navg
     const double k = frac * navg;
     if (std::fabs(k - std::round(k)) <= tolRel * navg) {
       return navg;
@@ -101,12 +101,9 @@ int table5StartChange(StartRegion s, Shift shift) {
   // S1: a pulse at the start moved forward past phi(n-1) is counted once more.
   // S3: the next pulse moved back before phi(n-1) is counted one less.
   switch (s) {
-    case StartRegion::S1:
-      return shift == Shift::Plus ? 1 : 0;
-    case StartRegion::S2:
-      return 0;
-    case StartRegion::S3:
-      return shift == Shift::Minus ? -1 : 0;
+    case StartRegion::S1: return shift == Shift::Plus ? 1 : 0;
+    case StartRegion::S2: return 0;
+    case StartRegion::S3: return shift == Shift::Minus ? -1 : 0;
   }
   return 0;
 }
@@ -117,12 +114,9 @@ int table5FinishChange(FinishRegion f, Shift shift) {
   const int fi = static_cast<int>(f);
   const int base = fi < 3 ? 0 : 1;
   switch (fi % 3) {
-    case 0:
-      return base + (shift == Shift::Plus ? -1 : 0);
-    case 2:
-      return base + (shift == Shift::Minus ? 1 : 0);
-    default:
-      return base;
+    case 0: return base + (shift == Shift::Plus ? -1 : 0);
+    case 2: return base + (shift == Shift::Minus ? 1 : 0);
+    default: return base;
   }
 }
 
@@ -140,8 +134,7 @@ ChangeSet table6Changes(StartRegion s, FinishRegion f) {
   return out;
 }
 
-PhiRemRange table8AnomalyRange(StartRegion s, FinishRegion f, int anomaly, int pulsesPerRev,
-                               double thetaEDeg) {
+PhiRemRange table8AnomalyRange(StartRegion s, FinishRegion f, int anomaly, int pulsesPerRev, double thetaEDeg) {
   if (!table6Changes(s, f).has(anomaly) || (anomaly != -1 && anomaly != 2)) {
     return PhiRemRange{false, 0.0, 0.0};
   }
@@ -175,12 +168,12 @@ SpeedBounds speedBoundsNonuniformCoarse(double measuredRpmValue, int pulsesPerRe
 }
 
 SpeedBounds minusOneSpeedRange(std::int64_t nominal, int pulsesPerRev, double tsSec, double thetaEDeg) {
-  const double w = speedOfCountRpm(nominal, pulsesPerRev, tsSec);  // w_M,PN1+N2
+  const double w = speedOfCountRpm(nominal, pulsesPerRev, tsSec);          // w_M,PN1+N2
   return SpeedBounds{w, w + misplacementSpeedErrorRpm(thetaEDeg, tsSec)};  // eq 22
 }
 
 SpeedBounds plusTwoSpeedRange(std::int64_t nominal, int pulsesPerRev, double tsSec, double thetaEDeg) {
-  const double w = speedOfCountRpm(nominal + 1, pulsesPerRev, tsSec);  // w_M,PN1+N2+1
+  const double w = speedOfCountRpm(nominal + 1, pulsesPerRev, tsSec);      // w_M,PN1+N2+1
   return SpeedBounds{w - misplacementSpeedErrorRpm(thetaEDeg, tsSec), w};  // eq 26
 }
 
@@ -194,8 +187,7 @@ SpeedBounds plusTwoErrorBand(int pulsesPerRev, double tsSec, double thetaEDeg) {
   return SpeedBounds{-w1 - misplacementSpeedErrorRpm(thetaEDeg, tsSec), -w1};  // eq 29
 }
 
-SpeedBounds speedBoundsNonuniform(double measuredRpmValue, int pulsesPerRev, double tsSec,
-                                  double thetaEDeg) {
+SpeedBounds speedBoundsNonuniform(double measuredRpmValue, int pulsesPerRev, double tsSec, double thetaEDeg) {
   const double w = oneCountRpm(pulsesPerRev, tsSec) + misplacementSpeedErrorRpm(thetaEDeg, tsSec);
   return SpeedBounds{measuredRpmValue - w, measuredRpmValue + w};  // eq 30
 }

@@ -16,11 +16,13 @@ double toDeg(AngleNdeg a) {
 
 PulseGeometry PulseGeometry::ideal(int pulsesPerRev) {
   PulseGeometry g;
-  const std::size_t n = std::min<std::size_t>(static_cast<std::size_t>(pulsesPerRev < 1 ? 1 : pulsesPerRev), kMaxPulses);
+  const std::size_t n =
+      std::min<std::size_t>(static_cast<std::size_t>(pulsesPerRev < 1 ? 1 : pulsesPerRev), kMaxPulses);
   g.count_ = n;
   for (std::size_t k = 0; k < n; ++k) {
     // k*360/P in exact integer arithmetic (rounded to the nanodegree grid)
-    g.pos_[k] = (static_cast<AngleNdeg>(k) * kNdegPerRev * 2 + static_cast<AngleNdeg>(n)) / (2 * static_cast<AngleNdeg>(n));
+    g.pos_[k] =
+        (static_cast<AngleNdeg>(k) * kNdegPerRev * 2 + static_cast<AngleNdeg>(n)) / (2 * static_cast<AngleNdeg>(n));
   }
   return g;
 }
@@ -81,8 +83,8 @@ AngleNdeg PulseGeometry::pulseAngle(std::int64_t j) const {
   return rev * kNdegPerRev + pos_[static_cast<std::size_t>(j - rev * p)];
 }
 
-void forwardCounts(const PulseGeometry& geometry, double startDeg, double rpm, double tsSec,
-                   std::int64_t* out, std::size_t samples) {
+void forwardCounts(const PulseGeometry& geometry, double startDeg, double rpm, double tsSec, std::int64_t* out,
+                   std::size_t samples) {
   const AngleNdeg start = toNdeg(startDeg);
   const AngleNdeg step = toNdeg(rpm * 6.0 * tsSec);
   for (std::size_t n = 1; n <= samples; ++n) {

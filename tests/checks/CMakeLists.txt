@@ -65,13 +65,15 @@ add_test(NAME checks_cppcheck_flight
                  --cppcheck "${RWTACHO_CPPCHECK}")
 set_tests_properties(checks_clang_tidy_flight checks_cppcheck_flight PROPERTIES SKIP_RETURN_CODE 77)
 
-# house style: every C++ file of the repository formatted with the repo's .clang-format (the files
-# written before this check are listed in clang_format_pending.txt until their next edit)
+# house style: every C++ file of the repository formatted with the repo's .clang-format, none exempt
 find_program(RWTACHO_CLANG_FORMAT NAMES clang-format clang-format-14 clang-format-15 clang-format-16)
 add_test(NAME checks_clang_format
          COMMAND Python3::Interpreter ${checks}/check_format.py --root ${PROJECT_SOURCE_DIR}
-                 --clang-format "${RWTACHO_CLANG_FORMAT}" --pending ${checks}/clang_format_pending.txt)
-set_tests_properties(checks_clang_format PROPERTIES SKIP_RETURN_CODE 77)
+                 --clang-format "${RWTACHO_CLANG_FORMAT}")
+add_test(NAME checks_clang_format_rejects
+         COMMAND Python3::Interpreter ${checks}/check_format_rejects.py --root ${PROJECT_SOURCE_DIR}
+                 --clang-format "${RWTACHO_CLANG_FORMAT}")
+set_tests_properties(checks_clang_format checks_clang_format_rejects PROPERTIES SKIP_RETURN_CODE 77)
 
 # Negative tests: every rule fails when violated. The bad sources are compiled with the flight
 # options exactly as rwtacho_flight_target applies them (RwtachoFlags.cmake), in the build type's

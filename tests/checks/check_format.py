@@ -1,15 +1,13 @@
 #!/usr/bin/env python3
 """House rule: every C++ file of the repository is formatted with the repository's .clang-format.
 
-Usage: check_format.py --root DIR --clang-format EXE [--pending FILE]
+Usage: check_format.py --root DIR --clang-format EXE
 
 Runs `clang-format --dry-run --Werror --style=file` on every C++ source and header under the
 repository (src, include, hal, platforms, tests, tools, ...; build directories and third-party
-trees left out) and lists each file that is not formatted. Files named in the pending list (one
-repository-relative path a line, '#' comments) were written before this check and are formatted
-by whoever next edits them; a pending file that is already formatted is an error too, so the
-list only shrinks. Exit 0 when clean, 1 on a violation, 77 (a ctest SKIP, with a message) when
-clang-format is not installed.
+trees left out) and lists each file that is not formatted; every file is checked, none exempt.
+Exit 0 when clean, 1 on a violation, 77 (a ctest SKIP, with a message) when clang-format is not
+installed.
 """
 import argparse
 import os
@@ -29,18 +27,6 @@ def cxx_files(root):
             if f.endswith(EXTENSIONS):
                 out.append(os.path.relpath(os.path.join(dirpath, f), root))
     return out
-
-
-def read_pending(path):
-    if not path:
-        return set()
-    pending = set()
-    with open(path, encoding="utf-8") as fh:
-        for line in fh:
-            line = line.split("#", 1)[0].strip()
-            if line:
-                pending.add(line)
-    return pending
 
 
 def unformatted(exe, root, files):
@@ -66,7 +52,6 @@ def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--root", required=True)
     ap.add_argument("--clang-format", default="")
-    ap.add_argument("--pending", default="")
     a = ap.parse_args()
     if not a.clang_format or not os.path.exists(a.clang_format):
         print("SKIP: clang-format is not installed (scripts/setup.sh --tests installs it); formatting not checked")
@@ -74,22 +59,15 @@ def main():
     if not os.path.exists(os.path.join(a.root, ".clang-format")):
         print(f"error: {a.root}/.clang-format not found")
         return 1
-    pending = read_pending(a.pending)
     files = cxx_files(a.root)
     changed = unformatted(a.clang_format, a.root, files)
-    bad = [f"{rel}: not formatted ({changed[rel]})" for rel in files if rel in changed and rel not in pending]
-    stale = [rel for rel in files if rel in pending and rel not in changed]
-    missing = sorted(p for p in pending if p not in files)
+    bad = [f"{rel}: not formatted ({changed[rel]})" for rel in files if rel in changed]
     for line in bad:
         print(line)
-    for rel in stale:
-        print(f"{rel}: formatted now: remove it from {a.pending}")
-    for rel in missing:
-        print(f"{rel}: in {a.pending} but not in the repository: remove it")
-    print(f"{len(files)} C++ files, {len(pending)} pending, {len(bad)} not formatted")
+    print(f"{len(files)} C++ files, {len(bad)} not formatted")
     if bad:
         print(f"fix: clang-format -i --style=file FILE (clang-format {a.clang_format})")
-    return 1 if (bad or stale or missing) else 0
+    return 1 if bad else 0
 
 
 if __name__ == "__main__":

@@ -1,14 +1,12 @@
 // The count-log CSV contract (include/rwtacho/io/count_log.hpp): every malformed input gives
 // "FILE:LINE: message" and never crashes; a written log reads back as it was.
-#include <gtest/gtest.h>
-
-#include <sys/stat.h>
-#include <unistd.h>
-
 #include <cmath>
 #include <fstream>
+#include <gtest/gtest.h>
 #include <sstream>
 #include <string>
+#include <sys/stat.h>
+#include <unistd.h>
 
 #include "rwtacho/io/count_log.hpp"
 
@@ -93,12 +91,17 @@ struct Malformed {
 TEST(CountLogReader, EveryMalformedInputGivesFileLineMessage) {
   const Malformed cases[] = {
       {"empty file", "", "log.csv: empty log: no column line 't,count[,ref_rpm]' and no data"},
-      {"only comments", "# pulses_per_rev: 18\n# hello\n\n", "log.csv: empty log: no column line 't,count[,ref_rpm]' and no data"},
+      {"only comments", "# pulses_per_rev: 18\n# hello\n\n",
+       "log.csv: empty log: no column line 't,count[,ref_rpm]' and no data"},
       {"no data rows", "t,count\n", "log.csv: no data rows after the column line"},
-      {"missing count column", "t,ref_rpm\n0.1,50\n", "log.csv:1: the column line must name 't' and 'count' (got 't,ref_rpm')"},
-      {"missing t column", "# ts: 0.1\ncount\n1\n", "log.csv:2: the column line must name 't' and 'count' (got 'count')"},
-      {"wrong column names", "time,counts\n0.1,1\n", "log.csv:1: the column line must name 't' and 'count' (got 'time,counts')"},
-      {"data before columns", "# ts: 0.1\n0.1,1\n", "log.csv:2: data before the column line; expected a line 't,count[,ref_rpm]' first"},
+      {"missing count column", "t,ref_rpm\n0.1,50\n",
+       "log.csv:1: the column line must name 't' and 'count' (got 't,ref_rpm')"},
+      {"missing t column", "# ts: 0.1\ncount\n1\n",
+       "log.csv:2: the column line must name 't' and 'count' (got 'count')"},
+      {"wrong column names", "time,counts\n0.1,1\n",
+       "log.csv:1: the column line must name 't' and 'count' (got 'time,counts')"},
+      {"data before columns", "# ts: 0.1\n0.1,1\n",
+       "log.csv:2: data before the column line; expected a line 't,count[,ref_rpm]' first"},
       {"duplicate column", "t,count,t\n0.1,1,0.1\n", "log.csv:1: column 't' appears twice in the column line"},
       {"empty column name", "t,count,,x\n0.1,1,2,3\n", "log.csv:1: empty column name in the column line 't,count,,x'"},
       {"non-numeric t", "t,count\n0.1,1\nabc,2\n", "log.csv:3: t 'abc' is not a number"},
@@ -118,19 +121,25 @@ TEST(CountLogReader, EveryMalformedInputGivesFileLineMessage) {
       {"trailing comma", "t,count\n0.1,1,\n", "log.csv:2: expected 2 fields, got 3"},
       {"bad pulses_per_rev", "# pulses_per_rev: eighteen\nt,count\n0.1,1\n",
        "log.csv:1: pulses_per_rev must be an integer 1..1024, got 'eighteen'"},
-      {"zero pulses_per_rev", "# pulses_per_rev: 0\nt,count\n0.1,1\n", "log.csv:1: pulses_per_rev must be an integer 1..1024, got '0'"},
+      {"zero pulses_per_rev", "# pulses_per_rev: 0\nt,count\n0.1,1\n",
+       "log.csv:1: pulses_per_rev must be an integer 1..1024, got '0'"},
       {"fractional pulses_per_rev", "# pulses_per_rev: 18.5\nt,count\n0.1,1\n",
        "log.csv:1: pulses_per_rev must be an integer 1..1024, got '18.5'"},
-      {"too many pulses", "# pulses_per_rev: 5000\nt,count\n0.1,1\n", "log.csv:1: pulses_per_rev must be an integer 1..1024, got '5000'"},
-      {"empty pulses_per_rev", "# pulses_per_rev:\nt,count\n0.1,1\n", "log.csv:1: pulses_per_rev must be an integer 1..1024, got ''"},
-      {"bad ts", "# pulses_per_rev: 18\n# ts: soon\nt,count\n0.1,1\n", "log.csv:2: ts must be a positive number of seconds, got 'soon'"},
+      {"too many pulses", "# pulses_per_rev: 5000\nt,count\n0.1,1\n",
+       "log.csv:1: pulses_per_rev must be an integer 1..1024, got '5000'"},
+      {"empty pulses_per_rev", "# pulses_per_rev:\nt,count\n0.1,1\n",
+       "log.csv:1: pulses_per_rev must be an integer 1..1024, got ''"},
+      {"bad ts", "# pulses_per_rev: 18\n# ts: soon\nt,count\n0.1,1\n",
+       "log.csv:2: ts must be a positive number of seconds, got 'soon'"},
       {"zero ts", "# ts: 0\nt,count\n0.1,1\n", "log.csv:1: ts must be a positive number of seconds, got '0'"},
       {"negative ts", "# ts: -0.1\nt,count\n0.1,1\n", "log.csv:1: ts must be a positive number of seconds, got '-0.1'"},
       {"ts twice", "# ts: 0.1\n# ts: 0.1\nt,count\n0.1,1\n", "log.csv:2: ts given twice (first on line 1)"},
       {"header without colon", "# pulses_per_rev 18\nt,count\n0.1,1\n",
        "log.csv:1: malformed header line '# pulses_per_rev 18': expected '# pulses_per_rev: VALUE'"},
-      {"header with =", "# ts=0.1\nt,count\n0.1,1\n", "log.csv:1: malformed header line '# ts=0.1': expected '# ts: VALUE'"},
-      {"header after columns", "t,count\n0.1,1\n# ts: 0.2\n0.2,1\n", "log.csv:3: header 'ts' after the column line (headers come first)"},
+      {"header with =", "# ts=0.1\nt,count\n0.1,1\n",
+       "log.csv:1: malformed header line '# ts=0.1': expected '# ts: VALUE'"},
+      {"header after columns", "t,count\n0.1,1\n# ts: 0.2\n0.2,1\n",
+       "log.csv:3: header 'ts' after the column line (headers come first)"},
   };
   for (const Malformed& m : cases) {
     EXPECT_EQ(parseError(m.text), m.error) << m.what;
@@ -139,7 +148,8 @@ TEST(CountLogReader, EveryMalformedInputGivesFileLineMessage) {
 
 TEST(CountLogReader, ProseCommentsAreNotHeaders) {
   CountLog log;
-  ASSERT_EQ(parseCountLog("# ts were taken from the OBC clock\n# pulses_per_rev unknown\nt,count\n0.1,1\n", "x", log), "");
+  ASSERT_EQ(parseCountLog("# ts were taken from the OBC clock\n# pulses_per_rev unknown\nt,count\n0.1,1\n", "x", log),
+            "");
   EXPECT_FALSE(log.tsSec.has_value());
   EXPECT_FALSE(log.pulsesPerRev.has_value());
 }
@@ -178,8 +188,8 @@ TEST(CountLogReader, ArbitraryBytesNeverCrash) {
 TEST(CountLogReader, ErrorsAreOneReadableLineWhateverTheInput) {
   for (const std::string& text :
        {std::string("t,count\n0.1,1\n") + std::string(30, '\0') + "0.2,2\n",
-        std::string("t,count\n") + std::string(1'000'000, '9') + "x,1\n",
-        std::string("t,count\n0.1,\x1b[2J\n"), std::string("# ts: \xff\xfe\nt,count\n0.1,1\n")}) {
+        std::string("t,count\n") + std::string(1'000'000, '9') + "x,1\n", std::string("t,count\n0.1,\x1b[2J\n"),
+        std::string("# ts: \xff\xfe\nt,count\n0.1,1\n")}) {
     const std::string err = parseError(text);
     ASSERT_NE(err, "");
     EXPECT_LE(err.size(), 300U) << err.substr(0, 300);
@@ -187,7 +197,9 @@ TEST(CountLogReader, ErrorsAreOneReadableLineWhateverTheInput) {
       EXPECT_TRUE(c >= 0x20 && c <= 0x7E) << "unprintable byte in: " << err;
     }
   }
-  EXPECT_EQ(parseError(std::string("t,count\n0.1,1\0" "7\n", 16)),
+  EXPECT_EQ(parseError(std::string("t,count\n0.1,1\0"
+                                   "7\n",
+                                   16)),
             "log.csv:2: contains a NUL byte: a binary file, not a count log (CSV text)");
 }
 
@@ -239,7 +251,8 @@ TEST(CountLogWriter, WritesTheContractFormat) {
   }
   const std::string path = tempPath("contract.csv");
   ASSERT_EQ(writeCountLog(path, log), "");
-  EXPECT_EQ(slurp(path), "# pulses_per_rev: 18\n# ts: 0.1\nt,count,ref_rpm\n0.100000,1,50.000000\n0.200000,2,50.000000\n");
+  EXPECT_EQ(slurp(path),
+            "# pulses_per_rev: 18\n# ts: 0.1\nt,count,ref_rpm\n0.100000,1,50.000000\n0.200000,2,50.000000\n");
 }
 
 TEST(CountLogWriter, RoundTripKeepsEverything) {

@@ -1,8 +1,7 @@
 // CSV helpers (include/rwtacho/io/csv.hpp): line splitting and the (x, y) table reader used for
 // speed profiles.
-#include <gtest/gtest.h>
-
 #include <fstream>
+#include <gtest/gtest.h>
 #include <string>
 
 #include "rwtacho/io/csv.hpp"

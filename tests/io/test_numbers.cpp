@@ -1,6 +1,5 @@
 // Strict number parsing (include/rwtacho/io/numbers.hpp): the whole field is one finite number.
 #include <gtest/gtest.h>
-
 #include <string>
 
 #include "rwtacho/io/numbers.hpp"

@@ -68,7 +68,7 @@ inline std::vector<double> table10Offsets() {
 /// Eq 1 decided exactly on the nanodegree grid: stepNdeg = N*(360/P) + phi_rem with N = P*N1+N2.
 /// phi_rem is held multiplied by P (remTimesP, nanodegrees) so nothing is rounded for any P.
 struct ExactDecomposition {
-  std::int64_t nominal;    ///< N = P*N1 + N2
+  std::int64_t nominal;  ///< N = P*N1 + N2
   std::int64_t n1;
   std::int64_t n2;
   std::int64_t remTimesP;  ///< P * phi_rem, nanodegrees, in [0, 360e9)
@@ -84,9 +84,7 @@ inline ExactDecomposition exactDecompose(AngleNdeg stepNdeg, int pulsesPerRev) {
 
 /// The speed whose step forwardCounts() rounds to exactly stepNdeg (checked by the callers that
 /// need it exact).
-inline double rpmForStep(AngleNdeg stepNdeg, double tsSec) {
-  return toDeg(stepNdeg) / (6.0 * tsSec);
-}
+inline double rpmForStep(AngleNdeg stepNdeg, double tsSec) { return toDeg(stepNdeg) / (6.0 * tsSec); }
 
 /// P values for which 360/P deg is a whole number of nanodegrees (so ideal pulses and their
 /// ties are exact on the grid): the divisors of 360e9 = 2^11 3^2 5^10 in 8..64.
@@ -101,9 +99,7 @@ inline std::vector<int> gridExactPulseCounts() {
 }
 
 /// Nominal position k*360/P in nanodegrees (exact when P divides 360e9).
-inline AngleNdeg nominalPulseNdeg(std::int64_t k, int pulsesPerRev) {
-  return k * kNdegPerRev / pulsesPerRev;
-}
+inline AngleNdeg nominalPulseNdeg(std::int64_t k, int pulsesPerRev) { return k * kNdegPerRev / pulsesPerRev; }
 
 /// The pulses whose misplacement by up to thetaE can change the count of (phi0, phi1]: those
 /// whose nominal position is within thetaE of either end (mod 360). Indices 0..P-1.

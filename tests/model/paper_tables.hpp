@@ -76,12 +76,9 @@ struct Table8Row {
   double hi(double spacing, double thetaE) const { return hiSpacings * spacing + hiThetaE * thetaE; }
 };
 inline constexpr Table8Row kPaperTable8[] = {
-    {StartRegion::S1, FinishRegion::F1, -1, 0, 0, 0, 1},
-    {StartRegion::S1, FinishRegion::F3, 2, 1, -2, 1, 0},
-    {StartRegion::S1, FinishRegion::F4, 2, 1, -1, 1, 0},
-    {StartRegion::S3, FinishRegion::F3, -1, 0, 0, 0, 1},
-    {StartRegion::S3, FinishRegion::F4, -1, 0, 0, 0, 2},
-    {StartRegion::S3, FinishRegion::F6, 2, 1, -1, 1, 0},
+    {StartRegion::S1, FinishRegion::F1, -1, 0, 0, 0, 1}, {StartRegion::S1, FinishRegion::F3, 2, 1, -2, 1, 0},
+    {StartRegion::S1, FinishRegion::F4, 2, 1, -1, 1, 0}, {StartRegion::S3, FinishRegion::F3, -1, 0, 0, 0, 1},
+    {StartRegion::S3, FinishRegion::F4, -1, 0, 0, 0, 2}, {StartRegion::S3, FinishRegion::F6, 2, 1, -1, 1, 0},
 };
 
 }  // namespace rwtacho::model::test

@@ -1,8 +1,7 @@
 // Table 1 quantities and the identities of eqs 1-5, 9, 10 (double forms, rwtacho::model).
-#include <gtest/gtest.h>
-
 #include <cmath>
 #include <cstdint>
+#include <gtest/gtest.h>
 
 #include "rwtacho/model/equations.hpp"
 
@@ -70,7 +69,7 @@ TEST(Eq1, ReverseRotationDecomposesTheMagnitude) {
 
 // eq 2: phi_ref(n) = mod(w*6*Ts*n, 360) = mod((N2*360/P + phi_rem) n, 360).
 TEST(Eq2, PhiRefWrapsAtOneRevolution) {
-  EXPECT_NEAR(m::phiRefDeg(50.0, kTs, 12), 0.0, 1e-9);   // 12 * 30 = 360
+  EXPECT_NEAR(m::phiRefDeg(50.0, kTs, 12), 0.0, 1e-9);  // 12 * 30 = 360
   EXPECT_NEAR(m::phiRefDeg(50.0, kTs, 13), 30.0, 1e-9);
   EXPECT_NEAR(m::phiRefDeg(660.0, kTs, 1), 36.0, 1e-9);  // N1 = 1 drops out: 396 - 360
   EXPECT_NEAR(m::phiRefDeg(50.0, kTs, 1, 350.0), 20.0, 1e-9);
@@ -139,7 +138,7 @@ TEST(Eq8, FractionOfNPlusOneIsPhiRemOverSpacing) {
 // Beyond the paper: the misplacement in spacings and the precondition of eq 20.
 TEST(CountBand, MisplacementInSpacingsAndEq20Limit) {
   EXPECT_NEAR(m::misplacementInSpacings(1.0, kP), 0.1, 1e-12);  // e for theta_e = 1 deg
-  EXPECT_NEAR(m::maxThetaEForEq20Deg(kP), 10.0, 1e-12);          // 180/P
+  EXPECT_NEAR(m::maxThetaEForEq20Deg(kP), 10.0, 1e-12);         // 180/P
   EXPECT_NEAR(m::misplacementInSpacings(m::maxThetaEForEq20Deg(kP), kP), 1.0, 1e-12);
 }
 
@@ -150,13 +149,13 @@ TEST(CountBand, FloorAndCeilOfTheWidenedExactCount) {
   const m::CountRange b = m::countBand(1.98, 0.1);  // 66 rpm
   EXPECT_EQ(b.lo, 1);
   EXPECT_EQ(b.hi, 3);
-  const m::CountRange c = m::countBand(1.5, 0.1);   // 50 rpm: misplacement cannot show
+  const m::CountRange c = m::countBand(1.5, 0.1);  // 50 rpm: misplacement cannot show
   EXPECT_EQ(c.lo, 1);
   EXPECT_EQ(c.hi, 2);
   const m::CountRange d = m::countBand(0.05, 0.1);  // clamped at zero
   EXPECT_EQ(d.lo, 0);
   EXPECT_EQ(d.hi, 1);
-  const m::CountRange e = m::countBand(2.0, 0.0);   // ideal, exact
+  const m::CountRange e = m::countBand(2.0, 0.0);  // ideal, exact
   EXPECT_EQ(e.lo, 2);
   EXPECT_EQ(e.hi, 2);
 }

@@ -1,8 +1,7 @@
 // The exact forward model (include/rwtacho/model/forward.hpp): the half-open counting
 // convention, the nanodegree grid, geometries and forwardCounts.
-#include <gtest/gtest.h>
-
 #include <cstdint>
+#include <gtest/gtest.h>
 #include <vector>
 
 #include "model_test_support.hpp"
@@ -51,9 +50,9 @@ TEST(ForwardModel, OneRevolutionCountsEveryPulseOnceFromAnyStart) {
 TEST(ForwardModel, ReverseIntervalCountsTheMirroredHalfOpenInterval) {
   const m::PulseGeometry g = m::PulseGeometry::ideal(18);
   EXPECT_EQ(g.countBetween(deg(20.5), deg(0.5)), 1);
-  EXPECT_EQ(g.countBetween(deg(20), 0), 1);         // [0, 20): the pulse at 0, not the one at 20
-  EXPECT_EQ(g.countBetween(deg(40), deg(-1)), 2);   // [-1, 40): 0 and 20
-  EXPECT_EQ(g.countBetween(deg(0), deg(-20)), 1);   // [-20, 0): -20
+  EXPECT_EQ(g.countBetween(deg(20), 0), 1);        // [0, 20): the pulse at 0, not the one at 20
+  EXPECT_EQ(g.countBetween(deg(40), deg(-1)), 2);  // [-1, 40): 0 and 20
+  EXPECT_EQ(g.countBetween(deg(0), deg(-20)), 1);  // [-20, 0): -20
 }
 
 TEST(ForwardModel, ReverseRotationCountsTheMirroredPattern) {

@@ -1,12 +1,11 @@
 // Section 2.1 of Son 2021 (ideal tacho): Examples 1-3, Tables 2 and 3, eqs 1-16.
 // Every expected number is typed in from the paper (P = 18, Ts = 0.1 s, Table 1); each table is
 // checked through the equation functions and through the exact forward model.
-#include <gtest/gtest.h>
-
 #include <algorithm>
 #include <array>
 #include <cmath>
 #include <cstdint>
+#include <gtest/gtest.h>
 #include <vector>
 
 #include "model_test_support.hpp"
@@ -31,9 +30,7 @@ std::vector<std::int64_t> forward(const m::PulseGeometry& g, double startDeg, do
 // ---------------------------------------------------------------------------------------------
 // Example 1 / eq 13: 50 rpm turns 30 deg per sample = 0*360 + 1*20 + 10.
 // ---------------------------------------------------------------------------------------------
-TEST(Example1, FiftyRpmTurnsThirtyDegreesPerSample) {
-  EXPECT_NEAR(m::degPerSample(50.0, kTs), 30.0, 1e-12);
-}
+TEST(Example1, FiftyRpmTurnsThirtyDegreesPerSample) { EXPECT_NEAR(m::degPerSample(50.0, kTs), 30.0, 1e-12); }
 
 TEST(Example1, FiftyRpmDecomposesToN1ZeroN2OnePhiRemTen) {
   const m::Decomposition d = m::decompose(50.0, kP, kTs);
@@ -290,9 +287,7 @@ TEST(Example3, FiftyRpmCountsOneOrTwoAndEightyThreeRpmCountsTwoOrThree) {
   }
 }
 
-TEST(Example3, TwoCountsMeasureSixtySixRpm) {
-  EXPECT_NEAR(m::measuredRpm(2.0, kP, kTs), 200.0 / 3.0, 1e-9);
-}
+TEST(Example3, TwoCountsMeasureSixtySixRpm) { EXPECT_NEAR(m::measuredRpm(2.0, kP, kTs), 200.0 / 3.0, 1e-9); }
 
 TEST(Example3, TwoCountsMeanThirtyThreeToHundredRpmByEq12) {
   const m::SpeedBounds b = m::speedBoundsIdeal(m::measuredRpm(2.0, kP, kTs), kP, kTs);
@@ -337,9 +332,9 @@ TEST(Eq11, ResolutionIsTheSpeedWherePhiRemReachesOneSpacing) {
 // w_M,1CNT / Navg. 50 rpm needs 2 samples; 35 and 65 rpm need 20 (section 2.1 text).
 // ---------------------------------------------------------------------------------------------
 TEST(Eq15, ResolvablePhiRemIsKOverNavgSpacings) {
-  EXPECT_NEAR(m::resolvablePhiRemDeg(1, 2, kP), 10.0, 1e-12);   // 50 rpm
-  EXPECT_NEAR(m::resolvablePhiRemDeg(1, 20, kP), 1.0, 1e-12);   // 35 rpm
-  EXPECT_NEAR(m::resolvablePhiRemDeg(19, 20, kP), 19.0, 1e-12); // 65 rpm
+  EXPECT_NEAR(m::resolvablePhiRemDeg(1, 2, kP), 10.0, 1e-12);    // 50 rpm
+  EXPECT_NEAR(m::resolvablePhiRemDeg(1, 20, kP), 1.0, 1e-12);    // 35 rpm
+  EXPECT_NEAR(m::resolvablePhiRemDeg(19, 20, kP), 19.0, 1e-12);  // 65 rpm
   EXPECT_NEAR(m::resolvablePhiRemDeg(20, 20, kP), 20.0, 1e-12);
 }
 
@@ -392,8 +387,7 @@ TEST(Eq16, IdealAverageErrorIsBelowOneCountOverNavg) {
           sum += c[start + static_cast<std::size_t>(i)];
         }
         const double avgRpm = m::measuredRpm(static_cast<double>(sum) / navg, kP, kTs);
-        EXPECT_LT(std::fabs(avgRpm - rpm), m::averageResolutionRpm(kP, kTs, navg))
-            << rpm << " rpm, Navg " << navg;
+        EXPECT_LT(std::fabs(avgRpm - rpm), m::averageResolutionRpm(kP, kTs, navg)) << rpm << " rpm, Navg " << navg;
       }
     }
   }

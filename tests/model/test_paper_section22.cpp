@@ -2,12 +2,11 @@
 // Expected values are typed in from the paper (P = 18, Ts = 0.1 s, theta_e = 1 deg). Each table
 // is checked through the equation functions and through the exact forward model; the exhaustive
 // region enumeration of Tables 4, 6 and 8 is in test_region_bruteforce.cpp.
-#include <gtest/gtest.h>
-
 #include <algorithm>
 #include <array>
 #include <cmath>
 #include <cstdint>
+#include <gtest/gtest.h>
 #include <initializer_list>
 #include <vector>
 
@@ -69,12 +68,14 @@ constexpr int kTable5Finish[6][3] = {{0, 0, -1}, {0, 0, 0}, {1, 0, 0}, {1, 1, 0}
 TEST(PaperTable5, CountChangePerRegionAndShift) {
   for (int si = 0; si < 3; ++si) {
     for (int k = 0; k < 3; ++k) {
-      EXPECT_EQ(m::table5StartChange(kStarts[si], kShifts[k]), kTable5Start[si][k]) << name(kStarts[si]) << " col " << k;
+      EXPECT_EQ(m::table5StartChange(kStarts[si], kShifts[k]), kTable5Start[si][k])
+          << name(kStarts[si]) << " col " << k;
     }
   }
   for (int fi = 0; fi < 6; ++fi) {
     for (int k = 0; k < 3; ++k) {
-      EXPECT_EQ(m::table5FinishChange(kFinishes[fi], kShifts[k]), kTable5Finish[fi][k]) << name(kFinishes[fi]) << " col " << k;
+      EXPECT_EQ(m::table5FinishChange(kFinishes[fi], kShifts[k]), kTable5Finish[fi][k])
+          << name(kFinishes[fi]) << " col " << k;
     }
   }
 }
@@ -84,10 +85,10 @@ TEST(PaperTable5, CountChangePerRegionAndShift) {
 // and the other end is held in a region whose contribution is known from Table 4.
 namespace {
 struct RegionProbe {
-  double thetaSDeg;      // from pulse a
-  double thetaFRelDeg;   // phi(n) - (a + N2) * 360/P, in [0, 2*360/P)
+  double thetaSDeg;        // from pulse a
+  double thetaFRelDeg;     // phi(n) - (a + N2) * 360/P, in [0, 2*360/P)
   std::vector<int> moved;  // pulse indices moved together by the column's shift
-  int otherEndBase;      // the other end's contribution, Table 4 (ideal)
+  int otherEndBase;        // the other end's contribution, Table 4 (ideal)
 };
 constexpr int kA = 2;
 constexpr int kN2 = 1;
@@ -106,9 +107,9 @@ int forwardChange(const RegionProbe& p, int shiftIndex) {
 
 TEST(PaperTable5, ForwardModelReproducesEachStartRow) {
   const RegionProbe probes[3] = {
-      {0.5, 10.0, {kA}, 0},       // S1, finish in F2 (0)
+      {0.5, 10.0, {kA}, 0},           // S1, finish in F2 (0)
       {10.0, 15.0, {kA, kA + 1}, 0},  // S2, finish in F2; both neighbours moved
-      {19.5, 30.0, {kA + 1}, 1},  // S3, finish in F5 (+1)
+      {19.5, 30.0, {kA + 1}, 1},      // S3, finish in F5 (+1)
   };
   for (int si = 0; si < 3; ++si) {
     ASSERT_EQ(m::classifyStart(probes[si].thetaSDeg, kP, kThetaE), kStarts[si]);
@@ -120,12 +121,12 @@ TEST(PaperTable5, ForwardModelReproducesEachStartRow) {
 
 TEST(PaperTable5, ForwardModelReproducesEachFinishRow) {
   const RegionProbe probes[6] = {
-      {0.5, 0.7, {kA + kN2}, 0},                  // F1 from S1 (pulse a held ideal)
-      {10.0, 15.0, {kA + kN2, kA + kN2 + 1}, 0},  // F2 from S2
-      {10.0, 19.5, {kA + kN2 + 1}, 0},            // F3 from S2
-      {10.0, 20.5, {kA + kN2 + 1}, 0},            // F4 from S2
+      {0.5, 0.7, {kA + kN2}, 0},                      // F1 from S1 (pulse a held ideal)
+      {10.0, 15.0, {kA + kN2, kA + kN2 + 1}, 0},      // F2 from S2
+      {10.0, 19.5, {kA + kN2 + 1}, 0},                // F3 from S2
+      {10.0, 20.5, {kA + kN2 + 1}, 0},                // F4 from S2
       {10.0, 25.0, {kA + kN2 + 1, kA + kN2 + 2}, 0},  // F5 from S2
-      {19.5, 39.3, {kA + kN2 + 2}, 0},            // F6 from S3 (pulse a+1 held ideal)
+      {19.5, 39.3, {kA + kN2 + 2}, 0},                // F6 from S3 (pulse a+1 held ideal)
   };
   for (int fi = 0; fi < 6; ++fi) {
     const RegionProbe& p = probes[fi];
@@ -144,8 +145,8 @@ TEST(PaperTable5, ForwardModelReproducesEachFinishRow) {
 // phi(n) and is still counted (no -1). The closed ends behave like S2/F2. (Table 6 is unaffected:
 // the interior of each region reaches every listed change.)
 TEST(PaperTable5, ClosedThetaEEndsOfS1AndF1BehaveLikeS2AndF2) {
-  const RegionProbe startAtEnd{kThetaE, 10.0, {kA}, 0};          // S1 by eq 17, finish in F2
-  const RegionProbe finishAtEnd{0.5, kThetaE, {kA + kN2}, 0};         // F1 by eq 18, from S1
+  const RegionProbe startAtEnd{kThetaE, 10.0, {kA}, 0};        // S1 by eq 17, finish in F2
+  const RegionProbe finishAtEnd{0.5, kThetaE, {kA + kN2}, 0};  // F1 by eq 18, from S1
   ASSERT_EQ(m::classifyStart(startAtEnd.thetaSDeg, kP, kThetaE), StartRegion::S1);
   ASSERT_EQ(m::classifyFinish(finishAtEnd.thetaFRelDeg, kP, kThetaE), FinishRegion::F1);
   EXPECT_EQ(forwardChange(startAtEnd, 2), 0);   // Table 5 says +1 for S1, +theta_e
@@ -174,9 +175,12 @@ TEST(PaperTable6, CountsPerRegionPair) {
 
 // The worked sentence under Table 5: S1-F1 is -1 (0 + -1), 0 (0+0 or +1-1), +1 (+1+0).
 TEST(PaperTable6, S1F1IsTheSumOfTable5StartAndFinishChanges) {
-  EXPECT_EQ(m::table5StartChange(StartRegion::S1, Shift::None) + m::table5FinishChange(FinishRegion::F1, Shift::Plus), -1);
-  EXPECT_EQ(m::table5StartChange(StartRegion::S1, Shift::Plus) + m::table5FinishChange(FinishRegion::F1, Shift::Plus), 0);
-  EXPECT_EQ(m::table5StartChange(StartRegion::S1, Shift::Plus) + m::table5FinishChange(FinishRegion::F1, Shift::None), 1);
+  EXPECT_EQ(m::table5StartChange(StartRegion::S1, Shift::None) + m::table5FinishChange(FinishRegion::F1, Shift::Plus),
+            -1);
+  EXPECT_EQ(m::table5StartChange(StartRegion::S1, Shift::Plus) + m::table5FinishChange(FinishRegion::F1, Shift::Plus),
+            0);
+  EXPECT_EQ(m::table5StartChange(StartRegion::S1, Shift::Plus) + m::table5FinishChange(FinishRegion::F1, Shift::None),
+            1);
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -209,7 +213,8 @@ TEST(PaperTable7, MisplacedPulsesThroughTable5) {
   const std::int64_t n = m::decompose(100.0 / 3.0, kP, kTs).nominalCount(kP);
   for (int row = 0; row < 3; ++row) {
     for (int col = 0; col < 3; ++col) {
-      EXPECT_EQ(n + m::table5StartChange(StartRegion::S1, kShifts[row]) + m::table5FinishChange(FinishRegion::F1, kShifts[col]),
+      EXPECT_EQ(n + m::table5StartChange(StartRegion::S1, kShifts[row]) +
+                    m::table5FinishChange(FinishRegion::F1, kShifts[col]),
                 kTable7[row][col])
           << "row " << row << " col " << col;
     }
@@ -250,7 +255,8 @@ TEST(PaperTable8, AnomalyPairsAreExactlyTheTable6EntriesWithMinusOneOrPlusTwo) {
         for (const t::Table8Row& row : t::kPaperTable8) {
           inTable8 = inTable8 || (row.s == s && row.f == f && row.anomaly == anomaly);
         }
-        EXPECT_EQ(t::paperTable6(static_cast<int>(s), static_cast<int>(f)).has(anomaly), inTable8) << name(s) << "-" << name(f);
+        EXPECT_EQ(t::paperTable6(static_cast<int>(s), static_cast<int>(f)).has(anomaly), inTable8)
+            << name(s) << "-" << name(f);
         EXPECT_EQ(m::table8AnomalyRange(s, f, anomaly, kP, kThetaE).valid, inTable8) << name(s) << "-" << name(f);
         found += inTable8 ? 1 : 0;
       }
@@ -390,7 +396,7 @@ TEST(PaperTable9, LastRowAnglesFallInS3F5NotS3F6) {
   const std::uint64_t seen = achievable(row.phiPrevDeg, row.phiDeg);
   EXPECT_FALSE(t::hasCount(seen, 1 + 2));  // N = 1: no +2
   EXPECT_TRUE(t::hasCount(seen, 1 + 1));
-  EXPECT_TRUE(t::hasCount(seen, 1 + 0));   // S3-F5 of Table 6: 0, +1
+  EXPECT_TRUE(t::hasCount(seen, 1 + 0));  // S3-F5 of Table 6: 0, +1
 
   const Table9Row fixed{StartRegion::S3, FinishRegion::F6, 2, 66.0, 19.6, 19.6, 59.2};
   EXPECT_EQ(m::classifyStart(m::thetaStartDeg(fixed.phiPrevDeg, kP), kP, kThetaE), StartRegion::S3);
@@ -467,11 +473,10 @@ TEST(Eq25, MinusOneErrorBandIsOneCountToOneCountPlusWe) {
 // Paper typo (eq 27): printed "w_M,PN1+N2+1 = 60/Ts (N1 + N2/P + 2/P)". The right side is the
 // speed of PN1+N2+2 counts, not of PN1+N2+1.
 TEST(Eq27Typo, PrintedRightSideIsTheSpeedOfNPlusTwoCounts) {
-  const struct {
-    std::int64_t n1, n2;
-  } cases[] = {{0, 1}, {1, 4}, {2, 17}};
+  const struct { std::int64_t n1, n2; } cases[] = {{0, 1}, {1, 4}, {2, 17}};
   for (const auto& cs : cases) {
-    const double printedRhs = 60.0 / kTs * (static_cast<double>(cs.n1) + static_cast<double>(cs.n2) / 18.0 + 2.0 / 18.0);
+    const double printedRhs =
+        60.0 / kTs * (static_cast<double>(cs.n1) + static_cast<double>(cs.n2) / 18.0 + 2.0 / 18.0);
     const std::int64_t n = kP * cs.n1 + cs.n2;
     EXPECT_NEAR(m::speedOfCountRpm(n + 2, kP, kTs), printedRhs, 1e-9);
     EXPECT_GT(std::fabs(m::speedOfCountRpm(n + 1, kP, kTs) - printedRhs), 30.0);  // not the +1 speed

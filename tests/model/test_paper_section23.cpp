@@ -1,9 +1,8 @@
 // Section 2.3 of Son 2021 (non-uniformity and moving average): Example 7, Tables 10-12, the
 // 600 rpm case and eq 32. Expected values typed in from the paper (P = 18, Ts = 0.1 s).
-#include <gtest/gtest.h>
-
 #include <cmath>
 #include <cstdint>
+#include <gtest/gtest.h>
 #include <vector>
 
 #include "model_test_support.hpp"
@@ -43,7 +42,8 @@ std::int64_t table5Count(double phiPrevDeg, double rpm, const std::vector<double
   const std::int64_t startPulse = sr == m::StartRegion::S1 ? a : a + 1;
   const int fi = static_cast<int>(fr);
   const std::int64_t finishPulse = a + d.n2 + (fi == 0 ? 0 : (fi == 5 ? 2 : 1));
-  return d.nominalCount(kP) + m::table5StartChange(sr, shiftOf(startPulse)) + m::table5FinishChange(fr, shiftOf(finishPulse));
+  return d.nominalCount(kP) + m::table5StartChange(sr, shiftOf(startPulse)) +
+         m::table5FinishChange(fr, shiftOf(finishPulse));
 }
 
 std::int64_t windowSum(const std::vector<std::int64_t>& c, std::size_t from, std::size_t len) {
@@ -212,7 +212,8 @@ TEST(Eq32, FullRevolutionWindowCancelsTable10Misplacement) {
     const auto navg = static_cast<std::size_t>(m::samplesForFullRevolution(rpm, kTs));
     const std::vector<std::int64_t> c = forward(g, 0.37, rpm, 3 * navg);
     for (std::size_t k = 0; k + navg <= c.size(); ++k) {
-      EXPECT_NEAR(static_cast<double>(windowSum(c, k, navg)) / static_cast<double>(navg), m::mcntExact(rpm, kP, kTs), 1e-12)
+      EXPECT_NEAR(static_cast<double>(windowSum(c, k, navg)) / static_cast<double>(navg), m::mcntExact(rpm, kP, kTs),
+                  1e-12)
           << rpm << " rpm from sample " << k + 1;
     }
   }
@@ -242,6 +243,6 @@ TEST(Eq32, WindowOverOneRevolutionCanStillExceedTheIdealBound) {
   EXPECT_EQ(windowSum(non, 0, navg), 51);
   EXPECT_EQ(windowSum(ideal, 0, navg), 52);
   EXPECT_LT(errIdeal, 1.0 / navg);
-  EXPECT_GT(errNon, 1.0 / navg);       // the ideal bound fails ...
+  EXPECT_GT(errNon, 1.0 / navg);        // the ideal bound fails ...
   EXPECT_LT(errNon, (1.0 + e) / navg);  // ... the non-uniform one holds
 }

@@ -16,11 +16,10 @@
 // r + e > 1 (phi_rem > 360/P - 2 theta_e): Table 8, with strict ends. If e > 1 the same band
 // reaches N-2 (for r < e - 1) and N+3 (for r > 2 - e), and those counts really occur (tests
 // Eq20Precondition*).
-#include <gtest/gtest.h>
-
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <gtest/gtest.h>
 #include <vector>
 
 #include "model_test_support.hpp"
@@ -125,8 +124,8 @@ TEST(Properties, Eq20AndTable8HoldWhenThetaEIsAtMostHalfASpacing) {
   t::Rng rng(0x5eed0002);
   int minusOnes = 0;
   int plusTwos = 0;
-  int guardedN2Zero = 0;   // samples with N2 = 0 and phi_rem < 2 theta_e: -1 "would" be possible
-  int guardedN2Last = 0;   // samples with N2 = P-1 and phi_rem > 360/P - 2 theta_e
+  int guardedN2Zero = 0;  // samples with N2 = 0 and phi_rem < 2 theta_e: -1 "would" be possible
+  int guardedN2Last = 0;  // samples with N2 = P-1 and phi_rem > 360/P - 2 theta_e
   for (int i = 0; i < kCases; ++i) {
     t::Rng sub(rng.next());
     Case c = makeCase(sub, 0.0);
@@ -135,9 +134,9 @@ TEST(Properties, Eq20AndTable8HoldWhenThetaEIsAtMostHalfASpacing) {
     c.offsets = t::randomOffsets(sub, c.p, c.thetaEDeg);
     const m::PulseGeometry g = t::geometryFromOffsets(c.offsets);
     const t::ExactDecomposition d = t::exactDecompose(c.step, c.p);
-    const AngleNdeg te = m::toNdeg(c.thetaEDeg) + 1;  // + slack
-    const bool remSmall = d.remTimesP < 2 * te * c.p;                        // phi_rem < 2 theta_e
-    const bool remLarge = d.remTimesP > m::kNdegPerRev - 2 * te * c.p;       // phi_rem > 360/P - 2 theta_e
+    const AngleNdeg te = m::toNdeg(c.thetaEDeg) + 1;                    // + slack
+    const bool remSmall = d.remTimesP < 2 * te * c.p;                   // phi_rem < 2 theta_e
+    const bool remLarge = d.remTimesP > m::kNdegPerRev - 2 * te * c.p;  // phi_rem > 360/P - 2 theta_e
     const double wReal = realRpmOf(c.step, c.ts);
     const double slackRpm = 1e-6;
     const m::CountRange eq20 = m::nonuniformCountRange(c.rpm, c.p, c.ts);
@@ -365,8 +364,8 @@ TEST(Properties, MisplacedCountChangesStayInTheirTable6Set) {
       const m::StartRegion sr = m::classifyStart(thetaS, c.p, c.thetaEDeg);
       const m::FinishRegion fr = m::classifyFinish(m::thetaFinishDeg(thetaS, d.phiRemDeg(c.p)), c.p, c.thetaEDeg);
       const auto change = static_cast<int>(cnt[n - 1] - d.nominal);
-      ASSERT_TRUE(m::table6Changes(sr, fr).has(change))
-          << "case " << i << " n " << n << ": " << static_cast<int>(sr) << "-" << static_cast<int>(fr) << " change " << change;
+      ASSERT_TRUE(m::table6Changes(sr, fr).has(change)) << "case " << i << " n " << n << ": " << static_cast<int>(sr)
+                                                        << "-" << static_cast<int>(fr) << " change " << change;
       ++samples;
     }
   }

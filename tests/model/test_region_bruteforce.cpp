@@ -18,10 +18,9 @@
 //  * Table 8's phi_rem bounds are the exact infimum and supremum, but of its closed ends only
 //    phi_rem = 0 (S1-F1, S3-F3) is reached: -1 needs phi_rem < 2 theta_e and +2 needs
 //    phi_rem > 360/P - 2 theta_e strictly, as the count band (model::countBand) predicts.
-#include <gtest/gtest.h>
-
 #include <algorithm>
 #include <cstdint>
+#include <gtest/gtest.h>
 #include <iterator>
 #include <limits>
 #include <string>
@@ -101,9 +100,9 @@ Enumeration enumerate(const Config& c) {
   const AngleNdeg te = e.thetaE;
   // eq 17 (theta_s) and eqs 18-19 (theta_f from pulse a+N2), with the paper's open/closed ends.
   const Interval startIv[3] = {{0, te, true, true}, {te, s - te, false, false}, {s - te, s, true, false}};
-  const Interval finishIv[6] = {{0, te, true, true},         {te, s - te, false, false},
-                                {s - te, s, true, false},    {s, s + te, true, true},
-                                {s + te, 2 * s - te, false, false}, {2 * s - te, 2 * s, true, false}};
+  const Interval finishIv[6] = {
+      {0, te, true, true},     {te, s - te, false, false},         {s - te, s, true, false},
+      {s, s + te, true, true}, {s + te, 2 * s - te, false, false}, {2 * s - te, 2 * s, true, false}};
   std::vector<AngleNdeg> startPts[3];
   std::vector<AngleNdeg> finishPts[6];
   for (int i = 0; i < 3; ++i) {
@@ -177,10 +176,10 @@ Enumeration enumerate(const Config& c) {
 
 // Configurations with 1 <= N2 <= P-2, where the paper's tables should hold as printed.
 const Config kGeneric[] = {
-    {18, 1.0, 0, 1, 2},   // the paper's P, theta_e; 34/66 rpm (Example 5)
-    {18, 1.0, 1, 7, 5},   // more than a revolution per sample
-    {18, 4.0, 0, 16, 17}, // N2 = P-2, start in the last spacing (wraps through 0 deg)
-    {8, 5.0, 0, 3, 1},    // another P and theta_e
+    {18, 1.0, 0, 1, 2},    // the paper's P, theta_e; 34/66 rpm (Example 5)
+    {18, 1.0, 1, 7, 5},    // more than a revolution per sample
+    {18, 4.0, 0, 16, 17},  // N2 = P-2, start in the last spacing (wraps through 0 deg)
+    {8, 5.0, 0, 3, 1},     // another P and theta_e
     {24, 3.0, 2, 10, 0},
 };
 
@@ -197,7 +196,8 @@ const Enumeration& cached(std::size_t i) {
 
 std::string label(const Config& c, int si, int fi) {
   return "P=" + std::to_string(c.p) + " te=" + std::to_string(c.thetaEDeg) + " N1=" + std::to_string(c.n1) +
-         " N2=" + std::to_string(c.n2) + " levels=" + std::to_string(c.levels) + " " + t::regionName(t::kStarts[si]) + "-" + t::regionName(t::kFinishes[fi]);
+         " N2=" + std::to_string(c.n2) + " levels=" + std::to_string(c.levels) + " " + t::regionName(t::kStarts[si]) +
+         "-" + t::regionName(t::kFinishes[fi]);
 }
 
 }  // namespace

@@ -20,14 +20,15 @@ int main(int argc, char** argv) {
   r.setup.phaseDeg = 3.0;
   r.setup.samples = static_cast<std::size_t>(std::atoll(argv[2]));
   r.forceEdgePath = argc > 3 && std::string(argv[3]) == "edge";
-  r.effects.push_back({rwtacho::effects::findEffect("nonuniformity"), rwtacho::effects::Params(std::map<std::string, std::string>{{"theta_e", "1"}})});
+  r.effects.push_back({rwtacho::effects::findEffect("nonuniformity"),
+                       rwtacho::effects::Params(std::map<std::string, std::string>{{"theta_e", "1"}})});
   rwtacho::sim::SimResult res;
   const std::string err = rwtacho::sim::simulate(r, res);
   if (!err.empty()) {
     std::fprintf(stderr, "%s\n", err.c_str());
     return 1;
   }
-  std::printf("fast_path=%d edges=%llu lookups=%llu\n", res.fastPath ? 1 : 0, static_cast<unsigned long long>(res.edges),
-              static_cast<unsigned long long>(res.geometryLookups));
+  std::printf("fast_path=%d edges=%llu lookups=%llu\n", res.fastPath ? 1 : 0,
+              static_cast<unsigned long long>(res.edges), static_cast<unsigned long long>(res.geometryLookups));
   return 0;
 }

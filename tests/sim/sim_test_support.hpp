@@ -2,9 +2,8 @@
 // through either counting path, and small independent reference computations.
 #pragma once
 
-#include <gtest/gtest.h>
-
 #include <cstdint>
+#include <gtest/gtest.h>
 #include <map>
 #include <numeric>
 #include <string>
@@ -80,7 +79,9 @@ inline std::string planError(const sim::SimRequest& r) {
   return sim::plan(r, p);
 }
 
-inline std::int64_t sum(const std::vector<std::int64_t>& v) { return std::accumulate(v.begin(), v.end(), std::int64_t{0}); }
+inline std::int64_t sum(const std::vector<std::int64_t>& v) {
+  return std::accumulate(v.begin(), v.end(), std::int64_t{0});
+}
 
 inline double mean(const std::vector<std::int64_t>& v) {
   return v.empty() ? 0.0 : static_cast<double>(sum(v)) / static_cast<double>(v.size());

@@ -1,11 +1,10 @@
 // Every effect's signature in the count log, checked against an independent expectation (the
 // paper's equations, closed-form integrals of the speed, or the statistics of the random process)
 // and never against numbers taken from a run of the code.
-#include <gtest/gtest.h>
-
 #include <cmath>
 #include <fstream>
 #include <functional>
+#include <gtest/gtest.h>
 #include <string>
 #include <vector>
 
@@ -31,8 +30,8 @@ TEST(SimNonuniformity, CountRangeAndTable8RegionsOverASweep) {
   for (int i = 0; i < 400; ++i) {
     const double rpm = rng.uniform(34.0, 300.0);
     sim::SimRequest r = simtest::request(p, 0.1, rpm, 40, rng.uniform(0.0, 360.0), 100 + static_cast<std::uint64_t>(i));
-    simtest::addEffect(r, "nonuniformity", {{"theta_e", effects::formatReal(thetaE)},
-                                            {"pattern", i % 3 == 0 ? "alternating" : "random"}});
+    simtest::addEffect(r, "nonuniformity",
+                       {{"theta_e", effects::formatReal(thetaE)}, {"pattern", i % 3 == 0 ? "alternating" : "random"}});
     const double perSample = rpm * 6.0 * 0.1;
     const auto n = static_cast<std::int64_t>(std::floor(perSample / spacing));
     const double phiRem = perSample - static_cast<double>(n) * spacing;
@@ -139,8 +138,8 @@ void expectCountFollowsIntegratedSpeed(const sim::SimRequest& r, const std::func
 TEST(SimAcceleration, RampCountFollowsIntegratedSpeed) {
   sim::SimRequest r = simtest::request(18, 0.1, 100.0, 60);
   simtest::addEffect(r, "acceleration", {{"rate", "150"}, {"start", "1.05"}, {"duration", "3"}});
-  expectCountFollowsIntegratedSpeed(
-      r, [](double t) { return 100.0 + 150.0 * std::clamp(t - 1.05, 0.0, 3.0); }, {1.05, 4.05});
+  expectCountFollowsIntegratedSpeed(r, [](double t) { return 100.0 + 150.0 * std::clamp(t - 1.05, 0.0, 3.0); },
+                                    {1.05, 4.05});
 }
 
 TEST(SimAcceleration, RampFromStandstillLikeStartCountsTheFirstPulses) {
@@ -215,8 +214,8 @@ TEST(SimAcceleration, CsvProfileCountFollowsIntegratedSpeed) {
 TEST(SimAcceleration, RampPlusSineInReverse) {
   sim::SimRequest r = simtest::request(18, 0.1, -300.0, 60);
   simtest::addEffect(r, "acceleration", {{"rate", "-20"}, {"sine_amp", "50"}, {"sine_period", "0.9"}});
-  expectCountFollowsIntegratedSpeed(r, [](double t) { return -300.0 - 20.0 * t + 50.0 * std::sin(2.0 * kPi * t / 0.9); },
-                                    {});
+  expectCountFollowsIntegratedSpeed(
+      r, [](double t) { return -300.0 - 20.0 * t + 50.0 * std::sin(2.0 * kPi * t / 0.9); }, {});
 }
 
 // ------------------------------------------------------------------------------ speed_ripple
@@ -517,7 +516,8 @@ TEST(SimCombinedEffects, CounterWidthWrapsWhateverCameBefore) {
   // and the unwrapped total is the angle turned, less the missed fraction, plus the spurious
   const double pulses = (4000.0 * 30.0 + 0.5 * 30.0 * 30.0 * 30.0) * 6.0 / 20.0;  // 30 s ramp
   const double expected = (pulses + 2.0 * 30.0) * 0.95;  // spurious pulses reach the receiver too
-  EXPECT_NEAR(static_cast<double>(simtest::sum(unwrapped.counts)), expected, 5.0 * std::sqrt(pulses * 0.05 * 0.95 + 60.0) + 2.0);
+  EXPECT_NEAR(static_cast<double>(simtest::sum(unwrapped.counts)), expected,
+              5.0 * std::sqrt(pulses * 0.05 * 0.95 + 60.0) + 2.0);
 }
 
 TEST(SimCombinedEffects, SpuriousPulsesPassTheReceiverAndCanBeMissed) {

@@ -1,7 +1,6 @@
 // The paper's worked tables (Son 2021), reproduced by the simulator with only the nonuniformity
 // effect, through both counting paths. Expected values are the paper's, not the code's.
 #include <gtest/gtest.h>
-
 #include <vector>
 
 #include "sim_test_support.hpp"

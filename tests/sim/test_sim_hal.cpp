@@ -2,7 +2,6 @@
 // contracts as on an OBC, in simulated time (SimulatedBench) and in real time
 // (RealTimeEdgeSource + the host platform's timer thread).
 #include <gtest/gtest.h>
-
 #include <vector>
 
 #include "rwtacho/core/speed_task.hpp"
@@ -24,8 +23,8 @@ core::TachoConfig configFor(const sim::SimRequest& r) {
 
 /// Runs the flight node against a simulated bench for every sample of `r`; one telemetry record
 /// per step (the first step only primes the task).
-std::vector<core::TachoTelemetry> flyOnBench(const sim::SimRequest& r, sim::FlightNode& node, sim::SimulatedBench& bench,
-                                             std::size_t steps) {
+std::vector<core::TachoTelemetry> flyOnBench(const sim::SimRequest& r, sim::FlightNode& node,
+                                             sim::SimulatedBench& bench, std::size_t steps) {
   EXPECT_EQ(bench.error(), "");
   bench.attachEdgeHook(node.edgeHook());
   EXPECT_EQ(node.attachTick(bench.samplingTick()), hal::HalStatus::Ok);
@@ -165,7 +164,8 @@ TEST(SimRealTimeEdgeSource, EveryDeliveredEdgeIsCountedInAShortRun) {
   EXPECT_EQ(tick.stop(), hal::HalStatus::Ok);
   EXPECT_EQ(source.stop(), hal::HalStatus::NotStarted);
 
-  EXPECT_EQ(static_cast<std::uint64_t>(node.edgesCounted()), source.delivered()) << "an edge was lost between source and counter";
+  EXPECT_EQ(static_cast<std::uint64_t>(node.edgesCounted()), source.delivered())
+      << "an edge was lost between source and counter";
   EXPECT_GT(source.delivered(), 0U);
   // the whole run holds 1 s of edges plus the one-period warm-up before t = 0
   EXPECT_LE(source.delivered(), 180U + 9U + 1U);

@@ -1,9 +1,8 @@
 // The simulator against the model's exact forward model, the two counting paths against each
 // other, reproducibility from a seed, planning errors, and the cost of the fast path.
-#include <gtest/gtest.h>
-
 #include <cmath>
 #include <fstream>
+#include <gtest/gtest.h>
 #include <string>
 #include <vector>
 
@@ -24,8 +23,8 @@ struct Case {
   double phaseDeg;
   std::vector<double> offsetsDeg;  // empty: ideal
   std::string describe() const {
-    std::string s = "P=" + std::to_string(pulses) + " Ts=" + effects::formatReal(tsSec) + " rpm=" +
-                    effects::formatReal(rpm) + " phase=" + effects::formatReal(phaseDeg) + " offsets=";
+    std::string s = "P=" + std::to_string(pulses) + " Ts=" + effects::formatReal(tsSec) +
+                    " rpm=" + effects::formatReal(rpm) + " phase=" + effects::formatReal(phaseDeg) + " offsets=";
     s += offsetsDeg.empty() ? "ideal" : simtest::joinList(offsetsDeg);
     return s;
   }
@@ -267,8 +266,8 @@ TEST(SimReproducibility, DifferentSeedGivesADifferentRun) {
 
 TEST(SimReproducibility, EachRandomEffectDependsOnTheSeed) {
   const std::pair<const char*, std::map<std::string, std::string>> fx[] = {
-      {"nonuniformity", {{"theta_e", "1"}}},    {"sampling_jitter", {{"sigma", "1e-3"}}},
-      {"missed_pulses", {{"p", "0.05"}}},       {"spurious_pulses", {{"rate", "5"}}},
+      {"nonuniformity", {{"theta_e", "1"}}}, {"sampling_jitter", {{"sigma", "1e-3"}}},
+      {"missed_pulses", {{"p", "0.05"}}},    {"spurious_pulses", {{"rate", "5"}}},
       {"edge_jitter", {{"sigma", "1e-4"}}},
   };
   for (const auto& [name, kv] : fx) {
@@ -316,7 +315,8 @@ TEST(SimReproducibility, NonuniformityOwnSeedOverridesTheRunSeed) {
 
 void expectPlanError(const sim::SimRequest& r, const std::string& needle) {
   const std::string err = simtest::planError(r);
-  EXPECT_NE(err.find(needle), std::string::npos) << "error was: '" << err << "', expected it to mention '" << needle << "'";
+  EXPECT_NE(err.find(needle), std::string::npos)
+      << "error was: '" << err << "', expected it to mention '" << needle << "'";
   sim::SimResult res;
   EXPECT_EQ(sim::simulate(r, res), err);
 }
@@ -387,9 +387,11 @@ TEST(SimPlanErrors, UnknownEffectAndUnknownParameter) {
   EXPECT_EQ(e, nullptr);
   EXPECT_NE(err.find("unknown effect 'wobble'"), std::string::npos) << err;
   EXPECT_NE(err.find("missed_pulses"), std::string::npos) << "lists the known effects: " << err;
-  err = effects::resolve(effects::EffectSpec{"missed_pulses", effects::Params(std::map<std::string, std::string>{{"q", "0.1"}})}, e);
+  err = effects::resolve(
+      effects::EffectSpec{"missed_pulses", effects::Params(std::map<std::string, std::string>{{"q", "0.1"}})}, e);
   EXPECT_EQ(err, "missed_pulses: unknown parameter 'q' (known: p)");
-  err = effects::resolve(effects::EffectSpec{"missed_pulses", effects::Params(std::map<std::string, std::string>{{"p", "1.5"}})}, e);
+  err = effects::resolve(
+      effects::EffectSpec{"missed_pulses", effects::Params(std::map<std::string, std::string>{{"p", "1.5"}})}, e);
   EXPECT_NE(err.find("out of range 0..1"), std::string::npos) << err;
 }
 
@@ -405,11 +407,11 @@ TEST(EffectSpecSyntax, ATrailingCommaIsAnErrorLikeAnEmptyItem) {
 
 TEST(SimPlanErrors, MissingRequiredParameters) {
   const std::pair<const char*, const char*> required[] = {
-      {"nonuniformity", "needs theta_e"},   {"acceleration", "give at least one of"},
-      {"speed_ripple", "exactly one of"},   {"sampling_jitter", "needs sigma"},
-      {"clock_drift", "needs ppm"},         {"missed_pulses", "needs p"},
-      {"spurious_pulses", "needs rate"},    {"edge_jitter", "needs sigma"},
-      {"debounce", "needs min_spacing"},    {"counter_width", "needs bits"},
+      {"nonuniformity", "needs theta_e"}, {"acceleration", "give at least one of"},
+      {"speed_ripple", "exactly one of"}, {"sampling_jitter", "needs sigma"},
+      {"clock_drift", "needs ppm"},       {"missed_pulses", "needs p"},
+      {"spurious_pulses", "needs rate"},  {"edge_jitter", "needs sigma"},
+      {"debounce", "needs min_spacing"},  {"counter_width", "needs bits"},
   };
   for (const auto& [name, needle] : required) {
     sim::SimRequest r = simtest::request(18, 0.1, 50.0, 10);
@@ -473,13 +475,15 @@ TEST(SimFastPath, LookupsPerSampleIndependentOfSpeed) {
 
 TEST(SimFastPath, TakenOnlyWithoutEdgeEffectsAndAtConstantSpeed) {
   const std::pair<const char*, std::map<std::string, std::string>> fast[] = {
-      {"nonuniformity", {{"theta_e", "1"}}}, {"sampling_jitter", {{"sigma", "1e-3"}}},
-      {"clock_drift", {{"ppm", "100"}}},     {"counter_width", {{"bits", "8"}}},
+      {"nonuniformity", {{"theta_e", "1"}}},
+      {"sampling_jitter", {{"sigma", "1e-3"}}},
+      {"clock_drift", {{"ppm", "100"}}},
+      {"counter_width", {{"bits", "8"}}},
   };
   const std::pair<const char*, std::map<std::string, std::string>> slow[] = {
-      {"acceleration", {{"rate", "1"}}},         {"speed_ripple", {{"fraction", "0.1"}}},
-      {"missed_pulses", {{"p", "0.1"}}},         {"spurious_pulses", {{"rate", "1"}}},
-      {"edge_jitter", {{"sigma", "1e-5"}}},      {"debounce", {{"min_spacing", "1e-4"}}},
+      {"acceleration", {{"rate", "1"}}},    {"speed_ripple", {{"fraction", "0.1"}}},
+      {"missed_pulses", {{"p", "0.1"}}},    {"spurious_pulses", {{"rate", "1"}}},
+      {"edge_jitter", {{"sigma", "1e-5"}}}, {"debounce", {{"min_spacing", "1e-4"}}},
   };
   for (const auto& [name, kv] : fast) {
     sim::SimRequest r = simtest::request(18, 0.1, 500.0, 10);

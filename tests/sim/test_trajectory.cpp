@@ -1,10 +1,9 @@
 // The wheel trajectory (effects/trajectory.hpp): its angle against closed-form integrals, and
 // the inversion timeOfAngle(angleDeg(t)) == t to kTimeTolSec over every kind of term, forward
 // and reverse.
-#include <gtest/gtest.h>
-
 #include <cmath>
 #include <fstream>
+#include <gtest/gtest.h>
 #include <memory>
 #include <string>
 
@@ -73,19 +72,21 @@ TEST(SimTrajectory, InversionWithinTimeToleranceForEveryTerm) {
       {"deceleration", 3000.0, {{"acceleration", {{"rate", "-290"}}}}, {}},
       {"step", 200.0, {{"acceleration", {{"step", "1500"}, {"at", "4.5"}}}}, {4.5}},
       {"sine", 600.0, {{"acceleration", {{"sine_amp", "450"}, {"sine_period", "0.7"}, {"sine_phase", "10"}}}}, {}},
-      {"ramp+sine", 100.0,
-       {{"acceleration", {{"rate", "40"}, {"sine_amp", "60"}, {"sine_period", "1.3"}}}}, {}},
+      {"ramp+sine", 100.0, {{"acceleration", {{"rate", "40"}, {"sine_amp", "60"}, {"sine_period", "1.3"}}}}, {}},
       {"profile", 1.0, {{"acceleration", {{"profile", profile}}}}, {3.0, 7.0, 9.5}},
       {"ripple", 500.0, {{"speed_ripple", {{"k", "6"}, {"fraction", "0.3"}, {"phase", "20"}}}}, {}},
-      {"ripple+ramp+sine", 800.0,
+      {"ripple+ramp+sine",
+       800.0,
        {{"speed_ripple", {{"k", "1"}, {"fraction", "0.5"}}},
         {"acceleration", {{"rate", "25"}, {"sine_amp", "100"}, {"sine_period", "2"}}}},
        {}},
       {"reverse constant", -700.0, {}, {}},
       {"reverse ramp", -50.0, {{"acceleration", {{"rate", "-300"}, {"start", "2"}}}}, {2.0}},
       {"reverse step", -2000.0, {{"acceleration", {{"step", "1800"}, {"at", "3"}}}}, {3.0}},
-      {"reverse sine+ripple", -900.0,
-       {{"acceleration", {{"sine_amp", "300"}, {"sine_period", "0.5"}}}, {"speed_ripple", {{"k", "4"}, {"fraction", "0.2"}}}},
+      {"reverse sine+ripple",
+       -900.0,
+       {{"acceleration", {{"sine_amp", "300"}, {"sine_period", "0.5"}}},
+        {"speed_ripple", {{"k", "4"}, {"fraction", "0.2"}}}},
        {}},
   };
   for (const InversionCase& c : cases) {
@@ -115,7 +116,8 @@ TEST(SimTrajectory, AngleOfARampIsTheClosedFormIntegral) {
 }
 
 TEST(SimTrajectory, AngleOfASineIsTheClosedFormIntegral) {
-  const auto traj = build(300.0, 0.0, 10.0, {{"acceleration", {{"sine_amp", "100"}, {"sine_period", "2"}, {"sine_phase", "90"}}}});
+  const auto traj =
+      build(300.0, 0.0, 10.0, {{"acceleration", {{"sine_amp", "100"}, {"sine_period", "2"}, {"sine_phase", "90"}}}});
   for (double t : {0.0, 0.25, 1.0, 3.7, 9.99}) {
     // 6 * (300 t - 100 * 2/(2 pi) (cos(pi t + pi/2) - cos(pi/2)))
     const double expected = 6.0 * (300.0 * t - 100.0 / kPi * (std::cos(kPi * t + kPi / 2.0)));

@@ -28,9 +28,9 @@ struct CountLog {
   std::map<std::string, std::string> metadata;  ///< every "# key: value" line, incl. the known ones
   std::vector<double> t;
   std::vector<std::int64_t> count;
-  std::vector<double> refRpm;                   ///< empty when the log has no ref_rpm column
-  std::vector<std::string> extraColumns;        ///< names of columns after the known ones
-  std::vector<std::vector<double>> extra;       ///< one vector per extra column (NaN if not a number)
+  std::vector<double> refRpm;              ///< empty when the log has no ref_rpm column
+  std::vector<std::string> extraColumns;   ///< names of columns after the known ones
+  std::vector<std::vector<double>> extra;  ///< one vector per extra column (NaN if not a number)
   /// The exact text of each extra field, as read (empty when the log was built in memory; the
   /// writer then formats `extra` with %.10g).
   std::vector<std::vector<std::string>> extraText;

@@ -55,9 +55,9 @@ inline double oneCountRpm(int pulsesPerRev, double tsSec) { return 60.0 / (pulse
 
 /// eq 1: w_real*6*Ts = N1*360 + N2*360/P + phi_rem, 0 <= phi_rem < 360/P.
 struct Decomposition {
-  std::int64_t n1;    ///< whole revolutions in one sample
-  std::int64_t n2;    ///< whole pulse spacings in the remaining part of a revolution
-  double phiRemDeg;   ///< the rest, 0 <= phi_rem < 360/P, degrees
+  std::int64_t n1;   ///< whole revolutions in one sample
+  std::int64_t n2;   ///< whole pulse spacings in the remaining part of a revolution
+  double phiRemDeg;  ///< the rest, 0 <= phi_rem < 360/P, degrees
   /// N = P*N1 + N2: the smaller of the two ideal counts (eq 6).
   std::int64_t nominalCount(int pulsesPerRev) const { return pulsesPerRev * n1 + n2; }
 };
@@ -94,14 +94,10 @@ inline double switchingFunction(double phiRemDeg, std::int64_t n, int pulsesPerR
 std::int64_t idealCount(double rpm, int pulsesPerRev, double tsSec, std::int64_t n);
 
 /// eq 8: fraction of samples that count PN1+N2+1, phi_rem / (360/P).
-inline double fractionOfNPlus1(double phiRemDeg, int pulsesPerRev) {
-  return phiRemDeg / pulseSpacingDeg(pulsesPerRev);
-}
+inline double fractionOfNPlus1(double phiRemDeg, int pulsesPerRev) { return phiRemDeg / pulseSpacingDeg(pulsesPerRev); }
 
 /// eq 9: mcnt_exact = w_real P Ts / 60 = PN1 + N2 + P phi_rem / 360 (a real number of counts).
-inline double mcntExact(double rpm, int pulsesPerRev, double tsSec) {
-  return rpm * pulsesPerRev * tsSec / 60.0;
-}
+inline double mcntExact(double rpm, int pulsesPerRev, double tsSec) { return rpm * pulsesPerRev * tsSec / 60.0; }
 
 /// eq 10: PN1+N2 <= mcnt_exact <= PN1+N2+1, as the pair (N, N+1).
 struct CountRange {
@@ -193,8 +189,7 @@ struct PhiRemRange {
   double loDeg;
   double hiDeg;
 };
-PhiRemRange table8AnomalyRange(StartRegion s, FinishRegion f, int anomaly, int pulsesPerRev,
-                               double thetaEDeg);
+PhiRemRange table8AnomalyRange(StartRegion s, FinishRegion f, int anomaly, int pulsesPerRev, double thetaEDeg);
 
 /// eq 20: PN1+N2-1 <= mcnt <= PN1+N2+2 (valid when theta_e <= 180/P, see countBand).
 CountRange nonuniformCountRange(double rpm, int pulsesPerRev, double tsSec);
@@ -224,8 +219,7 @@ SpeedBounds plusTwoErrorBand(int pulsesPerRev, double tsSec, double thetaEDeg);
 
 /// eq 30 (missing from the paper's text, restored in SUMMARY.md): the combined refined bound
 /// |w_real - w_M| <= w_M,1CNT + w_e. Example 6: mcnt = 2, theta_e = 1 deg -> 30 .. 103.33 rpm.
-SpeedBounds speedBoundsNonuniform(double measuredRpmValue, int pulsesPerRev, double tsSec,
-                                  double thetaEDeg);
+SpeedBounds speedBoundsNonuniform(double measuredRpmValue, int pulsesPerRev, double tsSec, double thetaEDeg);
 
 // ---------------------------------------------------------------------------------------------
 // Section 2.3: moving average over a full revolution

@@ -27,7 +27,9 @@ struct RpmQ16 {
   static constexpr RpmQ16 fromInt(std::int32_t rpm) {
     return RpmQ16{static_cast<std::int32_t>(static_cast<std::uint32_t>(rpm) << kFracBits)};
   }
-  constexpr std::int32_t floorInt() const { return raw >> kFracBits; }  // arithmetic shift (C++20 defines it, GCC/Clang always did)
+  constexpr std::int32_t floorInt() const {
+    return raw >> kFracBits;
+  }  // arithmetic shift (C++20 defines it, GCC/Clang always did)
   friend constexpr bool operator==(RpmQ16 a, RpmQ16 b) { return a.raw == b.raw; }
   friend constexpr bool operator!=(RpmQ16 a, RpmQ16 b) { return a.raw != b.raw; }
 };

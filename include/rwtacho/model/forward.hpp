@@ -68,7 +68,7 @@ class PulseGeometry {
 /// Counts of `samples` consecutive samples at constant speed: sample n (1-based) counts the
 /// pulses in (phi(n-1), phi(n)] with phi(n) = start + n * rpm*6*Ts. Writes out[0..samples-1].
 /// The per-sample step is rounded to nanodegrees once, so phi(n) is exact in that grid.
-void forwardCounts(const PulseGeometry& geometry, double startDeg, double rpm, double tsSec,
-                   std::int64_t* out, std::size_t samples);
+void forwardCounts(const PulseGeometry& geometry, double startDeg, double rpm, double tsSec, std::int64_t* out,
+                   std::size_t samples);
 
 }  // namespace rwtacho::model

@@ -43,9 +43,9 @@ struct SimRequest {
 /// The true sampling instants and the static parts of a run, shared by both counting paths.
 struct RunPlan {
   model::PulseGeometry geometry;
-  std::vector<double> offsetsDeg;      ///< offset of each pulse k (the P values used)
-  std::vector<double> sampleTimes;     ///< true instants tau_0 .. tau_N, seconds (tau_0 = start)
-  std::vector<double> sampleDeviation; ///< tau_n - n*Ts, seconds (exact-grid fast path)
+  std::vector<double> offsetsDeg;       ///< offset of each pulse k (the P values used)
+  std::vector<double> sampleTimes;      ///< true instants tau_0 .. tau_N, seconds (tau_0 = start)
+  std::vector<double> sampleDeviation;  ///< tau_n - n*Ts, seconds (exact-grid fast path)
   std::unique_ptr<effects::Trajectory> trajectory;
   bool fastPath = false;
   unsigned counterBits = 32U;
@@ -78,12 +78,12 @@ class EdgeObserver {
 };
 
 struct SimResult {
-  std::vector<double> tNominal;        ///< n*Ts, n = 1..N
-  std::vector<std::int64_t> counts;    ///< what the OBC logs for sample n (after counter effects)
-  std::vector<double> refRpm;          ///< true speed at the true instant tau_n
+  std::vector<double> tNominal;      ///< n*Ts, n = 1..N
+  std::vector<std::int64_t> counts;  ///< what the OBC logs for sample n (after counter effects)
+  std::vector<double> refRpm;        ///< true speed at the true instant tau_n
   std::vector<double> offsetsDeg;
   bool fastPath = false;
-  std::uint64_t edges = 0;             ///< final edges inside the run, (tau_0, tau_N] (edge path)
+  std::uint64_t edges = 0;  ///< final edges inside the run, (tau_0, tau_N] (edge path)
   /// Calls of PulseGeometry::cumulative (an O(log P) binary search). The fast path makes exactly
   /// N + 1 of them whatever the speed; the edge path makes none (it walks the pulses).
   std::uint64_t geometryLookups = 0;

@@ -10,7 +10,6 @@
 //   BM_EdgeStreamWithEffects       the same with missed pulses, spurious pulses and edge jitter.
 //   BM_EdgeStreamRamp              edges of an accelerating wheel (closed-form inversion).
 #include <benchmark/benchmark.h>
-
 #include <map>
 #include <string>
 
@@ -43,7 +42,8 @@ SimRequest wheel(int pulses, double rpm, std::size_t samples) {
 }
 
 void BM_CountLogFastPath(benchmark::State& state) {
-  const SimRequest req = wheel(static_cast<int>(state.range(0)), static_cast<double>(state.range(1)), kDayOf10HzSamples);
+  const SimRequest req =
+      wheel(static_cast<int>(state.range(0)), static_cast<double>(state.range(1)), kDayOf10HzSamples);
   for (auto _ : state) {
     rwtacho::sim::SimResult res;
     const std::string err = rwtacho::sim::simulate(req, res);
@@ -53,9 +53,9 @@ void BM_CountLogFastPath(benchmark::State& state) {
     }
     benchmark::DoNotOptimize(res.counts.data());
   }
-  state.counters["s_per_sample"] = benchmark::Counter(
-      static_cast<double>(state.iterations()) * static_cast<double>(kDayOf10HzSamples),
-      benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
+  state.counters["s_per_sample"] =
+      benchmark::Counter(static_cast<double>(state.iterations()) * static_cast<double>(kDayOf10HzSamples),
+                         benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
   state.SetItemsProcessed(static_cast<std::int64_t>(state.iterations() * kDayOf10HzSamples));
 }
 BENCHMARK(BM_CountLogFastPath)
@@ -106,7 +106,11 @@ void runEdgeStream(benchmark::State& state, const SimRequest& req) {
 void BM_EdgeStreamConstantSpeed(benchmark::State& state) {
   runEdgeStream(state, wheel(static_cast<int>(state.range(0)), static_cast<double>(state.range(1)), 10'000));
 }
-BENCHMARK(BM_EdgeStreamConstantSpeed)->Args({18, 6000})->Args({64, 6000})->Args({18, 60000})->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_EdgeStreamConstantSpeed)
+    ->Args({18, 6000})
+    ->Args({64, 6000})
+    ->Args({18, 60000})
+    ->Unit(benchmark::kMillisecond);
 
 void BM_EdgeStreamWithEffects(benchmark::State& state) {
   SimRequest req = wheel(18, 6000, 10'000);

@@ -11,14 +11,14 @@
 namespace rwtacho::hal {
 
 /// [[nodiscard]]: the result of every call returning a HalStatus must be looked at.
-enum class [[nodiscard]] HalStatus : std::int8_t {
-  Ok = 0,
-  Timeout = 1,           ///< nothing happened before the timeout
-  NotSupported = -1,     ///< this platform or device cannot do it
-  InvalidArgument = -2,  ///< a parameter is out of range
-  NotStarted = -3,       ///< start() was not called or failed
-  Busy = -4,             ///< already started, or the device is in use
-  IoError = -5,          ///< the device or OS reported an error (see the backend's errno)
+enum class [[nodiscard]] HalStatus : std::int8_t{
+    Ok = 0,
+    Timeout = 1,           ///< nothing happened before the timeout
+    NotSupported = -1,     ///< this platform or device cannot do it
+    InvalidArgument = -2,  ///< a parameter is out of range
+    NotStarted = -3,       ///< start() was not called or failed
+    Busy = -4,             ///< already started, or the device is in use
+    IoError = -5,          ///< the device or OS reported an error (see the backend's errno)
 };
 
 inline const char* halStatusName(HalStatus s) {
