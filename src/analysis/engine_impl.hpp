@@ -166,6 +166,13 @@ void initialPath(Engine::Impl& m);
 /// How many reference phase scans (Engine::referenceStart()) ran their second half of passes on
 /// another fit thread than the first, since the program started (for tests).
 std::size_t referenceScanHalvesElsewhere();
+/// progressiveStart()'s ranking of its spectral speeds on the first samples: the scores it ran and
+/// those that stopped early, since the program started (for tests).
+std::size_t progressiveRankScores();
+std::size_t progressiveRankScoresStopped();
+/// Whether that ranking may stop a score early (default on; off: every score in full, for the
+/// tests that check the early stop changes nothing).
+void setProgressiveRankEarlyStop(bool on);
 /// Candidate counts per sample of a constant-speed wheel from the spectrum of the first n counts
 /// (progressiveStart()'s speeds; each is scored by the likelihood).
 std::vector<double> spectralCandidates(const std::vector<std::int64_t>& counts, std::size_t n);

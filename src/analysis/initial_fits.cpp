@@ -2,7 +2,9 @@
 #include <algorithm>
 #include <atomic>
 #include <cmath>
+#include <functional>
 #include <map>
+#include <queue>
 #include <thread>
 #include <vector>
 
@@ -17,6 +19,11 @@ namespace {
 // referenceStart()'s phase scan runs on at most this many boundaries: the reference and the terms fix
 // the rest of the trajectory, and a longer scan costs 64 forward passes per cold start (issue 13)
 constexpr std::size_t kReferenceScanBoundaries = 8192;
+// progressiveStart()'s ranking of the spectral speeds: its scores, those stopped early, and
+// whether it may stop them (setProgressiveRankEarlyStop(), for tests)
+std::atomic<std::size_t> gRankScores{0};
+std::atomic<std::size_t> gRankScoresStopped{0};
+std::atomic<bool> gRankEarlyStop{true};
 // a scan this short is not split in two halves (the copy of the engine's state and the hand-over
 // would cost more than the half)
 constexpr std::size_t kSplitScanBoundaries = 256;
@@ -88,6 +95,10 @@ static void phaseKey(const Engine::Impl& m, const Emission& em, std::vector<std:
 }
 
 std::size_t referenceScanHalvesElsewhere() { return gScanHalvesElsewhere.load(); }
+
+std::size_t progressiveRankScores() { return gRankScores.load(); }
+std::size_t progressiveRankScoresStopped() { return gRankScoresStopped.load(); }
+void setProgressiveRankEarlyStop(bool on) { gRankEarlyStop.store(on); }
 
 void Engine::referenceStart() {
   // the reference fixes the trajectory but for its phase: take the best of 32 phases (the raw
@@ -446,15 +457,58 @@ void Engine::progressiveStart() {
       auto shortSub = makeSub(kShort);
       std::vector<std::pair<double, double>> ranked;  // (score, candidate)
       ranked.reserve(cands.size());
-      std::map<std::vector<std::int64_t>, double> seen;  // every score is used: no early stop
+      std::map<std::vector<std::int64_t>, double> seen;
       shortSub->impl_->scoreMemo = &seen;
-      for (double cand : cands) {
-        double best = kNegInf;
-        for (int i = 0; i < 4; ++i) {
-          best = std::max(best, shortSub->scoreTrajectory(i / 4.0 + 0.125, cand / m.ts));
-        }
-        ranked.emplace_back(best, cand);
+      // Only the kKeep best are kept, so a pass stops as soon as it cannot end above the kKeep-th
+      // best of the candidates scored before it (ForwardOut::abandonBelow; issue 13: at 360 pulses
+      // a sample the ranking scores 80 000 speeds at 4 phases, in every cold start). Exact: a pass
+      // stopped early scores -inf where its likelihood was below that bound; a recorded score is
+      // never above the likelihood, so the bound is at most the kKeep-th best likelihood scored
+      // before, and a candidate whose best line is below it has kKeep strictly better ones and is
+      // not kept, whatever the order they were scored in; every kept candidate has its exact score
+      // (its best pass was not stopped), so the stable sort below keeps the same ones in the same
+      // order. The bound never falls, so a -inf the memo holds is below today's bound too.
+      // The candidates are scored nearest the short block's mean count first: without slips a
+      // line's cumulative count over the block is the logged one to within its last pulse, so the
+      // best lines are among the first scored and the bound is soon where the kept ones are.
+      double shortMean = 0.0;
+      for (std::size_t i = 0; i < kShort && i < m.countsEff.size(); ++i) {
+        shortMean += static_cast<double>(m.countsEff[i]);
       }
+      shortMean /= static_cast<double>(std::max<std::size_t>(1, std::min(kShort, m.countsEff.size())));
+      std::vector<std::size_t> order(cands.size());
+      for (std::size_t i = 0; i < order.size(); ++i) {
+        order[i] = i;
+      }
+      std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
+        return std::fabs(cands[a] - shortMean) < std::fabs(cands[b] - shortMean);
+      });
+      std::vector<double> score(cands.size(), kNegInf);
+      std::priority_queue<double, std::vector<double>, std::greater<double>> keptScores;
+      for (const std::size_t k : order) {
+        double best = kNegInf;
+        const double bound = keptScores.size() < kKeep ? kNegInf : keptScores.top();
+        shortSub->impl_->scoreAbandonBelow = gRankEarlyStop.load() ? bound : kNegInf;
+        for (int i = 0; i < 4; ++i) {
+          const double ll = shortSub->scoreTrajectory(i / 4.0 + 0.125, cands[k] / m.ts);
+          gRankScores.fetch_add(1);
+          if (ll == kNegInf && shortSub->impl_->scoreAbandonBelow > kNegInf) {
+            gRankScoresStopped.fetch_add(1);
+          }
+          best = std::max(best, ll);
+        }
+        score[k] = best;
+        if (keptScores.size() < kKeep) {
+          keptScores.push(best);
+        } else if (best > keptScores.top()) {
+          keptScores.pop();
+          keptScores.push(best);
+        }
+      }
+      for (std::size_t k = 0; k < cands.size(); ++k) {
+        ranked.emplace_back(score[k], cands[k]);
+      }
+      shortSub->impl_->scoreAbandonBelow = kNegInf;
       shortSub->impl_->scoreMemo = nullptr;
       std::stable_sort(ranked.begin(), ranked.end(), [](const auto& a, const auto& b) { return a.first > b.first; });
       std::vector<double> kept;

@@ -110,3 +110,43 @@ TEST(InitialFits, ReferenceStartFindsThePhaseOfAnIdealWheel) {
     EXPECT_EQ(static_cast<std::int64_t>(std::floor(u[n + 1]) - std::floor(u[n])), o.counts[n]) << n;
   }
 }
+
+TEST(InitialFits, TheRankingOfSpectralSpeedsStopsHopelessScoresAndKeepsTheSameStart) {
+  // 61.37 pulses a sample (P = 36, 1023 rpm), no reference, two pulses missed: the progressive
+  // start ranks thousands of spectral speeds on the first 64 samples and keeps the 48 best. A
+  // score that cannot end above the 48th best so far stops early; the fit is the one of the
+  // ranking that runs every score in full, bit for bit (on the old ranking no score stopped)
+  an::Observations o;
+  o.pulsesPerRev = 36;
+  o.tsSec = 0.1;
+  o.counts = idealCounts(0.37, 61.37, 600);
+  o.counts[100] -= 1;
+  o.counts[317] -= 1;
+  for (std::size_t n = 1; n <= o.counts.size(); ++n) {
+    o.t.push_back(0.1 * static_cast<double>(n));
+  }
+  struct Fit {
+    std::vector<double> u;
+    double ll;
+    std::size_t scores, stopped;
+  };
+  auto fit = [&](bool earlyStop) {
+    an::setProgressiveRankEarlyStop(earlyStop);
+    const std::size_t s0 = an::progressiveRankScores();
+    const std::size_t t0 = an::progressiveRankScoresStopped();
+    an::Engine e(o);
+    e.fitAll();
+    an::setProgressiveRankEarlyStop(true);
+    return Fit{e.trajectory(), e.logLikelihood(), an::progressiveRankScores() - s0,
+               an::progressiveRankScoresStopped() - t0};
+  };
+  const Fit full = fit(false);
+  const Fit early = fit(true);
+  ASSERT_GT(full.scores, 4U * 48U);  // the ranking ran (more candidates than it keeps)
+  EXPECT_EQ(full.stopped, 0U);
+  EXPECT_EQ(early.scores, full.scores);
+  EXPECT_GT(early.stopped, early.scores / 2) << early.stopped << " of " << early.scores << " stopped";
+  EXPECT_EQ(early.u, full.u);
+  EXPECT_EQ(early.ll, full.ll);
+  EXPECT_GT(full.ll, -1.0 * 600);  // the speed was found (a wrong one: several nats per sample)
+}
