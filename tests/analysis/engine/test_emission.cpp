@@ -281,3 +281,68 @@ TEST_F(EmissionTest, EdgeJitterRowsKeptForATrajectoryAreTheRowsComputedBitForBit
   em().row(3, lo3, 7, computed.data());
   EXPECT_EQ(e, computed);
 }
+
+// A boundary spread as a whole (a sampling jitter, and the annealing's blur over an edge jitter):
+// its rows are kept and read as the edge jitter's, bit for bit the computed ones (on main no such
+// row is kept: 0 hits)
+TEST_F(EmissionTest, SpreadBoundaryRowsKeptForATrajectoryAreTheRowsComputedBitForBit) {
+  for (const bool anneal : {false, true}) {
+    m.slots.coherentJitterSec = anneal ? 0.0 : 0.004;  // 1.6 spacings, the whole boundary
+    m.slots.edgeJitterSec = anneal ? 0.004 : 0.0;      // each pulse, blurred as a whole while annealing
+    an::EdgeRowCache rows;
+    rows.newTrajectory();
+    an::Emission kept = em();
+    kept.rows = &rows;
+    kept.annealSigma = anneal ? 0.3 : 0.0;
+    an::Emission plain = em();
+    plain.annealSigma = kept.annealSigma;
+    std::size_t hits = 0;
+    for (std::size_t b = 0; b < u.size(); ++b) {
+      const std::int64_t lo = g.index(u[b]) - 3;
+      std::vector<double> first(7);
+      std::vector<double> fresh(7);
+      kept.floor = 1e-3;
+      kept.row(b, lo, 7, first.data());  // computed and kept
+      EXPECT_EQ(rows.hits(), hits);
+      plain.floor = 1e-3;
+      plain.row(b, lo, 7, fresh.data());
+      EXPECT_EQ(first, fresh) << b;
+      kept.floor = kFloor;
+      plain.floor = kFloor;
+      for (const auto& [from, win] : {std::pair<int, int>{0, 7}, {1, 5}, {2, 3}, {6, 1}}) {
+        std::vector<double> read(static_cast<std::size_t>(win));
+        std::vector<double> computed(static_cast<std::size_t>(win));
+        kept.row(b, lo + from, win, read.data());
+        EXPECT_EQ(rows.hits(), ++hits) << anneal << " " << b << " " << from;
+        plain.row(b, lo + from, win, computed.data());
+        EXPECT_EQ(read, computed) << anneal << " " << b << " " << from;
+      }
+      std::vector<double> wider(9);  // outside the kept window: computed
+      std::vector<double> widerComputed(9);
+      kept.row(b, lo - 1, 9, wider.data());
+      EXPECT_EQ(rows.hits(), hits);
+      plain.row(b, lo - 1, 9, widerComputed.data());
+      EXPECT_EQ(wider, widerComputed);
+    }
+    // another blur (the next annealing step), or the edge jitter's own row of the same spread:
+    // not read from the whole boundary's row
+    std::vector<double> e(7);
+    std::vector<double> computed(7);
+    const std::int64_t lo2 = g.index(u[2]) - 3;
+    kept.annealSigma = anneal ? 0.2 : 0.0;
+    plain.annealSigma = kept.annealSigma;
+    if (anneal) {
+      kept.row(2, lo2, 7, e.data());
+      EXPECT_EQ(rows.hits(), hits);
+      plain.row(2, lo2, 7, computed.data());
+      EXPECT_EQ(e, computed);
+    } else {
+      m.slots.coherentJitterSec = 0.0;
+      m.slots.edgeJitterSec = 0.004;  // the same sig, spread pulse by pulse
+      kept.row(2, lo2, 7, e.data());
+      EXPECT_EQ(rows.hits(), hits);
+      plain.row(2, lo2, 7, computed.data());
+      EXPECT_EQ(e, computed);
+    }
+  }
+}
