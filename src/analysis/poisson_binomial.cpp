@@ -2,15 +2,9 @@
 #include "poisson_binomial.hpp"
 
 #include <algorithm>
-#include <cstring>
 #include <utility>
 
 namespace rwtacho::analysis {
-
-namespace {
-// two doubles: GCC and Clang vector extension, SSE2 on x86-64 (each lane the scalar operation)
-typedef double V2 __attribute__((vector_size(16)));
-}  // namespace
 
 void poissonBinomialBand(const double* q, int n, int kLo, int kHi, double* out, std::vector<double>& scratch) {
   if (kHi < kLo) {
@@ -21,9 +15,11 @@ void poissonBinomialBand(const double* q, int n, int kLo, int kHi, double* out, 
     return;
   }
   // dp[k] after the first i variables, in two buffers used in turn (the update of one entry then
-  // reads only the other, two entries at a time); entries above the band stay 0 (never written),
-  // entries below it are left stale: from there no k of the band can be reached with the
-  // variables left
+  // reads only the other); entries above the band stay 0 (never written), entries below it are
+  // left stale: from there no k of the band can be reached with the variables left. One entry at a
+  // time, the entry below carried in a register: each load reads what one store of the step before
+  // wrote (two entries at a time, a load of od[k - 1], od[k] spanned two of the step before's
+  // stores, which the CPU cannot forward: 20 % slower on a row of 29 pulses)
   scratch.assign(2 * (static_cast<std::size_t>(n) + 2), 0.0);
   double* od = scratch.data();
   double* nw = od + n + 2;
@@ -37,18 +33,11 @@ void poissonBinomialBand(const double* q, int n, int kLo, int kHi, double* out, 
       nw[0] = od[0] * ri;
       k = 1;
     }
-    const V2 r2 = {ri, ri};
-    const V2 q2 = {qi, qi};
-    for (; k + 1 <= hi; k += 2) {
-      V2 a;
-      V2 b;
-      std::memcpy(&a, od + k, sizeof a);
-      std::memcpy(&b, od + k - 1, sizeof b);
-      const V2 v = a * r2 + b * q2;
-      std::memcpy(nw + k, &v, sizeof v);
-    }
-    if (k == hi) {
-      nw[k] = od[k] * ri + od[k - 1] * qi;
+    double below = od[k - 1];
+    for (; k <= hi; ++k) {
+      const double at = od[k];
+      nw[k] = at * ri + below * qi;
+      below = at;
     }
     std::swap(od, nw);
   }

@@ -15,3 +15,8 @@ set_tests_properties(analysis_bench_smoke PROPERTIES TIMEOUT 300 LABELS "analysi
 add_executable(analysis_grid_bench bench_speed_grid.cpp)
 target_link_libraries(analysis_grid_bench PRIVATE rwtacho_analysis rwtacho_io benchmark::benchmark)
 rwtacho_host_target(analysis_grid_bench)
+# The edge jitter's row DP alone (docs/analysis.md, "Eleventh round: the million-sample log").
+add_executable(poisson_binomial_bench bench_poisson_binomial.cpp)
+target_include_directories(poisson_binomial_bench PRIVATE ${PROJECT_SOURCE_DIR}/src/analysis)
+target_link_libraries(poisson_binomial_bench PRIVATE rwtacho_analysis benchmark::benchmark)
+rwtacho_host_target(poisson_binomial_bench)
