@@ -159,6 +159,28 @@ double predictiveEntropy(Engine::Impl& m, const Emission& em, std::size_t b, con
   return h;
 }
 
+/// cur[i] *= e[i] over r, and the sum of the results in their order (the step's probability). A
+/// function of its own, so that the sum is a register of this loop: in the step's long body it was
+/// a stack slot, and each addition waited for the one before it through memory.
+double weigh(double* cur, const double* e, Range r) {
+  double sum = 0.0;
+  for (int i = r.first; i <= r.last; ++i) {
+    cur[i] *= e[i];
+    sum += cur[i];
+  }
+  return sum;
+}
+
+/// cur[i] *= e[i] over r, and the largest result (Viterbi's), as weigh().
+double weighMax(double* cur, const double* e, Range r) {
+  double mx = 0.0;
+  for (int i = r.first; i <= r.last; ++i) {
+    cur[i] *= e[i];
+    mx = std::max(mx, cur[i]);
+  }
+  return mx;
+}
+
 /// Normalises cur over r (cur[i] *= inv) and finds, in the same loop, what the next step's
 /// argmaxIn() and activeIn() would find on the result: the same values in the same order, so the
 /// same first state of the largest weight and the same active states.
@@ -242,10 +264,7 @@ void runForwardByPulse(Engine::Impl& m, const Emission& em, double slipFloor, Fo
     double sum = 0.0;
     if (r.first <= r.last) {
       em.row(b, lo + r.first, r.last - r.first + 1, e.data() + r.first);
-      for (int i = r.first; i <= r.last; ++i) {
-        cur[static_cast<std::size_t>(i)] *= e[static_cast<std::size_t>(i)];
-        sum += cur[static_cast<std::size_t>(i)];
-      }
+      sum = weigh(cur.data(), e.data(), r);
     }
     if (out.entropy != nullptr) {
       (*out.entropy)[sample] = predictiveEntropy(m, em, b, here, prev, pr, prevLo, c, slipFloor, ec, pc, taps);
@@ -331,10 +350,7 @@ void runViterbiByPulse(Engine::Impl& m, const Emission& em, double slipFloor) {
     double mx = 0.0;
     if (r.first <= r.last) {
       em.row(b, lo + r.first, r.last - r.first + 1, e.data() + r.first);
-      for (int i = r.first; i <= r.last; ++i) {
-        cur[static_cast<std::size_t>(i)] *= e[static_cast<std::size_t>(i)];
-        mx = std::max(mx, cur[static_cast<std::size_t>(i)]);
-      }
+      mx = weighMax(cur.data(), e.data(), r);
     }
     m.winLo[b] = lo;
     Range reached = r;

@@ -43,6 +43,7 @@ void PulseSlips::prepare(const std::vector<const effects::SlipChannel*>& slips, 
   class_ = -2;
   const auto width = static_cast<std::size_t>(2 * h_ + 1);
   dense_.assign(width, 0.0);
+  rowBuf_.assign(width, 0.0);
   one_.assign(width, 0.0);
   conv_.assign(width, 0.0);
 }
@@ -128,6 +129,20 @@ void PulseSlips::compute(const SlipStepSample& s, std::int64_t firstPulse, std::
   const int h = h_;
   const auto width = static_cast<std::size_t>(2 * h + 1);
   std::fill(out, out + width, 0.0);
+  ++densePasses_;
+  channels(s, firstPulse, truePulses, out);
+  // the floor of the count-only tables (slip_tables.cpp, slipPmf): an unexplained slip of up to
+  // floorSlips pulses either way
+  const double keep = 1.0 - slipFloor * 2.0 * floorSlips_;
+  ++densePasses_;
+  for (int i = -h; i <= h; ++i) {
+    double& p = out[i + h];
+    p = keep * p + ((i != 0 && std::abs(i) <= floorSlips_) ? slipFloor : 0.0);
+  }
+}
+
+void PulseSlips::channels(const SlipStepSample& s, std::int64_t firstPulse, std::int64_t truePulses, double* out) {
+  const int h = h_;
   effects::SlipSample ss;
   ss.sample = s.sample;
   ss.tSec = s.tSec;
@@ -162,23 +177,25 @@ void PulseSlips::compute(const SlipStepSample& s, std::int64_t firstPulse, std::
   if (first) {
     out[h] = 1.0;  // no channel: no slip
   }
-  // the floor of the count-only tables (slip_tables.cpp, slipPmf): an unexplained slip of up to
-  // floorSlips pulses either way
-  const double keep = 1.0 - slipFloor * 2.0 * floorSlips_;
-  for (int i = -h; i <= h; ++i) {
-    double& p = out[i + h];
-    p = keep * p + ((i != 0 && std::abs(i) <= floorSlips_) ? slipFloor : 0.0);
-  }
 }
 
-void PulseSlips::keep(const double* p, Row& r) {
+void PulseSlips::fillRow(const SlipStepSample& s, std::int64_t firstPulse, std::int64_t truePulses, double slipFloor,
+                         Row& r) {
+  const int h = h_;
+  channels(s, firstPulse, truePulses, rowBuf_.data());  // rowBuf_ is all 0 before (below)
+  // compute()'s floor (the same expression, so the same values) and the listing of the slips
+  // above kNegligibleSlip in one loop, which also clears rowBuf_ for the next row
+  const double keepP = 1.0 - slipFloor * 2.0 * floorSlips_;
   r.nz.clear();
   r.v.clear();
-  const int width = 2 * h_ + 1;
-  for (int i = 0; i < width; ++i) {
-    if (p[i] > kNegligibleSlip) {
-      r.nz.push_back(i);
-      r.v.push_back(p[i]);
+  ++densePasses_;
+  for (int i = -h; i <= h; ++i) {
+    double& x = rowBuf_[static_cast<std::size_t>(i + h)];
+    const double p = keepP * x + ((i != 0 && std::abs(i) <= floorSlips_) ? slipFloor : 0.0);
+    x = 0.0;
+    if (p > kNegligibleSlip) {
+      r.nz.push_back(i + h);
+      r.v.push_back(p);
     }
   }
   r.gen = gen_;
@@ -215,14 +232,14 @@ const PulseSlips::Row& PulseSlips::pmfOf(const SlipStepSample& s, int cls, std::
   checkFloor(slipFloor);
   const std::int64_t m = std::max<std::int64_t>(truePulses, 0);
   if (cls < 0) {
-    compute(s, firstPulse, m, slipFloor, dense_.data());
-    keep(dense_.data(), pmfOut_);
+    ++pmfRowsComputed_;
+    fillRow(s, firstPulse, m, slipFloor, pmfOut_);
     return pmfOut_;
   }
   Row& row = cached(pmfCache_, pmfDirect_, m, firstPulse, cls);
   if (row.gen != gen_) {
-    compute(s, firstPulse, m, slipFloor, dense_.data());
-    keep(dense_.data(), row);
+    ++pmfRowsComputed_;
+    fillRow(s, firstPulse, m, slipFloor, row);
   }
   return row;
 }
@@ -282,11 +299,22 @@ PulseSlips::Range PulseSlips::sharedTaps(const int* active, int nActive, std::in
   // the active states are increasing, so those a tap k takes into [0, win) are a run of them:
   // i = active[q] + k - shift - H
   taps_.resize(row.n);
+  sharedSlips_ += row.n;
   Range r{win, -1};
   for (std::size_t t = 0; t < row.n; ++t) {
     const std::int64_t base = static_cast<std::int64_t>(row.nz[t]) - shift - h_;
-    const int* lo = std::lower_bound(active, active + nActive, -base, [](int a, std::int64_t v) { return a < v; });
-    const int* hi = std::lower_bound(lo, active + nActive, win - base, [](int a, std::int64_t v) { return a < v; });
+    // the first active state at or past -base, and the first at or past win - base: the ends
+    // when the slip keeps the first (last) active state inside the window, else searched
+    const int* lo = active;
+    if (active[0] < -base) {
+      ++tapSearches_;
+      lo = std::lower_bound(active, active + nActive, -base, [](int a, std::int64_t v) { return a < v; });
+    }
+    const int* hi = active + nActive;
+    if (lo < hi && active[nActive - 1] >= win - base) {
+      ++tapSearches_;
+      hi = std::lower_bound(lo, active + nActive, win - base, [](int a, std::int64_t v) { return a < v; });
+    }
     Tap& tp = taps_[t];
     tp.base = base;
     tp.qLo = static_cast<int>(lo - active);

@@ -43,12 +43,24 @@ class PulseSlips {
   /// next step's argmax and active states), since resetWork(); countScan() counts one.
   std::size_t scans() const { return scans_; }
   void countScan() { ++scans_; }
+  /// The pmf rows the tables computed since resetWork(), and the loops over a dense row of
+  /// 2H + 1 slips they ran for them (to clear it, floor it, list its slips).
+  std::size_t pmfRowsComputed() const { return pmfRowsComputed_; }
+  std::size_t densePasses() const { return densePasses_; }
+  /// The slips of shared rows the steps ran since resetWork() (sharedTaps()), and the binary
+  /// searches they ran for the active states each slip takes into the window.
+  std::size_t sharedSlips() const { return sharedSlips_; }
+  std::size_t tapSearches() const { return tapSearches_; }
   void resetWork() {
     work_ = 0;
     lookups_ = 0;
     scans_ = 0;
     rowsFilled_ = 0;
     valuesKept_ = 0;
+    pmfRowsComputed_ = 0;
+    densePasses_ = 0;
+    tapSearches_ = 0;
+    sharedSlips_ = 0;
   }
   /// The class of sample s's rows when every state reads the same pmf row for a true count (no
   /// channel of scope Pulse, a cacheable history class): pmfRow(s, any firstPulse, m) is then the
@@ -104,8 +116,14 @@ class PulseSlips {
   /// The steps' common part: rows_[q] = the row of active state q.
   void rowsFor(const SlipStepSample& s, const int* active, int nActive, std::int64_t prevLo, std::int64_t c,
                double slipFloor);
+  /// The dense pmf, floored: every slip (pmf(), the tests' dense reference).
   void compute(const SlipStepSample& s, std::int64_t firstPulse, std::int64_t truePulses, double slipFloor,
                double* out);
+  /// The channels' pmf written into out, which must be 0 before (compute() less its floor).
+  void channels(const SlipStepSample& s, std::int64_t firstPulse, std::int64_t truePulses, double* out);
+  /// compute()'s row as its slips above kNegligibleSlip, in one loop over the dense row (the
+  /// floor, the listing, and the clearing of rowBuf_ for the next row).
+  void fillRow(const SlipStepSample& s, std::int64_t firstPulse, std::int64_t truePulses, double slipFloor, Row& r);
   /// The sample's class for the caches: 0 when every channel has scope Count or Pulse, the Sample
   /// channels' historyClass combined, or -1 when one of them is not cacheable.
   int classOf(const SlipStepSample& s) const;
@@ -121,8 +139,6 @@ class PulseSlips {
   /// in their buffers, not allocated again.
   Row& cached(std::unordered_map<std::uint64_t, Row>& map, std::vector<Row>& direct, std::int64_t a,
               std::int64_t firstPulse, int cls);
-  /// Fills r with the slips of the dense row p above kNegligibleSlip.
-  void keep(const double* p, Row& r);
   void newGeneration();
   void checkFloor(double slipFloor);
 
@@ -145,7 +161,8 @@ class PulseSlips {
   mutable const std::int64_t* classCounts_ = nullptr;
   mutable int class_ = -2;
   Row pmfOut_;
-  std::vector<double> dense_;  ///< compute()'s row before keep()
+  std::vector<double> dense_;   ///< pmf()'s row when it is not cached
+  std::vector<double> rowBuf_;  ///< fillRow()'s dense row: all 0 between rows
   std::vector<double> one_, conv_;
   std::vector<Row> transOut_;  ///< per active state, when nothing is cached
   /// a step's rows by their buffers (which stay put when the caches grow; the Rows may move)
@@ -172,6 +189,10 @@ class PulseSlips {
   std::size_t rowsFilled_ = 0;
   std::size_t valuesKept_ = 0;
   std::size_t scans_ = 0;
+  std::size_t pmfRowsComputed_ = 0;
+  std::size_t densePasses_ = 0;
+  std::size_t tapSearches_ = 0;
+  std::size_t sharedSlips_ = 0;
 };
 
 }  // namespace rwtacho::analysis

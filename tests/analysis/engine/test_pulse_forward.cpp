@@ -417,6 +417,38 @@ TEST(PulseForward, LatchStepReadsItsReachedStatesOnceAfterItsSums) {
   std::cout << "steps: " << perSample << " loops over the reached states a sample\n";
 }
 
+TEST(PulseForward, LatchTableRowPassesOverItsDenseSlipsOnce) {
+  // a latch's p changes every row, so each forward pass computes them again: the channel writes a
+  // dense row of 2H + 1 slips (1 453 at 360 pulses per sample), which was cleared, floored and
+  // then searched for the slips to keep, three loops over it (main 6fa7e17: 3 a row). Floored
+  // and listed in one loop that also clears it for the next row, it is read once; the values are
+  // the same (PulseForward.LatchAt*EqualsTheDenseAlgorithm)
+  LatchLog log(36, 360, latchCounts(360));
+  countedForward(log, true);
+  const double rows = static_cast<double>(log.m.pulseSlips.pmfRowsComputed());
+  ASSERT_GT(rows, 0.0);
+  const double perRow = static_cast<double>(log.m.pulseSlips.densePasses()) / rows;
+  EXPECT_LE(perRow, 1.0) << perRow << " loops over the dense row per row computed";
+  std::cout << "tables: " << rows << " rows computed, " << perRow << " loops over each dense row of "
+            << 2 * log.m.deltaHalf + 1 << " slips\n";
+}
+
+TEST(PulseForward, LatchStepFindsTheStatesASlipTakesIntoTheWindowWithoutSearching) {
+  // a step with a shared row finds, for each of its slips, the run of active states it takes into
+  // the window; the run is every active state unless the slip carries the cluster across an edge
+  // of the window, yet it was found by two binary searches per slip and step (main 6fa7e17: 2 per
+  // slip). The ends are tested first, and searched only where the run is cut: the same runs
+  // (PulseForward.LatchAt*EqualsTheDenseAlgorithm)
+  LatchLog log(36, 360, latchCounts(360));
+  countedForward(log, false);
+  const double slips = static_cast<double>(log.m.pulseSlips.sharedSlips());
+  ASSERT_GT(slips, 0.0);
+  const double perSlip = static_cast<double>(log.m.pulseSlips.tapSearches()) / slips;
+  EXPECT_LT(perSlip, 0.5) << perSlip << " searches a slip";
+  std::cout << "steps: " << slips / static_cast<double>(log.m.nSamples) << " slips of shared rows a sample, " << perSlip
+            << " searches for the states each reaches\n";
+}
+
 TEST(PulseForward, LatchWithMissedPulsesIsWithinTheTruncationBound) {
   // missed pulses (a binomial, non-zero at every slip) convolved into the latch's rows: the steps
   // drop the entries below kNegligibleSlip; each sample's probability S_n may then be off by at
