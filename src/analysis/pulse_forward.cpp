@@ -58,13 +58,21 @@ int activeIn(const std::vector<double>& v, Range r, double above, std::vector<in
 /// same row for a true count (PulseSlips::sharedRowClass()): each true count's non-zero slips that
 /// give a logged count within [c - R, c + R], in the order predictiveEntropy() takes them (true
 /// count, then slip). Valid for one forward pass (its tables and floor).
+/// The terms are kept by logged count (cell), each cell's in their order: a cell's sum then adds
+/// the same terms in the same order as the loop over states then terms (state j, then term q), in
+/// a register instead of through P(c')'s memory.
 struct EntropyTaps {
   std::int64_t c = -1;
   int reach = -1;
   int cls = -1;
-  std::vector<int> off;   // mTrue - (c - R - H): the emission's index less the state j
-  std::vector<int> at;    // the logged count's index cc - (c - R)
-  std::vector<double> p;  // the slip's probability
+  std::vector<int> off;        // mTrue - (c - R - H): the emission's index less the state j
+  std::vector<int> at;         // the logged count's index cc - (c - R)
+  std::vector<double> p;       // the slip's probability
+  std::vector<int> cellStart;  // cell a's terms are byCell[cellStart[a] .. cellStart[a + 1])
+  std::vector<int> cellOff;    // off, by cell, in their order within a cell
+  std::vector<double> cellP;   // p, likewise
+  std::vector<int> js;         // a sample's states above kEntropyPrune (scratch)
+  std::vector<double> pjs;     // and their weights
 };
 
 /// The predictive entropy of the logged count near c (forward_pass.cpp's sum over c' = c-R..c+R,
@@ -108,20 +116,51 @@ double predictiveEntropy(Engine::Impl& m, const Emission& em, std::size_t b, con
           taps.p.push_back(row.v[u]);
         }
       }
+      // by cell, each cell's terms in their order (a stable counting sort)
+      const int cells = 2 * R + 1;
+      taps.cellStart.assign(static_cast<std::size_t>(cells) + 1, 0);
+      for (int a : taps.at) {
+        ++taps.cellStart[static_cast<std::size_t>(a) + 1];
+      }
+      for (int a = 0; a < cells; ++a) {
+        taps.cellStart[static_cast<std::size_t>(a) + 1] += taps.cellStart[static_cast<std::size_t>(a)];
+      }
+      taps.cellOff.resize(taps.off.size());
+      taps.cellP.resize(taps.p.size());
+      std::vector<int> fill(taps.cellStart.begin(), taps.cellStart.end() - 1);
+      for (std::size_t q = 0; q < taps.at.size(); ++q) {
+        const auto to = static_cast<std::size_t>(fill[static_cast<std::size_t>(taps.at[q])]++);
+        taps.cellOff[to] = taps.off[q];
+        taps.cellP[to] = taps.p[q];
+      }
     }
-    const std::size_t nt = taps.p.size();
+    taps.js.clear();
+    taps.pjs.clear();
     for (int j = pr.first; j <= pr.last; ++j) {
       const double pj = prev[static_cast<std::size_t>(j)];
-      if (pj <= kEntropyPrune) {
-        continue;
+      if (pj > kEntropyPrune) {
+        taps.js.push_back(j);
+        taps.pjs.push_back(pj);
       }
-      for (std::size_t q = 0; q < nt; ++q) {
-        const int k = j + taps.off[q];  // prevLo + j + mTrue - eLo
-        if (k >= ne) {
-          continue;
+    }
+    const std::size_t ns = taps.js.size();
+    const int cells = 2 * R + 1;
+    for (int a = 0; a < cells; ++a) {
+      const int t0 = taps.cellStart[static_cast<std::size_t>(a)];
+      const int t1 = taps.cellStart[static_cast<std::size_t>(a) + 1];
+      double acc = 0.0;  // pc[a], 0 before
+      for (std::size_t u = 0; u < ns; ++u) {
+        const int j = taps.js[u];
+        const double pj = taps.pjs[u];
+        for (int t = t0; t < t1; ++t) {
+          const int k = j + taps.cellOff[static_cast<std::size_t>(t)];  // prevLo + j + mTrue - eLo
+          if (k >= ne) {
+            continue;
+          }
+          acc += pj * taps.cellP[static_cast<std::size_t>(t)] * ec[static_cast<std::size_t>(k)];
         }
-        pc[static_cast<std::size_t>(taps.at[q])] += pj * taps.p[q] * ec[static_cast<std::size_t>(k)];
       }
+      pc[static_cast<std::size_t>(a)] = acc;
     }
   }
   for (int j = pr.first; j <= pr.last && cls < 0; ++j) {
@@ -160,9 +199,10 @@ double predictiveEntropy(Engine::Impl& m, const Emission& em, std::size_t b, con
 }
 
 /// cur[i] *= e[i] over r, and the sum of the results in their order (the step's probability). A
-/// function of its own, so that the sum is a register of this loop: in the step's long body it was
-/// a stack slot, and each addition waited for the one before it through memory.
-double weigh(double* cur, const double* e, Range r) {
+/// function of its own, not inlined, so that the sum is a register of this loop: in the step's long
+/// body it was a stack slot (inlined, too), and each addition waited for the one before it through
+/// memory.
+[[gnu::noinline]] double weigh(double* cur, const double* e, Range r) {
   double sum = 0.0;
   for (int i = r.first; i <= r.last; ++i) {
     cur[i] *= e[i];
@@ -172,7 +212,7 @@ double weigh(double* cur, const double* e, Range r) {
 }
 
 /// cur[i] *= e[i] over r, and the largest result (Viterbi's), as weigh().
-double weighMax(double* cur, const double* e, Range r) {
+[[gnu::noinline]] double weighMax(double* cur, const double* e, Range r) {
   double mx = 0.0;
   for (int i = r.first; i <= r.last; ++i) {
     cur[i] *= e[i];

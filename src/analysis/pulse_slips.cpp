@@ -189,9 +189,17 @@ void PulseSlips::fillRow(const SlipStepSample& s, std::int64_t firstPulse, std::
   r.nz.clear();
   r.v.clear();
   ++densePasses_;
+  // outside the floor's slips a 0 stays 0 (keepP * 0 + 0), below kNegligibleSlip: only the
+  // channels' non-zero entries and the floor's are floored and listed
+  const int fs = std::min(floorSlips_, h);
   for (int i = -h; i <= h; ++i) {
     double& x = rowBuf_[static_cast<std::size_t>(i + h)];
-    const double p = keepP * x + ((i != 0 && std::abs(i) <= floorSlips_) ? slipFloor : 0.0);
+    const bool floorSlip = i != 0 && std::abs(i) <= fs;
+    if (x == 0.0 && !floorSlip) {
+      continue;
+    }
+    ++denseValues_;
+    const double p = keepP * x + (floorSlip ? slipFloor : 0.0);
     x = 0.0;
     if (p > kNegligibleSlip) {
       r.nz.push_back(i + h);

@@ -47,6 +47,8 @@ class PulseSlips {
   /// 2H + 1 slips they ran for them (to clear it, floor it, list its slips).
   std::size_t pmfRowsComputed() const { return pmfRowsComputed_; }
   std::size_t densePasses() const { return densePasses_; }
+  /// The values of those dense rows the tables floored and tested against kNegligibleSlip.
+  std::size_t denseValues() const { return denseValues_; }
   /// The slips of shared rows the steps ran since resetWork() (sharedTaps()), and the binary
   /// searches they ran for the active states each slip takes into the window.
   std::size_t sharedSlips() const { return sharedSlips_; }
@@ -59,6 +61,7 @@ class PulseSlips {
     valuesKept_ = 0;
     pmfRowsComputed_ = 0;
     densePasses_ = 0;
+    denseValues_ = 0;
     tapSearches_ = 0;
     sharedSlips_ = 0;
   }
@@ -191,6 +194,7 @@ class PulseSlips {
   std::size_t scans_ = 0;
   std::size_t pmfRowsComputed_ = 0;
   std::size_t densePasses_ = 0;
+  std::size_t denseValues_ = 0;
   std::size_t tapSearches_ = 0;
   std::size_t sharedSlips_ = 0;
 };

@@ -433,6 +433,21 @@ TEST(PulseForward, LatchTableRowPassesOverItsDenseSlipsOnce) {
             << 2 * log.m.deltaHalf + 1 << " slips\n";
 }
 
+TEST(PulseForward, LatchTableRowFloorsOnlyTheSlipsThatAreNotZero) {
+  // the one loop over a row's 2H + 1 slips floored and tested every one (7a1aed3: 1 453 values a
+  // row at 360 pulses per sample), although the channel writes a few (a latch row: no slip, the
+  // freeze's count, the catch-up's three) and the floor adds six: outside the floor's slips a 0
+  // stays 0, below kNegligibleSlip, so those are skipped; the row's values are the same
+  // (PulseForward.LatchAt*EqualsTheDenseAlgorithm)
+  LatchLog log(36, 360, latchCounts(360));
+  countedForward(log, true);
+  const double rows = static_cast<double>(log.m.pulseSlips.pmfRowsComputed());
+  ASSERT_GT(rows, 0.0);
+  const double perRow = static_cast<double>(log.m.pulseSlips.denseValues()) / rows;
+  EXPECT_LT(perRow, 32.0) << perRow << " values floored per row";
+  std::cout << "tables: " << perRow << " values floored per row of " << 2 * log.m.deltaHalf + 1 << " slips\n";
+}
+
 TEST(PulseForward, LatchStepFindsTheStatesASlipTakesIntoTheWindowWithoutSearching) {
   // a step with a shared row finds, for each of its slips, the run of active states it takes into
   // the window; the run is every active state unless the slip carries the cluster across an edge
