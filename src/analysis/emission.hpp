@@ -206,9 +206,10 @@ struct Emission {
       k += k < 0 ? g.P : 0;
       for (int i = 0; i < n; ++i) {
         const double pos = static_cast<double>(first + i) + (*g.d)[static_cast<std::size_t>(k)];
-        q[static_cast<std::size_t>(i)] = cdf((ub - pos) * invSig);
+        q[static_cast<std::size_t>(i)] = (ub - pos) * invSig;
         k = k + 1 == g.P ? 0 : k + 1;
       }
+      cdf.many(q.data(), q.data(), n);  // q = Phi(z), four at a time (bit for bit one by one)
       const auto kLo = static_cast<int>(lo - (first - 1));
       poissonBinomialBand(q.data(), n, kLo, kLo + win - 1, e, scratch);
       if (rows != nullptr) {

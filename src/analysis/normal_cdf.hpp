@@ -37,6 +37,46 @@ class FastNormalCdf {
     return z < 0.0 ? r : 1.0 - r;
   }
 
+  /// out[i] = (*this)(z[i]) for i < n, bit for bit (out may be z): four at a time, each with the
+  /// same operations in the same order as operator(), the four Horner chains side by side so the
+  /// CPU overlaps their latencies.
+  void many(const double* z, double* out, int n) const {
+    int i = 0;
+    for (; i + 4 <= n; i += 4) {
+      const double z0 = z[i], z1 = z[i + 1], z2 = z[i + 2], z3 = z[i + 3];
+      const double x0 = std::fabs(z0), x1 = std::fabs(z1), x2 = std::fabs(z2), x3 = std::fabs(z3);
+      if (!(x0 < kRange && x1 < kRange && x2 < kRange && x3 < kRange)) {
+        for (int j = 0; j < 4; ++j) {
+          out[i + j] = (*this)(z[i + j]);
+        }
+        continue;
+      }
+      const int i0 = static_cast<int>(x0 * (1.0 / kWidth)), i1 = static_cast<int>(x1 * (1.0 / kWidth));
+      const int i2 = static_cast<int>(x2 * (1.0 / kWidth)), i3 = static_cast<int>(x3 * (1.0 / kWidth));
+      const double t0 = (x0 - i0 * kWidth) * (2.0 / kWidth) - 1.0, t1 = (x1 - i1 * kWidth) * (2.0 / kWidth) - 1.0;
+      const double t2 = (x2 - i2 * kWidth) * (2.0 / kWidth) - 1.0, t3 = (x3 - i3 * kWidth) * (2.0 / kWidth) - 1.0;
+      const double* c0 = coef_ + i0 * (kDegree + 1);
+      const double* c1 = coef_ + i1 * (kDegree + 1);
+      const double* c2 = coef_ + i2 * (kDegree + 1);
+      const double* c3 = coef_ + i3 * (kDegree + 1);
+      double r0 = c0[kDegree], r1 = c1[kDegree], r2 = c2[kDegree], r3 = c3[kDegree];
+#pragma GCC unroll 9
+      for (int k = kDegree - 1; k >= 0; --k) {
+        r0 = r0 * t0 + c0[k];
+        r1 = r1 * t1 + c1[k];
+        r2 = r2 * t2 + c2[k];
+        r3 = r3 * t3 + c3[k];
+      }
+      out[i] = z0 < 0.0 ? r0 : 1.0 - r0;
+      out[i + 1] = z1 < 0.0 ? r1 : 1.0 - r1;
+      out[i + 2] = z2 < 0.0 ? r2 : 1.0 - r2;
+      out[i + 3] = z3 < 0.0 ? r3 : 1.0 - r3;
+    }
+    for (; i < n; ++i) {
+      out[i] = (*this)(z[i]);
+    }
+  }
+
   /// The table, built on first use (thread-safe).
   static const FastNormalCdf& instance();
 
