@@ -26,9 +26,7 @@ constexpr double kEdgeJitterRowError = 1e-15;
 /// full DP does), and the floor is applied after. The caller keeps the pulse positions fixed while
 /// the rows are kept and calls newTrajectory() before they change (the structure fit: per
 /// iteration, for its Viterbi pass and the forward pass after it at the same trajectory, which
-/// differ only in their floor and, at a few boundaries, in their window). The rows of a boundary
-/// spread as a whole (a sampling jitter, or the annealing's blur) are kept the same way, under the
-/// key -sig: each entry is the difference of two pulses' Phi, whatever the window.
+/// differ only in their floor and, at a few boundaries, in their window).
 struct EdgeRowCache {
   /// Forgets every row (O(1)).
   void newTrajectory() { ++generation_; }
@@ -220,26 +218,12 @@ struct Emission {
       }
       return;
     }
-    // the whole boundary moves: P(pos(a) <= u + noise < pos(a + 1)), each entry from its own two
-    // pulses (the same value whatever the window), kept as the edge jitter's rows are, under -sig
-    // (a spread boundary's key, apart from the edge jitter's rows of the same sig)
-    if (rows != nullptr && rows->read(b, ub, -sig, lo, win, e)) {
-      for (int i = 0; i < win; ++i) {
-        e[i] = std::max(e[i], floor);
-      }
-      return;
-    }
+    // the whole boundary moves: P(pos(a) <= u + noise < pos(a + 1))
     double prev = normalCdf((ub - g.pos(lo)) / sig);
     for (int i = 0; i < win; ++i) {
       const double next = normalCdf((ub - g.pos(lo + i + 1)) / sig);
-      e[i] = prev - next;
+      e[i] = std::max(prev - next, floor);
       prev = next;
-    }
-    if (rows != nullptr) {
-      rows->keep(b, ub, -sig, lo, win, e);
-    }
-    for (int i = 0; i < win; ++i) {
-      e[i] = std::max(e[i], floor);
     }
   }
 };
