@@ -60,20 +60,62 @@ int activeIn(const std::vector<double>& v, Range r, double above, std::vector<in
 /// count, then slip). Valid for one forward pass (its tables and floor).
 /// The terms are kept by logged count (cell), each cell's in their order: a cell's sum then adds
 /// the same terms in the same order as the loop over states then terms (state j, then term q), in
-/// a register instead of through P(c')'s memory.
+/// a register instead of through P(c')'s memory. What lists them (listEntropyTaps()) keeps its
+/// scratch to itself; js and pjs are a sample's, kept here only so that each sample does not
+/// allocate them again.
 struct EntropyTaps {
   std::int64_t c = -1;
   int reach = -1;
   int cls = -1;
-  std::vector<int> off;        // mTrue - (c - R - H): the emission's index less the state j
-  std::vector<int> at;         // the logged count's index cc - (c - R)
-  std::vector<double> p;       // the slip's probability
-  std::vector<int> cellStart;  // cell a's terms are byCell[cellStart[a] .. cellStart[a + 1])
-  std::vector<int> cellOff;    // off, by cell, in their order within a cell
-  std::vector<double> cellP;   // p, likewise
+  std::vector<int> cellStart;  // cell a's terms are cellOff[cellStart[a] .. cellStart[a + 1])
+  std::vector<int> cellOff;    // mTrue - (c - R - H), the emission's index less the state j, by cell
+  std::vector<double> cellP;   // the slip's probability, likewise
   std::vector<int> js;         // a sample's states above kEntropyPrune (scratch)
   std::vector<double> pjs;     // and their weights
 };
+
+/// Lists the terms of logged count c, reach R and class cls into taps (the rows of the true counts
+/// c - R - H..c + R + H, read once each; their slips that give a logged count within [c - R, c + R]).
+void listEntropyTaps(Engine::Impl& m, const SlipStepSample& here, std::int64_t firstPulse, std::int64_t c, int R,
+                     int cls, double slipFloor, EntropyTaps& taps) {
+  const int H = m.deltaHalf;
+  taps.c = c;
+  taps.reach = R;
+  taps.cls = cls;
+  struct Term {
+    int off;  // mTrue - (c - R - H)
+    int at;   // the logged count's index cc - (c - R)
+    double p;
+  };
+  std::vector<Term> terms;
+  for (std::int64_t mTrue = std::max<std::int64_t>(0, c - R - H); mTrue <= c + R + H; ++mTrue) {
+    const PulseSlips::Row& row = m.pulseSlips.pmfRow(here, firstPulse, mTrue, slipFloor);
+    for (std::size_t u = 0; u < row.nz.size(); ++u) {
+      const std::int64_t cc = mTrue - (row.nz[u] - H);
+      if (cc < 0 || cc < c - R || cc > c + R) {
+        continue;
+      }
+      terms.push_back(Term{static_cast<int>(mTrue - (c - R - H)), static_cast<int>(cc - (c - R)), row.v[u]});
+    }
+  }
+  // by cell, each cell's terms in their order (a stable counting sort)
+  const int cells = 2 * R + 1;
+  taps.cellStart.assign(static_cast<std::size_t>(cells) + 1, 0);
+  for (const Term& t : terms) {
+    ++taps.cellStart[static_cast<std::size_t>(t.at) + 1];
+  }
+  for (int a = 0; a < cells; ++a) {
+    taps.cellStart[static_cast<std::size_t>(a) + 1] += taps.cellStart[static_cast<std::size_t>(a)];
+  }
+  taps.cellOff.resize(terms.size());
+  taps.cellP.resize(terms.size());
+  std::vector<int> fill(taps.cellStart.begin(), taps.cellStart.end() - 1);
+  for (const Term& t : terms) {
+    const auto to = static_cast<std::size_t>(fill[static_cast<std::size_t>(t.at)]++);
+    taps.cellOff[to] = t.off;
+    taps.cellP[to] = t.p;
+  }
+}
 
 /// The predictive entropy of the logged count near c (forward_pass.cpp's sum over c' = c-R..c+R,
 /// R = entropyReach(): the slips' reach H or 10 sd of a spread boundary, previous states j and
@@ -98,41 +140,7 @@ double predictiveEntropy(Engine::Impl& m, const Emission& em, std::size_t b, con
     // slips that miss [c - R, c + R], listed once per logged count and class (the same products
     // added in the same order, so the same sums to the last bit)
     if (taps.c != c || taps.reach != R || taps.cls != cls) {
-      taps.c = c;
-      taps.reach = R;
-      taps.cls = cls;
-      taps.off.clear();
-      taps.at.clear();
-      taps.p.clear();
-      for (std::int64_t mTrue = std::max<std::int64_t>(0, c - R - H); mTrue <= c + R + H; ++mTrue) {
-        const PulseSlips::Row& row = m.pulseSlips.pmfRow(here, prevLo + pr.first + 1, mTrue, slipFloor);
-        for (std::size_t u = 0; u < row.nz.size(); ++u) {
-          const std::int64_t cc = mTrue - (row.nz[u] - H);
-          if (cc < 0 || cc < c - R || cc > c + R) {
-            continue;
-          }
-          taps.off.push_back(static_cast<int>(mTrue - (c - R - H)));
-          taps.at.push_back(static_cast<int>(cc - (c - R)));
-          taps.p.push_back(row.v[u]);
-        }
-      }
-      // by cell, each cell's terms in their order (a stable counting sort)
-      const int cells = 2 * R + 1;
-      taps.cellStart.assign(static_cast<std::size_t>(cells) + 1, 0);
-      for (int a : taps.at) {
-        ++taps.cellStart[static_cast<std::size_t>(a) + 1];
-      }
-      for (int a = 0; a < cells; ++a) {
-        taps.cellStart[static_cast<std::size_t>(a) + 1] += taps.cellStart[static_cast<std::size_t>(a)];
-      }
-      taps.cellOff.resize(taps.off.size());
-      taps.cellP.resize(taps.p.size());
-      std::vector<int> fill(taps.cellStart.begin(), taps.cellStart.end() - 1);
-      for (std::size_t q = 0; q < taps.at.size(); ++q) {
-        const auto to = static_cast<std::size_t>(fill[static_cast<std::size_t>(taps.at[q])]++);
-        taps.cellOff[to] = taps.off[q];
-        taps.cellP[to] = taps.p[q];
-      }
+      listEntropyTaps(m, here, prevLo + pr.first + 1, c, R, cls, slipFloor, taps);
     }
     taps.js.clear();
     taps.pjs.clear();
@@ -196,6 +204,19 @@ double predictiveEntropy(Engine::Impl& m, const Emission& em, std::size_t b, con
     }
   }
   return h;
+}
+
+/// A step's window for logged count c after the window at prevLo, whose state `best` carries the
+/// most weight: the true pulse count lo of its state 0 (best's, plus c and the expected slip, less
+/// W) and the shift of a slip, delta = shift + i - j from previous state j to state i.
+struct StepWindow {
+  std::int64_t lo = 0;
+  std::int64_t shift = 0;
+};
+StepWindow stepWindow(Engine::Impl& m, std::int64_t prevLo, int best, std::int64_t c, double slipFloor) {
+  const double ed = expectedDelta(m, c, slipFloor);
+  const std::int64_t lo = prevLo + best + c + static_cast<std::int64_t>(std::llround(ed)) - m.stateHalf;
+  return StepWindow{lo, lo - prevLo - c};
 }
 
 /// cur[i] *= e[i] over r, and the sum of the results in their order (the step's probability). A
@@ -286,10 +307,8 @@ void runForwardByPulse(Engine::Impl& m, const Emission& em, double slipFloor, Fo
       continue;
     }
     const std::int64_t c = m.countsEff[sample];
-    const double ed = expectedDelta(m, c, slipFloor);
     const int best = known ? next.best : argmaxIn(prev, pr);
-    const std::int64_t lo = prevLo + best + c + static_cast<std::int64_t>(std::llround(ed)) - W;
-    const std::int64_t shift = lo - prevLo - c;  // delta = shift + i - j
+    const auto [lo, shift] = stepWindow(m, prevLo, best, c, slipFloor);
     if (known) {
       active.swap(activeNext);
     } else {
@@ -374,9 +393,7 @@ void runViterbiByPulse(Engine::Impl& m, const Emission& em, double slipFloor) {
     }
     const std::int64_t c = m.countsEff[sample];
     const int best = known ? next.best : argmaxIn(prev, pr);
-    const double ed = expectedDelta(m, c, slipFloor);
-    const std::int64_t lo = prevLo + best + c + static_cast<std::int64_t>(std::llround(ed)) - W;
-    const std::int64_t shift = lo - prevLo - c;
+    const auto [lo, shift] = stepWindow(m, prevLo, best, c, slipFloor);
     if (known) {
       active.swap(activeNext);
     }

@@ -131,13 +131,11 @@ void PulseSlips::compute(const SlipStepSample& s, std::int64_t firstPulse, std::
   std::fill(out, out + width, 0.0);
   ++densePasses_;
   channels(s, firstPulse, truePulses, out);
-  // the floor of the count-only tables (slip_tables.cpp, slipPmf): an unexplained slip of up to
-  // floorSlips pulses either way
-  const double keep = 1.0 - slipFloor * 2.0 * floorSlips_;
+  const double keep = floorKeep(slipFloor);
   ++densePasses_;
   for (int i = -h; i <= h; ++i) {
     double& p = out[i + h];
-    p = keep * p + ((i != 0 && std::abs(i) <= floorSlips_) ? slipFloor : 0.0);
+    p = floored(keep, p, isFloorSlip(i), slipFloor);
   }
 }
 
@@ -183,23 +181,22 @@ void PulseSlips::fillRow(const SlipStepSample& s, std::int64_t firstPulse, std::
                          Row& r) {
   const int h = h_;
   channels(s, firstPulse, truePulses, rowBuf_.data());  // rowBuf_ is all 0 before (below)
-  // compute()'s floor (the same expression, so the same values) and the listing of the slips
-  // above kNegligibleSlip in one loop, which also clears rowBuf_ for the next row
-  const double keepP = 1.0 - slipFloor * 2.0 * floorSlips_;
+  // compute()'s floor (floored(), so the same values) and the listing of the slips above
+  // kNegligibleSlip in one loop, which also clears rowBuf_ for the next row
+  const double keep = floorKeep(slipFloor);
   r.nz.clear();
   r.v.clear();
   ++densePasses_;
-  // outside the floor's slips a 0 stays 0 (keepP * 0 + 0), below kNegligibleSlip: only the
+  // outside the floor's slips a 0 stays 0 (keep * 0 + 0), below kNegligibleSlip: only the
   // channels' non-zero entries and the floor's are floored and listed
-  const int fs = std::min(floorSlips_, h);
   for (int i = -h; i <= h; ++i) {
     double& x = rowBuf_[static_cast<std::size_t>(i + h)];
-    const bool floorSlip = i != 0 && std::abs(i) <= fs;
+    const bool floorSlip = isFloorSlip(i);
     if (x == 0.0 && !floorSlip) {
       continue;
     }
     ++denseValues_;
-    const double p = keepP * x + (floorSlip ? slipFloor : 0.0);
+    const double p = floored(keep, x, floorSlip, slipFloor);
     x = 0.0;
     if (p > kNegligibleSlip) {
       r.nz.push_back(i + h);

@@ -8,6 +8,7 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <cstdlib>
 #include <unordered_map>
 #include <utility>
 #include <vector>
@@ -119,6 +120,15 @@ class PulseSlips {
   /// The steps' common part: rows_[q] = the row of active state q.
   void rowsFor(const SlipStepSample& s, const int* active, int nActive, std::int64_t prevLo, std::int64_t c,
                double slipFloor);
+  /// The floor of the count-only tables (slip_tables.cpp, slipPmf), which compute() and fillRow()
+  /// both apply, so that a row's values are the dense reference's to the last bit: an unexplained
+  /// slip i of up to floorSlips pulses either way (isFloorSlip()) gets slipFloor, and every slip
+  /// keeps floorKeep() of the channels' value x.
+  bool isFloorSlip(int i) const { return i != 0 && std::abs(i) <= floorSlips_; }
+  double floorKeep(double slipFloor) const { return 1.0 - slipFloor * 2.0 * floorSlips_; }
+  static double floored(double keep, double x, bool floorSlip, double slipFloor) {
+    return keep * x + (floorSlip ? slipFloor : 0.0);
+  }
   /// The dense pmf, floored: every slip (pmf(), the tests' dense reference).
   void compute(const SlipStepSample& s, std::int64_t firstPulse, std::int64_t truePulses, double slipFloor,
                double* out);

@@ -48,14 +48,26 @@ def unformatted(exe, root, files):
     return bad
 
 
-def main():
-    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+SKIP = 77  # ctest's SKIP_RETURN_CODE (tests/checks/CMakeLists.txt)
+
+
+def parse_args(doc):
+    """The command line both checks take (--root DIR --clang-format EXE), usage from `doc`: the
+    arguments, or None, with the SKIP message printed, when clang-format is not installed."""
+    ap = argparse.ArgumentParser(description=doc, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--root", required=True)
     ap.add_argument("--clang-format", default="")
     a = ap.parse_args()
     if not a.clang_format or not os.path.exists(a.clang_format):
         print("SKIP: clang-format is not installed (scripts/setup.sh --tests installs it); formatting not checked")
-        return 77
+        return None
+    return a
+
+
+def main():
+    a = parse_args(__doc__)
+    if a is None:
+        return SKIP
     if not os.path.exists(os.path.join(a.root, ".clang-format")):
         print(f"error: {a.root}/.clang-format not found")
         return 1

@@ -5,12 +5,14 @@ fail on an unformatted file, name that file, and pass once the file is formatted
 Usage: check_format_rejects.py --root REPO --clang-format EXE
 Exit 0 when the check behaves, 1 otherwise, 77 (a ctest SKIP, with a message) without clang-format.
 """
-import argparse
 import os
 import shutil
 import subprocess
 import sys
 import tempfile
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import check_format  # noqa: E402  (the command line both checks take)
 
 UNFORMATTED = "int  f( int a ){return a+1;}\n"
 
@@ -22,13 +24,9 @@ def run_check(here, exe, root):
 
 
 def main():
-    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    ap.add_argument("--root", required=True)
-    ap.add_argument("--clang-format", default="")
-    a = ap.parse_args()
-    if not a.clang_format or not os.path.exists(a.clang_format):
-        print("SKIP: clang-format is not installed (scripts/setup.sh --tests installs it)")
-        return 77
+    a = check_format.parse_args(__doc__)
+    if a is None:
+        return check_format.SKIP
     here = os.path.dirname(os.path.abspath(__file__))
     with tempfile.TemporaryDirectory() as tmp:
         shutil.copy(os.path.join(a.root, ".clang-format"), tmp)

@@ -313,6 +313,26 @@ void countedForward(LatchLog& log, bool withEntropy) {
   an::runForward(log.m, em, kFloor, fo);
 }
 
+/// What the tables' rows cost in one forward pass with the noise floor over the 360-pulse latch
+/// log: how many rows PulseSlips counts by `rows` (rowsFilled, pmfRowsComputed), its counter `count`
+/// per row, and the slips of a dense row (2H + 1).
+struct RowCost {
+  double rows = 0.0;
+  double perRow = 0.0;
+  int width = 0;
+};
+using Counter = std::size_t (an::PulseSlips::*)() const;
+RowCost countedRows(Counter rows, Counter count) {
+  LatchLog log(36, 360, latchCounts(360));
+  countedForward(log, true);
+  const an::PulseSlips& ps = log.m.pulseSlips;
+  RowCost c;
+  c.rows = static_cast<double>((ps.*rows)());
+  c.perRow = c.rows > 0.0 ? static_cast<double>((ps.*count)()) / c.rows : 0.0;
+  c.width = 2 * log.m.deltaHalf + 1;
+  return c;
+}
+
 /// The forward pass's work on a latch log (PulseSlips::work()).
 double work(int p, std::int64_t c0, const std::vector<std::int64_t>& counts) {
   LatchLog log(p, c0, counts);
@@ -394,13 +414,10 @@ TEST(PulseForward, LatchTablesKeepOnlyTheSlipsThatCarryWeight) {
   // pass since the latch's p changes the rows). Kept as the list of the slips above
   // kNegligibleSlip, the same values the steps read (the sums stay the dense algorithm's,
   // PulseForward.LatchAt*EqualsTheDenseAlgorithm)
-  LatchLog log(36, 360, latchCounts(360));
-  countedForward(log, true);
-  const double rows = static_cast<double>(log.m.pulseSlips.rowsFilled());
-  ASSERT_GT(rows, 0.0);
-  const double perRow = static_cast<double>(log.m.pulseSlips.valuesKept()) / rows;
-  EXPECT_LT(perRow, 32.0) << perRow << " values kept per row, " << 2 * log.m.deltaHalf + 1 << " slips a row";
-  std::cout << "tables: " << rows << " rows filled, " << perRow << " values kept per row (" << 2 * log.m.deltaHalf + 1
+  const RowCost c = countedRows(&an::PulseSlips::rowsFilled, &an::PulseSlips::valuesKept);
+  ASSERT_GT(c.rows, 0.0);
+  EXPECT_LT(c.perRow, 32.0) << c.perRow << " values kept per row, " << c.width << " slips a row";
+  std::cout << "tables: " << c.rows << " rows filled, " << c.perRow << " values kept per row (" << c.width
             << " slips a row)\n";
 }
 
@@ -423,14 +440,11 @@ TEST(PulseForward, LatchTableRowPassesOverItsDenseSlipsOnce) {
   // then searched for the slips to keep, three loops over it (main 6fa7e17: 3 a row). Floored
   // and listed in one loop that also clears it for the next row, it is read once; the values are
   // the same (PulseForward.LatchAt*EqualsTheDenseAlgorithm)
-  LatchLog log(36, 360, latchCounts(360));
-  countedForward(log, true);
-  const double rows = static_cast<double>(log.m.pulseSlips.pmfRowsComputed());
-  ASSERT_GT(rows, 0.0);
-  const double perRow = static_cast<double>(log.m.pulseSlips.densePasses()) / rows;
-  EXPECT_LE(perRow, 1.0) << perRow << " loops over the dense row per row computed";
-  std::cout << "tables: " << rows << " rows computed, " << perRow << " loops over each dense row of "
-            << 2 * log.m.deltaHalf + 1 << " slips\n";
+  const RowCost c = countedRows(&an::PulseSlips::pmfRowsComputed, &an::PulseSlips::densePasses);
+  ASSERT_GT(c.rows, 0.0);
+  EXPECT_LE(c.perRow, 1.0) << c.perRow << " loops over the dense row per row computed";
+  std::cout << "tables: " << c.rows << " rows computed, " << c.perRow << " loops over each dense row of " << c.width
+            << " slips\n";
 }
 
 TEST(PulseForward, LatchTableRowFloorsOnlyTheSlipsThatAreNotZero) {
@@ -439,13 +453,10 @@ TEST(PulseForward, LatchTableRowFloorsOnlyTheSlipsThatAreNotZero) {
   // freeze's count, the catch-up's three) and the floor adds six: outside the floor's slips a 0
   // stays 0, below kNegligibleSlip, so those are skipped; the row's values are the same
   // (PulseForward.LatchAt*EqualsTheDenseAlgorithm)
-  LatchLog log(36, 360, latchCounts(360));
-  countedForward(log, true);
-  const double rows = static_cast<double>(log.m.pulseSlips.pmfRowsComputed());
-  ASSERT_GT(rows, 0.0);
-  const double perRow = static_cast<double>(log.m.pulseSlips.denseValues()) / rows;
-  EXPECT_LT(perRow, 32.0) << perRow << " values floored per row";
-  std::cout << "tables: " << perRow << " values floored per row of " << 2 * log.m.deltaHalf + 1 << " slips\n";
+  const RowCost c = countedRows(&an::PulseSlips::pmfRowsComputed, &an::PulseSlips::denseValues);
+  ASSERT_GT(c.rows, 0.0);
+  EXPECT_LT(c.perRow, 32.0) << c.perRow << " values floored per row";
+  std::cout << "tables: " << c.perRow << " values floored per row of " << c.width << " slips\n";
 }
 
 TEST(PulseForward, LatchStepFindsTheStatesASlipTakesIntoTheWindowWithoutSearching) {
