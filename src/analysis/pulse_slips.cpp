@@ -14,6 +14,7 @@ constexpr int kDirectClasses = 4;  // PulseSlips::cached(): classes and rows (co
 constexpr std::int64_t kDirectRows =
     1 << 12;  // with a direct index  // classes of several Sample channels: beyond, not cached
 constexpr int kMaxHistoryClassL = effects::SlipChannel::kMaxHistoryClass;
+constexpr std::size_t kMaxCountPmfs = 1 << 16;  // countPmf() keeps the pmfs of fewer true pulses
 
 std::int64_t floorMod(std::int64_t a, int p) {
   const std::int64_t r = a % p;
@@ -46,6 +47,7 @@ void PulseSlips::prepare(const std::vector<const effects::SlipChannel*>& slips, 
   rowBuf_.assign(width, 0.0);
   one_.assign(width, 0.0);
   conv_.assign(width, 0.0);
+  countPmfs_.resize(slips_.size());  // the kept pmfs are stale (newGeneration()), their buffers kept
 }
 
 void PulseSlips::newGeneration() {
@@ -139,6 +141,35 @@ void PulseSlips::compute(const SlipStepSample& s, std::int64_t firstPulse, std::
   }
 }
 
+const PulseSlips::CountPmf& PulseSlips::countPmf(std::size_t channel, const effects::SlipSample& ss) {
+  const auto m = static_cast<std::size_t>(std::max<std::int64_t>(ss.truePulses, 0));
+  std::vector<CountPmf>& byPulses = countPmfs_[channel];
+  CountPmf* q = &countOut_;
+  if (m < kMaxCountPmfs) {
+    if (m >= byPulses.size()) {
+      byPulses.resize(m + 1);
+    }
+    q = &byPulses[m];
+    if (q->gen == gen_) {
+      return *q;
+    }
+  }
+  ++countPmfsComputed_;
+  std::fill(one_.begin(), one_.end(), 0.0);
+  slips_[channel]->deltaPmfAt(ss, h_, one_.data());
+  q->nz.clear();
+  q->v.clear();
+  for (int i = 0; i < 2 * h_ + 1; ++i) {
+    const double x = one_[static_cast<std::size_t>(i)];
+    if (x != 0.0) {
+      q->nz.push_back(i);
+      q->v.push_back(x);
+    }
+  }
+  q->gen = q == &countOut_ ? 0 : gen_;
+  return *q;
+}
+
 void PulseSlips::channels(const SlipStepSample& s, std::int64_t firstPulse, std::int64_t truePulses, double* out) {
   const int h = h_;
   effects::SlipSample ss;
@@ -150,7 +181,36 @@ void PulseSlips::channels(const SlipStepSample& s, std::int64_t firstPulse, std:
   ss.tsSec = ts_;
   ss.counts = s.counts;
   bool first = true;
-  for (const auto* ch : slips_) {
+  for (std::size_t k = 0; k < slips_.size(); ++k) {
+    const auto* ch = slips_[k];
+    if (ch->scope() == effects::SlipScope::Count) {
+      // its pmf of these true pulses, kept (countPmf()); convolved over its slips that are not 0:
+      // the terms left out are a * 0 = 0, which add nothing, so each entry sums the same terms in
+      // the same order (i increasing) as the dense loop below
+      const CountPmf& q = countPmf(k, ss);
+      if (first) {
+        for (std::size_t t = 0; t < q.nz.size(); ++t) {
+          out[q.nz[t]] = q.v[t];  // out is 0 before: what the channel writes into it
+        }
+        first = false;
+        continue;
+      }
+      std::fill(conv_.begin(), conv_.end(), 0.0);
+      for (int i = -h; i <= h; ++i) {
+        const double a = out[i + h];
+        if (a == 0.0) {
+          continue;
+        }
+        // slip j = nz - h with -h <= i + j <= h
+        const auto from = std::lower_bound(q.nz.begin(), q.nz.end(), std::max(0, -i));
+        const int to = std::min(2 * h, 2 * h - i);
+        for (auto it = from; it != q.nz.end() && *it <= to; ++it) {
+          conv_[static_cast<std::size_t>(i + *it)] += a * q.v[static_cast<std::size_t>(it - q.nz.begin())];
+        }
+      }
+      std::copy(conv_.begin(), conv_.end(), out);
+      continue;
+    }
     if (first) {
       // the first channel convolved with no slip (1 at delta 0) is its own pmf: 0 + 1 * x = x
       // for every entry, so it writes into the row directly

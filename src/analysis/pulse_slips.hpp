@@ -54,6 +54,8 @@ class PulseSlips {
   /// searches they ran for the active states each slip takes into the window.
   std::size_t sharedSlips() const { return sharedSlips_; }
   std::size_t tapSearches() const { return tapSearches_; }
+  /// The pmfs of channels of scope Count the tables computed since resetWork() (countPmf()).
+  std::size_t countPmfsComputed() const { return countPmfsComputed_; }
   void resetWork() {
     work_ = 0;
     lookups_ = 0;
@@ -65,6 +67,7 @@ class PulseSlips {
     denseValues_ = 0;
     tapSearches_ = 0;
     sharedSlips_ = 0;
+    countPmfsComputed_ = 0;
   }
   /// The class of sample s's rows when every state reads the same pmf row for a true count (no
   /// channel of scope Pulse, a cacheable history class): pmfRow(s, any firstPulse, m) is then the
@@ -132,6 +135,17 @@ class PulseSlips {
   /// The dense pmf, floored: every slip (pmf(), the tests' dense reference).
   void compute(const SlipStepSample& s, std::int64_t firstPulse, std::int64_t truePulses, double slipFloor,
                double* out);
+  /// A channel of scope Count's pmf for its true pulses (slip_tables.cpp's count-only channels,
+  /// convolved into these rows: missed or spurious pulses beside a latch): it depends on the true
+  /// pulses alone, yet every row of those pulses (each history class, each logged count's
+  /// transition rows) computed it again (a binomial's lgamma per slip). Computed once per
+  /// generation of the tables and true count, its slips that are not 0 listed.
+  struct CountPmf {
+    std::vector<int> nz;    ///< delta + H where the channel's P(delta) is not 0, increasing
+    std::vector<double> v;  ///< P(delta) at nz[t]
+    std::uint64_t gen = 0;
+  };
+  const CountPmf& countPmf(std::size_t channel, const effects::SlipSample& ss);
   /// The channels' pmf written into out, which must be 0 before (compute() less its floor).
   void channels(const SlipStepSample& s, std::int64_t firstPulse, std::int64_t truePulses, double* out);
   /// compute()'s row as its slips above kNegligibleSlip, in one loop over the dense row (the
@@ -207,6 +221,9 @@ class PulseSlips {
   std::size_t denseValues_ = 0;
   std::size_t tapSearches_ = 0;
   std::size_t sharedSlips_ = 0;
+  std::size_t countPmfsComputed_ = 0;
+  std::vector<std::vector<CountPmf>> countPmfs_;  ///< by channel (of scope Count), then true pulses
+  CountPmf countOut_;                             ///< countPmf() beyond kMaxCountPmfs true pulses
 };
 
 }  // namespace rwtacho::analysis

@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <cstdlib>
 #include <gtest/gtest.h>
 #include <iostream>
 #include <map>
@@ -508,6 +509,77 @@ TEST(PulseForward, LatchWithMissedPulsesIsWithinTheTruncationBound) {
       << "work " << withMissed << " with missed pulses, " << latchAlone << " without";
   std::cout << "work " << withMissed << " with missed pulses, " << latchAlone << " without; bound " << bound
             << " nats\n";
+}
+
+TEST(PulseForward, LatchWithMissedPulsesRowsAreTheChannelsConvolved) {
+  // the rows of the latch with missed pulses against the two channels' pmfs convolved here, slip
+  // by slip as the dense loop does (i, then j, increasing) and floored: every value to the last bit,
+  // in pmf() (the dense reference) and in pmfRow() (the steps' rows), whatever the tables keep
+  LatchLog log(36, 60, latchCounts(60), "0.001");
+  countedForward(log, true);  // the tables as a forward pass leaves them
+  const std::vector<const fx::SlipChannel*>& slips = log.m.slots.slips;
+  ASSERT_EQ(slips.size(), 2U);
+  ASSERT_EQ(slips[1]->scope(), fx::SlipScope::Count);
+  const int H = log.m.deltaHalf;
+  const auto width = static_cast<std::size_t>(2 * H + 1);
+  const double keep = 1.0 - kFloor * 2.0 * an::kBaseHalfWidth;
+  // samples of each history class: no zero before, one (after the freeze at 40), two (at 162)
+  for (std::size_t n : {std::size_t{5}, std::size_t{41}, std::size_t{162}}) {
+    for (std::int64_t mTrue : {std::int64_t{0}, std::int64_t{1}, std::int64_t{59}, std::int64_t{60}, std::int64_t{121},
+                               std::int64_t{2 * H}}) {
+      fx::SlipSample ss;
+      ss.sample = n;
+      ss.tSec = log.m.tB[n + 1];
+      ss.firstPulse = 100;
+      ss.truePulses = mTrue;
+      ss.pulsesPerRev = log.m.P;
+      ss.tsSec = log.m.ts;
+      ss.counts = log.m.countsEff.data();
+      std::vector<double> a(width, 0.0), b(width, 0.0), ref(width, 0.0);
+      slips[0]->deltaPmfAt(ss, H, a.data());
+      slips[1]->deltaPmfAt(ss, H, b.data());
+      for (int i = -H; i <= H; ++i) {
+        for (int j = std::max(-H, -H - i); j <= std::min(H, H - i); ++j) {
+          ref[static_cast<std::size_t>(i + j + H)] +=
+              a[static_cast<std::size_t>(i + H)] * b[static_cast<std::size_t>(j + H)];
+        }
+      }
+      for (int i = -H; i <= H; ++i) {
+        double& x = ref[static_cast<std::size_t>(i + H)];
+        x = keep * x + ((i != 0 && std::abs(i) <= an::kBaseHalfWidth) ? kFloor : 0.0);
+      }
+      const an::SlipStepSample here{n, ss.tSec, log.m.countsEff.data()};
+      const double* dense = log.m.pulseSlips.pmf(here, ss.firstPulse, mTrue, kFloor);
+      const an::PulseSlips::Row& row = log.m.pulseSlips.pmfRow(here, ss.firstPulse, mTrue, kFloor);
+      std::size_t t = 0;
+      for (std::size_t k = 0; k < width; ++k) {
+        EXPECT_EQ(dense[k], ref[k]) << "sample " << n << ", " << mTrue << " pulses, slip " << static_cast<int>(k) - H;
+        if (ref[k] > an::PulseSlips::kNegligibleSlip) {
+          ASSERT_LT(t, row.nz.size());
+          EXPECT_EQ(row.nz[t], static_cast<int>(k));
+          EXPECT_EQ(row.v[t], ref[k]) << "sample " << n << ", " << mTrue << " pulses, slip " << static_cast<int>(k) - H;
+          ++t;
+        }
+      }
+      EXPECT_EQ(t, row.nz.size());
+    }
+  }
+}
+
+TEST(PulseForward, LatchWithMissedPulsesComputesTheBinomialOncePerTrueCount) {
+  // missed pulses (scope Count) convolved into the latch's rows: its binomial depends on the true
+  // pulses alone, yet every row computed it again, one for each history class and true count the
+  // steps asked for (main 13651da: one a row, 3 lgamma and an exp per slip; at 360 pulses a sample
+  // the binomial and its exp's underflow were a quarter of the whole diagnosis's CPU time). Kept
+  // per true count for the tables' generation, it is computed once; the rows are the same
+  // (PulseForward.LatchWithMissedPulsesRowsAreTheChannelsConvolved)
+  LatchLog log(36, 60, latchCounts(60), "0.001");
+  countedForward(log, true);
+  const double rows = static_cast<double>(log.m.pulseSlips.pmfRowsComputed());
+  ASSERT_GT(rows, 0.0);
+  const double perRow = static_cast<double>(log.m.pulseSlips.countPmfsComputed()) / rows;
+  EXPECT_LT(perRow, 0.75) << perRow << " binomials computed per row";
+  std::cout << "tables: " << rows << " rows computed, " << perRow << " binomials per row\n";
 }
 
 TEST(PulseForward, LatchWorkPerSampleDoesNotGrowWithTheCount) {
