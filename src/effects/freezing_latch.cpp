@@ -137,8 +137,10 @@ class FreezingLatchTerm final : public TermBase<FreezingLatchTerm> {
     const double q0 = std::clamp(static_cast<double>(freezeSignatures(ctx.counts(), med)) / n, 1e-4, kMaxP);
     ch_.q = q0;
     ctx.refitStructure();
-    ch_.q = fitScalarLog(
-        ctx, [this](double x) { ch_.q = x; }, std::max(1e-5, q0 / 30.0), std::min(kMaxP, q0 * 30.0), err_);
+    // the grid's points two at a time, the second on a fork of the context when a thread is free
+    ch_.q = fitScalarLogBeside(
+        ctx, *this, [](ModelTerm& t, double x) { static_cast<FreezingLatchTerm&>(t).ch_.q = x; },
+        std::max(1e-5, q0 / 30.0), std::min(kMaxP, q0 * 30.0), err_);
   }
   int degreesOfFreedom(int) const override { return fixed_ ? 0 : 1; }
   std::vector<FittedParam> fitted(const FitContext&) const override { return {{"p", ch_.q, err_, "-"}}; }

@@ -93,6 +93,106 @@ inline double fitScalarLog(FitContext& ctx, const std::function<void(double)>& s
   return x;
 }
 
+/// fitScalarLog() for a term `self` whose copy a fork of the context holds (FitContext::forkForRestart(),
+/// `setOn(term, x)` sets x on `self` or on that copy): the same grid, golden search, curvature
+/// and refit, with the evaluations that do not wait for one another two at a time, the second on
+/// the fork, beside the first when a fit thread is free (runBeside()): the grid's second half, the
+/// golden search's first two points, the curvature's two. Each is the log-likelihood at a value
+/// on a structure that none of them changes (logLikelihood() refits nothing once the structure is
+/// fitted), so where it runs changes no result: the same x, error and structure as fitScalarLog(),
+/// bit for bit. Without a fork (one fit thread, a trajectory basis): fitScalarLog() itself.
+inline double fitScalarLogBeside(FitContext& ctx, ModelTerm& self, const std::function<void(ModelTerm&, double)>& setOn,
+                                 double lo, double hi, double& stderrOut, int grid = 8, int golden = 12) {
+  const std::function<void(double)> set = [&](double x) { setOn(self, x); };
+  ModelTerm* copy = nullptr;
+  const std::unique_ptr<FitContext> fork = ctx.forkForRestart(self, copy);
+  if (fork == nullptr) {
+    return fitScalarLog(ctx, set, lo, hi, stderrOut, grid, golden);
+  }
+  // the likelihood at x here and at y on the fork, as fitScalarLog's f() and its curvature set them
+  auto both = [&](double x, double y, double& fx, double& fy) {
+    ctx.runBeside(
+        [&] {
+          set(x);
+          fx = ctx.logLikelihood();
+        },
+        [&] {
+          setOn(*copy, y);
+          fy = fork->logLikelihood();
+        });
+  };
+  auto f = [&](double lx) {
+    set(std::pow(10.0, lx));
+    return ctx.logLikelihood();
+  };
+  // numeric::gridThenGolden(f, log10 lo, log10 hi, grid, golden), its points in the same order
+  const double a0 = std::log10(lo);
+  const double b0 = std::log10(hi);
+  const int n = std::max(grid, 2);
+  const double step = (b0 - a0) / (n - 1);
+  std::vector<double> gx(static_cast<std::size_t>(n)), gv(static_cast<std::size_t>(n));
+  for (int i = 0; i < n; ++i) {
+    gx[static_cast<std::size_t>(i)] = i == 0 ? a0 : a0 + step * i;
+  }
+  const int half = (n + 1) / 2;  // points 0..half-1 here, the rest on the fork
+  ctx.runBeside(
+      [&] {
+        for (int i = 0; i < half; ++i) {
+          gv[static_cast<std::size_t>(i)] = f(gx[static_cast<std::size_t>(i)]);
+        }
+      },
+      [&] {
+        for (int i = half; i < n; ++i) {
+          setOn(*copy, std::pow(10.0, gx[static_cast<std::size_t>(i)]));
+          gv[static_cast<std::size_t>(i)] = fork->logLikelihood();
+        }
+      });
+  numeric::Maximum best{gx[0], gv[0]};
+  for (int i = 1; i < n; ++i) {
+    if (gv[static_cast<std::size_t>(i)] > best.value) {
+      best = numeric::Maximum{gx[static_cast<std::size_t>(i)], gv[static_cast<std::size_t>(i)]};
+    }
+  }
+  // numeric::goldenMaximize over best +- one step, its first two points together
+  constexpr double kInvPhi = 0.6180339887498949;
+  double a = std::max(a0, best.x - step);
+  double b = std::min(b0, best.x + step);
+  double c = b - kInvPhi * (b - a);
+  double d = a + kInvPhi * (b - a);
+  double fc = 0.0;
+  double fd = 0.0;
+  both(std::pow(10.0, c), std::pow(10.0, d), fc, fd);
+  for (int i = 0; i < golden; ++i) {
+    if (fc >= fd) {
+      b = d;
+      d = c;
+      fd = fc;
+      c = b - kInvPhi * (b - a);
+      fc = f(c);
+    } else {
+      a = c;
+      c = d;
+      fc = fd;
+      d = a + kInvPhi * (b - a);
+      fd = f(d);
+    }
+  }
+  const numeric::Maximum g = fc >= fd ? numeric::Maximum{c, fc} : numeric::Maximum{d, fd};
+  if (g.value > best.value) {
+    best = g;
+  }
+  const double x = std::pow(10.0, best.x);
+  const double h = 0.05 * x;
+  double lp = 0.0;
+  double lm = 0.0;
+  both(x + h, std::max(x - h, x * 1e-3), lp, lm);
+  const double curv = (lp - 2.0 * best.value + lm) / (h * h);
+  stderrOut = curv < 0.0 ? std::sqrt(-1.0 / curv) : -1.0;
+  set(x);
+  ctx.refitStructure();
+  return x;
+}
+
 /// The warm refinement of a scalar fitted before (ModelTerm::warm): fitScalarLog over
 /// [x / factor, x * factor] (within [lo, hi]) on a grid that includes x itself, so the refined value
 /// is never less likely than the start under the structure it starts from (before the structure

@@ -6,6 +6,8 @@
 // when a fit thread is free (fit_threads.hpp); the result must be the serial order's, bit for bit.
 #include <atomic>
 #include <chrono>
+#include <cmath>
+#include <cstdint>
 #include <gtest/gtest.h>
 #include <memory>
 #include <string>
@@ -29,6 +31,29 @@ an::Observations jitterLog(std::size_t n, bool withRef) {
   an::Observations o = readDataLog("jitter_P18_1500rpm_3000.csv").slice(0, n);
   if (!withRef) {
     o.refRpm.clear();
+  }
+  return o;
+}
+
+/// A freezing latch with ref_rpm: P 36 at 1003 rpm (601.8 pulses/s, 60 or 61 a sample), frozen
+/// at sample 40 and every 50 samples after it, n samples.
+an::Observations latchLog(std::size_t n) {
+  an::Observations o;
+  o.pulsesPerRev = 36;
+  o.tsSec = 0.1;
+  const double rpm = 1003.0;
+  std::int64_t before = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    const double t = 0.1 * static_cast<double>(i + 1);
+    const auto passed = static_cast<std::int64_t>(std::floor(0.37 + rpm / 60.0 * 36.0 * t));
+    o.t.push_back(t);
+    o.counts.push_back(passed - before);
+    o.refRpm.push_back(rpm);
+    before = passed;
+  }
+  for (std::size_t f = 40; f + 1 < n; f += 50) {
+    o.counts[f + 1] += o.counts[f];
+    o.counts[f] = 0;
   }
   return o;
 }
@@ -238,4 +263,24 @@ TEST(Analyze, TheReferencePhaseScanTwoPassesAtATimeGivesTheSerialResult) {
   EXPECT_GT(an::referenceScanHalvesElsewhere(), scansBefore);
   const Fitted one = fitModel(o, {"clock_drift", "edge_jitter"}, 1);
   expectSame(one, two);
+}
+
+// Issue 13: on the 20 000-sample freezing_latch_P36_6000rpm.csv the latch's refit on the whole log
+// ran its scalar fit (fitScalarLog: 8 grid points, 12 golden steps, 2 for the curvature, each a
+// forward pass of the whole log) one pass after another. The passes that wait for none of the
+// others (the grid's second half, the golden search's first two, the curvature's two) now run on
+// a fork beside the others when a fit thread is free (fitScalarLogBeside); the result must be the
+// one thread's, bit for bit. On main no half but the reference phase scans' is handed over here.
+TEST(Analyze, TheLatchsScalarFitTwoPassesAtATimeGivesTheSerialResult) {
+  const an::Observations o = latchLog(600);
+  const std::size_t before = an::halvesRunElsewhere();
+  const std::size_t scansBefore = an::referenceScanHalvesElsewhere();
+  const Fitted two = fitModel(o, {"freezing_latch"}, 2);
+  EXPECT_GT(an::halvesRunElsewhere() - before, an::referenceScanHalvesElsewhere() - scansBefore)
+      << "no pass of the latch's fit ran on the free thread";
+  const Fitted one = fitModel(o, {"freezing_latch"}, 1);
+  expectSame(one, two);
+  ASSERT_FALSE(one.params.empty());
+  EXPECT_GT(one.params[0].value, 0.005);  // the latch is found: 11 freezes in 600 samples
+  EXPECT_LT(one.params[0].value, 0.05);
 }
