@@ -27,6 +27,80 @@ constexpr double kMaxGapPulsesWalked = 1e5;
 constexpr int kDebounceClasses = 6;
 }  // namespace
 
+// The walk in one class (exact), evenly spaced pulses (pos(j) = j): when every sample's spacing
+// in time s_b = (t_b - t_b-1) / (u_b - u_b-1) lies in [sMin, sMax] with m sMin > tau + c and
+// (m - 1) sMax < tau - c for one whole m (c: the jump's margin, far above the rounding of the
+// pulse times), the time from an accepted pulse to the pulse i after it is a sum of i steps of
+// s_b, at least i sMin and at most i sMax: the m-th passes and none before it does, in whichever
+// samples they lie, so after the first accepted pulse j0 the filter accepts j0 + m, j0 + 2m, ...
+// to the end of the log, the pulses the step-by-step walk accepts (each of its decisions is one
+// of these, by the same margins). j0 is found as the walk finds it: the first pulse, in order,
+// whose time in its own sample is the dead time after lastT. False (nothing written) when the
+// trajectory does not stay in one class, has a gap, or no pulse passes: the caller then walks.
+bool DeadTimeFilter::oneClassWalk(const EdgeFilterContext& c, double lastT, std::int64_t j, std::int64_t count,
+                                  std::vector<std::int64_t>& accepted, std::vector<std::int64_t>& before) const {
+  const double tau = tau_;
+  const std::size_t B = c.boundaries;
+  if (B < 2 || !(tau > 0.0)) {
+    return false;
+  }
+  double sMin = std::numeric_limits<double>::infinity();
+  double sMax = 0.0;
+  for (std::size_t b = 1; b < B; ++b) {
+    const double du = c.u[b] - c.u[b - 1];
+    if (c.segmentStart[b] != 0 || !(du > 0.0) || !(du < kMaxPulsesPerSampleWalk)) {
+      return false;
+    }
+    const double s = (c.tSec[b] - c.tSec[b - 1]) / du;
+    sMin = std::min(sMin, s);
+    sMax = std::max(sMax, s);
+  }
+  const double gapClear = tau * kDebounceFastMargin + kDebounceFastMarginSec;
+  const double mReal = std::floor(tau / sMin) + 1.0;
+  if (!(mReal >= 1.0 && mReal < 1e9 && mReal * sMin > tau + gapClear &&
+        (mReal == 1.0 || (mReal - 1.0) * sMax < tau - gapClear))) {
+    return false;
+  }
+  const auto m = static_cast<std::int64_t>(mReal);
+  const auto index = [](double u) {
+    return PulseGeometry::lastAtOrBelow(u, [](std::int64_t jj) { return static_cast<double>(jj); });
+  };
+  // the first accepted pulse: each pulse timed in its own sample, as the walk times it
+  std::int64_t j0 = -1;
+  for (std::size_t b = 1; b < B && j0 < 0; ++b) {
+    const double u0 = c.u[b - 1];
+    const double u1 = c.u[b];
+    const double t0 = c.tSec[b - 1];
+    const double t1 = c.tSec[b];
+    for (; static_cast<double>(j) <= u1; ++j) {
+      ++timed_;
+      if (t0 + (static_cast<double>(j) - u0) / (u1 - u0) * (t1 - t0) - lastT >= tau) {
+        j0 = j;
+        break;
+      }
+    }
+  }
+  if (j0 < 0) {
+    return false;
+  }
+  const std::int64_t last = index(c.u[B - 1]);
+  if (!c.countsOnly) {
+    const std::int64_t n = (last - j0) / m + 1;
+    const std::size_t old = accepted.size();
+    accepted.resize(old + static_cast<std::size_t>(n));
+    std::int64_t* out = accepted.data() + old;
+    for (std::int64_t i = 0; i < n; ++i) {
+      out[i] = j0 + i * m;
+    }
+  }
+  before[0] = count - 1;
+  for (std::size_t b = 1; b < B; ++b) {
+    const std::int64_t at = index(c.u[b]);
+    before[b] = count - 1 + (at >= j0 ? (at - j0) / m + 1 : 0);
+  }
+  return true;
+}
+
 bool DeadTimeFilter::accept(const EdgeFilterContext& c, std::vector<std::int64_t>& accepted,
                             std::vector<std::int64_t>& before, std::int64_t& base) const {
   const PulseGeometry& g = c.pulses;
@@ -75,6 +149,9 @@ bool DeadTimeFilter::accept(const EdgeFilterContext& c, std::vector<std::int64_t
   // the count before the first boundary: as if every earlier pulse had been accepted
   acceptedCount = index(c.u[0]) + 1;
   base = acceptedCount;
+  if (evenPulses && oneClassWalk(c, lastT, j, acceptedCount, accepted, before)) {
+    return true;
+  }
   for (std::size_t b = 0; b < c.boundaries; ++b) {
     if (b > 0) {
       const double u0 = c.u[b - 1];

@@ -23,6 +23,11 @@ class DeadTimeFilter final : public EdgeFilter {
   std::size_t timed() const { return timed_; }
 
  private:
+  /// The walk when the trajectory's spacing stays in one class of the dead time (debounce.cpp):
+  /// after the first accepted pulse every m-th; false when it does not apply (nothing written).
+  bool oneClassWalk(const EdgeFilterContext& c, double lastT, std::int64_t j, std::int64_t count,
+                    std::vector<std::int64_t>& accepted, std::vector<std::int64_t>& before) const;
+
   double tau_ = 0.0;
   double lead_ = 0.0;
   mutable std::size_t timed_ = 0;

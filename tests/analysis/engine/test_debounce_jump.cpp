@@ -165,3 +165,38 @@ TEST(DebounceJump, AScoreCountsTheAcceptedPulsesWithoutListingThem) {
     EXPECT_EQ(counted.back() + 1 - base, static_cast<std::int64_t>(listed.size()));
   }
 }
+
+TEST(DebounceJump, AWalkWhoseSpeedStaysInOneClassTimesOnlyTheFirstPulses) {
+  // Without ref_rpm every score of the debounce's cold starts walks a straight line, on which the
+  // accepted pulses after the first are every m-th (m = ceil(dead time / spacing), the same in
+  // every sample when the spacing stays clear of the dead time's class bounds): the walk then needs
+  // to time only the pulses up to the first accepted one, not a few in every sample (issue 13).
+  // 200 samples at 360 pulses a sample (6000 rpm, P 36), the speed within 2 % from sample to sample
+  // and straight, a dead time of 2.5 spacings (every third pulse) and of 0.5 (every pulse).
+  const std::vector<double> offsets(36, 0.0);
+  for (double wobble : {0.0, 0.02}) {
+    const Log l = trajectory(200, 360.0, wobble, 11);
+    fx::EdgeFilterContext c{l.t.size(), l.t.data(), l.u.data(), l.start.data(), fx::PulseGeometry{&offsets, 36}};
+    for (double k : {0.5, 2.5, 5.5}) {
+      for (bool countsOnly : {false, true}) {
+        SCOPED_TRACE(::testing::Message()
+                     << "wobble " << wobble << ", tau " << k << " spacings, countsOnly " << countsOnly);
+        const double tau = k * 0.1 / 360.0;
+        const fx::DeadTimeFilter f(tau, 0.5 * tau);
+        c.countsOnly = countsOnly;
+        std::vector<std::int64_t> accepted, before;
+        std::int64_t base = -1;
+        ASSERT_TRUE(f.accept(c, accepted, before, base));
+        const Walked w = everyPulse(c, tau, 0.5 * tau);
+        EXPECT_EQ(base, w.base);
+        EXPECT_EQ(before, w.before);
+        if (!countsOnly) {
+          EXPECT_EQ(accepted, w.accepted);
+        }
+        // the pulses up to the first accepted one (within the dead time and the lead: a few
+        // spacings), not a few per sample (the jump timed 2 to 8 in each of the 200)
+        EXPECT_LE(f.timed(), 16U);
+      }
+    }
+  }
+}
