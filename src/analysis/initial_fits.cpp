@@ -11,6 +11,7 @@
 #include "emission.hpp"
 #include "engine_impl.hpp"
 #include "fit_threads.hpp"
+#include "forward_thresholds.hpp"
 #include "rwtacho/numeric/fft.hpp"
 
 namespace rwtacho::analysis {
@@ -24,6 +25,16 @@ constexpr std::size_t kReferenceScanBoundaries = 8192;
 std::atomic<std::size_t> gRankScores{0};
 std::atomic<std::size_t> gRankScoresStopped{0};
 std::atomic<bool> gRankEarlyStop{true};
+// the ranking's scores that ran on the whole short block (the others were ruled out by the bound
+// from their first kRankPrefixSamples samples: rankLinePrefixBound())
+std::atomic<std::size_t> gRankFullScores{0};
+// the ranking first runs a score's forward pass on the first 16, then 32 samples of the short block,
+// and runs it on the whole block only when the bound from those cannot rule it out. A sample
+// nothing explains costs the pass only the log of the slip floor (about 7 nats): 8 samples could
+// not rule out a line against the 48th best of 64 samples (-78 nats on the test's jitter log)
+constexpr std::size_t kRankPrefixSamples[] = {16, 32};
+// the prefix bound's margin over the rounding of the sums (relative, as the forward pass's own)
+constexpr double kRankPrefixMargin = 1e-9;
 // a scan this short is not split in two halves (the copy of the engine's state and the hand-over
 // would cost more than the half)
 constexpr std::size_t kSplitScanBoundaries = 256;
@@ -48,6 +59,79 @@ Emission layLine(Engine::Impl& m, const std::vector<std::unique_ptr<effects::Mod
   deriveFromTrajectory(m, obs, g, u, speed);
   prepareSlips(m);
   return Emission{&m, g, &u, &speed, kStructureEmissionFloor};
+}
+
+/// The most sample s of m can add to a forward pass's log-likelihood, for every s: the log of the
+/// sum of its logged count's transition row (the previous states sum to 1 and no emission
+/// probability exceeds 1), at least that of the forward pass's floor of a sample nothing explains
+/// (kMinSum); restAfter[s] = the sum of these over samples s.. (restAfter has one entry more).
+std::vector<double> restAfterSamples(Engine::Impl& m, double slipFloor) {
+  const int tw = 2 * m.deltaHalf + 1;
+  const bool uniform = m.slots.slips.empty();
+  const double* t0 = uniform ? slipPmf(m, 0, slipFloor) : nullptr;
+  std::vector<double> scratch(static_cast<std::size_t>(tw), 0.0);
+  std::vector<double> rest(m.nSamples + 1, 0.0);
+  for (std::size_t s = m.nSamples; s-- > 0;) {
+    const double* trans = transitions(m, m.countsEff[s], uniform, t0, slipFloor, scratch);
+    double sum = 0.0;
+    for (int d = 0; d < tw; ++d) {
+      sum += trans[d];
+    }
+    rest[s] = rest[s + 1] + std::max(std::log(sum), std::log(kMinSum));
+  }
+  return rest;
+}
+
+/// An upper bound on the forward pass's log-likelihood of the line (u0, nuPerSec) on all of m's
+/// boundaries, from a pass on the first prefixB only: the log-likelihood of the samples at
+/// boundaries before the last of them (each computed as the whole pass computes it: the pass is
+/// causal, and a boundary's emission reads the trajectory and the speed at that boundary, the
+/// speed from its neighbours, which the prefix holds but for the last boundary), plus restAfter
+/// of the samples after. Only for an emission of the engine's own (no edge filter, no counter, no
+/// slip channel by pulse): rankPrefixUsable().
+double rankLinePrefixBound(Engine::Impl& m, const std::vector<std::unique_ptr<effects::ModelTerm>>& terms,
+                           const Observations& obs, const std::vector<double>& offsets, double u0, double nuPerSec,
+                           std::vector<double>& u, std::vector<double>& speed, double slipFloor, std::size_t prefixB,
+                           const std::vector<double>& restAfter) {
+  const std::size_t all = m.nBoundaries;
+  m.nBoundaries = prefixB;
+  const Emission em = layLine(m, terms, obs, offsets, u0, nuPerSec, u, speed);
+  std::size_t samples = 0;
+  std::size_t counted = 0;  // the samples at boundaries before the prefix's last
+  for (std::size_t b = 0; b < prefixB; ++b) {
+    if (m.isReset[b] == 0) {
+      ++samples;
+      counted += b + 1 < prefixB ? 1U : 0U;
+    }
+  }
+  std::vector<double> nll(samples, 0.0);
+  ForwardOut fo;
+  fo.nll = &nll;
+  runForward(m, em, slipFloor, fo);
+  m.nBoundaries = all;
+  double ll = 0.0;
+  for (std::size_t s = 0; s < counted; ++s) {
+    ll += -nll[s];
+  }
+  return ll + restAfter[counted];
+}
+
+/// Whether rankLinePrefixBound() holds for m's model (its slots as the last line laid them).
+bool rankPrefixUsable(const Engine::Impl& m) {
+  return m.slots.edgeFilter == nullptr && m.slots.counter == nullptr && !m.pulseSlips.active();
+}
+
+/// The boundaries of the prefix that holds `want` samples before its last boundary (0: the block
+/// is too short for that prefix to save anything).
+std::size_t rankPrefixBoundaries(const Engine::Impl& m, std::size_t want) {
+  std::size_t samples = 0;
+  for (std::size_t b = 0; b < m.nBoundaries; ++b) {
+    if (samples == want) {
+      return 3 * (b + 1) <= 2 * m.nBoundaries ? b + 1 : 0;
+    }
+    samples += m.isReset[b] == 0 ? 1U : 0U;
+  }
+  return 0;
 }
 
 }  // namespace
@@ -98,6 +182,7 @@ std::size_t referenceScanHalvesElsewhere() { return gScanHalvesElsewhere.load();
 
 std::size_t progressiveRankScores() { return gRankScores.load(); }
 std::size_t progressiveRankScoresStopped() { return gRankScoresStopped.load(); }
+std::size_t progressiveRankFullScores() { return gRankFullScores.load(); }
 void setProgressiveRankEarlyStop(bool on) { gRankEarlyStop.store(on); }
 
 void Engine::referenceStart() {
@@ -285,7 +370,9 @@ double Engine::scoreTrajectory(double u0, double nuPerSec) {
   m.edgeCountsOnly = false;
   // in a scan, a trajectory the forward pass reads the same as one scored before has its score
   // (exact: with sharp boundaries the pass reads only the predicted indices and the counts)
-  std::vector<std::int64_t> key;
+  // (the key is built in a buffer kept by the thread, copied only into the memo: issue 13, a key
+  // of 65 entries grown one by one was a fifth of the edge jitter's block fit at 180 pulses a sample)
+  thread_local std::vector<std::int64_t> key;
   const bool memo = m.scoreMemo != nullptr && em.sharp();
   if (memo) {
     phaseKey(m, em, key);
@@ -298,7 +385,7 @@ double Engine::scoreTrajectory(double u0, double nuPerSec) {
   fo.abandonBelow = m.scoreAbandonBelow;
   runForward(m, em, opt_.slipFloor, fo);
   if (memo) {
-    m.scoreMemo->emplace(std::move(key), fo.logLik);
+    m.scoreMemo->emplace(key, fo.logLik);
   }
   return fo.logLik;
 }
@@ -485,13 +572,46 @@ void Engine::progressiveStart() {
       });
       std::vector<double> score(cands.size(), kNegInf);
       std::priority_queue<double, std::vector<double>, std::greater<double>> keptScores;
+      // A score is first bounded from its first kRankPrefixSamples samples (rankLinePrefixBound():
+      // their log-likelihood, exact, plus the most each later sample can add), and a line whose
+      // bound is below the kKeep-th best so far scores -inf without the pass on the whole block
+      // (issue 13: the whole block's line, its emission and the forward pass's own bounds cost 64
+      // boundaries for a pass that stops after a few). Exact for the same reason as the early stop:
+      // the bound is at least the line's likelihood, so a line ruled out has kKeep strictly better
+      // ones before it and is not kept; a kept line is never ruled out and keeps its exact score.
+      Impl& sm = *shortSub->impl_;
+      (void)layLine(sm, shortSub->terms_, shortSub->obs_, shortSub->offsets_, 0.125, cands[order.front()] / m.ts,
+                    shortSub->u_, shortSub->speed_);
+      std::vector<std::size_t> prefixes;  // the prefixes' boundaries, shortest first
+      for (const std::size_t want : kRankPrefixSamples) {
+        const std::size_t pb = rankPrefixUsable(sm) ? rankPrefixBoundaries(sm, want) : 0;
+        if (pb > 0) {
+          prefixes.push_back(pb);
+        }
+      }
+      const std::vector<double> restAfter =
+          prefixes.empty() ? std::vector<double>{} : restAfterSamples(sm, shortSub->opt_.slipFloor);
       for (const std::size_t k : order) {
         double best = kNegInf;
         const double bound = keptScores.size() < kKeep ? kNegInf : keptScores.top();
-        shortSub->impl_->scoreAbandonBelow = gRankEarlyStop.load() ? bound : kNegInf;
+        const bool earlyStop = gRankEarlyStop.load();
+        shortSub->impl_->scoreAbandonBelow = earlyStop ? bound : kNegInf;
         for (int i = 0; i < 4; ++i) {
-          const double ll = shortSub->scoreTrajectory(i / 4.0 + 0.125, cands[k] / m.ts);
+          const double ph = i / 4.0 + 0.125;
           gRankScores.fetch_add(1);
+          bool ruledOut = false;
+          for (std::size_t p = 0; p < prefixes.size() && earlyStop && bound > kNegInf && !ruledOut; ++p) {
+            const double most =
+                rankLinePrefixBound(sm, shortSub->terms_, shortSub->obs_, shortSub->offsets_, ph, cands[k] / m.ts,
+                                    shortSub->u_, shortSub->speed_, shortSub->opt_.slipFloor, prefixes[p], restAfter);
+            ruledOut = most + kRankPrefixMargin * (1.0 + std::fabs(bound)) < bound;
+          }
+          if (ruledOut) {
+            gRankScoresStopped.fetch_add(1);
+            continue;  // its likelihood is below the bound: -inf, as a stopped pass
+          }
+          gRankFullScores.fetch_add(1);
+          const double ll = shortSub->scoreTrajectory(ph, cands[k] / m.ts);
           if (ll == kNegInf && shortSub->impl_->scoreAbandonBelow > kNegInf) {
             gRankScoresStopped.fetch_add(1);
           }

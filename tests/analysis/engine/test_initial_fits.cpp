@@ -7,8 +7,10 @@
 
 #include "engine_fixture.hpp"
 #include "rwtacho/analysis/engine.hpp"
+#include "rwtacho/effects/params.hpp"
 
 namespace an = rwtacho::analysis;
+namespace fx = rwtacho::effects;
 
 namespace {
 
@@ -149,4 +151,65 @@ TEST(InitialFits, TheRankingOfSpectralSpeedsStopsHopelessScoresAndKeepsTheSameSt
   EXPECT_EQ(early.u, full.u);
   EXPECT_EQ(early.ll, full.ll);
   EXPECT_GT(full.ll, -1.0 * 600);  // the speed was found (a wrong one: several nats per sample)
+}
+
+TEST(InitialFits, TheRankingRulesOutHopelessLinesFromTheirFirstSamplesAndKeepsTheSameStart) {
+  // An edge-jitter log without a reference at 45.37 pulses a sample (P = 18, 1512 rpm), each
+  // pulse's time off by a normal of 0.3 spacings, the jitter in the model at that size: the
+  // ranking of the spectral speeds scores each line under the jitter's emission. A line is first
+  // run on its first samples; one whose bound from them (their likelihood plus the most each later
+  // sample can add) is below the 48th best so far is ruled out without the pass on the whole
+  // short block. The fit is the one of the ranking that runs every score in full, bit for bit, and
+  // far fewer scores run on the whole block (before this bound every score did).
+  const double x = 45.37;
+  const double sd = 0.3;  // spacings
+  const std::size_t n = 600;
+  std::mt19937 rng(5);
+  std::normal_distribution<double> z(0.0, 1.0);
+  std::vector<std::int64_t> counts(n, 0);
+  const double u0 = 0.41;
+  for (auto j = static_cast<std::int64_t>(u0) - 10; j < static_cast<std::int64_t>(u0 + x * n) + 10; ++j) {
+    const double at = static_cast<double>(j) + sd * z(rng);  // where pulse j passes, in pulses
+    const double s = std::ceil((at - u0) / x);               // the sample whose interval holds it
+    if (s >= 1.0 && s <= static_cast<double>(n)) {
+      ++counts[static_cast<std::size_t>(s) - 1];
+    }
+  }
+  an::Observations o;
+  o.pulsesPerRev = 18;
+  o.tsSec = 0.1;
+  o.counts = counts;
+  for (std::size_t i = 1; i <= n; ++i) {
+    o.t.push_back(0.1 * static_cast<double>(i));
+  }
+  struct Fit {
+    std::vector<double> u;
+    double ll;
+    std::size_t scores, full;
+  };
+  auto fit = [&](bool earlyStop) {
+    an::setProgressiveRankEarlyStop(earlyStop);
+    const std::size_t s0 = an::progressiveRankScores();
+    const std::size_t f0 = an::progressiveRankFullScores();
+    an::Engine e(o);
+    std::vector<std::unique_ptr<fx::ModelTerm>> terms;
+    terms.push_back(an::makeTerm("edge_jitter"));
+    fx::Params sigma;
+    sigma.set("sigma", std::to_string(sd / (x / 0.1)));
+    EXPECT_EQ(terms.back()->setFixed(sigma), "");
+    e.setTerms(std::move(terms));
+    e.fitAll();
+    an::setProgressiveRankEarlyStop(true);
+    return Fit{e.trajectory(), e.logLikelihood(), an::progressiveRankScores() - s0,
+               an::progressiveRankFullScores() - f0};
+  };
+  const Fit full = fit(false);
+  const Fit early = fit(true);
+  ASSERT_GT(full.scores, 4U * 48U);  // the ranking ran (more candidates than it keeps)
+  EXPECT_EQ(full.full, full.scores);
+  EXPECT_EQ(early.scores, full.scores);
+  EXPECT_LT(early.full, early.scores / 4) << early.full << " of " << early.scores << " on the whole block";
+  EXPECT_EQ(early.u, full.u);
+  EXPECT_EQ(early.ll, full.ll);
+  EXPECT_GT(full.ll, -2.0 * static_cast<double>(n));  // the speed was found
 }
