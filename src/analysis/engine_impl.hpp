@@ -170,8 +170,8 @@ std::size_t referenceScanHalvesElsewhere();
 /// those that stopped early, since the program started (for tests).
 std::size_t progressiveRankScores();
 std::size_t progressiveRankScoresStopped();
-/// Of those scores, the ones that ran the forward pass on the whole short block (the others were
-/// ruled out by the bound from their first samples), since the program started (for tests).
+/// Of those scores, the ones the bound from their first samples did not rule out (each then scored
+/// on the whole short block, or read from the memo), since the program started (for tests).
 std::size_t progressiveRankFullScores();
 /// Whether that ranking may stop a score early (default on; off: every score in full, for the
 /// tests that check the early stop changes nothing).

@@ -25,8 +25,8 @@ constexpr std::size_t kReferenceScanBoundaries = 8192;
 std::atomic<std::size_t> gRankScores{0};
 std::atomic<std::size_t> gRankScoresStopped{0};
 std::atomic<bool> gRankEarlyStop{true};
-// the ranking's scores that ran on the whole short block (the others were ruled out by the bound
-// from their first kRankPrefixSamples samples: rankLinePrefixBound())
+// the ranking's scores that the bound from their first samples did not rule out (rankLinePrefixBound()):
+// scored on the whole short block, or read from the memo
 std::atomic<std::size_t> gRankFullScores{0};
 // the ranking first runs a score's forward pass on the first 16, then 32 samples of the short block,
 // and runs it on the whole block only when the bound from those cannot rule it out. A sample
