@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cstdlib>
+#include <cstring>
 
 namespace rwtacho::analysis {
 
@@ -237,6 +238,46 @@ void PulseSlips::channels(const SlipStepSample& s, std::int64_t firstPulse, std:
   }
 }
 
+void PulseSlips::list(int i, double p, Row& r) {
+  ++denseValues_;
+  if (p > kNegligibleSlip) {
+    r.nz.push_back(i + h_);
+    r.v.push_back(p);
+  }
+}
+
+void PulseSlips::listWritten(int first, int last, double keep, Row& r) {
+  // rowBuf_'s slips first..last, none of the floor's: most are 0 (a latch row has a few slips
+  // with weight in 2H + 1), so four at a time are tested for a bit set (+0 is all zero bits; a
+  // group with one set, a -0 too, is tested slip by slip as before: the same slips listed)
+  double* const row = rowBuf_.data() + h_;
+  int i = first;
+  for (; i + 3 <= last; i += 4) {
+    std::uint64_t w[4];
+    std::memcpy(w, row + i, sizeof w);
+    ++zeroTests_;
+    if ((w[0] | w[1] | w[2] | w[3]) == 0) {
+      continue;
+    }
+    for (int k = i; k < i + 4; ++k) {
+      listOne(k, keep, r);
+    }
+  }
+  for (; i <= last; ++i) {
+    ++zeroTests_;
+    listOne(i, keep, r);
+  }
+}
+
+void PulseSlips::listOne(int i, double keep, Row& r) {
+  double& x = rowBuf_[static_cast<std::size_t>(i + h_)];
+  if (x == 0.0) {
+    return;
+  }
+  list(i, floored(keep, x, false, 0.0), r);
+  x = 0.0;
+}
+
 void PulseSlips::fillRow(const SlipStepSample& s, std::int64_t firstPulse, std::int64_t truePulses, double slipFloor,
                          Row& r) {
   const int h = h_;
@@ -248,21 +289,20 @@ void PulseSlips::fillRow(const SlipStepSample& s, std::int64_t firstPulse, std::
   r.v.clear();
   ++densePasses_;
   // outside the floor's slips a 0 stays 0 (keep * 0 + 0), below kNegligibleSlip: only the
-  // channels' non-zero entries and the floor's are floored and listed
-  for (int i = -h; i <= h; ++i) {
+  // channels' non-zero entries and the floor's are floored and listed, in the order of the slips:
+  // those below the floor's, the floor's (and no slip), those above
+  const int fs = std::min(floorSlips_, h);
+  listWritten(-h, -fs - 1, keep, r);
+  for (int i = -fs; i <= fs; ++i) {
     double& x = rowBuf_[static_cast<std::size_t>(i + h)];
     const bool floorSlip = isFloorSlip(i);
     if (x == 0.0 && !floorSlip) {
       continue;
     }
-    ++denseValues_;
-    const double p = floored(keep, x, floorSlip, slipFloor);
+    list(i, floored(keep, x, floorSlip, slipFloor), r);
     x = 0.0;
-    if (p > kNegligibleSlip) {
-      r.nz.push_back(i + h);
-      r.v.push_back(p);
-    }
   }
+  listWritten(fs + 1, h, keep, r);
   r.gen = gen_;
   ++rowsFilled_;
   valuesKept_ += r.v.size();

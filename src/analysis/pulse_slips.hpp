@@ -54,6 +54,9 @@ class PulseSlips {
   /// searches they ran for the active states each slip takes into the window.
   std::size_t sharedSlips() const { return sharedSlips_; }
   std::size_t tapSearches() const { return tapSearches_; }
+  /// The tests fillRow() ran on the dense row's slips outside the floor's for where the channels
+  /// wrote, since resetWork(): one per slip, or one per four slips that are all 0.
+  std::size_t zeroTests() const { return zeroTests_; }
   /// The pmfs of channels of scope Count the tables computed since resetWork() (countPmf()).
   std::size_t countPmfsComputed() const { return countPmfsComputed_; }
   void resetWork() {
@@ -68,6 +71,7 @@ class PulseSlips {
     tapSearches_ = 0;
     sharedSlips_ = 0;
     countPmfsComputed_ = 0;
+    zeroTests_ = 0;
   }
   /// The class of sample s's rows when every state reads the same pmf row for a true count (no
   /// channel of scope Pulse, a cacheable history class): pmfRow(s, any firstPulse, m) is then the
@@ -151,6 +155,12 @@ class PulseSlips {
   /// compute()'s row as its slips above kNegligibleSlip, in one loop over the dense row (the
   /// floor, the listing, and the clearing of rowBuf_ for the next row).
   void fillRow(const SlipStepSample& s, std::int64_t firstPulse, std::int64_t truePulses, double slipFloor, Row& r);
+  /// fillRow()'s listing: slip i of floored value p (its index and value when above
+  /// kNegligibleSlip); rowBuf_'s slips first..last outside the floor's, where the channels wrote
+  /// (listOne(): one slip, cleared after), their zeros passed over four at a time.
+  void list(int i, double p, Row& r);
+  void listWritten(int first, int last, double keep, Row& r);
+  void listOne(int i, double keep, Row& r);
   /// The sample's class for the caches: 0 when every channel has scope Count or Pulse, the Sample
   /// channels' historyClass combined, or -1 when one of them is not cacheable.
   int classOf(const SlipStepSample& s) const;
@@ -222,6 +232,7 @@ class PulseSlips {
   std::size_t tapSearches_ = 0;
   std::size_t sharedSlips_ = 0;
   std::size_t countPmfsComputed_ = 0;
+  std::size_t zeroTests_ = 0;
   std::vector<std::vector<CountPmf>> countPmfs_;  ///< by channel (of scope Count), then true pulses
   CountPmf countOut_;                             ///< countPmf() beyond kMaxCountPmfs true pulses
 };

@@ -460,6 +460,18 @@ TEST(PulseForward, LatchTableRowFloorsOnlyTheSlipsThatAreNotZero) {
   std::cout << "tables: " << c.perRow << " values floored per row of " << c.width << " slips\n";
 }
 
+TEST(PulseForward, LatchTableRowPassesOverItsZerosFourAtATime) {
+  // fillRow() tested each of a row's 2H + 1 slips for where the channels wrote (bce8e83: 1 446 tests
+  // a row at 360 pulses per sample, the slips outside the floor's; 16 % of the CPU time of the
+  // grid's freezing_latch_P36_6000rpm.csv), although a latch row has a few: four slips at a time
+  // are tested for a bit set, and only a group with one is tested slip by slip. The rows are the
+  // same (PulseForward.LatchAt*EqualsTheDenseAlgorithm)
+  const RowCost c = countedRows(&an::PulseSlips::pmfRowsComputed, &an::PulseSlips::zeroTests);
+  ASSERT_GT(c.rows, 0.0);
+  EXPECT_LT(c.perRow, 0.35 * c.width) << c.perRow << " tests per row of " << c.width << " slips";
+  std::cout << "tables: " << c.perRow << " zero tests per row of " << c.width << " slips\n";
+}
+
 TEST(PulseForward, LatchStepFindsTheStatesASlipTakesIntoTheWindowWithoutSearching) {
   // a step with a shared row finds, for each of its slips, the run of active states it takes into
   // the window; the run is every active state unless the slip carries the cluster across an edge
