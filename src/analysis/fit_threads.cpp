@@ -36,6 +36,7 @@ thread_local Pool* tPool = nullptr;  // the runJobs() this thread works for
 thread_local std::size_t tJob = 0;   // the job this thread runs (or the job of the half it runs)
 thread_local double tHelped = 0.0;   // seconds this thread spent on other jobs' halves in its job
 std::atomic<std::size_t> gElsewhere{0};
+std::atomic<std::size_t> gOffered{0};
 
 double since(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
@@ -144,6 +145,7 @@ void runBeside(const std::function<void()>& here, const std::function<void()>& b
     beside();
     return;
   }
+  gOffered.fetch_add(1);
   Half mine;
   mine.run = &beside;
   mine.job = tJob;
@@ -169,5 +171,7 @@ void runBeside(const std::function<void()>& here, const std::function<void()>& b
 }
 
 std::size_t halvesRunElsewhere() { return gElsewhere.load(); }
+
+std::size_t halvesOffered() { return gOffered.load(); }
 
 }  // namespace rwtacho::analysis

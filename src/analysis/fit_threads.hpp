@@ -35,4 +35,9 @@ void runBeside(const std::function<void()>& here, const std::function<void()>& b
 /// the program started (for tests: shows the halves ran side by side).
 std::size_t halvesRunElsewhere();
 
+/// How many halves runBeside() offered to the other threads (inside runJobs() on more than one
+/// thread), wherever they then ran, since the program started: unlike halvesRunElsewhere(), a
+/// count that does not depend on how the threads were scheduled (for tests).
+std::size_t halvesOffered();
+
 }  // namespace rwtacho::analysis

@@ -268,16 +268,30 @@ TEST(Analyze, TheReferencePhaseScanTwoPassesAtATimeGivesTheSerialResult) {
 // Issue 13: on the 20 000-sample freezing_latch_P36_6000rpm.csv the latch's refit on the whole log
 // ran its scalar fit (fitScalarLog: 8 grid points, 12 golden steps, 2 for the curvature, each a
 // forward pass of the whole log) one pass after another. The passes that wait for none of the
-// others (the grid's second half, the golden search's first two, the curvature's two) now run on
-// a fork beside the others when a fit thread is free (fitScalarLogBeside); the result must be the
-// one thread's, bit for bit. On main no half but the reference phase scans' is handed over here.
+// others (the grid's, the golden search's first two, the curvature's two) now go in pairs, the
+// second on a fork, offered to a free fit thread (fitScalarLogBeside): three halves offered per fit
+// besides what its two structure refits offer (main 13651da: none; counted as offered, not as run
+// elsewhere, which depends on the scheduling). The result must be the one thread's, bit for bit.
 TEST(Analyze, TheLatchsScalarFitTwoPassesAtATimeGivesTheSerialResult) {
   const an::Observations o = latchLog(600);
-  const std::size_t before = an::halvesRunElsewhere();
-  const std::size_t scansBefore = an::referenceScanHalvesElsewhere();
+  auto e = engineWith(o, {"freezing_latch"});
+  std::size_t refitOffers = 0;
+  std::size_t fitOffers = 0;
+  an::runJobs(
+      1, 2,
+      [&](std::size_t) {
+        e->fitAll();
+        const std::size_t r0 = an::halvesOffered();
+        e->refitStructure();
+        refitOffers = an::halvesOffered() - r0;
+        const std::size_t f0 = an::halvesOffered();
+        e->terms()[0]->fit(*e);
+        fitOffers = an::halvesOffered() - f0;
+      },
+      [](std::size_t, double) {});
+  EXPECT_EQ(fitOffers, 2 * refitOffers + 3)
+      << "the latch's fit offered " << fitOffers << " halves, a structure refit " << refitOffers;
   const Fitted two = fitModel(o, {"freezing_latch"}, 2);
-  EXPECT_GT(an::halvesRunElsewhere() - before, an::referenceScanHalvesElsewhere() - scansBefore)
-      << "no pass of the latch's fit ran on the free thread";
   const Fitted one = fitModel(o, {"freezing_latch"}, 1);
   expectSame(one, two);
   ASSERT_FALSE(one.params.empty());
