@@ -154,30 +154,15 @@ inline double fitScalarLogBeside(FitContext& ctx, ModelTerm& self, const std::fu
     }
   }
   // numeric::goldenMaximize over best +- one step, its first two points together
-  constexpr double kInvPhi = 0.6180339887498949;
-  double a = std::max(a0, best.x - step);
-  double b = std::min(b0, best.x + step);
-  double c = b - kInvPhi * (b - a);
-  double d = a + kInvPhi * (b - a);
+  const double a = std::max(a0, best.x - step);
+  const double b = std::min(b0, best.x + step);
+  double c = 0.0;
+  double d = 0.0;
+  numeric::goldenFirstPoints(a, b, c, d);
   double fc = 0.0;
   double fd = 0.0;
   both(std::pow(10.0, c), std::pow(10.0, d), fc, fd);
-  for (int i = 0; i < golden; ++i) {
-    if (fc >= fd) {
-      b = d;
-      d = c;
-      fd = fc;
-      c = b - kInvPhi * (b - a);
-      fc = f(c);
-    } else {
-      a = c;
-      c = d;
-      fc = fd;
-      d = a + kInvPhi * (b - a);
-      fd = f(d);
-    }
-  }
-  const numeric::Maximum g = fc >= fd ? numeric::Maximum{c, fc} : numeric::Maximum{d, fd};
+  const numeric::Maximum g = numeric::goldenMaximizeFrom(f, a, b, fc, fd, golden);
   if (g.value > best.value) {
     best = g;
   }

@@ -5,14 +5,33 @@
 
 namespace rwtacho::numeric {
 
+namespace {
+constexpr double kInvPhi = 0.6180339887498949;
+}  // namespace
+
+void goldenFirstPoints(double lo, double hi, double& c, double& d) {
+  c = hi - kInvPhi * (hi - lo);
+  d = lo + kInvPhi * (hi - lo);
+}
+
 Maximum goldenMaximize(const std::function<double(double)>& f, double lo, double hi, int iterations) {
-  constexpr double kInvPhi = 0.6180339887498949;
+  double c = 0.0;
+  double d = 0.0;
+  goldenFirstPoints(lo, hi, c, d);
+  const double fc = f(c);
+  const double fd = f(d);
+  return goldenMaximizeFrom(f, lo, hi, fc, fd, iterations);
+}
+
+Maximum goldenMaximizeFrom(const std::function<double(double)>& f, double lo, double hi, double fc0, double fd0,
+                           int iterations) {
   double a = lo;
   double b = hi;
-  double c = b - kInvPhi * (b - a);
-  double d = a + kInvPhi * (b - a);
-  double fc = f(c);
-  double fd = f(d);
+  double c = 0.0;
+  double d = 0.0;
+  goldenFirstPoints(lo, hi, c, d);
+  double fc = fc0;
+  double fd = fd0;
   for (int i = 0; i < iterations; ++i) {
     if (fc >= fd) {
       b = d;
