@@ -579,12 +579,18 @@ void Engine::progressiveStart() {
       // boundaries for a pass that stops after a few). Exact for the same reason as the early stop:
       // the bound is at least the line's likelihood, so a line ruled out has kKeep strictly better
       // ones before it and is not kept; a kept line is never ruled out and keeps its exact score.
+      // Not where the memo serves the scores (a sharp emission): there a line read the same as one
+      // scored before costs a lookup, the pass's own early stop cuts the rest, and the prefix passes,
+      // which the memo does not see, only add to it (the sharp candidates' block fits took twice as
+      // long with them: test InitialFits.TheRankingLeavesASharpModelsScoresToTheMemo).
       Impl& sm = *shortSub->impl_;
-      (void)layLine(sm, shortSub->terms_, shortSub->obs_, shortSub->offsets_, 0.125, cands[order.front()] / m.ts,
-                    shortSub->u_, shortSub->speed_);
+      const bool sharpLine = layLine(sm, shortSub->terms_, shortSub->obs_, shortSub->offsets_, 0.125,
+                                     cands[order.front()] / m.ts, shortSub->u_, shortSub->speed_)
+                                 .sharp();
+      const bool memoServes = sm.scoreMemo != nullptr && sharpLine;
       std::vector<std::size_t> prefixes;  // the prefixes' boundaries, shortest first
       for (const std::size_t want : kRankPrefixSamples) {
-        const std::size_t pb = rankPrefixUsable(sm) ? rankPrefixBoundaries(sm, want) : 0;
+        const std::size_t pb = !memoServes && rankPrefixUsable(sm) ? rankPrefixBoundaries(sm, want) : 0;
         if (pb > 0) {
           prefixes.push_back(pb);
         }

@@ -153,6 +153,37 @@ TEST(InitialFits, TheRankingOfSpectralSpeedsStopsHopelessScoresAndKeepsTheSameSt
   EXPECT_GT(full.ll, -1.0 * 600);  // the speed was found (a wrong one: several nats per sample)
 }
 
+TEST(InitialFits, TheRankingLeavesASharpModelsScoresToTheMemo) {
+  // The same speed without jitter (P = 18, 45.37 pulses a sample, no reference) and the base model:
+  // the emission is sharp, so the ranking's scores are served by the memo of trajectories read the
+  // same, and the forward pass's own early stop cuts the rest. A bound from the first samples would
+  // run a pass the memo does not see before each lookup (issue 13: the sharp candidates' block fits
+  // took twice as long with it), so here every score goes to the memo and the pass.
+  const double x = 45.37;
+  const std::size_t n = 600;
+  std::vector<std::int64_t> counts(n, 0);
+  const double u0 = 0.41;
+  for (std::size_t s = 1; s <= n; ++s) {
+    counts[s - 1] = static_cast<std::int64_t>(std::floor(u0 + x * static_cast<double>(s))) -
+                    static_cast<std::int64_t>(std::floor(u0 + x * static_cast<double>(s - 1)));
+  }
+  an::Observations o;
+  o.pulsesPerRev = 18;
+  o.tsSec = 0.1;
+  o.counts = counts;
+  for (std::size_t i = 1; i <= n; ++i) {
+    o.t.push_back(0.1 * static_cast<double>(i));
+  }
+  const std::size_t s0 = an::progressiveRankScores();
+  const std::size_t f0 = an::progressiveRankFullScores();
+  an::Engine e(o);
+  e.fitAll();
+  const std::size_t scores = an::progressiveRankScores() - s0;
+  ASSERT_GT(scores, 4U * 48U);  // the ranking ran (more candidates than it keeps)
+  EXPECT_EQ(an::progressiveRankFullScores() - f0, scores) << "scores ruled out before the memo was asked";
+  EXPECT_GT(e.logLikelihood(), -0.1 * static_cast<double>(n));  // the speed was found
+}
+
 TEST(InitialFits, TheRankingRulesOutHopelessLinesFromTheirFirstSamplesAndKeepsTheSameStart) {
   // An edge-jitter log without a reference at 45.37 pulses a sample (P = 18, 1512 rpm), each
   // pulse's time off by a normal of 0.3 spacings, the jitter in the model at that size: the
