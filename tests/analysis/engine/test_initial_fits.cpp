@@ -3,6 +3,7 @@
 #include <cmath>
 #include <gtest/gtest.h>
 #include <random>
+#include <utility>
 #include <vector>
 
 #include "engine_fixture.hpp"
@@ -22,6 +23,18 @@ std::vector<std::int64_t> idealCounts(double u0, double x, std::size_t n) {
                                           std::floor(u0 + x * static_cast<double>(i - 1))));
   }
   return c;
+}
+
+/// A log of these counts without a reference: P pulses a revolution, one sample every 0.1 s.
+an::Observations noReferenceLog(int pulsesPerRev, std::vector<std::int64_t> counts) {
+  an::Observations o;
+  o.pulsesPerRev = pulsesPerRev;
+  o.tsSec = 0.1;
+  o.counts = std::move(counts);
+  for (std::size_t n = 1; n <= o.counts.size(); ++n) {
+    o.t.push_back(0.1 * static_cast<double>(n));
+  }
+  return o;
 }
 
 }  // namespace
@@ -118,15 +131,10 @@ TEST(InitialFits, TheRankingOfSpectralSpeedsStopsHopelessScoresAndKeepsTheSameSt
   // start ranks thousands of spectral speeds on the first 64 samples and keeps the 48 best. A
   // score that cannot end above the 48th best so far stops early; the fit is the one of the
   // ranking that runs every score in full, bit for bit (on the old ranking no score stopped)
-  an::Observations o;
-  o.pulsesPerRev = 36;
-  o.tsSec = 0.1;
-  o.counts = idealCounts(0.37, 61.37, 600);
-  o.counts[100] -= 1;
-  o.counts[317] -= 1;
-  for (std::size_t n = 1; n <= o.counts.size(); ++n) {
-    o.t.push_back(0.1 * static_cast<double>(n));
-  }
+  std::vector<std::int64_t> counts = idealCounts(0.37, 61.37, 600);
+  counts[100] -= 1;
+  counts[317] -= 1;
+  const an::Observations o = noReferenceLog(36, counts);
   struct Fit {
     std::vector<double> u;
     double ll;
@@ -159,21 +167,8 @@ TEST(InitialFits, TheRankingLeavesASharpModelsScoresToTheMemo) {
   // same, and the forward pass's own early stop cuts the rest. A bound from the first samples would
   // run a pass the memo does not see before each lookup (issue 13: the sharp candidates' block fits
   // took twice as long with it), so here every score goes to the memo and the pass.
-  const double x = 45.37;
   const std::size_t n = 600;
-  std::vector<std::int64_t> counts(n, 0);
-  const double u0 = 0.41;
-  for (std::size_t s = 1; s <= n; ++s) {
-    counts[s - 1] = static_cast<std::int64_t>(std::floor(u0 + x * static_cast<double>(s))) -
-                    static_cast<std::int64_t>(std::floor(u0 + x * static_cast<double>(s - 1)));
-  }
-  an::Observations o;
-  o.pulsesPerRev = 18;
-  o.tsSec = 0.1;
-  o.counts = counts;
-  for (std::size_t i = 1; i <= n; ++i) {
-    o.t.push_back(0.1 * static_cast<double>(i));
-  }
+  const an::Observations o = noReferenceLog(18, idealCounts(0.41, 45.37, n));
   const std::size_t s0 = an::progressiveRankScores();
   const std::size_t f0 = an::progressiveRankFullScores();
   an::Engine e(o);
@@ -206,13 +201,7 @@ TEST(InitialFits, TheRankingRulesOutHopelessLinesFromTheirFirstSamplesAndKeepsTh
       ++counts[static_cast<std::size_t>(s) - 1];
     }
   }
-  an::Observations o;
-  o.pulsesPerRev = 18;
-  o.tsSec = 0.1;
-  o.counts = counts;
-  for (std::size_t i = 1; i <= n; ++i) {
-    o.t.push_back(0.1 * static_cast<double>(i));
-  }
+  const an::Observations o = noReferenceLog(18, counts);
   struct Fit {
     std::vector<double> u;
     double ll;
