@@ -11,7 +11,7 @@
 #include "emission.hpp"
 #include "engine_impl.hpp"
 #include "fit_threads.hpp"
-#include "forward_thresholds.hpp"
+#include "rank_prefix_bound.hpp"
 #include "rwtacho/numeric/fft.hpp"
 
 namespace rwtacho::analysis {
@@ -28,13 +28,6 @@ std::atomic<bool> gRankEarlyStop{true};
 // the ranking's scores that the bound from their first samples did not rule out (rankLinePrefixBound()):
 // scored on the whole short block, or read from the memo
 std::atomic<std::size_t> gRankFullScores{0};
-// the ranking first runs a score's forward pass on the first 16, then 32 samples of the short block,
-// and runs it on the whole block only when the bound from those cannot rule it out. A sample
-// nothing explains costs the pass only the log of the slip floor (about 7 nats): 8 samples could
-// not rule out a line against the 48th best of 64 samples (-78 nats on the test's jitter log)
-constexpr std::size_t kRankPrefixSamples[] = {16, 32};
-// the prefix bound's margin over the rounding of the sums (relative, as the forward pass's own)
-constexpr double kRankPrefixMargin = 1e-9;
 // a scan this short is not split in two halves (the copy of the engine's state and the hand-over
 // would cost more than the half)
 constexpr std::size_t kSplitScanBoundaries = 256;
@@ -45,94 +38,6 @@ std::atomic<std::size_t> gScanHalvesElsewhere{0};
 // the best speed's stay alive for the next, longer block; less than one parameter's BIC charge on
 // the first block (0.5 ln 256 = 2.8 nats): a difference the block cannot be said to show
 constexpr double kStartAliveNats = 2.0;
-
-// the straight trajectory u0 + nuPerSec (t - t0) laid on the boundaries, with what the forward
-// pass and Viterbi read derived from it: the emission both run on
-Emission layLine(Engine::Impl& m, const std::vector<std::unique_ptr<effects::ModelTerm>>& terms,
-                 const Observations& obs, const std::vector<double>& offsets, double u0, double nuPerSec,
-                 std::vector<double>& u, std::vector<double>& speed) {
-  rebuildSlots(terms, m.slots, m.hasRef, m.P);
-  for (std::size_t b = 0; b < m.nBoundaries; ++b) {
-    u[b] = u0 + nuPerSec * (m.tB[b] - m.tB[0]);
-  }
-  const Geometry g{&offsets, m.P};
-  deriveFromTrajectory(m, obs, g, u, speed);
-  prepareSlips(m);
-  return Emission{&m, g, &u, &speed, kStructureEmissionFloor};
-}
-
-/// The most sample s of m can add to a forward pass's log-likelihood, for every s: the log of the
-/// sum of its logged count's transition row (the previous states sum to 1 and no emission
-/// probability exceeds 1), at least that of the forward pass's floor of a sample nothing explains
-/// (kMinSum); restAfter[s] = the sum of these over samples s.. (restAfter has one entry more).
-std::vector<double> restAfterSamples(Engine::Impl& m, double slipFloor) {
-  const int tw = 2 * m.deltaHalf + 1;
-  const bool uniform = m.slots.slips.empty();
-  const double* t0 = uniform ? slipPmf(m, 0, slipFloor) : nullptr;
-  std::vector<double> scratch(static_cast<std::size_t>(tw), 0.0);
-  std::vector<double> rest(m.nSamples + 1, 0.0);
-  for (std::size_t s = m.nSamples; s-- > 0;) {
-    const double* trans = transitions(m, m.countsEff[s], uniform, t0, slipFloor, scratch);
-    double sum = 0.0;
-    for (int d = 0; d < tw; ++d) {
-      sum += trans[d];
-    }
-    rest[s] = rest[s + 1] + std::max(std::log(sum), std::log(kMinSum));
-  }
-  return rest;
-}
-
-/// An upper bound on the forward pass's log-likelihood of the line (u0, nuPerSec) on all of m's
-/// boundaries, from a pass on the first prefixB only: the log-likelihood of the samples at
-/// boundaries before the last of them (each computed as the whole pass computes it: the pass is
-/// causal, and a boundary's emission reads the trajectory and the speed at that boundary, the
-/// speed from its neighbours, which the prefix holds but for the last boundary), plus restAfter
-/// of the samples after. Only for an emission of the engine's own (no edge filter, no counter, no
-/// slip channel by pulse): rankPrefixUsable().
-double rankLinePrefixBound(Engine::Impl& m, const std::vector<std::unique_ptr<effects::ModelTerm>>& terms,
-                           const Observations& obs, const std::vector<double>& offsets, double u0, double nuPerSec,
-                           std::vector<double>& u, std::vector<double>& speed, double slipFloor, std::size_t prefixB,
-                           const std::vector<double>& restAfter) {
-  const std::size_t all = m.nBoundaries;
-  m.nBoundaries = prefixB;
-  const Emission em = layLine(m, terms, obs, offsets, u0, nuPerSec, u, speed);
-  std::size_t samples = 0;
-  std::size_t counted = 0;  // the samples at boundaries before the prefix's last
-  for (std::size_t b = 0; b < prefixB; ++b) {
-    if (m.isReset[b] == 0) {
-      ++samples;
-      counted += b + 1 < prefixB ? 1U : 0U;
-    }
-  }
-  std::vector<double> nll(samples, 0.0);
-  ForwardOut fo;
-  fo.nll = &nll;
-  runForward(m, em, slipFloor, fo);
-  m.nBoundaries = all;
-  double ll = 0.0;
-  for (std::size_t s = 0; s < counted; ++s) {
-    ll += -nll[s];
-  }
-  return ll + restAfter[counted];
-}
-
-/// Whether rankLinePrefixBound() holds for m's model (its slots as the last line laid them).
-bool rankPrefixUsable(const Engine::Impl& m) {
-  return m.slots.edgeFilter == nullptr && m.slots.counter == nullptr && !m.pulseSlips.active();
-}
-
-/// The boundaries of the prefix that holds `want` samples before its last boundary (0: the block
-/// is too short for that prefix to save anything).
-std::size_t rankPrefixBoundaries(const Engine::Impl& m, std::size_t want) {
-  std::size_t samples = 0;
-  for (std::size_t b = 0; b < m.nBoundaries; ++b) {
-    if (samples == want) {
-      return 3 * (b + 1) <= 2 * m.nBoundaries ? b + 1 : 0;
-    }
-    samples += m.isReset[b] == 0 ? 1U : 0U;
-  }
-  return 0;
-}
 
 }  // namespace
 
@@ -610,7 +515,7 @@ void Engine::progressiveStart() {
             const double most =
                 rankLinePrefixBound(sm, shortSub->terms_, shortSub->obs_, shortSub->offsets_, ph, cands[k] / m.ts,
                                     shortSub->u_, shortSub->speed_, shortSub->opt_.slipFloor, prefixes[p], restAfter);
-            ruledOut = most + kRankPrefixMargin * (1.0 + std::fabs(bound)) < bound;
+            ruledOut = rankPrefixRulesOut(most, bound);
           }
           if (ruledOut) {
             gRankScoresStopped.fetch_add(1);

@@ -20,6 +20,8 @@ add_executable(engine_parts_tests engine/test_trajectory.cpp engine/test_emissio
                engine/test_new_effect_slots.cpp engine/test_pulse_forward.cpp test_log_observations.cpp)
 target_include_directories(engine_parts_tests PRIVATE ${PROJECT_SOURCE_DIR}/src/analysis ${PROJECT_SOURCE_DIR}/src/effects)
 target_link_libraries(engine_parts_tests PRIVATE rwtacho_analysis GTest::gtest GTest::gtest_main)
+# the no-reference ranking's bound from a line's first samples (src/analysis/rank_prefix_bound.cpp)
+target_sources(engine_parts_tests PRIVATE engine/test_rank_prefix_bound.cpp)
 rwtacho_host_target(engine_parts_tests)
 # true beside fitted from the effects' traits, not their names (sim_truth.cpp, html_report.cpp)
 add_executable(true_beside_fitted_tests test_true_beside_fitted.cpp)
