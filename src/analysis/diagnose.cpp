@@ -13,6 +13,7 @@
 #include <sstream>
 #include <thread>
 
+#include "diagnosis_figures.hpp"
 #include "fit_threads.hpp"
 #include "fresh_start.hpp"
 #include "refit_evidence.hpp"
@@ -21,6 +22,7 @@
 #include "rwtacho/effects/registry.hpp"
 #include "rwtacho/model/equations.hpp"
 #include "rwtacho/numeric/fft.hpp"
+#include "screen_block.hpp"
 #include "whole_log_refits.hpp"
 
 namespace rwtacho::analysis {
@@ -69,19 +71,8 @@ std::size_t registryIndex(const std::string& name) {
 /// only: a true jitter can be this large (2 ms of edge jitter at 613 rpm, P 24, is 0.49), and the
 /// sigma alone cannot tell a true one from a stand-in.
 constexpr double kImplausibleJitterSpacings = 0.2;
-/// A model fails a log when its error exceeds its noise floor by more than this (nats per sample)
-/// or more than this fraction of the counts falls outside the predicted set.
-constexpr double kFailureExcessNats = 0.01;
-constexpr double kFailureOutsideFraction = 0.001;
 /// The claim checks leave out this many worst samples (glitches are not a pattern).
 constexpr std::size_t kClaimCheckLeftOut = 10;
-
-double bic(const Evaluation& ev, int dof, std::size_t n) {
-  return 2.0 * ev.meanNll * static_cast<double>(n) + dof * std::log(static_cast<double>(std::max<std::size_t>(n, 2)));
-}
-
-// Excess of the error over the model's own noise floor, nats per sample.
-double excess(const Evaluation& ev) { return std::max(0.0, ev.meanNll - std::max(ev.noiseFloor, 0.0)); }
 
 }  // namespace
 
@@ -746,54 +737,10 @@ struct PhaseTimer {
   }
 };
 
-/// Where a block of `size` samples within [from, from + span) is screened: its centre, unless the
-/// model does not fail there (the failure test of the whole log, on the block) while it fails
-/// elsewhere: a rare failure (12 missed pulses in 20 000 samples at 10 rpm) can leave the centre
-/// clean, and candidates screened on a clean block all gain nothing. Then the block that holds the
-/// most error above the model's own (nll less its entropy) is screened instead.
-std::size_t screenBlockStart(const Evaluation& ev, std::size_t from, std::size_t span, std::size_t size) {
-  const std::size_t centre = from + (span - std::min(size, span)) / 2;
-  if (size >= span || ev.nll.size() < from + span) {
-    return centre;
-  }
-  const bool entropy = ev.entropy.size() == ev.nll.size();
-  std::vector<double> cum(span + 1, 0.0);
-  std::vector<std::size_t> outside(span + 1, 0);
-  for (std::size_t i = 0; i < span; ++i) {
-    const double x = ev.nll[from + i] - (entropy ? ev.entropy[from + i] : 0.0);
-    cum[i + 1] = cum[i] + x;
-    outside[i + 1] = outside[i] + (ev.nll[from + i] > std::log(1000.0) ? 1U : 0U);
-  }
-  auto fails = [&](std::size_t a) {
-    const double d = static_cast<double>(size);
-    return (cum[a + size] - cum[a]) / d > kFailureExcessNats ||
-           static_cast<double>(outside[a + size] - outside[a]) / d > kFailureOutsideFraction;
-  };
-  if (fails(centre - from)) {
-    return centre;
-  }
-  std::size_t best = centre - from;
-  for (std::size_t a = 0; a + size <= span; ++a) {
-    if (cum[a + size] - cum[a] > cum[best + size] - cum[best]) {
-      best = a;
-    }
-  }
-  return from + best;
-}
-
 /// Threads for the candidate fits: the option, or every core.
 unsigned candidateThreads(const AnalyzeOptions& opt) {
   const unsigned cores = std::max(1U, std::thread::hardware_concurrency());
   return opt.threads == 0 ? cores : opt.threads;
-}
-
-/// A screened candidate's delta BIC on the whole log's scale: its gain in log-likelihood per
-/// sample on the block, times the whole log's length, less the whole log's BIC penalty.
-double scaleScreenedDeltaBic(double deltaBicScreen, int extraDof, std::size_t screenSamples, std::size_t n) {
-  const double gainScreen =
-      deltaBicScreen + extraDof * std::log(static_cast<double>(std::max<std::size_t>(screenSamples, 2)));
-  return gainScreen * static_cast<double>(n) / static_cast<double>(screenSamples) -
-         extraDof * std::log(static_cast<double>(std::max<std::size_t>(n, 2)));
 }
 
 std::string analyzeOnce(const Observations& obs, const AnalyzeOptions& opt, AnalysisResult& out) {
@@ -829,7 +776,7 @@ std::string analyzeOnce(const Observations& obs, const AnalyzeOptions& opt, Anal
   out.counts.assign(obs.counts.begin(), obs.counts.end());
   out.predictedInitial = ev.predicted;
   out.nllInitial = ev.nll;
-  out.failure = excess(ev) > kFailureExcessNats || ev.outsideFraction > kFailureOutsideFraction;
+  out.failure = modelFails(ev);
 
   const std::size_t n = obs.size();
   if (opt.diagnose) {
