@@ -72,33 +72,26 @@ inline constexpr double kRefineFactor = 3.0;
 /// Maximises the log-likelihood over log10(x) in [lo, hi] for a scalar parameter applied by
 /// `set`, and returns the best x. The model's linear structure is refitted once at the best x.
 /// `stderrOut` gets a standard error from where the log-likelihood falls by 0.5.
+/// The search and its order: numeric::maximizeOverLog10(), here one point at a time.
 inline double fitScalarLog(FitContext& ctx, const std::function<void(double)>& set, double lo, double hi,
                            double& stderrOut, int grid = 8, int golden = 12) {
-  auto f = [&](double lx) {
-    set(std::pow(10.0, lx));
+  const std::function<double(double)> g = [&](double x) {
+    set(x);
     return ctx.logLikelihood();
   };
-  const numeric::Maximum best = numeric::gridThenGolden(f, std::log10(lo), std::log10(hi), grid, golden);
-  const double x = std::pow(10.0, best.x);
-  // standard error from the curvature of the log-likelihood in x (central difference)
-  const double h = 0.05 * x;
-  set(x + h);
-  const double lp = ctx.logLikelihood();
-  set(std::max(x - h, x * 1e-3));
-  const double lm = ctx.logLikelihood();
-  const double curv = (lp - 2.0 * best.value + lm) / (h * h);
-  stderrOut = curv < 0.0 ? std::sqrt(-1.0 / curv) : -1.0;
-  set(x);
+  const numeric::LogMaximum best = numeric::maximizeOverLog10(g, numeric::oneAtATime(g), lo, hi, grid, golden);
+  stderrOut = best.stdError;
+  set(best.x);
   ctx.refitStructure();
-  return x;
+  return best.x;
 }
 
 /// fitScalarLog() for a term `self` whose copy a fork of the context holds (FitContext::forkForRestart(),
-/// `setOn(term, x)` sets x on `self` or on that copy): the same grid, golden search, curvature
-/// and refit, with the evaluations that do not wait for one another two at a time, the second on
-/// the fork, beside the first when a fit thread is free (runBeside()): the grid's second half, the
-/// golden search's first two points, the curvature's two. Each is the log-likelihood at a value
-/// on a structure that none of them changes (logLikelihood() refits nothing once the structure is
+/// `setOn(term, x)` sets x on `self` or on that copy): the same search (numeric::maximizeOverLog10())
+/// with the evaluations that wait for none of the others two groups at a time, the second on the
+/// fork, beside the first when a fit thread is free (runBeside()): the grid's two halves, the golden
+/// search's first two points, the curvature's two. Each is the log-likelihood at a value on a
+/// structure that none of them changes (logLikelihood() refits nothing once the structure is
 /// fitted), so where it runs changes no result: the same x, error and structure as fitScalarLog(),
 /// bit for bit. Without a fork (one fit thread, a trajectory basis): fitScalarLog() itself.
 inline double fitScalarLogBeside(FitContext& ctx, ModelTerm& self, const std::function<void(ModelTerm&, double)>& setOn,
@@ -109,73 +102,30 @@ inline double fitScalarLogBeside(FitContext& ctx, ModelTerm& self, const std::fu
   if (fork == nullptr) {
     return fitScalarLog(ctx, set, lo, hi, stderrOut, grid, golden);
   }
-  // the likelihood at x here and at y on the fork, as fitScalarLog's f() and its curvature set them
-  auto both = [&](double x, double y, double& fx, double& fy) {
-    ctx.runBeside(
-        [&] {
-          set(x);
-          fx = ctx.logLikelihood();
-        },
-        [&] {
-          setOn(*copy, y);
-          fy = fork->logLikelihood();
-        });
-  };
-  auto f = [&](double lx) {
-    set(std::pow(10.0, lx));
+  const std::function<double(double)> g = [&](double x) {
+    set(x);
     return ctx.logLikelihood();
   };
-  // numeric::gridThenGolden(f, log10 lo, log10 hi, grid, golden), its points in the same order
-  const double a0 = std::log10(lo);
-  const double b0 = std::log10(hi);
-  const int n = std::max(grid, 2);
-  const double step = (b0 - a0) / (n - 1);
-  std::vector<double> gx(static_cast<std::size_t>(n)), gv(static_cast<std::size_t>(n));
-  for (int i = 0; i < n; ++i) {
-    gx[static_cast<std::size_t>(i)] = i == 0 ? a0 : a0 + step * i;
-  }
-  const int half = (n + 1) / 2;  // points 0..half-1 here, the rest on the fork
-  ctx.runBeside(
-      [&] {
-        for (int i = 0; i < half; ++i) {
-          gv[static_cast<std::size_t>(i)] = f(gx[static_cast<std::size_t>(i)]);
-        }
-      },
-      [&] {
-        for (int i = half; i < n; ++i) {
-          setOn(*copy, std::pow(10.0, gx[static_cast<std::size_t>(i)]));
-          gv[static_cast<std::size_t>(i)] = fork->logLikelihood();
-        }
-      });
-  numeric::Maximum best{gx[0], gv[0]};
-  for (int i = 1; i < n; ++i) {
-    if (gv[static_cast<std::size_t>(i)] > best.value) {
-      best = numeric::Maximum{gx[static_cast<std::size_t>(i)], gv[static_cast<std::size_t>(i)]};
-    }
-  }
-  // numeric::goldenMaximize over best +- one step, its first two points together
-  const double a = std::max(a0, best.x - step);
-  const double b = std::min(b0, best.x + step);
-  double c = 0.0;
-  double d = 0.0;
-  numeric::goldenFirstPoints(a, b, c, d);
-  double fc = 0.0;
-  double fd = 0.0;
-  both(std::pow(10.0, c), std::pow(10.0, d), fc, fd);
-  const numeric::Maximum g = numeric::goldenMaximizeFrom(f, a, b, fc, fd, golden);
-  if (g.value > best.value) {
-    best = g;
-  }
-  const double x = std::pow(10.0, best.x);
-  const double h = 0.05 * x;
-  double lp = 0.0;
-  double lm = 0.0;
-  both(x + h, std::max(x - h, x * 1e-3), lp, lm);
-  const double curv = (lp - 2.0 * best.value + lm) / (h * h);
-  stderrOut = curv < 0.0 ? std::sqrt(-1.0 / curv) : -1.0;
-  set(x);
+  // the first group here, the second on the fork
+  const numeric::EvalPair pair = [&](const numeric::Points& here, const numeric::Points& beside) {
+    ctx.runBeside(
+        [&] {
+          for (int i = 0; i < here.n; ++i) {
+            here.value[i] = g(here.x[i]);
+          }
+        },
+        [&] {
+          for (int i = 0; i < beside.n; ++i) {
+            setOn(*copy, beside.x[i]);
+            beside.value[i] = fork->logLikelihood();
+          }
+        });
+  };
+  const numeric::LogMaximum best = numeric::maximizeOverLog10(g, pair, lo, hi, grid, golden);
+  stderrOut = best.stdError;
+  set(best.x);
   ctx.refitStructure();
-  return x;
+  return best.x;
 }
 
 /// The warm refinement of a scalar fitted before (ModelTerm::warm): fitScalarLog over
