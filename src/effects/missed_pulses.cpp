@@ -57,8 +57,26 @@ class MissChannel final : public SlipChannel {
       pmf[h] = 1.0;
       return;
     }
-    for (int d = 0; d <= h && d <= m; ++d) {
-      pmf[h + d] = std::exp(logBinomial(m, d, p));
+    // logBinomial(m, d, p) with the parts that do not depend on d once: the same operands in the
+    // same order, so the same values. Past the mode (m + 1) p the pmf falls, so from the first
+    // term there below kExpUnderflows on every exp() is +0: written as 0 without evaluating it
+    const double lgm = logFactorial(m);
+    const double lp = std::log(p);
+    const double lq = std::log1p(-p);
+    const double mode = static_cast<double>(m + 1) * p;
+    const int last = static_cast<int>(std::min<std::int64_t>(h, m));
+    int d = 0;
+    for (; d <= last; ++d) {
+      const double lb =
+          lgm - logFactorial(d) - logFactorial(m - d) + static_cast<double>(d) * lp + static_cast<double>(m - d) * lq;
+      if (lb<kExpUnderflows&& static_cast<double>(d)> mode) {
+        break;
+      }
+      pmf[h + d] = std::exp(lb);
+    }
+    slipPmfTerms().fetch_add(static_cast<std::size_t>(std::min(d, last) + 1), std::memory_order_relaxed);
+    for (; d <= last; ++d) {
+      pmf[h + d] = 0.0;
     }
   }
   double deltaSpread(std::int64_t m, double) const override {

@@ -70,8 +70,21 @@ class SpuriousChannel final : public SlipChannel {
       pmf[h] = 1.0;
       return;
     }
-    for (int k = 0; k <= h; ++k) {
-      pmf[h - k] = std::exp(-mu + k * std::log(mu) - logGamma(k + 1.0));
+    // the Poisson's log-pmf with log(mu) once and ln k! from logFactorial() (the same values);
+    // past the mode mu the pmf falls, so from the first term there below kExpUnderflows on every
+    // exp() is +0: written as 0 without evaluating it
+    const double lmu = std::log(mu);
+    int k = 0;
+    for (; k <= h; ++k) {
+      const double e = -mu + k * lmu - logFactorial(k);
+      if (e<kExpUnderflows&& static_cast<double>(k)> mu) {
+        break;
+      }
+      pmf[h - k] = std::exp(e);
+    }
+    slipPmfTerms().fetch_add(static_cast<std::size_t>(std::min(k, h) + 1), std::memory_order_relaxed);
+    for (; k <= h; ++k) {
+      pmf[h - k] = 0.0;
     }
   }
   double deltaSpread(std::int64_t, double ts) const override { return rate * ts + std::sqrt(rate * ts); }

@@ -2,7 +2,9 @@
 #pragma once
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
+#include <cstddef>
 #include <cstdint>
 #include <functional>
 #include <math.h>  // lgamma_r
@@ -22,6 +24,34 @@ namespace rwtacho::effects {
 inline double logGamma(double x) {
   int sign = 0;
   return ::lgamma_r(x, &sign);
+}
+
+/// ln k! = logGamma(k + 1.0) for k >= 0: for k below kLogFactorials from a table filled once (the
+/// same values: logGamma of the same argument), beyond it logGamma itself. The count-only slip
+/// channels' pmfs read it per slip (a binomial's two factorials, a Poisson's one).
+inline constexpr std::int64_t kLogFactorials = 1 << 14;
+inline double logFactorial(std::int64_t k) {
+  static const std::vector<double> table = [] {
+    std::vector<double> t(static_cast<std::size_t>(kLogFactorials));
+    for (std::int64_t i = 0; i < kLogFactorials; ++i) {
+      t[static_cast<std::size_t>(i)] = logGamma(static_cast<double>(i) + 1.0);
+    }
+    return t;
+  }();
+  return k < kLogFactorials ? table[static_cast<std::size_t>(k)] : logGamma(static_cast<double>(k) + 1.0);
+}
+
+/// A log-probability below which exp() gives +0: exp(x) is +0 for x < -745.14 (below half the
+/// smallest subnormal, 2^-1075), and -750 leaves that margin for the rounding of a log-pmf of
+/// a few thousand pulses (about 1e-12). A pmf that falls from its mode on (a binomial, a Poisson)
+/// is +0 at every slip past one below this: those are not evaluated, the same values.
+inline constexpr double kExpUnderflows = -750.0;
+
+/// The terms (an exp each) the count-only slip channels' pmfs evaluated, over all threads (the
+/// tests' counter: tests/analysis/engine/test_count_slip_pmfs.cpp).
+inline std::atomic<std::size_t>& slipPmfTerms() {
+  static std::atomic<std::size_t> n{0};
+  return n;
 }
 
 /// ln of the Binomial(n, p) probability of k.

@@ -17,7 +17,8 @@ add_executable(engine_parts_tests engine/test_trajectory.cpp engine/test_emissio
                engine/test_debounce_filter.cpp engine/test_counter_unwrap.cpp engine/test_initial_fits.cpp
                engine/test_structure_fit.cpp engine/test_structure_steps.cpp engine/test_normal_cdf.cpp
                engine/test_poisson_binomial.cpp engine/test_debounce_jump.cpp
-               engine/test_new_effect_slots.cpp engine/test_pulse_forward.cpp test_log_observations.cpp)
+               engine/test_new_effect_slots.cpp engine/test_pulse_forward.cpp test_log_observations.cpp
+               engine/test_count_slip_pmfs.cpp)
 target_include_directories(engine_parts_tests PRIVATE ${PROJECT_SOURCE_DIR}/src/analysis ${PROJECT_SOURCE_DIR}/src/effects)
 target_link_libraries(engine_parts_tests PRIVATE rwtacho_analysis GTest::gtest GTest::gtest_main)
 rwtacho_host_target(engine_parts_tests)
