@@ -13,6 +13,7 @@
 #include <sstream>
 #include <thread>
 
+#include "claim_checks.hpp"
 #include "diagnosis_figures.hpp"
 #include "fit_threads.hpp"
 #include "fresh_start.hpp"
@@ -23,6 +24,7 @@
 #include "rwtacho/model/equations.hpp"
 #include "rwtacho/numeric/fft.hpp"
 #include "screen_block.hpp"
+#include "term_slots.hpp"
 #include "whole_log_refits.hpp"
 
 namespace rwtacho::analysis {
@@ -71,8 +73,6 @@ std::size_t registryIndex(const std::string& name) {
 /// only: a true jitter can be this large (2 ms of edge jitter at 613 rpm, P 24, is 0.49), and the
 /// sigma alone cannot tell a true one from a stand-in.
 constexpr double kImplausibleJitterSpacings = 0.2;
-/// The claim checks leave out this many worst samples (glitches are not a pattern).
-constexpr std::size_t kClaimCheckLeftOut = 10;
 
 }  // namespace
 
@@ -153,236 +153,6 @@ double thetaEOf(const Engine& e) {
     theta = std::max(theta, t->misplacementDeg(e));
   }
   return theta;
-}
-
-/// True for a term that places the pulses (ModelSlots placement or fixedOffsets).
-bool placesPulses(const effects::ModelTerm& t) {
-  auto c = t.clone();
-  effects::ModelSlots s;
-  c->contribute(s);
-  return s.placement != nullptr || s.fixedOffsets != nullptr;
-}
-
-/// What kind of claim a term's evidence makes, from what it contributes to the model (no name
-/// checks): a slip channel of scope Count claims its slips are random (not tied to the wheel
-/// phase, at a rate constant in time); a jitter claims its noise is random (not tied to the wheel
-/// phase). A channel that depends on which pulses pass (scope Pulse or Sample) makes no such claim:
-/// its slips are meant to follow a pulse or the log's history.
-struct ClaimKind {
-  bool slips = false;
-  bool jitter = false;
-};
-ClaimKind claimKind(const effects::ModelTerm& t) {
-  auto c = t.clone();
-  effects::ModelSlots s;
-  c->contribute(s);
-  ClaimKind k;
-  for (const auto* ch : s.slips) {
-    k.slips = k.slips || ch->scope() == effects::SlipScope::Count;
-  }
-  k.jitter = s.coherentJitterSec > 0.0 || s.edgeJitterSec > 0.0;
-  return k;
-}
-
-std::string figure(const StructureTest& t) {
-  std::ostringstream o;
-  o.precision(3);
-  o << "chi-square " << t.chi2 << " on " << t.dof << " dof, p = " << t.pValue;
-  return o.str();
-}
-
-/// Tests a fitted candidate's claims against the log (its own evaluation ev: the slips on its
-/// most likely path, the error it leaves). Fills c.claimCheck and c.contradicted.
-void checkClaims(Engine& eng, Evaluation& ev, Candidate& c) {
-  const ClaimKind kind = claimKind(*eng.terms().back());
-  if (!kind.slips && !kind.jitter) {
-    return;
-  }
-  const Observations& obs = eng.observations();
-  const std::size_t n = obs.size();
-  const int P = obs.pulsesPerRev;
-  std::ostringstream o;
-  o.precision(3);
-  std::vector<std::string> failed;
-  std::vector<int> phaseBin(n);
-  std::vector<int> timeBin(n);
-  for (std::size_t i = 0; i < n; ++i) {
-    phaseBin[i] = static_cast<int>(std::clamp<std::int64_t>(ev.pulseIndex[i], 0, P - 1));
-    timeBin[i] = static_cast<int>(std::min<std::size_t>(19, i * 20 / std::max<std::size_t>(n, 1)));
-  }
-  // a pattern is not a handful of glitches: the worst samples (by error) are left out of every
-  // test, so a few unexplained counts that happen to share a bin do not contradict the claim
-  std::vector<char> kept(n, 1);
-  {
-    std::vector<std::size_t> order(n);
-    std::iota(order.begin(), order.end(), std::size_t{0});
-    const std::size_t k = std::min<std::size_t>(kClaimCheckLeftOut, n);
-    std::partial_sort(order.begin(), order.begin() + static_cast<std::ptrdiff_t>(k), order.end(),
-                      [&](std::size_t a, std::size_t b) { return ev.nll[a] > ev.nll[b]; });
-    for (std::size_t i = 0; i < k; ++i) {
-      kept[order[i]] = 0;
-      phaseBin[order[i]] = -1;
-      timeBin[order[i]] = -1;
-    }
-  }
-  double slipTotal = -1.0;  // the slips on the path, when a slip claim is tested
-  if (kind.slips && ev.slip.size() == n) {
-    std::vector<double> seen(n);
-    double& total = slipTotal;
-    total = 0.0;
-    for (std::size_t i = 0; i < n; ++i) {
-      seen[i] = kept[i] ? static_cast<double>(std::llabs(ev.slip[i])) : 0.0;
-      total += seen[i];
-    }
-    o << "checked against the log (the " << kClaimCheckLeftOut << " worst samples left out): the " << total
-      << " slips on the most likely path";
-    if (total < 5.0) {
-      o << " are too few to test where they fall";
-    } else {
-      const StructureTest ph = countsByBinTest("wheel phase", seen, ev.expectedSlip, phaseBin, P);
-      const StructureTest tm = countsByBinTest("time", seen, ev.expectedSlip, timeBin, 20);
-      std::vector<double> expected = ev.expectedSlip;
-      for (std::size_t i = 0; i < n; ++i) {
-        expected[i] = kept[i] ? expected[i] : 0.0;
-      }
-      const PulseTieTest tie = pulseTieTest(seen, expected, ev.truePulses, ev.pathStart, P);
-      o << " by wheel phase (pulse at the sample's end): " << (ph.tested ? figure(ph) : std::string("not tested"));
-      o << "; by time (20 bins): " << (tm.tested ? figure(tm) : std::string("not tested"));
-      if (tie.tested) {
-        o << "; against the passes of each pulse: strongest pulse " << tie.pulse << ", z = " << tie.z
-          << ", p = " << tie.pValue << " (x" << P << " pulses tested; exact Poisson tail x" << P << ": " << tie.exactP
-          << "), " << tie.rateRatio << " times as many slips per sample where pulse " << tie.pulse << " passes "
-          << tie.passesHigh << " times or more as elsewhere";
-      }
-      if (ph.structured) {
-        failed.push_back("the slips are tied to the wheel phase (" + figure(ph) + ")");
-      }
-      if (tie.tied) {
-        std::ostringstream t;
-        t.precision(3);
-        t << "the slips follow pulse " << tie.pulse << " (z = " << tie.z << ", p = " << tie.pValue
-          << ", exact Poisson tail " << tie.exactP << ")";
-        failed.push_back(t.str());
-      }
-      if (tm.structured) {
-        failed.push_back("their rate is not constant in time (" + figure(tm) + ")");
-      }
-      // random slips scatter; slips at a steady pace (a clock error adds one pulse every so many
-      // samples) are too even for chance. Every slip counts here, the worst samples too: leaving
-      // samples out makes gaps, and glitches only make slips less even, never more
-      std::vector<double> all(n);
-      for (std::size_t i = 0; i < n; ++i) {
-        all[i] = static_cast<double>(std::llabs(ev.slip[i]));
-      }
-      const StructureTest even = tooRegularTest("time", all, ev.expectedSlip);
-      if (even.tested) {
-        o << "; how evenly they fall in time (" << even.dof + 1 << " consecutive blocks, every slip counted): "
-          << "chi-square " << even.chi2 << " on " << even.dof
-          << " dof, P(this even or more | random) = " << even.pValue;
-      }
-      if (even.structured) {
-        std::ostringstream t;
-        t.precision(3);
-        t << "the slips come at a steady pace, more evenly than random slips can (chi-square " << even.chi2 << " on "
-          << even.dof << " dof, P(this even or more) = " << even.pValue
-          << "): a deterministic process adds or drops them (e.g. a sampling clock off by a steady rate against "
-             "the reference)";
-        failed.push_back(t.str());
-      }
-    }
-  }
-  {
-    // what a random effect leaves must be random too: the count residual neither follows one
-    // pulse nor the wheel phase, and its spectra have no line (a deterministic pattern would)
-    std::vector<double> r(n);
-    for (std::size_t i = 0; i < n; ++i) {
-      r[i] = kept[i] ? static_cast<double>(obs.counts[i]) - ev.predicted[i] : 0.0;
-    }
-    const StructureTest ph = meanByBinTest("wheel phase", r, phaseBin, P);
-    const PulseTieTest tie = pulseTieTest(r, {}, ev.predictedPulses, ev.predictedStart, P);
-    o << (o.str().empty() ? "checked against the log: " : "; ")
-      << "the count residual left by wheel phase: " << (ph.tested ? figure(ph) : std::string("not tested"));
-    if (tie.tested) {
-      o << "; against the passes of each pulse: strongest pulse " << tie.pulse << ", z = " << tie.z
-        << ", p = " << tie.pValue << " (mean residual " << tie.meanHigh << " where it passes " << tie.passesHigh
-        << " times or more, " << tie.meanLow << " elsewhere)";
-    }
-    // a slip channel's residual is mostly its slips: with fewer than kLeastExpectedPerBin per
-    // pulse these tests' normal tails are far too thin (the slips' own tests above are exact or
-    // gated for that); reported, not decisive
-    const bool fewSlips = !kind.jitter && slipTotal >= 0.0 && slipTotal < kLeastExpectedPerBin * P;
-    if (fewSlips) {
-      o << " (not decisive: " << slipTotal << " slips are too few for the residual's tests, the slips' own "
-        << "tests above decide)";
-    }
-    if (ph.structured && !fewSlips) {
-      failed.push_back("the count residual left is tied to the wheel phase (" + figure(ph) + ")");
-    }
-    if (tie.tied && !fewSlips) {
-      std::ostringstream t;
-      t.precision(3);
-      t << "the count residual left follows pulse " << tie.pulse << " (z = " << tie.z << ", p = " << tie.pValue << ")";
-      failed.push_back(t.str());
-    }
-    // a line at a multiple of P cycles/rev is the pulse grid (the counts' quantisation pattern,
-    // which a slightly wrong predictive mean leaves), not a pattern of the wheel: not counted
-    const Location left = locate(obs, ev);
-    std::vector<SpectralLine> lines;
-    // and only a line noise makes with probability below kStructurePValue contradicts
-    for (const SpectralLine& l : left.lines) {
-      if ((l.harmonic == 0 || l.harmonic % P != 0) && l.falseAlarm < kStructurePValue) {
-        lines.push_back(l);
-      }
-    }
-    const bool angle = lines.empty();
-    for (const SpectralLine& l : left.angleLines) {
-      if (l.falseAlarm < kStructurePValue) {
-        lines.push_back(l);
-      }
-    }
-    // reported, not decisive: a right jitter model still leaves lines near the counts'
-    // quantisation frequency (its predictive mean is not exact there), so a line alone does not
-    // contradict the claim
-    if (lines.empty()) {
-      o << "; no spectral line in what is left (false alarm below " << kStructurePValue
-        << "; lines at multiples of P cycles/rev, the pulse grid, are not counted)";
-    } else {
-      o << "; what is left has a spectral line (" << (angle ? "wheel angle error" : "count residual") << ", "
-        << describeLine(lines.front(), angle, P) << "; not decisive on its own)";
-    }
-  }
-  if (kind.jitter) {
-    if (ev.entropy.size() != n) {
-      ev = eng.evaluate(true);
-    }
-    std::vector<double> x = ev.nll;
-    for (std::size_t i = 0; i < n; ++i) {
-      x[i] -= ev.entropy[i];
-    }
-    const StructureTest ph = meanByBinTest("wheel phase", x, phaseBin, P);
-    const StructureTest tm = meanByBinTest("time", x, timeBin, 20);
-    o << (o.str().empty() ? "checked against the log: " : "; ")
-      << "the error left (less the model's own) by wheel phase: "
-      << (ph.tested ? figure(ph) : std::string("not tested"))
-      << "; by time: " << (tm.tested ? figure(tm) : std::string("not tested"));
-    if (ph.structured && ph.structuredNats > kMaterialStructureNats) {
-      failed.push_back("the error left is tied to the wheel phase (" + figure(ph) + ")");
-    }
-    if (tm.structured && tm.structuredNats > kMaterialStructureNats) {
-      failed.push_back("the error left changes over time (" + figure(tm) + ")");
-    }
-  }
-  if (!failed.empty()) {
-    c.contradicted = true;
-    o << ". CONTRADICTED: the claim \"at random\" does not hold: ";
-    for (std::size_t i = 0; i < failed.size(); ++i) {
-      o << (i == 0 ? "" : "; ") << failed[i];
-    }
-    o << "; so " << c.effect << " is not accepted";
-  } else {
-    o << ": consistent with the claim";
-  }
-  c.claimCheck = o.str();
 }
 
 /// A candidate's fit gives the accepted terms more than one round of refits (Engine::fitAll: two
@@ -1279,7 +1049,8 @@ std::string analyzeOnce(const Observations& obs, const AnalyzeOptions& opt, Anal
       if (t.structured && t.structuredNats > kMaterialStructureNats) {
         std::ostringstream o;
         o.precision(3);
-        o << "by " << t.breakdown << " (" << figure(t) << ", " << t.structuredNats << " nats/sample above the mean)";
+        o << "by " << t.breakdown << " (" << structureFigure(t) << ", " << t.structuredNats
+          << " nats/sample above the mean)";
         left += (left.empty() ? "" : ", ") + o.str();
       }
     }
