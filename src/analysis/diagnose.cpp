@@ -13,16 +13,15 @@
 #include <sstream>
 #include <thread>
 
+#include "candidate_fits.hpp"
 #include "claim_checks.hpp"
 #include "diagnosis_figures.hpp"
-#include "fit_threads.hpp"
-#include "fresh_start.hpp"
+#include "own_gain.hpp"
 #include "refit_evidence.hpp"
 #include "rwtacho/effects/effect.hpp"
 #include "rwtacho/effects/model_term.hpp"
 #include "rwtacho/effects/registry.hpp"
 #include "rwtacho/model/equations.hpp"
-#include "rwtacho/numeric/fft.hpp"
 #include "screen_block.hpp"
 #include "term_slots.hpp"
 #include "whole_log_refits.hpp"
@@ -155,228 +154,11 @@ double thetaEOf(const Engine& e) {
   return theta;
 }
 
-/// A candidate's fit gives the accepted terms more than one round of refits (Engine::fitAll: two
-/// rounds when two terms are free), so the baseline it is measured against gets as many: the
-/// model alone is refitted until a round no longer gains (at most kBaselineRounds rounds).
-constexpr int kBaselineRounds = 3;
-void refitBaseline(Engine& e) {
-  e.fitAll();
-  double ll = e.logLikelihood();
-  for (int i = 1; i < kBaselineRounds; ++i) {
-    e.fitAll();
-    const double next = e.logLikelihood();
-    if (!(next > ll + 1e-9 * std::fabs(ll))) {
-      break;
-    }
-    ll = next;
-  }
-}
-
 /// Marks every term of the model as fitted to its log (ModelTerm::setWarm): the candidates' fits
 /// on the same log then refine these terms about their values instead of searching afresh.
 void markWarm(const Engine& e) {
   for (const auto& t : e.terms()) {
     t->setWarm(e.observations().size());
-  }
-}
-
-struct Tried {
-  Candidate c;
-  std::unique_ptr<Engine> engine;
-  Evaluation eval;
-  bool freshWon = false;  ///< the fit from scratch was strictly better than the warm one
-};
-
-/// A candidate's own gain: against the current model refitted alone (the same refinement every
-/// candidate's fit gives the accepted terms), not against its earlier fit. True (and the evidence
-/// says so, with both figures) when that gain is not above the acceptance threshold: the gain came
-/// from refitting the model, which every candidate shares (an effect fitted to nothing: a clock
-/// drift of 0 +- 0.2 ppm gaining as much as an edge jitter and a counter width do).
-bool ownGainTooSmall(const Engine& current, const Evaluation& currentEval, const Engine& refitted,
-                     const Evaluation& refittedEval, Tried& t, double acceptDeltaBic) {
-  const std::size_t n = current.observations().size();
-  const double own = bic(refittedEval, refitted.degreesOfFreedom(), n) - bic(t.eval, t.engine->degreesOfFreedom(), n);
-  const double shared =
-      bic(currentEval, current.degreesOfFreedom(), n) - bic(refittedEval, refitted.degreesOfFreedom(), n);
-  t.c.ownDeltaBic = own;
-  if (own > acceptDeltaBic) {
-    return false;
-  }
-  std::ostringstream o;
-  o.precision(4);
-  o << " [its own gain is too small: the model refitted without it gains delta BIC " << shared
-    << " by itself, and against that refit " << t.c.effect << " gains " << own << " (needed: more than "
-    << acceptDeltaBic << "); its delta BIC of " << t.c.deltaBic
-    << " is the refit's, not evidence for the effect, so it is not accepted]";
-  t.c.evidence += o.str();
-  t.c.notOwnGain = true;
-  return true;
-}
-
-/// One candidate's fit in up to two independent halves that may run on different threads: warm
-/// (the candidate added to a copy of the current model) and, when the current model is a poor
-/// start, fresh (the model with the candidate fitted from scratch). finishCandidate() keeps the
-/// better, so the result does not depend on which half ran first or where.
-struct CandidateFit {
-  const Engine* current = nullptr;
-  const Evaluation* currentEval = nullptr;
-  const effects::Effect* effect = nullptr;
-  bool withNoiseFloor = false;
-  bool identifiable = true;
-  bool needFresh = false;
-  std::unique_ptr<Engine> warm, fresh;
-  Evaluation warmEval, freshEval;
-};
-
-CandidateFit planCandidate(const Engine& current, const Evaluation& currentEval, const effects::Effect* e,
-                           bool withNoiseFloor) {
-  CandidateFit f;
-  f.current = &current;
-  f.currentEval = &currentEval;
-  f.effect = e;
-  f.withNoiseFloor = withNoiseFloor;
-  f.identifiable = e->makeTerm()->identifiable(current);
-  // When the current model's path is full of slips its own channels do not explain, or the model
-  // predicts almost nothing, its fitted state is a poor start for a candidate (missed pulses, a
-  // counter wrap, a debounce): fit that candidate from scratch as well and keep the better.
-  // A candidate whose own fit starts every trial cold gains nothing from a second start when no
-  // other term is fitted beside it.
-  bool othersFree = false;
-  for (const auto& t : current.terms()) {
-    othersFree = othersFree || !(t->fixed() || t->fittedByStructure());
-  }
-  const bool startsCold = e->makeTerm()->fitStartsCold() && !othersFree;
-  f.needFresh = f.identifiable && !startsCold && needsFreshStart(currentEval);
-  return f;
-}
-
-void fitWarm(CandidateFit& f) {
-  auto terms = f.current->cloneTerms();
-  terms.push_back(f.effect->makeTerm());
-  f.warm = f.current->fork(std::move(terms));
-  f.warm->fitAll();
-  f.warmEval = f.warm->evaluate(f.withNoiseFloor);
-}
-
-void fitFresh(CandidateFit& f) {
-  f.fresh = std::make_unique<Engine>(f.current->observations());
-  f.fresh->setTerms(f.current->cloneTerms());
-  auto t2 = f.fresh->cloneTerms();
-  t2.push_back(f.effect->makeTerm());
-  f.fresh->setTerms(std::move(t2));
-  f.fresh->fitAll();
-  f.freshEval = f.fresh->evaluate(f.withNoiseFloor);
-}
-
-Tried finishCandidate(CandidateFit& f) {
-  Tried out;
-  out.c.effect = f.effect->name();
-  const Engine& current = *f.current;
-  const Evaluation& currentEval = *f.currentEval;
-  if (!f.identifiable) {
-    // nothing to fit: the log cannot show this effect (its delta BIC is the penalty alone)
-    out.c.error = currentEval.meanNll;
-    out.c.extraDof = 1;
-    out.c.deltaBic = -std::log(static_cast<double>(std::max<std::size_t>(current.observations().size(), 2)));
-    out.c.identifiable = false;
-    out.c.evidence =
-        "not identifiable in this log (e.g. a clock error needs ref_rpm: without it, it is the same as "
-        "a slightly different speed)";
-    return out;
-  }
-  out.c.fitsRun = (f.warm ? 1 : 0) + (f.fresh ? 1 : 0);
-  std::unique_ptr<Engine> eng = std::move(f.warm);
-  Evaluation ev = std::move(f.warmEval);
-  if (f.fresh && f.freshEval.meanNll < ev.meanNll) {
-    eng = std::move(f.fresh);
-    ev = std::move(f.freshEval);
-    out.freshWon = true;
-  }
-  f.fresh.reset();
-  out.eval = ev;
-  const std::size_t n = current.observations().size();
-  const int dof0 = current.degreesOfFreedom();
-  const int dof1 = eng->degreesOfFreedom();
-  out.c.error = ev.meanNll;
-  out.c.extraDof = dof1 - dof0;
-  out.c.deltaBic = bic(currentEval, dof0, n) - bic(ev, dof1, n);
-  const effects::ModelTerm& added = *eng->terms().back();
-  out.c.identifiable = true;
-  out.c.params = added.fitted(*eng);
-  out.c.evidence = added.evidence(*eng);
-  out.engine = std::move(eng);
-  return out;
-}
-
-/// The halves of several candidates' fits on `threads` threads, the most expensive first (by
-/// `cost`: seconds each half took on an earlier block, per sample; unknown first, in list order).
-/// Returns each half's time on `samples` samples into `cost`. Scheduling only: every half is
-/// independent and deterministic, so the order and the threads do not change any result.
-struct HalfCost {
-  double warm = -1.0;  ///< seconds per sample, < 0 when not measured yet
-  double fresh = -1.0;
-};
-
-void runCandidateFits(std::vector<CandidateFit>& fits, unsigned threads, std::map<std::string, HalfCost>& costs,
-                      const std::function<void(std::size_t, double)>& onDone) {
-  struct Job {
-    std::size_t fit;
-    bool fresh;
-    double estimate;
-  };
-  std::vector<Job> jobs;
-  for (std::size_t i = 0; i < fits.size(); ++i) {
-    const CandidateFit& f = fits[i];
-    const double n = static_cast<double>(f.current->observations().size());
-    const HalfCost known = costs.count(f.effect->name()) != 0 ? costs[f.effect->name()] : HalfCost{};
-    if (f.identifiable) {
-      jobs.push_back({i, false, known.warm >= 0.0 ? known.warm * n : INFINITY});
-    }
-    if (f.needFresh) {
-      jobs.push_back({i, true, known.fresh >= 0.0 ? known.fresh * n : INFINITY});
-    }
-  }
-  std::stable_sort(jobs.begin(), jobs.end(), [](const Job& a, const Job& b) { return a.estimate > b.estimate; });
-  std::vector<int> left(fits.size(), 0);
-  std::vector<double> spent(fits.size(), 0.0);
-  for (const Job& j : jobs) {
-    ++left[j.fit];
-  }
-  std::mutex lock;
-  // the fit threads (fit_threads.cpp): a thread with no job left runs the halves a running fit hands
-  // over (the jitter's cold start), so the thread count bounds every fit running at once
-  runJobs(
-      jobs.size(), threads,
-      [&](std::size_t k) {
-        const Job& j = jobs[k];
-        if (j.fresh) {
-          fitFresh(fits[j.fit]);
-        } else {
-          fitWarm(fits[j.fit]);
-        }
-      },
-      [&](std::size_t k, double sec) {
-        const Job& j = jobs[k];
-        CandidateFit& f = fits[j.fit];
-        bool done = false;
-        double total = 0.0;
-        {
-          const std::lock_guard<std::mutex> g(lock);
-          HalfCost& c = costs[f.effect->name()];
-          (j.fresh ? c.fresh : c.warm) =
-              sec / static_cast<double>(std::max<std::size_t>(f.current->observations().size(), 1));
-          spent[j.fit] += sec;
-          done = --left[j.fit] == 0;
-          total = spent[j.fit];
-        }
-        if (done) {
-          onDone(j.fit, total);
-        }
-      });
-  for (std::size_t i = 0; i < fits.size(); ++i) {
-    if (!fits[i].identifiable) {
-      onDone(i, 0.0);
-    }
   }
 }
 
@@ -506,12 +288,6 @@ struct PhaseTimer {
     opt.progress(p);
   }
 };
-
-/// Threads for the candidate fits: the option, or every core.
-unsigned candidateThreads(const AnalyzeOptions& opt) {
-  const unsigned cores = std::max(1U, std::thread::hardware_concurrency());
-  return opt.threads == 0 ? cores : opt.threads;
-}
 
 std::string analyzeOnce(const Observations& obs, const AnalyzeOptions& opt, AnalysisResult& out) {
   PhaseTimer timer(opt);
@@ -780,28 +556,10 @@ std::string analyzeOnce(const Observations& obs, const AnalyzeOptions& opt, Anal
           if (!refitDone) {
             refitDone = true;
             timer.report(stepName + ": refit the model without a new effect");
-            refitted = current->fork(current->cloneTerms());
-            refitBaseline(*refitted);
-            refittedEval = refitted->evaluate(true);
-            // a candidate's fit gives a model of one free term a second round of that term's
-            // full search (Engine::fitAll: two rounds for two free terms), which may find a
-            // better structure than its refinement does; a candidate whose fit also started the
-            // model afresh (planCandidate: a poor start) kept the better of the two. So the
-            // baseline is also the model fitted afresh with its terms searched in full, in rounds
-            {
-              auto fresh = std::make_unique<Engine>(obs);
-              auto cold = current->cloneTerms();
-              for (auto& term : cold) {
-                term->setWarm(0);
-              }
-              fresh->setTerms(std::move(cold));
-              refitBaseline(*fresh);
-              Evaluation freshEval = fresh->evaluate(true);
-              if (freshEval.meanNll < refittedEval.meanNll) {
-                refitted = std::move(fresh);
-                refittedEval = std::move(freshEval);
-              }
-            }
+            // the better of the model refined and fitted afresh (own_gain.hpp)
+            Baseline b = fitBaseline(*current);
+            refitted = std::move(b.engine);
+            refittedEval = std::move(b.eval);
             timer.mark("refit without a new effect");
           }
           if (ownGainTooSmall(*current, ev, *refitted, refittedEval, t, opt.acceptDeltaBic)) {

@@ -33,7 +33,8 @@ target_link_libraries(acceptance_tests PRIVATE rwtacho_analysis rwtacho_io GTest
 target_compile_definitions(acceptance_tests PRIVATE RWTACHO_TEST_DATA_DIR="${PROJECT_SOURCE_DIR}/tests/data")
 rwtacho_host_target(acceptance_tests)
 # the diagnosis's parts one by one (screen_block, claim_checks, candidate_fits in src/analysis): seconds
-add_executable(diagnosis_parts_tests diagnosis/test_screen_block.cpp diagnosis/test_claim_checks.cpp)
+add_executable(diagnosis_parts_tests diagnosis/test_screen_block.cpp diagnosis/test_claim_checks.cpp
+                                     diagnosis/test_candidate_fits.cpp)
 target_include_directories(diagnosis_parts_tests PRIVATE ${PROJECT_SOURCE_DIR}/src/analysis)
 target_link_libraries(diagnosis_parts_tests PRIVATE rwtacho_analysis GTest::gtest GTest::gtest_main)
 rwtacho_host_target(diagnosis_parts_tests)
