@@ -33,6 +33,38 @@ std::atomic<std::size_t> gRankFullScores{0};
 constexpr std::size_t kSplitScanBoundaries = 256;
 // phase scans whose second half ran on another thread than the first (referenceScanHalvesElsewhere())
 std::atomic<std::size_t> gScanHalvesElsewhere{0};
+// A run of scores on one engine between which neither its terms nor its logged counts change (the
+// ranking of the spectral speeds, scanSpeeds()): after its first line the rest keep the slots and
+// slip tables that line laid (layLine()'s keepTables; issue 13: rebuilding them per score was an
+// eighth of the debounce's cold starts, each row computed again as it was). The run's engine
+// (this thread's), whether its tables are laid, and whether runs keep them (setScoreRunsKeepTables()).
+struct ScoreRun {
+  const Engine::Impl* m = nullptr;
+  bool laid = false;
+};
+thread_local ScoreRun tScoreRun;
+std::atomic<bool> gScoreRunsKeepTables{true};
+// Marks a run of scores on m for the scope (the previous run back after it).
+class ScoreRunScope {
+ public:
+  explicit ScoreRunScope(const Engine::Impl& m) : saved_(tScoreRun) { tScoreRun = ScoreRun{&m, false}; }
+  ~ScoreRunScope() { tScoreRun = saved_; }
+  ScoreRunScope(const ScoreRunScope&) = delete;
+  ScoreRunScope& operator=(const ScoreRunScope&) = delete;
+
+ private:
+  ScoreRun saved_;
+};
+/// Whether a line laid on m inside its run may keep the tables the run's first line laid.
+bool keepRunTables(const Engine::Impl& m) {
+  return gScoreRunsKeepTables.load(std::memory_order_relaxed) && tScoreRun.m == &m && tScoreRun.laid;
+}
+/// A line was laid on m in full: the rest of m's run may keep its tables.
+void runTablesLaid(const Engine::Impl& m) {
+  if (tScoreRun.m == &m) {
+    tScoreRun.laid = true;
+  }
+}
 
 // progressiveStart(): the spectral speeds whose best likelihood on a block is this close (nats) to
 // the best speed's stay alive for the next, longer block; less than one parameter's BIC charge on
@@ -89,6 +121,7 @@ std::size_t progressiveRankScores() { return gRankScores.load(); }
 std::size_t progressiveRankScoresStopped() { return gRankScoresStopped.load(); }
 std::size_t progressiveRankFullScores() { return gRankFullScores.load(); }
 void setProgressiveRankEarlyStop(bool on) { gRankEarlyStop.store(on); }
+void setScoreRunsKeepTables(bool on) { gScoreRunsKeepTables.store(on); }
 
 void Engine::referenceStart() {
   // the reference fixes the trajectory but for its phase: take the best of 32 phases (the raw
@@ -271,7 +304,8 @@ double Engine::scoreTrajectory(double u0, double nuPerSec) {
   // the forward pass reads an edge filter's counts per boundary, never its list of accepted
   // pulses (a debounce at 360 pulses per sample listed them all in every score; issue 13)
   m.edgeCountsOnly = true;
-  const Emission em = layLine(m, terms_, obs_, offsets_, u0, nuPerSec, u_, speed_);
+  const Emission em = layLine(m, terms_, obs_, offsets_, u0, nuPerSec, u_, speed_, keepRunTables(m));
+  runTablesLaid(m);
   m.edgeCountsOnly = false;
   // in a scan, a trajectory the forward pass reads the same as one scored before has its score
   // (exact: with sharp boundaries the pass reads only the predicted indices and the counts)
@@ -407,6 +441,7 @@ void Engine::progressiveStart() {
     std::vector<double> candLl(alive.size(), kNegInf);
     std::map<std::vector<std::int64_t>, double> seen;
     e.impl_->scoreMemo = &seen;
+    const ScoreRunScope run(*e.impl_);  // only lines scored on e until the scan ends
     for (std::size_t c = 0; c < alive.size(); ++c) {
       for (int i = 0; i < 16; ++i) {
         const double ph = i / 16.0;
@@ -489,9 +524,11 @@ void Engine::progressiveStart() {
       // which the memo does not see, only add to it (the sharp candidates' block fits took twice as
       // long with them: test InitialFits.TheRankingLeavesASharpModelsScoresToTheMemo).
       Impl& sm = *shortSub->impl_;
+      const ScoreRunScope run(sm);  // only lines laid on the short block until the ranking ends
       const bool sharpLine = layLine(sm, shortSub->terms_, shortSub->obs_, shortSub->offsets_, 0.125,
                                      cands[order.front()] / m.ts, shortSub->u_, shortSub->speed_)
                                  .sharp();
+      runTablesLaid(sm);
       const bool memoServes = sm.scoreMemo != nullptr && sharpLine;
       std::vector<std::size_t> prefixes;  // the prefixes' boundaries, shortest first
       for (const std::size_t want : kRankPrefixSamples) {
@@ -512,9 +549,9 @@ void Engine::progressiveStart() {
           gRankScores.fetch_add(1);
           bool ruledOut = false;
           for (std::size_t p = 0; p < prefixes.size() && earlyStop && bound > kNegInf && !ruledOut; ++p) {
-            const double most =
-                rankLinePrefixBound(sm, shortSub->terms_, shortSub->obs_, shortSub->offsets_, ph, cands[k] / m.ts,
-                                    shortSub->u_, shortSub->speed_, shortSub->opt_.slipFloor, prefixes[p], restAfter);
+            const double most = rankLinePrefixBound(
+                sm, shortSub->terms_, shortSub->obs_, shortSub->offsets_, ph, cands[k] / m.ts, shortSub->u_,
+                shortSub->speed_, shortSub->opt_.slipFloor, prefixes[p], restAfter, keepRunTables(sm));
             ruledOut = rankPrefixRulesOut(most, bound);
           }
           if (ruledOut) {

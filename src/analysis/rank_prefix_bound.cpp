@@ -2,6 +2,7 @@
 #include "rank_prefix_bound.hpp"
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 
 #include "forward_thresholds.hpp"
@@ -11,20 +12,30 @@ namespace rwtacho::analysis {
 namespace {
 // the prefix bound's margin over the rounding of the sums (relative, as the forward pass's own)
 constexpr double kRankPrefixMargin = 1e-9;
+// layLine()'s calls that rebuilt the slots and prepared the slip tables (lineTablePreparations())
+std::atomic<std::size_t> gLineTablePreparations{0};
 }  // namespace
 
 Emission layLine(Engine::Impl& m, const std::vector<std::unique_ptr<effects::ModelTerm>>& terms,
                  const Observations& obs, const std::vector<double>& offsets, double u0, double nuPerSec,
-                 std::vector<double>& u, std::vector<double>& speed) {
-  rebuildSlots(terms, m.slots, m.hasRef, m.P);
+                 std::vector<double>& u, std::vector<double>& speed, bool keepTables) {
+  const bool keep = keepTables && !m.pulseSlips.active();
+  if (!keep) {
+    rebuildSlots(terms, m.slots, m.hasRef, m.P);
+  }
   for (std::size_t b = 0; b < m.nBoundaries; ++b) {
     u[b] = u0 + nuPerSec * (m.tB[b] - m.tB[0]);
   }
   const Geometry g{&offsets, m.P};
   deriveFromTrajectory(m, obs, g, u, speed);
-  prepareSlips(m);
+  if (!keep) {
+    prepareSlips(m);
+    gLineTablePreparations.fetch_add(1, std::memory_order_relaxed);
+  }
   return Emission{&m, g, &u, &speed, kStructureEmissionFloor};
 }
+
+std::size_t lineTablePreparations() { return gLineTablePreparations.load(); }
 
 std::vector<double> restAfterSamples(Engine::Impl& m, double slipFloor) {
   const int tw = 2 * m.deltaHalf + 1;
@@ -46,10 +57,10 @@ std::vector<double> restAfterSamples(Engine::Impl& m, double slipFloor) {
 double rankLinePrefixBound(Engine::Impl& m, const std::vector<std::unique_ptr<effects::ModelTerm>>& terms,
                            const Observations& obs, const std::vector<double>& offsets, double u0, double nuPerSec,
                            std::vector<double>& u, std::vector<double>& speed, double slipFloor, std::size_t prefixB,
-                           const std::vector<double>& restAfter) {
+                           const std::vector<double>& restAfter, bool keepTables) {
   const std::size_t all = m.nBoundaries;
   m.nBoundaries = prefixB;
-  const Emission em = layLine(m, terms, obs, offsets, u0, nuPerSec, u, speed);
+  const Emission em = layLine(m, terms, obs, offsets, u0, nuPerSec, u, speed, keepTables);
   std::size_t samples = 0;
   std::size_t counted = 0;  // the samples at boundaries before the prefix's last
   for (std::size_t b = 0; b < prefixB; ++b) {

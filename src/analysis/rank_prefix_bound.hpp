@@ -18,10 +18,23 @@ namespace rwtacho::analysis {
 inline constexpr std::size_t kRankPrefixSamples[] = {16, 32};
 
 /// The straight trajectory u0 + nuPerSec (t - t0) laid on m's first m.nBoundaries boundaries, with
-/// what the forward pass and Viterbi read derived from it: the emission both run on.
+/// what the forward pass and Viterbi read derived from it: the emission both run on. With
+/// keepTables, the model's slots and slip tables are the ones the last layLine() on m built: for a
+/// run of lines between which neither the terms nor the logged counts change (a ranking's or a
+/// scan's scores), where they are the same function of the same inputs (rebuildSlots() of the same
+/// terms; prepareSlips() of those slots and counts: the rows it clears would be computed again bit
+/// for bit). Not with a slip channel by pulse (its tables are prepared every time).
 Emission layLine(Engine::Impl& m, const std::vector<std::unique_ptr<effects::ModelTerm>>& terms,
                  const Observations& obs, const std::vector<double>& offsets, double u0, double nuPerSec,
-                 std::vector<double>& u, std::vector<double>& speed);
+                 std::vector<double>& u, std::vector<double>& speed, bool keepTables = false);
+
+/// The layLine() calls that rebuilt the slots and prepared the slip tables, since the program
+/// started (for tests).
+std::size_t lineTablePreparations();
+/// Whether a run of scores on one engine (progressiveStart()'s ranking and its scans of speeds, in
+/// initial_fits.cpp) keeps the slots and slip tables its first line laid (default on; off: every
+/// line lays them, for the tests that check keeping them changes nothing).
+void setScoreRunsKeepTables(bool on);
 
 /// The most sample s of m can add to a forward pass's log-likelihood, for every s: the log of the
 /// sum of its logged count's transition row (the previous states sum to 1 and no emission
@@ -39,7 +52,7 @@ std::vector<double> restAfterSamples(Engine::Impl& m, double slipFloor);
 double rankLinePrefixBound(Engine::Impl& m, const std::vector<std::unique_ptr<effects::ModelTerm>>& terms,
                            const Observations& obs, const std::vector<double>& offsets, double u0, double nuPerSec,
                            std::vector<double>& u, std::vector<double>& speed, double slipFloor, std::size_t prefixB,
-                           const std::vector<double>& restAfter);
+                           const std::vector<double>& restAfter, bool keepTables = false);
 
 /// Whether rankLinePrefixBound() holds for m's model (its slots as the last line laid them).
 bool rankPrefixUsable(const Engine::Impl& m);

@@ -2,11 +2,14 @@
 // candidate speeds of the progressive start, and the reference start's phase scan.
 #include <cmath>
 #include <gtest/gtest.h>
+#include <map>
 #include <random>
+#include <string>
 #include <utility>
 #include <vector>
 
 #include "engine_fixture.hpp"
+#include "rank_prefix_bound.hpp"
 #include "rwtacho/analysis/engine.hpp"
 #include "rwtacho/effects/params.hpp"
 
@@ -232,4 +235,65 @@ TEST(InitialFits, TheRankingRulesOutHopelessLinesFromTheirFirstSamplesAndKeepsTh
   EXPECT_EQ(early.u, full.u);
   EXPECT_EQ(early.ll, full.ll);
   EXPECT_GT(full.ll, -2.0 * static_cast<double>(n));  // the speed was found
+}
+
+TEST(InitialFits, TheRankingsLinesKeepTheSlotsAndSlipTablesTheFirstLaidAndKeepTheSameStart) {
+  // The edge-jitter log of the test above (600 samples, no reference, 45.37 pulses a sample), fitted
+  // with the edge jitter alone and with a debounce that keeps every pulse (0.3 spacings, a sharp,
+  // filtered emission: the ranking's scores then go to the memo). The ranking's lines and each scan's
+  // change only the trajectory, so after its first line a run keeps the slots and slip tables that
+  // line laid: the fit is the one of the run that lays them for every line, bit for bit, and far
+  // fewer lines lay them (before this every line did: at least one preparation per score).
+  const double x = 45.37;
+  const double sd = 0.3;
+  const std::size_t n = 600;
+  std::mt19937 rng(5);
+  std::normal_distribution<double> z(0.0, 1.0);
+  std::vector<std::int64_t> counts(n, 0);
+  const double u0 = 0.41;
+  for (auto j = static_cast<std::int64_t>(u0) - 10; j < static_cast<std::int64_t>(u0 + x * n) + 10; ++j) {
+    const double at = static_cast<double>(j) + sd * z(rng);
+    const double s = std::ceil((at - u0) / x);
+    if (s >= 1.0 && s <= static_cast<double>(n)) {
+      ++counts[static_cast<std::size_t>(s) - 1];
+    }
+  }
+  const an::Observations o = noReferenceLog(18, counts);
+  struct Fit {
+    std::vector<double> u;
+    double ll;
+    std::size_t scores, preparations;
+  };
+  for (const bool debounce : {false, true}) {
+    auto fit = [&](bool keep) {
+      an::setScoreRunsKeepTables(keep);
+      const std::size_t s0 = an::progressiveRankScores();
+      const std::size_t p0 = an::lineTablePreparations();
+      an::Engine e(o);
+      std::vector<std::unique_ptr<fx::ModelTerm>> terms;
+      terms.push_back(an::makeTerm("edge_jitter"));
+      EXPECT_EQ(terms.back()->setFixed(
+                    fx::Params(std::map<std::string, std::string>{{"sigma", std::to_string(sd / (x / 0.1))}})),
+                "");
+      if (debounce) {
+        terms.push_back(an::makeTerm("debounce"));
+        EXPECT_EQ(terms.back()->setFixed(
+                      fx::Params(std::map<std::string, std::string>{{"min_spacing", std::to_string(0.3 * 0.1 / x)}})),
+                  "");
+      }
+      e.setTerms(std::move(terms));
+      e.fitAll();
+      an::setScoreRunsKeepTables(true);
+      return Fit{e.trajectory(), e.logLikelihood(), an::progressiveRankScores() - s0, an::lineTablePreparations() - p0};
+    };
+    const Fit every = fit(false);
+    const Fit kept = fit(true);
+    ASSERT_GT(every.scores, 4U * 48U) << "debounce " << debounce;  // the ranking ran
+    EXPECT_GE(every.preparations, every.scores) << "debounce " << debounce;
+    EXPECT_EQ(kept.scores, every.scores) << "debounce " << debounce;
+    EXPECT_LT(kept.preparations, kept.scores / 10)
+        << "debounce " << debounce << ": " << kept.preparations << " preparations for " << kept.scores << " scores";
+    EXPECT_EQ(kept.u, every.u) << "debounce " << debounce;
+    EXPECT_EQ(kept.ll, every.ll) << "debounce " << debounce;
+  }
 }
