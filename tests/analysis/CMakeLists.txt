@@ -32,9 +32,11 @@ target_include_directories(acceptance_tests PRIVATE ${PROJECT_SOURCE_DIR}/src/an
 target_link_libraries(acceptance_tests PRIVATE rwtacho_analysis rwtacho_io GTest::gtest GTest::gtest_main)
 target_compile_definitions(acceptance_tests PRIVATE RWTACHO_TEST_DATA_DIR="${PROJECT_SOURCE_DIR}/tests/data")
 rwtacho_host_target(acceptance_tests)
-# the diagnosis's parts one by one (screen_block, claim_checks, candidate_fits in src/analysis): seconds
+# the diagnosis's parts one by one (screen_block, claim_checks, candidate_fits, ... in src/analysis) and the
+# report's number format: seconds
 add_executable(diagnosis_parts_tests diagnosis/test_screen_block.cpp diagnosis/test_claim_checks.cpp
-                                     diagnosis/test_candidate_fits.cpp diagnosis/test_step_parts.cpp)
+                                     diagnosis/test_candidate_fits.cpp diagnosis/test_step_parts.cpp
+                                     test_report_number.cpp)
 target_include_directories(diagnosis_parts_tests PRIVATE ${PROJECT_SOURCE_DIR}/src/analysis)
 target_link_libraries(diagnosis_parts_tests PRIVATE rwtacho_analysis GTest::gtest GTest::gtest_main)
 rwtacho_host_target(diagnosis_parts_tests)
