@@ -140,11 +140,20 @@ bool Engine::restartReadsNothing() const {
 std::unique_ptr<effects::FitContext> Engine::forkForRestart(const effects::ModelTerm& self,
                                                             effects::ModelTerm*& selfCopy) {
   selfCopy = nullptr;
+  if (!besideCanRunElsewhere() || !restartReadsNothing()) {
+    return nullptr;
+  }
+  return forkForEvaluation(self, selfCopy);
+}
+
+std::unique_ptr<effects::FitContext> Engine::forkForEvaluation(const effects::ModelTerm& self,
+                                                               effects::ModelTerm*& selfCopy) {
+  selfCopy = nullptr;
   std::size_t at = terms_.size();
   for (std::size_t i = 0; i < terms_.size(); ++i) {
     at = terms_[i].get() == &self ? i : at;
   }
-  if (at == terms_.size() || !besideCanRunElsewhere() || !restartReadsNothing()) {
+  if (at == terms_.size() || !besideCanRunElsewhere()) {
     return nullptr;
   }
   auto e = std::make_unique<Engine>(obs_, opt_);

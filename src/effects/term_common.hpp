@@ -116,19 +116,19 @@ inline double fitScalarLog(FitContext& ctx, const std::function<void(double)>& s
   return best.x;
 }
 
-/// fitScalarLog() for a term `self` whose copy a fork of the context holds (FitContext::forkForRestart(),
+/// fitScalarLog() for a term `self` whose copy a fork of the context holds (FitContext::forkForEvaluation(),
 /// `setOn(term, x)` sets x on `self` or on that copy): the same search (numeric::maximizeOverLog10())
 /// with the evaluations that wait for none of the others two groups at a time, the second on the
 /// fork, beside the first when a fit thread is free (runBeside()): the grid's two halves, the golden
 /// search's first two points, the curvature's two. Each is the log-likelihood at a value on a
 /// structure that none of them changes (logLikelihood() refits nothing once the structure is
 /// fitted), so where it runs changes no result: the same x, error and structure as fitScalarLog(),
-/// bit for bit. Without a fork (one fit thread, a trajectory basis): fitScalarLog() itself.
+/// bit for bit. Without a fork (one fit thread): fitScalarLog() itself.
 inline double fitScalarLogBeside(FitContext& ctx, ModelTerm& self, const std::function<void(ModelTerm&, double)>& setOn,
                                  double lo, double hi, double& stderrOut, int grid = 8, int golden = 12) {
   const std::function<void(double)> set = [&](double x) { setOn(self, x); };
   ModelTerm* copy = nullptr;
-  const std::unique_ptr<FitContext> fork = ctx.forkForRestart(self, copy);
+  const std::unique_ptr<FitContext> fork = ctx.forkForEvaluation(self, copy);
   if (fork == nullptr) {
     return fitScalarLog(ctx, set, lo, hi, stderrOut, grid, golden);
   }

@@ -298,3 +298,34 @@ TEST(Analyze, TheLatchsScalarFitTwoPassesAtATimeGivesTheSerialResult) {
   EXPECT_GT(one.params[0].value, 0.005);  // the latch is found: 11 freezes in 600 samples
   EXPECT_LT(one.params[0].value, 0.05);
 }
+
+// Issue 13: in step 2 of the 20 000-sample freezing_latch_P36_6000rpm.csv, the candidates with a
+// trajectory basis beside the latch (speed_ripple, clock_drift, acceleration, nonuniformity) ran
+// the latch's scalar-fit passes one after another: forkForRestart() refuses a fork when a restart
+// reads the basis's coefficients (restartReadsNothing()), which the passes, each at a fixed
+// structure, do not need. They take a fork for evaluation (forkForEvaluation()), so the latch's fit
+// beside speed_ripple offers its three halves too (main: none), with the one thread's result, bit for bit.
+TEST(Analyze, TheLatchsScalarFitBesideATrajectoryBasisTwoPassesAtATimeGivesTheSerialResult) {
+  const an::Observations o = latchLog(600);
+  auto e = engineWith(o, {"freezing_latch", "speed_ripple"});
+  EXPECT_FALSE(e->restartReadsNothing());
+  std::size_t refitOffers = 0;
+  std::size_t fitOffers = 0;
+  an::runJobs(
+      1, 2,
+      [&](std::size_t) {
+        e->fitAll();
+        const std::size_t r0 = an::halvesOffered();
+        e->refitStructure();
+        refitOffers = an::halvesOffered() - r0;
+        const std::size_t f0 = an::halvesOffered();
+        e->terms()[0]->fit(*e);
+        fitOffers = an::halvesOffered() - f0;
+      },
+      [](std::size_t, double) {});
+  EXPECT_EQ(fitOffers, 2 * refitOffers + 3)
+      << "the latch's fit offered " << fitOffers << " halves, a structure refit " << refitOffers;
+  const Fitted two = fitModel(o, {"freezing_latch", "speed_ripple"}, 2);
+  const Fitted one = fitModel(o, {"freezing_latch", "speed_ripple"}, 1);
+  expectSame(one, two);
+}

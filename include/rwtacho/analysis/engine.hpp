@@ -127,6 +127,9 @@ class Engine final : public effects::FitContext {
   /// (restartReadsNothing()).
   std::unique_ptr<effects::FitContext> forkForRestart(const effects::ModelTerm& self,
                                                       effects::ModelTerm*& selfCopy) override;
+  /// forkForRestart() without its restartReadsNothing() test (FitContext::forkForEvaluation()).
+  std::unique_ptr<effects::FitContext> forkForEvaluation(const effects::ModelTerm& self,
+                                                         effects::ModelTerm*& selfCopy) override;
   void runBeside(const std::function<void()>& here, const std::function<void()>& beside) override;
   void adoptStructure(effects::FitContext& fork) override;
   /// True when restartStructure() and a structure fit after it read nothing of the current fit

@@ -283,6 +283,14 @@ class FitContext {
     selfCopy = nullptr;
     return nullptr;
   }
+  /// For a term that evaluates the log-likelihood at several values of its own parameters on a
+  /// structure that none of them changes (logLikelihood() refits nothing once it is fitted): the
+  /// copy forkForRestart() makes, on which those evaluations may run beside (runBeside()) with the
+  /// same values; with a trajectory basis too, since no restart reads its coefficients. nullptr
+  /// when no other thread is free to run them. The default: forkForRestart().
+  virtual std::unique_ptr<FitContext> forkForEvaluation(const ModelTerm& self, ModelTerm*& selfCopy) {
+    return forkForRestart(self, selfCopy);
+  }
   /// Runs `here` (on this context) and `beside` (on a fork of it), possibly at the same time on two
   /// threads; returns when both have ended.
   virtual void runBeside(const std::function<void()>& here, const std::function<void()>& beside) {
