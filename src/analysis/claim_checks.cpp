@@ -108,8 +108,15 @@ double checkSlips(const Evaluation& ev, const ClaimBins& b, int P, std::ostrings
   if (tie.tested) {
     o << "; against the passes of each pulse: strongest pulse " << tie.pulse << ", z = " << tie.z
       << ", p = " << tie.pValue << " (x" << P << " pulses tested; exact Poisson tail x" << P << ": " << tie.exactP
-      << "), " << tie.rateRatio << " times as many slips per sample where pulse " << tie.pulse << " passes "
-      << tie.passesHigh << " times or more as elsewhere";
+      << "), ";
+    if (tie.meanLow == 0.0 && tie.meanHigh > 0.0) {
+      // no slips in the other samples: the ratio has no value
+      o << tie.meanHigh << " slips per sample where pulse " << tie.pulse << " passes " << tie.passesHigh
+        << " times or more, none elsewhere";
+    } else {
+      o << tie.rateRatio << " times as many slips per sample where pulse " << tie.pulse << " passes " << tie.passesHigh
+        << " times or more as elsewhere";
+    }
   }
   if (ph.structured) {
     failed.push_back("the slips are tied to the wheel phase (" + structureFigure(ph) + ")");

@@ -82,6 +82,10 @@ TEST(ClaimCheck, SpuriousPulsesThatFollowOnePulseAreRejected) {
   // cannot leave that
   EXPECT_NE(c.claimCheck.find("the count residual left is tied to the wheel phase"), std::string::npos) << c.claimCheck;
   EXPECT_NE(c.claimCheck.find("the slips are tied to the wheel phase"), std::string::npos) << c.claimCheck;
+  // every slip falls where pulse 4 passes: the rate elsewhere is zero, so the evidence says so
+  // rather than a ratio (it read "0 times as many slips per sample where pulse 4 passes")
+  EXPECT_EQ(c.claimCheck.find(" 0 times as many"), std::string::npos) << c.claimCheck;
+  EXPECT_NE(c.claimCheck.find("none elsewhere"), std::string::npos) << c.claimCheck;
 }
 
 TEST(ClaimCheck, RandomSpuriousPulsesAreConsistentWithTheClaim) {
