@@ -109,6 +109,27 @@ void expectSame(const Fitted& a, const Fitted& b) {
   EXPECT_EQ(a.offsets, b.offsets);
 }
 
+// On a job of two threads (a second free for runBeside), the first term's (the latch's) own fit
+// offers two structure refits' halves plus three: its scalar fit's passes two at a time
+void expectTheLatchsFitOffersThreeHalvesMore(an::Engine& e) {
+  std::size_t refitOffers = 0;
+  std::size_t fitOffers = 0;
+  an::runJobs(
+      1, 2,
+      [&](std::size_t) {
+        e.fitAll();
+        const std::size_t r0 = an::halvesOffered();
+        e.refitStructure();
+        refitOffers = an::halvesOffered() - r0;
+        const std::size_t f0 = an::halvesOffered();
+        e.terms()[0]->fit(e);
+        fitOffers = an::halvesOffered() - f0;
+      },
+      [](std::size_t, double) {});
+  EXPECT_EQ(fitOffers, 2 * refitOffers + 3)
+      << "the latch's fit offered " << fitOffers << " halves, a structure refit " << refitOffers;
+}
+
 }  // namespace
 
 // Analyze.*: these also run under ThreadSanitizer (the host-tsan preset's filter).
@@ -275,22 +296,7 @@ TEST(Analyze, TheReferencePhaseScanTwoPassesAtATimeGivesTheSerialResult) {
 TEST(Analyze, TheLatchsScalarFitTwoPassesAtATimeGivesTheSerialResult) {
   const an::Observations o = latchLog(600);
   auto e = engineWith(o, {"freezing_latch"});
-  std::size_t refitOffers = 0;
-  std::size_t fitOffers = 0;
-  an::runJobs(
-      1, 2,
-      [&](std::size_t) {
-        e->fitAll();
-        const std::size_t r0 = an::halvesOffered();
-        e->refitStructure();
-        refitOffers = an::halvesOffered() - r0;
-        const std::size_t f0 = an::halvesOffered();
-        e->terms()[0]->fit(*e);
-        fitOffers = an::halvesOffered() - f0;
-      },
-      [](std::size_t, double) {});
-  EXPECT_EQ(fitOffers, 2 * refitOffers + 3)
-      << "the latch's fit offered " << fitOffers << " halves, a structure refit " << refitOffers;
+  expectTheLatchsFitOffersThreeHalvesMore(*e);
   const Fitted two = fitModel(o, {"freezing_latch"}, 2);
   const Fitted one = fitModel(o, {"freezing_latch"}, 1);
   expectSame(one, two);
@@ -309,22 +315,7 @@ TEST(Analyze, TheLatchsScalarFitBesideATrajectoryBasisTwoPassesAtATimeGivesTheSe
   const an::Observations o = latchLog(600);
   auto e = engineWith(o, {"freezing_latch", "speed_ripple"});
   EXPECT_FALSE(e->restartReadsNothing());
-  std::size_t refitOffers = 0;
-  std::size_t fitOffers = 0;
-  an::runJobs(
-      1, 2,
-      [&](std::size_t) {
-        e->fitAll();
-        const std::size_t r0 = an::halvesOffered();
-        e->refitStructure();
-        refitOffers = an::halvesOffered() - r0;
-        const std::size_t f0 = an::halvesOffered();
-        e->terms()[0]->fit(*e);
-        fitOffers = an::halvesOffered() - f0;
-      },
-      [](std::size_t, double) {});
-  EXPECT_EQ(fitOffers, 2 * refitOffers + 3)
-      << "the latch's fit offered " << fitOffers << " halves, a structure refit " << refitOffers;
+  expectTheLatchsFitOffersThreeHalvesMore(*e);
   const Fitted two = fitModel(o, {"freezing_latch", "speed_ripple"}, 2);
   const Fitted one = fitModel(o, {"freezing_latch", "speed_ripple"}, 1);
   expectSame(one, two);

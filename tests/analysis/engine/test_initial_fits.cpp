@@ -40,6 +40,23 @@ an::Observations noReferenceLog(int pulsesPerRev, std::vector<std::int64_t> coun
   return o;
 }
 
+// The counts of a wheel at x pulses a sample from phase u0 whose pulses each pass off their place by
+// a normal of sd spacings (seed 5): pulse j passes at j + sd z, counted in the sample whose interval
+// holds it
+std::vector<std::int64_t> jitteredCounts(double u0, double x, double sd, std::size_t n) {
+  std::mt19937 rng(5);
+  std::normal_distribution<double> z(0.0, 1.0);
+  std::vector<std::int64_t> counts(n, 0);
+  for (auto j = static_cast<std::int64_t>(u0) - 10; j < static_cast<std::int64_t>(u0 + x * n) + 10; ++j) {
+    const double at = static_cast<double>(j) + sd * z(rng);  // where pulse j passes, in pulses
+    const double s = std::ceil((at - u0) / x);               // the sample whose interval holds it
+    if (s >= 1.0 && s <= static_cast<double>(n)) {
+      ++counts[static_cast<std::size_t>(s) - 1];
+    }
+  }
+  return counts;
+}
+
 }  // namespace
 
 TEST(InitialFits, PathIsTheCumulativeCountAcrossAGapAtTheMeanRate) {
@@ -193,18 +210,7 @@ TEST(InitialFits, TheRankingRulesOutHopelessLinesFromTheirFirstSamplesAndKeepsTh
   const double x = 45.37;
   const double sd = 0.3;  // spacings
   const std::size_t n = 600;
-  std::mt19937 rng(5);
-  std::normal_distribution<double> z(0.0, 1.0);
-  std::vector<std::int64_t> counts(n, 0);
-  const double u0 = 0.41;
-  for (auto j = static_cast<std::int64_t>(u0) - 10; j < static_cast<std::int64_t>(u0 + x * n) + 10; ++j) {
-    const double at = static_cast<double>(j) + sd * z(rng);  // where pulse j passes, in pulses
-    const double s = std::ceil((at - u0) / x);               // the sample whose interval holds it
-    if (s >= 1.0 && s <= static_cast<double>(n)) {
-      ++counts[static_cast<std::size_t>(s) - 1];
-    }
-  }
-  const an::Observations o = noReferenceLog(18, counts);
+  const an::Observations o = noReferenceLog(18, jitteredCounts(0.41, x, sd, n));
   struct Fit {
     std::vector<double> u;
     double ll;
@@ -247,18 +253,7 @@ TEST(InitialFits, TheRankingsLinesKeepTheSlotsAndSlipTablesTheFirstLaidAndKeepTh
   const double x = 45.37;
   const double sd = 0.3;
   const std::size_t n = 600;
-  std::mt19937 rng(5);
-  std::normal_distribution<double> z(0.0, 1.0);
-  std::vector<std::int64_t> counts(n, 0);
-  const double u0 = 0.41;
-  for (auto j = static_cast<std::int64_t>(u0) - 10; j < static_cast<std::int64_t>(u0 + x * n) + 10; ++j) {
-    const double at = static_cast<double>(j) + sd * z(rng);
-    const double s = std::ceil((at - u0) / x);
-    if (s >= 1.0 && s <= static_cast<double>(n)) {
-      ++counts[static_cast<std::size_t>(s) - 1];
-    }
-  }
-  const an::Observations o = noReferenceLog(18, counts);
+  const an::Observations o = noReferenceLog(18, jitteredCounts(0.41, x, sd, n));
   struct Fit {
     std::vector<double> u;
     double ll;
