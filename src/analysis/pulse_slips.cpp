@@ -49,6 +49,10 @@ void PulseSlips::prepare(const std::vector<const effects::SlipChannel*>& slips, 
   one_.assign(width, 0.0);
   conv_.assign(width, 0.0);
   countPmfs_.resize(slips_.size());  // the kept pmfs are stale (newGeneration()), their buffers kept
+  countFree_.assign(slips_.size(), 0);
+  for (std::size_t k = 0; k < slips_.size(); ++k) {
+    countFree_[k] = slips_[k]->scope() == effects::SlipScope::Count && !slips_[k]->dependsOnCount() ? 1 : 0;
+  }
 }
 
 void PulseSlips::newGeneration() {
@@ -143,7 +147,9 @@ void PulseSlips::compute(const SlipStepSample& s, std::int64_t firstPulse, std::
 }
 
 const PulseSlips::CountPmf& PulseSlips::countPmf(std::size_t channel, const effects::SlipSample& ss) {
-  const auto m = static_cast<std::size_t>(std::max<std::int64_t>(ss.truePulses, 0));
+  // a channel whose pmf does not depend on the true count keeps one, at 0 (countFree_)
+  const auto m =
+      countFree_[channel] != 0 ? std::size_t{0} : static_cast<std::size_t>(std::max<std::int64_t>(ss.truePulses, 0));
   std::vector<CountPmf>& byPulses = countPmfs_[channel];
   CountPmf* q = &countOut_;
   if (m < kMaxCountPmfs) {

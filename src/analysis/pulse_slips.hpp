@@ -143,7 +143,8 @@ class PulseSlips {
   /// convolved into these rows: missed or spurious pulses beside a latch): it depends on the true
   /// pulses alone, yet every row of those pulses (each history class, each logged count's
   /// transition rows) computed it again (a binomial's lgamma per slip). Computed once per
-  /// generation of the tables and true count, its slips that are not 0 listed.
+  /// generation of the tables and true count (once per generation for a channel that does not
+  /// depend on the count, SlipChannel::dependsOnCount()), its slips that are not 0 listed.
   struct CountPmf {
     std::vector<int> nz;    ///< delta + H where the channel's P(delta) is not 0, increasing
     std::vector<double> v;  ///< P(delta) at nz[t]
@@ -234,7 +235,8 @@ class PulseSlips {
   std::size_t countPmfsComputed_ = 0;
   std::size_t zeroTests_ = 0;
   std::vector<std::vector<CountPmf>> countPmfs_;  ///< by channel (of scope Count), then true pulses
-  CountPmf countOut_;                             ///< countPmf() beyond kMaxCountPmfs true pulses
+  std::vector<char> countFree_;  ///< by channel: 1 when its pmf does not depend on the count (one kept, at 0)
+  CountPmf countOut_;            ///< countPmf() beyond kMaxCountPmfs true pulses
 };
 
 }  // namespace rwtacho::analysis

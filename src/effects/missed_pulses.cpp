@@ -65,19 +65,13 @@ class MissChannel final : public SlipChannel {
     const double lq = std::log1p(-p);
     const double mode = static_cast<double>(m + 1) * p;
     const int last = static_cast<int>(std::min<std::int64_t>(h, m));
-    int d = 0;
-    for (; d <= last; ++d) {
-      const double lb =
-          lgm - logFactorial(d) - logFactorial(m - d) + static_cast<double>(d) * lp + static_cast<double>(m - d) * lq;
-      if (lb<kExpUnderflows&& static_cast<double>(d)> mode) {
-        break;
-      }
-      pmf[h + d] = std::exp(lb);
-    }
-    slipPmfTerms().fetch_add(static_cast<std::size_t>(std::min(d, last) + 1), std::memory_order_relaxed);
-    for (; d <= last; ++d) {
-      pmf[h + d] = 0.0;
-    }
+    writeFallingPmf(
+        last, mode,
+        [&](int d) {
+          return lgm - logFactorial(d) - logFactorial(m - d) + static_cast<double>(d) * lp +
+                 static_cast<double>(m - d) * lq;
+        },
+        pmf + h, 1);
   }
   double deltaSpread(std::int64_t m, double) const override {
     const double mm = static_cast<double>(std::max<std::int64_t>(m, 0));

@@ -74,20 +74,11 @@ class SpuriousChannel final : public SlipChannel {
     // past the mode mu the pmf falls, so from the first term there below kExpUnderflows on every
     // exp() is +0: written as 0 without evaluating it
     const double lmu = std::log(mu);
-    int k = 0;
-    for (; k <= h; ++k) {
-      const double e = -mu + k * lmu - logFactorial(k);
-      if (e<kExpUnderflows&& static_cast<double>(k)> mu) {
-        break;
-      }
-      pmf[h - k] = std::exp(e);
-    }
-    slipPmfTerms().fetch_add(static_cast<std::size_t>(std::min(k, h) + 1), std::memory_order_relaxed);
-    for (; k <= h; ++k) {
-      pmf[h - k] = 0.0;
-    }
+    writeFallingPmf(
+        h, mu, [&](int k) { return -mu + k * lmu - logFactorial(k); }, pmf + h, -1);
   }
   double deltaSpread(std::int64_t, double ts) const override { return rate * ts + std::sqrt(rate * ts); }
+  bool dependsOnCount() const override { return false; }  // -Poisson(rate Ts) whatever passed
 };
 
 class SpuriousPulsesTerm final : public TermBase<SpuriousPulsesTerm> {

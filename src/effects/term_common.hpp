@@ -2,7 +2,6 @@
 #pragma once
 
 #include <algorithm>
-#include <atomic>
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
@@ -47,11 +46,32 @@ inline double logFactorial(std::int64_t k) {
 /// is +0 at every slip past one below this: those are not evaluated, the same values.
 inline constexpr double kExpUnderflows = -750.0;
 
-/// The terms (an exp each) the count-only slip channels' pmfs evaluated, over all threads (the
-/// tests' counter: tests/analysis/engine/test_count_slip_pmfs.cpp).
-inline std::atomic<std::size_t>& slipPmfTerms() {
-  static std::atomic<std::size_t> n{0};
+/// The terms (an exp each) the count-only slip channels' pmfs evaluated on this thread (the tests'
+/// counter: tests/analysis/engine/test_count_slip_pmfs.cpp). One per thread, not one shared atomic:
+/// the fit threads each count their own, with no cache line written by both on the pmfs' path.
+inline std::size_t& slipPmfTerms() {
+  thread_local std::size_t n = 0;
   return n;
+}
+
+/// The count-only channels' pmfs that fall from their mode on (a binomial, a Poisson): writes
+/// out[i * step] = exp(logTerm(i)) for i = 0..last, but from the first i past `mode` whose log-term
+/// is below kExpUnderflows on it writes +0 without evaluating the terms (exp() of that term and of
+/// every later one is +0: the same values). Adds the terms it evaluated to slipPmfTerms().
+template <class LogTerm>
+inline void writeFallingPmf(int last, double mode, const LogTerm& logTerm, double* out, int step) {
+  int i = 0;
+  for (; i <= last; ++i) {
+    const double lt = logTerm(i);
+    if ((lt < kExpUnderflows) && (static_cast<double>(i) > mode)) {
+      break;
+    }
+    out[static_cast<std::ptrdiff_t>(i) * step] = std::exp(lt);
+  }
+  slipPmfTerms() += static_cast<std::size_t>(std::min(i, last) + 1);
+  for (; i <= last; ++i) {
+    out[static_cast<std::ptrdiff_t>(i) * step] = 0.0;
+  }
 }
 
 /// ln of the Binomial(n, p) probability of k.

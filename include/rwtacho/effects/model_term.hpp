@@ -97,6 +97,9 @@ class SlipChannel {
   virtual double deltaSpread(std::int64_t truePulses, double tsSec) const = 0;
   /// What the distribution depends on (the trait the engine reads; Count unless overridden).
   virtual SlipScope scope() const { return SlipScope::Count; }
+  /// For scope Count: false when deltaPmf does not depend on truePulses either (a Poisson of extra
+  /// pulses: spurious_pulses), so that the engine computes and keeps one pmf for every true count.
+  virtual bool dependsOnCount() const { return true; }
   /// The distribution of delta in one sample, for scope Pulse or Sample (the engine calls it
   /// with the pulses of each path it weighs); same layout as deltaPmf, which it defaults to.
   virtual void deltaPmfAt(const SlipSample& s, int halfWidth, double* pmf) const {

@@ -9,6 +9,7 @@
 #include <map>
 #include <memory>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "rwtacho/analysis/engine.hpp"
@@ -33,9 +34,9 @@ const fx::SlipChannel* channelOf(const char* name, const char* key, const char* 
 /// pmf[delta + h] from the channel, and the terms it evaluated (slipPmfTerms()).
 std::vector<double> pmfOf(const fx::SlipChannel& ch, std::int64_t m, double ts, int h, std::size_t& terms) {
   std::vector<double> pmf(static_cast<std::size_t>(2 * h + 1), 0.0);
-  const std::size_t before = fx::slipPmfTerms().load();
+  const std::size_t before = fx::slipPmfTerms();
   ch.deltaPmf(m, ts, h, pmf.data());
-  terms = fx::slipPmfTerms().load() - before;
+  terms = fx::slipPmfTerms() - before;
   return pmf;
 }
 
@@ -117,4 +118,65 @@ TEST(CountSlipPmfs, SpuriousPulsesEqualsThePoissonAndStopsWhereItUnderflows) {
   pmfOf(*ch, 360, 0.1, 726, terms);
   EXPECT_LT(terms, 200U) << "terms evaluated of 727";
   std::cout << "Poisson, rate Ts 0.05, H 726: " << terms << " terms of 727\n";
+}
+
+// The tail cut both channels share (writeFallingPmf(), term_common.hpp; each channel had its own copy
+// of the loop): every term up to the first past the mode below kExpUnderflows is evaluated, one
+// before the mode is not a stop however small, and the terms after the stop are written +0 without
+// being evaluated (here a term after it would be 1), in either direction of the row.
+TEST(CountSlipPmfs, TheFallingTailCutStopsAtTheFirstTermPastTheModeThatUnderflows) {
+  // log-terms: 0 and 1 below -750 before the mode 1.5, 2 at -10, 3 below -750 past the mode (the
+  // stop), then 0 (exp 1) if anything evaluated them
+  const std::vector<double> logTerms = {-800.0, -760.0, -10.0, -751.0, 0.0, 0.0};
+  for (const int step : {1, -1}) {
+    std::vector<double> row(13, 7.0);
+    double* const at = row.data() + 6;  // terms i at at[i * step]
+    std::vector<int> asked;
+    const std::size_t before = fx::slipPmfTerms();
+    fx::writeFallingPmf(
+        5, 1.5,
+        [&](int i) {
+          asked.push_back(i);
+          return logTerms[static_cast<std::size_t>(i)];
+        },
+        at, step);
+    EXPECT_EQ(asked, (std::vector<int>{0, 1, 2, 3})) << "step " << step;
+    EXPECT_EQ(fx::slipPmfTerms() - before, 4U) << "step " << step;
+    for (int i = 0; i <= 5; ++i) {
+      EXPECT_EQ(at[i * step], i == 2 ? std::exp(-10.0) : 0.0) << "step " << step << ", term " << i;
+    }
+    for (int i = 6; i >= 1; --i) {  // outside 0..5: left as they were
+      EXPECT_EQ(at[-i * step], 7.0) << "step " << step << ", term " << -i;
+    }
+  }
+  // no term past the mode underflows: all evaluated, the counter says so
+  std::vector<double> row(4, 7.0);
+  const std::size_t before = fx::slipPmfTerms();
+  fx::writeFallingPmf(
+      3, 0.5, [](int i) { return -static_cast<double>(i); }, row.data(), 1);
+  EXPECT_EQ(fx::slipPmfTerms() - before, 4U);
+  for (int i = 0; i < 4; ++i) {
+    EXPECT_EQ(row[static_cast<std::size_t>(i)], std::exp(-static_cast<double>(i)));
+  }
+}
+
+// The counter of the terms evaluated is the thread's own (it was one atomic that every fit thread
+// incremented on the pmfs' path): a pmf computed on another thread counts there, not here.
+TEST(CountSlipPmfs, TheTermCounterIsEachThreadsOwn) {
+  std::unique_ptr<fx::ModelTerm> term;
+  const fx::SlipChannel* ch = channelOf("missed_pulses", "p", "0.001", term);
+  ASSERT_NE(ch, nullptr);
+  const std::size_t here = fx::slipPmfTerms();
+  std::size_t there = 0;
+  std::thread other([&] {
+    std::size_t terms = 0;
+    pmfOf(*ch, 360, 0.1, 726, terms);
+    there = terms;
+  });
+  other.join();
+  EXPECT_GT(there, 0U);
+  EXPECT_EQ(fx::slipPmfTerms(), here) << "the other thread's " << there << " terms counted on this one";
+  std::size_t terms = 0;
+  pmfOf(*ch, 360, 0.1, 726, terms);
+  EXPECT_EQ(terms, there);
 }

@@ -256,7 +256,9 @@ struct LatchLog {
   std::vector<double> u, speed;
   an::Engine::Impl m;
   std::unique_ptr<fx::ModelTerm> extra;
-  LatchLog(int p, std::int64_t c0, const std::vector<std::int64_t>& counts, const char* alsoMissedP = nullptr) {
+  /// With `alsoValue`: effect `alsoName` too, its `alsoKey` fixed at that value (missed pulses' p by default).
+  LatchLog(int p, std::int64_t c0, const std::vector<std::int64_t>& counts, const char* alsoValue = nullptr,
+           const char* alsoName = "missed_pulses", const char* alsoKey = "p") {
     const std::size_t n = counts.size();
     m = an::test::makeImpl(p, 0.1, n, counts);
     offsets.assign(static_cast<std::size_t>(p), 0.0);
@@ -266,9 +268,9 @@ struct LatchLog {
     }
     EXPECT_EQ(term->setFixed(fx::Params(std::map<std::string, std::string>{{"p", "0.01"}})), "");
     term->contribute(m.slots);
-    if (alsoMissedP != nullptr) {
-      extra = an::makeTerm("missed_pulses");
-      EXPECT_EQ(extra->setFixed(fx::Params(std::map<std::string, std::string>{{"p", alsoMissedP}})), "");
+    if (alsoValue != nullptr) {
+      extra = an::makeTerm(alsoName);
+      EXPECT_EQ(extra->setFixed(fx::Params(std::map<std::string, std::string>{{alsoKey, alsoValue}})), "");
       extra->contribute(m.slots);
     }
     an::prepareSlips(m);
@@ -592,6 +594,67 @@ TEST(PulseForward, LatchWithMissedPulsesComputesTheBinomialOncePerTrueCount) {
   const double perRow = static_cast<double>(log.m.pulseSlips.countPmfsComputed()) / rows;
   EXPECT_LT(perRow, 0.75) << perRow << " binomials computed per row";
   std::cout << "tables: " << rows << " rows computed, " << perRow << " binomials per row\n";
+}
+
+namespace {
+
+/// A slip channel that forwards to another and keeps SlipChannel's default traits (scope Count,
+/// dependsOnCount() true): the tables keep its pmf per true count, the reference for one that
+/// says its pmf does not depend on the count.
+class PerCountCopy final : public fx::SlipChannel {
+ public:
+  explicit PerCountCopy(const fx::SlipChannel* of) : of_(of) {}
+  void deltaPmf(std::int64_t m, double ts, int h, double* pmf) const override { of_->deltaPmf(m, ts, h, pmf); }
+  double deltaSpread(std::int64_t m, double ts) const override { return of_->deltaSpread(m, ts); }
+
+ private:
+  const fx::SlipChannel* of_;
+};
+
+}  // namespace
+
+TEST(PulseForward, LatchWithSpuriousPulsesComputesThePoissonOnce) {
+  // spurious pulses (scope Count) beside the latch: its Poisson of extra pulses does not depend on
+  // the true count (SpuriousChannel::dependsOnCount() false), yet the tables computed and kept one
+  // per true count the rows asked for (main d89fb8c). Kept once for the tables' generation: one
+  // computed, and the forward pass (likelihood, each sample's error and entropy) and Viterbi's path
+  // the same to the last bit as with the same channel kept per true count
+  LatchLog once(36, 60, latchCounts(60), "5", "spurious_pulses", "rate");
+  LatchLog perCount(36, 60, latchCounts(60), "5", "spurious_pulses", "rate");
+  ASSERT_EQ(perCount.m.slots.slips.size(), 2U);
+  ASSERT_FALSE(perCount.m.slots.slips[1]->dependsOnCount());
+  const PerCountCopy copy(perCount.m.slots.slips[1]);
+  perCount.m.slots.slips[1] = &copy;
+  an::prepareSlips(perCount.m);
+  ASSERT_EQ(perCount.m.deltaHalf, once.m.deltaHalf);
+  struct Pass {
+    double logLik = 0.0;
+    std::vector<double> nll, ent;
+    std::size_t pmfs = 0;
+  };
+  const auto run = [](LatchLog& log) {
+    Pass p;
+    p.nll.resize(log.m.nSamples);
+    p.ent.resize(log.m.nSamples);
+    an::ForwardOut fo;
+    fo.nll = &p.nll;
+    fo.entropy = &p.ent;
+    log.m.pulseSlips.resetWork();
+    an::runForward(log.m, log.em(), kFloor, fo);
+    p.logLik = fo.logLik;
+    p.pmfs = log.m.pulseSlips.countPmfsComputed();
+    an::runViterbi(log.m, log.em(), kFloor);
+    return p;
+  };
+  const Pass a = run(once);
+  const Pass b = run(perCount);
+  EXPECT_EQ(a.pmfs, 1U) << "Poisson pmfs computed in one forward pass";
+  EXPECT_GT(b.pmfs, 10U) << "kept per true count";
+  EXPECT_EQ(a.logLik, b.logLik);
+  EXPECT_EQ(a.nll, b.nll);
+  EXPECT_EQ(a.ent, b.ent);
+  EXPECT_EQ(once.m.path, perCount.m.path);
+  std::cout << "Poisson pmfs computed in a forward pass: " << a.pmfs << " (per true count: " << b.pmfs << ")\n";
 }
 
 TEST(PulseForward, LatchWorkPerSampleDoesNotGrowWithTheCount) {
