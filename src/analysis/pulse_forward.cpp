@@ -14,6 +14,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
+#include <vector>
 
 #include "emission.hpp"
 #include "forward_thresholds.hpp"
@@ -268,6 +270,44 @@ Normalised normalise(std::vector<double>& cur, Range r, double inv, double above
   return out;
 }
 
+/// The early stop of a pass that cannot win (ForwardOut::abandonBelow), as forward_pass.cpp's: a
+/// margin (relative to the target) far above the rounding of the sums, so the bound never stops a
+/// pass that would have won.
+constexpr double kAbandonMargin = 1e-9;
+
+/// What the samples after boundary b can add at most to the pass's log-likelihood, rest[b] (rest[B]
+/// = 0): per sample the log of the largest transition row sum its step may read
+/// (PulseSlips::transitionSumBound(); the previous states sum to 1) plus that of the largest
+/// emission probability (a spread boundary puts at most one bin's mass on a pulse index), and at
+/// least log(kMinSum), the pass's value of a sample nothing explains. False (no bound) when a
+/// sample's rows are not cached.
+bool restBounds(Engine::Impl& m, const Emission& em, double slipFloor, std::vector<double>& rest) {
+  const std::size_t B = m.nBoundaries;
+  double widest = 0.0;
+  for (int k = 0; k < m.P; ++k) {
+    widest = std::max(widest, em.g.pos(k + 1) - em.g.pos(k));
+  }
+  std::vector<double> add(B, 0.0);
+  std::size_t sample = 0;
+  for (std::size_t b = 0; b < B; ++b) {
+    if (m.isReset[b] != 0) {
+      continue;
+    }
+    const SlipStepSample here{sample, m.tB[b], m.countsEff.data()};
+    const double rowSum = m.pulseSlips.transitionSumBound(here, m.countsEff[sample], slipFloor);
+    if (!(rowSum < std::numeric_limits<double>::infinity())) {
+      return false;
+    }
+    add[b] = std::max(std::log(rowSum) + std::log(em.maxProbability(b, widest)), std::log(kMinSum));
+    ++sample;
+  }
+  rest.assign(B + 1, 0.0);
+  for (std::size_t b = B; b-- > 0;) {
+    rest[b] = rest[b + 1] + add[b];
+  }
+  return true;
+}
+
 }  // namespace
 
 void runForwardByPulse(Engine::Impl& m, const Emission& em, double slipFloor, ForwardOut& out) {
@@ -288,6 +328,11 @@ void runForwardByPulse(Engine::Impl& m, const Emission& em, double slipFloor, Fo
   std::int64_t prevLo = 0;
   out.logLik = 0.0;
   std::size_t sample = 0;
+  // a scan's pass that cannot end above abandonBelow stops (logLik -inf), as forward_pass.cpp's:
+  // exact, the samples left add at most rest[b + 1]
+  std::vector<double> rest;
+  const bool mayAbandon =
+      out.abandonBelow > kNegInf && out.nll == nullptr && out.entropy == nullptr && restBounds(m, em, slipFloor, rest);
   for (std::size_t b = 0; b < B; ++b) {
     if (m.isReset[b] != 0) {
       const std::int64_t lo = em.predicted(b) - W;
@@ -333,6 +378,11 @@ void runForwardByPulse(Engine::Impl& m, const Emission& em, double slipFloor, Fo
     }
     const double lsum = std::log(sum);
     out.logLik += lsum;
+    if (mayAbandon &&
+        out.logLik + rest[b + 1] + kAbandonMargin * (1.0 + std::fabs(out.abandonBelow)) < out.abandonBelow) {
+      out.logLik = kNegInf;
+      return;
+    }
     if (out.nll != nullptr) {
       (*out.nll)[sample] = -lsum;
     }

@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cstdlib>
 #include <cstring>
+#include <limits>
 
 namespace rwtacho::analysis {
 
@@ -392,6 +393,23 @@ const PulseSlips::Row& PulseSlips::transitions(const SlipStepSample& s, std::int
   ++rowsFilled_;
   valuesKept_ += out->v.size();
   return *out;
+}
+
+double PulseSlips::transitionSumBound(const SlipStepSample& s, std::int64_t c, double slipFloor) {
+  if (classOf(s) < 0) {
+    return std::numeric_limits<double>::infinity();
+  }
+  double most = 0.0;
+  const int pulses = byPulse_ ? p_ : 1;  // pulseKey()'s values
+  for (int k = 0; k < pulses; ++k) {
+    const Row& row = transitions(s, k, c, slipFloor, 0);  // cached: the row the steps read
+    double sum = 0.0;
+    for (const double v : row.v) {
+      sum += v;
+    }
+    most = std::max(most, sum);
+  }
+  return most;
 }
 
 void PulseSlips::rowsFor(const SlipStepSample& s, const int* active, int nActive, std::int64_t prevLo, std::int64_t c,

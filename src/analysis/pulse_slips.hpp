@@ -106,6 +106,12 @@ class PulseSlips {
     int last = -1;
   };
 
+  /// The largest sum of a transition row that a step of sample s with logged count c may read
+  /// (its class's row, of every pulse mod P when a channel reads the pulse): forwardSums() adds
+  /// prev[j] times a row's slips, so with previous states that sum to 1 the step's sum before the
+  /// emission is at most this. +inf when the sample's rows are not cached (a class not cacheable).
+  double transitionSumBound(const SlipStepSample& s, std::int64_t c, double slipFloor);
+
   /// One forward step's sums: cur[i] += prev[j] * P(delta = shift + i - j | c + delta pulses from
   /// pulse prevLo + j + 1 on) over the active previous states j (in their order) and the states i
   /// in [0, win) their rows' non-zero slips reach; cur must be 0 there before. Returns the range

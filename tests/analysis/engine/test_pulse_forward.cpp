@@ -9,8 +9,11 @@
 #include <cstdlib>
 #include <gtest/gtest.h>
 #include <iostream>
+#include <limits>
 #include <map>
 #include <memory>
+#include <string>
+#include <utility>
 #include <vector>
 
 #include "emission.hpp"
@@ -655,6 +658,48 @@ TEST(PulseForward, LatchWithSpuriousPulsesComputesThePoissonOnce) {
   EXPECT_EQ(a.ent, b.ent);
   EXPECT_EQ(once.m.path, perCount.m.path);
   std::cout << "Poisson pmfs computed in a forward pass: " << a.pmfs << " (per true count: " << b.pmfs << ")\n";
+}
+
+namespace {
+
+/// One forward pass over `log` (no per-sample outputs) with ForwardOut::abandonBelow = `below`:
+/// its log-likelihood and PulseSlips' work.
+std::pair<double, std::size_t> passBelow(LatchLog& log, double below) {
+  an::ForwardOut fo;
+  fo.abandonBelow = below;
+  log.m.pulseSlips.resetWork();
+  an::runForward(log.m, log.em(), kFloor, fo);
+  return {fo.logLik, log.m.pulseSlips.work()};
+}
+
+}  // namespace
+
+TEST(PulseForward, LatchPassThatCannotReachItsTargetStopsAndOneThatCanIsExact) {
+  // a ranking's or a scan's scores (initial_fits.cpp) keep only the best: the dense pass stops one
+  // that cannot end above ForwardOut::abandonBelow, but the pass by pulse (main d89fb8c) ran every
+  // sample whatever the target. Stopped when the samples left cannot lift it to the target (each
+  // adds at most the log of its largest transition row sum plus that of its largest emission): a
+  // target above the likelihood gives -inf after a part of the work; one below it, the likelihood
+  // to the last bit, with the same work. With missed and with spurious pulses beside the latch too
+  for (const char* also : {"", "missed_pulses", "spurious_pulses"}) {
+    const bool with = also[0] != '\0';
+    LatchLog log(36, 60, latchCounts(60), with ? "0.001" : nullptr, with ? also : "missed_pulses",
+                 std::string(also) == "spurious_pulses" ? "rate" : "p");
+    const auto [ll, work] = passBelow(log, -std::numeric_limits<double>::infinity());
+    ASSERT_TRUE(std::isfinite(ll)) << also;
+    const auto [llBelow, workBelow] = passBelow(log, ll - 1e-6);
+    EXPECT_EQ(llBelow, ll) << also;
+    EXPECT_EQ(workBelow, work) << also;
+    const auto [llAbove, workAbove] = passBelow(log, ll + 1.0);
+    EXPECT_EQ(llAbove, -std::numeric_limits<double>::infinity()) << also;
+    EXPECT_LT(workAbove, work) << also;
+    // a target far above: stopped at its first samples
+    const auto [llFar, workFar] = passBelow(log, ll + 1000.0);
+    EXPECT_EQ(llFar, -std::numeric_limits<double>::infinity()) << also;
+    EXPECT_LT(static_cast<double>(workFar), 0.1 * static_cast<double>(work)) << also;
+    std::cout << (with ? also : "latch alone") << ": log-likelihood " << ll << ", work " << work
+              << "; target 1 nat above: stopped after " << workAbove << ", 1000 above: after " << workFar << "\n";
+  }
 }
 
 TEST(PulseForward, LatchWorkPerSampleDoesNotGrowWithTheCount) {
