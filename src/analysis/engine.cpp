@@ -6,11 +6,13 @@
 #include <algorithm>
 #include <cmath>
 #include <functional>
+#include <limits>
 #include <memory>
 
 #include "emission.hpp"
 #include "engine_impl.hpp"
 #include "fit_threads.hpp"
+#include "forward_thresholds.hpp"
 #include "rwtacho/effects/effect.hpp"
 #include "rwtacho/effects/registry.hpp"
 
@@ -175,6 +177,79 @@ void Engine::adoptStructure(effects::FitContext& fork) {
   }
   restoreState(e->saveState());
   converged_ = e->converged_;
+}
+
+// The bound (FitContext::logLikelihoodBoundForAccepted): the forward pass over A_b (runForward) with
+// an edge filter's sharp emission, e_b(a) = 1 at a = acceptedBefore[b] (the prediction) and the
+// floor f elsewhere, summed over every path (the pass's window and pruning only drop paths). Split
+// the mass at boundary b into `on` (at the prediction) and `off` (elsewhere); for a sample with
+// logged count c, transition row T(delta) = P(delta | c + delta true), delta = A_b - A_(b-1) - c:
+//   on_b  <= Ton on_(b-1) + Tmax off_(b-1)    Ton = max T(n - c) over 0 <= n <= mostAccepted (on to
+//                                             on: n = the edges the filter accepted in the sample)
+//   off_b <= f S (on_(b-1) + off_(b-1))       S = sum of the row, Tmax its largest entry
+// and after a reset (a segment's start) on <= 1, off <= (2W) f (the pass's first row, normalised).
+// Every coefficient is >= 0, so the bound of a sum is the sum of the bounds: the log-likelihood is
+// at most the sum over samples of the log of on + off, each step normalised (and at least the pass's
+// kMinSum, which it gives a sample whose sum is 0).
+double Engine::logLikelihoodBoundForAccepted(const MostAcceptedEdges& mostAccepted) {
+  constexpr double kInf = std::numeric_limits<double>::infinity();
+  Impl& m = *impl_;
+  rebuildSlots(terms_, m.slots, m.hasRef, m.P);
+  if (m.slots.edgeFilter == nullptr || m.slots.counter != nullptr) {
+    return kInf;  // no filter decides the counts, or the counts are unwrapped against the trajectory
+  }
+  prepareSlips(m);
+  if (m.pulseSlips.active()) {
+    return kInf;  // transitions that depend on which pulses pass: not the rows below
+  }
+  const int H = m.deltaHalf;
+  const int tw = 2 * H + 1;
+  const bool uniform = m.slots.slips.empty();
+  const double slipFloor = opt_.slipFloor;
+  const double f = opt_.emissionFloor;
+  const double* t0 = uniform ? slipPmf(m, 0, slipFloor) : nullptr;
+  std::vector<double> scratch(static_cast<std::size_t>(tw), 0.0);
+  const double offAtReset = std::min(1.0, 2.0 * m.stateHalf * f);
+  double on = 1.0;
+  double off = offAtReset;
+  double ll = 0.0;
+  std::size_t sample = 0;
+  for (std::size_t b = 0; b < m.nBoundaries; ++b) {
+    if (m.isReset[b] != 0) {
+      on = 1.0;
+      off = offAtReset;
+      continue;
+    }
+    const std::int64_t c = obs_.counts[sample++];
+    const double* trans = transitions(m, c, uniform, t0, slipFloor, scratch);
+    const std::int64_t most = mostAccepted(m.tB[b - 1], m.tB[b]);
+    double tOn = 0.0;
+    double tMax = 0.0;
+    double sum = 0.0;
+    for (int d = -H; d <= H; ++d) {
+      const double t = trans[d + H];
+      const std::int64_t n = c + d;
+      if (n >= 0 && n <= most) {
+        tOn = std::max(tOn, t);
+      }
+      tMax = std::max(tMax, t);
+      sum += t;
+    }
+    const double nextOn = tOn * on + tMax * off;
+    const double nextOff = f * sum * (on + off);
+    const double s = nextOn + nextOff;
+    if (!(s > 0.0)) {
+      // the pass gives a sample nothing explains kMinSum (and nothing to the samples after it)
+      ll += std::log(kMinSum);
+      on = 0.0;
+      off = 0.0;
+      continue;
+    }
+    ll += std::log(std::max(s, kMinSum));
+    on = nextOn / s;
+    off = nextOff / s;
+  }
+  return ll;
 }
 
 void Engine::setTerms(std::vector<std::unique_ptr<effects::ModelTerm>> terms) {

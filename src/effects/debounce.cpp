@@ -5,6 +5,7 @@
 #include "debounce.hpp"
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <limits>
 #include <sstream>
@@ -25,7 +26,36 @@ constexpr double kDebounceFastMarginSec = 1e-9;  // ... and absolute (rounding o
 constexpr double kMaxGapPulsesWalked = 1e5;
 // the coarse dead times: one in each class of k - 1 to k spacings (one evenly spaced pulse in k kept)
 constexpr int kDebounceClasses = 6;
+// deadTimeMostAccepted(): the times' margin, relative to 1 s plus the times (the filter's te and its
+// differences are rounded to a few ulps of the times, 2.2e-16 of them; this is thousands of ulps)
+constexpr double kMostAcceptedSlack = 1e-12;
+// fit(): a class whose bound lies below the best class's likelihood by more than this (relative to
+// 1 + |that likelihood|) is not started: far above the rounding of the forward pass's sums and of
+// the bound's own, so no class that could win is skipped
+constexpr double kClassBoundMargin = 1e-9;
+std::atomic<std::size_t> gClassColdStarts{0};
+std::atomic<std::size_t> gClassesRuledOut{0};
+std::atomic<bool> gClassBound{true};
 }  // namespace
+
+std::int64_t deadTimeMostAccepted(double t0Sec, double t1Sec, double tauSec) {
+  const double slack = kMostAcceptedSlack * (1.0 + std::fabs(t0Sec) + std::fabs(t1Sec));
+  const double dt = std::fabs(t1Sec - t0Sec) + 2.0 * slack;
+  const double step = tauSec - slack;
+  if (!(step > 0.0) || !(dt / step < 1e15)) {
+    return std::numeric_limits<std::int64_t>::max();
+  }
+  return static_cast<std::int64_t>(std::floor(dt / step)) + 1;
+}
+
+double deadTimeLikelihoodBound(FitContext& ctx, double tauSec) {
+  return ctx.logLikelihoodBoundForAccepted(
+      [tauSec](double t0, double t1) { return deadTimeMostAccepted(t0, t1, tauSec); });
+}
+
+std::size_t debounceClassColdStarts() { return gClassColdStarts.load(); }
+std::size_t debounceClassesRuledOut() { return gClassesRuledOut.load(); }
+void setDebounceClassBound(bool on) { gClassBound = on; }
 
 // The walk in one class (exact), evenly spaced pulses (pos(j) = j): when every sample's spacing
 // in time s_b = (t_b - t_b-1) / (u_b - u_b-1) lies in [sMin, sMax] with m sMin > tau + c and
@@ -355,6 +385,11 @@ class DebounceTerm final : public TermBase<DebounceTerm> {
     // cold start (the current trajectory made sense of the merged counts some other way); the
     // time since the last edge accepted before the log (which of every other pulse, every
     // third, ... the filter keeps) is then chosen warm, at the best dead time, among three leads.
+    // A class whose likelihood cannot reach the best class's is not started: its bound over every
+    // trajectory (deadTimeLikelihoodBound(): a sample accepts at most floor(Ts / tau) + 1 edges, so
+    // under a dead time of k >= 2 spacings every path pays a slip or the emission floor in nearly every
+    // sample) below the best likelihood by more than the rounding margin. Exact: the class's fit
+    // would have ended below the best one, so the best class and everything after are the same.
     double bestLl = -INFINITY;
     double best = spacing;
     std::unique_ptr<StructureSnapshot> bestFit;
@@ -362,6 +397,12 @@ class DebounceTerm final : public TermBase<DebounceTerm> {
       const double tau = (k - 0.5) * spacing;
       tau_ = tau;
       lead_ = 0.5 * tau;
+      if (bestFit && gClassBound &&
+          deadTimeLikelihoodBound(ctx, tau) + kClassBoundMargin * (1.0 + std::fabs(bestLl)) < bestLl) {
+        ++gClassesRuledOut;
+        continue;
+      }
+      ++gClassColdStarts;
       ctx.restartStructure();
       const double ll = ctx.refitStructureQuick(4);
       if (ll > bestLl) {

@@ -23,6 +23,8 @@ target_include_directories(engine_parts_tests PRIVATE ${PROJECT_SOURCE_DIR}/src/
 target_link_libraries(engine_parts_tests PRIVATE rwtacho_analysis GTest::gtest GTest::gtest_main)
 # the no-reference ranking's bound from a line's first samples (src/analysis/rank_prefix_bound.cpp)
 target_sources(engine_parts_tests PRIVATE engine/test_rank_prefix_bound.cpp)
+# the debounce's classes of a dead time and the bound that keeps them from a cold start (debounce.cpp)
+target_sources(engine_parts_tests PRIVATE engine/test_debounce_classes.cpp)
 rwtacho_host_target(engine_parts_tests)
 # true beside fitted from the effects' traits, not their names (sim_truth.cpp, html_report.cpp)
 add_executable(true_beside_fitted_tests test_true_beside_fitted.cpp)

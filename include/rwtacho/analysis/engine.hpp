@@ -132,6 +132,7 @@ class Engine final : public effects::FitContext {
                                                          effects::ModelTerm*& selfCopy) override;
   void runBeside(const std::function<void()>& here, const std::function<void()>& beside) override;
   void adoptStructure(effects::FitContext& fork) override;
+  double logLikelihoodBoundForAccepted(const MostAcceptedEdges& mostAccepted) override;
   /// True when restartStructure() and a structure fit after it read nothing of the current fit
   /// (so they give the same result from any fitted state): no trajectory basis (a cold fit starts
   /// from the bases' coefficients and evaluates them on the previous trajectory) and a start that

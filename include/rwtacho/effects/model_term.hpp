@@ -23,6 +23,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <functional>
+#include <limits>
 #include <memory>
 #include <string>
 #include <vector>
@@ -300,6 +301,26 @@ class FitContext {
   /// Takes over the fitted structure of a fork from forkForRestart() (its start won), as
   /// restoreStructure() takes a snapshot.
   virtual void adoptStructure(FitContext& fork) { (void)fork; }
+  /// The most edges a model's edge filter accepts in one sample from t0Sec to t1Sec (the sample's
+  /// nominal boundary times), along any trajectory (e.g. a dead time tau: floor((t1 - t0) / tau) + 1).
+  using MostAcceptedEdges = std::function<std::int64_t(double t0Sec, double t1Sec)>;
+  /// An upper bound on the log-likelihood (logLikelihood(), and what refitStructure() and
+  /// refitStructureQuick() return) of the current terms over EVERY trajectory the model's edge filter
+  /// walks, given that the filter accepts at most mostAccepted(t0, t1) edges in each sample: a term
+  /// may compare it with a likelihood it has and skip a cold start that cannot beat it. Exact (the
+  /// engine's forward pass with the filter's sharp emission; docs/analysis.md, "Fourteenth round"):
+  /// with A_b the edges accepted by boundary b, a path on its prediction at both ends of a sample
+  /// pays at most the sample's largest transition probability over the slips delta = n - c with
+  /// 0 <= n <= mostAccepted (c the logged count), a path that enters the prediction from off it at
+  /// most the row's largest probability, and a path off it at most the emission floor times the
+  /// row's sum. Not a bound for a trajectory the filter cannot walk (EdgeFilter::accept() false, a
+  /// failed fit the engine then models without the filter). +infinity when there is no such bound
+  /// (the default; the engine: no edge filter, a counter model, slip channels by pulse or history).
+  /// The engine rebuilds its slots and slip tables for it, as a refit does.
+  virtual double logLikelihoodBoundForAccepted(const MostAcceptedEdges& mostAccepted) {
+    (void)mostAccepted;
+    return std::numeric_limits<double>::infinity();
+  }
 };
 
 class ModelTerm {
