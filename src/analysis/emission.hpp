@@ -83,6 +83,13 @@ struct EdgeRowCache {
   std::vector<double> val_;
 };
 
+/// The pulses the edge jitter's rows spread on this thread (their Phi evaluated, their DP step
+/// taken), since the thread started: for tests.
+inline std::size_t& edgeRowPulsesSpread() {
+  thread_local std::size_t n = 0;
+  return n;
+}
+
 struct Emission {
   const Engine::Impl* m;
   Geometry g;
@@ -153,8 +160,13 @@ struct Emission {
     const double invSig = 1.0 / sig;
     const std::int64_t c = g.index(ub);
     double pmf[5] = {1.0, 0.0, 0.0, 0.0, 0.0};
+    double qs[4];
     for (int i = 0; i < 4; ++i) {
-      const double q = cdf((ub - g.pos(c - 1 + i)) * invSig);
+      qs[i] = (ub - g.pos(c - 1 + i)) * invSig;
+    }
+    cdf.many(qs, qs, 4);  // the four side by side, bit for bit one by one
+    for (int i = 0; i < 4; ++i) {
+      const double q = qs[i];
       for (int k = i + 1; k > 0; --k) {
         pmf[k] = pmf[k] * (1.0 - q) + pmf[k - 1] * q;
       }
@@ -207,9 +219,19 @@ struct Emission {
         q[static_cast<std::size_t>(i)] = (ub - pos) * invSig;
         k = k + 1 == g.P ? 0 : k + 1;
       }
-      cdf.many(q.data(), q.data(), n);  // q = Phi(z), four at a time (bit for bit one by one)
-      const auto kLo = static_cast<int>(lo - (first - 1));
-      poissonBinomialBand(q.data(), n, kLo, kLo + win - 1, e, scratch);
+      // the leading pulses whose z is beyond the table, Phi(z) = 1 exactly (FastNormalCdf): each is
+      // a step of the DP that moves the distribution up by one, bit for bit (at * 0 + below * 1), so
+      // they are counted into the offset instead of spread (issue 13: at the jitter's cold start of
+      // 0.1 spacings, 3 of the 7 pulses of a row; exact, test
+      // EmissionTest.EdgeJitterRowSkipsThePulsesCertainlyPassedBitForBit)
+      int passed = 0;
+      while (passed < n && q[static_cast<std::size_t>(passed)] >= FastNormalCdf::kRange) {
+        ++passed;
+      }
+      cdf.many(q.data() + passed, q.data() + passed, n - passed);  // q = Phi(z), four at a time
+      edgeRowPulsesSpread() += static_cast<std::size_t>(n - passed);
+      const auto kLo = static_cast<int>(lo - (first - 1)) - passed;
+      poissonBinomialBand(q.data() + passed, n - passed, kLo, kLo + win - 1, e, scratch);
       if (rows != nullptr) {
         rows->keep(b, ub, sig, lo, win, e);
       }

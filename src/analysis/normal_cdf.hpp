@@ -14,17 +14,31 @@ inline double normalCdf(double z) { return 0.5 * std::erfc(-z * 0.70710678118654
 constexpr double kFastNormalCdfError = 2.5e-16;
 
 /// Phi(-x) for 0 <= x < 9 as polynomials of degree 9 on intervals of width 1/16 (interpolated at
-/// Chebyshev nodes of a long-double erfc when first used); beyond that, and for NaN, std::erfc.
+/// Chebyshev nodes of a long-double erfc when first used); beyond that, and for NaN, std::erfc's
+/// values (1 and 0 without the call where std::erfc gives exactly those).
 class FastNormalCdf {
  public:
   static constexpr int kDegree = 9;
   static constexpr double kWidth = 1.0 / 16.0;
   static constexpr double kRange = 9.0;
-  static constexpr int kIntervals = 144;  // kRange / kWidth
+  static constexpr int kIntervals = 144;                    // kRange / kWidth
+  static constexpr double kInvSqrt2 = 0.70710678118654752;  // normalCdf()'s factor, the same double
+  static constexpr double kErfcZeroFrom = 28.0;             // std::erfc(a) is 0 for every a >= 28
 
   double operator()(double z) const {
     const double x = std::fabs(z);
     if (!(x < kRange)) {
+      // std::erfc's own values, without its call where they are known: Phi(z) = 0.5 erfc(-z / sqrt 2)
+      // is exactly 1 for z >= 9 (erfc(a) = 2 - tiny for a <= -6 rounds to 2) and exactly 0 where
+      // -z / sqrt 2 >= 28 (erfc underflows to 0); tested bit for bit against normalCdf() on dense
+      // sweeps beyond the table (issue 13: a jitter of 0.1 spacings asks for Phi far out for most
+      // pulses of its rows, a fifth of the edge jitter's block fit in std::erfc)
+      if (z >= kRange) {
+        return 1.0;
+      }
+      if (-z * kInvSqrt2 >= kErfcZeroFrom) {
+        return 0.0;
+      }
       return normalCdf(z);
     }
     const int i = static_cast<int>(x * (1.0 / kWidth));

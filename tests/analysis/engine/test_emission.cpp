@@ -3,6 +3,7 @@
 // direct integration and enumeration.
 #include <cmath>
 #include <cstdio>
+#include <cstring>
 #include <gtest/gtest.h>
 #include <random>
 #include <utility>
@@ -151,6 +152,76 @@ std::vector<double> edgeRowReference(const an::Geometry& g, double ub, double si
 }
 
 }  // namespace
+
+namespace {
+
+/// The edge jitter's row as Emission::row() computed it before it skipped the pulses certainly
+/// passed: Phi (FastNormalCdf) of every pulse of the span, the band DP over all of them.
+std::vector<double> edgeRowEveryPulse(const an::Emission& em, std::size_t b, std::int64_t lo, int win) {
+  const double sig = em.spread(b);
+  const double ub = (*em.u)[b];
+  const auto span = static_cast<std::int64_t>(std::ceil(7.0 * sig)) + 2;
+  const std::int64_t first = em.g.index(ub) - span;
+  const auto n = static_cast<int>(2 * span + 1);
+  std::vector<double> q(static_cast<std::size_t>(n));
+  const double invSig = 1.0 / sig;
+  for (int i = 0; i < n; ++i) {
+    std::int64_t k = (first + i) % em.g.P;
+    k += k < 0 ? em.g.P : 0;
+    const double pos = static_cast<double>(first + i) + (*em.g.d)[static_cast<std::size_t>(k)];
+    q[static_cast<std::size_t>(i)] = (ub - pos) * invSig;
+  }
+  an::FastNormalCdf::instance().many(q.data(), q.data(), n);
+  std::vector<double> e(static_cast<std::size_t>(win));
+  std::vector<double> scratch;
+  const auto kLo = static_cast<int>(lo - (first - 1));
+  an::poissonBinomialBand(q.data(), n, kLo, kLo + win - 1, e.data(), scratch);
+  for (double& x : e) {
+    x = std::max(x, em.floor);
+  }
+  return e;
+}
+
+}  // namespace
+
+// Issue 13: a row spread every pulse of its span, 7 sigma + 2 spacings either side, though the
+// pulses more than 9 sigma before u_b have Phi exactly 1 (each a step of the DP that moves the
+// distribution up by one); the row now counts them into its offset. Bit for bit the row that spreads
+// them all, over spreads from 0.02 to 3 spacings, nonuniform pulses, windows inside and outside the
+// span; and at the jitter's cold start (0.1 spacings) at most 4.2 pulses a row are spread, not 7.
+TEST_F(EmissionTest, EdgeJitterRowSkipsThePulsesCertainlyPassedBitForBit) {
+  std::mt19937_64 rng(23);
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  std::size_t compared = 0;
+  std::size_t differ = 0;
+  for (int trial = 0; trial < 20000; ++trial) {
+    const double sig = trial % 2 == 0 ? 0.02 * std::pow(150.0, unit(rng)) : 0.05 + 0.2 * unit(rng);  // spacings
+    m.slots.edgeJitterSec = sig / speed[2];
+    u[2] = 40.0 + 200.0 * unit(rng);
+    const int W = 3 + static_cast<int>(rng() % 18);
+    const std::int64_t lo = g.index(u[2]) - W + static_cast<std::int64_t>(rng() % 9) - 4;
+    const int win = 2 * W + 1;
+    std::vector<double> e(static_cast<std::size_t>(win));
+    em().row(2, lo, win, e.data());
+    const std::vector<double> want = edgeRowEveryPulse(em(), 2, lo, win);
+    for (int i = 0; i < win; ++i) {
+      differ += std::memcmp(&e[static_cast<std::size_t>(i)], &want[static_cast<std::size_t>(i)], sizeof(double)) != 0;
+      ++compared;
+    }
+  }
+  EXPECT_EQ(differ, 0U) << "of " << compared;
+  EXPECT_GT(compared, 200000U);
+  m.slots.edgeJitterSec = 0.1 / speed[2];  // the cold start's 0.1 spacings: 7 pulses in the span
+  const std::size_t before = an::edgeRowPulsesSpread();
+  const int rows = 2000;
+  for (int r = 0; r < rows; ++r) {
+    u[2] = 40.0 + 200.0 * unit(rng);
+    std::vector<double> e(7);
+    em().row(2, g.index(u[2]) - 3, 7, e.data());
+  }
+  const double perRow = static_cast<double>(an::edgeRowPulsesSpread() - before) / rows;
+  EXPECT_LE(perRow, 4.2) << "pulses spread a row (the span holds 7)";
+}
 
 // The bound in docs/analysis.md ("The model"): each probability of the edge jitter's row is within
 // n * kEdgeJitterRowError of the computation with std::erfc and the full DP (n pulses spread).

@@ -1,7 +1,9 @@
 // FastNormalCdf (src/analysis/normal_cdf.hpp) against a long-double erfc: the stated bound
 // kFastNormalCdfError holds on random points, on every interval's ends and beyond the table.
 #include <cmath>
+#include <cstring>
 #include <gtest/gtest.h>
+#include <limits>
 #include <random>
 #include <vector>
 
@@ -50,6 +52,51 @@ TEST(FastNormalCdf, IsStdErfcBeyondTheTableAndOnNaN) {
   }
   EXPECT_TRUE(std::isnan(an::FastNormalCdf::instance()(std::nan(""))));
   EXPECT_EQ(an::FastNormalCdf::instance()(0.0), 0.5);
+}
+
+// Beyond the table the values are std::erfc's bit for bit, also where they are returned without
+// the call (1 for z >= 9, 0 where -z / sqrt 2 >= 28): on dense random sweeps of both tails, at the
+// ends of both shortcuts and on either side of them, and through many()
+TEST(FastNormalCdf, IsStdErfcBitForBitOnDenseSweepsOfBothTails) {
+  const an::FastNormalCdf& cdf = an::FastNormalCdf::instance();
+  std::mt19937_64 rng(20261216);
+  std::uniform_real_distribution<double> far(9.0, 60.0);
+  std::size_t differ = 0;
+  double first = 0.0;  // the first z that differs
+  std::vector<double> z;
+  for (int i = 0; i < 1000000; ++i) {
+    const double x = far(rng);
+    z.push_back(x);
+    z.push_back(-x);
+  }
+  const double zeroFrom = -28.0 / 0.70710678118654752;  // where -z / sqrt 2 reaches 28
+  const double inf = std::numeric_limits<double>::infinity();
+  for (double e : {9.0, zeroFrom, 39.59797974644666, 1e3, 1e300, inf}) {
+    for (double v :
+         {e, std::nextafter(e, 0.0), std::nextafter(e, inf), -e, std::nextafter(-e, 0.0), std::nextafter(-e, -inf)}) {
+      z.push_back(v);
+    }
+  }
+  for (int k = -2000; k <= 2000; ++k) {  // ulps on either side of -z / sqrt 2 = 28
+    z.push_back(zeroFrom + k * 1e-13);
+  }
+  for (double v : z) {
+    if (std::fabs(v) < 9.0) {
+      continue;  // inside the table (its own tests above)
+    }
+    const double want = an::normalCdf(v);
+    double many = 0.0;
+    cdf.many(&v, &many, 1);
+    if (std::memcmp(&want, &many, sizeof want) != 0 || cdf(v) != want || std::signbit(cdf(v)) != std::signbit(want)) {
+      if (differ++ == 0) {
+        first = v;
+      }
+    }
+  }
+  EXPECT_EQ(differ, 0U) << "first at z = " << first;
+  EXPECT_EQ(cdf(9.0), 1.0);
+  EXPECT_EQ(cdf(-40.0), 0.0);
+  EXPECT_GT(cdf(-38.0), 0.0);  // still std::erfc's (subnormal) value, inside both shortcuts
 }
 
 // many() (four at a time, the emission's row) gives operator()'s values bit for bit, in place too,
