@@ -151,9 +151,21 @@ struct Emission {
     return std::max(std::min(1.0, std::erf(widestBin / (2.0 * 1.4142135623730951 * sig))), floor);
   }
 
+  /// The edge jitter's row spreads only the pulses within this many sd of u_b: Phi is exactly 1
+  /// before (FastNormalCdf), and taken as 0 after (farQ()).
+  static constexpr double kFarSd = FastNormalCdf::kRange;
+
+  /// z[i] <= -kFarSd becomes a z whose Phi is exactly 0 without std::erfc (FastNormalCdf's
+  /// shortcut): the pulse is taken as not passed, a q error of at most Phi(-9) = 1.1e-19.
+  static void farQ(double* z, int n) {
+    for (int i = 0; i < n; ++i) {
+      z[i] = z[i] <= -kFarSd ? -1e3 : z[i];
+    }
+  }
+
   /// Each pulse independently: A = (first - 1) + K, K a sum of independent Bernoulli variables,
   /// so P(K = k) = sum_m P(K_S = m) P(K_rest = k - m) <= max_m P(K_S = m) for any subset S of the
-  /// pulses. S: the four nearest u (q as row() computes them), with a relative margin of 1e-12
+  /// pulses. S: the four nearest u (q as row() computes them, farQ() too), with a relative margin of 1e-12
   /// over the rounding of both DPs.
   double edgeModeBound(double ub, double sig) const {
     const FastNormalCdf& cdf = FastNormalCdf::instance();
@@ -164,6 +176,7 @@ struct Emission {
     for (int i = 0; i < 4; ++i) {
       qs[i] = (ub - g.pos(c - 1 + i)) * invSig;
     }
+    farQ(qs, 4);          // q = 0 more than kFarSd sd after u_b, as row() takes it
     cdf.many(qs, qs, 4);  // the four side by side, bit for bit one by one
     for (int i = 0; i < 4; ++i) {
       const double q = qs[i];
@@ -219,19 +232,28 @@ struct Emission {
         q[static_cast<std::size_t>(i)] = (ub - pos) * invSig;
         k = k + 1 == g.P ? 0 : k + 1;
       }
-      // the leading pulses whose z is beyond the table, Phi(z) = 1 exactly (FastNormalCdf): each is
-      // a step of the DP that moves the distribution up by one, bit for bit (at * 0 + below * 1), so
-      // they are counted into the offset instead of spread (issue 13: at the jitter's cold start of
-      // 0.1 spacings, 3 of the 7 pulses of a row; exact, test
-      // EmissionTest.EdgeJitterRowSkipsThePulsesCertainlyPassedBitForBit)
+      // Only the pulses within kFarSd sd of u_b are spread (issue 13: at the jitter's cold start of
+      // 0.1 spacings, 2 of the 7 pulses of a row). Before u_b, Phi(z) = 1 exactly (FastNormalCdf):
+      // each such pulse is a step of the DP that moves the distribution up by one, bit for bit
+      // (at * 0 + below * 1), so the leading ones are counted into the offset. After it, q = 0
+      // instead of Phi(z) <= Phi(-9) = 1.1e-19 (farQ()): a per-pulse q error far inside the row's
+      // stated one (kEdgeJitterRowError, test EmissionTest.EdgeJitterRowIsWithinItsStatedBoundOfThe
+      // FullComputation against std::erfc), and the trailing ones are steps that change nothing,
+      // dropped; the rest is bit for bit the DP over every pulse with those q (test
+      // EmissionTest.EdgeJitterRowSpreadsOnlyThePulsesWithinNineSdBitForBit)
       int passed = 0;
-      while (passed < n && q[static_cast<std::size_t>(passed)] >= FastNormalCdf::kRange) {
+      while (passed < n && q[static_cast<std::size_t>(passed)] >= kFarSd) {
         ++passed;
       }
-      cdf.many(q.data() + passed, q.data() + passed, n - passed);  // q = Phi(z), four at a time
-      edgeRowPulsesSpread() += static_cast<std::size_t>(n - passed);
+      int spread = n - passed;
+      while (spread > 0 && q[static_cast<std::size_t>(passed + spread - 1)] <= -kFarSd) {
+        --spread;
+      }
+      farQ(q.data() + passed, spread);
+      cdf.many(q.data() + passed, q.data() + passed, spread);  // q = Phi(z), four at a time
+      edgeRowPulsesSpread() += static_cast<std::size_t>(spread);
       const auto kLo = static_cast<int>(lo - (first - 1)) - passed;
-      poissonBinomialBand(q.data() + passed, n - passed, kLo, kLo + win - 1, e, scratch);
+      poissonBinomialBand(q.data() + passed, spread, kLo, kLo + win - 1, e, scratch);
       if (rows != nullptr) {
         rows->keep(b, ub, sig, lo, win, e);
       }

@@ -36,7 +36,8 @@ int argmaxOf(const std::vector<double>& v) {
 double logTransitionBound(Engine::Impl& m, std::size_t B, bool uniform, const double* t0, double slipFloor,
                           std::vector<double>& scratch) {
   const int tw = 2 * m.deltaHalf + 1;
-  std::vector<char> seen;
+  thread_local std::vector<char> seen;  // kept by the thread: no allocation per pass (issue 13)
+  seen.clear();
   double maxSum = 1.0;
   std::size_t sample = 0;
   for (std::size_t b = 0; b < B; ++b) {
@@ -76,11 +77,16 @@ void runForward(Engine::Impl& m, const Emission& em, double slipFloor, ForwardOu
   const int W = m.stateHalf;  // states lo..lo+2W
   const int win = 2 * W + 1;
   const int tw = 2 * H + 1;
-  std::vector<double> prev(static_cast<std::size_t>(win), 0.0);
-  std::vector<double> cur(static_cast<std::size_t>(win), 0.0);
-  std::vector<double> e(static_cast<std::size_t>(win), 0.0);
-  std::vector<int> active(static_cast<std::size_t>(win), 0);
-  std::vector<double> scratch(static_cast<std::size_t>(tw), 0.0);
+  // the pass's buffers, kept by the thread (issue 13: the ranking's passes on 16 to 64 samples, most
+  // stopped after a few, allocated seven each); each is set as it was allocated before
+  thread_local std::vector<double> prev, cur, e, scratch, rest;
+  thread_local std::vector<int> active;
+  prev.assign(static_cast<std::size_t>(win), 0.0);
+  cur.assign(static_cast<std::size_t>(win), 0.0);
+  e.assign(static_cast<std::size_t>(win), 0.0);
+  active.assign(static_cast<std::size_t>(win), 0);
+  scratch.assign(static_cast<std::size_t>(tw), 0.0);
+  rest.clear();
   std::int64_t prevLo = 0;
   out.logLik = 0.0;
   std::size_t sample = 0;
@@ -90,7 +96,6 @@ void runForward(Engine::Impl& m, const Emission& em, double slipFloor, ForwardOu
   // what the samples after boundary b can add at most: per sample the log of the largest
   // transition row sum plus the log of the largest emission probability (a spread boundary cannot
   // put more than one bin's mass on one pulse index)
-  std::vector<double> rest;
   if (mayAbandon) {
     const double gainBound = logTransitionBound(m, B, uniform, t0, slipFloor, scratch);
     double widest = 0.0;

@@ -155,8 +155,8 @@ std::vector<double> edgeRowReference(const an::Geometry& g, double ub, double si
 
 namespace {
 
-/// The edge jitter's row as Emission::row() computed it before it skipped the pulses certainly
-/// passed: Phi (FastNormalCdf) of every pulse of the span, the band DP over all of them.
+/// The edge jitter's row with q = Phi(z) (FastNormalCdf) for every pulse of the span, except q = 0
+/// where z <= -9 (Emission::farQ()), and the band DP over all of them.
 std::vector<double> edgeRowEveryPulse(const an::Emission& em, std::size_t b, std::int64_t lo, int win) {
   const double sig = em.spread(b);
   const double ub = (*em.u)[b];
@@ -172,6 +172,12 @@ std::vector<double> edgeRowEveryPulse(const an::Emission& em, std::size_t b, std
     q[static_cast<std::size_t>(i)] = (ub - pos) * invSig;
   }
   an::FastNormalCdf::instance().many(q.data(), q.data(), n);
+  for (int i = 0; i < n; ++i) {
+    const double z = (ub - (static_cast<double>(first + i) +
+                            (*em.g.d)[static_cast<std::size_t>(((first + i) % em.g.P + em.g.P) % em.g.P)])) *
+                     invSig;
+    q[static_cast<std::size_t>(i)] = z <= -9.0 ? 0.0 : q[static_cast<std::size_t>(i)];
+  }
   std::vector<double> e(static_cast<std::size_t>(win));
   std::vector<double> scratch;
   const auto kLo = static_cast<int>(lo - (first - 1));
@@ -186,10 +192,12 @@ std::vector<double> edgeRowEveryPulse(const an::Emission& em, std::size_t b, std
 
 // Issue 13: a row spread every pulse of its span, 7 sigma + 2 spacings either side, though the
 // pulses more than 9 sigma before u_b have Phi exactly 1 (each a step of the DP that moves the
-// distribution up by one); the row now counts them into its offset. Bit for bit the row that spreads
-// them all, over spreads from 0.02 to 3 spacings, nonuniform pulses, windows inside and outside the
-// span; and at the jitter's cold start (0.1 spacings) at most 4.2 pulses a row are spread, not 7.
-TEST_F(EmissionTest, EdgeJitterRowSkipsThePulsesCertainlyPassedBitForBit) {
+// distribution up by one) and those more than 9 sigma after it Phi below 1.1e-19; the row now counts
+// the first into its offset and takes the second as not passed (q = 0, steps that change nothing).
+// Bit for bit the DP over every pulse with those q, over spreads from 0.02 to 3 spacings, nonuniform
+// pulses, windows inside and outside the span (the bound against std::erfc: the test below); and at
+// the jitter's cold start (0.1 spacings) at most 2.5 pulses a row are spread, not 7.
+TEST_F(EmissionTest, EdgeJitterRowSpreadsOnlyThePulsesWithinNineSdBitForBit) {
   std::mt19937_64 rng(23);
   std::uniform_real_distribution<double> unit(0.0, 1.0);
   std::size_t compared = 0;
@@ -220,7 +228,7 @@ TEST_F(EmissionTest, EdgeJitterRowSkipsThePulsesCertainlyPassedBitForBit) {
     em().row(2, g.index(u[2]) - 3, 7, e.data());
   }
   const double perRow = static_cast<double>(an::edgeRowPulsesSpread() - before) / rows;
-  EXPECT_LE(perRow, 4.2) << "pulses spread a row (the span holds 7)";
+  EXPECT_LE(perRow, 2.5) << "pulses spread a row (the span holds 7)";
 }
 
 // The bound in docs/analysis.md ("The model"): each probability of the edge jitter's row is within
