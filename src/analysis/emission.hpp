@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <limits>
 #include <vector>
 
 #include "engine_impl.hpp"
@@ -90,6 +91,12 @@ inline std::size_t& edgeRowPulsesSpread() {
   return n;
 }
 
+/// The bin edges whose Phi the sampling jitter's rows asked std::erfc for on this thread (for tests).
+inline std::size_t& wholeRowEdgesEvaluated() {
+  thread_local std::size_t n = 0;
+  return n;
+}
+
 struct Emission {
   const Engine::Impl* m;
   Geometry g;
@@ -148,7 +155,15 @@ struct Emission {
     if (m->slots.edgeJitterSec > 0.0 && m->slots.coherentJitterSec <= 0.0 && annealSigma <= 0.0) {
       return std::max(std::min(1.0, edgeModeBound((*u)[b], sig)), floor);
     }
-    return std::max(std::min(1.0, std::erf(widestBin / (2.0 * 1.4142135623730951 * sig))), floor);
+    // the same widest bin and spread at every boundary of a line: the last value, kept by the thread
+    thread_local double lastArg = std::numeric_limits<double>::quiet_NaN();
+    thread_local double lastErf = 0.0;
+    const double arg = widestBin / (2.0 * 1.4142135623730951 * sig);
+    if (!(arg == lastArg)) {
+      lastArg = arg;
+      lastErf = std::erf(arg);
+    }
+    return std::max(std::min(1.0, lastErf), floor);
   }
 
   /// The edge jitter's row spreads only the pulses within this many sd of u_b: Phi is exactly 1
@@ -262,12 +277,33 @@ struct Emission {
       }
       return;
     }
-    // the whole boundary moves: P(pos(a) <= u + noise < pos(a + 1))
-    double prev = normalCdf((ub - g.pos(lo)) / sig);
+    // the whole boundary moves: P(pos(a) <= u + noise < pos(a + 1)) = Phi(z_a) - Phi(z_(a+1)),
+    // z_a = (u - pos(a)) / sig. A bin whose first edge is kFarSd sd or more after u_b holds less than
+    // Phi(-9) < kPhiAtMinus9Bound, below the floor: its entry is the floor, exactly what
+    // max(prev - next, floor) gives, so neither Phi is asked for unless the next bin needs it (issue
+    // 13: most of a row's edges at the sampling jitter's cold start; bit for bit, test
+    // EmissionTest.SamplingJitterRowIsTheOneOfEveryEdgeBitForBit)
+    const bool floorAboveTail = floor > kPhiAtMinus9Bound;
+    double z = (ub - g.pos(lo)) / sig;
+    bool prevFar = floorAboveTail && z <= -kFarSd;  // prev below the floor, not computed
+    std::size_t& evaluated = wholeRowEdgesEvaluated();
+    auto erfcAsked = [](double x) { return x < kFarSd && -x * 0.70710678118654752 < 28.0 ? 1U : 0U; };
+    evaluated += prevFar ? 0U : erfcAsked(z);
+    double prev = prevFar ? 0.0 : normalCdfTails(z);
     for (int i = 0; i < win; ++i) {
-      const double next = normalCdf((ub - g.pos(lo + i + 1)) / sig);
+      z = (ub - g.pos(lo + i + 1)) / sig;
+      if (prevFar) {
+        e[i] = floor;
+        prevFar = z <= -kFarSd;
+        evaluated += prevFar ? 0U : erfcAsked(z);
+        prev = prevFar ? 0.0 : normalCdfTails(z);
+        continue;
+      }
+      evaluated += erfcAsked(z);
+      const double next = normalCdfTails(z);
       e[i] = std::max(prev - next, floor);
       prev = next;
+      prevFar = floorAboveTail && z <= -kFarSd;
     }
   }
 };

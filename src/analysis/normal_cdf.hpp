@@ -9,6 +9,22 @@ namespace rwtacho::analysis {
 
 inline double normalCdf(double z) { return 0.5 * std::erfc(-z * 0.70710678118654752); }
 
+/// normalCdf(z) bit for bit, without std::erfc's call where its value is exactly 1 (z >= 9:
+/// erfc(a) = 2 - tiny for a <= -6 rounds to 2) or exactly 0 (-z / sqrt 2 >= 28: erfc underflows);
+/// tested on dense sweeps of both tails (test FastNormalCdf.IsStdErfcBitForBitOnDenseSweepsOfBothTails)
+inline double normalCdfTails(double z) {
+  if (z >= 9.0) {
+    return 1.0;
+  }
+  if (-z * 0.70710678118654752 >= 28.0) {
+    return 0.0;
+  }
+  return normalCdf(z);
+}
+
+/// An upper bound on Phi(-9) (1.1285884e-19): below any emission floor the engine uses.
+constexpr double kPhiAtMinus9Bound = 1.13e-19;
+
 /// The largest |fastNormalCdf(z) - Phi(z)| over every z, tested against a long-double erfc on
 /// random and on the table's interval ends (tests/analysis/engine/test_normal_cdf.cpp).
 constexpr double kFastNormalCdfError = 2.5e-16;
@@ -21,25 +37,15 @@ class FastNormalCdf {
   static constexpr int kDegree = 9;
   static constexpr double kWidth = 1.0 / 16.0;
   static constexpr double kRange = 9.0;
-  static constexpr int kIntervals = 144;                    // kRange / kWidth
-  static constexpr double kInvSqrt2 = 0.70710678118654752;  // normalCdf()'s factor, the same double
-  static constexpr double kErfcZeroFrom = 28.0;             // std::erfc(a) is 0 for every a >= 28
+  static constexpr int kIntervals = 144;  // kRange / kWidth
 
   double operator()(double z) const {
     const double x = std::fabs(z);
     if (!(x < kRange)) {
-      // std::erfc's own values, without its call where they are known: Phi(z) = 0.5 erfc(-z / sqrt 2)
-      // is exactly 1 for z >= 9 (erfc(a) = 2 - tiny for a <= -6 rounds to 2) and exactly 0 where
-      // -z / sqrt 2 >= 28 (erfc underflows to 0); tested bit for bit against normalCdf() on dense
-      // sweeps beyond the table (issue 13: a jitter of 0.1 spacings asks for Phi far out for most
-      // pulses of its rows, a fifth of the edge jitter's block fit in std::erfc)
-      if (z >= kRange) {
-        return 1.0;
-      }
-      if (-z * kInvSqrt2 >= kErfcZeroFrom) {
-        return 0.0;
-      }
-      return normalCdf(z);
+      // std::erfc's own values, without its call where they are exactly 1 or 0 (issue 13: a jitter
+      // of 0.1 spacings asks for Phi far out for most pulses of its rows, a fifth of the edge
+      // jitter's block fit was in std::erfc)
+      return normalCdfTails(z);
     }
     const int i = static_cast<int>(x * (1.0 / kWidth));
     const double t = (x - i * kWidth) * (2.0 / kWidth) - 1.0;  // in [-1, 1] on the interval

@@ -231,6 +231,55 @@ TEST_F(EmissionTest, EdgeJitterRowSpreadsOnlyThePulsesWithinNineSdBitForBit) {
   EXPECT_LE(perRow, 2.5) << "pulses spread a row (the span holds 7)";
 }
 
+// Issue 13: the sampling jitter's row (the whole boundary spread) asked std::erfc for both edges of
+// every bin; a bin starting 9 sd or more after u_b is now the floor without them (it holds less than
+// Phi(-9)), and Phi is 1 without the call at 9 sd or more before. Bit for bit the row of every edge
+// (normalCdf per edge, as before), over spreads from 0.02 to 6 spacings, nonuniform pulses, windows
+// on either side of u_b, the engine's floors and one below Phi(-9) (where every bin is computed).
+TEST_F(EmissionTest, SamplingJitterRowIsTheOneOfEveryEdgeBitForBit) {
+  std::mt19937_64 rng(29);
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  std::size_t compared = 0;
+  std::size_t differ = 0;
+  for (const double floor : {1e-3, 1e-6, 1e-25}) {
+    for (int trial = 0; trial < 6000; ++trial) {
+      const double sig = 0.02 * std::pow(300.0, unit(rng));  // spacings
+      m.slots.coherentJitterSec = sig / speed[1];
+      u[1] = 40.0 + 200.0 * unit(rng);
+      const int W = 3 + static_cast<int>(rng() % 18);
+      const std::int64_t lo = g.index(u[1]) - W + static_cast<std::int64_t>(rng() % 21) - 10;
+      const int win = 2 * W + 1;
+      an::Emission em{&m, g, &u, &speed, floor};
+      std::vector<double> e(static_cast<std::size_t>(win));
+      em.row(1, lo, win, e.data());
+      const double s = em.spread(1);
+      double prev = an::normalCdf((u[1] - g.pos(lo)) / s);
+      for (int i = 0; i < win; ++i) {
+        const double next = an::normalCdf((u[1] - g.pos(lo + i + 1)) / s);
+        const double want = std::max(prev - next, floor);
+        prev = next;
+        differ += std::memcmp(&e[static_cast<std::size_t>(i)], &want, sizeof want) != 0;
+        ++compared;
+      }
+    }
+  }
+  EXPECT_EQ(differ, 0U) << "of " << compared;
+  EXPECT_GT(compared, 300000U);
+  // at the cold start's 0.1 spacings a row of 7 bins about u_b asks std::erfc for at most 3 of its
+  // 8 edges (before: all 8; the counter did not exist)
+  m.slots.coherentJitterSec = 0.1 / speed[1];
+  const std::size_t before = an::wholeRowEdgesEvaluated();
+  const int rows = 2000;
+  for (int r = 0; r < rows; ++r) {
+    u[1] = 40.0 + 200.0 * unit(rng);
+    std::vector<double> e(7);
+    em().row(1, g.index(u[1]) - 3, 7, e.data());
+  }
+  m.slots.coherentJitterSec = 0.0;
+  const double perRow = static_cast<double>(an::wholeRowEdgesEvaluated() - before) / rows;
+  EXPECT_LE(perRow, 3.0) << "edges a row with std::erfc (a row of 7 bins has 8)";
+}
+
 // The bound in docs/analysis.md ("The model"): each probability of the edge jitter's row is within
 // n * kEdgeJitterRowError of the computation with std::erfc and the full DP (n pulses spread).
 TEST_F(EmissionTest, EdgeJitterRowIsWithinItsStatedBoundOfTheFullComputation) {
