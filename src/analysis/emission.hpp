@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <limits>
 #include <vector>
 
 #include "engine_impl.hpp"
@@ -83,6 +84,19 @@ struct EdgeRowCache {
   std::vector<double> val_;
 };
 
+/// The pulses the edge jitter's rows spread on this thread (their Phi evaluated, their DP step
+/// taken), since the thread started: for tests.
+inline std::size_t& edgeRowPulsesSpread() {
+  thread_local std::size_t n = 0;
+  return n;
+}
+
+/// The bin edges whose Phi the sampling jitter's rows asked std::erfc for on this thread (for tests).
+inline std::size_t& wholeRowEdgesEvaluated() {
+  thread_local std::size_t n = 0;
+  return n;
+}
+
 struct Emission {
   const Engine::Impl* m;
   Geometry g;
@@ -141,20 +155,46 @@ struct Emission {
     if (m->slots.edgeJitterSec > 0.0 && m->slots.coherentJitterSec <= 0.0 && annealSigma <= 0.0) {
       return std::max(std::min(1.0, edgeModeBound((*u)[b], sig)), floor);
     }
-    return std::max(std::min(1.0, std::erf(widestBin / (2.0 * 1.4142135623730951 * sig))), floor);
+    // the same widest bin and spread at every boundary of a line: the last value, kept by the thread
+    thread_local double lastArg = std::numeric_limits<double>::quiet_NaN();
+    thread_local double lastErf = 0.0;
+    const double arg = widestBin / (2.0 * 1.4142135623730951 * sig);
+    if (!(arg == lastArg)) {
+      lastArg = arg;
+      lastErf = std::erf(arg);
+    }
+    return std::max(std::min(1.0, lastErf), floor);
+  }
+
+  /// The edge jitter's row spreads only the pulses within this many sd of u_b: Phi is exactly 1
+  /// before (FastNormalCdf), and taken as 0 after (farQ()).
+  static constexpr double kFarSd = FastNormalCdf::kRange;
+
+  /// z[i] <= -kFarSd becomes a z whose Phi is exactly 0 without std::erfc (FastNormalCdf's
+  /// shortcut): the pulse is taken as not passed, a q error of at most Phi(-9) = 1.1e-19.
+  static void farQ(double* z, int n) {
+    for (int i = 0; i < n; ++i) {
+      z[i] = z[i] <= -kFarSd ? -1e3 : z[i];
+    }
   }
 
   /// Each pulse independently: A = (first - 1) + K, K a sum of independent Bernoulli variables,
   /// so P(K = k) = sum_m P(K_S = m) P(K_rest = k - m) <= max_m P(K_S = m) for any subset S of the
-  /// pulses. S: the four nearest u (q as row() computes them), with a relative margin of 1e-12
+  /// pulses. S: the four nearest u (q as row() computes them, farQ() too), with a relative margin of 1e-12
   /// over the rounding of both DPs.
   double edgeModeBound(double ub, double sig) const {
     const FastNormalCdf& cdf = FastNormalCdf::instance();
     const double invSig = 1.0 / sig;
     const std::int64_t c = g.index(ub);
     double pmf[5] = {1.0, 0.0, 0.0, 0.0, 0.0};
+    double qs[4];
     for (int i = 0; i < 4; ++i) {
-      const double q = cdf((ub - g.pos(c - 1 + i)) * invSig);
+      qs[i] = (ub - g.pos(c - 1 + i)) * invSig;
+    }
+    farQ(qs, 4);          // q = 0 more than kFarSd sd after u_b, as row() takes it
+    cdf.many(qs, qs, 4);  // the four side by side, bit for bit one by one
+    for (int i = 0; i < 4; ++i) {
+      const double q = qs[i];
       for (int k = i + 1; k > 0; --k) {
         pmf[k] = pmf[k] * (1.0 - q) + pmf[k - 1] * q;
       }
@@ -207,9 +247,28 @@ struct Emission {
         q[static_cast<std::size_t>(i)] = (ub - pos) * invSig;
         k = k + 1 == g.P ? 0 : k + 1;
       }
-      cdf.many(q.data(), q.data(), n);  // q = Phi(z), four at a time (bit for bit one by one)
-      const auto kLo = static_cast<int>(lo - (first - 1));
-      poissonBinomialBand(q.data(), n, kLo, kLo + win - 1, e, scratch);
+      // Only the pulses within kFarSd sd of u_b are spread (issue 13: at the jitter's cold start of
+      // 0.1 spacings, 2 of the 7 pulses of a row). Before u_b, Phi(z) = 1 exactly (FastNormalCdf):
+      // each such pulse is a step of the DP that moves the distribution up by one, bit for bit
+      // (at * 0 + below * 1), so the leading ones are counted into the offset. After it, q = 0
+      // instead of Phi(z) <= Phi(-9) = 1.1e-19 (farQ()): a per-pulse q error far inside the row's
+      // stated one (kEdgeJitterRowError, test EmissionTest.EdgeJitterRowIsWithinItsStatedBoundOfThe
+      // FullComputation against std::erfc), and the trailing ones are steps that change nothing,
+      // dropped; the rest is bit for bit the DP over every pulse with those q (test
+      // EmissionTest.EdgeJitterRowSpreadsOnlyThePulsesWithinNineSdBitForBit)
+      int passed = 0;
+      while (passed < n && q[static_cast<std::size_t>(passed)] >= kFarSd) {
+        ++passed;
+      }
+      int spread = n - passed;
+      while (spread > 0 && q[static_cast<std::size_t>(passed + spread - 1)] <= -kFarSd) {
+        --spread;
+      }
+      farQ(q.data() + passed, spread);
+      cdf.many(q.data() + passed, q.data() + passed, spread);  // q = Phi(z), four at a time
+      edgeRowPulsesSpread() += static_cast<std::size_t>(spread);
+      const auto kLo = static_cast<int>(lo - (first - 1)) - passed;
+      poissonBinomialBand(q.data() + passed, spread, kLo, kLo + win - 1, e, scratch);
       if (rows != nullptr) {
         rows->keep(b, ub, sig, lo, win, e);
       }
@@ -218,12 +277,33 @@ struct Emission {
       }
       return;
     }
-    // the whole boundary moves: P(pos(a) <= u + noise < pos(a + 1))
-    double prev = normalCdf((ub - g.pos(lo)) / sig);
+    // the whole boundary moves: P(pos(a) <= u + noise < pos(a + 1)) = Phi(z_a) - Phi(z_(a+1)),
+    // z_a = (u - pos(a)) / sig. A bin whose first edge is kFarSd sd or more after u_b holds less than
+    // Phi(-9) < kPhiAtMinus9Bound, below the floor: its entry is the floor, exactly what
+    // max(prev - next, floor) gives, so neither Phi is asked for unless the next bin needs it (issue
+    // 13: most of a row's edges at the sampling jitter's cold start; bit for bit, test
+    // EmissionTest.SamplingJitterRowIsTheOneOfEveryEdgeBitForBit)
+    const bool floorAboveTail = floor > kPhiAtMinus9Bound;
+    double z = (ub - g.pos(lo)) / sig;
+    bool prevFar = floorAboveTail && z <= -kFarSd;  // prev below the floor, not computed
+    std::size_t& evaluated = wholeRowEdgesEvaluated();
+    auto erfcAsked = [](double x) { return x < kFarSd && -x * 0.70710678118654752 < 28.0 ? 1U : 0U; };
+    evaluated += prevFar ? 0U : erfcAsked(z);
+    double prev = prevFar ? 0.0 : normalCdfTails(z);
     for (int i = 0; i < win; ++i) {
-      const double next = normalCdf((ub - g.pos(lo + i + 1)) / sig);
+      z = (ub - g.pos(lo + i + 1)) / sig;
+      if (prevFar) {
+        e[i] = floor;
+        prevFar = z <= -kFarSd;
+        evaluated += prevFar ? 0U : erfcAsked(z);
+        prev = prevFar ? 0.0 : normalCdfTails(z);
+        continue;
+      }
+      evaluated += erfcAsked(z);
+      const double next = normalCdfTails(z);
       e[i] = std::max(prev - next, floor);
       prev = next;
+      prevFar = floorAboveTail && z <= -kFarSd;
     }
   }
 };
