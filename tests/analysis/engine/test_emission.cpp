@@ -3,6 +3,7 @@
 // direct integration and enumeration.
 #include <cmath>
 #include <cstdio>
+#include <cstring>
 #include <gtest/gtest.h>
 #include <random>
 #include <utility>
@@ -151,6 +152,133 @@ std::vector<double> edgeRowReference(const an::Geometry& g, double ub, double si
 }
 
 }  // namespace
+
+namespace {
+
+/// The edge jitter's row with q = Phi(z) (FastNormalCdf) for every pulse of the span, except q = 0
+/// where z <= -9 (Emission::farQ()), and the band DP over all of them.
+std::vector<double> edgeRowEveryPulse(const an::Emission& em, std::size_t b, std::int64_t lo, int win) {
+  const double sig = em.spread(b);
+  const double ub = (*em.u)[b];
+  const auto span = static_cast<std::int64_t>(std::ceil(7.0 * sig)) + 2;
+  const std::int64_t first = em.g.index(ub) - span;
+  const auto n = static_cast<int>(2 * span + 1);
+  std::vector<double> q(static_cast<std::size_t>(n));
+  const double invSig = 1.0 / sig;
+  for (int i = 0; i < n; ++i) {
+    std::int64_t k = (first + i) % em.g.P;
+    k += k < 0 ? em.g.P : 0;
+    const double pos = static_cast<double>(first + i) + (*em.g.d)[static_cast<std::size_t>(k)];
+    q[static_cast<std::size_t>(i)] = (ub - pos) * invSig;
+  }
+  an::FastNormalCdf::instance().many(q.data(), q.data(), n);
+  for (int i = 0; i < n; ++i) {
+    const double z = (ub - (static_cast<double>(first + i) +
+                            (*em.g.d)[static_cast<std::size_t>(((first + i) % em.g.P + em.g.P) % em.g.P)])) *
+                     invSig;
+    q[static_cast<std::size_t>(i)] = z <= -9.0 ? 0.0 : q[static_cast<std::size_t>(i)];
+  }
+  std::vector<double> e(static_cast<std::size_t>(win));
+  std::vector<double> scratch;
+  const auto kLo = static_cast<int>(lo - (first - 1));
+  an::poissonBinomialBand(q.data(), n, kLo, kLo + win - 1, e.data(), scratch);
+  for (double& x : e) {
+    x = std::max(x, em.floor);
+  }
+  return e;
+}
+
+}  // namespace
+
+// Issue 13: a row spread every pulse of its span, 7 sigma + 2 spacings either side, though the
+// pulses more than 9 sigma before u_b have Phi exactly 1 (each a step of the DP that moves the
+// distribution up by one) and those more than 9 sigma after it Phi below 1.1e-19; the row now counts
+// the first into its offset and takes the second as not passed (q = 0, steps that change nothing).
+// Bit for bit the DP over every pulse with those q, over spreads from 0.02 to 3 spacings, nonuniform
+// pulses, windows inside and outside the span (the bound against std::erfc: the test below); and at
+// the jitter's cold start (0.1 spacings) at most 2.5 pulses a row are spread, not 7.
+TEST_F(EmissionTest, EdgeJitterRowSpreadsOnlyThePulsesWithinNineSdBitForBit) {
+  std::mt19937_64 rng(23);
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  std::size_t compared = 0;
+  std::size_t differ = 0;
+  for (int trial = 0; trial < 20000; ++trial) {
+    const double sig = trial % 2 == 0 ? 0.02 * std::pow(150.0, unit(rng)) : 0.05 + 0.2 * unit(rng);  // spacings
+    m.slots.edgeJitterSec = sig / speed[2];
+    u[2] = 40.0 + 200.0 * unit(rng);
+    const int W = 3 + static_cast<int>(rng() % 18);
+    const std::int64_t lo = g.index(u[2]) - W + static_cast<std::int64_t>(rng() % 9) - 4;
+    const int win = 2 * W + 1;
+    std::vector<double> e(static_cast<std::size_t>(win));
+    em().row(2, lo, win, e.data());
+    const std::vector<double> want = edgeRowEveryPulse(em(), 2, lo, win);
+    for (int i = 0; i < win; ++i) {
+      differ += std::memcmp(&e[static_cast<std::size_t>(i)], &want[static_cast<std::size_t>(i)], sizeof(double)) != 0;
+      ++compared;
+    }
+  }
+  EXPECT_EQ(differ, 0U) << "of " << compared;
+  EXPECT_GT(compared, 200000U);
+  m.slots.edgeJitterSec = 0.1 / speed[2];  // the cold start's 0.1 spacings: 7 pulses in the span
+  const std::size_t before = an::edgeRowPulsesSpread();
+  const int rows = 2000;
+  for (int r = 0; r < rows; ++r) {
+    u[2] = 40.0 + 200.0 * unit(rng);
+    std::vector<double> e(7);
+    em().row(2, g.index(u[2]) - 3, 7, e.data());
+  }
+  const double perRow = static_cast<double>(an::edgeRowPulsesSpread() - before) / rows;
+  EXPECT_LE(perRow, 2.5) << "pulses spread a row (the span holds 7)";
+}
+
+// Issue 13: the sampling jitter's row (the whole boundary spread) asked std::erfc for both edges of
+// every bin; a bin starting 9 sd or more after u_b is now the floor without them (it holds less than
+// Phi(-9)), and Phi is 1 without the call at 9 sd or more before. Bit for bit the row of every edge
+// (normalCdf per edge, as before), over spreads from 0.02 to 6 spacings, nonuniform pulses, windows
+// on either side of u_b, the engine's floors and one below Phi(-9) (where every bin is computed).
+TEST_F(EmissionTest, SamplingJitterRowIsTheOneOfEveryEdgeBitForBit) {
+  std::mt19937_64 rng(29);
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  std::size_t compared = 0;
+  std::size_t differ = 0;
+  for (const double floor : {1e-3, 1e-6, 1e-25}) {
+    for (int trial = 0; trial < 6000; ++trial) {
+      const double sig = 0.02 * std::pow(300.0, unit(rng));  // spacings
+      m.slots.coherentJitterSec = sig / speed[1];
+      u[1] = 40.0 + 200.0 * unit(rng);
+      const int W = 3 + static_cast<int>(rng() % 18);
+      const std::int64_t lo = g.index(u[1]) - W + static_cast<std::int64_t>(rng() % 21) - 10;
+      const int win = 2 * W + 1;
+      an::Emission em{&m, g, &u, &speed, floor};
+      std::vector<double> e(static_cast<std::size_t>(win));
+      em.row(1, lo, win, e.data());
+      const double s = em.spread(1);
+      double prev = an::normalCdf((u[1] - g.pos(lo)) / s);
+      for (int i = 0; i < win; ++i) {
+        const double next = an::normalCdf((u[1] - g.pos(lo + i + 1)) / s);
+        const double want = std::max(prev - next, floor);
+        prev = next;
+        differ += std::memcmp(&e[static_cast<std::size_t>(i)], &want, sizeof want) != 0;
+        ++compared;
+      }
+    }
+  }
+  EXPECT_EQ(differ, 0U) << "of " << compared;
+  EXPECT_GT(compared, 300000U);
+  // at the cold start's 0.1 spacings a row of 7 bins about u_b asks std::erfc for at most 3 of its
+  // 8 edges (before: all 8; the counter did not exist)
+  m.slots.coherentJitterSec = 0.1 / speed[1];
+  const std::size_t before = an::wholeRowEdgesEvaluated();
+  const int rows = 2000;
+  for (int r = 0; r < rows; ++r) {
+    u[1] = 40.0 + 200.0 * unit(rng);
+    std::vector<double> e(7);
+    em().row(1, g.index(u[1]) - 3, 7, e.data());
+  }
+  m.slots.coherentJitterSec = 0.0;
+  const double perRow = static_cast<double>(an::wholeRowEdgesEvaluated() - before) / rows;
+  EXPECT_LE(perRow, 3.0) << "edges a row with std::erfc (a row of 7 bins has 8)";
+}
 
 // The bound in docs/analysis.md ("The model"): each probability of the edge jitter's row is within
 // n * kEdgeJitterRowError of the computation with std::erfc and the full DP (n pulses spread).

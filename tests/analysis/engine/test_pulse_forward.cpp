@@ -9,8 +9,11 @@
 #include <cstdlib>
 #include <gtest/gtest.h>
 #include <iostream>
+#include <limits>
 #include <map>
 #include <memory>
+#include <string>
+#include <utility>
 #include <vector>
 
 #include "emission.hpp"
@@ -256,7 +259,9 @@ struct LatchLog {
   std::vector<double> u, speed;
   an::Engine::Impl m;
   std::unique_ptr<fx::ModelTerm> extra;
-  LatchLog(int p, std::int64_t c0, const std::vector<std::int64_t>& counts, const char* alsoMissedP = nullptr) {
+  /// With `alsoValue`: effect `alsoName` too, its `alsoKey` fixed at that value (missed pulses' p by default).
+  LatchLog(int p, std::int64_t c0, const std::vector<std::int64_t>& counts, const char* alsoValue = nullptr,
+           const char* alsoName = "missed_pulses", const char* alsoKey = "p") {
     const std::size_t n = counts.size();
     m = an::test::makeImpl(p, 0.1, n, counts);
     offsets.assign(static_cast<std::size_t>(p), 0.0);
@@ -266,9 +271,9 @@ struct LatchLog {
     }
     EXPECT_EQ(term->setFixed(fx::Params(std::map<std::string, std::string>{{"p", "0.01"}})), "");
     term->contribute(m.slots);
-    if (alsoMissedP != nullptr) {
-      extra = an::makeTerm("missed_pulses");
-      EXPECT_EQ(extra->setFixed(fx::Params(std::map<std::string, std::string>{{"p", alsoMissedP}})), "");
+    if (alsoValue != nullptr) {
+      extra = an::makeTerm(alsoName);
+      EXPECT_EQ(extra->setFixed(fx::Params(std::map<std::string, std::string>{{alsoKey, alsoValue}})), "");
       extra->contribute(m.slots);
     }
     an::prepareSlips(m);
@@ -592,6 +597,109 @@ TEST(PulseForward, LatchWithMissedPulsesComputesTheBinomialOncePerTrueCount) {
   const double perRow = static_cast<double>(log.m.pulseSlips.countPmfsComputed()) / rows;
   EXPECT_LT(perRow, 0.75) << perRow << " binomials computed per row";
   std::cout << "tables: " << rows << " rows computed, " << perRow << " binomials per row\n";
+}
+
+namespace {
+
+/// A slip channel that forwards to another and keeps SlipChannel's default traits (scope Count,
+/// dependsOnCount() true): the tables keep its pmf per true count, the reference for one that
+/// says its pmf does not depend on the count.
+class PerCountCopy final : public fx::SlipChannel {
+ public:
+  explicit PerCountCopy(const fx::SlipChannel* of) : of_(of) {}
+  void deltaPmf(std::int64_t m, double ts, int h, double* pmf) const override { of_->deltaPmf(m, ts, h, pmf); }
+  double deltaSpread(std::int64_t m, double ts) const override { return of_->deltaSpread(m, ts); }
+
+ private:
+  const fx::SlipChannel* of_;
+};
+
+}  // namespace
+
+TEST(PulseForward, LatchWithSpuriousPulsesComputesThePoissonOnce) {
+  // spurious pulses (scope Count) beside the latch: its Poisson of extra pulses does not depend on
+  // the true count (SpuriousChannel::dependsOnCount() false), yet the tables computed and kept one
+  // per true count the rows asked for (main d89fb8c). Kept once for the tables' generation: one
+  // computed, and the forward pass (likelihood, each sample's error and entropy) and Viterbi's path
+  // the same to the last bit as with the same channel kept per true count
+  LatchLog once(36, 60, latchCounts(60), "5", "spurious_pulses", "rate");
+  LatchLog perCount(36, 60, latchCounts(60), "5", "spurious_pulses", "rate");
+  ASSERT_EQ(perCount.m.slots.slips.size(), 2U);
+  ASSERT_FALSE(perCount.m.slots.slips[1]->dependsOnCount());
+  const PerCountCopy copy(perCount.m.slots.slips[1]);
+  perCount.m.slots.slips[1] = &copy;
+  an::prepareSlips(perCount.m);
+  ASSERT_EQ(perCount.m.deltaHalf, once.m.deltaHalf);
+  struct Pass {
+    double logLik = 0.0;
+    std::vector<double> nll, ent;
+    std::size_t pmfs = 0;
+  };
+  const auto run = [](LatchLog& log) {
+    Pass p;
+    p.nll.resize(log.m.nSamples);
+    p.ent.resize(log.m.nSamples);
+    an::ForwardOut fo;
+    fo.nll = &p.nll;
+    fo.entropy = &p.ent;
+    log.m.pulseSlips.resetWork();
+    an::runForward(log.m, log.em(), kFloor, fo);
+    p.logLik = fo.logLik;
+    p.pmfs = log.m.pulseSlips.countPmfsComputed();
+    an::runViterbi(log.m, log.em(), kFloor);
+    return p;
+  };
+  const Pass a = run(once);
+  const Pass b = run(perCount);
+  EXPECT_EQ(a.pmfs, 1U) << "Poisson pmfs computed in one forward pass";
+  EXPECT_GT(b.pmfs, 10U) << "kept per true count";
+  EXPECT_EQ(a.logLik, b.logLik);
+  EXPECT_EQ(a.nll, b.nll);
+  EXPECT_EQ(a.ent, b.ent);
+  EXPECT_EQ(once.m.path, perCount.m.path);
+  std::cout << "Poisson pmfs computed in a forward pass: " << a.pmfs << " (per true count: " << b.pmfs << ")\n";
+}
+
+namespace {
+
+/// One forward pass over `log` (no per-sample outputs) with ForwardOut::abandonBelow = `below`:
+/// its log-likelihood and PulseSlips' work.
+std::pair<double, std::size_t> passBelow(LatchLog& log, double below) {
+  an::ForwardOut fo;
+  fo.abandonBelow = below;
+  log.m.pulseSlips.resetWork();
+  an::runForward(log.m, log.em(), kFloor, fo);
+  return {fo.logLik, log.m.pulseSlips.work()};
+}
+
+}  // namespace
+
+TEST(PulseForward, LatchPassThatCannotReachItsTargetStopsAndOneThatCanIsExact) {
+  // a ranking's or a scan's scores (initial_fits.cpp) keep only the best: the dense pass stops one
+  // that cannot end above ForwardOut::abandonBelow, but the pass by pulse (main d89fb8c) ran every
+  // sample whatever the target. Stopped when the samples left cannot lift it to the target (each
+  // adds at most the log of its largest transition row sum plus that of its largest emission): a
+  // target above the likelihood gives -inf after a part of the work; one below it, the likelihood
+  // to the last bit, with the same work. With missed and with spurious pulses beside the latch too
+  for (const char* also : {"", "missed_pulses", "spurious_pulses"}) {
+    const bool with = also[0] != '\0';
+    LatchLog log(36, 60, latchCounts(60), with ? "0.001" : nullptr, with ? also : "missed_pulses",
+                 std::string(also) == "spurious_pulses" ? "rate" : "p");
+    const auto [ll, work] = passBelow(log, -std::numeric_limits<double>::infinity());
+    ASSERT_TRUE(std::isfinite(ll)) << also;
+    const auto [llBelow, workBelow] = passBelow(log, ll - 1e-6);
+    EXPECT_EQ(llBelow, ll) << also;
+    EXPECT_EQ(workBelow, work) << also;
+    const auto [llAbove, workAbove] = passBelow(log, ll + 1.0);
+    EXPECT_EQ(llAbove, -std::numeric_limits<double>::infinity()) << also;
+    EXPECT_LT(workAbove, work) << also;
+    // a target far above: stopped at its first samples
+    const auto [llFar, workFar] = passBelow(log, ll + 1000.0);
+    EXPECT_EQ(llFar, -std::numeric_limits<double>::infinity()) << also;
+    EXPECT_LT(static_cast<double>(workFar), 0.1 * static_cast<double>(work)) << also;
+    std::cout << (with ? also : "latch alone") << ": log-likelihood " << ll << ", work " << work
+              << "; target 1 nat above: stopped after " << workAbove << ", 1000 above: after " << workFar << "\n";
+  }
 }
 
 TEST(PulseForward, LatchWorkPerSampleDoesNotGrowWithTheCount) {
